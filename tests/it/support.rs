@@ -1,0 +1,40 @@
+//! Shared helpers: the reference files and the bikes shipped with the project.
+
+use std::path::PathBuf;
+
+/// The project root.
+pub fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// A reference file of `tests/data/reference/` (copies of `shared/reference/`), parsed.
+pub fn reference(name: &str) -> toml::Value {
+    let path = root().join("tests/data/reference").join(name);
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    toml::from_str(&text).unwrap()
+}
+
+/// A float from a reference value: a TOML float, or a string holding a high-precision decimal, or "nan".
+pub fn num(v: &toml::Value) -> f64 {
+    match v {
+        toml::Value::Float(x) => *x,
+        toml::Value::Integer(i) => *i as f64,
+        toml::Value::String(s) => s.parse().unwrap(),
+        other => panic!("not a number: {other:?}"),
+    }
+}
+
+/// A 2×2 matrix from a reference value.
+pub fn mat(v: &toml::Value) -> [[f64; 2]; 2] {
+    let rows = v.as_array().unwrap();
+    let row = |i: usize| {
+        let r = rows[i].as_array().unwrap();
+        [num(&r[0]), num(&r[1])]
+    };
+    [row(0), row(1)]
+}
+
+/// A list of floats from a reference value.
+pub fn list(v: &toml::Value) -> Vec<f64> {
+    v.as_array().unwrap().iter().map(num).collect()
+}
