@@ -97,7 +97,11 @@ fn largest_cubic_root(a: f64, b: f64, c: f64) -> f64 {
     let t = if disc > 0.0 {
         let s = disc.sqrt();
         let big = -(0.5 * qq + s.copysign(qq)).cbrt();
-        if big == 0.0 { 0.0 } else { big - pp / (3.0 * big) }
+        if big == 0.0 {
+            0.0
+        } else {
+            big - pp / (3.0 * big)
+        }
     } else if pp == 0.0 {
         0.0
     } else {
@@ -124,14 +128,32 @@ fn largest_cubic_root(a: f64, b: f64, c: f64) -> f64 {
     x
 }
 
+/// The most Newton steps spent polishing one root (each is kept only while it lowers the residual).
+const POLISH_STEPS: usize = 12;
+
 /// Newton polishing of each root on the quartic itself; a step is kept only if it lowers the residual.
 /// Real roots stay real and complex roots are re-paired as exact conjugates.
 fn polish(a: &[f64; 5], roots: &mut [C64; 4]) {
+    // Pair each root of negative imaginary part with its partner before polishing: the root of positive
+    // imaginary part closest to its conjugate (the closed form gives exact conjugates).
+    let mut partner = [None; 4];
+    for i in 0..4 {
+        if roots[i].im < 0.0 {
+            let target = roots[i].conj();
+            partner[i] = (0..4).filter(|&j| roots[j].im > 0.0).min_by(|&j, &k| {
+                (roots[j] - target)
+                    .norm()
+                    .total_cmp(&(roots[k] - target).norm())
+            });
+        }
+    }
     for x in roots.iter_mut() {
         if x.im < 0.0 {
             continue;
         }
-        for _ in 0..3 {
+        // A simple root needs one or two steps and then stops improving; near a double root Newton
+        // only halves the error each step, so the closed form's sqrt(eps)-size error there needs more.
+        for _ in 0..POLISH_STEPS {
             let (f, df) = eval_complex(a, *x);
             if f.norm_sqr() == 0.0 || df.norm_sqr() == 0.0 {
                 break;
@@ -139,6 +161,10 @@ fn polish(a: &[f64; 5], roots: &mut [C64; 4]) {
             let mut nx = *x - f / df;
             if x.im == 0.0 {
                 nx.im = 0.0;
+            } else if nx.im < 0.0 {
+                // Near a double real root a step can cross the real axis; the conjugate is an equally
+                // good root and keeps this member of the pair in the upper half plane.
+                nx = nx.conj();
             }
             let (nf, _) = eval_complex(a, nx);
             if nf.norm_sqr() < f.norm_sqr() {
@@ -150,15 +176,8 @@ fn polish(a: &[f64; 5], roots: &mut [C64; 4]) {
     }
     // Restore exact conjugates for the pairs (the negative member takes the polished positive one).
     for i in 0..4 {
-        if roots[i].im < 0.0 {
-            let target = roots[i].conj();
-            // Its partner is the root with positive imaginary part closest to the conjugate.
-            if let Some(j) = (0..4)
-                .filter(|&j| roots[j].im > 0.0)
-                .min_by(|&j, &k| (roots[j] - target).norm().total_cmp(&(roots[k] - target).norm()))
-            {
-                roots[i] = roots[j].conj();
-            }
+        if let Some(j) = partner[i] {
+            roots[i] = roots[j].conj();
         }
     }
 }
@@ -270,16 +289,42 @@ fn reference_labels(values: &[C64; 4]) -> [Mode; 4] {
 
 /// The permutations of four items, for matching eigenvalues between neighbouring speeds.
 const PERMS: [[usize; 4]; 24] = [
-    [0, 1, 2, 3], [0, 1, 3, 2], [0, 2, 1, 3], [0, 2, 3, 1], [0, 3, 1, 2], [0, 3, 2, 1],
-    [1, 0, 2, 3], [1, 0, 3, 2], [1, 2, 0, 3], [1, 2, 3, 0], [1, 3, 0, 2], [1, 3, 2, 0],
-    [2, 0, 1, 3], [2, 0, 3, 1], [2, 1, 0, 3], [2, 1, 3, 0], [2, 3, 0, 1], [2, 3, 1, 0],
-    [3, 0, 1, 2], [3, 0, 2, 1], [3, 1, 0, 2], [3, 1, 2, 0], [3, 2, 0, 1], [3, 2, 1, 0],
+    [0, 1, 2, 3],
+    [0, 1, 3, 2],
+    [0, 2, 1, 3],
+    [0, 2, 3, 1],
+    [0, 3, 1, 2],
+    [0, 3, 2, 1],
+    [1, 0, 2, 3],
+    [1, 0, 3, 2],
+    [1, 2, 0, 3],
+    [1, 2, 3, 0],
+    [1, 3, 0, 2],
+    [1, 3, 2, 0],
+    [2, 0, 1, 3],
+    [2, 0, 3, 1],
+    [2, 1, 0, 3],
+    [2, 1, 3, 0],
+    [2, 3, 0, 1],
+    [2, 3, 1, 0],
+    [3, 0, 1, 2],
+    [3, 0, 2, 1],
+    [3, 1, 0, 2],
+    [3, 1, 2, 0],
+    [3, 2, 0, 1],
+    [3, 2, 1, 0],
 ];
 
 /// Carries the labels `prev_modes` of eigenvalues `prev` (at speed `v0`) to speed `v1`, following the
 /// branches continuously: the step is halved until the best matching of eigenvalues is unambiguous
 /// between differently labelled branches (or a depth limit is reached).
-fn carry_labels(cp: &CharPoly, v0: f64, prev: [C64; 4], prev_modes: [Mode; 4], v1: f64) -> ([C64; 4], [Mode; 4]) {
+fn carry_labels(
+    cp: &CharPoly,
+    v0: f64,
+    prev: [C64; 4],
+    prev_modes: [Mode; 4],
+    v1: f64,
+) -> ([C64; 4], [Mode; 4]) {
     let next = eigenvalues(cp, v1);
     carry_rec(cp, v0, prev, prev_modes, v1, next, 0)
 }
@@ -376,7 +421,10 @@ pub fn labelled_table(m: &Matrices, speeds: &[f64]) -> Vec<LabelledEigenvalues> 
             k += dir;
         }
     }
-    labelled.into_iter().map(|x| x.expect("every speed labelled")).collect()
+    labelled
+        .into_iter()
+        .map(|x| x.expect("every speed labelled"))
+        .collect()
 }
 
 /// Orders one speed's eigenvalues weave, capsize, castor (positive imaginary part first in a pair).
@@ -401,13 +449,19 @@ mod tests {
 
     fn check_roots(expect: [C64; 4]) {
         // Build the monic quartic from its roots.
-        let mut c = [C64::new(1.0, 0.0), C64::new(0.0, 0.0), C64::new(0.0, 0.0), C64::new(0.0, 0.0), C64::new(0.0, 0.0)];
+        let mut c = [
+            C64::new(1.0, 0.0),
+            C64::new(0.0, 0.0),
+            C64::new(0.0, 0.0),
+            C64::new(0.0, 0.0),
+            C64::new(0.0, 0.0),
+        ];
         // c holds descending coefficients of the product so far.
         let mut deg = 0;
         for r in expect {
             deg += 1;
             for k in (1..=deg).rev() {
-                c[k] = c[k] - r * c[k - 1];
+                c[k] -= r * c[k - 1];
             }
         }
         let a = [c[4].re, c[3].re, c[2].re, c[1].re, c[0].re];
@@ -416,7 +470,10 @@ mod tests {
         sort_roots(&mut got);
         sort_roots(&mut want);
         for (g, w) in got.iter().zip(want) {
-            assert!((g - w).norm() < 1e-12 * (1.0 + w.norm()), "{got:?} vs {want:?}");
+            assert!(
+                (g - w).norm() < 1e-12 * (1.0 + w.norm()),
+                "{got:?} vs {want:?}"
+            );
         }
     }
 

@@ -33,7 +33,11 @@ fn sum(terms: &[f64]) -> f64 {
     let mut c = 0.0;
     for &x in terms {
         let t = s + x;
-        c += if s.abs() >= x.abs() { (s - t) + x } else { (x - t) + s };
+        c += if s.abs() >= x.abs() {
+            (s - t) + x
+        } else {
+            (x - t) + s
+        };
         s = t;
     }
     s + c
@@ -68,7 +72,13 @@ impl Matrices {
             p.mH * p.zH * p.zH,
             p.mF * p.rF * p.rF,
         ]);
-        let ITxz = sum(&[p.IBxz, p.IHxz, -p.mB * p.xB * p.zB, -p.mH * p.xH * p.zH, p.mF * w * p.rF]);
+        let ITxz = sum(&[
+            p.IBxz,
+            p.IHxz,
+            -p.mB * p.xB * p.zB,
+            -p.mH * p.xH * p.zH,
+            p.mF * w * p.rF,
+        ]);
         let ITzz = sum(&[
             p.IRxx,
             p.IBzz,
@@ -82,17 +92,39 @@ impl Matrices {
         // (A9)-(A14): the front assembly A = H + F.
         let mA = p.mH + p.mF;
         let (xA, zA) = if mA > 0.0 {
-            (sum(&[p.xH * p.mH, w * p.mF]) / mA, sum(&[p.zH * p.mH, -p.rF * p.mF]) / mA)
+            (
+                sum(&[p.xH * p.mH, w * p.mF]) / mA,
+                sum(&[p.zH * p.mH, -p.rF * p.mF]) / mA,
+            )
         } else {
             (0.0, 0.0)
         };
-        let IAxx = sum(&[p.IHxx, p.IFxx, p.mH * (p.zH - zA).powi(2), p.mF * (p.rF + zA).powi(2)]);
-        let IAxz = sum(&[p.IHxz, -p.mH * (p.xH - xA) * (p.zH - zA), p.mF * (w - xA) * (p.rF + zA)]);
-        let IAzz = sum(&[p.IHzz, p.IFxx, p.mH * (p.xH - xA).powi(2), p.mF * (w - xA).powi(2)]);
+        let IAxx = sum(&[
+            p.IHxx,
+            p.IFxx,
+            p.mH * (p.zH - zA).powi(2),
+            p.mF * (p.rF + zA).powi(2),
+        ]);
+        let IAxz = sum(&[
+            p.IHxz,
+            -p.mH * (p.xH - xA) * (p.zH - zA),
+            p.mF * (w - xA) * (p.rF + zA),
+        ]);
+        let IAzz = sum(&[
+            p.IHzz,
+            p.IFxx,
+            p.mH * (p.xH - xA).powi(2),
+            p.mF * (w - xA).powi(2),
+        ]);
 
         // (A15)-(A19): the front assembly about the steer axis.
         let uA = sum(&[(xA - w - p.c) * cl, -zA * sl]);
-        let IAll = sum(&[mA * uA * uA, IAxx * sl * sl, 2.0 * IAxz * sl * cl, IAzz * cl * cl]);
+        let IAll = sum(&[
+            mA * uA * uA,
+            IAxx * sl * sl,
+            2.0 * IAxz * sl * cl,
+            IAzz * cl * cl,
+        ]);
         let IAlx = sum(&[-mA * uA * zA, IAxx * sl, IAxz * cl]);
         let IAlz = sum(&[mA * uA * xA, IAxz * sl, IAzz * cl]);
 
@@ -105,17 +137,26 @@ impl Matrices {
 
         // (A24)-(A27).
         let M0_12 = sum(&[IAlx, mu * ITxz]);
-        let M0 = [[ITxx, M0_12], [M0_12, sum(&[IAll, 2.0 * mu * IAlz, mu * mu * ITzz])]];
-        let K0 = [[zT_mT, -SA], [-SA, -SA * sl]];
-        let K2 = [
-            [0.0, (ST - zT_mT) / w * cl],
-            [0.0, (SA + SF * sl) / w * cl],
+        let M0 = [
+            [ITxx, M0_12],
+            [M0_12, sum(&[IAll, 2.0 * mu * IAlz, mu * mu * ITzz])],
         ];
+        let K0 = [[zT_mT, -SA], [-SA, -SA * sl]];
+        let K2 = [[0.0, (ST - zT_mT) / w * cl], [0.0, (SA + SF * sl) / w * cl]];
         let C1 = [
             [0.0, sum(&[mu * ST, SF * cl, ITxz / w * cl, -mu * zT_mT])],
-            [-(mu * ST + SF * cl), sum(&[IAlz / w * cl, mu * SA, mu * ITzz / w * cl])],
+            [
+                -(mu * ST + SF * cl),
+                sum(&[IAlz / w * cl, mu * SA, mu * ITzz / w * cl]),
+            ],
         ];
-        Matrices { M0, C1, K0, K2, g: p.g }
+        Matrices {
+            M0,
+            C1,
+            K0,
+            K2,
+            g: p.g,
+        }
     }
 
     /// The matrices in JBike6's printed convention: steer left positive (off-diagonal entries negated)

@@ -114,7 +114,11 @@ impl Poly {
         }
         if p.0.len() == 2 {
             let r = -p.0[0] / p.0[1];
-            return if (lo..=hi).contains(&r) { vec![r] } else { Vec::new() };
+            return if (lo..=hi).contains(&r) {
+                vec![r]
+            } else {
+                Vec::new()
+            };
         }
         let crit = p.derivative().real_roots(lo, hi);
         let mut knots = Vec::with_capacity(crit.len() + 2);
@@ -211,7 +215,11 @@ pub fn quadratic_roots(a: f64, b: f64, c: f64) -> (usize, [f64; 2]) {
     } else {
         (q / a, c / q)
     };
-    if r1 < r2 { (2, [r1, r2]) } else { (2, [r2, r1]) }
+    if r1 < r2 {
+        (2, [r1, r2])
+    } else {
+        (2, [r2, r1])
+    }
 }
 
 #[cfg(test)]
@@ -240,9 +248,12 @@ mod tests {
         let roots = p.real_roots(-10.0, 10.0);
         let expect = [-2.0, 1.0, 1.000001, 3.0];
         assert_eq!(roots.len(), 4, "{roots:?}");
-        for (r, e) in roots.iter().zip(expect) {
-            assert!((r - e).abs() < 1e-12, "{r} vs {e}");
+        // The close pair is ill-conditioned in the monomial basis (|p'| ≈ 1e-5 there against rounding
+        // of about 1e-14 in p), so it is good to about 1e-9; the separated roots to full precision.
+        for ((r, e), tol) in roots.iter().zip(expect).zip([1e-13, 1e-8, 1e-8, 1e-13]) {
+            assert!((r - e).abs() < tol, "{r} vs {e}");
         }
+        assert!(roots[1] < roots[2]);
         assert_eq!(p.real_roots(1.5, 2.5), Vec::<f64>::new());
     }
 
@@ -253,7 +264,10 @@ mod tests {
         assert_eq!(p.eval(2.0), 17.0);
         assert_eq!(p.derivative(), Poly::new(vec![2.0, 6.0]));
         assert_eq!(p.of_square(), Poly::new(vec![1.0, 0.0, 2.0, 0.0, 3.0]));
-        assert_eq!(p.add(&Poly::new(vec![-1.0])), Poly::new(vec![0.0, 2.0, 3.0]));
+        assert_eq!(
+            p.add(&Poly::new(vec![-1.0])),
+            Poly::new(vec![0.0, 2.0, 3.0])
+        );
         assert_eq!(p.eval_with_derivative(2.0), (17.0, 14.0));
         assert!(p.root_bound() >= 1.0);
     }

@@ -292,7 +292,11 @@ impl Breakpoints {
 
     /// Every speed in `[lo, hi]` where a stability condition vanishes, ascending.
     fn of(cp: &CharPoly, lo: f64, hi: f64) -> Self {
-        let mut b = Breakpoints { v: [0.0; 16], mask: [0; 16], n: 0 };
+        let mut b = Breakpoints {
+            v: [0.0; 16],
+            mask: [0; 16],
+            n: 0,
+        };
         if lo <= 0.0 && hi >= 0.0 {
             b.push(0.0, A3 | A1 | D3);
         }
@@ -336,7 +340,11 @@ fn polish_quadratic(a: f64, b: f64, c: f64, x: f64) -> f64 {
         return x;
     }
     let nx = x - f / df;
-    if ((a * nx + b) * nx + c).abs() < f.abs() { nx } else { x }
+    if ((a * nx + b) * nx + c).abs() < f.abs() {
+        nx
+    } else {
+        x
+    }
 }
 
 /// The stable speed intervals within `[lo, hi]` (m/s), ascending, each end labelled.
@@ -345,7 +353,7 @@ fn polish_quadratic(a: f64, b: f64, c: f64, x: f64) -> f64 {
 /// returned (the weave and capsize speeds need only the first).
 fn intervals_up_to(cp: &CharPoly, lo: f64, hi: f64, limit: usize) -> Vec<Interval> {
     let mut out = Vec::new();
-    if cp.a4 <= 0.0 || !(lo < hi) {
+    if cp.a4 <= 0.0 || lo.partial_cmp(&hi) != Some(std::cmp::Ordering::Less) {
         return out;
     }
     let bp = Breakpoints::of(cp, lo, hi);
@@ -354,7 +362,10 @@ fn intervals_up_to(cp: &CharPoly, lo: f64, hi: f64, limit: usize) -> Vec<Interva
     let mut masks = [0u8; 18];
     let mut k = 0;
     knots[k] = lo;
-    masks[k] = (0..bp.n).filter(|&i| bp.v[i] == lo).map(|i| bp.mask[i]).fold(0, |a, b| a | b);
+    masks[k] = (0..bp.n)
+        .filter(|&i| bp.v[i] == lo)
+        .map(|i| bp.mask[i])
+        .fold(0, |a, b| a | b);
     k += 1;
     for i in 0..bp.n {
         if bp.v[i] > lo && bp.v[i] < hi {
@@ -364,7 +375,10 @@ fn intervals_up_to(cp: &CharPoly, lo: f64, hi: f64, limit: usize) -> Vec<Interva
         }
     }
     knots[k] = hi;
-    masks[k] = (0..bp.n).filter(|&i| bp.v[i] == hi).map(|i| bp.mask[i]).fold(0, |a, b| a | b);
+    masks[k] = (0..bp.n)
+        .filter(|&i| bp.v[i] == hi)
+        .map(|i| bp.mask[i])
+        .fold(0, |a, b| a | b);
     k += 1;
     // Classify each piece between knots by its midpoint.
     let mut open: Option<(f64, EndKind)> = None;
@@ -382,7 +396,12 @@ fn intervals_up_to(cp: &CharPoly, lo: f64, hi: f64, limit: usize) -> Vec<Interva
                 open = Some((knots[j], kind));
             }
             (Some((from, from_kind)), false) => {
-                out.push(Interval { from, to: knots[j], from_kind, to_kind: end_kind(masks[j], fail) });
+                out.push(Interval {
+                    from,
+                    to: knots[j],
+                    from_kind,
+                    to_kind: end_kind(masks[j], fail),
+                });
                 open = None;
                 if out.len() >= limit {
                     return out;
@@ -393,8 +412,17 @@ fn intervals_up_to(cp: &CharPoly, lo: f64, hi: f64, limit: usize) -> Vec<Interva
         prev_fail = fail;
     }
     if let Some((from, from_kind)) = open {
-        let to_kind = if masks[k - 1] == 0 { EndKind::Range } else { end_kind(masks[k - 1], u8::MAX) };
-        out.push(Interval { from, to: hi, from_kind, to_kind });
+        let to_kind = if masks[k - 1] == 0 {
+            EndKind::Range
+        } else {
+            end_kind(masks[k - 1], u8::MAX)
+        };
+        out.push(Interval {
+            from,
+            to: hi,
+            from_kind,
+            to_kind,
+        });
     }
     out
 }
@@ -427,7 +455,10 @@ pub struct CriticalSpeeds {
 pub fn critical_speeds(cp: &CharPoly, lo: f64, hi: f64) -> CriticalSpeeds {
     match intervals_up_to(cp, lo, hi, 1).first() {
         Some(i) => critical_of(i),
-        None => CriticalSpeeds { weave: None, capsize: None },
+        None => CriticalSpeeds {
+            weave: None,
+            capsize: None,
+        },
     }
 }
 
@@ -452,7 +483,7 @@ pub struct DoubleRoot {
 /// They are the sign changes of the discriminant of the quartic (a polynomial in v², degree ≤ 6),
 /// each polished by Newton's method on the pair of equations p(s, v) = ∂p/∂s(s, v) = 0.
 pub fn double_roots(cp: &CharPoly, lo: f64, hi: f64) -> Vec<DoubleRoot> {
-    if !(lo <= hi) {
+    if lo.is_nan() || hi.is_nan() || lo > hi {
         return Vec::new();
     }
     let disc = cp.discriminant_in_u();
@@ -466,13 +497,15 @@ pub fn double_roots(cp: &CharPoly, lo: f64, hi: f64) -> Vec<DoubleRoot> {
     for u in disc.real_roots(ulo, uhi) {
         let r = u.max(0.0).sqrt();
         for v0 in [r, -r] {
-            if v0 < lo || v0 > hi || (v0 == 0.0 && r == 0.0 && out.iter().any(|d: &DoubleRoot| d.speed == 0.0)) {
+            if v0 < lo || v0 > hi {
                 continue;
             }
-            if let Some(d) = polish_double_root(cp, v0) {
-                if d.speed >= lo && d.speed <= hi && !out.iter().any(|o: &DoubleRoot| o.speed == d.speed) {
-                    out.push(d);
-                }
+            if let Some(d) = polish_double_root(cp, v0)
+                && d.speed >= lo
+                && d.speed <= hi
+                && !out.iter().any(|o: &DoubleRoot| o.speed == d.speed)
+            {
+                out.push(d);
             }
             if r == 0.0 {
                 break;
@@ -492,7 +525,8 @@ fn polish_double_root(cp: &CharPoly, v0: f64) -> Option<DoubleRoot> {
         for j in i + 1..4 {
             let (x, y) = (e[i], e[j]);
             // Candidate pairs: two real roots, or a conjugate pair.
-            let ok = (x.im == 0.0 && y.im == 0.0) || (x - y.conj()).norm() <= 1e-9 * (1.0 + x.norm());
+            let ok =
+                (x.im == 0.0 && y.im == 0.0) || (x - y.conj()).norm() <= 1e-9 * (1.0 + x.norm());
             if ok {
                 let d = (x - y).norm();
                 if best.is_none_or(|(bd, _)| d < bd) {
@@ -526,8 +560,12 @@ fn polish_double_root(cp: &CharPoly, v0: f64) -> Option<DoubleRoot> {
             break;
         }
     }
-    (v.is_finite() && s.is_finite() && (v - v0).abs() < 1e-3 * (1.0 + v0.abs()))
-        .then_some(DoubleRoot { speed: v, eigenvalue: s })
+    (v.is_finite() && s.is_finite() && (v - v0).abs() < 1e-3 * (1.0 + v0.abs())).then_some(
+        DoubleRoot {
+            speed: v,
+            eigenvalue: s,
+        },
+    )
 }
 
 /// Options for [`margins`].
@@ -541,7 +579,10 @@ pub struct MarginOptions {
 
 impl Default for MarginOptions {
     fn default() -> Self {
-        MarginOptions { scan: 200, bounded_radius: 4.0 }
+        MarginOptions {
+            scan: 200,
+            bounded_radius: 4.0,
+        }
     }
 }
 
@@ -563,7 +604,10 @@ pub struct Margins {
 
 /// The largest real part of the eigenvalues at `v` (1/s).
 pub fn largest_real_part(cp: &CharPoly, v: f64) -> f64 {
-    eigen::eigenvalues(cp, v).iter().map(|z| z.re).fold(f64::NEG_INFINITY, f64::max)
+    eigen::eigenvalues(cp, v)
+        .iter()
+        .map(|z| z.re)
+        .fold(f64::NEG_INFINITY, f64::max)
 }
 
 /// The weave frequency (rad/s) at a weave speed `v`: there Δ3 = 0 and the quartic has the factor
@@ -584,20 +628,35 @@ fn bounded_at(e: &[C64; 4], radius: f64) -> bool {
 /// 1e-12 m/s around the best scan point. The bounded set's ends are found among the stability
 /// boundaries (exact), the speeds where a real eigenvalue equals the radius (roots of p(radius, v),
 /// exact), and sign changes seen by the scan, refined by bisection to 1e-12 m/s.
-pub fn margins(cp: &CharPoly, lo: f64, hi: f64, intervals: &[Interval], weave: Option<f64>, opts: MarginOptions) -> Margins {
+pub fn margins(
+    cp: &CharPoly,
+    lo: f64,
+    hi: f64,
+    intervals: &[Interval],
+    weave: Option<f64>,
+    opts: MarginOptions,
+) -> Margins {
     let stable_width = intervals.iter().map(|i| i.to - i.from).sum();
     let n = opts.scan.max(2);
-    let speeds: Vec<f64> = (0..n).map(|i| lo + (hi - lo) * i as f64 / (n - 1) as f64).collect();
+    let speeds: Vec<f64> = (0..n)
+        .map(|i| lo + (hi - lo) * i as f64 / (n - 1) as f64)
+        .collect();
     let eig: Vec<[C64; 4]> = speeds.iter().map(|&v| eigen::eigenvalues(cp, v)).collect();
     let maxre = |e: &[C64; 4]| e.iter().map(|z| z.re).fold(f64::NEG_INFINITY, f64::max);
 
     // Minimum of the largest real part.
-    let (ibest, _) = eig
-        .iter()
-        .map(maxre)
-        .enumerate()
-        .fold((0, f64::INFINITY), |(bi, bv), (i, x)| if x < bv { (i, x) } else { (bi, bv) });
-    let (mut a, mut b) = (speeds[ibest.saturating_sub(1)], speeds[(ibest + 1).min(n - 1)]);
+    let (ibest, _) =
+        eig.iter()
+            .map(maxre)
+            .enumerate()
+            .fold(
+                (0, f64::INFINITY),
+                |(bi, bv), (i, x)| if x < bv { (i, x) } else { (bi, bv) },
+            );
+    let (mut a, mut b) = (
+        speeds[ibest.saturating_sub(1)],
+        speeds[(ibest + 1).min(n - 1)],
+    );
     let f = |v: f64| largest_real_part(cp, v);
     let invphi = (5f64.sqrt() - 1.0) / 2.0;
     let mut x1 = b - invphi * (b - a);
@@ -634,7 +693,9 @@ pub fn margins(cp: &CharPoly, lo: f64, hi: f64, intervals: &[Interval], weave: O
         knots.push(i.to);
     }
     let polys = cp.coefficient_polys();
-    let at_radius = (0..5).fold(Poly::default(), |acc, k| acc.add(&polys[k].scale(radius.powi(k as i32))));
+    let at_radius = (0..5).fold(Poly::default(), |acc, k| {
+        acc.add(&polys[k].scale(radius.powi(k as i32)))
+    });
     knots.extend(at_radius.real_roots(lo, hi));
     let bnd = |v: f64| bounded_at(&eigen::eigenvalues(cp, v), radius);
     for w in 0..n - 1 {
@@ -663,10 +724,10 @@ pub fn margins(cp: &CharPoly, lo: f64, hi: f64, intervals: &[Interval], weave: O
             _ => {}
         }
     }
-    if bounded.is_none() {
-        if let Some(s) = start {
-            bounded = Some((s, hi));
-        }
+    if bounded.is_none()
+        && let Some(s) = start
+    {
+        bounded = Some((s, hi));
     }
     Margins {
         stable_width,
@@ -696,7 +757,19 @@ pub struct Analysis {
 pub fn analyze(m: &Matrices, lo: f64, hi: f64, opts: MarginOptions) -> Analysis {
     let cp = CharPoly::new(m);
     let stable_intervals = stable_intervals(&cp, lo, hi);
-    let critical = stable_intervals.first().map(critical_of).unwrap_or(CriticalSpeeds { weave: None, capsize: None });
+    let critical = stable_intervals
+        .first()
+        .map(critical_of)
+        .unwrap_or(CriticalSpeeds {
+            weave: None,
+            capsize: None,
+        });
     let margins = margins(&cp, lo, hi, &stable_intervals, critical.weave, opts);
-    Analysis { range: (lo, hi), double_roots: double_roots(&cp, lo, hi), stable_intervals, critical, margins }
+    Analysis {
+        range: (lo, hi),
+        double_roots: double_roots(&cp, lo, hi),
+        stable_intervals,
+        critical,
+        margins,
+    }
 }

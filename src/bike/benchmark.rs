@@ -77,9 +77,9 @@ impl Benchmark {
 
     /// The unit of each parameter in [`Benchmark::NAMES`] order.
     pub const UNITS: [&'static str; 26] = [
-        "m", "m", "rad", "m/s^2", "m", "kg", "kg m^2", "kg m^2", "m", "m", "kg", "kg m^2", "kg m^2",
-        "kg m^2", "kg m^2", "m", "m", "kg", "kg m^2", "kg m^2", "kg m^2", "kg m^2", "m", "kg",
-        "kg m^2", "kg m^2",
+        "m", "m", "rad", "m/s^2", "m", "kg", "kg m^2", "kg m^2", "m", "m", "kg", "kg m^2",
+        "kg m^2", "kg m^2", "kg m^2", "m", "m", "kg", "kg m^2", "kg m^2", "kg m^2", "kg m^2", "m",
+        "kg", "kg m^2", "kg m^2",
     ];
 
     /// The parameters as an array in [`Benchmark::NAMES`] order.
@@ -95,18 +95,110 @@ impl Benchmark {
     /// The parameters from an array in [`Benchmark::NAMES`] order.
     pub fn from_array(a: [f64; 26]) -> Self {
         let [
-            w, c, lam, g, rR, mR, IRxx, IRyy, xB, zB, mB, IBxx, IByy, IBzz, IBxz, xH, zH, mH, IHxx,
-            IHyy, IHzz, IHxz, rF, mF, IFxx, IFyy,
+            w,
+            c,
+            lam,
+            g,
+            rR,
+            mR,
+            IRxx,
+            IRyy,
+            xB,
+            zB,
+            mB,
+            IBxx,
+            IByy,
+            IBzz,
+            IBxz,
+            xH,
+            zH,
+            mH,
+            IHxx,
+            IHyy,
+            IHzz,
+            IHxz,
+            rF,
+            mF,
+            IFxx,
+            IFyy,
         ] = a;
         Benchmark {
-            w, c, lam, g, rR, mR, IRxx, IRyy, xB, zB, mB, IBxx, IByy, IBzz, IBxz, xH, zH, mH,
-            IHxx, IHyy, IHzz, IHxz, rF, mF, IFxx, IFyy,
+            w,
+            c,
+            lam,
+            g,
+            rR,
+            mR,
+            IRxx,
+            IRyy,
+            xB,
+            zB,
+            mB,
+            IBxx,
+            IByy,
+            IBzz,
+            IBxz,
+            xH,
+            zH,
+            mH,
+            IHxx,
+            IHyy,
+            IHzz,
+            IHxz,
+            rF,
+            mF,
+            IFxx,
+            IFyy,
         }
     }
 
     /// The index of a parameter symbol in [`Benchmark::NAMES`].
     pub fn index_of(name: &str) -> Option<usize> {
         Self::NAMES.iter().position(|n| *n == name)
+    }
+
+    /// The parameter at `index` in [`Benchmark::NAMES`] order, `None` past the end.
+    pub fn get(&self, index: usize) -> Option<f64> {
+        self.to_array().get(index).copied()
+    }
+
+    /// A mutable reference to the parameter at `index` in [`Benchmark::NAMES`] order, `None` past the end.
+    pub fn get_mut(&mut self, index: usize) -> Option<&mut f64> {
+        Some(match index {
+            0 => &mut self.w,
+            1 => &mut self.c,
+            2 => &mut self.lam,
+            3 => &mut self.g,
+            4 => &mut self.rR,
+            5 => &mut self.mR,
+            6 => &mut self.IRxx,
+            7 => &mut self.IRyy,
+            8 => &mut self.xB,
+            9 => &mut self.zB,
+            10 => &mut self.mB,
+            11 => &mut self.IBxx,
+            12 => &mut self.IByy,
+            13 => &mut self.IBzz,
+            14 => &mut self.IBxz,
+            15 => &mut self.xH,
+            16 => &mut self.zH,
+            17 => &mut self.mH,
+            18 => &mut self.IHxx,
+            19 => &mut self.IHyy,
+            20 => &mut self.IHzz,
+            21 => &mut self.IHxz,
+            22 => &mut self.rF,
+            23 => &mut self.mF,
+            24 => &mut self.IFxx,
+            25 => &mut self.IFyy,
+            _ => return None,
+        })
+    }
+
+    /// Check the parameters against the rules of `DESIGN.md` §2 (see [`crate::bike::validate_benchmark`]):
+    /// the warnings when valid, every violation otherwise.
+    pub fn validate(&self) -> Result<Vec<crate::bike::Warning>, Vec<crate::bike::Violation>> {
+        crate::bike::validate_benchmark(self)
     }
 
     /// The benchmark bicycle of Meijaard et al. (2007), Table 1 (exact values, g = 9.81 m/s²).
@@ -152,5 +244,17 @@ mod tests {
         assert_eq!(Benchmark::from_array(b.to_array()), b);
         assert_eq!(b.to_array()[Benchmark::index_of("IBxz").unwrap()], 2.4);
         assert_eq!(b.to_array()[Benchmark::index_of("g").unwrap()], 9.81);
+    }
+
+    #[test]
+    fn get_mut_matches_names_order() {
+        let b = Benchmark::meijaard2007();
+        let mut c = b;
+        for (i, x) in b.to_array().iter().enumerate() {
+            assert_eq!(b.get(i), Some(*x));
+            *c.get_mut(i).unwrap() = i as f64;
+        }
+        assert_eq!(c.to_array(), std::array::from_fn(|i| i as f64));
+        assert!(c.get_mut(26).is_none() && c.get(26).is_none());
     }
 }

@@ -1,0 +1,444 @@
+//! Bike files: reading (`Bike::load`, `Bike::from_toml_str`) and writing (`Bike::to_toml_string`).
+//!
+//! Writing uses Rust's shortest round-trip form of every number (`{:?}`), and angles in radians, so that
+//! parsing the written text gives back bit-identical parameters.
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+use super::doc::{DocError, Document, Table};
+use super::jbike6::{Body, FrontBody, FrontPosition, Jbike6, Wheel};
+use super::params::JB_SLOTS;
+use super::{Benchmark, Bike, BikeError, Description};
+
+/// What an empty bike file should contain.
+const FORMAT_HINT: &str = "a bike file needs `format = \"benchmark\"` or `format = \"jbike6\"`";
+
+/// Short meanings of the benchmark parameters, in [`Benchmark::NAMES`] order, for written files.
+const BENCHMARK_MEANINGS: [&str; 26] = [
+    "wheelbase",
+    "trail",
+    "steer axis tilt from the vertical",
+    "gravitational acceleration",
+    "rear wheel radius",
+    "rear wheel mass",
+    "rear wheel diametral moment of inertia",
+    "rear wheel polar moment of inertia",
+    "rear body centre of mass, forward",
+    "rear body centre of mass, down (negative: above the ground)",
+    "rear body mass",
+    "rear body moment of inertia about x (about its centre of mass)",
+    "rear body moment of inertia about y",
+    "rear body moment of inertia about z",
+    "rear body inertia tensor element xz",
+    "front frame centre of mass, forward",
+    "front frame centre of mass, down",
+    "front frame mass",
+    "front frame moment of inertia about x (about its centre of mass)",
+    "front frame moment of inertia about y",
+    "front frame moment of inertia about z",
+    "front frame inertia tensor element xz",
+    "front wheel radius",
+    "front wheel mass",
+    "front wheel diametral moment of inertia",
+    "front wheel polar moment of inertia",
+];
+
+/// `key = value` padded so that the comments line up.
+fn entry(s: &mut String, key: &str, value: f64, comment: &str) {
+    let kv = format!("{key} = {}", toml_f64(value));
+    let _ = writeln!(s, "{kv:<30}# {comment}");
+}
+
+/// An angle in degrees for a comment, rounded to 10 decimals.
+fn degrees(x: f64) -> String {
+    let d = (x.to_degrees() * 1e10).round() / 1e10;
+    format!("{d} deg")
+}
+
+impl Bike {
+    /// Read and parse a bike file (see [`Bike::from_toml_str`]).
+    pub fn load(path: impl AsRef<Path>) -> Result<Bike, BikeError> {
+        let path = path.as_ref();
+        let text = std::fs::read_to_string(path).map_err(|e| DocError::Io {
+            location: super::doc::Location::new(path.display().to_string(), None),
+            message: e.to_string(),
+        })?;
+        Bike::from_toml_str(&text, path)
+    }
+
+    /// Parse the text of a bike file; `path` is used in messages and kept as the bike's origin.
+    ///
+    /// Every problem is an error with the file, the line and the key: TOML syntax, an empty file, a
+    /// missing or unknown `format`, unknown keys (with the closest valid one), missing keys, values of the
+    /// wrong type, NaN or infinite values, both `key` and `key_deg`. Validity rules are not checked here:
+    /// see [`Bike::validate`].
+    pub fn from_toml_str(text: &str, path: impl AsRef<Path>) -> Result<Bike, BikeError> {
+        let doc = Document::parse(path, text)?;
+        if doc.is_empty() {
+            return Err(doc.empty_error(FORMAT_HINT).into());
+        }
+        let root = doc.root();
+        let format_item = root
+            .get("format")
+            .ok_or_else(|| root.missing("format", " (\"benchmark\" or \"jbike6\")"))?;
+        let format = format_item.as_str()?;
+        let (description, lines) = match format {
+            "benchmark" => parse_benchmark(&root)?,
+            "jbike6" => parse_jbike6(&root)?,
+            _ => {
+                return Err(format_item
+                    .error("must be \"benchmark\" or \"jbike6\"")
+                    .into());
+            }
+        };
+        let name = root.str("name")?.to_string();
+        let about = root.opt_str("description")?.map(str::to_string);
+        let mut bike = Bike::new(name, description).with_origin(doc.path().to_string(), lines);
+        bike.about = about;
+        Ok(bike)
+    }
+
+    /// The bike as the text of a bike file in its own description, at full precision (angles in radians).
+    pub fn to_toml_string(&self) -> String {
+        let mut s = String::new();
+        let _ = writeln!(s, "name = {}", toml_string(&self.name));
+        let _ = writeln!(s, "format = \"{}\"", self.format());
+        if let Some(about) = &self.about {
+            let _ = writeln!(s, "description = {}", toml_string(about));
+        }
+        match &self.description {
+            Description::Benchmark(b) => write_benchmark(&mut s, b),
+            Description::Jbike6(j) => write_jbike6(&mut s, j),
+        }
+        s
+    }
+
+    /// Write [`Bike::to_toml_string`] to a file.
+    pub fn save(&self, path: impl AsRef<Path>) -> Result<(), BikeError> {
+        let path = path.as_ref();
+        std::fs::write(path, self.to_toml_string()).map_err(|e| {
+            DocError::Io {
+                location: super::doc::Location::new(path.display().to_string(), None),
+                message: e.to_string(),
+            }
+            .into()
+        })
+    }
+}
+
+/// The keys allowed at the top level of every bike file.
+const COMMON_KEYS: [&str; 3] = ["name", "format", "description"];
+
+fn parse_benchmark(root: &Table<'_, '_>) -> Result<(Description, Vec<Option<usize>>), BikeError> {
+    let mut allowed: Vec<&str> = COMMON_KEYS.to_vec();
+    allowed.extend(Benchmark::NAMES);
+    allowed.push("lam_deg");
+    root.check_keys_with(
+        &allowed,
+        &[
+            ("lambda", "lam"),
+            ("lambda_deg", "lam_deg"),
+            ("gravity", "g"),
+        ],
+    )?;
+    let mut values = [0.0; 26];
+    let mut lines = vec![None; 26];
+    for (i, name) in Benchmark::NAMES.iter().enumerate() {
+        let (x, line) = if *name == "lam" {
+            root.angle(name)?
+        } else {
+            let item = root.require(name)?;
+            (item.as_f64()?, item.line())
+        };
+        values[i] = x;
+        lines[i] = Some(line);
+    }
+    Ok((Description::Benchmark(Benchmark::from_array(values)), lines))
+}
+
+/// Reads the numbers of one table into consecutive slots.
+struct Slots<'v> {
+    lines: &'v mut Vec<Option<usize>>,
+    next: usize,
+}
+
+impl Slots<'_> {
+    /// A required number.
+    fn num(&mut self, t: &Table<'_, '_>, key: &str, hint: &str) -> Result<f64, DocError> {
+        let item = t.get(key).ok_or_else(|| t.missing(key, hint))?;
+        let x = item.as_f64()?;
+        self.lines[self.next] = Some(item.line());
+        self.next += 1;
+        Ok(x)
+    }
+
+    /// A required angle (`key` or `key_deg`).
+    fn angle(&mut self, t: &Table<'_, '_>, key: &str) -> Result<f64, DocError> {
+        let (x, line) = t.angle(key)?;
+        self.lines[self.next] = Some(line);
+        self.next += 1;
+        Ok(x)
+    }
+
+    fn skip(&mut self, n: usize) {
+        self.next += n;
+    }
+}
+
+const WHEEL_KEYS: [&str; 4] = ["diameter", "mass", "Ixx", "Izz"];
+const REAR_KEYS: [&str; 8] = ["mass", "x", "y", "I11", "I22", "Izz", "alpha", "alpha_deg"];
+const FRONT_KEYS: [&str; 10] = [
+    "mass",
+    "u",
+    "v",
+    "x",
+    "y",
+    "I11",
+    "I22",
+    "Izz",
+    "alpha",
+    "alpha_deg",
+];
+
+fn wheel(root: &Table<'_, '_>, key: &str, s: &mut Slots<'_>) -> Result<Wheel, DocError> {
+    let Some(t) = root.opt_table(key)? else {
+        s.skip(4);
+        return Ok(Wheel::default());
+    };
+    t.check_keys(&WHEEL_KEYS)?;
+    Ok(Wheel {
+        diameter: s.num(&t, "diameter", "")?,
+        mass: s.num(&t, "mass", "")?,
+        Ixx: s.num(&t, "Ixx", "")?,
+        Izz: s.num(&t, "Izz", "")?,
+    })
+}
+
+fn rear_body(root: &Table<'_, '_>, key: &str, s: &mut Slots<'_>) -> Result<Body, DocError> {
+    let Some(t) = root.opt_table(key)? else {
+        s.skip(7);
+        return Ok(Body::default());
+    };
+    t.check_keys(&REAR_KEYS)?;
+    Ok(Body {
+        mass: s.num(&t, "mass", "")?,
+        x: s.num(&t, "x", "")?,
+        y: s.num(&t, "y", "")?,
+        I11: s.num(&t, "I11", "")?,
+        I22: s.num(&t, "I22", "")?,
+        Izz: s.num(&t, "Izz", "")?,
+        alpha: s.angle(&t, "alpha")?,
+    })
+}
+
+fn front_body(root: &Table<'_, '_>, key: &str, s: &mut Slots<'_>) -> Result<FrontBody, DocError> {
+    let Some(t) = root.opt_table(key)? else {
+        s.skip(7);
+        return Ok(FrontBody::default());
+    };
+    t.check_keys(&FRONT_KEYS)?;
+    let mass = s.num(&t, "mass", "")?;
+    let uv = t.contains("u") || t.contains("v");
+    let xy = t.contains("x") || t.contains("y");
+    let position = if uv && xy {
+        let item = t.get("x").or_else(|| t.get("y"));
+        return Err(match item {
+            Some(item) => item.error(
+                "give the centre of mass as `u`, `v` (steer-axis frame) or as `x`, `y` (ground frame), \
+                 not both",
+            ),
+            None => t.missing("u", ""),
+        });
+    } else if xy {
+        FrontPosition::Ground {
+            x: s.num(&t, "x", " (or give `u` and `v` in the steer-axis frame)")?,
+            y: s.num(&t, "y", " (or give `u` and `v` in the steer-axis frame)")?,
+        }
+    } else {
+        FrontPosition::SteerAxis {
+            u: s.num(&t, "u", " (or give `x` and `y` in the ground frame)")?,
+            v: s.num(&t, "v", " (or give `x` and `y` in the ground frame)")?,
+        }
+    };
+    Ok(FrontBody {
+        mass,
+        position,
+        I11: s.num(&t, "I11", "")?,
+        I22: s.num(&t, "I22", "")?,
+        Izz: s.num(&t, "Izz", "")?,
+        alpha: s.angle(&t, "alpha")?,
+    })
+}
+
+fn parse_jbike6(root: &Table<'_, '_>) -> Result<(Description, Vec<Option<usize>>), BikeError> {
+    let mut allowed: Vec<&str> = COMMON_KEYS.to_vec();
+    allowed.extend([
+        "wheelbase",
+        "head_angle",
+        "head_angle_deg",
+        "trail",
+        "g",
+        "rear_wheel",
+        "front_wheel",
+        "rider",
+        "frame",
+        "rack",
+        "fork",
+        "basket",
+    ]);
+    // The names of JBike6's own input file (and of `reference/schwinn_crown_jbike6.toml`).
+    root.check_keys_with(
+        &allowed,
+        &[
+            ("gravity", "g"),
+            ("rear_frame", "frame"),
+            ("rear_rack", "rack"),
+            ("front_basket", "basket"),
+            ("headangle", "head_angle"),
+        ],
+    )?;
+    let mut lines = vec![None; JB_SLOTS];
+    let mut s = Slots {
+        lines: &mut lines,
+        next: 0,
+    };
+    let j = Jbike6 {
+        wheelbase: s.num(root, "wheelbase", "")?,
+        head_angle: s.angle(root, "head_angle")?,
+        trail: s.num(root, "trail", "")?,
+        g: s.num(root, "g", "")?,
+        rear_wheel: wheel(root, "rear_wheel", &mut s)?,
+        front_wheel: wheel(root, "front_wheel", &mut s)?,
+        rider: rear_body(root, "rider", &mut s)?,
+        frame: rear_body(root, "frame", &mut s)?,
+        rack: rear_body(root, "rack", &mut s)?,
+        fork: front_body(root, "fork", &mut s)?,
+        basket: front_body(root, "basket", &mut s)?,
+    };
+    debug_assert_eq!(s.next, JB_SLOTS);
+    Ok((Description::Jbike6(j), lines))
+}
+
+/// A TOML basic string with escapes.
+fn toml_string(s: &str) -> String {
+    toml::Value::String(s.to_string()).to_string()
+}
+
+/// A number in its shortest round-trip form, valid TOML (`nan`, `inf`, `-inf` for the non-finite).
+pub(crate) fn toml_f64(x: f64) -> String {
+    if x.is_nan() {
+        "nan".to_string()
+    } else if x.is_infinite() {
+        if x > 0.0 { "inf" } else { "-inf" }.to_string()
+    } else {
+        format!("{x:?}")
+    }
+}
+
+fn write_benchmark(s: &mut String, b: &Benchmark) {
+    let _ = writeln!(
+        s,
+        "\n# Benchmark parameters (Meijaard, Papadopoulos, Ruina & Schwab 2007, Table 1).\n\
+         # Origin at the rear contact point, x forward, y right, z down. SI units; lam in radians."
+    );
+    for (i, x) in b.to_array().iter().enumerate() {
+        let mut comment = format!("{}, {}", Benchmark::UNITS[i], BENCHMARK_MEANINGS[i]);
+        if Benchmark::NAMES[i] == "lam" {
+            let _ = write!(comment, " ({})", degrees(*x));
+        }
+        entry(s, Benchmark::NAMES[i], *x, &comment);
+    }
+}
+
+fn write_jbike6(s: &mut String, j: &Jbike6) {
+    let _ = writeln!(
+        s,
+        "\n# JBike6 description. Origin at the rear contact point, x forward, y up. SI units; angles in radians."
+    );
+    entry(s, "wheelbase", j.wheelbase, "m");
+    entry(
+        s,
+        "head_angle",
+        j.head_angle,
+        &format!(
+            "rad ({}), from the ground to the steer axis",
+            degrees(j.head_angle)
+        ),
+    );
+    entry(s, "trail", j.trail, "m");
+    entry(s, "g", j.g, "m/s^2");
+    for (name, w) in [
+        ("rear_wheel", &j.rear_wheel),
+        ("front_wheel", &j.front_wheel),
+    ] {
+        let _ = writeln!(s, "\n[{name}]");
+        entry(s, "diameter", w.diameter, "m");
+        entry(s, "mass", w.mass, "kg");
+        entry(s, "Ixx", w.Ixx, "kg m^2, diametral");
+        entry(s, "Izz", w.Izz, "kg m^2, polar");
+    }
+    let inertia = |s: &mut String, i11: f64, i22: f64, izz: f64, alpha: f64| {
+        entry(s, "I11", i11, "kg m^2, in-plane principal moment");
+        entry(s, "I22", i22, "kg m^2, in-plane principal moment");
+        entry(s, "Izz", izz, "kg m^2, out of the plane");
+        entry(
+            s,
+            "alpha",
+            alpha,
+            &format!(
+                "rad ({}), axis 1 from the x axis, counter-clockwise",
+                degrees(alpha)
+            ),
+        );
+    };
+    for (name, b) in [("rider", &j.rider), ("frame", &j.frame), ("rack", &j.rack)] {
+        let _ = writeln!(s, "\n[{name}]");
+        entry(s, "mass", b.mass, "kg");
+        entry(s, "x", b.x, "m");
+        entry(s, "y", b.y, "m");
+        inertia(s, b.I11, b.I22, b.Izz, b.alpha);
+    }
+    for (name, b) in [("fork", &j.fork), ("basket", &j.basket)] {
+        let _ = writeln!(s, "\n[{name}]");
+        entry(s, "mass", b.mass, "kg");
+        match b.position {
+            FrontPosition::SteerAxis { u, v } => {
+                entry(s, "u", u, "m, steer-axis frame, perpendicular to the axis");
+                entry(s, "v", v, "m, steer-axis frame, up along the axis");
+            }
+            FrontPosition::Ground { x, y } => {
+                entry(s, "x", x, "m");
+                entry(s, "y", y, "m");
+            }
+        }
+        inertia(s, b.I11, b.I22, b.Izz, b.alpha);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn numbers_are_written_as_valid_toml() {
+        assert_eq!(toml_f64(0.1), "0.1");
+        assert_eq!(toml_f64(3.0), "3.0");
+        assert_eq!(toml_f64(1e-7), "1e-7");
+        assert_eq!(toml_f64(-0.0), "-0.0");
+        assert_eq!(toml_f64(f64::NAN), "nan");
+        assert_eq!(toml_f64(f64::NEG_INFINITY), "-inf");
+        for x in [1e-7, 1.5e300, -2.5e-300, 123456789.123, 5e-324, f64::MAX] {
+            let t = format!("x = {}", toml_f64(x));
+            let v: toml::Table = t.parse().unwrap();
+            assert_eq!(v["x"].as_float().unwrap().to_bits(), x.to_bits(), "{t}");
+        }
+    }
+
+    #[test]
+    fn strings_are_escaped() {
+        let s = toml_string("a \"quoted\"\\ name\nnext");
+        let v: toml::Table = format!("x = {s}").parse().unwrap();
+        assert_eq!(v["x"].as_str(), Some("a \"quoted\"\\ name\nnext"));
+    }
+}

@@ -1,0 +1,159 @@
+//! Bicycle descriptions, their files and their validation.
+//!
+//! Two descriptions (`DESIGN.md` §2): `benchmark` (the 25 parameters of Meijaard et al. 2007 plus g) and
+//! `jbike6` (JBike6's bodies, in its own frames). Every description converts to [`Benchmark`], the only
+//! form the equations use.
+//!
+//! - [`doc`]: a spanned TOML document layer (typed access with file/line errors), shared with study files;
+//! - [`Bike`]: a named description, loaded from a bike file ([`Bike::load`], [`Bike::from_toml_str`]) and
+//!   written back at full precision ([`Bike::to_toml_string`]);
+//! - parameters by name for studies ([`Bike::param_names`], [`Bike::set_param`], [`Bike::param_id`]);
+//! - validation ([`Bike::validate`], [`validate_benchmark`]).
+//!
+//! Bike files are TOML. `format = "benchmark"`: the keys are [`Benchmark::NAMES`]. `format = "jbike6"`:
+//! `wheelbase`, `head_angle`, `trail`, `g` and the tables `[rear_wheel]`, `[front_wheel]` (`diameter`,
+//! `mass`, `Ixx`, `Izz`), `[rider]`, `[frame]`, `[rack]` (`mass`, `x`, `y`, `I11`, `I22`, `Izz`, `alpha`)
+//! and `[fork]`, `[basket]` (the same with `u`, `v`, or `x`, `y`); a missing table is a body of zero
+//! mass. Both formats also have `name` and an optional free-text `description`. Any angle (`lam`,
+//! `head_angle`, `alpha`) may be given in degrees with the suffix `_deg` instead.
+
+use std::sync::Arc;
+
+pub mod benchmark;
+pub mod doc;
+mod error;
+mod io;
+pub mod jbike6;
+mod params;
+mod validate;
+
+pub use benchmark::Benchmark;
+pub use error::BikeError;
+pub use jbike6::{Body, FrontBody, FrontPosition, Jbike6, Wheel};
+pub use params::ParamId;
+pub use validate::{Violation, Warning, validate_benchmark, warnings};
+
+/// A bicycle description in one of the supported forms.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Description {
+    /// The benchmark parameters (Meijaard et al. 2007, Table 1, plus g).
+    Benchmark(Benchmark),
+    /// JBike6's description (bodies in JBike6's frames).
+    Jbike6(Jbike6),
+}
+
+impl Description {
+    /// The `format` key of a bike file in this description: `"benchmark"` or `"jbike6"`.
+    pub fn format(&self) -> &'static str {
+        match self {
+            Description::Benchmark(_) => "benchmark",
+            Description::Jbike6(_) => "jbike6",
+        }
+    }
+
+    /// The benchmark parameters (converting when needed).
+    pub fn benchmark(&self) -> Benchmark {
+        match self {
+            Description::Benchmark(b) => *b,
+            Description::Jbike6(j) => j.to_benchmark(),
+        }
+    }
+}
+
+/// Where a bike was loaded from: the file, and the line of each parameter (by parameter slot).
+#[derive(Debug, Clone)]
+pub(crate) struct Origin {
+    pub(crate) path: String,
+    pub(crate) lines: Vec<Option<usize>>,
+}
+
+/// A named bicycle: its description and, when loaded from a file, where each parameter came from.
+///
+/// `Bike` is cheap to clone (the file information is shared) and `Send + Sync`, for parallel sweeps.
+/// Two bikes are equal when their name, free text and description are; where they came from does not
+/// count.
+#[derive(Debug, Clone)]
+pub struct Bike {
+    /// The bike's name (`name` in the file).
+    pub name: String,
+    /// Free text about the bike (`description` in the file), if any.
+    pub about: Option<String>,
+    /// The parameters.
+    pub description: Description,
+    origin: Option<Arc<Origin>>,
+    /// One bit per parameter slot: set by [`Bike::set`] once a value no longer comes from the file.
+    modified: u64,
+}
+
+impl PartialEq for Bike {
+    fn eq(&self, other: &Self) -> bool {
+        self.name == other.name
+            && self.about == other.about
+            && self.description == other.description
+    }
+}
+
+impl Bike {
+    /// A bike with the given name and description, not from a file.
+    pub fn new(name: impl Into<String>, description: Description) -> Self {
+        Bike {
+            name: name.into(),
+            about: None,
+            description,
+            origin: None,
+            modified: 0,
+        }
+    }
+
+    /// The benchmark bicycle of Meijaard et al. (2007), Table 1 (g = 9.81 m/s²).
+    pub fn meijaard2007() -> Self {
+        Bike::new(
+            "Benchmark bicycle (Meijaard et al. 2007)",
+            Description::Benchmark(Benchmark::meijaard2007()),
+        )
+    }
+
+    /// The file this bike was loaded from, if any.
+    pub fn source_path(&self) -> Option<&str> {
+        self.origin.as_deref().map(|o| o.path.as_str())
+    }
+
+    /// The `format` of this bike's description: `"benchmark"` or `"jbike6"`.
+    pub fn format(&self) -> &'static str {
+        self.description.format()
+    }
+
+    /// The benchmark parameters of this bike (converted from JBike6's description when needed).
+    pub fn benchmark(&self) -> Benchmark {
+        self.description.benchmark()
+    }
+
+    /// The same bike in the benchmark description (same name and free text; not tied to a file).
+    pub fn to_benchmark_bike(&self) -> Bike {
+        Bike {
+            about: self.about.clone(),
+            ..Bike::new(
+                self.name.clone(),
+                Description::Benchmark(self.description.benchmark()),
+            )
+        }
+    }
+
+    pub(crate) fn with_origin(mut self, path: String, lines: Vec<Option<usize>>) -> Self {
+        self.origin = Some(Arc::new(Origin { path, lines }));
+        self.modified = 0;
+        self
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn bike_is_send_sync_clone() {
+        fn check<T: Send + Sync + Clone>() {}
+        check::<Bike>();
+        check::<BikeError>();
+    }
+}

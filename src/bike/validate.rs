@@ -1,0 +1,472 @@
+//! Validity of a design (`DESIGN.md` §2, from the JBike6 thesis's "Parameter Limitations").
+//!
+//! Errors ([`Violation`]): every value finite; wheelbase ≠ 0; each wheel radius ≥ 0, and > 0 unless the
+//! wheel's spin inertia is 0; all masses ≥ 0; at least one front mass > 0; some mass above the ground;
+//! principal moments of inertia ≥ 0 and obeying the triangle inequalities (I11 + I22 ≥ Izz and the two
+//! others, with a relative tolerance of 1e-12 of the largest moment, so that thin rods and disks pass);
+//! g > 0; det M0 > 0.
+//! Warnings ([`Warning`]): the total centre of mass ahead of the front contact or behind the rear one
+//! (the bike tips over), wheels overlapping (|w| < rR + rF).
+//!
+//! Violations name the parameter in the description's own terms (`mB`, `rider.I11`), its value and the
+//! rule, and, for a bike loaded from a file, the file and line.
+
+use std::fmt;
+
+use super::doc::Location;
+use super::jbike6::{Body, FrontBody, FrontPosition, Jbike6, Wheel};
+use super::params::{BASKET, FORK, FRAME, FRONT_WHEEL, RACK, REAR_WHEEL, RIDER, jb_name};
+use super::{Benchmark, Bike, Description};
+use crate::linear::Matrices;
+
+/// Relative tolerance of the inequalities between moments of inertia.
+const INERTIA_RTOL: f64 = 1e-12;
+
+/// A broken validity rule.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Violation {
+    /// The parameter, in the description's own names (`mB`, `rider.I11`); several comma-separated names,
+    /// or a derived quantity (`det M0`), for rules on a combination.
+    pub param: String,
+    /// Its value (SI units; radians for angles).
+    pub value: f64,
+    /// The rule, e.g. `masses must be >= 0`.
+    pub rule: String,
+    /// The file and line of the parameter, for a bike loaded from a file whose value was not changed since.
+    pub location: Option<Location>,
+}
+
+impl fmt::Display for Violation {
+    /// `bikes/x.toml:7: parameter `mB` = -1: masses must be >= 0` (no location when there is none).
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if let Some(loc) = &self.location {
+            write!(f, "{loc}: ")?;
+        }
+        write!(
+            f,
+            "parameter `{}` = {}: {}",
+            self.param,
+            num(self.value),
+            self.rule
+        )
+    }
+}
+
+/// A number for a message: plain when reasonable, scientific when very large or small.
+pub(crate) fn num(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() || (1e-4..1e15).contains(&x.abs()) {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
+    }
+}
+
+/// A property of a valid design that is probably not intended.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Warning {
+    /// The total centre of mass is not between the wheel contacts: the bike tips over.
+    TipsOver {
+        /// Forward position of the total centre of mass from the rear contact (m).
+        x_t: f64,
+        /// Wheelbase (m).
+        w: f64,
+    },
+    /// The wheels overlap: |w| < rR + rF.
+    WheelsOverlap {
+        /// Wheelbase (m).
+        w: f64,
+        /// Sum of the wheel radii rR + rF (m).
+        radii: f64,
+    },
+}
+
+impl fmt::Display for Warning {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            Warning::TipsOver { x_t, w } => {
+                let place = if (w >= 0.0 && x_t > w) || (w < 0.0 && x_t < w) {
+                    "ahead of the front contact"
+                } else {
+                    "behind the rear contact"
+                };
+                write!(
+                    f,
+                    "the total centre of mass (x = {x_t:.4} m) is {place} (wheelbase {} m): the bike tips over",
+                    num(w)
+                )
+            }
+            Warning::WheelsOverlap { w, radii } => write!(
+                f,
+                "the wheels overlap: |w| = {} m < rR + rF = {} m",
+                num(w.abs()),
+                num(radii)
+            ),
+        }
+    }
+}
+
+/// Collects violations.
+#[derive(Default)]
+struct Checks {
+    out: Vec<Violation>,
+}
+
+impl Checks {
+    fn push(&mut self, param: &str, value: f64, rule: impl Into<String>) {
+        self.out.push(Violation {
+            param: param.to_string(),
+            value,
+            rule: rule.into(),
+            location: None,
+        });
+    }
+
+    fn finite(&mut self, param: &str, x: f64) {
+        if !x.is_finite() {
+            self.push(param, x, "must be a finite number");
+        }
+    }
+
+    fn wheelbase(&mut self, param: &str, w: f64) {
+        if w == 0.0 {
+            self.push(param, w, "the wheelbase must not be 0");
+        }
+    }
+
+    fn gravity(&mut self, param: &str, g: f64) {
+        if g.is_nan() || g <= 0.0 {
+            self.push(param, g, "g must be > 0");
+        }
+    }
+
+    fn mass(&mut self, param: &str, m: f64) {
+        if m.is_nan() || m < 0.0 {
+            self.push(param, m, "masses must be >= 0");
+        }
+    }
+
+    fn moment(&mut self, param: &str, i: f64) {
+        if i.is_nan() || i < 0.0 {
+            self.push(param, i, "principal moments of inertia must be >= 0");
+        }
+    }
+
+    /// Wheel size (radius or diameter) with the wheel's spin inertia.
+    fn wheel_size(&mut self, param: &str, what: &str, r: f64, spin: (&str, f64)) {
+        if r.is_nan() || r < 0.0 {
+            self.push(param, r, format!("a wheel {what} must be >= 0"));
+        } else if r == 0.0 && spin.1 != 0.0 {
+            self.push(
+                param,
+                r,
+                format!(
+                    "a wheel {what} must be > 0 unless its spin inertia `{}` is 0 (it is {})",
+                    spin.0,
+                    num(spin.1)
+                ),
+            );
+        }
+    }
+
+    /// The triangle inequalities on three principal moments (names and values).
+    fn triangle(&mut self, m: [(&str, f64); 3]) {
+        let tol = INERTIA_RTOL * m.iter().fold(0.0_f64, |a, (_, x)| a.max(x.abs()));
+        for i in 0..3 {
+            let (j, k) = ((i + 1) % 3, (i + 2) % 3);
+            let sum = m[j].1 + m[k].1;
+            if m[i].1 > sum + tol {
+                self.push(
+                    m[i].0,
+                    m[i].1,
+                    format!(
+                        "principal moments of inertia must obey the triangle inequality: {} <= {} + {} = {}",
+                        m[i].0,
+                        m[j].0,
+                        m[k].0,
+                        num(sum)
+                    ),
+                );
+            }
+        }
+    }
+
+    /// A wheel: diametral moment twice and the polar one form the principal moments.
+    fn wheel_inertia(&mut self, diametral: (&str, f64), polar: (&str, f64)) {
+        self.moment(diametral.0, diametral.1);
+        self.moment(polar.0, polar.1);
+        let tol = INERTIA_RTOL * diametral.1.abs().max(polar.1.abs());
+        if polar.1 > 2.0 * diametral.1 + tol {
+            self.push(
+                polar.0,
+                polar.1,
+                format!(
+                    "principal moments of inertia must obey the triangle inequality: {} <= 2 {} = {}",
+                    polar.0,
+                    diametral.0,
+                    num(2.0 * diametral.1)
+                ),
+            );
+        }
+    }
+
+    /// A benchmark body (B or H): in-plane Ixx, Izz, Ixz and the out-of-plane Iyy.
+    fn benchmark_body(&mut self, n: [&str; 4], xx: f64, yy: f64, zz: f64, xz: f64) {
+        let [nxx, nyy, nzz, nxz] = n;
+        self.moment(nxx, xx);
+        self.moment(nyy, yy);
+        self.moment(nzz, zz);
+        // The in-plane principal moments are (xx + zz ± diff) / 2.
+        let diff = ((xx - zz).powi(2) + 4.0 * xz * xz).sqrt();
+        let (i1, i2) = (0.5 * (xx + zz + diff), 0.5 * (xx + zz - diff));
+        let tol = INERTIA_RTOL * i1.abs().max(yy.abs());
+        if xx >= 0.0 && zz >= 0.0 && i2 < -tol {
+            self.push(
+                nxz,
+                xz,
+                format!(
+                    "principal moments of inertia must be >= 0: the smaller in-plane one, \
+                     ({nxx} + {nzz})/2 - sqrt((({nxx} - {nzz})/2)^2 + {nxz}^2) = {}, is negative",
+                    num(i2)
+                ),
+            );
+        }
+        if yy > xx + zz + tol {
+            self.push(
+                nyy,
+                yy,
+                format!(
+                    "principal moments of inertia must obey the triangle inequality: \
+                     {nyy} <= {nxx} + {nzz} = {}",
+                    num(xx + zz)
+                ),
+            );
+        }
+        if yy < diff - tol {
+            self.push(
+                nyy,
+                yy,
+                format!(
+                    "principal moments of inertia must obey the triangle inequality: {nyy} >= the \
+                     difference of the in-plane principal moments, sqrt(({nxx} - {nzz})^2 + 4 {nxz}^2) = {}",
+                    num(diff)
+                ),
+            );
+        }
+    }
+
+    /// At least one front mass > 0.
+    fn front_mass(&mut self, names: &str, masses: &[f64], what: &str) {
+        if !masses.iter().any(|&m| m > 0.0) {
+            self.push(
+                names,
+                masses.iter().sum(),
+                format!("at least one front mass ({what}) must be > 0"),
+            );
+        }
+    }
+
+    /// Some mass above the ground: among the bodies with mass > 0, given as (name of the height parameter,
+    /// its value, the height it gives, the mass), the highest must be above the ground.
+    fn above_ground<'n>(&mut self, bodies: impl IntoIterator<Item = (&'n str, f64, f64, f64)>) {
+        let best = bodies.into_iter().filter(|b| b.3 > 0.0).fold(
+            None,
+            |b: Option<(&str, f64, f64, f64)>, c| match b {
+                Some(b) if b.2 >= c.2 => Some(b),
+                _ => Some(c),
+            },
+        );
+        if let Some((name, value, height, _)) = best
+            && height.is_finite()
+            && height <= 0.0
+        {
+            self.push(
+                name,
+                value,
+                format!(
+                    "some mass must be above the ground (a body with mass > 0 at height > 0, or a wheel \
+                     with mass > 0 and radius > 0); the highest centre of mass is at height {} m",
+                    num(height)
+                ),
+            );
+        }
+    }
+}
+
+fn check_benchmark(b: &Benchmark) -> Checks {
+    let mut c = Checks::default();
+    for (name, x) in Benchmark::NAMES.iter().zip(b.to_array()) {
+        c.finite(name, x);
+    }
+    c.wheelbase("w", b.w);
+    c.gravity("g", b.g);
+    c.wheel_size("rR", "radius", b.rR, ("IRyy", b.IRyy));
+    c.wheel_size("rF", "radius", b.rF, ("IFyy", b.IFyy));
+    for (name, m) in [("mR", b.mR), ("mB", b.mB), ("mH", b.mH), ("mF", b.mF)] {
+        c.mass(name, m);
+    }
+    c.front_mass("mH, mF", &[b.mH, b.mF], "mH or mF");
+    c.above_ground([
+        ("zB", b.zB, -b.zB, b.mB),
+        ("zH", b.zH, -b.zH, b.mH),
+        ("rR", b.rR, b.rR, b.mR),
+        ("rF", b.rF, b.rF, b.mF),
+    ]);
+    c.wheel_inertia(("IRxx", b.IRxx), ("IRyy", b.IRyy));
+    c.wheel_inertia(("IFxx", b.IFxx), ("IFyy", b.IFyy));
+    c.benchmark_body(
+        ["IBxx", "IByy", "IBzz", "IBxz"],
+        b.IBxx,
+        b.IByy,
+        b.IBzz,
+        b.IBxz,
+    );
+    c.benchmark_body(
+        ["IHxx", "IHyy", "IHzz", "IHxz"],
+        b.IHxx,
+        b.IHyy,
+        b.IHzz,
+        b.IHxz,
+    );
+    c
+}
+
+fn check_jbike6(j: &Jbike6) -> Checks {
+    let mut c = Checks::default();
+    let (fork_xy, basket_xy) = (
+        matches!(j.fork.position, FrontPosition::Ground { .. }),
+        matches!(j.basket.position, FrontPosition::Ground { .. }),
+    );
+    let n = |slot: usize| jb_name(slot, fork_xy, basket_xy);
+    for (slot, x) in j.slots().into_iter().enumerate() {
+        c.finite(n(slot), x);
+    }
+    c.wheelbase(n(0), j.wheelbase);
+    c.gravity(n(3), j.g);
+    let wheels: [(usize, &Wheel); 2] = [(REAR_WHEEL, &j.rear_wheel), (FRONT_WHEEL, &j.front_wheel)];
+    for &(s, w) in &wheels {
+        // Slots: diameter, mass, Ixx, Izz.
+        c.wheel_size(n(s), "diameter", w.diameter, (n(s + 3), w.Izz));
+        c.mass(n(s + 1), w.mass);
+        c.wheel_inertia((n(s + 2), w.Ixx), (n(s + 3), w.Izz));
+    }
+    // Slots of a body: mass, x (u), y (v), I11, I22, Izz, alpha.
+    let body = |c: &mut Checks, s: usize, m: f64, [i11, i22, izz]: [f64; 3]| {
+        c.mass(n(s), m);
+        c.moment(n(s + 3), i11);
+        c.moment(n(s + 4), i22);
+        c.moment(n(s + 5), izz);
+        c.triangle([(n(s + 3), i11), (n(s + 4), i22), (n(s + 5), izz)]);
+    };
+    let rear: [(usize, &Body); 3] = [(RIDER, &j.rider), (FRAME, &j.frame), (RACK, &j.rack)];
+    for &(s, b) in &rear {
+        body(&mut c, s, b.mass, [b.I11, b.I22, b.Izz]);
+    }
+    let front: [(usize, &FrontBody); 2] = [(FORK, &j.fork), (BASKET, &j.basket)];
+    for &(s, b) in &front {
+        body(&mut c, s, b.mass, [b.I11, b.I22, b.Izz]);
+    }
+    c.front_mass(
+        "fork.mass, basket.mass, front_wheel.mass",
+        &[j.fork.mass, j.basket.mass, j.front_wheel.mass],
+        "fork, basket or front wheel",
+    );
+    let height_param = |s: usize, b: &FrontBody| match b.position {
+        FrontPosition::SteerAxis { v, .. } => (n(s + 2), v),
+        FrontPosition::Ground { y, .. } => (n(s + 2), y),
+    };
+    let wheel_heights = wheels.map(|(s, w)| (n(s), w.diameter, w.diameter / 2.0, w.mass));
+    let rear_heights = rear.map(|(s, b)| (n(s + 2), b.y, b.y, b.mass));
+    let front_heights = front.map(|(s, b)| {
+        let (name, value) = height_param(s, b);
+        (name, value, j.front_xy(b).1, b.mass)
+    });
+    c.above_ground(
+        wheel_heights
+            .into_iter()
+            .chain(rear_heights)
+            .chain(front_heights),
+    );
+    c
+}
+
+/// det M0 > 0, checked once the other rules hold.
+fn check_mass_matrix(c: &mut Checks, b: &Benchmark) {
+    if c.out.is_empty() {
+        let det = Matrices::from_benchmark(b).det_m0();
+        if det.is_nan() || det <= 0.0 {
+            c.push(
+                "det M0",
+                det,
+                "the mass matrix M0 must be positive definite: det M0 must be > 0",
+            );
+        }
+    }
+}
+
+/// The warnings for benchmark parameters (see [`Warning`]); no validity check.
+pub fn warnings(b: &Benchmark) -> Vec<Warning> {
+    let mut out = Vec::new();
+    let m_t = b.mR + b.mB + b.mH + b.mF;
+    if m_t > 0.0 {
+        let x_t = (b.mB * b.xB + b.mH * b.xH + b.mF * b.w) / m_t;
+        let (lo, hi) = if b.w >= 0.0 { (0.0, b.w) } else { (b.w, 0.0) };
+        if x_t < lo || x_t > hi {
+            out.push(Warning::TipsOver { x_t, w: b.w });
+        }
+    }
+    if b.w.abs() < b.rR + b.rF {
+        out.push(Warning::WheelsOverlap {
+            w: b.w,
+            radii: b.rR + b.rF,
+        });
+    }
+    out
+}
+
+/// Check benchmark parameters against every rule (see the module documentation).
+///
+/// Returns the warnings when the design is valid, and every violation (with no location, the names being
+/// benchmark symbols) otherwise. Cheap enough to call per design in a sweep.
+pub fn validate_benchmark(b: &Benchmark) -> Result<Vec<Warning>, Vec<Violation>> {
+    let mut c = check_benchmark(b);
+    check_mass_matrix(&mut c, b);
+    if c.out.is_empty() {
+        Ok(warnings(b))
+    } else {
+        Err(c.out)
+    }
+}
+
+impl Bike {
+    /// Check the bike against every rule (see the module documentation), in the terms of its own
+    /// description: the warnings when valid, every violation otherwise.
+    ///
+    /// Violations of a bike loaded from a file carry the file and the line of the parameter, unless the
+    /// parameter was set since ([`Bike::set_param`]).
+    pub fn validate(&self) -> Result<Vec<Warning>, Vec<Violation>> {
+        let b = self.benchmark();
+        let mut c = match &self.description {
+            Description::Benchmark(b) => check_benchmark(b),
+            Description::Jbike6(j) => check_jbike6(j),
+        };
+        check_mass_matrix(&mut c, &b);
+        if c.out.is_empty() {
+            return Ok(warnings(&b));
+        }
+        if let Some(origin) = &self.origin {
+            for v in &mut c.out {
+                let first = v.param.split(", ").next().unwrap_or("");
+                v.location = match self.description.slot_of(first) {
+                    Some(s) if self.is_modified(s) => None,
+                    Some(s) => Some(Location::new(
+                        origin.path.clone(),
+                        origin.lines.get(s).copied().flatten(),
+                    )),
+                    None if self.any_modified() => None,
+                    None => Some(Location::new(origin.path.clone(), None)),
+                };
+            }
+        }
+        Err(c.out)
+    }
+}

@@ -1,0 +1,233 @@
+//! `whipple analyze`: what JBike6 printed in its command window, and more, for one bike.
+
+use super::Convention;
+use super::format::{SpeedRange, full, matrix, opt, parse_range};
+use anyhow::Result;
+use clap::ValueEnum;
+use serde::Serialize;
+use std::fmt::Write;
+use std::path::PathBuf;
+use whipple::linear::{Mat2, Matrices};
+use whipple::stability::{self, Analysis, CharPoly, DoubleRoot, Interval, MarginOptions};
+
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// The bike file (TOML)
+    bike: PathBuf,
+    /// The speed range MIN:MAX (m/s) of the stable set, double roots and margins
+    #[arg(long, default_value = "0:10", value_parser = parse_range, allow_hyphen_values = true)]
+    speeds: SpeedRange,
+    /// The sign convention of the printed matrices
+    #[arg(long, value_enum, default_value_t = Convention::Benchmark)]
+    convention: Convention,
+    /// Output format
+    #[arg(long, value_enum, default_value_t = Format::Text)]
+    format: Format,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum Format {
+    /// Aligned text, full precision (shortest round-trip decimals, 16-17 significant digits)
+    Text,
+    /// One JSON object, full precision
+    Json,
+}
+
+/// The matrices as printed, in the chosen convention.
+#[derive(Debug, Serialize)]
+#[allow(non_snake_case)]
+struct PrintedMatrices {
+    M0: Mat2,
+    C1: Mat2,
+    K0: Mat2,
+    K2: Mat2,
+}
+
+#[derive(Debug, Serialize)]
+struct JsonMargins {
+    stable_width: f64,
+    max_stability: f64,
+    max_stability_speed: f64,
+    weave_frequency: Option<f64>,
+    bounded_from: Option<f64>,
+    bounded_to: Option<f64>,
+}
+
+/// The characteristic polynomial's coefficients as polynomials in v (ascending powers of v).
+#[derive(Debug, Serialize)]
+struct JsonCharPoly {
+    a0: Vec<f64>,
+    a1: Vec<f64>,
+    a2: Vec<f64>,
+    a3: Vec<f64>,
+    a4: Vec<f64>,
+}
+
+#[derive(Debug, Serialize)]
+struct Report {
+    name: String,
+    g: f64,
+    convention: &'static str,
+    speed_range: [f64; 2],
+    matrices: PrintedMatrices,
+    characteristic_polynomial: JsonCharPoly,
+    weave_speed: Option<f64>,
+    capsize_speed: Option<f64>,
+    stable_intervals: Vec<Interval>,
+    double_roots: Vec<DoubleRoot>,
+    margins: JsonMargins,
+}
+
+fn printed(m: &Matrices, convention: Convention) -> PrintedMatrices {
+    match convention {
+        Convention::Benchmark => PrintedMatrices {
+            M0: m.M0,
+            C1: m.C1,
+            K0: m.K0,
+            K2: m.K2,
+        },
+        Convention::Jbike6 => {
+            let [m0, c1, k0, k2] = m.jbike6_convention();
+            PrintedMatrices {
+                M0: m0,
+                C1: c1,
+                K0: k0,
+                K2: k2,
+            }
+        }
+    }
+}
+
+fn char_poly(cp: &CharPoly) -> JsonCharPoly {
+    let p = cp.coefficient_polys();
+    let padded = |k: usize| {
+        let mut c = p[k].0.clone();
+        c.resize(5 - k, 0.0);
+        c
+    };
+    JsonCharPoly {
+        a0: padded(0),
+        a1: padded(1),
+        a2: padded(2),
+        a3: padded(3),
+        a4: padded(4),
+    }
+}
+
+pub fn run(args: Args) -> Result<()> {
+    let bike = super::load_bike(&args.bike)?;
+    let m = Matrices::from_benchmark(&bike.benchmark());
+    let a = stability::analyze(
+        &m,
+        args.speeds.min,
+        args.speeds.max,
+        MarginOptions::default(),
+    );
+    let report = Report {
+        name: bike.name.clone(),
+        g: m.g,
+        convention: match args.convention {
+            Convention::Benchmark => "benchmark",
+            Convention::Jbike6 => "jbike6",
+        },
+        speed_range: [args.speeds.min, args.speeds.max],
+        matrices: printed(&m, args.convention),
+        characteristic_polynomial: char_poly(&CharPoly::new(&m)),
+        weave_speed: a.critical.weave,
+        capsize_speed: a.critical.capsize,
+        stable_intervals: a.stable_intervals.clone(),
+        double_roots: a.double_roots.clone(),
+        margins: JsonMargins {
+            stable_width: a.margins.stable_width,
+            max_stability: a.margins.max_stability,
+            max_stability_speed: a.margins.max_stability_speed,
+            weave_frequency: a.margins.weave_frequency,
+            bounded_from: a.margins.bounded.map(|b| b.0),
+            bounded_to: a.margins.bounded.map(|b| b.1),
+        },
+    };
+    match args.format {
+        Format::Json => println!("{}", serde_json::to_string_pretty(&report)?),
+        Format::Text => print!("{}", text(&report, &a, args.convention)),
+    }
+    Ok(())
+}
+
+fn text(r: &Report, a: &Analysis, convention: Convention) -> String {
+    let mut s = String::new();
+    let _ = writeln!(s, "name = {}", r.name);
+    let _ = writeln!(s, "g = {} m/s^2", full(r.g));
+    let _ = writeln!(
+        s,
+        "speed range = {} to {} m/s",
+        full(r.speed_range[0]),
+        full(r.speed_range[1])
+    );
+    let _ = match convention {
+        Convention::Benchmark => writeln!(
+            s,
+            "convention: benchmark (lean and steer right positive; K0 without g)"
+        ),
+        Convention::Jbike6 => writeln!(
+            s,
+            "convention: jbike6 (steer left positive; K0 printed as g*K0)"
+        ),
+    };
+    let _ = writeln!(s);
+    let k0_unit = match convention {
+        Convention::Benchmark => "kg m",
+        Convention::Jbike6 => "N m, this is g*K0",
+    };
+    s += &matrix("M0", &r.matrices.M0, "kg m^2");
+    s += &matrix("C1", &r.matrices.C1, "kg m");
+    s += &matrix("K0", &r.matrices.K0, k0_unit);
+    s += &matrix("K2", &r.matrices.K2, "kg");
+    let _ = writeln!(s);
+    let _ = writeln!(s, "stable speed intervals (m/s):");
+    if a.stable_intervals.is_empty() {
+        let _ = writeln!(s, "    none in the range");
+    }
+    for i in &a.stable_intervals {
+        let _ = writeln!(
+            s,
+            "    {:>24} ({:<7}) to {:>24} ({})",
+            full(i.from),
+            i.from_kind.as_str(),
+            full(i.to),
+            i.to_kind.as_str()
+        );
+    }
+    let _ = writeln!(s, "weave speed   = {} m/s", opt(r.weave_speed));
+    let _ = writeln!(s, "capsize speed = {} m/s", opt(r.capsize_speed));
+    let _ = writeln!(s);
+    let _ = writeln!(s, "double roots:");
+    if a.double_roots.is_empty() {
+        let _ = writeln!(s, "    none in the range");
+    }
+    for d in &a.double_roots {
+        let _ = writeln!(
+            s,
+            "    v = {:>24} m/s   lambda = {:>24} 1/s",
+            full(d.speed),
+            full(d.eigenvalue)
+        );
+    }
+    let _ = writeln!(s);
+    let m = &r.margins;
+    let _ = writeln!(s, "margins:");
+    let _ = writeln!(s, "    stable_width        = {} m/s", full(m.stable_width));
+    let _ = writeln!(s, "    max_stability       = {} 1/s", full(m.max_stability));
+    let _ = writeln!(
+        s,
+        "    max_stability_speed = {} m/s",
+        full(m.max_stability_speed)
+    );
+    let _ = writeln!(
+        s,
+        "    weave_frequency     = {} rad/s",
+        opt(m.weave_frequency)
+    );
+    let _ = writeln!(s, "    bounded_from        = {} m/s", opt(m.bounded_from));
+    let _ = writeln!(s, "    bounded_to          = {} m/s", opt(m.bounded_to));
+    s
+}
