@@ -329,6 +329,11 @@ fn carry_labels(
     carry_rec(cp, v0, prev, prev_modes, v1, next, 0)
 }
 
+/// How often a speed step may be halved while matching eigenvalues. Each halving doubles the work, so
+/// the cap bounds it (2⁸ eigenvalue evaluations per step at worst) where branches coincide over a whole
+/// step (degenerate designs), where no step is ever unambiguous.
+const MAX_HALVINGS: u32 = 8;
+
 fn carry_rec(
     cp: &CharPoly,
     v0: f64,
@@ -361,7 +366,7 @@ fn carry_rec(
         .map(|k| costs[k])
         .fold(f64::INFINITY, f64::min);
     let clear = rival > 4.0 * best.0 + 1e-24;
-    if clear || depth >= 30 || (v1 - v0).abs() < 1e-9 {
+    if clear || depth >= MAX_HALVINGS || (v1 - v0).abs() < 1e-9 {
         return (next, best_modes);
     }
     let vm = 0.5 * (v0 + v1);
@@ -373,21 +378,44 @@ fn carry_rec(
 /// The eigenvalues at each of `speeds` (m/s, any order) with mode labels that follow the branches
 /// continuously from a reference speed, not by sorting at each speed.
 ///
-/// The reference is the requested speed with exactly one complex pair nearest to the middle of the
-/// requested range (failing that, the largest |v|); labels are carried from it to every other speed
-/// with step halving until the matching is unambiguous.
+/// Among the speeds ≥ 0 the reference is the one with exactly one complex pair nearest to the middle
+/// of their range (failing that, the highest); labels are carried from it to every other speed with
+/// step halving until the matching is unambiguous.
+/// Riding backwards mirrors riding forwards: p(s, −v) = p(−s, v), so the eigenvalues at −v are the
+/// negatives of those at v, and each takes the label of its mirror image (the weave at −v is the
+/// unstable pair −λ_weave(v)). Labels are therefore not carried through v = 0, where the branches
+/// would swap names.
 /// Within a speed the rows are ordered weave (positive imaginary part first), capsize, castor.
 pub fn labelled_table(m: &Matrices, speeds: &[f64]) -> Vec<LabelledEigenvalues> {
     let cp = CharPoly::new(m);
+    // Label |v| once for every speed, then mirror the negative ones.
+    let abs: Vec<f64> = speeds.iter().map(|v| v.abs()).collect();
+    let labelled = label_speeds(&cp, &abs);
+    speeds
+        .iter()
+        .zip(labelled)
+        .map(|(&v, l)| {
+            if v < 0.0 {
+                arrange(v, l.values.map(|z| -z), l.modes)
+            } else {
+                arrange(v, l.values, l.modes)
+            }
+        })
+        .collect()
+}
+
+/// Labels the eigenvalues at `speeds` (all ≥ 0 in practice, any order) by continuation from one
+/// reference speed.
+fn label_speeds(cp: &CharPoly, speeds: &[f64]) -> Vec<LabelledEigenvalues> {
     if speeds.is_empty() {
         return Vec::new();
     }
     let mut order: Vec<usize> = (0..speeds.len()).collect();
     order.sort_by(|&i, &j| speeds[i].total_cmp(&speeds[j]));
-    let values: Vec<[C64; 4]> = order.iter().map(|&i| eigenvalues(&cp, speeds[i])).collect();
+    let values: Vec<[C64; 4]> = order.iter().map(|&i| eigenvalues(cp, speeds[i])).collect();
     let one_pair = |e: &[C64; 4]| e.iter().filter(|z| z.im > 0.0).count() == 1;
     let lo = speeds[order[0]];
-    let hi = speeds[*order.last().unwrap_or(&0)];
+    let hi = speeds[order[order.len() - 1]];
     let centre = 0.5 * (lo + hi);
     let reference = (0..order.len())
         .filter(|&k| one_pair(&values[k]))
@@ -396,15 +424,15 @@ pub fn labelled_table(m: &Matrices, speeds: &[f64]) -> Vec<LabelledEigenvalues> 
                 .abs()
                 .total_cmp(&(speeds[order[b]] - centre).abs())
         })
-        .unwrap_or_else(|| {
-            (0..order.len())
-                .max_by(|&a, &b| speeds[order[a]].abs().total_cmp(&speeds[order[b]].abs()))
-                .unwrap_or(0)
-        });
+        .unwrap_or(order.len() - 1);
     let mut labelled: Vec<Option<LabelledEigenvalues>> = vec![None; speeds.len()];
     let ref_modes = reference_labels(&values[reference]);
     let mut put = |k: usize, vals: [C64; 4], modes: [Mode; 4]| {
-        labelled[order[k]] = Some(arrange(speeds[order[k]], vals, modes));
+        labelled[order[k]] = Some(LabelledEigenvalues {
+            speed: speeds[order[k]],
+            values: vals,
+            modes,
+        });
     };
     put(reference, values[reference], ref_modes);
     for dir in [1isize, -1] {
@@ -414,7 +442,7 @@ pub fn labelled_table(m: &Matrices, speeds: &[f64]) -> Vec<LabelledEigenvalues> 
             let ku = k as usize;
             let v0 = speeds[order[(k - dir) as usize]];
             let v1 = speeds[order[ku]];
-            let (vals, modes) = carry_labels(&cp, v0, prev, prev_modes, v1);
+            let (vals, modes) = carry_labels(cp, v0, prev, prev_modes, v1);
             put(ku, vals, modes);
             prev = vals;
             prev_modes = modes;
@@ -494,5 +522,71 @@ mod tests {
         assert!((largest_cubic_root(0.0, -7.0, 6.0) - 2.0).abs() < 1e-14);
         // (x - 5)(x² + 1) = x³ - 5x² + x - 5
         assert!((largest_cubic_root(-5.0, 1.0, -5.0) - 5.0).abs() < 1e-14);
+    }
+
+    #[test]
+    fn nearly_real_pair_keeps_exact_conjugates() {
+        // The quartic of a design at a double-root speed, where the closed form gives a complex pair
+        // with an imaginary part of about 1e-7: Newton polishing used to step the upper member across
+        // the real axis, leaving two roots of negative imaginary part and no exact conjugates.
+        let a = [
+            -4532.558886137357,
+            17133.366465461193,
+            -16564.441470082063,
+            582.9002142426056,
+            220.59363274780304,
+        ];
+        let r = quartic_roots(a);
+        for z in r {
+            assert!(
+                z.im == 0.0 || r.contains(&z.conj()),
+                "{z} has no exact conjugate in {r:?}"
+            );
+            let (f, _) = eval_complex(&a, z);
+            assert!(f.norm() < 1e-9, "|p({z})| = {}", f.norm());
+        }
+        assert_eq!(
+            r.iter().filter(|z| z.im > 0.0).count(),
+            r.iter().filter(|z| z.im < 0.0).count()
+        );
+    }
+}
+
+#[cfg(test)]
+mod labelling_tests {
+    use super::*;
+    use crate::bike::Benchmark;
+
+    #[test]
+    fn degenerate_matrices_label_in_bounded_time() {
+        // Coinciding eigenvalues over every step: no matching is ever unambiguous.
+        let z = [[0.0; 2]; 2];
+        let m = Matrices {
+            M0: [[1.0, 0.0], [0.0, 1.0]],
+            C1: z,
+            K0: z,
+            K2: z,
+            g: 9.81,
+        };
+        let speeds: Vec<f64> = (0..50).map(|i| i as f64 * 0.2).collect();
+        let t = labelled_table(&m, &speeds);
+        assert_eq!(t.len(), 50);
+    }
+
+    #[test]
+    fn backwards_mirrors_forwards() {
+        let m = Matrices::from_benchmark(&Benchmark::meijaard2007());
+        let t = labelled_table(&m, &[-5.0, 5.0]);
+        for k in 0..4 {
+            assert_eq!(t[0].modes[k], t[1].modes[k]);
+        }
+        let weave_back: Vec<C64> = (0..4)
+            .filter(|&k| t[0].modes[k] == Mode::Weave)
+            .map(|k| t[0].values[k])
+            .collect();
+        assert!(
+            weave_back.iter().all(|z| z.im != 0.0 && z.re > 0.0),
+            "{weave_back:?}"
+        );
     }
 }

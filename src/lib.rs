@@ -2,7 +2,9 @@
 //!
 //! The engine: bicycle descriptions ([`bike`]), the linearized benchmark equations ([`linear`]),
 //! polynomials and their real roots ([`poly`]), exact stable speeds ([`stability`]) and eigenvalues
-//! ([`eigen`]). It never prints and never reads the terminal or the environment.
+//! ([`eigen`]); study files ([`study`]), the parallel, resumable runner ([`run`]) and its tables
+//! ([`output`]), and pictures ([`plot`]). It never prints and never reads the terminal or the
+//! environment.
 
 #![deny(clippy::print_stdout, clippy::print_stderr)]
 #![warn(missing_docs)]
@@ -10,5 +12,9 @@
 pub mod bike;
 pub mod eigen;
 pub mod linear;
+pub mod output;
+pub mod plot;
 pub mod poly;
+pub mod run;
 pub mod stability;
+pub mod study;

@@ -27,17 +27,18 @@ pub struct Matrices {
 }
 
 /// The sum of `terms`, compensated (Neumaier): the rounding error of each addition is carried along.
-#[inline]
-fn sum(terms: &[f64]) -> f64 {
+///
+/// The error of each addition is found by Knuth's branch-free TwoSum rather than Neumaier's
+/// branch on |s| ≥ |x| (Fast2Sum): both give the exact rounding error for finite sums, so the result
+/// is the same to the bit, without a data-dependent branch in the hot loop of a sweep.
+#[inline(always)]
+fn sum<const N: usize>(terms: &[f64; N]) -> f64 {
     let mut s = 0.0;
     let mut c = 0.0;
     for &x in terms {
         let t = s + x;
-        c += if s.abs() >= x.abs() {
-            (s - t) + x
-        } else {
-            (x - t) + s
-        };
+        let z = t - s;
+        c += (s - (t - z)) + (x - z);
         s = t;
     }
     s + c

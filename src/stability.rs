@@ -347,14 +347,13 @@ fn polish_quadratic(a: f64, b: f64, c: f64, x: f64) -> f64 {
     }
 }
 
-/// The stable speed intervals within `[lo, hi]` (m/s), ascending, each end labelled.
+/// Calls `visit` with each stable speed interval within `[lo, hi]` (m/s), ascending, each end
+/// labelled, until it returns `false`. Allocates nothing.
 ///
-/// Ends are roots of the Routh–Hurwitz conditions, in closed form; at most `limit` intervals are
-/// returned (the weave and capsize speeds need only the first).
-fn intervals_up_to(cp: &CharPoly, lo: f64, hi: f64, limit: usize) -> Vec<Interval> {
-    let mut out = Vec::new();
+/// Ends are roots of the Routh–Hurwitz conditions, in closed form.
+fn for_each_interval(cp: &CharPoly, lo: f64, hi: f64, mut visit: impl FnMut(Interval) -> bool) {
     if cp.a4 <= 0.0 || lo.partial_cmp(&hi) != Some(std::cmp::Ordering::Less) {
-        return out;
+        return;
     }
     let bp = Breakpoints::of(cp, lo, hi);
     // Knots: lo, the interior breakpoints, hi; with the vanishing conditions at each.
@@ -396,15 +395,15 @@ fn intervals_up_to(cp: &CharPoly, lo: f64, hi: f64, limit: usize) -> Vec<Interva
                 open = Some((knots[j], kind));
             }
             (Some((from, from_kind)), false) => {
-                out.push(Interval {
+                let more = visit(Interval {
                     from,
                     to: knots[j],
                     from_kind,
                     to_kind: end_kind(masks[j], fail),
                 });
                 open = None;
-                if out.len() >= limit {
-                    return out;
+                if !more {
+                    return;
                 }
             }
             _ => {}
@@ -417,14 +416,13 @@ fn intervals_up_to(cp: &CharPoly, lo: f64, hi: f64, limit: usize) -> Vec<Interva
         } else {
             end_kind(masks[k - 1], u8::MAX)
         };
-        out.push(Interval {
+        visit(Interval {
             from,
             to: hi,
             from_kind,
             to_kind,
         });
     }
-    out
 }
 
 /// The label of an interval end where conditions `vanishing` are zero and `failing_outside` fail on
@@ -438,7 +436,63 @@ fn end_kind(vanishing: u8, failing_outside: u8) -> EndKind {
 /// The stable speed intervals within `[lo, hi]` (m/s), ascending, each end labelled by the condition
 /// that changes sign there (or [`EndKind::Range`] where the interval is cut by the range).
 pub fn stable_intervals(cp: &CharPoly, lo: f64, hi: f64) -> Vec<Interval> {
-    intervals_up_to(cp, lo, hi, usize::MAX)
+    let mut out = Vec::new();
+    for_each_interval(cp, lo, hi, |i| {
+        out.push(i);
+        true
+    });
+    out
+}
+
+/// The most stable intervals a design can have: the conditions change sign at most 16 times, so there
+/// are at most 17 pieces between the knots, of which at most 9 are stable and separated.
+const MAX_INTERVALS: usize = 9;
+
+/// What a sweep needs of the stable set in a speed range, without allocating: the first interval, the
+/// number of intervals and their total length.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct StableSummary {
+    /// The first (lowest) stable interval, if any.
+    pub first: Option<Interval>,
+    /// The number of stable intervals.
+    pub count: usize,
+    /// The total length of the stable set (m/s); bit-identical to [`Margins::stable_width`].
+    pub width: f64,
+}
+
+impl StableSummary {
+    /// The weave and capsize speeds: the ends of the first interval where they are weave and capsize
+    /// ends, as [`critical_speeds`] gives them.
+    pub fn critical(&self) -> CriticalSpeeds {
+        CriticalSpeeds::of_first(self.first.as_ref())
+    }
+}
+
+/// The first stable interval, the number of intervals and the stable width within `[lo, hi]` (m/s):
+/// the same intervals as [`stable_intervals`], found without allocating (the fast path of a sweep).
+pub fn stable_summary(cp: &CharPoly, lo: f64, hi: f64) -> StableSummary {
+    let mut buf = [Interval {
+        from: 0.0,
+        to: 0.0,
+        from_kind: EndKind::Range,
+        to_kind: EndKind::Range,
+    }; MAX_INTERVALS];
+    let mut count = 0;
+    for_each_interval(cp, lo, hi, |i| {
+        if count < MAX_INTERVALS {
+            buf[count] = i;
+        }
+        count += 1;
+        true
+    });
+    let stored = count.min(MAX_INTERVALS);
+    // The same expression as in `margins`, so the width is bit-identical.
+    let width = buf[..stored].iter().map(|i| i.to - i.from).sum();
+    StableSummary {
+        first: (count > 0).then_some(buf[0]),
+        count,
+        width,
+    }
 }
 
 /// The weave and capsize speeds (m/s) in `[lo, hi]` (`DESIGN.md` §3).
@@ -453,12 +507,30 @@ pub struct CriticalSpeeds {
 /// The weave and capsize speeds in `[lo, hi]` (m/s): the ends of the first stable interval where they
 /// are weave and capsize ends. This is the fast path of a sweep: closed-form roots, no eigenvalues.
 pub fn critical_speeds(cp: &CharPoly, lo: f64, hi: f64) -> CriticalSpeeds {
-    match intervals_up_to(cp, lo, hi, 1).first() {
+    let mut first = None;
+    for_each_interval(cp, lo, hi, |i| {
+        first = Some(i);
+        false
+    });
+    match &first {
         Some(i) => critical_of(i),
         None => CriticalSpeeds {
             weave: None,
             capsize: None,
         },
+    }
+}
+
+impl CriticalSpeeds {
+    /// The weave and capsize speeds given the first stable interval (none without one).
+    pub fn of_first(first: Option<&Interval>) -> CriticalSpeeds {
+        match first {
+            Some(i) => critical_of(i),
+            None => CriticalSpeeds {
+                weave: None,
+                capsize: None,
+            },
+        }
     }
 }
 
@@ -560,12 +632,39 @@ fn polish_double_root(cp: &CharPoly, v0: f64) -> Option<DoubleRoot> {
             break;
         }
     }
-    (v.is_finite() && s.is_finite() && (v - v0).abs() < 1e-3 * (1.0 + v0.abs())).then_some(
-        DoubleRoot {
+    // Accept only a solution. At a genuine double root the system is regular and Newton converges to
+    // rounding level; a sign change of the discriminant that is rounding noise (three eigenvalues close
+    // together, a complex pair passing a real one, where the discriminant nearly touches zero) leaves
+    // Newton stalled far from p = ∂p/∂s = 0, and is no double root.
+    let (p, ps, size, dsize) = double_root_residuals(cp, s, v);
+    let solved = p.abs() <= 1e4 * f64::EPSILON * size && ps.abs() <= 1e4 * f64::EPSILON * dsize;
+    (solved && v.is_finite() && s.is_finite() && (v - v0).abs() < 1e-3 * (1.0 + v0.abs()))
+        .then_some(DoubleRoot {
             speed: v,
             eigenvalue: s,
-        },
-    )
+        })
+}
+
+/// p(s, v) and ∂p/∂s(s, v) for real s, with their rounding sizes: the sums of the absolute values of
+/// every monomial in s and v of each (the coefficients of p are themselves sums of terms in v).
+fn double_root_residuals(cp: &CharPoly, s: f64, v: f64) -> (f64, f64, f64, f64) {
+    let u = v * v;
+    let a = cp.coefficients(v);
+    let asize = [
+        cp.a0[0].abs() + u * (cp.a0[1].abs() + u * cp.a0[2].abs()),
+        v.abs() * (cp.a1[0].abs() + u * cp.a1[1].abs()),
+        cp.a2[0].abs() + u * cp.a2[1].abs(),
+        (cp.a3 * v).abs(),
+        cp.a4.abs(),
+    ];
+    let (mut p, mut ps, mut size, mut dsize) = (0.0, 0.0, 0.0, 0.0);
+    for k in (0..5).rev() {
+        ps = ps * s + p;
+        dsize = dsize * s.abs() + size;
+        p = p * s + a[k];
+        size = size * s.abs() + asize[k];
+    }
+    (p, ps, size, dsize)
 }
 
 /// Options for [`margins`].

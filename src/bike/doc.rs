@@ -424,6 +424,60 @@ impl<'a, 'i> Item<'a, 'i> {
             _ => Err(self.wrong_type("a table")),
         }
     }
+
+    /// The value as an array of tables (`[[key]]` headers, or an array of inline tables). The tables'
+    /// dotted paths are `key[0]`, `key[1]`, … (0-based) and their lines those of their headers.
+    pub fn as_table_array(&self) -> Result<Vec<Table<'a, 'i>>, DocError> {
+        let DeValue::Array(a) = self.value else {
+            return Err(self.wrong_type("an array of tables"));
+        };
+        a.iter()
+            .enumerate()
+            .map(|(i, v)| match v.get_ref() {
+                DeValue::Table(t) => Ok(Table {
+                    doc: self.doc,
+                    table: t,
+                    prefix: format!("{}[{i}]", self.path()),
+                    header: Some(v.span().start),
+                }),
+                other => Err(self.error(format!(
+                    "element {i} must be a table, found {}",
+                    article(other.type_str())
+                ))),
+            })
+            .collect()
+    }
+
+    /// The value as an array of arrays of finite numbers (e.g. `[[0.1, 0.2], [0.3, 0.4]]`).
+    pub fn as_f64_rows(&self) -> Result<Vec<Vec<f64>>, DocError> {
+        let DeValue::Array(a) = self.value else {
+            return Err(self.wrong_type("an array of arrays of numbers"));
+        };
+        a.iter()
+            .enumerate()
+            .map(|(i, row)| {
+                let DeValue::Array(r) = row.get_ref() else {
+                    return Err(self.error(format!(
+                        "element {i} must be an array of numbers, found {}",
+                        article(row.get_ref().type_str())
+                    )));
+                };
+                r.iter()
+                    .enumerate()
+                    .map(|(j, v)| match number(v.get_ref()) {
+                        Some(x) if x.is_finite() => Ok(x),
+                        Some(_) => {
+                            Err(self.error(format!("element {i}, {j} must be a finite number")))
+                        }
+                        None => Err(self.error(format!(
+                            "element {i}, {j} must be a finite number, found {}",
+                            article(v.get_ref().type_str())
+                        ))),
+                    })
+                    .collect()
+            })
+            .collect()
+    }
 }
 
 fn article(type_str: &str) -> String {

@@ -1,6 +1,6 @@
 //! The error type of bike files and bike parameters.
 
-use super::doc::DocError;
+use super::doc::{DocError, Location};
 use super::validate::Violation;
 
 /// An error loading a bike or addressing its parameters.
@@ -25,6 +25,35 @@ pub enum BikeError {
         /// The parameter name.
         name: String,
         /// The value.
+        value: f64,
+    },
+    /// A line of a JBini or BicycleParameters file that cannot be used: not an assignment, a value that
+    /// is not a number, a number with a unit, a parameter given twice…
+    #[error("{location}: cannot read `{line}`: {message}")]
+    Line {
+        /// The file and the 1-based line.
+        location: Location,
+        /// The line as written (trimmed, shortened when long).
+        line: String,
+        /// What is wrong, and how to fix it.
+        message: String,
+    },
+    /// Parameters that a JBini or BicycleParameters file must give and does not.
+    #[error("{location}: missing {what}: {}", .missing.join(", "))]
+    Missing {
+        /// The file.
+        location: Location,
+        /// What is missing, e.g. `parameters of a JBini file`.
+        what: String,
+        /// Each missing parameter, with its meaning, e.g. `` `mrack` (rear rack mass, kg) ``.
+        missing: Vec<String>,
+    },
+    /// An uncertainty (standard deviation) that is negative, NaN or infinite.
+    #[error("uncertainty of `{name}` = {value}: must be a finite number >= 0")]
+    Uncertainty {
+        /// The parameter name.
+        name: String,
+        /// The value given.
         value: f64,
     },
     /// A bike that breaks validity rules (see [`crate::bike::Bike::validate`]); one line per violation.

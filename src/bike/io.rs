@@ -1,4 +1,5 @@
-//! Bike files: reading (`Bike::load`, `Bike::from_toml_str`) and writing (`Bike::to_toml_string`).
+//! Bike files: reading (`Bike::load`, `Bike::parse`, `Bike::from_toml_str`) and writing
+//! (`Bike::to_toml_string`), and the recognition of the file format by content ([`FileFormat::detect`]).
 //!
 //! Writing uses Rust's shortest round-trip form of every number (`{:?}`), and angles in radians, so that
 //! parsing the written text gives back bit-identical parameters.
@@ -6,7 +7,7 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use super::doc::{DocError, Document, Table};
+use super::doc::{DocError, Document, Item, Table, closest};
 use super::jbike6::{Body, FrontBody, FrontPosition, Jbike6, Wheel};
 use super::params::JB_SLOTS;
 use super::{Benchmark, Bike, BikeError, Description};
@@ -47,7 +48,8 @@ const BENCHMARK_MEANINGS: [&str; 26] = [
 /// `key = value` padded so that the comments line up.
 fn entry(s: &mut String, key: &str, value: f64, comment: &str) {
     let kv = format!("{key} = {}", toml_f64(value));
-    let _ = writeln!(s, "{kv:<30}# {comment}");
+    let width = 30.max(kv.len() + 1);
+    let _ = writeln!(s, "{kv:<width$}# {comment}");
 }
 
 /// An angle in degrees for a comment, rounded to 10 decimals.
@@ -56,15 +58,122 @@ fn degrees(x: f64) -> String {
     format!("{d} deg")
 }
 
+/// The kinds of bike file whipple reads.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum FileFormat {
+    /// A TOML bike file (`format = "benchmark"` or `format = "jbike6"`).
+    Toml,
+    /// A JBike6 `JBini*.m` file (MATLAB assignments; [`crate::bike::jbini`]).
+    Jbini,
+    /// A BicycleParameters `<Name>Benchmark.txt` file ([`crate::bike::bicycleparameters`]).
+    BicycleParameters,
+}
+
+impl FileFormat {
+    /// A short name for messages: `TOML`, `JBini`, `BicycleParameters`.
+    pub fn name(self) -> &'static str {
+        match self {
+            FileFormat::Toml => "TOML",
+            FileFormat::Jbini => "JBini",
+            FileFormat::BicycleParameters => "BicycleParameters",
+        }
+    }
+
+    /// The format of a bike file, recognised by its content; the extension (`.m`, `.txt`, other) decides
+    /// only when the content does not (an empty file, say).
+    ///
+    /// TOML, as soon as one line shows it: a `format` key, a `[table]` header or a double-quoted string
+    /// value (outside a statement ending in `;`). Otherwise the signs are counted: for JBini, `%`
+    /// comments, statements ending in `;` and JBike6's variable names (`wheelbase`, `Drearwheel`,
+    /// `mrider`…); for BicycleParameters, values with `+/-` (two) and the benchmark symbols (`w`, `c`,
+    /// `lam`, `IBxz`…) as names; the kind with more wins, JBini a tie.
+    pub fn detect(text: &str, path: &Path) -> FileFormat {
+        let (mut jbini, mut bp) = (0usize, 0usize);
+        for line in text.lines() {
+            let t = line.trim();
+            if t.is_empty() || t.starts_with('#') {
+                continue;
+            }
+            if t.starts_with('%') {
+                jbini += 1;
+                continue;
+            }
+            let code = t.split('%').next().unwrap_or(t).trim_end();
+            let statement = code.ends_with(';');
+            if statement {
+                jbini += 1;
+            } else if is_toml_header(t) {
+                return FileFormat::Toml;
+            }
+            let Some((key, value)) = code.split_once('=') else {
+                continue;
+            };
+            let (key, value) = (key.trim(), value.trim());
+            if !statement && (key == "format" || value.starts_with('"')) {
+                return FileFormat::Toml;
+            }
+            if super::jbini::is_jbini_name(key) {
+                jbini += 1;
+            }
+            if value.contains("+/-") {
+                bp += 2;
+            }
+            if super::bicycleparameters::is_symbol(key) {
+                bp += 1;
+            }
+        }
+        let best = jbini.max(bp);
+        if best == 0 {
+            return match path.extension().and_then(|e| e.to_str()) {
+                Some(e) if e.eq_ignore_ascii_case("m") => FileFormat::Jbini,
+                Some(e) if e.eq_ignore_ascii_case("txt") => FileFormat::BicycleParameters,
+                _ => FileFormat::Toml,
+            };
+        }
+        if jbini >= bp {
+            FileFormat::Jbini
+        } else {
+            FileFormat::BicycleParameters
+        }
+    }
+}
+
+/// Whether a line is a TOML table header, `[name]` or `[[name]]` (dotted names allowed).
+fn is_toml_header(line: &str) -> bool {
+    let t = line.split('#').next().unwrap_or("").trim();
+    let inner = t
+        .strip_prefix("[[")
+        .and_then(|r| r.strip_suffix("]]"))
+        .or_else(|| t.strip_prefix('[').and_then(|r| r.strip_suffix(']')));
+    inner.is_some_and(|n| {
+        !n.trim().is_empty()
+            && n.chars()
+                .all(|c| c.is_ascii_alphanumeric() || "_-. \"".contains(c))
+    })
+}
+
 impl Bike {
-    /// Read and parse a bike file (see [`Bike::from_toml_str`]).
+    /// Read and parse a bike file of any kind, recognised by its content (see [`Bike::parse`]).
     pub fn load(path: impl AsRef<Path>) -> Result<Bike, BikeError> {
         let path = path.as_ref();
         let text = std::fs::read_to_string(path).map_err(|e| DocError::Io {
             location: super::doc::Location::new(path.display().to_string(), None),
             message: e.to_string(),
         })?;
-        Bike::from_toml_str(&text, path)
+        Bike::parse(&text, path)
+    }
+
+    /// Parse the text of a bike file of any kind: TOML ([`Bike::from_toml_str`]), JBini
+    /// ([`Bike::from_jbini_str`]) or BicycleParameters ([`Bike::from_bicycleparameters_str`]), as
+    /// [`FileFormat::detect`] recognises it; `path` is used in messages, for the kind when the content
+    /// does not tell, and for the name of a bike whose file has none.
+    pub fn parse(text: &str, path: impl AsRef<Path>) -> Result<Bike, BikeError> {
+        let path = path.as_ref();
+        match FileFormat::detect(text, path) {
+            FileFormat::Toml => Bike::from_toml_str(text, path),
+            FileFormat::Jbini => Bike::from_jbini_str(text, path),
+            FileFormat::BicycleParameters => Bike::from_bicycleparameters_str(text, path),
+        }
     }
 
     /// Parse the text of a bike file; `path` is used in messages and kept as the bike's origin.
@@ -96,6 +205,10 @@ impl Bike {
         let about = root.opt_str("description")?.map(str::to_string);
         let mut bike = Bike::new(name, description).with_origin(doc.path().to_string(), lines);
         bike.about = about;
+        if let Some(t) = root.opt_table("uncertainty")? {
+            let sigmas = parse_uncertainty(&t, &bike)?;
+            bike = bike.with_sigma_slots(sigmas);
+        }
         Ok(bike)
     }
 
@@ -110,6 +223,21 @@ impl Bike {
         match &self.description {
             Description::Benchmark(b) => write_benchmark(&mut s, b),
             Description::Jbike6(j) => write_jbike6(&mut s, j),
+        }
+        if self.has_uncertainties() {
+            let _ = writeln!(
+                s,
+                "\n[uncertainty]\n# Standard uncertainties (one standard deviation) of the parameters above, in their\n\
+                 # units (angles in radians)."
+            );
+            for &(slot, sigma) in self.sigma_slots() {
+                entry(
+                    &mut s,
+                    self.description.slot_name(slot),
+                    sigma,
+                    self.description.slot_unit(slot),
+                );
+            }
         }
         s
     }
@@ -128,7 +256,72 @@ impl Bike {
 }
 
 /// The keys allowed at the top level of every bike file.
-const COMMON_KEYS: [&str; 3] = ["name", "format", "description"];
+const COMMON_KEYS: [&str; 4] = ["name", "format", "description", "uncertainty"];
+
+/// The entries of an `[uncertainty]` table, sub-tables flattened to dotted names (`rider.mass`).
+fn flatten<'a, 'i>(
+    t: &Table<'a, 'i>,
+    prefix: &str,
+    out: &mut Vec<(String, Item<'a, 'i>)>,
+) -> Result<(), DocError> {
+    for (key, _) in t.keys() {
+        let Some(item) = t.get(key) else { continue };
+        let name = if prefix.is_empty() {
+            key.to_string()
+        } else {
+            format!("{prefix}.{key}")
+        };
+        if matches!(item.value(), toml::de::DeValue::Table(_)) {
+            flatten(&item.as_table()?, &name, out)?;
+        } else {
+            out.push((name, item));
+        }
+    }
+    Ok(())
+}
+
+/// The `[uncertainty]` table of a bike file: standard uncertainties by parameter name, `_deg` names in
+/// degrees, each a finite number >= 0, one per parameter.
+fn parse_uncertainty(t: &Table<'_, '_>, bike: &Bike) -> Result<Vec<(usize, f64)>, DocError> {
+    let mut entries = Vec::new();
+    flatten(t, "", &mut entries)?;
+    let mut out: Vec<(usize, f64)> = Vec::new();
+    let mut seen: Vec<(usize, String, usize)> = Vec::new();
+    for (name, item) in entries {
+        let id = bike.param_id(&name).map_err(|_| {
+            let mut names = bike.param_names();
+            names.extend(
+                (0..bike.description.slot_count())
+                    .filter(|&s| bike.slot_is_angle(s))
+                    .map(|s| format!("{}_deg", bike.description.slot_name(s))),
+            );
+            DocError::UnknownKey {
+                location: t.doc().location(Some(item.line())),
+                key: item.path(),
+                suggestion: closest(&name, names.iter().map(String::as_str)).map(str::to_string),
+            }
+        })?;
+        let sigma = item.as_f64()?;
+        if sigma < 0.0 {
+            return Err(item.error("an uncertainty (standard deviation) must be >= 0"));
+        }
+        if let Some((_, first, line)) = seen.iter().find(|(s, _, _)| *s == id.slot()) {
+            return Err(item.error(format!(
+                "the uncertainty of this parameter is already given as `{first}` on line {line}"
+            )));
+        }
+        seen.push((id.slot(), name.clone(), item.line()));
+        out.push((
+            id.slot(),
+            if id.degrees() {
+                sigma.to_radians()
+            } else {
+                sigma
+            },
+        ));
+    }
+    Ok(out)
+}
 
 fn parse_benchmark(root: &Table<'_, '_>) -> Result<(Description, Vec<Option<usize>>), BikeError> {
     let mut allowed: Vec<&str> = COMMON_KEYS.to_vec();

@@ -154,6 +154,27 @@ pub fn planar_tensor(I11: f64, I22: f64, alpha: f64) -> [f64; 3] {
     ]
 }
 
+/// The in-plane principal moments and axis angle of a tensor given in the JBike6 xy frame:
+/// `(I11, I22, alpha)` with [`planar_tensor`]`(I11, I22, alpha) = [ixx, iyy, ixy]` (kg m², rad).
+///
+/// This is the inverse of [`planar_tensor`], by one Jacobi rotation: `t = tan(alpha)` is the root of
+/// `t² + 2τt − 1 = 0`, `τ = (ixx − iyy) / (2 ixy)`, of smaller magnitude, so |alpha| ≤ π/4 and axis 1 is
+/// the principal axis nearer to x (I11 need not be the larger moment, as JBike6 allows); then
+/// `I11 = ixx + t ixy` and `I22 = iyy − t ixy`. A diagonal tensor (ixy = 0) gives alpha = 0 and the
+/// moments unchanged, exactly.
+pub fn principal_moments(ixx: f64, iyy: f64, ixy: f64) -> (f64, f64, f64) {
+    if ixy == 0.0 {
+        return (ixx, iyy, 0.0);
+    }
+    let tau = (ixx - iyy) / (2.0 * ixy);
+    let t = if tau.is_finite() {
+        1.0_f64.copysign(tau) / (tau.abs() + tau.hypot(1.0))
+    } else {
+        0.0
+    };
+    (ixx + t * ixy, iyy - t * ixy, t.atan())
+}
+
 /// A body ready to be combined: mass, centre (x, y) in the JBike6 frame, and its inertia tensor about
 /// its own centre: in-plane `[Ixx, Iyy, Ixy]` (tensor elements) and out-of-plane `Izz`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -248,6 +269,84 @@ impl Jbike6 {
                 )
             }
         }
+    }
+
+    /// The centre of mass `(u, v)` of a front body in the steer-axis frame (m): the inverse of
+    /// [`Jbike6::front_xy`], with the same sine and cosine of λ.
+    pub fn front_uv(&self, body: &FrontBody) -> (f64, f64) {
+        match body.position {
+            FrontPosition::SteerAxis { u, v } => (u, v),
+            FrontPosition::Ground { x, y } => self.uv_of(x, y),
+        }
+    }
+
+    /// The steer-axis coordinates `(u, v)` of the point `(x, y)` of the JBike6 ground frame (m).
+    fn uv_of(&self, x: f64, y: f64) -> (f64, f64) {
+        let (sl, cl) = self.lam().sin_cos();
+        let dx = x - (self.wheelbase + self.trail);
+        (dx.mul_add(cl, y * sl), y.mul_add(cl, -(dx * sl)))
+    }
+
+    /// The same bicycle with every front body given in the steer-axis frame (u, v), as JBike6 saves
+    /// bikes; a body already in (u, v) is unchanged.
+    pub fn with_front_in_uv(&self) -> Jbike6 {
+        let mut j = *self;
+        for body in [&mut j.fork, &mut j.basket] {
+            if let FrontPosition::Ground { x, y } = body.position {
+                let (u, v) = self.uv_of(x, y);
+                body.position = FrontPosition::SteerAxis { u, v };
+            }
+        }
+        j
+    }
+
+    /// The JBike6 description of benchmark parameters: body B becomes the rider and body H the fork
+    /// (in the steer-axis frame u, v); the frame, rack and basket are empty (zero mass and inertia).
+    ///
+    /// Each body's in-plane tensor (benchmark `Ixx`, `Izz` and `Ixz`, which is minus JBike6's `Ixy`) is
+    /// diagonalised by [`principal_moments`] into `I11`, `I22` and `alpha`; the benchmark `Iyy` is
+    /// JBike6's `Izz`. Wheels: diameter `2 r`, `Ixx` the diametral moment, `Izz` the polar one; the head
+    /// angle is π/2 − λ. [`Jbike6::to_benchmark`] of the result gives back `b` to rounding (a few
+    /// 1e-16 relative: the diagonalisation and the u, v rotation are undone with the same sines and
+    /// cosines).
+    pub fn from_benchmark(b: &Benchmark) -> Jbike6 {
+        let mut j = Jbike6::zero(b.g);
+        j.wheelbase = b.w;
+        j.head_angle = FRAC_PI_2 - b.lam;
+        j.trail = b.c;
+        j.rear_wheel = Wheel {
+            diameter: 2.0 * b.rR,
+            mass: b.mR,
+            Ixx: b.IRxx,
+            Izz: b.IRyy,
+        };
+        j.front_wheel = Wheel {
+            diameter: 2.0 * b.rF,
+            mass: b.mF,
+            Ixx: b.IFxx,
+            Izz: b.IFyy,
+        };
+        let (I11, I22, alpha) = principal_moments(b.IBxx, b.IBzz, -b.IBxz);
+        j.rider = Body {
+            mass: b.mB,
+            x: b.xB,
+            y: -b.zB,
+            I11,
+            I22,
+            Izz: b.IByy,
+            alpha,
+        };
+        let (I11, I22, alpha) = principal_moments(b.IHxx, b.IHzz, -b.IHxz);
+        let (u, v) = j.uv_of(b.xH, -b.zH);
+        j.fork = FrontBody {
+            mass: b.mH,
+            position: FrontPosition::SteerAxis { u, v },
+            I11,
+            I22,
+            Izz: b.IHyy,
+            alpha,
+        };
+        j
     }
 
     /// The Schwinn Crown, JBike6's default bicycle, as in `reference/schwinn_crown_jbike6.toml`

@@ -10,27 +10,44 @@
 //! - parameters by name for studies ([`Bike::param_names`], [`Bike::set_param`], [`Bike::param_id`]);
 //! - validation ([`Bike::validate`], [`validate_benchmark`]).
 //!
+//! - files of the other tools: JBike6's `JBini*.m` ([`jbini`]) and BicycleParameters' `*Benchmark.txt`
+//!   ([`bicycleparameters`]), recognised by their content ([`FileFormat::detect`], [`Bike::parse`]) and
+//!   written back ([`Bike::export`]);
+//! - conversion between the descriptions ([`Bike::convert_to_benchmark`], [`Bike::convert_to_jbike6`]);
+//! - parameter uncertainties ([`Bike::uncertainties`]) and the spread of the critical speeds they imply
+//!   ([`Bike::critical_speed_spread`]).
+//!
 //! Bike files are TOML. `format = "benchmark"`: the keys are [`Benchmark::NAMES`]. `format = "jbike6"`:
 //! `wheelbase`, `head_angle`, `trail`, `g` and the tables `[rear_wheel]`, `[front_wheel]` (`diameter`,
 //! `mass`, `Ixx`, `Izz`), `[rider]`, `[frame]`, `[rack]` (`mass`, `x`, `y`, `I11`, `I22`, `Izz`, `alpha`)
 //! and `[fork]`, `[basket]` (the same with `u`, `v`, or `x`, `y`); a missing table is a body of zero
 //! mass. Both formats also have `name` and an optional free-text `description`. Any angle (`lam`,
-//! `head_angle`, `alpha`) may be given in degrees with the suffix `_deg` instead.
+//! `head_angle`, `alpha`) may be given in degrees with the suffix `_deg` instead. An optional
+//! `[uncertainty]` table gives standard uncertainties (one standard deviation, in the parameter's unit)
+//! by parameter name (`c = 0.001`, `lam_deg = 0.2`, `rider.mass = 1.0`).
 
 use std::sync::Arc;
 
 pub mod benchmark;
+pub mod bicycleparameters;
+mod convert;
 pub mod doc;
 mod error;
 mod io;
 pub mod jbike6;
+pub mod jbini;
 mod params;
+mod uncertainty;
 mod validate;
 
 pub use benchmark::Benchmark;
+pub use convert::{Converted, Exported, OutputFormat};
 pub use error::BikeError;
+pub use io::FileFormat;
 pub use jbike6::{Body, FrontBody, FrontPosition, Jbike6, Wheel};
+pub use jbini::Precision;
 pub use params::ParamId;
+pub use uncertainty::{Spread, SpreadTerm};
 pub use validate::{Violation, Warning, validate_benchmark, warnings};
 
 /// A bicycle description in one of the supported forms.
@@ -70,8 +87,8 @@ pub(crate) struct Origin {
 /// A named bicycle: its description and, when loaded from a file, where each parameter came from.
 ///
 /// `Bike` is cheap to clone (the file information is shared) and `Send + Sync`, for parallel sweeps.
-/// Two bikes are equal when their name, free text and description are; where they came from does not
-/// count.
+/// Two bikes are equal when their name, free text, description and uncertainties are; where they came
+/// from does not count.
 #[derive(Debug, Clone)]
 pub struct Bike {
     /// The bike's name (`name` in the file).
@@ -81,6 +98,9 @@ pub struct Bike {
     /// The parameters.
     pub description: Description,
     origin: Option<Arc<Origin>>,
+    /// Standard uncertainties by parameter slot, ascending, each > 0 (see [`Bike::uncertainties`]);
+    /// shared, so that cloning stays cheap.
+    sigmas: Option<Arc<[(usize, f64)]>>,
     /// One bit per parameter slot: set by [`Bike::set`] once a value no longer comes from the file.
     modified: u64,
 }
@@ -90,6 +110,7 @@ impl PartialEq for Bike {
         self.name == other.name
             && self.about == other.about
             && self.description == other.description
+            && self.sigma_slots() == other.sigma_slots()
     }
 }
 
@@ -101,6 +122,7 @@ impl Bike {
             about: None,
             description,
             origin: None,
+            sigmas: None,
             modified: 0,
         }
     }
@@ -128,15 +150,10 @@ impl Bike {
         self.description.benchmark()
     }
 
-    /// The same bike in the benchmark description (same name and free text; not tied to a file).
+    /// The same bike in the benchmark description (same name and free text; not tied to a file), with
+    /// the uncertainties that carry over exactly (see [`Bike::convert_to_benchmark`]).
     pub fn to_benchmark_bike(&self) -> Bike {
-        Bike {
-            about: self.about.clone(),
-            ..Bike::new(
-                self.name.clone(),
-                Description::Benchmark(self.description.benchmark()),
-            )
-        }
+        self.convert_to_benchmark().bike
     }
 
     pub(crate) fn with_origin(mut self, path: String, lines: Vec<Option<usize>>) -> Self {

@@ -180,7 +180,7 @@ pub(crate) fn jb_name(slot: usize, fork_xy: bool, basket_xy: bool) -> &'static s
 }
 
 /// Whether a slot of a layout is an angle (takes the `_deg` suffix).
-fn is_angle(layout: u8, slot: usize) -> bool {
+pub(crate) fn is_angle(layout: u8, slot: usize) -> bool {
     if layout == 0 {
         slot == LAM
     } else {
@@ -233,7 +233,8 @@ impl Description {
         }
     }
 
-    fn slot_mut(&mut self, slot: usize) -> Option<&mut f64> {
+    /// The value at a slot, to change it (radians for angles); `None` past the end.
+    pub(crate) fn slot_mut(&mut self, slot: usize) -> Option<&mut f64> {
         match self {
             Description::Benchmark(b) => b.get_mut(slot),
             Description::Jbike6(j) => j.slot_mut(slot),

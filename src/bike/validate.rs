@@ -389,11 +389,16 @@ fn check_jbike6(j: &Jbike6) -> Checks {
     c
 }
 
+/// Whether det M0 breaks the rule det M0 > 0.
+fn bad_det(det: f64) -> bool {
+    det.is_nan() || det <= 0.0
+}
+
 /// det M0 > 0, checked once the other rules hold.
 fn check_mass_matrix(c: &mut Checks, b: &Benchmark) {
     if c.out.is_empty() {
         let det = Matrices::from_benchmark(b).det_m0();
-        if det.is_nan() || det <= 0.0 {
+        if bad_det(det) {
             c.push(
                 "det M0",
                 det,
@@ -438,6 +443,18 @@ pub fn validate_benchmark(b: &Benchmark) -> Result<Vec<Warning>, Vec<Violation>>
 }
 
 impl Bike {
+    /// Whether the bike breaks no validity rule: the same answer as `self.validate().is_ok()`, but
+    /// without building messages or warnings, so it allocates nothing for a valid bike (the hot path of
+    /// a sweep). `m` must be the matrices of this bike (`Matrices::from_benchmark(&self.benchmark())`),
+    /// which the caller has computed anyway; they give det M0.
+    pub fn is_valid_with(&self, m: &Matrices) -> bool {
+        let c = match &self.description {
+            Description::Benchmark(b) => check_benchmark(b),
+            Description::Jbike6(j) => check_jbike6(j),
+        };
+        c.out.is_empty() && !bad_det(m.det_m0())
+    }
+
     /// Check the bike against every rule (see the module documentation), in the terms of its own
     /// description: the warnings when valid, every violation otherwise.
     ///

@@ -12,7 +12,7 @@ use whipple::stability::{self, Analysis, CharPoly, DoubleRoot, Interval, MarginO
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// The bike file (TOML)
+    /// The bike file (TOML, JBini .m or BicycleParameters .txt)
     bike: PathBuf,
     /// The speed range MIN:MAX (m/s) of the stable set, double roots and margins
     #[arg(long, default_value = "0:10", value_parser = parse_range, allow_hyphen_values = true)]
@@ -63,6 +63,35 @@ struct JsonCharPoly {
     a4: Vec<f64>,
 }
 
+/// One uncertain parameter's part in the spread of the critical speeds.
+#[derive(Debug, Serialize)]
+struct JsonSpreadTerm {
+    name: String,
+    unit: &'static str,
+    value: f64,
+    sigma: f64,
+    d_weave_speed: Option<f64>,
+    d_capsize_speed: Option<f64>,
+}
+
+/// The spread of the critical speeds implied by the bike's uncertainties.
+#[derive(Debug, Serialize)]
+struct JsonSpread {
+    weave_speed_sigma: Option<f64>,
+    capsize_speed_sigma: Option<f64>,
+    uncertainty: JsonUncertainty,
+}
+
+#[derive(Debug, Serialize)]
+struct JsonUncertainty {
+    method: &'static str,
+    parameters: Vec<JsonSpreadTerm>,
+}
+
+/// How the spread is computed, for the output.
+const SPREAD_METHOD: &str = "first-order propagation, independent parameters: sigma_v^2 = sum (dv/dp sigma_p)^2, \
+     dv/dp by central differences of the exact critical speeds";
+
 #[derive(Debug, Serialize)]
 struct Report {
     name: String,
@@ -73,6 +102,8 @@ struct Report {
     characteristic_polynomial: JsonCharPoly,
     weave_speed: Option<f64>,
     capsize_speed: Option<f64>,
+    #[serde(flatten)]
+    spread: Option<JsonSpread>,
     stable_intervals: Vec<Interval>,
     double_roots: Vec<DoubleRoot>,
     margins: JsonMargins,
@@ -135,6 +166,27 @@ pub fn run(args: Args) -> Result<()> {
         characteristic_polynomial: char_poly(&CharPoly::new(&m)),
         weave_speed: a.critical.weave,
         capsize_speed: a.critical.capsize,
+        spread: bike
+            .critical_speed_spread(args.speeds.min, args.speeds.max)
+            .map(|s| JsonSpread {
+                weave_speed_sigma: s.weave_sigma,
+                capsize_speed_sigma: s.capsize_sigma,
+                uncertainty: JsonUncertainty {
+                    method: "first-order",
+                    parameters: s
+                        .terms
+                        .into_iter()
+                        .map(|t| JsonSpreadTerm {
+                            name: t.param,
+                            unit: t.unit,
+                            value: t.value,
+                            sigma: t.sigma,
+                            d_weave_speed: t.d_weave,
+                            d_capsize_speed: t.d_capsize,
+                        })
+                        .collect(),
+                },
+            }),
         stable_intervals: a.stable_intervals.clone(),
         double_roots: a.double_roots.clone(),
         margins: JsonMargins {
@@ -199,6 +251,35 @@ fn text(r: &Report, a: &Analysis, convention: Convention) -> String {
     }
     let _ = writeln!(s, "weave speed   = {} m/s", opt(r.weave_speed));
     let _ = writeln!(s, "capsize speed = {} m/s", opt(r.capsize_speed));
+    if let Some(sp) = &r.spread {
+        let _ = writeln!(s);
+        let _ = writeln!(
+            s,
+            "spread from the parameter uncertainties ({SPREAD_METHOD}):"
+        );
+        let _ = writeln!(
+            s,
+            "    weave_speed_sigma   = {} m/s",
+            opt(sp.weave_speed_sigma)
+        );
+        let _ = writeln!(
+            s,
+            "    capsize_speed_sigma = {} m/s",
+            opt(sp.capsize_speed_sigma)
+        );
+        for t in &sp.uncertainty.parameters {
+            let _ = writeln!(
+                s,
+                "    {:<20} = {} +/- {} {}   d(weave)/dp = {}, d(capsize)/dp = {}",
+                t.name,
+                full(t.value),
+                full(t.sigma),
+                t.unit,
+                opt(t.d_weave_speed),
+                opt(t.d_capsize_speed)
+            );
+        }
+    }
     let _ = writeln!(s);
     let _ = writeln!(s, "double roots:");
     if a.double_roots.is_empty() {

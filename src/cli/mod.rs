@@ -5,6 +5,9 @@
 mod analyze;
 mod eig;
 mod format;
+mod plot;
+mod progress;
+mod study;
 
 use anyhow::{Context, Result};
 use clap::{Parser, Subcommand, ValueEnum};
@@ -26,8 +29,15 @@ enum Command {
     Analyze(analyze::Args),
     /// The eigenvalue table of one bike over a range of speeds
     Eig(eig::Args),
-    /// Write a bike file in another description (full precision; round-trips exactly)
+    /// Write a bike file in another description or format: TOML, JBike6's JBini .m, BicycleParameters .txt
     Convert(ConvertArgs),
+    /// Run a study: every design of its design space, in parallel, into results/<name>/ (resumable)
+    Run(study::RunArgs),
+    /// Check study files and print their design count, axes, first and last designs and output size
+    Check(study::CheckArgs),
+    /// Pictures (PNG or SVG): eigenvalue plots and the bike diagram of one bike, a study's plots
+    #[command(subcommand)]
+    Plot(plot::PlotCommand),
 }
 
 /// The sign convention of printed matrices.
@@ -41,11 +51,14 @@ pub enum Convention {
 
 #[derive(Debug, clap::Args)]
 struct ConvertArgs {
-    /// The bike file (TOML, any description)
+    /// The bike file (TOML, JBini .m or BicycleParameters .txt, recognised by content)
     bike: PathBuf,
-    /// The description to write
+    /// The description or format to write
     #[arg(long, value_enum)]
     to: Target,
+    /// Digits of a JBini file: full (shortest round-trip decimals) or jbike6 (eight decimals, as JBike6)
+    #[arg(long, value_enum, default_value_t = Digits::Full)]
+    precision: Digits,
     /// Write to this file instead of standard output
     #[arg(long)]
     out: Option<PathBuf>,
@@ -53,8 +66,22 @@ struct ConvertArgs {
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 enum Target {
-    /// The 25 parameters of Meijaard et al. (2007) plus g
+    /// TOML, the 25 parameters of Meijaard et al. (2007) plus g
     Benchmark,
+    /// TOML, JBike6's bodies (a benchmark bike becomes one rear and one front body)
+    Jbike6,
+    /// A JBike6 JBini*.m file (MATLAB assignments)
+    Jbini,
+    /// A BicycleParameters <Name>Benchmark.txt file (value+/-uncertainty)
+    Bicycleparameters,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum Digits {
+    /// Shortest round-trip decimals: reading the file back gives bit-identical parameters
+    Full,
+    /// Eight decimals, as JBike6 writes JBini files (JBini only)
+    Jbike6,
 }
 
 /// Runs the command line; an error means bad input or a failed write (exit status 2).
@@ -63,6 +90,9 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Analyze(args) => analyze::run(args),
         Command::Eig(args) => eig::run(args),
         Command::Convert(args) => convert(args),
+        Command::Run(args) => study::run(args),
+        Command::Check(args) => study::check(args),
+        Command::Plot(cmd) => plot::run(cmd),
     }
 }
 
@@ -84,10 +114,36 @@ pub fn load_bike(path: &Path) -> Result<Bike> {
 }
 
 fn convert(args: ConvertArgs) -> Result<()> {
+    use whipple::bike::{OutputFormat, Precision};
     let bike = load_bike(&args.bike)?;
-    let text = match args.to {
-        Target::Benchmark => bike.to_benchmark_bike().to_toml_string(),
+    let format = match args.to {
+        Target::Benchmark => OutputFormat::Benchmark,
+        Target::Jbike6 => OutputFormat::Jbike6,
+        Target::Jbini => OutputFormat::Jbini,
+        Target::Bicycleparameters => OutputFormat::BicycleParameters,
     };
+    let precision = match (args.precision, format) {
+        (Digits::Full, _) => Precision::Full,
+        (Digits::Jbike6, OutputFormat::Jbini) => Precision::Jbike6,
+        (Digits::Jbike6, _) => anyhow::bail!("`--precision jbike6` applies only to `--to jbini`"),
+    };
+    let exported = bike.export(format, precision);
+    if !exported.dropped.is_empty() {
+        eprintln!(
+            "warning: the uncertainties of {} have no exact counterpart in the {} description and are not written",
+            exported
+                .dropped
+                .iter()
+                .map(|n| format!("`{n}`"))
+                .collect::<Vec<_>>()
+                .join(", "),
+            match format {
+                OutputFormat::Benchmark | OutputFormat::BicycleParameters => "benchmark",
+                OutputFormat::Jbike6 | OutputFormat::Jbini => "jbike6",
+            }
+        );
+    }
+    let text = exported.text;
     match args.out {
         Some(path) => {
             std::fs::write(&path, text).with_context(|| format!("writing {}", path.display()))

@@ -143,4 +143,3 @@ fn critical_and_bifurcation_speeds_match_to_1e12() {
     );
     assert!((d[0].speed - num(&published["v_d"])).abs() < 1e-12);
 }
-

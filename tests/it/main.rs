@@ -2,5 +2,8 @@
 
 mod benchmark;
 mod bike;
+mod import;
+mod plot;
 mod properties;
+mod study;
 mod support;

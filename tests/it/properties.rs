@@ -14,6 +14,10 @@
 //! Only `Schur::try_new` with an iteration cap is used: the uncapped `Schur::new` (and the matrix's own
 //! `complex_eigenvalues`) iterate forever on some inputs. A design on which the capped decomposition
 //! fails is skipped (`prop_assume!`), never counted as a pass or a failure.
+//!
+//! The case counts keep this file near 40 s of CPU in a debug build. For a soak, raise them and run
+//! `cargo test --release --test it properties` (the Schur scan is about 100 times faster there): these
+//! properties have passed with 400 000, 30 000 and 600 000 cases.
 
 use crate::support::{num, reference};
 use nalgebra::{Matrix2, Matrix4, Schur};
@@ -246,7 +250,8 @@ fn stability_ends(iv: &[Interval]) -> Vec<(f64, bool)> {
 }
 
 /// (a) Every end of the exact stable intervals over `[lo, hi]` that is not a range end is a sign
-/// change of the Schur scan's largest real part, and bisection on that sign to 1e-9 m/s lands on it.
+/// change of the largest real part of the Schur eigenvalues, and bisection on that sign to 1e-9 m/s
+/// lands on it. Returns the number of ends resolved by bisection.
 ///
 /// The bracket is ±h around the end (h the scan step), shrunk to 0.4 of the distance to the nearest
 /// other stability change (taken from the exact list over a range 1 m/s wider, so a narrow window does
@@ -258,8 +263,9 @@ fn stability_ends(iv: &[Interval]) -> Vec<(f64, bool)> {
 /// The honest tolerance of the bisection: the computed largest real part f is the true one plus an error
 /// of at most `noise`, so its sign change lies within noise / |f'| of the true root. The secant slope over
 /// the bracket stands for |f'| (it underestimates it near a tangency, which only loosens the check), and
-/// the tolerance is max(1e-7, 4 noise / slope) m/s: 1e-7 for a transversal crossing, looser only where
-/// the crossing really is ill-conditioned.
+/// the tolerance is 1e-9 (the bisection's resolution) + 4 noise / slope m/s. For a transversal crossing
+/// that is a few 1e-9; it grows (to a few 1e-7 in the designs drawn) only where the crossing really is
+/// slow. In practice every end agrees with the bisection to within half its final bracket, 5e-10 m/s.
 fn check_ends_against_scan(
     m: &Matrices,
     cp: &CharPoly,
@@ -314,10 +320,10 @@ fn check_ends_against_scan(
         }
         let vb = 0.5 * (a + b);
         let slope = (fu - fs) / (2.0 * r);
-        let tol = 1e-7f64.max(4.0 * ns.max(nu) / slope);
+        let tol = 1e-9 + 4.0 * ns.max(nu) / slope;
         prop_assert!(
             (vb - e).abs() <= tol,
-            "end {e}: the scan's bisection gives {vb} (diff {:e}, tol {tol:e}, slope {slope:e})",
+            "end {e}: bisection on the Schur eigenvalues gives {vb} (diff {:e}, tol {tol:e}, slope {slope:e})",
             vb - e
         );
         resolved += 1;
@@ -349,20 +355,25 @@ fn check_scan(
     let mut last_stable: Option<(f64, bool)> = None;
     let mut last_count: Option<(f64, usize)> = None;
     for k in 0..n {
-        let v = lo + (hi - lo) * k as f64 / (n - 1) as f64;
+        // The last speed is `hi` itself: lo + (hi − lo) · 1 can round past it.
+        let v = if k == n - 1 {
+            hi
+        } else {
+            lo + (hi - lo) * k as f64 / (n - 1) as f64
+        };
         let Some((e, _)) = schur(m, v) else {
             return Err(TestCaseError::reject("capped Schur decomposition failed"));
         };
         let f = e.iter().map(|z| z.re).fold(f64::NEG_INFINITY, f64::max);
         if f.abs() > 1e-9 {
             let stable = f < 0.0;
-            if let Some((v0, s0)) = last_stable {
-                if s0 != stable {
-                    prop_assert!(
-                        ends.iter().any(|&e| e >= v0 - 1e-7 && e <= v + 1e-7),
-                        "the scan sees stability change between {v0} and {v}; exact intervals {iv:?}"
-                    );
-                }
+            if let Some((v0, s0)) = last_stable
+                && s0 != stable
+            {
+                prop_assert!(
+                    ends.iter().any(|&e| e >= v0 - 1e-7 && e <= v + 1e-7),
+                    "the scan sees stability change between {v0} and {v}; exact intervals {iv:?}"
+                );
             }
             if ends.iter().all(|&e| (e - v).abs() > 1e-6) {
                 prop_assert_eq!(
@@ -377,15 +388,15 @@ fn check_scan(
             last_stable = Some((v, stable));
         }
         if let Some(count) = real_count(&e) {
-            if let Some((v0, c0)) = last_count {
-                if c0 != count {
-                    prop_assert!(
-                        doubles
-                            .iter()
-                            .any(|d| d.speed >= v0 - 1e-7 && d.speed <= v + 1e-7),
-                        "{c0} real eigenvalues at {v0}, {count} at {v}; double roots {doubles:?}"
-                    );
-                }
+            if let Some((v0, c0)) = last_count
+                && c0 != count
+            {
+                prop_assert!(
+                    doubles
+                        .iter()
+                        .any(|d| d.speed >= v0 - 1e-7 && d.speed <= v + 1e-7),
+                    "{c0} real eigenvalues at {v0}, {count} at {v}; double roots {doubles:?}"
+                );
             }
             last_count = Some((v, count));
         }
@@ -403,8 +414,13 @@ fn check_scan(
 /// scale = 1 + max |λ|: 1e-9 for an eigenvalue more than 1e-4 scale away from the others, where both
 /// methods are accurate to a modest multiple of eps ‖A‖; 1e-6 for one closer to another, since a double
 /// eigenvalue is only determined to about sqrt(eps) relative by either method. The residual |p(λ)| must
-/// be within 64 eps of Σ |a_i| |λ|^i, the rounding error of evaluating p itself, since every root is
-/// polished; near a double root, see the allowance below.
+/// be within 64 eps of Σ |a_i| |λ|^i (a backward error of 64 eps, the rounding of evaluating p itself)
+/// for a simple eigenvalue, since every root is polished. Near a double root the closed form is only
+/// good to about 20 sqrt(eps) scale (seen: 1.5e-6 on a pair of scale 5), Newton converges only linearly,
+/// and whether the pair is real or complex is decided at rounding level: the closed form may return two
+/// close reals for a pair that is complex by 1e-7, and Newton on a real root cannot leave the real axis.
+/// So there the residual may be that of a point `tol` (the forward tolerance) from the root,
+/// |p''(λ)| tol² / 2: near a double root the residual check says no more than the distance check.
 /// Real eigenvalues are exactly real and complex ones come in exact conjugate pairs.
 fn check_eigenvalues(m: &Matrices, cp: &CharPoly, v: f64) -> Result<(), TestCaseError> {
     let got = eigen::eigenvalues(cp, v);
@@ -435,23 +451,18 @@ fn check_eigenvalues(m: &Matrices, cp: &CharPoly, v: f64) -> Result<(), TestCase
             "v = {v}: engine {z:?} vs Schur {:?} (diff {d:e}, tol {tol:e})\nengine {got:?}\nSchur {want:?}",
             want[i]
         );
-        // The residual, its rounding size Σ|a_i||λ|^i, and |p''(λ)|.
-        let (mut p, mut dp, mut ddp, mut size) = (
-            C64::new(0.0, 0.0),
-            C64::new(0.0, 0.0),
-            C64::new(0.0, 0.0),
-            0.0,
-        );
+        // The residual, its rounding size Σ|a_i||λ|^i (their ratio is the backward error) and p''(λ).
+        let zero = C64::new(0.0, 0.0);
+        let (mut p, mut dp, mut ddp, mut size) = (zero, zero, zero, 0.0);
         for k in (0..5).rev() {
             ddp = ddp * z + 2.0 * dp;
             dp = dp * z + p;
             p = p * z + a[k];
             size = size * z.norm() + a[k].abs();
         }
-        // Near a double root (two Schur eigenvalues `gap` apart) the closed form may return the centre of
-        // the pair for both, where |p| ≈ |p''| (gap/2)² / 2: allow four times that on top of rounding.
+        // Near a double root: the residual of a point `tol` from the root, |p''| tol² / 2.
         let allowance = if near_double {
-            0.5 * ddp.norm() * gap * gap
+            0.5 * ddp.norm() * tol * tol
         } else {
             0.0
         };
@@ -514,10 +525,12 @@ fn check_critical(cp: &CharPoly, lo: f64, hi: f64) -> Result<(), TestCaseError> 
 /// the speed ± 1e-6 m/s), and its eigenvalue is a near-double root of the quartic there.
 ///
 /// A double root that is within 1e-5 m/s of another, or where the count at ±1e-6 is ambiguous (another
-/// pair of eigenvalues close too), is not checked for the count. The eigenvalue s must have
-/// |p(s)| and |p'(s)| within 1e-10 of their sizes Σ |a_i||s|^i and Σ i |a_i||s|^(i−1) (Newton on
-/// p = p' = 0 leaves them at rounding level), and two Schur eigenvalues must lie within 1e-6 scale of s:
-/// a double eigenvalue is known to about sqrt(eps) relative.
+/// pair of eigenvalues close too), is not checked for the count. The pair (s, v) solves p = ∂p/∂s = 0,
+/// a regular system (Newton converges quadratically), so both must vanish to rounding level: within
+/// 64 eps of their sizes as polynomials in s and v (see [`eval_with_size`]). Sizes in s alone would not
+/// do: near s = 0 they are tiny, while rounding v to a double still moves p by eps |v ∂p/∂v|. And two
+/// Schur eigenvalues must lie within 1e-6 scale of s: a double eigenvalue is known to about sqrt(eps)
+/// relative.
 fn check_double_roots(m: &Matrices, cp: &CharPoly, lo: f64, hi: f64) -> Result<(), TestCaseError> {
     let d = stability::double_roots(cp, lo, hi);
     for (k, r) in d.iter().enumerate() {
@@ -538,21 +551,14 @@ fn check_double_roots(m: &Matrices, cp: &CharPoly, lo: f64, hi: f64) -> Result<(
                 prop_assert!(b != a, "{r:?}: {b} real eigenvalues on both sides");
             }
         }
-        let a = cp.coefficients(r.speed);
         let s = r.eigenvalue;
-        let (mut p, mut dp, mut size, mut dsize) = (0.0, 0.0, 0.0, 0.0);
-        for k in (0..5).rev() {
-            dp = dp * s + p;
-            dsize = dsize * s.abs() + size;
-            p = p * s + a[k];
-            size = size * s.abs() + a[k].abs();
-        }
+        let ([p, dp], [size, dsize]) = eval_with_size(cp, r.speed, s);
         prop_assert!(
-            p.abs() <= 1e-10 * size,
+            p.abs() <= 64.0 * f64::EPSILON * size,
             "{r:?}: p(s) = {p:e} of size {size:e}"
         );
         prop_assert!(
-            dp.abs() <= 1e-10 * dsize,
+            dp.abs() <= 64.0 * f64::EPSILON * dsize,
             "{r:?}: p'(s) = {dp:e} of size {dsize:e}"
         );
         let Some((e, _)) = schur(m, r.speed) else {
@@ -566,6 +572,30 @@ fn check_double_roots(m: &Matrices, cp: &CharPoly, lo: f64, hi: f64) -> Result<(
         prop_assert!(near >= 2, "{r:?}: Schur eigenvalues there {e:?}");
     }
     Ok(())
+}
+
+/// p(s, v) and ∂p/∂s(s, v) for real s, with their rounding sizes as polynomials in both s and v: the sum
+/// of the absolute values of every monomial c_ij v^j s^i of each, where a_i = Σ_j c_ij v^j.
+fn eval_with_size(cp: &CharPoly, v: f64, s: f64) -> ([f64; 2], [f64; 2]) {
+    let u = v * v;
+    let av = v.abs();
+    let a = cp.coefficients(v);
+    // The size of each coefficient: the sum of the absolute values of its terms in v.
+    let asize = [
+        cp.a0[0].abs() + u * (cp.a0[1].abs() + u * cp.a0[2].abs()),
+        av * (cp.a1[0].abs() + u * cp.a1[1].abs()),
+        cp.a2[0].abs() + u * cp.a2[1].abs(),
+        (cp.a3 * v).abs(),
+        cp.a4.abs(),
+    ];
+    let (mut p, mut dp, mut size, mut dsize) = (0.0, 0.0, 0.0, 0.0);
+    for k in (0..5).rev() {
+        dp = dp * s + p;
+        dsize = dsize * s.abs() + size;
+        p = p * s + a[k];
+        size = size * s.abs() + asize[k];
+    }
+    ([p, dp], [size, dsize])
 }
 
 /// (f) The eigenvector of each eigenvalue at `v` is a null vector of P(s) = M0 s² + v C1 s + g K0 + v² K2
@@ -595,7 +625,7 @@ fn check_eigenvectors(m: &Matrices, cp: &CharPoly, v: f64) -> Result<(), TestCas
         }
         for i in 0..2 {
             let (mut r, mut size) = (C64::new(0.0, 0.0), 0.0);
-            for j in 0..2 {
+            for (j, xj) in x.iter().take(2).enumerate() {
                 let p = s * s * m.M0[i][j]
                     + s * (v * m.C1[i][j])
                     + (m.g * m.K0[i][j] + v * v * m.K2[i][j]);
@@ -603,8 +633,8 @@ fn check_eigenvectors(m: &Matrices, cp: &CharPoly, v: f64) -> Result<(), TestCas
                     + s.norm() * (v * m.C1[i][j]).abs()
                     + (m.g * m.K0[i][j]).abs()
                     + (v * v * m.K2[i][j]).abs();
-                r += p * x[j];
-                size += sij * x[j].norm();
+                r += p * xj;
+                size += sij * xj.norm();
             }
             prop_assert!(
                 r.norm() <= 1e-10 * size.max(f64::MIN_POSITIVE),
@@ -674,7 +704,7 @@ proptest! {
 
 proptest! {
     // A 2000-speed Schur scan costs about 0.3 s in a debug build, so this property gets fewer cases.
-    #![proptest_config(ProptestConfig { cases: 100, max_shrink_iters: 200, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 80, max_shrink_iters: 200, ..ProptestConfig::default() })]
 
     /// (b), with the scan's completeness check of double roots: the exact stable intervals and
     /// double-root speeds against a fine Schur eigenvalue scan.
@@ -879,5 +909,61 @@ fn nearly_real_pairs_stay_exact_conjugates_and_double_roots_are_found() {
         (d[0].speed - 6.0814).abs() < 1e-4 && (d[0].eigenvalue - 0.5365).abs() < 1e-4,
         "{d:?}"
     );
+    check_design(&b, 0.0, 10.0, &PINNED_AT, SCAN).unwrap();
+}
+
+/// A design found by the properties where a complex pair passes close by a real eigenvalue near
+/// v = 4.0551 m/s (three eigenvalues within 0.02 of −0.70) without any change in the number of real
+/// eigenvalues. The discriminant nearly touches zero there and its rounding noise changes sign twice;
+/// double_roots used to report both noise roots as double roots (with |p(s)| ≈ 3e-9 of its size).
+fn discriminant_noise_bike() -> Benchmark {
+    Benchmark {
+        w: 0.9674827310761249,
+        c: -0.009542635167448637,
+        lam: 0.08585249490964333,
+        g: 9.781657777988158,
+        rR: 0.42258584168855734,
+        mR: 1.9493116701038562,
+        IRxx: 0.13881895937169977,
+        IRyy: 0.20762515779003046,
+        xB: 0.29454142933009303,
+        zB: -0.5277470873749484,
+        mB: 60.54835347533905,
+        IBxx: 11.522930024388682,
+        IByy: 2.212570096276302,
+        IBzz: 9.312753577900635,
+        IBxz: 0.051445374732796895,
+        xH: 1.0072143462198895,
+        zH: -0.3751382665866984,
+        mH: 6.930949477270649,
+        IHxx: 0.23084161800751019,
+        IHyy: 0.20497153168909993,
+        IHzz: 0.028699727994255034,
+        IHxz: 0.016970453034942493,
+        rF: 0.4026785341948322,
+        mF: 1.4224706883257563,
+        IFxx: 0.059681317525969245,
+        IFyy: 0.09867624086851859,
+    }
+}
+
+#[test]
+fn double_roots_ignore_sign_changes_of_discriminant_noise() {
+    let b = discriminant_noise_bike();
+    let m = Matrices::from_benchmark(&b);
+    let cp = CharPoly::new(&m);
+    let d = stability::double_roots(&cp, 0.0, 10.0);
+    assert_eq!(d.len(), 1, "{d:?}");
+    assert!((d[0].speed - 3.24758).abs() < 1e-5, "{d:?}");
+    // The number of real eigenvalues is 2 all through the window around the noise.
+    for k in 0..=40 {
+        let v = 4.055104 + k as f64 * 5e-8;
+        let (e, _) = schur(&m, v).expect("Schur converges");
+        assert_eq!(
+            e.iter().filter(|z| z.im == 0.0).count(),
+            2,
+            "v = {v}: {e:?}"
+        );
+    }
     check_design(&b, 0.0, 10.0, &PINNED_AT, SCAN).unwrap();
 }

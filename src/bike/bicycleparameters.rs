@@ -1,0 +1,371 @@
+//! BicycleParameters' benchmark files, `<Name>Benchmark.txt` (Moore, `moorepants/BicycleParameters`,
+//! `data/bicycles/<Name>/Parameters/`).
+//!
+//! One parameter a line, `symbol = value` or `symbol = value+/-uncertainty` (spaces allowed around each
+//! part), in the benchmark's symbols and SI units, `lam` in radians, the uncertainty one standard
+//! deviation (`+/-0.0` when unknown):
+//!
+//! ```text
+//! w = 1.02+/-0.0
+//! c = 0.08+/-0.001
+//! lam = 0.314159265358979323846+/-0.0
+//! g = 9.81+/-0.0
+//! ```
+//!
+//! The symbols are `w`, `c`, `lam`, `g`, `rR`, `mR`, `IRxx`, `IRyy`, `xB`, `zB`, `mB`, `IBxx`, `IByy`,
+//! `IBzz`, `IBxz`, `xH`, `zH`, `mH`, `IHxx`, `IHyy`, `IHzz`, `IHxz`, `rF`, `mF`, `IFxx`, `IFyy`
+//! ([`crate::bike::Benchmark::NAMES`]); as in BicycleParameters, `IByy` and `IHyy` may be left out (they
+//! are then 0), and the out-of-plane terms `yB`, `yH`, `IBxy`, `IByz`, `IHxy`, `IHyz` may appear but must
+//! be 0 (the model is symmetric about the bicycle's plane). Lines starting with `#` are comments, as is
+//! anything after a `#`; blank lines are skipped. As BicycleParameters does, several comma-separated
+//! values on one line are averaged (the uncertainty of the mean of independent values:
+//! sqrt(Σ σᵢ²)/n), and a value may be written `(1.20+/-0.05)e-3`, as Python's `uncertainties` prints it.
+//!
+//! The bike's name is the comment `# name: …` that whipple writes first, or else the file name without
+//! `Benchmark.txt` (`CrescendoBenchmark.txt` is `Crescendo`), as BicycleParameters names its bicycles.
+//! whipple writes the parameters in the order above, every number in shortest round-trip form, and an
+//! uncertainty on every line (`+/-0.0` where there is none), as `BenchmarkBenchmark.txt` does.
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+use super::doc::{DocError, Location, closest};
+use super::{Benchmark, Bike, BikeError, Description};
+
+/// Meanings of the benchmark symbols, in [`Benchmark::NAMES`] order, for messages.
+const MEANINGS: [&str; 26] = [
+    "wheelbase, m",
+    "trail, m",
+    "steer axis tilt, rad",
+    "gravity, m/s^2",
+    "rear wheel radius, m",
+    "rear wheel mass, kg",
+    "rear wheel diametral moment of inertia, kg m^2",
+    "rear wheel polar moment of inertia, kg m^2",
+    "frame/rider centre of mass x, m",
+    "frame/rider centre of mass z, m",
+    "frame/rider mass, kg",
+    "frame/rider moment of inertia xx, kg m^2",
+    "frame/rider moment of inertia yy, kg m^2",
+    "frame/rider moment of inertia zz, kg m^2",
+    "frame/rider product of inertia xz, kg m^2",
+    "handlebar/fork centre of mass x, m",
+    "handlebar/fork centre of mass z, m",
+    "handlebar/fork mass, kg",
+    "handlebar/fork moment of inertia xx, kg m^2",
+    "handlebar/fork moment of inertia yy, kg m^2",
+    "handlebar/fork moment of inertia zz, kg m^2",
+    "handlebar/fork product of inertia xz, kg m^2",
+    "front wheel radius, m",
+    "front wheel mass, kg",
+    "front wheel diametral moment of inertia, kg m^2",
+    "front wheel polar moment of inertia, kg m^2",
+];
+
+/// The symbols that may be left out (0 when absent), as in BicycleParameters.
+const OPTIONAL: [&str; 2] = ["IByy", "IHyy"];
+
+/// Out-of-plane symbols that BicycleParameters allows; the symmetric model needs them to be 0.
+const OUT_OF_PLANE: [&str; 6] = ["yB", "yH", "IBxy", "IByz", "IHxy", "IHyz"];
+
+/// Whether `name` is a symbol of a BicycleParameters benchmark file (for recognising the format).
+pub(crate) fn is_symbol(name: &str) -> bool {
+    Benchmark::index_of(name).is_some() || OUT_OF_PLANE.contains(&name)
+}
+
+/// A line for messages: trimmed, shortened to about 80 characters.
+fn shown(line: &str) -> String {
+    let t = line.trim();
+    if t.chars().count() > 80 {
+        let mut s: String = t.chars().take(77).collect();
+        s.push_str("...");
+        s
+    } else {
+        t.to_string()
+    }
+}
+
+/// A finite number in Python's float syntax, or the reason it is not one.
+fn number(s: &str) -> Result<f64, String> {
+    let t = s.trim();
+    if t.is_empty() {
+        return Err("a number is missing".into());
+    }
+    match t.parse::<f64>() {
+        Ok(x) if x.is_finite() => Ok(x),
+        Ok(_) => Err(format!("`{t}` must be a finite number")),
+        Err(_) => {
+            // The longest prefix that is a number: what follows is then a unit (`0.08 m`) or junk.
+            let prefix = (1..=t.len())
+                .rev()
+                .filter(|&k| t.is_char_boundary(k))
+                .find(|&k| t[..k].trim_end().parse::<f64>().is_ok());
+            match prefix {
+                Some(k) => Err(format!(
+                    "unexpected `{}` after the number {}: values are plain numbers in SI units \
+                     (m, kg, kg m^2, rad, m/s^2), without units",
+                    t[k..].trim(),
+                    t[..k].trim_end()
+                )),
+                None => Err(format!("`{t}` is not a number")),
+            }
+        }
+    }
+}
+
+/// One value, `x`, `x+/-s` or `(x+/-s)e-3`: the value and its uncertainty (0 when not given).
+fn one_value(s: &str) -> Result<(f64, f64), String> {
+    let t = s.trim();
+    if let Some(inner) = t.strip_prefix('(')
+        && let Some((body, exp)) = inner.split_once(')')
+    {
+        let scale = match exp.trim() {
+            "" => 1.0,
+            e => {
+                let e = e.strip_prefix(['e', 'E']).ok_or_else(|| {
+                    format!("unexpected `{e}` after `)`: expected an exponent such as `e-3`")
+                })?;
+                let k: i32 = e
+                    .parse()
+                    .map_err(|_| format!("`e{e}` is not an exponent such as `e-3`"))?;
+                10f64.powi(k)
+            }
+        };
+        let (x, sigma) = one_value(body)?;
+        return Ok((x * scale, sigma * scale));
+    }
+    match t.split_once("+/-") {
+        Some((x, sigma)) => {
+            let x = number(x)?;
+            let sigma = number(sigma)?;
+            if sigma < 0.0 {
+                return Err(format!("the uncertainty {sigma} must be >= 0"));
+            }
+            Ok((x, sigma))
+        }
+        None => Ok((number(t)?, 0.0)),
+    }
+}
+
+/// A parsed line: symbol, value, uncertainty.
+struct Entry {
+    symbol: String,
+    value: f64,
+    sigma: f64,
+    line: usize,
+}
+
+impl Bike {
+    /// Parse the text of a BicycleParameters benchmark file (see the module documentation); `path` is
+    /// used in messages, for the bike's name when the file has no `# name:` comment, and kept as the
+    /// bike's origin. The uncertainties become the bike's ([`Bike::uncertainties`]).
+    ///
+    /// # Errors
+    ///
+    /// A line that is not `symbol = value[+/-uncertainty]` ([`BikeError::Line`], with the file, the line
+    /// number and the line), a value that is not a number or has a unit, an unknown or repeated symbol,
+    /// a non-zero out-of-plane term, or missing parameters ([`BikeError::Missing`], naming each).
+    /// Validity rules are not checked here: see [`Bike::validate`].
+    pub fn from_bicycleparameters_str(
+        text: &str,
+        path: impl AsRef<Path>,
+    ) -> Result<Bike, BikeError> {
+        let path = path.as_ref();
+        let file = path.display().to_string();
+        let line_err = |line: usize, text: &str, message: String| BikeError::Line {
+            location: Location::new(file.clone(), Some(line)),
+            line: shown(text),
+            message,
+        };
+        let mut name: Option<String> = None;
+        let mut entries: Vec<Entry> = Vec::new();
+        for (i, raw) in text.lines().enumerate() {
+            let line = i + 1;
+            let t = raw.trim();
+            if let Some(comment) = t.strip_prefix('#') {
+                if name.is_none()
+                    && let Some(n) = comment.trim().strip_prefix("name:")
+                {
+                    name = Some(n.trim().to_string());
+                }
+                continue;
+            }
+            let code = t.split('#').next().unwrap_or("").trim();
+            if code.is_empty() {
+                continue;
+            }
+            let Some((symbol, value)) = code.split_once('=') else {
+                return Err(line_err(
+                    line,
+                    raw,
+                    "expected `symbol = value` or `symbol = value+/-uncertainty`".into(),
+                ));
+            };
+            let symbol = symbol.trim();
+            if symbol.is_empty()
+                || !symbol
+                    .chars()
+                    .all(|c| c.is_ascii_alphanumeric() || c == '_')
+            {
+                return Err(line_err(
+                    line,
+                    raw,
+                    format!("`{symbol}` is not a parameter symbol such as `c` or `IBxz`"),
+                ));
+            }
+            if !is_symbol(symbol) {
+                let names = Benchmark::NAMES.iter().chain(OUT_OF_PLANE.iter()).copied();
+                let hint = closest(symbol, names)
+                    .map(|c| format!("; did you mean `{c}`?"))
+                    .unwrap_or_default();
+                return Err(line_err(
+                    line,
+                    raw,
+                    format!("unknown parameter `{symbol}`: not a benchmark symbol{hint}"),
+                ));
+            }
+            if let Some(first) = entries.iter().find(|e| e.symbol == symbol) {
+                return Err(line_err(
+                    line,
+                    raw,
+                    format!("`{symbol}` is given twice: first on line {}", first.line),
+                ));
+            }
+            let values: Vec<(f64, f64)> = value
+                .split(',')
+                .map(one_value)
+                .collect::<Result<_, _>>()
+                .map_err(|m| line_err(line, raw, m))?;
+            let n = values.len() as f64;
+            let mean = values.iter().map(|v| v.0).sum::<f64>() / n;
+            let sigma = if values.len() == 1 {
+                values[0].1
+            } else {
+                values.iter().map(|v| v.1 * v.1).sum::<f64>().sqrt() / n
+            };
+            if OUT_OF_PLANE.contains(&symbol) && (mean != 0.0 || sigma != 0.0) {
+                return Err(line_err(
+                    line,
+                    raw,
+                    format!(
+                        "`{symbol}` must be 0: the Whipple model here is symmetric about the bicycle's plane"
+                    ),
+                ));
+            }
+            entries.push(Entry {
+                symbol: symbol.to_string(),
+                value: mean,
+                sigma,
+                line,
+            });
+        }
+        if entries.is_empty() {
+            return Err(DocError::Empty {
+                location: Location::new(file.clone(), None),
+                hint: ": a BicycleParameters file has lines such as `c = 0.08+/-0.001`".into(),
+            }
+            .into());
+        }
+        let mut values = [0.0; 26];
+        let mut lines = vec![None; 26];
+        let mut sigmas = Vec::new();
+        let mut missing = Vec::new();
+        for (slot, symbol) in Benchmark::NAMES.iter().enumerate() {
+            match entries.iter().find(|e| e.symbol == *symbol) {
+                Some(e) => {
+                    values[slot] = e.value;
+                    lines[slot] = Some(e.line);
+                    sigmas.push((slot, e.sigma));
+                }
+                None if OPTIONAL.contains(symbol) => {}
+                None => missing.push(format!("`{symbol}` ({})", MEANINGS[slot])),
+            }
+        }
+        if !missing.is_empty() {
+            return Err(BikeError::Missing {
+                location: Location::new(file.clone(), None),
+                what: "parameters of a BicycleParameters file".into(),
+                missing,
+            });
+        }
+        let name = name.unwrap_or_else(|| name_from_path(path));
+        let bike = Bike::new(name, Description::Benchmark(Benchmark::from_array(values)))
+            .with_origin(file, lines);
+        Ok(bike.with_sigma_slots(sigmas))
+    }
+
+    /// The bike as a BicycleParameters benchmark file (see the module documentation), converted to the
+    /// benchmark description if needed; every value with its uncertainty (`+/-0.0` where there is
+    /// none), at full precision.
+    pub fn to_bicycleparameters_string(&self) -> String {
+        let c = self.convert_to_benchmark();
+        let b = c.bike.benchmark();
+        let mut s = String::new();
+        let name = self.name.replace(['\n', '\r'], " ");
+        let _ = writeln!(s, "# name: {name}");
+        let _ = writeln!(
+            s,
+            "# Benchmark parameters (Meijaard et al. 2007), SI units, lam in radians, value+/-standard \
+             uncertainty; written by whipple {}.",
+            env!("CARGO_PKG_VERSION")
+        );
+        for (slot, (symbol, x)) in Benchmark::NAMES.iter().zip(b.to_array()).enumerate() {
+            let sigma = c
+                .bike
+                .sigma_slots()
+                .iter()
+                .find(|&&(s, _)| s == slot)
+                .map_or(0.0, |&(_, s)| s);
+            let _ = writeln!(s, "{symbol} = {x:?}+/-{sigma:?}");
+        }
+        s
+    }
+}
+
+/// The bike name from a BicycleParameters file name: `CrescendoBenchmark.txt` is `Crescendo`.
+fn name_from_path(path: &Path) -> String {
+    let stem = path
+        .file_stem()
+        .and_then(|s| s.to_str())
+        .unwrap_or("BicycleParameters bike");
+    match stem.strip_suffix("Benchmark") {
+        Some(n) if !n.is_empty() => n.to_string(),
+        _ => stem.to_string(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn values_with_and_without_uncertainty() {
+        assert_eq!(one_value("0.080+/-0.001"), Ok((0.08, 0.001)));
+        assert_eq!(one_value(" 0.08 +/- 0.01 "), Ok((0.08, 0.01)));
+        assert_eq!(one_value("1.02"), Ok((1.02, 0.0)));
+        let (x, s) = one_value("(1.20+/-0.05)e-3").unwrap();
+        assert!((x - 1.2e-3).abs() < 1e-18 && (s - 5e-5).abs() < 1e-19);
+        assert!(one_value("0.08 m").unwrap_err().contains("without units"));
+        assert!(
+            one_value("0.08+/-0.001 m")
+                .unwrap_err()
+                .contains("without units")
+        );
+        assert!(one_value("abc").unwrap_err().contains("not a number"));
+        assert!(one_value("nan").unwrap_err().contains("finite"));
+        assert!(one_value("1+/--1").unwrap_err().contains(">= 0"));
+    }
+
+    #[test]
+    fn file_names_give_bike_names() {
+        assert_eq!(
+            name_from_path(Path::new("a/CrescendoBenchmark.txt")),
+            "Crescendo"
+        );
+        assert_eq!(
+            name_from_path(Path::new("BenchmarkBenchmark.txt")),
+            "Benchmark"
+        );
+        assert_eq!(name_from_path(Path::new("bike.txt")), "bike");
+    }
+}

@@ -1,0 +1,240 @@
+//! `whipple plot`: pictures as PNG or SVG files (the `--out` file's extension chooses), from the
+//! engine's results for one bike or from the results table of a finished study run.
+//!
+//! - `plot eig BIKE`: the eigenvalue plot (Re λ against speed) of JBike6;
+//! - `plot eig4 BIKE`: the four eigenvalue views in one figure;
+//! - `plot bike BIKE`: the bike diagram;
+//! - `plot study DIR`: the `[[plot]]`s of a finished run, redrawn into `DIR/plots/`.
+//!
+//! The files written are printed on stdout, one per line; notes (values outside the window, warnings
+//! about the bike) go to stderr.
+
+use super::format::{SpeedList, parse_list};
+use anyhow::{Context, Result};
+use clap::Subcommand;
+use std::path::{Path, PathBuf};
+use whipple::bike::Bike;
+use whipple::linear::Matrices;
+use whipple::plot::{self, DiagramOptions, EigOptions, SpeedRange};
+
+#[derive(Debug, Subcommand)]
+#[command(rename_all = "kebab-case")]
+pub enum PlotCommand {
+    /// The eigenvalue plot: Re λ against speed, critical speeds marked [default out: <bike>-eig.png]
+    Eig(EigArgs),
+    /// Four eigenvalue views: v-Re, v-Im, Re-Im and the 3-D curve [default out: <bike>-eig4.png]
+    Eig4(EigArgs),
+    /// The bike diagram: wheels, steer axis, each body's mass and inertia as a dumbbell
+    /// [default out: <bike>-bike.png]
+    Bike(BikeArgs),
+    /// Redraw the [[plot]]s of a finished study run into DIR/plots/
+    Study(StudyArgs),
+}
+
+/// Options shared by every picture of one bike.
+#[derive(Debug, clap::Args)]
+pub struct Common {
+    /// The picture file: .png or .svg [default: <bike file stem>-<command>.png in the current folder]
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// A TrueType font file for the text [default: the first of the system fonts searched, e.g.
+    /// /usr/share/fonts/truetype/dejavu/DejaVuSans.ttf]
+    #[arg(long)]
+    font: Option<PathBuf>,
+    /// Picture size WIDTHxHEIGHT in pixels (text scales with it) [default: 1200x800; eig4 1600x1200]
+    #[arg(long, value_parser = parse_size)]
+    size: Option<(u32, u32)>,
+}
+
+#[derive(Debug, clap::Args)]
+pub struct EigArgs {
+    /// The bike file (TOML, JBini .m or BicycleParameters .txt)
+    bike: PathBuf,
+    /// Speeds MIN:MAX:COUNT (m/s), evenly spaced
+    #[arg(long, default_value = "0:10:201", value_parser = parse_list, allow_hyphen_values = true)]
+    speeds: SpeedList,
+    /// eig: also draw |Im λ| of the complex pairs (rad/s), dashed (eig4 always shows Im λ)
+    #[arg(long)]
+    imag: bool,
+    /// Clip the eigenvalue axes to LO:HI (1/s, rad/s), or `none` to show every eigenvalue
+    #[arg(long, default_value = "-10:10", value_parser = parse_window, allow_hyphen_values = true)]
+    window: Window,
+    #[command(flatten)]
+    common: Common,
+}
+
+#[derive(Debug, clap::Args)]
+pub struct BikeArgs {
+    /// The bike file (TOML, JBini .m or BicycleParameters .txt)
+    bike: PathBuf,
+    /// Also draw the xy frame (at the rear contact) and the steer-axis frame uv
+    #[arg(long)]
+    axes: bool,
+    #[command(flatten)]
+    common: Common,
+}
+
+#[derive(Debug, clap::Args)]
+pub struct StudyArgs {
+    /// The results folder of a finished run (holding designs.arrow), e.g. results/jbike6-batch/
+    dir: PathBuf,
+    /// Draw the [[plot]]s of this study file instead of those of the run's own study text (its axes
+    /// must be the run's)
+    #[arg(long)]
+    study: Option<PathBuf>,
+    /// A TrueType font file for the text [default: the first of the system fonts searched]
+    #[arg(long)]
+    font: Option<PathBuf>,
+}
+
+/// An eigenvalue window, or none.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Window(Option<(f64, f64)>);
+
+fn parse_window(s: &str) -> Result<Window, String> {
+    if s.trim() == "none" {
+        return Ok(Window(None));
+    }
+    let parts: Vec<&str> = s.split(':').collect();
+    let num = |t: &str| -> Result<f64, String> {
+        t.trim()
+            .parse::<f64>()
+            .ok()
+            .filter(|x| x.is_finite())
+            .ok_or_else(|| format!("`{t}` is not a finite number"))
+    };
+    if parts.len() != 2 {
+        return Err(format!("`{s}` is not LO:HI (e.g. -10:10) or `none`"));
+    }
+    let (lo, hi) = (num(parts[0])?, num(parts[1])?);
+    if lo >= hi {
+        return Err(format!("LO = {lo} must be below HI = {hi}"));
+    }
+    Ok(Window(Some((lo, hi))))
+}
+
+fn parse_size(s: &str) -> Result<(u32, u32), String> {
+    let (w, h) = s
+        .split_once(['x', 'X'])
+        .ok_or_else(|| format!("`{s}` is not WIDTHxHEIGHT (e.g. 1200x800)"))?;
+    let n = |t: &str| {
+        t.trim()
+            .parse::<u32>()
+            .ok()
+            .filter(|&v| (1..=20_000).contains(&v))
+            .ok_or_else(|| format!("`{t}` is not a size in pixels (1 to 20000)"))
+    };
+    Ok((n(w)?, n(h)?))
+}
+
+/// `<bike stem>-<what>.png` in the current folder.
+fn default_out(bike: &Path, what: &str) -> PathBuf {
+    let stem = bike
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "bike".to_string());
+    PathBuf::from(format!("{stem}-{what}.png"))
+}
+
+/// Loads a bike file for a picture: a bike that breaks a validity rule is still drawn by `plot bike`
+/// (that is what the diagram is for), with the violations as warnings.
+fn load_for_diagram(path: &Path) -> Result<Bike> {
+    let bike = Bike::load(path)?;
+    match bike.validate() {
+        Ok(warnings) => {
+            for w in warnings {
+                eprintln!("warning: {w}");
+            }
+        }
+        Err(violations) => {
+            for v in violations {
+                eprintln!("warning: invalid bike: {v}");
+            }
+        }
+    }
+    Ok(bike)
+}
+
+pub fn run(cmd: PlotCommand) -> Result<()> {
+    match cmd {
+        PlotCommand::Eig(args) => eig(args, false),
+        PlotCommand::Eig4(args) => eig(args, true),
+        PlotCommand::Bike(args) => bike(args),
+        PlotCommand::Study(args) => study(args),
+    }
+}
+
+fn eig(args: EigArgs, four: bool) -> Result<()> {
+    let bike = super::load_bike(&args.bike)?;
+    let m = Matrices::from_benchmark(&bike.benchmark());
+    let speeds = SpeedRange::new(args.speeds.min, args.speeds.max, args.speeds.count)?;
+    let opts = EigOptions {
+        imag: args.imag,
+        window: args.window.0,
+        size: args.common.size,
+        font: args.common.font.clone(),
+    };
+    let what = if four { "eig4" } else { "eig" };
+    let out = args
+        .common
+        .out
+        .clone()
+        .unwrap_or_else(|| default_out(&args.bike, what));
+    let info = if four {
+        plot::eig4(&m, &bike.name, &speeds, &opts, &out)
+    } else {
+        plot::eig(&m, &bike.name, &speeds, &opts, &out)
+    }
+    .with_context(|| format!("drawing {}", out.display()))?;
+    if info.hidden > 0 {
+        eprintln!(
+            "note: {} eigenvalue values lie outside the window and are not drawn (the subtitle says \
+             which; --window none shows them all)",
+            info.hidden
+        );
+    }
+    println!("{}", out.display());
+    Ok(())
+}
+
+fn bike(args: BikeArgs) -> Result<()> {
+    let bike = load_for_diagram(&args.bike)?;
+    let opts = DiagramOptions {
+        axes: args.axes,
+        size: args.common.size,
+        font: args.common.font.clone(),
+    };
+    let out = args
+        .common
+        .out
+        .clone()
+        .unwrap_or_else(|| default_out(&args.bike, "bike"));
+    let info =
+        plot::diagram(&bike, &opts, &out).with_context(|| format!("drawing {}", out.display()))?;
+    for w in &info.warnings {
+        eprintln!("warning: {w}");
+    }
+    println!("{}", out.display());
+    Ok(())
+}
+
+fn study(args: StudyArgs) -> Result<()> {
+    let files = match &args.study {
+        Some(path) => {
+            let text = std::fs::read_to_string(path)
+                .with_context(|| format!("reading {}", path.display()))?;
+            plot::study::plot_study_text(&args.dir, &text, path, args.font.as_deref())
+        }
+        None => plot::study::plot_study_dir(&args.dir, args.font.as_deref()),
+    }
+    .with_context(|| format!("plotting {}", args.dir.display()))?;
+    if files.is_empty() {
+        eprintln!(
+            "note: the study has no [[plot]] tables: nothing drawn (add some, or pass --study FILE)"
+        );
+    }
+    for f in files {
+        println!("{}", f.display());
+    }
+    Ok(())
+}

@@ -1,0 +1,307 @@
+//! `whipple run` (a study into its results folder, resumable) and `whipple check` (validate studies,
+//! print what a run would do, run nothing).
+
+use super::format::full;
+use super::progress;
+use anyhow::{Context, Result};
+use std::fmt::Write as _;
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
+use whipple::linear::Matrices;
+use whipple::output::{self, Format};
+use whipple::run::{self, Options, Prepared};
+use whipple::study::{DEFAULT_MAX_DESIGNS, Limits, Study};
+
+#[derive(Debug, clap::Args)]
+pub struct RunArgs {
+    /// The study file (TOML)
+    study: PathBuf,
+    /// The results folder [default: results/<study name>]
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Worker threads [default: all cores]
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..=4096))]
+    threads: Option<u64>,
+    /// Refuse studies with more designs than this
+    #[arg(long, default_value_t = DEFAULT_MAX_DESIGNS)]
+    max_designs: u64,
+    /// No progress bar and no summary (errors are still printed)
+    #[arg(long)]
+    quiet: bool,
+    /// Remove earlier results in the folder (of this or any study, complete or interrupted) first
+    #[arg(long)]
+    fresh: bool,
+}
+
+#[derive(Debug, clap::Args)]
+pub struct CheckArgs {
+    /// The study files (TOML)
+    #[arg(required = true)]
+    studies: Vec<PathBuf>,
+    /// Refuse studies with more designs than this
+    #[arg(long, default_value_t = DEFAULT_MAX_DESIGNS)]
+    max_designs: u64,
+}
+
+pub fn run(args: RunArgs) -> Result<()> {
+    let study = Study::load(
+        &args.study,
+        Limits {
+            max_designs: args.max_designs,
+        },
+    )?;
+    let out = args
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("results").join(&study.name));
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(args.threads.unwrap_or(0) as usize)
+        .build()
+        .context("starting the worker threads")?;
+    let plan = match run::prepare(&study, &out, Options { fresh: args.fresh })? {
+        Prepared::UpToDate(m) => {
+            if !args.quiet {
+                eprintln!(
+                    "{}: up to date: the complete results of this study ({} designs) are there; \
+                     use --fresh to compute them again",
+                    out.display(),
+                    m.designs
+                );
+            }
+            return Ok(());
+        }
+        Prepared::Ready(plan) => plan,
+    };
+    if let Some(why) = &plan.restarted {
+        eprintln!(
+            "{}: the interrupted run there cannot be resumed ({why}); computing it again from the start",
+            out.display()
+        );
+    }
+    if !args.quiet && plan.resumed_chunks > 0 {
+        eprintln!(
+            "{}: resuming: {} of {} chunks ({} of {} designs) already complete",
+            out.display(),
+            plan.resumed_chunks,
+            study.chunks(),
+            plan.resumed_designs,
+            study.designs()
+        );
+    }
+    quiet_panics();
+    let bar = progress::bar(study.designs(), plan.resumed_designs, args.quiet);
+    let result = pool.install(|| plan.execute(&|n| bar.inc(n)));
+    bar.finish_and_clear();
+    let m = result?;
+    if !args.quiet {
+        eprintln!(
+            "{}: {} designs ({} ok, {} invalid, {} failed) in {:.3} s, {:.0} designs/s on {} threads",
+            out.display(),
+            m.designs,
+            m.status.ok,
+            m.status.invalid,
+            m.status.failed,
+            m.wall_seconds,
+            m.designs_per_second,
+            m.threads
+        );
+    }
+    Ok(())
+}
+
+/// Shows the first panic of a design (a bug: the design becomes a `failed` row) and hides the others.
+fn quiet_panics() {
+    let default = std::panic::take_hook();
+    let seen = AtomicBool::new(false);
+    std::panic::set_hook(Box::new(move |info| {
+        if !seen.swap(true, Ordering::Relaxed) {
+            default(info);
+            eprintln!("(the design is a row with status `failed`; further panics are not shown)");
+        }
+    }));
+}
+
+pub fn check(args: CheckArgs) -> Result<()> {
+    let mut failed = 0;
+    for path in &args.studies {
+        match Study::load(
+            path,
+            Limits {
+                max_designs: args.max_designs,
+            },
+        ) {
+            Ok(study) => print!("{}", describe(&study)),
+            Err(e) => {
+                eprintln!("error: {e}");
+                failed += 1;
+            }
+        }
+    }
+    match failed {
+        0 => Ok(()),
+        1 if args.studies.len() == 1 => Err(anyhow::anyhow!("the study has an error")),
+        n => Err(anyhow::anyhow!(
+            "{n} of {} studies have errors",
+            args.studies.len()
+        )),
+    }
+}
+
+/// What `check` prints for a valid study.
+fn describe(study: &Study) -> String {
+    let mut s = String::new();
+    let _ = writeln!(s, "{}: ok", study.path.display());
+    let _ = writeln!(s, "  name        {}", study.name);
+    if let Some(d) = &study.description {
+        let _ = writeln!(s, "  description {d}");
+    }
+    let _ = writeln!(
+        s,
+        "  bike        {} ({}, \"{}\")",
+        study.bike_path.display(),
+        study.base.format(),
+        study.base.name
+    );
+    if !study.set.is_empty() {
+        let set: Vec<String> = study
+            .set
+            .iter()
+            .map(|(n, x)| format!("{n} = {}", full(*x)))
+            .collect();
+        let _ = writeln!(s, "  set         {}", set.join(", "));
+    }
+    let _ = writeln!(
+        s,
+        "  axes        {} (the last varies fastest)",
+        study.axes.len()
+    );
+    let width = study.params().map(|p| p.name.len()).max().unwrap_or(0);
+    for a in &study.axes {
+        for (j, p) in a.params.iter().enumerate() {
+            let unit = if p.unit.is_empty() {
+                String::new()
+            } else {
+                format!("[{}]", p.unit)
+            };
+            let _ = writeln!(
+                s,
+                "    {:<width$} {:<9} {:<8} {:>8} values  {} … {}",
+                p.name,
+                unit,
+                a.grid.kind(),
+                a.len(),
+                full(a.grid.value(j, 0)),
+                full(a.grid.value(j, a.len() - 1)),
+            );
+        }
+    }
+    let n = study.designs();
+    let product = if study.axes.len() > 1 {
+        let f: Vec<String> = study.axes.iter().map(|a| a.len().to_string()).collect();
+        format!("{} = {n}", f.join(" × "))
+    } else {
+        n.to_string()
+    };
+    let _ = writeln!(s, "  designs     {product}");
+    for (label, i) in [("first", 0), ("last", n - 1)] {
+        let values: Vec<String> = study
+            .params()
+            .zip(study.values(i))
+            .map(|(p, x)| format!("{} = {}", p.name, full(x)))
+            .collect();
+        let bike = study.design(i);
+        let m = Matrices::from_benchmark(&bike.benchmark());
+        let validity = if bike.is_valid_with(&m) {
+            "valid".to_string()
+        } else {
+            let reasons: Vec<String> = match bike.validate() {
+                Err(v) => v
+                    .into_iter()
+                    .map(|mut v| {
+                        v.location = None;
+                        v.to_string()
+                    })
+                    .collect(),
+                Ok(_) => Vec::new(),
+            };
+            format!("invalid: {}", reasons.join("; "))
+        };
+        let values = if values.is_empty() {
+            "the base bike".to_string()
+        } else {
+            values.join(", ")
+        };
+        let _ = writeln!(s, "  {label:<11} design {i}: {values} ({validity})");
+    }
+    let a = &study.analysis;
+    let mut what = vec![format!(
+        "speeds {} to {} m/s",
+        full(a.speed_from),
+        full(a.speed_to)
+    )];
+    if a.margins {
+        what.push(format!(
+            "margins (scan {}, bounded radius {} 1/s)",
+            a.margin_options.scan,
+            full(a.margin_options.bounded_radius)
+        ));
+    }
+    if a.double_roots {
+        what.push("double roots".to_string());
+    }
+    if !a.eigen_speeds.is_empty() {
+        what.push(format!(
+            "eigenvalues at {} speeds per design",
+            a.eigen_speeds.len()
+        ));
+    }
+    let _ = writeln!(s, "  analysis    {}", what.join("; "));
+    let _ = writeln!(
+        s,
+        "  chunks      {} of {} designs",
+        study.chunks(),
+        study.chunk
+    );
+    let sizes: Vec<String> = output::expected_sizes(study)
+        .into_iter()
+        .filter(|(f, _)| study.formats.contains(f))
+        .map(|(f, b)| {
+            let approx = if f == Format::Arrow { "≈ " } else { "≤ " };
+            format!("designs.{} {approx}{}", f.extension(), bytes(b))
+        })
+        .collect();
+    let mut tables = sizes.join(", ");
+    if !a.eigen_speeds.is_empty() {
+        let rows = n * 4 * a.eigen_speeds.len() as u64;
+        let _ = write!(tables, ", eigenvalues.* ({rows} rows)");
+    }
+    let _ = writeln!(s, "  output      results/{}/: {tables}", study.name);
+    if study.formats.contains(&Format::Parquet) && !study.formats.contains(&Format::Arrow) {
+        let arrow = output::expected_sizes(study)
+            .into_iter()
+            .find(|(f, _)| *f == Format::Arrow)
+            .map_or(0, |(_, b)| b);
+        let _ = writeln!(
+            s,
+            "              (while it runs, partial/ also holds an Arrow copy for resuming: ≈ {})",
+            bytes(arrow)
+        );
+    }
+    s
+}
+
+/// A byte count for people: kB, MB, GB, TB (powers of 1000).
+fn bytes(b: u64) -> String {
+    let units = ["B", "kB", "MB", "GB", "TB", "PB"];
+    let mut x = b as f64;
+    let mut u = 0;
+    while x >= 1000.0 && u + 1 < units.len() {
+        x /= 1000.0;
+        u += 1;
+    }
+    if u == 0 {
+        format!("{b} B")
+    } else {
+        format!("{x:.1} {}", units[u])
+    }
+}

@@ -1,0 +1,200 @@
+//! `manifest.json`: what a run was (tool version, the study and bike files' text and SHA-256, design
+//! counts by status, threads, times, throughput) and which tables it wrote.
+//!
+//! The manifest is the only output that holds times; it is written last, so its presence means the
+//! tables next to it are complete.
+
+use std::time::{SystemTime, UNIX_EPOCH};
+
+use serde::{Deserialize, Serialize};
+use sha2::{Digest, Sha256};
+
+use super::{Column, Status};
+
+/// A file the run depends on.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FileInfo {
+    /// Its path, as given or resolved.
+    pub path: String,
+    /// The SHA-256 of its text, lowercase hexadecimal.
+    pub sha256: String,
+    /// Its text.
+    pub text: String,
+}
+
+impl FileInfo {
+    /// The information of a file with this path and text.
+    pub fn new(path: impl Into<String>, text: &str) -> Self {
+        FileInfo {
+            path: path.into(),
+            sha256: sha256_hex(text.as_bytes()),
+            text: text.to_string(),
+        }
+    }
+}
+
+/// Design counts by status.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub struct StatusCounts {
+    /// Designs analysed.
+    pub ok: u64,
+    /// Designs that break a validity rule.
+    pub invalid: u64,
+    /// Designs whose analysis failed.
+    pub failed: u64,
+}
+
+impl StatusCounts {
+    /// Count one more design of status `s`.
+    pub fn add(&mut self, s: Status, n: u64) {
+        match s {
+            Status::Ok => self.ok += n,
+            Status::Invalid => self.invalid += n,
+            Status::Failed => self.failed += n,
+        }
+    }
+
+    /// Add the counts of `other`.
+    pub fn add_all(&mut self, other: &StatusCounts) {
+        self.ok += other.ok;
+        self.invalid += other.invalid;
+        self.failed += other.failed;
+    }
+
+    /// The total.
+    pub fn total(&self) -> u64 {
+        self.ok + self.invalid + self.failed
+    }
+}
+
+/// A column as described in the manifest.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ColumnInfo {
+    /// Name.
+    pub name: String,
+    /// Arrow type, e.g. `Float64`.
+    #[serde(rename = "type")]
+    pub data_type: String,
+    /// Unit (empty for none).
+    pub unit: String,
+    /// Meaning.
+    pub description: String,
+}
+
+impl From<&Column> for ColumnInfo {
+    fn from(c: &Column) -> Self {
+        ColumnInfo {
+            name: c.name.clone(),
+            data_type: c.data_type.to_string(),
+            unit: c.unit.clone(),
+            description: c.description.clone(),
+        }
+    }
+}
+
+/// The contents of `manifest.json`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Manifest {
+    /// Always `whipple`.
+    pub tool: String,
+    /// The tool's version.
+    pub version: String,
+    /// The study's name.
+    pub name: String,
+    /// The study's free text.
+    pub description: Option<String>,
+    /// The study file.
+    pub study: FileInfo,
+    /// The bike file.
+    pub bike: FileInfo,
+    /// The number of designs (rows of the designs table).
+    pub designs: u64,
+    /// Rows by status.
+    pub status: StatusCounts,
+    /// Rows of the eigenvalue table (0 when not requested).
+    pub eigenvalue_rows: u64,
+    /// Designs per chunk.
+    pub chunk: u64,
+    /// Number of chunks.
+    pub chunks: u64,
+    /// Chunks taken over from an interrupted run.
+    pub resumed_chunks: u64,
+    /// Worker threads of this run.
+    pub threads: usize,
+    /// When this run started (UTC, RFC 3339).
+    pub started: String,
+    /// When it finished.
+    pub finished: String,
+    /// Wall time of this run (s).
+    pub wall_seconds: f64,
+    /// Designs computed by this run per second of wall time (resumed chunks not counted).
+    pub designs_per_second: f64,
+    /// The table files written, relative to the results folder.
+    pub tables: Vec<String>,
+    /// The columns of the designs table.
+    pub design_columns: Vec<ColumnInfo>,
+    /// The columns of the eigenvalue table (empty when not requested).
+    pub eigenvalue_columns: Vec<ColumnInfo>,
+}
+
+/// The SHA-256 of `bytes`, lowercase hexadecimal.
+pub fn sha256_hex(bytes: &[u8]) -> String {
+    let digest = Sha256::digest(bytes);
+    let mut s = String::with_capacity(64);
+    for b in digest.iter() {
+        s.push(char::from_digit(u32::from(b >> 4), 16).unwrap_or('0'));
+        s.push(char::from_digit(u32::from(b & 15), 16).unwrap_or('0'));
+    }
+    s
+}
+
+/// A time as UTC RFC 3339 with milliseconds, e.g. `2026-11-01T12:34:56.789Z`.
+pub fn rfc3339(t: SystemTime) -> String {
+    let d = t.duration_since(UNIX_EPOCH).unwrap_or_default();
+    let secs = d.as_secs();
+    let (days, rem) = (secs / 86_400, secs % 86_400);
+    let (y, m, day) = civil_from_days(days as i64);
+    format!(
+        "{y:04}-{m:02}-{day:02}T{:02}:{:02}:{:02}.{:03}Z",
+        rem / 3600,
+        rem / 60 % 60,
+        rem % 60,
+        d.subsec_millis()
+    )
+}
+
+/// The proleptic Gregorian date of a day count since 1970-01-01 (H. Hinnant's algorithm).
+fn civil_from_days(z: i64) -> (i64, u32, u32) {
+    let z = z + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z.rem_euclid(146_097);
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let y = yoe + era * 400;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let d = (doy - (153 * mp + 2) / 5 + 1) as u32;
+    let m = if mp < 10 { mp + 3 } else { mp - 9 } as u32;
+    (if m <= 2 { y + 1 } else { y }, m, d)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::time::Duration;
+
+    #[test]
+    fn dates() {
+        assert_eq!(rfc3339(UNIX_EPOCH), "1970-01-01T00:00:00.000Z");
+        let t = UNIX_EPOCH + Duration::from_millis(951_782_400_000 + 3_723_004);
+        assert_eq!(rfc3339(t), "2000-02-29T01:02:03.004Z");
+        assert_eq!(civil_from_days(20_000), (2024, 10, 4));
+    }
+
+    #[test]
+    fn sha256_of_abc() {
+        assert_eq!(
+            sha256_hex(b"abc"),
+            "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad"
+        );
+    }
+}

@@ -1,0 +1,241 @@
+//! Pictures, as PNG or SVG files: the eigenvalue plots of JBike6, the bike diagram, and the surfaces
+//! and maps of a study run.
+//!
+//! - [`eig()`]: the real parts of the eigenvalues against speed (JBike6's main eigenvalue plot), per
+//!   mode colour, filled markers for real eigenvalues and hollow ones for the real part of a complex
+//!   pair, optionally |Im λ| as dashed curves; the stable speeds shaded, the weave, capsize and
+//!   double-root speeds as labelled vertical lines.
+//! - [`eig4`]: JBike6's "additional eigenvalue plots", four views in one figure: v–Re λ, v–Im λ,
+//!   Re λ–Im λ (the root locus over speed) and a 3-D curve (v, Re λ, Im λ).
+//! - [`diagram()`]: the bike diagram (JBike6 thesis, "The Bike Diagram"): ground, wheels with rim depth
+//!   from their mass, the steer axis, each body's mass and inertia as a six-disk dumbbell on its
+//!   principal axes, the total centre of mass, wheelbase and trail.
+//! - [`study`]: a study's `[[plot]]`s, drawn from its results table (never recomputed): 3-D surfaces of
+//!   the weave and capsize speeds over two parameters (JBike6Batch) and maps of the stable speed width
+//!   with the stable region outlined and weave and capsize contours.
+//!
+//! The format follows the output file's extension (`.png` or `.svg`, see [`Format`]). Text needs a
+//! TrueType font, found at run time ([`Font`]): the caller's file if given, else the first usable
+//! one of [`FONT_SEARCH_PATHS`]; without one, plotting fails with [`PlotError::NoFont`] rather than
+//! drawing a picture without text. The module never reads environment variables and never prints.
+//!
+//! Pictures are deterministic: the same inputs, options and font give byte-identical files.
+//!
+//! PNG text is drawn by the crate's own ab_glyph renderer (`text::CrispText`, wrapping plotters'
+//! bitmap backend), because plotters' places glyphs unevenly; SVG text stays text.
+//!
+//! The shared pieces: [`Format`], [`Font`] and [`PlotError`]; the crate-internal `Figure` trait and
+//! `render`, which opens the backend the path's extension names and draws any `Figure` on it; `legend`
+//! (entries drawn outside the data, in a column or wrapped rows); `style` (colours, marker and line
+//! styles, number formats); `marks` (eigenvalue markers on any 2-D or 3-D chart); `contour` (marching
+//! squares and round levels).
+
+mod contour;
+mod diagram;
+mod eig;
+mod font;
+mod legend;
+mod marks;
+mod style;
+#[cfg(test)]
+mod tests;
+mod text;
+
+pub mod study;
+
+pub use diagram::{
+    DiagramInfo, DiagramOptions, diagram, disk_radius, dumbbell_arms, rim_inner_radius,
+};
+pub use eig::{EigOptions, PlotInfo, SpeedRange, eig, eig4};
+pub use font::{FONT_SEARCH_PATHS, Font};
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use std::path::{Path, PathBuf};
+
+/// What can go wrong while making a picture.
+#[derive(Debug, thiserror::Error)]
+pub enum PlotError {
+    /// No usable TrueType font: the caller's font file is missing, or none of the well-known
+    /// locations holds one.
+    #[error(
+        "no usable font found (tried: {}); install one (Debian/Ubuntu: `apt-get install fonts-dejavu-core`) \
+         or pass a TrueType font file with --font FILE",
+        display_paths(.tried)
+    )]
+    NoFont {
+        /// The paths tried, in order.
+        tried: Vec<PathBuf>,
+    },
+    /// The font file exists but cannot be used.
+    #[error("font {}: {reason}", .path.display())]
+    BadFont {
+        /// The font file.
+        path: PathBuf,
+        /// Why it cannot be used.
+        reason: String,
+    },
+    /// The output file's extension names no supported format.
+    #[error("{}: unsupported picture format; the file name must end in .png or .svg", .path.display())]
+    Format {
+        /// The output path.
+        path: PathBuf,
+    },
+    /// The speed range is empty, reversed or not finite, or has fewer than two speeds.
+    #[error(
+        "invalid speed range {min} to {max} m/s with {count} speeds (need min < max, both finite, count >= 2)"
+    )]
+    Speeds {
+        /// Lowest speed (m/s).
+        min: f64,
+        /// Highest speed (m/s).
+        max: f64,
+        /// Number of speeds.
+        count: usize,
+    },
+    /// The y window is empty, reversed or not finite.
+    #[error("invalid y window {lo} to {hi} (need lo < hi, both finite)")]
+    Window {
+        /// Lower end.
+        lo: f64,
+        /// Upper end.
+        hi: f64,
+    },
+    /// The picture is too small to hold its text.
+    #[error("picture size {width}x{height} px is too small (at least {min_width}x{min_height})")]
+    Size {
+        /// Requested width (px).
+        width: u32,
+        /// Requested height (px).
+        height: u32,
+        /// Smallest width accepted (px).
+        min_width: u32,
+        /// Smallest height accepted (px).
+        min_height: u32,
+    },
+    /// The mass matrix is singular or not finite: the equations have no eigenvalues to plot.
+    #[error("the mass matrix is singular (det M0 = {det_m0}): no eigenvalues to plot")]
+    Singular {
+        /// det M0 (kg² m⁴).
+        det_m0: f64,
+    },
+    /// Nothing finite to plot.
+    #[error("nothing to plot: no finite eigenvalue in the speed range")]
+    NoData,
+    /// A results table that cannot be read (missing, damaged, not a designs table).
+    #[error("{}: {reason}", .path.display())]
+    Table {
+        /// The table (or manifest) file.
+        path: PathBuf,
+        /// What is wrong.
+        reason: String,
+    },
+    /// A `[[plot]]` table of the study is wrong (the message names the file, line, key and rule).
+    #[error(transparent)]
+    Spec(#[from] crate::bike::doc::DocError),
+    /// The rows a study plot asks for do not form a grid.
+    #[error("plot `{plot}`: {reason}")]
+    Slice {
+        /// The plot's name.
+        plot: String,
+        /// What is wrong.
+        reason: String,
+    },
+    /// The drawing backend failed (typically: the file cannot be written).
+    #[error("drawing {}: {reason}", .path.display())]
+    Draw {
+        /// The output path.
+        path: PathBuf,
+        /// The backend's message.
+        reason: String,
+    },
+}
+
+fn display_paths(paths: &[PathBuf]) -> String {
+    if paths.is_empty() {
+        return "nothing".to_string();
+    }
+    paths
+        .iter()
+        .map(|p| p.display().to_string())
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// A picture file format, chosen by the output file's extension (case-insensitive).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Format {
+    /// Portable Network Graphics (`.png`), a bitmap.
+    Png,
+    /// Scalable Vector Graphics (`.svg`); its text stays text (font family: the font file's name,
+    /// then `sans-serif`).
+    Svg,
+}
+
+impl Format {
+    /// The format for the output path `path`: `.png` or `.svg`, anything else is [`PlotError::Format`].
+    pub fn from_path(path: &Path) -> Result<Format, PlotError> {
+        let ext = path
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase);
+        match ext.as_deref() {
+            Some("png") => Ok(Format::Png),
+            Some("svg") => Ok(Format::Svg),
+            _ => Err(PlotError::Format {
+                path: path.to_path_buf(),
+            }),
+        }
+    }
+}
+
+/// An error of a drawing backend, as text (the backends' error types differ).
+pub(crate) type DrawResult = Result<(), String>;
+
+/// Converts any plotters error to the text of a [`PlotError::Draw`].
+pub(crate) fn de<E: std::fmt::Display>(e: E) -> String {
+    e.to_string()
+}
+
+/// A picture that can be drawn on any plotters backend.
+pub(crate) trait Figure {
+    /// Draws the whole picture on `root` (already filled white).
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult;
+}
+
+/// Draws `fig` into the file `out` of `size` pixels, in the format its extension names.
+pub(crate) fn render(fig: &impl Figure, out: &Path, size: (u32, u32)) -> Result<Format, PlotError> {
+    let format = Format::from_path(out)?;
+    let wrap = |reason: String| PlotError::Draw {
+        path: out.to_path_buf(),
+        reason,
+    };
+    match format {
+        Format::Png => {
+            let root = text::CrispText::new(BitMapBackend::new(out, size)).into_drawing_area();
+            root.fill(&WHITE).map_err(de).map_err(wrap)?;
+            fig.draw(&root).map_err(wrap)?;
+            root.present().map_err(de).map_err(wrap)?;
+        }
+        Format::Svg => {
+            let root = SVGBackend::new(out, size).into_drawing_area();
+            root.fill(&WHITE).map_err(de).map_err(wrap)?;
+            fig.draw(&root).map_err(wrap)?;
+            root.present().map_err(de).map_err(wrap)?;
+        }
+    }
+    Ok(format)
+}
+
+/// Checks a picture size against the smallest that holds the text.
+pub(crate) fn check_size(size: (u32, u32), min: (u32, u32)) -> Result<(), PlotError> {
+    if size.0 < min.0 || size.1 < min.1 {
+        return Err(PlotError::Size {
+            width: size.0,
+            height: size.1,
+            min_width: min.0,
+            min_height: min.1,
+        });
+    }
+    Ok(())
+}

@@ -1,0 +1,432 @@
+//! The map: a heat map of one result column with the stable region outlined and weave and capsize
+//! contours.
+
+use super::{PlotSpec, ResultTable, Slice, Status, column_label, titles, unit_of};
+use crate::plot::contour;
+use crate::plot::eig::{Sizes, draw_titles};
+use crate::plot::font::Font;
+use crate::plot::legend::{self, Entry, Symbol};
+use crate::plot::style::{self, CAPSIZE, INK, WEAVE};
+use crate::plot::{DrawResult, Figure, de};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+
+/// A value on the sequential colour scale from pale yellow (t = 0) to dark green (t = 1) (ColorBrewer
+/// YlGn).
+fn green(t: f64) -> RGBColor {
+    const STOPS: [(u8, u8, u8); 8] = [
+        (247, 252, 185),
+        (217, 240, 163),
+        (173, 221, 142),
+        (120, 198, 121),
+        (65, 171, 93),
+        (35, 132, 67),
+        (0, 104, 55),
+        (0, 69, 41),
+    ];
+    let t = if t.is_finite() {
+        t.clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    let x = t * (STOPS.len() - 1) as f64;
+    let k = (x.floor() as usize).min(STOPS.len() - 2);
+    let f = x - k as f64;
+    let mix = |a: u8, b: u8| (f64::from(a) + (f64::from(b) - f64::from(a)) * f).round() as u8;
+    let (a, b) = (STOPS[k], STOPS[k + 1]);
+    RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
+}
+
+/// Cells with no value (an ok design without the quantity: no stable speed, no crossing).
+const NONE: RGBColor = RGBColor(222, 222, 222);
+/// Hatching of invalid and failed designs.
+const BAD: RGBColor = RGBColor(150, 150, 150);
+
+/// The edges of the cells centred on `v` (ascending): midpoints, the ends half a gap out.
+pub(super) fn cell_edges(v: &[f64]) -> Vec<f64> {
+    let n = v.len();
+    let mut e = Vec::with_capacity(n + 1);
+    e.push(v[0] - 0.5 * (v[1] - v[0]));
+    for k in 0..n - 1 {
+        e.push(0.5 * (v[k] + v[k + 1]));
+    }
+    e.push(v[n - 1] + 0.5 * (v[n - 1] - v[n - 2]));
+    e
+}
+
+pub(super) struct MapFigure<'a> {
+    pub(super) table: &'a ResultTable,
+    pub(super) spec: &'a PlotSpec,
+    pub(super) slice: &'a Slice,
+    pub(super) font: &'a Font,
+}
+
+impl Figure for MapFigure<'_> {
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
+        let (w, h) = root.dim_in_pixel();
+        let s = (f64::from(w) / 1200.0).min(f64::from(h) / 800.0);
+        let sz = Sizes::new(s);
+        let (table, spec, sl, font) = (self.table, self.spec, self.slice, self.font);
+        let zname = spec.z[0].as_str();
+        let zlabel = column_label(zname, unit_of(table, zname), font);
+        let (title, sub) = titles(table, spec, sl, font, &format!("map of {zlabel}"));
+        let top_h = draw_titles(root, font, sz, &title, &sub, None)?;
+
+        let (nx, ny) = (sl.xs.len(), sl.ys.len());
+        let at = |col: &str, i: usize, j: usize| -> f64 {
+            sl.row(i, j).map_or(f64::NAN, |r| table.value(col, r))
+        };
+        let ok = |i: usize, j: usize| sl.row(i, j).is_some_and(|r| table.status[r] == Status::Ok);
+        let is_width = zname == "stable_width";
+        // The colour scale: over the finite values (from 0 for the stable width, whose 0 is "none").
+        let vals: Vec<f64> = (0..ny)
+            .flat_map(|j| (0..nx).map(move |i| (i, j)))
+            .filter(|&(i, j)| ok(i, j))
+            .map(|(i, j)| at(zname, i, j))
+            .filter(|v| v.is_finite() && !(is_width && *v <= 0.0))
+            .collect();
+        let (mut zlo, mut zhi) = vals
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+                (a.min(v), b.max(v))
+            });
+        if is_width {
+            zlo = 0.0;
+        }
+        if !(zlo.is_finite() && zhi.is_finite()) {
+            (zlo, zhi) = (0.0, 1.0);
+        } else if zhi <= zlo {
+            zhi = zlo + 1.0;
+        }
+        let any_bad = (0..ny).any(|j| (0..nx).any(|i| sl.row(i, j).is_some() && !ok(i, j)));
+        let any_none = (0..ny).any(|j| {
+            (0..nx).any(|i| {
+                ok(i, j) && {
+                    let v = at(zname, i, j);
+                    !v.is_finite() || (is_width && v <= 0.0)
+                }
+            })
+        });
+
+        // The legend, below the chart.
+        let has_width = table.column("stable_width").is_some();
+        let has_weave = table.column("weave_speed").is_some();
+        let has_capsize = table.column("capsize_speed").is_some();
+        let mut entries = Vec::new();
+        if has_width {
+            entries.push(Entry::new(
+                Symbol::Line(INK, 3),
+                "stable region (stable width > 0)",
+            ));
+        }
+        if has_weave {
+            entries.push(Entry::new(Symbol::Line(WEAVE, 2), "weave speed (m/s)"));
+        }
+        if has_capsize {
+            entries.push(Entry::new(
+                Symbol::DashedLine(CAPSIZE),
+                "capsize speed (m/s)",
+            ));
+        }
+        if any_none {
+            let what = match zname {
+                "stable_width" => "no stable speed".to_string(),
+                "weave_speed" => "no weave speed".to_string(),
+                "capsize_speed" => "no capsize speed".to_string(),
+                other => format!("no {}", other.replace('_', " ")),
+            };
+            entries.push(Entry::new(Symbol::Swatch(NONE), what));
+        }
+        if any_bad {
+            entries.push(Entry::new(Symbol::Hatched(BAD), "invalid or failed design"));
+        }
+        let legend_w = w as i32 - 40;
+        let legend_h = legend::height(root, font, &entries, sz.legend, legend_w)? + 12;
+        let bar_w = (sz.tick * 9.5).round() as i32;
+        let (_, rest) = root.split_vertically(top_h);
+        let (body, _) = rest.split_vertically(h as i32 - top_h - legend_h);
+        let (main, bar) = body.split_horizontally(w as i32 - bar_w);
+
+        let ex = cell_edges(&sl.xs);
+        let ey = cell_edges(&sl.ys);
+        let xr = (ex[0], ex[nx]);
+        let yr = (ey[0], ey[ny]);
+        let mut chart = ChartBuilder::on(&main)
+            .margin_left(8)
+            .margin_right(16)
+            .margin_top(8)
+            .margin_bottom(8)
+            .y_label_area_size((sz.tick * 4.8).round() as i32)
+            .x_label_area_size((sz.tick * 3.8).round() as i32)
+            .build_cartesian_2d(xr.0..xr.1, yr.0..yr.1)
+            .map_err(de)?;
+        let fmt = |x: &f64| style::tick(*x);
+        chart
+            .configure_mesh()
+            .disable_mesh()
+            .x_desc(column_label(&spec.x, unit_of(table, &spec.x), font))
+            .y_desc(column_label(&spec.y, unit_of(table, &spec.y), font))
+            .x_labels(10)
+            .y_labels(10)
+            .x_label_formatter(&fmt)
+            .y_label_formatter(&fmt)
+            .label_style(font.text(sz.tick, INK))
+            .axis_desc_style(font.text(sz.desc, INK))
+            .axis_style(style::line(INK, 1))
+            .draw()
+            .map_err(de)?;
+        // The cells, a row at a time, neighbours of one colour merged into one rectangle (the colour
+        // scale is quantised to 1/128 of its range: no visible step, and a smaller SVG).
+        let color_of = |v: f64| green(((v - zlo) / (zhi - zlo) * 128.0).round() / 128.0);
+        let mut cells = Vec::new();
+        let mut bad_cells = Vec::new();
+        for j in 0..ny {
+            let mut run: Option<(usize, RGBColor)> = None;
+            for i in 0..=nx {
+                let c = if i == nx || sl.row(i, j).is_none() {
+                    None
+                } else if !ok(i, j) {
+                    bad_cells.push([(ex[i], ey[j]), (ex[i + 1], ey[j + 1])]);
+                    None
+                } else {
+                    let v = at(zname, i, j);
+                    Some(if !v.is_finite() || (is_width && v <= 0.0) {
+                        NONE
+                    } else {
+                        color_of(v)
+                    })
+                };
+                if let Some((start, rc)) = run
+                    && c != Some(rc)
+                {
+                    cells.push(Rectangle::new(
+                        [(ex[start], ey[j]), (ex[i], ey[j + 1])],
+                        rc.filled(),
+                    ));
+                    run = None;
+                }
+                if run.is_none() {
+                    run = c.map(|c| (i, c));
+                }
+            }
+        }
+        chart.draw_series(cells).map_err(de)?;
+        for r in &bad_cells {
+            let (a, b) = (chart.backend_coord(&r[0]), chart.backend_coord(&r[1]));
+            let (x0, x1) = (a.0.min(b.0), a.0.max(b.0));
+            let (y0, y1) = (a.1.min(b.1), a.1.max(b.1));
+            root.draw(&Rectangle::new([(x0, y0), (x1, y1)], WHITE.filled()))
+                .map_err(de)?;
+            legend::hatch(root, (x0, y0), (x1, y1), 6, BAD)?;
+        }
+
+        // Contours: weave (solid) and capsize (dashed); then the stable outline; then the values, on
+        // top of every line, each on the longest piece of its contour, where it covers no other line
+        // or label.
+        let mut drawn: Vec<(usize, Vec<(i32, i32)>)> = Vec::new();
+        let mut pending: Vec<Pending> = Vec::new();
+        for (col, color, dashed) in [
+            ("weave_speed", WEAVE, false),
+            ("capsize_speed", CAPSIZE, true),
+        ] {
+            if table.column(col).is_none() {
+                continue;
+            }
+            let z = |i: usize, j: usize| if ok(i, j) { at(col, i, j) } else { f64::NAN };
+            let (lo, hi) = (0..ny)
+                .flat_map(|j| (0..nx).map(move |i| (i, j)))
+                .map(|(i, j)| z(i, j))
+                .filter(|v| v.is_finite())
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+                    (a.min(v), b.max(v))
+                });
+            for level in contour::levels(lo, hi, 6) {
+                let id = pending.len();
+                let mut best: Option<(f64, Vec<(i32, i32)>)> = None;
+                for line in contour::contour(&sl.xs, &sl.ys, &z, level) {
+                    let px: Vec<(i32, i32)> = line.iter().map(|p| chart.backend_coord(p)).collect();
+                    root.draw(&PathElement::new(px.clone(), style::line(WHITE, 5)))
+                        .map_err(de)?;
+                    if dashed {
+                        crate::plot::marks::dashed(root, &px, 10.0, 6.0, style::line(color, 2))?;
+                    } else {
+                        root.draw(&PathElement::new(px.clone(), style::line(color, 2)))
+                            .map_err(de)?;
+                    }
+                    let len = path_len(&px);
+                    if best.as_ref().is_none_or(|(l, _)| len > *l) {
+                        best = Some((len, px.clone()));
+                    }
+                    drawn.push((id, px));
+                }
+                if let Some((len, px)) = best
+                    && len > 60.0
+                {
+                    pending.push((id, style::tick(level), style::darken(color, 0.2), px));
+                } else {
+                    pending.push((id, String::new(), color, Vec::new()));
+                }
+            }
+        }
+        if has_width {
+            let z = |i: usize, j: usize| {
+                if ok(i, j) {
+                    let v = at("stable_width", i, j);
+                    if v.is_finite() && v > 0.0 { 1.0 } else { 0.0 }
+                } else {
+                    f64::NAN
+                }
+            };
+            for line in contour::contour(&sl.xs, &sl.ys, &z, 0.5) {
+                let px: Vec<(i32, i32)> = line.iter().map(|p| chart.backend_coord(p)).collect();
+                root.draw(&PathElement::new(px.clone(), style::line(WHITE, 6)))
+                    .map_err(de)?;
+                root.draw(&PathElement::new(px.clone(), style::line(INK, 3)))
+                    .map_err(de)?;
+                drawn.push((usize::MAX, px));
+            }
+        }
+
+        let mut boxes: Vec<(i32, i32, i32, i32)> = Vec::new();
+        for (id, text, color, px) in pending.iter().filter(|p| !p.1.is_empty()) {
+            let st = font.text(sz.label * 0.9, *color);
+            let (tw, th) = root.estimate_text_size(text, &st).map_err(de)?;
+            let (tw, th) = (tw as i32 + 6, th as i32 + 2);
+            let len = path_len(px);
+            let free = |b: (i32, i32, i32, i32)| {
+                boxes
+                    .iter()
+                    .all(|o| b.2 < o.0 || o.2 < b.0 || b.3 < o.1 || o.3 < b.1)
+                    && drawn
+                        .iter()
+                        .filter(|(other, _)| other != id)
+                        .all(|(_, line)| !crosses(line, b))
+            };
+            let spots = [0.5, 0.35, 0.65, 0.2, 0.8, 0.1, 0.9];
+            let found = spots
+                .iter()
+                .map(|f| point_along(px, f * len))
+                .map(|(cx, cy)| (cx, cy, (cx - tw / 2, cy - th / 2, cx + tw / 2, cy + th / 2)))
+                .find(|&(_, _, b)| free(b));
+            if let Some((cx, cy, b)) = found {
+                root.draw(&Rectangle::new(
+                    [(b.0, b.1), (b.2, b.3)],
+                    WHITE.mix(0.85).filled(),
+                ))
+                .map_err(de)?;
+                root.draw_text(
+                    text,
+                    &st.pos(Pos::new(HPos::Center, VPos::Center)),
+                    (cx, cy),
+                )
+                .map_err(de)?;
+                boxes.push(b);
+            }
+        }
+
+        // The colour bar.
+        let (bx, _) = bar.get_base_pixel();
+        let (_, rows) = chart.plotting_area().get_pixel_range();
+        let (top, bottom) = (rows.start, rows.end);
+        let (x0, x1) = (bx + 12, bx + 12 + (sz.tick * 1.4).round() as i32);
+        let n = (bottom - top).max(1);
+        for k in 0..n {
+            let t = 1.0 - f64::from(k) / f64::from(n - 1).max(1.0);
+            root.draw(&Rectangle::new(
+                [(x0, top + k), (x1, top + k + 1)],
+                green(t).filled(),
+            ))
+            .map_err(de)?;
+        }
+        root.draw(&Rectangle::new(
+            [(x0, top), (x1, bottom)],
+            style::line(INK, 1),
+        ))
+        .map_err(de)?;
+        let tick_st = font
+            .text(sz.tick, INK)
+            .pos(Pos::new(HPos::Left, VPos::Center));
+        let mut ticks = contour::levels(zlo, zhi, 6);
+        if is_width {
+            ticks.insert(0, 0.0);
+        }
+        let mut widest = 0;
+        for v in ticks {
+            let y = bottom - ((v - zlo) / (zhi - zlo) * f64::from(bottom - top)).round() as i32;
+            root.draw(&PathElement::new(
+                vec![(x1, y), (x1 + 5, y)],
+                style::line(INK, 1),
+            ))
+            .map_err(de)?;
+            let text = style::tick(v);
+            widest = widest.max(root.estimate_text_size(&text, &tick_st).map_err(de)?.0 as i32);
+            root.draw_text(&text, &tick_st, (x1 + 8, y)).map_err(de)?;
+        }
+        // The name of the scale, reading upwards, right of the tick labels.
+        let bar_label = font
+            .text(sz.desc, INK)
+            .pos(Pos::new(HPos::Center, VPos::Top))
+            .transform(FontTransform::Rotate270);
+        root.draw_text(
+            &zlabel,
+            &bar_label,
+            (x1 + 8 + widest + 12, (top + bottom) / 2),
+        )
+        .map_err(de)?;
+
+        legend::draw(
+            root,
+            font,
+            &entries,
+            sz.legend,
+            (20, h as i32 - legend_h + 4),
+            legend_w,
+        )?;
+        Ok(())
+    }
+}
+
+/// The length (px) of a polyline.
+fn path_len(p: &[(i32, i32)]) -> f64 {
+    p.windows(2)
+        .map(|w| f64::from(w[1].0 - w[0].0).hypot(f64::from(w[1].1 - w[0].1)))
+        .sum()
+}
+
+/// A contour value waiting to be placed: the contour's id, the text (empty: none), its colour, the
+/// longest piece of the contour (pixels).
+type Pending = (usize, String, RGBColor, Vec<(i32, i32)>);
+
+/// Whether the polyline `p` passes through the box (x0, y0, x1, y1) (pixels), sampled every 2 px.
+fn crosses(p: &[(i32, i32)], b: (i32, i32, i32, i32)) -> bool {
+    let inside = |x: f64, y: f64| {
+        x >= f64::from(b.0) && x <= f64::from(b.2) && y >= f64::from(b.1) && y <= f64::from(b.3)
+    };
+    p.windows(2).any(|w| {
+        let (a, c) = (w[0], w[1]);
+        let (dx, dy) = (f64::from(c.0 - a.0), f64::from(c.1 - a.1));
+        let n = (dx.hypot(dy) / 2.0).ceil().max(1.0) as i32;
+        (0..=n).any(|k| {
+            let t = f64::from(k) / f64::from(n);
+            inside(f64::from(a.0) + t * dx, f64::from(a.1) + t * dy)
+        })
+    })
+}
+
+/// The point at arc length `d` (px) along a polyline.
+fn point_along(p: &[(i32, i32)], d: f64) -> (i32, i32) {
+    let mut left = d;
+    for w in p.windows(2) {
+        let l = f64::from(w[1].0 - w[0].0).hypot(f64::from(w[1].1 - w[0].1));
+        if l >= left && l > 0.0 {
+            let t = left / l;
+            return (
+                w[0].0 + (t * f64::from(w[1].0 - w[0].0)).round() as i32,
+                w[0].1 + (t * f64::from(w[1].1 - w[0].1)).round() as i32,
+            );
+        }
+        left -= l;
+    }
+    p.last().copied().unwrap_or((0, 0))
+}

@@ -1,0 +1,254 @@
+//! Reading a designs table (Arrow IPC) and the study text of a finished run.
+
+use super::{ResultTable, Status, TableColumn, distinct};
+use crate::bike::doc::Document;
+use crate::output::META_STUDY;
+use crate::plot::PlotError;
+use arrow_array::cast::AsArray;
+use arrow_array::types::{Float32Type, Float64Type, Int32Type, Int64Type, UInt32Type, UInt64Type};
+use arrow_array::{Array, RecordBatch};
+use arrow_schema::DataType;
+use std::collections::BTreeSet;
+use std::path::Path;
+
+/// What [`plot_study_dir`] reads from a study's text: the name, description, speed range, and the
+/// parameters of each axis.
+pub(super) struct StudyText {
+    pub(super) name: String,
+    pub(super) description: Option<String>,
+    pub(super) speeds: Option<(f64, f64)>,
+    pub(super) axes: Vec<Vec<String>>,
+}
+
+pub(super) fn study_text(doc: &Document<'_>) -> StudyText {
+    let root = doc.root();
+    let name = root
+        .opt_str("name")
+        .ok()
+        .flatten()
+        .unwrap_or("")
+        .to_string();
+    let description = root
+        .opt_str("description")
+        .ok()
+        .flatten()
+        .map(str::to_string);
+    let speeds = root
+        .opt_table("analysis")
+        .ok()
+        .flatten()
+        .and_then(|a| a.opt_table("speeds").ok().flatten())
+        .and_then(|s| Some((s.f64("from").ok()?, s.f64("to").ok()?)));
+    let mut axes = Vec::new();
+    if let Some(Ok(tables)) = root.get("axis").map(|i| i.as_table_array()) {
+        for t in tables {
+            let names = match (t.get("param"), t.get("params")) {
+                (Some(p), _) => p.as_str().map(|s| vec![s.to_string()]).unwrap_or_default(),
+                (None, Some(p)) => p
+                    .as_str_array()
+                    .map(|v| v.into_iter().map(str::to_string).collect())
+                    .unwrap_or_default(),
+                (None, None) => Vec::new(),
+            };
+            axes.push(names);
+        }
+    }
+    StudyText {
+        name,
+        description,
+        speeds,
+        axes,
+    }
+}
+
+pub(super) fn table_error(path: &Path, e: impl std::fmt::Display) -> PlotError {
+    PlotError::Table {
+        path: path.to_path_buf(),
+        reason: e.to_string(),
+    }
+}
+
+/// The values of a numeric Arrow column as f64, NaN for nulls; `None` for a non-numeric column.
+fn numbers(a: &dyn Array) -> Option<Vec<f64>> {
+    let n = a.len();
+    let get = |f: &dyn Fn(usize) -> f64| -> Vec<f64> {
+        (0..n)
+            .map(|i| if a.is_null(i) { f64::NAN } else { f(i) })
+            .collect()
+    };
+    Some(match a.data_type() {
+        DataType::Float64 => {
+            let p = a.as_primitive::<Float64Type>();
+            get(&|i| p.value(i))
+        }
+        DataType::Float32 => {
+            let p = a.as_primitive::<Float32Type>();
+            get(&|i| f64::from(p.value(i)))
+        }
+        DataType::UInt64 => {
+            let p = a.as_primitive::<UInt64Type>();
+            get(&|i| p.value(i) as f64)
+        }
+        DataType::UInt32 => {
+            let p = a.as_primitive::<UInt32Type>();
+            get(&|i| f64::from(p.value(i)))
+        }
+        DataType::Int64 => {
+            let p = a.as_primitive::<Int64Type>();
+            get(&|i| p.value(i) as f64)
+        }
+        DataType::Int32 => {
+            let p = a.as_primitive::<Int32Type>();
+            get(&|i| f64::from(p.value(i)))
+        }
+        _ => return None,
+    })
+}
+
+/// Reads the designs table `path`: the columns `wanted` (and `status`), only the rows whose `filter`
+/// columns equal the given values exactly.
+pub(super) fn read_table(
+    path: &Path,
+    wanted: &[String],
+    filter: &[(String, f64)],
+) -> Result<ResultTable, PlotError> {
+    let file = std::fs::File::open(path).map_err(|e| table_error(path, e))?;
+    let reader = arrow_ipc::reader::FileReader::try_new_buffered(file, None)
+        .map_err(|e| table_error(path, e))?;
+    let schema = reader.schema();
+    let status_at = schema.index_of("status").ok();
+    let mut columns: Vec<TableColumn> = Vec::new();
+    let mut index: Vec<usize> = Vec::new();
+    for name in wanted {
+        let Ok(i) = schema.index_of(name) else {
+            return Err(table_error(path, format!("no column `{name}`")));
+        };
+        let f = schema.field(i);
+        columns.push(TableColumn {
+            name: name.clone(),
+            unit: f.metadata().get("unit").cloned().unwrap_or_default(),
+            param: status_at.is_some_and(|s| i > 0 && i < s),
+            values: Vec::new(),
+        });
+        index.push(i);
+    }
+    let filter_at: Vec<(usize, f64)> = filter
+        .iter()
+        .map(|(n, v)| {
+            schema
+                .index_of(n)
+                .map(|i| (i, *v))
+                .map_err(|_| table_error(path, format!("no column `{n}`")))
+        })
+        .collect::<Result<_, _>>()?;
+    let mut status = Vec::new();
+    for batch in reader {
+        let batch: RecordBatch = batch.map_err(|e| table_error(path, e))?;
+        let n = batch.num_rows();
+        let mut keep = vec![true; n];
+        for &(i, v) in &filter_at {
+            let vals = numbers(batch.column(i).as_ref())
+                .ok_or_else(|| table_error(path, "a filter column is not numeric"))?;
+            for (k, x) in keep.iter_mut().zip(vals) {
+                *k &= x == v;
+            }
+        }
+        for (c, &i) in columns.iter_mut().zip(&index) {
+            let vals = numbers(batch.column(i).as_ref())
+                .ok_or_else(|| table_error(path, format!("column `{}` is not numeric", c.name)))?;
+            c.values.extend(
+                vals.into_iter()
+                    .zip(&keep)
+                    .filter(|(_, k)| **k)
+                    .map(|(v, _)| v),
+            );
+        }
+        match status_at {
+            Some(s) => {
+                let col = batch.column(s);
+                let st = col
+                    .as_string_opt::<i32>()
+                    .ok_or_else(|| table_error(path, "the `status` column is not text"))?;
+                for (r, k) in keep.iter().enumerate() {
+                    if *k {
+                        status.push(
+                            (!st.is_null(r))
+                                .then(|| Status::from_name(st.value(r)))
+                                .flatten()
+                                .unwrap_or(Status::Failed),
+                        );
+                    }
+                }
+            }
+            None => status.extend(keep.iter().filter(|k| **k).map(|_| Status::Ok)),
+        }
+    }
+    Ok(ResultTable {
+        columns,
+        status,
+        ..ResultTable::default()
+    })
+}
+
+/// The distinct values of the columns `names` of the table `path`, each ascending.
+pub(super) fn distinct_values(path: &Path, names: &[String]) -> Result<Vec<Vec<f64>>, PlotError> {
+    let file = std::fs::File::open(path).map_err(|e| table_error(path, e))?;
+    let reader = arrow_ipc::reader::FileReader::try_new_buffered(file, None)
+        .map_err(|e| table_error(path, e))?;
+    let schema = reader.schema();
+    let index: Vec<usize> = names
+        .iter()
+        .map(|n| {
+            schema
+                .index_of(n)
+                .map_err(|_| table_error(path, format!("no column `{n}`")))
+        })
+        .collect::<Result<_, _>>()?;
+    let mut sets: Vec<BTreeSet<u64>> = vec![BTreeSet::new(); names.len()];
+    for batch in reader {
+        let batch = batch.map_err(|e| table_error(path, e))?;
+        for (set, &i) in sets.iter_mut().zip(&index) {
+            if let Some(v) = numbers(batch.column(i).as_ref()) {
+                // Keys ordered as the floats are (for finite values of one sign class, bits order).
+                set.extend(v.into_iter().filter(|x| x.is_finite()).map(f64::to_bits));
+            }
+        }
+    }
+    Ok(sets
+        .into_iter()
+        .map(|s| distinct(s.into_iter().map(f64::from_bits).collect()))
+        .collect())
+}
+
+/// The study text of the run in `results_dir`: the designs table's metadata, else the manifest's.
+pub(super) fn study_text_of(results_dir: &Path) -> Result<String, PlotError> {
+    let table = results_dir.join("designs.arrow");
+    let file = std::fs::File::open(&table).map_err(|e| {
+        table_error(
+            &table,
+            format!(
+                "{e} (is {} the folder of a finished run?)",
+                results_dir.display()
+            ),
+        )
+    })?;
+    let reader = arrow_ipc::reader::FileReader::try_new_buffered(file, None)
+        .map_err(|e| table_error(&table, e))?;
+    if let Some(t) = reader.schema().metadata.get(META_STUDY) {
+        return Ok(t.clone());
+    }
+    let manifest = results_dir.join("manifest.json");
+    let m: serde_json::Value = std::fs::read_to_string(&manifest)
+        .ok()
+        .and_then(|s| serde_json::from_str(&s).ok())
+        .ok_or_else(|| {
+            table_error(
+                &table,
+                "no study text in its metadata, and no readable manifest.json beside it",
+            )
+        })?;
+    m.pointer("/study/text")
+        .and_then(|t| t.as_str())
+        .map(str::to_string)
+        .ok_or_else(|| table_error(&manifest, "no study text (study.text)"))
+}

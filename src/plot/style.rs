@@ -1,0 +1,110 @@
+//! Colours, marker styles and number formats shared by the pictures.
+
+use crate::eigen::Mode;
+use plotters::style::{RGBColor, ShapeStyle};
+
+/// Weave: blue (Okabe–Ito), for its eigenvalues and its critical-speed line.
+pub const WEAVE: RGBColor = RGBColor(0, 114, 178);
+/// Capsize: vermillion (Okabe–Ito).
+pub const CAPSIZE: RGBColor = RGBColor(213, 94, 0);
+/// Castor: dark purple.
+pub const CASTOR: RGBColor = RGBColor(128, 48, 150);
+/// Double-root lines and markers.
+pub const DOUBLE: RGBColor = RGBColor(70, 70, 70);
+/// The shading of the stable speeds.
+pub const STABLE: RGBColor = RGBColor(208, 240, 208);
+/// Text.
+pub const INK: RGBColor = RGBColor(20, 20, 20);
+/// Secondary text (subtitles, notes).
+pub const NOTE: RGBColor = RGBColor(90, 90, 90);
+/// Warnings in the subtitle (values clipped).
+pub const WARN: RGBColor = RGBColor(150, 40, 40);
+/// Fine grid lines.
+pub const GRID_LIGHT: RGBColor = RGBColor(236, 236, 236);
+/// Major grid lines.
+pub const GRID_BOLD: RGBColor = RGBColor(205, 205, 205);
+/// The zero lines (Re λ = 0 is the stability boundary).
+pub const ZERO: RGBColor = RGBColor(60, 60, 60);
+
+/// The colour of a mode's branch.
+pub fn mode_color(m: Mode) -> RGBColor {
+    match m {
+        Mode::Weave => WEAVE,
+        Mode::Capsize => CAPSIZE,
+        Mode::Castor => CASTOR,
+    }
+}
+
+/// `c` mixed with white: `t` = 0 is `c`, 1 is white.
+pub fn lighten(c: RGBColor, t: f64) -> RGBColor {
+    let f = |x: u8| (f64::from(x) + (255.0 - f64::from(x)) * t).round() as u8;
+    RGBColor(f(c.0), f(c.1), f(c.2))
+}
+
+/// `c` mixed with black: `t` = 0 is `c`, 1 is black.
+pub fn darken(c: RGBColor, t: f64) -> RGBColor {
+    let f = |x: u8| (f64::from(x) * (1.0 - t)).round() as u8;
+    RGBColor(f(c.0), f(c.1), f(c.2))
+}
+
+/// The marker of an eigenvalue: filled and dark for a real one, hollow and lighter for a member of a
+/// complex pair.
+pub fn marker(c: RGBColor, real: bool) -> ShapeStyle {
+    if real {
+        ShapeStyle {
+            color: c.into(),
+            filled: true,
+            stroke_width: 1,
+        }
+    } else {
+        ShapeStyle {
+            color: lighten(c, 0.2).into(),
+            filled: false,
+            stroke_width: 2,
+        }
+    }
+}
+
+/// A solid line of `width` pixels.
+pub fn line(c: RGBColor, width: u32) -> ShapeStyle {
+    ShapeStyle {
+        color: c.into(),
+        filled: false,
+        stroke_width: width,
+    }
+}
+
+/// A speed with four decimals, as the critical-speed labels print it.
+pub fn speed4(v: f64) -> String {
+    format!("{v:.4}")
+}
+
+/// A compact number for notes: 4 significant digits, no exponent for usual magnitudes.
+pub fn short(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return format!("{x}");
+    }
+    let digits = (3 - x.abs().log10().floor() as i32).clamp(0, 8) as usize;
+    format!("{x:.digits$}")
+}
+
+/// A number with 4 significant digits, trailing zeros dropped ("80", "2.5", "0.09097").
+pub fn sig4(x: f64) -> String {
+    tick_trim(&short(x))
+}
+
+fn tick_trim(s: &str) -> String {
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s.to_string()
+    }
+}
+
+/// Tick label text: no trailing zeros, no "-0".
+pub fn tick(x: f64) -> String {
+    let x = if x.abs() < 1e-12 { 0.0 } else { x };
+    let s = format!("{x:.6}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    s.to_string()
+}

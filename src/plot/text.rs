@@ -1,0 +1,179 @@
+//! Crisp text for bitmap pictures.
+//!
+//! plotters' `ab_glyph` text renderer places each glyph at its integer advance but ignores the glyph's
+//! left side bearing, so letters sit unevenly ("cap size"). [`CrispText`] wraps a backend and draws
+//! the text of fonts registered by [`super::Font`] itself, with ab_glyph at sub-pixel positions,
+//! kerning and the same anchors and rotations as plotters. Sizes are measured as plotters measures
+//! them (advances and kerning), so layouts computed with `estimate_text_size` still hold. Everything
+//! else is passed to the wrapped backend unchanged.
+
+use super::font;
+use ab_glyph::{Font as _, ScaleFont as _, point};
+use plotters::prelude::DrawingBackend;
+use plotters_backend::text_anchor::{HPos, VPos};
+use plotters_backend::{
+    BackendColor, BackendCoord, BackendStyle, BackendTextStyle, DrawingErrorKind,
+};
+
+/// A backend whose text is drawn by ab_glyph directly (see the module documentation).
+pub struct CrispText<B> {
+    inner: B,
+}
+
+impl<B> CrispText<B> {
+    /// Wraps `inner`.
+    pub fn new(inner: B) -> Self {
+        CrispText { inner }
+    }
+}
+
+type Res<B> = Result<(), DrawingErrorKind<<B as DrawingBackend>::ErrorType>>;
+
+impl<B: DrawingBackend> DrawingBackend for CrispText<B> {
+    type ErrorType = B::ErrorType;
+
+    fn get_size(&self) -> (u32, u32) {
+        self.inner.get_size()
+    }
+
+    fn ensure_prepared(&mut self) -> Res<B> {
+        self.inner.ensure_prepared()
+    }
+
+    fn present(&mut self) -> Res<B> {
+        self.inner.present()
+    }
+
+    fn draw_pixel(&mut self, point: BackendCoord, color: BackendColor) -> Res<B> {
+        self.inner.draw_pixel(point, color)
+    }
+
+    fn draw_line<S: BackendStyle>(
+        &mut self,
+        from: BackendCoord,
+        to: BackendCoord,
+        style: &S,
+    ) -> Res<B> {
+        self.inner.draw_line(from, to, style)
+    }
+
+    fn draw_rect<S: BackendStyle>(
+        &mut self,
+        ul: BackendCoord,
+        br: BackendCoord,
+        style: &S,
+        fill: bool,
+    ) -> Res<B> {
+        self.inner.draw_rect(ul, br, style, fill)
+    }
+
+    fn draw_path<S: BackendStyle, I: IntoIterator<Item = BackendCoord>>(
+        &mut self,
+        path: I,
+        style: &S,
+    ) -> Res<B> {
+        self.inner.draw_path(path, style)
+    }
+
+    fn draw_circle<S: BackendStyle>(
+        &mut self,
+        center: BackendCoord,
+        radius: u32,
+        style: &S,
+        fill: bool,
+    ) -> Res<B> {
+        self.inner.draw_circle(center, radius, style, fill)
+    }
+
+    fn fill_polygon<S: BackendStyle, I: IntoIterator<Item = BackendCoord>>(
+        &mut self,
+        vert: I,
+        style: &S,
+    ) -> Res<B> {
+        self.inner.fill_polygon(vert, style)
+    }
+
+    fn blit_bitmap(&mut self, pos: BackendCoord, size: (u32, u32), src: &[u8]) -> Res<B> {
+        self.inner.blit_bitmap(pos, size, src)
+    }
+
+    fn estimate_text_size<S: BackendTextStyle>(
+        &self,
+        text: &str,
+        style: &S,
+    ) -> Result<(u32, u32), DrawingErrorKind<Self::ErrorType>> {
+        self.inner.estimate_text_size(text, style)
+    }
+
+    fn draw_text<S: BackendTextStyle>(
+        &mut self,
+        text: &str,
+        style: &S,
+        pos: BackendCoord,
+    ) -> Res<B> {
+        let Some(f) = font::glyphs(style.family().as_str()) else {
+            return self.inner.draw_text(text, style, pos);
+        };
+        let color = style.color();
+        if color.alpha == 0.0 {
+            return Ok(());
+        }
+        let size = style.size() as f32;
+        let sf = f.as_scaled(size);
+        let (w, h) = self.inner.estimate_text_size(text, style)?;
+        let (w, h) = (w as i32, h as i32);
+        let dx = match style.anchor().h_pos {
+            HPos::Left => 0,
+            HPos::Center => -w / 2,
+            HPos::Right => -w,
+        };
+        let dy = match style.anchor().v_pos {
+            VPos::Top => 0,
+            VPos::Center => -h / 2,
+            VPos::Bottom => -h,
+        };
+        // Capitals centred in the layout box (of height `h`, as plotters lays text out).
+        let cap = f
+            .outline_glyph(sf.scaled_glyph('H'))
+            .map(|o| o.px_bounds().height())
+            .unwrap_or(0.7 * sf.ascent());
+        let baseline = 0.5 * (h as f32 + cap);
+        let mut pixels: Vec<(i32, i32, f32)> = Vec::new();
+        let mut caret = 0.0f32;
+        let mut prev = None;
+        for c in text.chars() {
+            let id = sf.glyph_id(c);
+            if let Some(p) = prev {
+                caret += sf.kern(p, id);
+            }
+            let g = id.with_scale_and_position(size, point(caret, baseline));
+            if let Some(o) = f.outline_glyph(g) {
+                let b = o.px_bounds();
+                let (bx, by) = (b.min.x as i32, b.min.y as i32);
+                o.draw(|x, y, cov| pixels.push((bx + x as i32, by + y as i32, cov)));
+            }
+            caret += sf.h_advance(id);
+            prev = Some(id);
+        }
+        let trans = style.transform();
+        let (cw, ch) = self.inner.get_size();
+        for (x, y, cov) in pixels {
+            if cov <= 0.0 {
+                continue;
+            }
+            let (tx, ty) = trans.transform(x + dx, y + dy);
+            let (px, py) = (pos.0 + tx, pos.1 + ty);
+            if px >= 0 && py >= 0 && (px as u32) < cw && (py as u32) < ch {
+                let alpha = color.alpha * f64::from(cov.min(1.0));
+                self.inner.draw_pixel(
+                    (px, py),
+                    BackendColor {
+                        alpha,
+                        rgb: color.rgb,
+                    },
+                )?;
+            }
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,140 @@
+//! One design: validity, then the analysis of `DESIGN.md` §3 as the study asks for it, as a row.
+//!
+//! The speeds-only path (no margins, no double roots, no eigenvalues) allocates nothing for a valid
+//! design: benchmark parameters → matrices → characteristic polynomial → closed-form stable intervals.
+//! An invalid design is a row with the broken rules as its reason; a failed analysis (non-finite
+//! coefficients, or a panic, which is caught) is a row with status `failed`. Nothing escapes a design.
+
+use std::panic::{AssertUnwindSafe, catch_unwind};
+
+use crate::bike::Bike;
+use crate::eigen;
+use crate::linear::Matrices;
+use crate::output::{EigenRow, Record};
+use crate::stability::{self, CharPoly};
+use crate::study::AnalysisSpec;
+
+/// Evaluates the design `bike` (index `design`), appending its eigenvalue rows (if the study asks for
+/// them) to `eigen`.
+pub fn evaluate(
+    bike: &Bike,
+    spec: &AnalysisSpec,
+    design: u64,
+    eigen: &mut Vec<EigenRow>,
+) -> Record {
+    let n0 = eigen.len();
+    match catch_unwind(AssertUnwindSafe(|| {
+        evaluate_inner(bike, spec, design, eigen)
+    })) {
+        Ok(r) => r,
+        Err(panic) => {
+            eigen.truncate(n0);
+            let msg = panic
+                .downcast_ref::<&str>()
+                .map(|s| s.to_string())
+                .or_else(|| panic.downcast_ref::<String>().cloned())
+                .unwrap_or_else(|| "unknown panic".to_string());
+            Record::failed(format!("internal error: {msg}"))
+        }
+    }
+}
+
+fn evaluate_inner(
+    bike: &Bike,
+    spec: &AnalysisSpec,
+    design: u64,
+    eigen: &mut Vec<EigenRow>,
+) -> Record {
+    let b = bike.benchmark();
+    let m = Matrices::from_benchmark(&b);
+    if !bike.is_valid_with(&m) {
+        return Record::invalid(invalid_reason(bike));
+    }
+    let cp = CharPoly::new(&m);
+    let coefficients = [
+        cp.a4,
+        cp.a3,
+        cp.a2[0],
+        cp.a2[1],
+        cp.a1[0],
+        cp.a1[1],
+        cp.a0[0],
+        cp.a0[1],
+        cp.a0[2],
+        cp.delta3[0],
+        cp.delta3[1],
+        cp.delta3[2],
+    ];
+    let finite = coefficients.iter().all(|x| x.is_finite());
+    if !finite {
+        return Record::failed(
+            "the characteristic polynomial has non-finite coefficients (parameters too large)"
+                .to_string(),
+        );
+    }
+    let (lo, hi) = (spec.speed_from, spec.speed_to);
+    let mut r = Record::default();
+    if spec.margins {
+        let intervals = stability::stable_intervals(&cp, lo, hi);
+        let first = intervals.first();
+        let crit = stability::CriticalSpeeds::of_first(first);
+        let mg = stability::margins(&cp, lo, hi, &intervals, crit.weave, spec.margin_options);
+        r.weave_speed = crit.weave;
+        r.capsize_speed = crit.capsize;
+        r.stable_from = first.map(|i| i.from);
+        r.stable_to = first.map(|i| i.to);
+        r.stable_intervals = Some(intervals.len() as u32);
+        // + 0.0: an empty stable set has width 0, not the -0 of an empty sum.
+        r.stable_width = Some(mg.stable_width + 0.0);
+        r.max_stability = Some(mg.max_stability);
+        r.max_stability_speed = Some(mg.max_stability_speed);
+        r.weave_frequency = mg.weave_frequency;
+        r.bounded_from = mg.bounded.map(|b| b.0);
+        r.bounded_to = mg.bounded.map(|b| b.1);
+    } else {
+        let s = stability::stable_summary(&cp, lo, hi);
+        let crit = s.critical();
+        r.weave_speed = crit.weave;
+        r.capsize_speed = crit.capsize;
+        r.stable_from = s.first.map(|i| i.from);
+        r.stable_to = s.first.map(|i| i.to);
+        r.stable_intervals = Some(s.count as u32);
+        r.stable_width = Some(s.width + 0.0);
+        r.weave_frequency = crit.weave.map(|v| stability::weave_frequency(&cp, v));
+    }
+    if spec.double_roots {
+        r.double_root_speed = stability::double_roots(&cp, lo, hi)
+            .first()
+            .map(|d| d.speed);
+    }
+    if !spec.eigen_speeds.is_empty() {
+        for t in eigen::labelled_table(&m, &spec.eigen_speeds) {
+            for k in 0..4 {
+                eigen.push(EigenRow {
+                    design,
+                    speed: t.speed,
+                    mode: t.modes[k],
+                    re: t.values[k].re,
+                    im: t.values[k].im,
+                });
+            }
+        }
+    }
+    r
+}
+
+/// The broken rules of an invalid design, without file locations (a row must not depend on where the
+/// files were).
+fn invalid_reason(bike: &Bike) -> String {
+    match bike.validate() {
+        Err(violations) => violations
+            .into_iter()
+            .map(|mut v| {
+                v.location = None;
+                v.to_string()
+            })
+            .collect::<Vec<_>>()
+            .join("; "),
+        Ok(_) => "invalid design".to_string(),
+    }
+}

@@ -1,0 +1,116 @@
+"""Interop: read the tables of `whipple run studies/smoke.toml --out DIR` with pyarrow and DuckDB.
+
+Usage: python tests/interop.py DIR
+
+Checks the Arrow schema (columns, types, units, study metadata), the row count, and values that must
+agree between the Arrow, Parquet (read by DuckDB) and CSV tables and the manifest. `.ci/run` installs
+pyarrow and duckdb into a virtual environment and runs this script.
+"""
+
+import csv
+import json
+import math
+import sys
+from pathlib import Path
+
+import duckdb
+import pyarrow as pa
+import pyarrow.ipc as ipc
+
+
+def main(out: Path) -> None:
+    manifest = json.loads((out / "manifest.json").read_text())
+    designs = ipc.open_file(out / "designs.arrow").read_all()
+
+    # Schema: the index, the varied parameters, status and reason, the results.
+    expect = [
+        ("design", pa.uint64()),
+        ("c", pa.float64()),
+        ("lam_deg", pa.float64()),
+        ("mH", pa.float64()),
+        ("status", pa.string()),
+        ("reason", pa.string()),
+        ("weave_speed", pa.float64()),
+        ("capsize_speed", pa.float64()),
+        ("stable_from", pa.float64()),
+        ("stable_to", pa.float64()),
+        ("stable_intervals", pa.uint32()),
+        ("stable_width", pa.float64()),
+        ("max_stability", pa.float64()),
+        ("max_stability_speed", pa.float64()),
+        ("weave_frequency", pa.float64()),
+        ("double_root_speed", pa.float64()),
+        ("bounded_from", pa.float64()),
+        ("bounded_to", pa.float64()),
+    ]
+    got = [(f.name, f.type) for f in designs.schema]
+    assert got == expect, got
+    units = {f.name: (f.metadata or {}).get(b"unit", b"").decode() for f in designs.schema}
+    assert units["weave_speed"] == "m/s", units
+    assert units["lam_deg"] == "deg", units
+    assert units["max_stability"] == "1/s", units
+    assert units["weave_frequency"] == "rad/s", units
+    meta = designs.schema.metadata
+    assert set(meta) == {b"whipple.version", b"whipple.study"}, meta
+    assert meta[b"whipple.study"].decode() == manifest["study"]["text"]
+    assert meta[b"whipple.version"].decode() == manifest["version"]
+
+    # Rows: 12 x 5 x 5 designs, in index order.
+    n = 12 * 5 * 5
+    assert designs.num_rows == n == manifest["designs"], designs.num_rows
+    assert designs.column("design").to_pylist() == list(range(n))
+    statuses = designs.column("status").to_pylist()
+    counts = {s: statuses.count(s) for s in ("ok", "invalid", "failed")}
+    assert counts == manifest["status"], (counts, manifest["status"])
+    assert counts["invalid"] == 60, counts
+
+    # One value: design 0 has mH = -1 kg, invalid; the benchmark's own trail and tilt give its
+    # weave speed. Design index = ((c_i * 5) + lam_i) * 5 + mH_i, with c = -0.02 + 0.02 i.
+    row0 = designs.slice(0, 1).to_pylist()[0]
+    assert row0["mH"] == -1.0 and row0["status"] == "invalid", row0
+    assert row0["reason"] == "parameter `mH` = -1: masses must be >= 0", row0
+    assert row0["weave_speed"] is None
+    # c = 0.08 (i = 5), lam = 18 deg (i = 2), mH = 5 kg (i = 3).
+    i = (5 * 5 + 2) * 5 + 3
+    row = designs.slice(i, 1).to_pylist()[0]
+    assert math.isclose(row["c"], 0.08, abs_tol=1e-15) and row["lam_deg"] == 18.0, row
+    assert row["status"] == "ok" and 3.0 < row["weave_speed"] < 6.0, row
+
+    # The same value in the CSV table, as the shortest round-trip decimal.
+    with open(out / "designs.csv", newline="") as f:
+        rows = list(csv.DictReader(f))
+    assert len(rows) == n
+    assert float(rows[i]["weave_speed"]) == row["weave_speed"], rows[i]
+    assert rows[0]["weave_speed"] == "" and rows[0]["status"] == "invalid"
+
+    # DuckDB reads the Parquet table: the same rows and values.
+    con = duckdb.connect()
+    pq = str(out / "designs.parquet")
+    assert con.execute(f"select count(*) from read_parquet('{pq}')").fetchone()[0] == n
+    w = con.execute(f"select weave_speed from read_parquet('{pq}') where design = {i}").fetchone()[0]
+    assert w == row["weave_speed"], (w, row["weave_speed"])
+    by_status = dict(
+        con.execute(f"select status, count(*) from read_parquet('{pq}') group by status").fetchall()
+    )
+    assert by_status == {k: v for k, v in counts.items() if v}, by_status
+    nulls = con.execute(
+        f"select count(*) from read_parquet('{pq}') where status = 'invalid' and weave_speed is null"
+    ).fetchone()[0]
+    assert nulls == 60, nulls
+
+    # The eigenvalue table: 4 eigenvalues at 3 speeds per valid design.
+    eig = ipc.open_file(out / "eigenvalues.arrow").read_all()
+    assert [f.name for f in eig.schema] == ["design", "speed", "mode", "re", "im"]
+    assert eig.num_rows == 4 * 3 * counts["ok"] == manifest["eigenvalue_rows"], eig.num_rows
+    epq = str(out / "eigenvalues.parquet")
+    assert con.execute(f"select count(*) from read_parquet('{epq}')").fetchone()[0] == eig.num_rows
+    modes = set(eig.column("mode").to_pylist())
+    assert modes <= {"weave", "capsize", "castor"}, modes
+
+    print(f"interop: ok ({n} designs, {eig.num_rows} eigenvalue rows; pyarrow {pa.__version__}, duckdb {duckdb.__version__})")
+
+
+if __name__ == "__main__":
+    if len(sys.argv) != 2:
+        sys.exit(__doc__)
+    main(Path(sys.argv[1]))

@@ -1,0 +1,521 @@
+//! Pictures through the binary: `whipple plot eig`, `eig4`, `bike` and `study`. Each file must exist
+//! and decode, a PNG must have plotted pixels in its plot area, an SVG the axis labels and the weave and
+//! capsize labels with their values; a missing font is a clear error that writes nothing.
+//!
+//! The drawing tests need a TrueType font where `whipple::plot::FONT_SEARCH_PATHS` look (`.ci/run`
+//! installs `fonts-dejavu-core`); without one they say so on stderr and check only the error path.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use crate::support::root;
+
+fn whipple() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_whipple"))
+}
+
+#[track_caller]
+fn ok(out: Output) -> Output {
+    assert!(
+        out.status.success(),
+        "exit {:?}\nstdout:\n{}\nstderr:\n{}",
+        out.status.code(),
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    out
+}
+
+/// Whether a system font is installed; the drawing tests are skipped (with a note) without one.
+fn have_font() -> bool {
+    let any = whipple::plot::FONT_SEARCH_PATHS
+        .iter()
+        .any(|p| Path::new(p).is_file());
+    if !any {
+        eprintln!("no system font (apt-get install fonts-dejavu-core): picture test skipped");
+    }
+    any
+}
+
+fn bike(name: &str) -> PathBuf {
+    root().join("bikes").join(name)
+}
+
+/// Runs `whipple ARGS…`, which must succeed and print the file it wrote.
+#[track_caller]
+fn draw(args: &[&str], out: &Path) {
+    let o = ok(whipple().args(args).arg("--out").arg(out).output().unwrap());
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert_eq!(stdout.trim(), out.display().to_string());
+    assert!(out.is_file(), "{} not written", out.display());
+}
+
+/// The PNG at `path`, decoded.
+fn png(path: &Path) -> image::RgbImage {
+    image::open(path)
+        .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+        .to_rgb8()
+}
+
+/// The share of pixels in the rectangle (fractions of width and height) that are not white.
+fn inked(img: &image::RgbImage, (x0, x1, y0, y1): (f64, f64, f64, f64)) -> f64 {
+    let (w, h) = img.dimensions();
+    let (x0, x1) = ((x0 * f64::from(w)) as u32, (x1 * f64::from(w)) as u32);
+    let (y0, y1) = ((y0 * f64::from(h)) as u32, (y1 * f64::from(h)) as u32);
+    let mut n = 0usize;
+    for y in y0..y1 {
+        for x in x0..x1 {
+            if img.get_pixel(x, y).0 != [255, 255, 255] {
+                n += 1;
+            }
+        }
+    }
+    n as f64 / f64::from((x1 - x0) * (y1 - y0))
+}
+
+/// Pixels of `img` within `tol` of colour `c` per channel.
+fn count_color(img: &image::RgbImage, c: [u8; 3], tol: u8) -> usize {
+    img.pixels()
+        .filter(|p| (0..3).all(|k| p.0[k].abs_diff(c[k]) <= tol))
+        .count()
+}
+
+/// The text elements of an SVG: (fill colour, text), with the XML escapes undone.
+fn svg_texts(svg: &str) -> Vec<(String, String)> {
+    let mut out = Vec::new();
+    for part in svg.split("<text").skip(1) {
+        let Some((attrs, rest)) = part.split_once('>') else {
+            continue;
+        };
+        let fill = attrs
+            .split("fill=\"")
+            .nth(1)
+            .and_then(|f| f.split('"').next())
+            .unwrap_or("")
+            .to_string();
+        let text = rest.split("</text>").next().unwrap_or("").trim();
+        let text = text
+            .replace("&lt;", "<")
+            .replace("&gt;", ">")
+            .replace("&quot;", "\"")
+            .replace("&apos;", "'")
+            .replace("&amp;", "&");
+        out.push((fill, text));
+    }
+    out
+}
+
+#[track_caller]
+fn has_texts(svg: &Path, want: &[&str]) {
+    let text = std::fs::read_to_string(svg).unwrap();
+    let texts = svg_texts(&text);
+    for w in want {
+        assert!(
+            texts.iter().any(|(_, t)| t.contains(w)),
+            "{} has no text {w:?}; it has {:?}",
+            svg.display(),
+            texts.iter().map(|t| &t.1).collect::<Vec<_>>()
+        );
+    }
+}
+
+#[test]
+fn plot_eig_png_and_svg_of_the_benchmark_bike() {
+    if !have_font() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let b = bike("benchmark.toml");
+    let b = b.to_str().unwrap();
+    let p = dir.path().join("eig.png");
+    draw(&["plot", "eig", b], &p);
+    let img = png(&p);
+    assert_eq!(img.dimensions(), (1200, 800));
+    // The plot area (left of the legend column, between the label strip and the x labels).
+    assert!(inked(&img, (0.1, 0.7, 0.2, 0.85)) > 0.15);
+    let s = dir.path().join("eig.svg");
+    draw(&["plot", "eig", b, "--imag", "--speeds", "0:10:101"], &s);
+    has_texts(
+        &s,
+        &[
+            "Benchmark bicycle (Meijaard et al. 2007)",
+            "speed v (m/s)",
+            "Re λ (1/s)",
+            "|Im λ| (rad/s)",
+            "weave 4.2924 m/s",
+            "capsize 6.0243 m/s",
+            "double root 0.6843 m/s",
+        ],
+    );
+}
+
+#[test]
+fn plot_eig4_of_the_schwinn_crown() {
+    if !have_font() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let b = bike("schwinn-crown.toml");
+    let b = b.to_str().unwrap();
+    let p = dir.path().join("eig4.png");
+    draw(&["plot", "eig4", b, "--size", "1200x900"], &p);
+    let img = png(&p);
+    assert_eq!(img.dimensions(), (1200, 900));
+    for quadrant in [
+        (0.05, 0.5, 0.15, 0.5),
+        (0.55, 1.0, 0.15, 0.5),
+        (0.05, 0.5, 0.55, 0.9),
+        (0.55, 1.0, 0.55, 0.9),
+    ] {
+        assert!(inked(&img, quadrant) > 0.05, "{quadrant:?}");
+    }
+    let s = dir.path().join("eig4.svg");
+    draw(&["plot", "eig4", b], &s);
+    // JBike6's speeds for its default bike (g = 9.80665): 5.2769515799801381 and 7.9807385913961602.
+    has_texts(
+        &s,
+        &[
+            "Schwinn Crown",
+            "speed v (m/s)",
+            "Im λ (rad/s)",
+            "weave 5.2770 m/s",
+            "capsize 7.9807 m/s",
+        ],
+    );
+}
+
+#[test]
+fn plot_bike_draws_the_diagram_of_both_descriptions() {
+    if !have_font() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    // A jbike6 bike: every body, with the coordinate frames.
+    let b = bike("schwinn-crown.toml");
+    let p = dir.path().join("crown.png");
+    draw(&["plot", "bike", b.to_str().unwrap(), "--axes"], &p);
+    let img = png(&p);
+    assert!(inked(&img, (0.1, 0.7, 0.15, 0.85)) > 0.05);
+    // The rider's disks (its colour, translucent on white) and the ground below y = 0.
+    assert!(count_color(&img, [229, 188, 211], 12) > 2000);
+    assert!(count_color(&img, [238, 232, 220], 3) > 10_000);
+    let s = dir.path().join("crown.svg");
+    draw(&["plot", "bike", b.to_str().unwrap(), "--axes"], &s);
+    has_texts(
+        &s,
+        &[
+            "Schwinn Crown",
+            "x: forward from the rear contact (m)",
+            "y: height (m)",
+            "wheelbase 1.016 m",
+            "trail 0.09097 m",
+            "head angle 70.98°",
+            "rider, 80 kg",
+            "frame, 2.5 kg",
+            "rack, 2 kg",
+            "fork, 1.5 kg",
+            "basket, 1.5 kg",
+            "total, 91.14 kg",
+            "u, v: steer-axis frame",
+        ],
+    );
+    // A benchmark bike: bodies B and H.
+    let s = dir.path().join("bench.svg");
+    draw(
+        &["plot", "bike", bike("benchmark.toml").to_str().unwrap()],
+        &s,
+    );
+    has_texts(
+        &s,
+        &[
+            "B: rear frame and rider, 85 kg",
+            "H: front frame and handlebar, 4 kg",
+            "wheelbase 1.02 m",
+            "trail 0.08 m",
+            "head angle 72°",
+        ],
+    );
+}
+
+#[test]
+fn plot_bike_makes_a_wrong_input_visible() {
+    if !have_font() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    // The Schwinn Crown with its rider under the ground and its basket far ahead of the front wheel.
+    let text = std::fs::read_to_string(bike("schwinn-crown.toml")).unwrap();
+    let text = text
+        .replace("y = 1.2                   # m", "y = -0.4")
+        .replace("u = 0.15\n", "u = 0.9\n");
+    let odd = dir.path().join("odd.toml");
+    std::fs::write(&odd, text).unwrap();
+    let s = dir.path().join("odd.svg");
+    let o = ok(whipple()
+        .args(["plot", "bike"])
+        .arg(&odd)
+        .arg("--out")
+        .arg(&s)
+        .output()
+        .unwrap());
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        stderr.contains("rider: centre of mass under the ground"),
+        "{stderr}"
+    );
+    has_texts(
+        &s,
+        &[
+            "warning: rider: centre of mass under the ground (y = -0.4 m)",
+            "warning: basket: centre of mass ahead of the front wheel",
+        ],
+    );
+}
+
+#[test]
+fn plot_errors_exit_2_and_write_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let b = bike("benchmark.toml");
+    // No such font file.
+    let p = dir.path().join("x.png");
+    let o = whipple()
+        .args(["plot", "eig"])
+        .arg(&b)
+        .arg("--out")
+        .arg(&p)
+        .arg("--font")
+        .arg(dir.path().join("none.ttf"))
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(stderr.contains("no usable font"), "{stderr}");
+    assert!(
+        stderr.contains("apt-get install fonts-dejavu-core"),
+        "{stderr}"
+    );
+    assert!(!p.exists());
+    // An extension that names no picture format.
+    let p = dir.path().join("x.jpg");
+    let o = whipple()
+        .args(["plot", "bike"])
+        .arg(&b)
+        .arg("--out")
+        .arg(&p)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains(".png or .svg"));
+    assert!(!p.exists());
+    // A bad speed range.
+    let o = whipple()
+        .args(["plot", "eig"])
+        .arg(&b)
+        .args(["--speeds", "5:1:10"])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    // Not a results folder.
+    let o = whipple()
+        .args(["plot", "study"])
+        .arg(dir.path())
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("designs.arrow"));
+}
+
+/// A small study of the benchmark bike over trail and steer-axis tilt and, at three values, the front
+/// frame mass; `plots` is appended (the `[[plot]]` tables).
+fn small_study(plots: &str) -> String {
+    let bike = bike("benchmark.toml");
+    format!(
+        "name = \"plot-test\"\nbike = {:?}\n\n\
+         [[axis]]\nparam = \"c\"\nlinspace = {{ from = 0.0, to = 0.2, count = 11 }}\n\n\
+         [[axis]]\nparam = \"lam_deg\"\nlinspace = {{ from = 5.0, to = 35.0, count = 7 }}\n\n\
+         [[axis]]\nparam = \"mH\"\nvalues = [2.0, 4.0, 6.0]\n\n\
+         [analysis]\nspeeds = {{ from = 0.0, to = 10.0 }}\n\n\
+         [output]\nformats = [\"arrow\", \"csv\"]\n{plots}",
+        bike.display().to_string()
+    )
+}
+
+const PLOTS: &str = "\n[[plot]]\nkind = \"surface\"\nx = \"c\"\ny = \"lam_deg\"\nat = { mH = 4 }\n\n\
+                     [[plot]]\nkind = \"map\"\nx = \"c\"\ny = \"lam_deg\"\nat = { mH = 4 }\nname = \"map\"\n";
+
+#[test]
+fn plot_study_redraws_surfaces_and_maps_from_the_table() {
+    if !have_font() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    // Run the study (without its plots: the runner draws them itself once it reads [[plot]]).
+    let plain = dir.path().join("plain.toml");
+    std::fs::write(&plain, small_study("")).unwrap();
+    let res = dir.path().join("res");
+    ok(whipple()
+        .arg("run")
+        .arg(&plain)
+        .arg("--out")
+        .arg(&res)
+        .arg("--quiet")
+        .output()
+        .unwrap());
+    // Redraw with the [[plot]]s of the study file.
+    let with_plots = dir.path().join("plot-test.toml");
+    std::fs::write(&with_plots, small_study(PLOTS)).unwrap();
+    let o = ok(whipple()
+        .args(["plot", "study"])
+        .arg(&res)
+        .arg("--study")
+        .arg(&with_plots)
+        .output()
+        .unwrap());
+    let listed: Vec<String> = String::from_utf8_lossy(&o.stdout)
+        .lines()
+        .map(str::to_string)
+        .collect();
+    let plots = res.join("plots");
+    let want = [
+        plots.join("surface-c-lam_deg-mH-4.png"),
+        plots.join("surface-c-lam_deg-mH-4.svg"),
+        plots.join("map.png"),
+        plots.join("map.svg"),
+    ];
+    assert_eq!(
+        listed,
+        want.iter()
+            .map(|p| p.display().to_string())
+            .collect::<Vec<_>>()
+    );
+    for p in want.iter().filter(|p| p.extension().unwrap() == "png") {
+        let img = png(p);
+        assert_eq!(img.dimensions(), (1200, 900));
+        assert!(inked(&img, (0.15, 0.75, 0.2, 0.8)) > 0.1, "{}", p.display());
+    }
+    has_texts(
+        &want[1],
+        &[
+            "plot-test: weave and capsize speeds",
+            "at front frame mass mH = 4 kg",
+            "trail c (m)",
+            "steer axis tilt λ (deg)",
+            "speed (m/s)",
+            "capsize speed (solid surface)",
+            "weave speed (mesh)",
+        ],
+    );
+    has_texts(
+        &want[3],
+        &[
+            "plot-test: map of stable speed width (m/s)",
+            "trail c (m)",
+            "steer axis tilt λ (deg)",
+            "stable speed width (m/s)",
+            "stable region (stable width > 0)",
+            "weave speed (m/s)",
+            "capsize speed (m/s)",
+        ],
+    );
+    // The contour labels: numbers in the weave and capsize colours, each within the range of that speed
+    // over the slice drawn (mH = 4 in the CSV table).
+    let csv = std::fs::read_to_string(res.join("designs.csv")).unwrap();
+    let mut rows = csv.lines();
+    let header: Vec<&str> = rows.next().unwrap().split(',').collect();
+    let col = |n: &str| header.iter().position(|h| *h == n).unwrap();
+    let (mh, weave, capsize) = (col("mH"), col("weave_speed"), col("capsize_speed"));
+    let range = |k: usize| {
+        let v: Vec<f64> = csv
+            .lines()
+            .skip(1)
+            .map(|l| l.split(',').collect::<Vec<_>>())
+            .filter(|f| f[mh].parse::<f64>() == Ok(4.0))
+            .filter_map(|f| f[k].parse::<f64>().ok())
+            .collect();
+        let lo = v.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        (lo, hi)
+    };
+    let svg = std::fs::read_to_string(&want[3]).unwrap();
+    let texts = svg_texts(&svg);
+    // The label colours: the weave and capsize colours darkened by a fifth.
+    for (fill, k, what) in [("#005B8E", weave, "weave"), ("#AA4B00", capsize, "capsize")] {
+        let (lo, hi) = range(k);
+        let labels: Vec<f64> = texts
+            .iter()
+            .filter(|(f, _)| f.eq_ignore_ascii_case(fill))
+            .map(|(_, t)| {
+                t.parse::<f64>()
+                    .unwrap_or_else(|_| panic!("{what} label {t:?}"))
+            })
+            .collect();
+        assert!(!labels.is_empty(), "no {what} contour label");
+        for v in labels {
+            assert!(v > lo && v < hi, "{what} label {v} outside {lo}..{hi}");
+        }
+    }
+}
+
+#[test]
+fn plot_study_checks_the_plot_tables() {
+    if !have_font() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let plain = dir.path().join("plain.toml");
+    std::fs::write(&plain, small_study("")).unwrap();
+    let res = dir.path().join("res");
+    ok(whipple()
+        .arg("run")
+        .arg(&plain)
+        .arg("--out")
+        .arg(&res)
+        .arg("--quiet")
+        .output()
+        .unwrap());
+    // The slice left open: the third axis is not fixed.
+    let bad = dir.path().join("bad.toml");
+    std::fs::write(
+        &bad,
+        small_study("\n[[plot]]\nkind = \"map\"\nx = \"c\"\ny = \"lam_deg\"\n"),
+    )
+    .unwrap();
+    let o = whipple()
+        .args(["plot", "study"])
+        .arg(&res)
+        .arg("--study")
+        .arg(&bad)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        e.contains("bad.toml:") && e.contains("missing key `plot[0].at`"),
+        "{e}"
+    );
+    assert!(e.contains("mH"), "{e}");
+    // A value that is not on its axis.
+    std::fs::write(
+        &bad,
+        small_study("\n[[plot]]\nkind = \"map\"\nx = \"c\"\ny = \"lam_deg\"\nat = { mH = 5 }\n"),
+    )
+    .unwrap();
+    let o = whipple()
+        .args(["plot", "study"])
+        .arg(&res)
+        .arg("--study")
+        .arg(&bad)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(e.contains("the nearest are 4 and 6"), "{e}");
+    // The run's own study has no [[plot]]: nothing drawn, a note.
+    let o = ok(whipple()
+        .args(["plot", "study"])
+        .arg(&res)
+        .output()
+        .unwrap());
+    assert!(o.stdout.is_empty());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("no [[plot]]"));
+}

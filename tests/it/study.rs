@@ -1,0 +1,796 @@
+//! Studies through the binary: `whipple check` and `whipple run`, their tables, determinism over
+//! thread counts, and resuming a run killed with SIGKILL.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+use std::time::{Duration, Instant};
+
+use crate::support::root;
+use arrow_array::{Array, Float64Array, RecordBatch, StringArray, UInt64Array};
+use whipple::bike::Bike;
+
+fn whipple() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_whipple"))
+}
+
+/// A study of `tests/data/studies/`.
+fn data(name: &str) -> PathBuf {
+    root().join("tests/data/studies").join(name)
+}
+
+fn tmp() -> tempfile::TempDir {
+    tempfile::tempdir().unwrap()
+}
+
+#[track_caller]
+fn ok(out: Output) -> Output {
+    assert!(
+        out.status.success(),
+        "exit {:?}\nstdout:\n{}\nstderr:\n{}",
+        out.status.code(),
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    out
+}
+
+/// Runs `whipple run STUDY --out OUT ARGS…` and checks that it succeeded.
+#[track_caller]
+fn run(study: &Path, out: &Path, args: &[&str]) -> Output {
+    ok(whipple()
+        .arg("run")
+        .arg(study)
+        .arg("--out")
+        .arg(out)
+        .args(args)
+        .output()
+        .unwrap())
+}
+
+fn read(path: &Path) -> Vec<u8> {
+    std::fs::read(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
+fn csv_rows(path: &Path) -> (Vec<String>, Vec<Vec<String>>) {
+    let mut r = csv::Reader::from_path(path).unwrap();
+    let header = r.headers().unwrap().iter().map(str::to_string).collect();
+    let rows = r
+        .records()
+        .map(|rec| rec.unwrap().iter().map(str::to_string).collect())
+        .collect();
+    (header, rows)
+}
+
+fn arrow(path: &Path) -> Vec<RecordBatch> {
+    whipple::output::ipc::read_file(path).unwrap()
+}
+
+fn column<'a, T: 'static>(b: &'a RecordBatch, name: &str) -> &'a T {
+    b.column_by_name(name)
+        .unwrap_or_else(|| panic!("no column {name}"))
+        .as_any()
+        .downcast_ref::<T>()
+        .unwrap()
+}
+
+fn manifest(out: &Path) -> serde_json::Value {
+    serde_json::from_slice(&read(&out.join("manifest.json"))).unwrap()
+}
+
+#[test]
+fn the_row_count_is_the_product_of_the_axis_lengths() {
+    let dir = tmp();
+    let out = dir.path().join("grid");
+    run(&data("grid.toml"), &out, &["--quiet"]);
+    let (header, rows) = csv_rows(&out.join("designs.csv"));
+    assert_eq!(rows.len(), 4 * 3 * 3);
+    assert_eq!(
+        header[..6],
+        ["design", "c", "lam_deg", "mH", "status", "reason"]
+    );
+    assert!(header.contains(&"max_stability".to_string()));
+    // Dense indices in order, last axis fastest.
+    for (i, r) in rows.iter().enumerate() {
+        assert_eq!(r[0], i.to_string());
+    }
+    assert_eq!(rows[1][3], "2.0");
+    assert_eq!(rows[3][2], "18.0");
+    assert_eq!(rows[35][1], "0.1");
+    let batches = arrow(&out.join("designs.arrow"));
+    let n: usize = batches.iter().map(RecordBatch::num_rows).sum();
+    assert_eq!(n, 36);
+    // 8 chunks of 5 designs in blocks of 1: one Arrow batch per block.
+    assert_eq!(batches.len(), 36);
+    let schema = batches[0].schema();
+    assert_eq!(
+        schema.field_with_name("weave_speed").unwrap().metadata()["unit"],
+        "m/s"
+    );
+    assert_eq!(
+        schema.field_with_name("lam_deg").unwrap().metadata()["unit"],
+        "deg"
+    );
+    let study_text = std::fs::read_to_string(data("grid.toml")).unwrap();
+    assert_eq!(schema.metadata()["whipple.study"], study_text);
+    assert_eq!(
+        schema.metadata()["whipple.version"],
+        env!("CARGO_PKG_VERSION")
+    );
+    assert_eq!(schema.metadata().len(), 2);
+    // Parquet holds the same rows.
+    let file = std::fs::File::open(out.join("designs.parquet")).unwrap();
+    let reader = parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder::try_new(file)
+        .unwrap()
+        .build()
+        .unwrap();
+    let pq: Vec<RecordBatch> = reader.map(Result::unwrap).collect();
+    assert_eq!(pq.iter().map(RecordBatch::num_rows).sum::<usize>(), 36);
+    // Eigenvalues: 4 rows per speed (2) per valid design (24).
+    let (eh, erows) = csv_rows(&out.join("eigenvalues.csv"));
+    assert_eq!(eh, ["design", "speed", "mode", "re", "im"]);
+    assert_eq!(erows.len(), 24 * 2 * 4);
+    let m = manifest(&out);
+    assert_eq!(m["designs"], 36);
+    assert_eq!(m["status"]["ok"], 24);
+    assert_eq!(m["status"]["invalid"], 12);
+    assert_eq!(m["status"]["failed"], 0);
+    assert_eq!(m["eigenvalue_rows"], 192);
+    assert_eq!(m["chunks"], 8);
+    assert_eq!(m["tables"].as_array().unwrap().len(), 6);
+    assert!(m["study"]["sha256"].as_str().unwrap().len() == 64);
+    assert!(!out.join("partial").exists());
+}
+
+#[test]
+fn an_invalid_design_is_a_row_and_the_run_succeeds() {
+    let dir = tmp();
+    let out = dir.path().join("grid");
+    run(&data("grid.toml"), &out, &["--quiet"]);
+    let (_, rows) = csv_rows(&out.join("designs.csv"));
+    // Design 0 has mH = -1.
+    assert_eq!(rows[0][3], "-1.0");
+    assert_eq!(rows[0][4], "invalid");
+    assert_eq!(rows[0][5], "parameter `mH` = -1: masses must be >= 0");
+    assert!(rows[0][6..].iter().all(String::is_empty), "{:?}", rows[0]);
+    assert_eq!(rows[1][4], "ok");
+    assert_eq!(rows[1][5], "");
+    let b = &arrow(&out.join("designs.arrow"))[0];
+    assert!(column::<StringArray>(b, "reason").is_valid(0));
+    assert!(column::<Float64Array>(b, "stable_width").is_null(0));
+}
+
+/// The weave and capsize speeds of `whipple analyze --format json` on a bike file, parsed from the
+/// JSON text exactly (serde_json's own float parsing may be an ulp off).
+fn analyze(bike: &Path) -> (Option<f64>, Option<f64>) {
+    let out = ok(whipple()
+        .arg("analyze")
+        .arg(bike)
+        .args(["--format", "json"])
+        .output()
+        .unwrap());
+    let text = String::from_utf8_lossy(&out.stdout).to_string();
+    let field = |key: &str| {
+        let at = text.find(&format!("\"{key}\":")).unwrap() + key.len() + 3;
+        let rest = text[at..].trim_start();
+        let end = rest.find([',', '\n', '}']).unwrap();
+        let v = rest[..end].trim();
+        (v != "null").then(|| v.parse::<f64>().unwrap())
+    };
+    (field("weave_speed"), field("capsize_speed"))
+}
+
+fn opt(s: &str) -> Option<f64> {
+    (!s.is_empty()).then(|| s.parse().unwrap())
+}
+
+#[track_caller]
+fn check_rows_match_analyze(study: &str, base: &str, rows_to_check: &[usize]) {
+    let dir = tmp();
+    let out = dir.path().join("out");
+    run(&data(study), &out, &["--quiet"]);
+    let (header, rows) = csv_rows(&out.join("designs.csv"));
+    let col = |name: &str| header.iter().position(|h| h == name).unwrap();
+    let status = col("status");
+    let mut found_weave = false;
+    for &i in rows_to_check {
+        let row = &rows[i];
+        assert_eq!(row[status], "ok", "{row:?}");
+        // The same design as a bike file.
+        let mut bike = Bike::load(root().join("bikes").join(base)).unwrap();
+        if study == "jbike6.toml" {
+            bike.set_param("g", 9.81).unwrap();
+        }
+        for (name, value) in header[1..status].iter().zip(&row[1..status]) {
+            bike.set_param(name, value.parse().unwrap()).unwrap();
+        }
+        let path = dir.path().join(format!("design-{i}.toml"));
+        bike.save(&path).unwrap();
+        let (weave, capsize) = analyze(&path);
+        let (w, c) = (
+            opt(&row[col("weave_speed")]),
+            opt(&row[col("capsize_speed")]),
+        );
+        assert_eq!(
+            (w.map(f64::to_bits), c.map(f64::to_bits)),
+            (weave.map(f64::to_bits), capsize.map(f64::to_bits)),
+            "design {i}: table {w:?} {c:?}, analyze {weave:?} {capsize:?}"
+        );
+        found_weave |= w.is_some() && c.is_some();
+    }
+    assert!(found_weave, "no checked design has both speeds");
+}
+
+#[test]
+fn a_grid_row_has_the_speeds_of_analyze_on_the_same_design_benchmark() {
+    // Designs 26 (c = 0.06, lam = 30 deg, mH = 5), 34 (c = 0.1, lam = 30 deg, mH = 2) and 35.
+    check_rows_match_analyze("grid.toml", "benchmark.toml", &[26, 34, 35]);
+}
+
+#[test]
+fn a_grid_row_has_the_speeds_of_analyze_on_the_same_design_jbike6() {
+    // Front bodies in (u, v) move with the head angle: converting after setting keeps that.
+    check_rows_match_analyze("jbike6.toml", "schwinn-crown.toml", &[4, 5, 13, 14, 17]);
+}
+
+#[test]
+fn tables_are_identical_on_one_and_two_threads() {
+    let dir = tmp();
+    let (a, b) = (dir.path().join("t1"), dir.path().join("t2"));
+    run(&data("grid.toml"), &a, &["--quiet", "--threads", "1"]);
+    run(&data("grid.toml"), &b, &["--quiet", "--threads", "2"]);
+    for t in [
+        "designs.arrow",
+        "designs.csv",
+        "designs.parquet",
+        "eigenvalues.arrow",
+        "eigenvalues.csv",
+        "eigenvalues.parquet",
+    ] {
+        assert!(read(&a.join(t)) == read(&b.join(t)), "{t} differs");
+    }
+    assert_eq!(manifest(&a)["threads"], 1);
+    assert_eq!(manifest(&b)["threads"], 2);
+}
+
+const TABLES: [&str; 6] = [
+    "designs.arrow",
+    "designs.csv",
+    "designs.parquet",
+    "eigenvalues.arrow",
+    "eigenvalues.csv",
+    "eigenvalues.parquet",
+];
+
+/// The number of complete chunks recorded in the progress log of a run in `out`.
+fn logged_chunks(out: &Path) -> usize {
+    std::fs::read_to_string(out.join("partial/progress.log"))
+        .map(|t| t.matches('\n').count())
+        .unwrap_or(0)
+}
+
+/// Starts a run and kills it with SIGKILL once at least `chunks` chunks are complete; returns whether
+/// it was killed before finishing.
+fn run_and_kill(study: &Path, out: &Path, chunks: usize) -> bool {
+    let mut child = whipple()
+        .arg("run")
+        .arg(study)
+        .arg("--out")
+        .arg(out)
+        .arg("--quiet")
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let start = Instant::now();
+    loop {
+        if let Some(status) = child.try_wait().unwrap() {
+            assert!(status.success());
+            return false;
+        }
+        if logged_chunks(out) >= chunks {
+            child.kill().unwrap(); // SIGKILL
+            child.wait().unwrap();
+            return true;
+        }
+        assert!(start.elapsed() < Duration::from_secs(300), "run too slow");
+        std::thread::sleep(Duration::from_millis(2));
+    }
+}
+
+#[test]
+fn a_run_killed_at_several_points_resumes_to_identical_tables() {
+    let dir = tmp();
+    let whole = dir.path().join("whole");
+    run(&data("resume.toml"), &whole, &["--quiet"]);
+    let cut = dir.path().join("cut");
+    let mut kills = 0;
+    for chunks in [1, 9, 25, 44] {
+        if run_and_kill(&data("resume.toml"), &cut, chunks) {
+            kills += 1;
+            assert!(!cut.join("manifest.json").exists());
+        }
+    }
+    assert!(kills >= 2, "the run finished before it could be killed");
+    // Resume: the message says so, and the tables are those of the uninterrupted run.
+    let interrupted = cut.join("partial").exists();
+    let out = run(&data("resume.toml"), &cut, &[]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    if interrupted {
+        assert!(stderr.contains("resuming"), "{stderr}");
+    }
+    for t in TABLES {
+        assert!(read(&whole.join(t)) == read(&cut.join(t)), "{t} differs");
+    }
+    let m = manifest(&cut);
+    assert!(m["resumed_chunks"].as_u64().unwrap() > 0);
+    assert_eq!(m["status"], manifest(&whole)["status"]);
+    assert_eq!(m["designs"], 2400);
+}
+
+#[test]
+fn a_run_cut_mid_write_resumes_after_the_last_complete_chunk() {
+    // Simulate a kill in the middle of writing chunk 2: cut the partial files to somewhere inside it,
+    // and leave half a line in the progress log.
+    let dir = tmp();
+    let whole = dir.path().join("whole");
+    run(&data("resume.toml"), &whole, &["--quiet"]);
+    let cut = dir.path().join("cut");
+    assert!(
+        run_and_kill(&data("resume.toml"), &cut, 3),
+        "finished before it could be killed"
+    );
+    let partial = cut.join("partial");
+    let log = std::fs::read_to_string(partial.join("progress.log")).unwrap();
+    let lines: Vec<&str> = log.lines().collect();
+    let keep = &lines[..2];
+    let next: Vec<u64> = lines[2].split(' ').map(|x| x.parse().unwrap()).collect();
+    std::fs::write(
+        partial.join("progress.log"),
+        format!("{}\n{}", keep.join("\n"), &lines[2][..3]),
+    )
+    .unwrap();
+    for (file, len) in [
+        ("designs.arrow", next[1] - 7),
+        ("designs.csv", next[2] - 3),
+        ("eigenvalues.arrow", next[3] - 100),
+        ("eigenvalues.csv", next[4] - 1),
+    ] {
+        let f = std::fs::OpenOptions::new()
+            .write(true)
+            .open(partial.join(file))
+            .unwrap();
+        f.set_len(len).unwrap();
+    }
+    run(&data("resume.toml"), &cut, &["--quiet"]);
+    for t in TABLES {
+        assert!(read(&whole.join(t)) == read(&cut.join(t)), "{t} differs");
+    }
+    assert_eq!(manifest(&cut)["resumed_chunks"], 2);
+}
+
+fn copy_study(dir: &Path, name: &str, edit: impl Fn(String) -> String) -> PathBuf {
+    let text = std::fs::read_to_string(data(name)).unwrap();
+    let bike = root().join("bikes/benchmark.toml");
+    let text = text.replace("../../../bikes/benchmark.toml", bike.to_str().unwrap());
+    let path = dir.join(name);
+    std::fs::write(&path, edit(text)).unwrap();
+    path
+}
+
+#[test]
+fn a_changed_study_is_refused_until_fresh() {
+    let dir = tmp();
+    let study = copy_study(dir.path(), "resume.toml", |t| t);
+    let out = dir.path().join("out");
+    let killed = run_and_kill(&study, &out, 2);
+    std::fs::write(
+        &study,
+        std::fs::read_to_string(&study)
+            .unwrap()
+            .replace("count = 12", "count = 11"),
+    )
+    .unwrap();
+    let res = whipple()
+        .arg("run")
+        .arg(&study)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert_eq!(res.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&res.stderr);
+    let what = if killed {
+        "an interrupted run of another study file"
+    } else {
+        "the complete results of study `resume`"
+    };
+    assert!(err.contains(what) && err.contains("--fresh"), "{err}");
+    run(&study, &out, &["--quiet", "--fresh"]);
+    assert_eq!(manifest(&out)["designs"], 20 * 11 * 10);
+}
+
+#[test]
+fn a_completed_run_is_up_to_date_and_left_alone() {
+    let dir = tmp();
+    let out = dir.path().join("grid");
+    run(&data("grid.toml"), &out, &["--quiet"]);
+    let before = read(&out.join("manifest.json"));
+    let again = run(&data("grid.toml"), &out, &[]);
+    assert!(String::from_utf8_lossy(&again.stderr).contains("up to date"));
+    assert_eq!(read(&out.join("manifest.json")), before);
+    // Another study into the same folder is refused.
+    let res = whipple()
+        .arg("run")
+        .arg(data("jbike6.toml"))
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert_eq!(res.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&res.stderr);
+    assert!(err.contains("complete results of study `grid`"), "{err}");
+    // A removed table of the same study is computed again.
+    std::fs::remove_file(out.join("designs.csv")).unwrap();
+    run(&data("grid.toml"), &out, &["--quiet"]);
+    assert!(out.join("designs.csv").exists());
+}
+
+#[test]
+fn the_design_index_column_is_dense_in_arrow() {
+    let dir = tmp();
+    let out = dir.path().join("j");
+    run(&data("jbike6.toml"), &out, &["--quiet"]);
+    let batches = arrow(&out.join("designs.arrow"));
+    let mut next = 0;
+    for b in &batches {
+        let d = column::<UInt64Array>(b, "design");
+        for i in 0..d.len() {
+            assert_eq!(d.value(i), next);
+            next += 1;
+        }
+        // Speeds-only studies have no margin or double-root columns.
+        assert!(b.column_by_name("max_stability").is_none());
+        assert!(b.column_by_name("double_root_speed").is_none());
+        assert!(b.column_by_name("weave_frequency").is_some());
+    }
+    assert_eq!(next, 18);
+    assert!(!out.join("designs.parquet").exists());
+}
+
+// ---- `whipple check` ----
+
+/// Writes a study file (with `bike` pointing at the benchmark bike) and runs `whipple check` on it.
+fn check_text(
+    body: &str,
+    extra: &[&str],
+) -> (Option<i32>, String, String, PathBuf, tempfile::TempDir) {
+    let dir = tmp();
+    let bike = root().join("bikes/benchmark.toml");
+    let text = format!("name = \"t\"\nbike = {:?}\n{body}", bike.to_str().unwrap());
+    let path = dir.path().join("study.toml");
+    std::fs::write(&path, text).unwrap();
+    let out = whipple()
+        .arg("check")
+        .arg(&path)
+        .args(extra)
+        .output()
+        .unwrap();
+    (
+        out.status.code(),
+        String::from_utf8_lossy(&out.stdout).to_string(),
+        String::from_utf8_lossy(&out.stderr).to_string(),
+        path,
+        dir,
+    )
+}
+
+/// `check` must fail with a message at `line` (1-based, counting the two lines of the header) that
+/// contains every part.
+#[track_caller]
+fn rejects(body: &str, line: usize, parts: &[&str]) {
+    rejects_with(body, &[], line, parts);
+}
+
+#[track_caller]
+fn rejects_with(body: &str, extra: &[&str], line: usize, parts: &[&str]) {
+    let (code, _, err, path, _dir) = check_text(body, extra);
+    assert_eq!(code, Some(2), "accepted:\n{body}\nstderr: {err}");
+    let at = format!("{}:{line}: ", path.display());
+    assert!(err.contains(&at), "expected {at:?} in\n{err}");
+    for p in parts {
+        assert!(err.contains(p), "expected {p:?} in\n{err}");
+    }
+    assert!(!err.contains("panicked"), "{err}");
+}
+
+const AXIS: &str = "[[axis]]\nparam = \"c\"\nlinspace = { from = 0.0, to = 0.1, count = 3 }\n";
+
+#[test]
+fn check_prints_the_design_count_axes_and_first_and_last_designs() {
+    let (code, out, err, _, _dir) = check_text(
+        &format!(
+            "{AXIS}[[axis]]\nparam = \"lam_deg\"\nrange = {{ from = 0.0, to = 30.0, step = 10.0 }}\n"
+        ),
+        &[],
+    );
+    assert_eq!(code, Some(0), "{err}");
+    for part in [
+        "designs     3 × 4 = 12",
+        "c       [m]",
+        "linspace",
+        "0 … 0.1",
+        "lam_deg [deg]",
+        "design 0: c = 0, lam_deg = 0 (valid)",
+        "design 11: c = 0.1, lam_deg = 30 (valid)",
+        "designs.arrow ≈",
+        "designs.csv ≤",
+        "chunks      1 of 65536 designs",
+    ] {
+        assert!(out.contains(part), "expected {part:?} in\n{out}");
+    }
+}
+
+#[test]
+fn check_shipped_studies() {
+    let studies: Vec<PathBuf> = std::fs::read_dir(root().join("studies"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    assert!(studies.len() >= 5);
+    let out = ok(whipple().arg("check").args(&studies).output().unwrap());
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(text.matches(": ok\n").count(), studies.len());
+}
+
+#[test]
+fn check_rejects_an_unknown_top_level_key() {
+    rejects(
+        &format!("axes = 3\n{AXIS}"),
+        3,
+        &["unknown key `axes`", "did you mean `axis`?"],
+    );
+    rejects(
+        &format!("descripton = \"x\"\n{AXIS}"),
+        3,
+        &["did you mean `description`?"],
+    );
+}
+
+#[test]
+fn check_rejects_an_unknown_key_in_a_table() {
+    rejects(
+        &format!("{AXIS}[analysis]\nmargin = true\n"),
+        7,
+        &["unknown key `analysis.margin`", "did you mean `margins`?"],
+    );
+    rejects(
+        "[[axis]]\nparam = \"c\"\nlinspace = { from = 0.0, to = 0.1, cont = 3 }\n",
+        5,
+        &[
+            "unknown key `axis[0].linspace.cont`",
+            "did you mean `count`?",
+        ],
+    );
+}
+
+#[test]
+fn check_rejects_an_unknown_parameter_with_a_suggestion() {
+    rejects(
+        "[[axis]]\nparam = \"IBxy\"\nvalues = [1.0]\n",
+        4,
+        &[
+            "key `axis[0].param` = \"IBxy\"",
+            "unknown parameter",
+            "did you mean `IBxz`?",
+        ],
+    );
+    rejects(
+        "[set]\nmh = 3.0\n",
+        4,
+        &["key `set.mh`", "did you mean `mH`?"],
+    );
+}
+
+#[test]
+fn check_rejects_an_empty_linspace() {
+    rejects(
+        "[[axis]]\nparam = \"c\"\nlinspace = { from = 0.1, to = 0.1, count = 5 }\n",
+        5,
+        &["axis[0].linspace", "empty range", "equal"],
+    );
+    rejects(
+        "[[axis]]\nparam = \"c\"\nlinspace = { from = 0.0, to = 0.1, count = 1 }\n",
+        5,
+        &["axis[0].linspace.count", "at least 2"],
+    );
+}
+
+#[test]
+fn check_rejects_a_zero_step() {
+    rejects(
+        "[[axis]]\nparam = \"c\"\nrange = { from = 0.0, to = 0.1, step = 0.0 }\n",
+        5,
+        &["axis[0].range.step", "= 0.0", "must not be 0"],
+    );
+}
+
+#[test]
+fn check_rejects_a_range_going_the_wrong_way() {
+    rejects(
+        "[[axis]]\nparam = \"c\"\nrange = { from = 0.1, to = 0.0, step = 0.01 }\n",
+        5,
+        &["axis[0].range", "empty range", "sign"],
+    );
+}
+
+#[test]
+fn check_rejects_duplicate_axes() {
+    rejects(
+        &format!("{AXIS}[[axis]]\nparam = \"c\"\nvalues = [0.1]\n"),
+        7,
+        &[
+            "axis[1].param",
+            "duplicate",
+            "already varied by axis[0] (line 3)",
+        ],
+    );
+    // The same parameter in degrees and radians.
+    rejects(
+        "[[axis]]\nparam = \"lam\"\nvalues = [0.1]\n[[axis]]\nparam = \"lam_deg\"\nvalues = [5.0]\n",
+        7,
+        &["duplicate", "the same parameter as `lam`"],
+    );
+    rejects(
+        &format!("[set]\nc = 0.05\n{AXIS}"),
+        6,
+        &["duplicate", "set in [set] (line 4)"],
+    );
+}
+
+#[test]
+fn check_rejects_a_study_above_max_designs() {
+    rejects_with(
+        &format!(
+            "{AXIS}[[axis]]\nparam = \"w\"\nlinspace = {{ from = 1.0, to = 1.1, count = 4 }}\n"
+        ),
+        &["--max-designs", "10"],
+        3,
+        &["3 × 4 = 12 designs", "limit of 10", "--max-designs"],
+    );
+    rejects(
+        "[[axis]]\nparam = \"c\"\nlinspace = { from = 0.0, to = 0.1, count = 100000 }\n\
+         [[axis]]\nparam = \"w\"\nlinspace = { from = 1.0, to = 1.1, count = 100000 }\n",
+        3,
+        &[
+            "100000 × 100000 = 10000000000 designs",
+            "limit of 1000000000",
+        ],
+    );
+}
+
+#[test]
+fn check_rejects_malformed_axes() {
+    rejects(
+        "[[axis]]\nparam = \"c\"\n",
+        3,
+        &["missing key `axis[0].values`"],
+    );
+    rejects(
+        "[[axis]]\nparam = \"c\"\nvalues = [0.1]\nrange = { from = 0.0, to = 0.1, step = 0.05 }\n",
+        6,
+        &["not both `values` and `range`"],
+    );
+    rejects("[[axis]]\nparam = \"c\"\nvalues = []\n", 5, &["empty"]);
+    rejects(
+        "[[axis]]\nparams = [\"IRyy\", \"IFyy\"]\nvalues = [[0.1, 0.2], [0.3]]\n",
+        5,
+        &["element 1 has 1 numbers", "each must have 2"],
+    );
+    rejects(
+        "[[axis]]\nparam = \"c\"\nlogspace = { from = -0.1, to = 0.1, count = 3 }\n",
+        5,
+        &["same sign"],
+    );
+    rejects("[axis]\nparam = \"c\"\n", 3, &["[[axis]]"]);
+}
+
+#[test]
+fn check_rejects_bad_analysis_and_output() {
+    rejects(
+        &format!("{AXIS}[analysis]\nspeeds = {{ from = 5.0, to = 1.0 }}\n"),
+        7,
+        &["analysis.speeds", "below"],
+    );
+    rejects(
+        &format!("{AXIS}[output]\nformats = [\"arow\"]\n"),
+        7,
+        &["unknown format \"arow\"", "did you mean \"arrow\"?"],
+    );
+    rejects(
+        &format!("{AXIS}[analysis]\neigenvalues = {{ count = -1 }}\n"),
+        7,
+        &["analysis.eigenvalues.count"],
+    );
+    rejects(&format!("{AXIS}[run]\nchunk = 0\n"), 7, &["run.chunk"]);
+}
+
+#[test]
+fn check_rejects_a_missing_bike_file_and_a_bad_name() {
+    let dir = tmp();
+    let path = dir.path().join("s.toml");
+    std::fs::write(&path, format!("name = \"s\"\nbike = \"nope.toml\"\n{AXIS}")).unwrap();
+    let out = whipple().arg("check").arg(&path).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains(&format!("{}:2: key `bike`", path.display()))
+            && err.contains("cannot read the bike file"),
+        "{err}"
+    );
+    std::fs::write(&path, "name = \"../x\"\nbike = \"b.toml\"\n").unwrap();
+    let out = whipple().arg("check").arg(&path).output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains(":1: key `name`") && err.contains("folder name"),
+        "{err}"
+    );
+}
+
+#[test]
+fn check_rejects_toml_syntax_errors() {
+    rejects(&format!("{AXIS}[analysis\n"), 6, &["TOML syntax error"]);
+}
+
+#[test]
+fn run_refuses_a_bad_study_with_exit_status_2() {
+    let (_, _, _, path, _dir) = check_text("[[axis]]\nparam = \"cc\"\nvalues = [1.0]\n", &[]);
+    let out = whipple()
+        .arg("run")
+        .arg(&path)
+        .arg("--out")
+        .arg(path.with_extension("out"))
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("did you mean `c`?"));
+    assert!(!path.with_extension("out").exists());
+}
+
+#[test]
+fn a_damaged_interrupted_run_is_computed_again() {
+    let dir = tmp();
+    let whole = dir.path().join("whole");
+    run(&data("grid.toml"), &whole, &["--quiet"]);
+    // Fake an interrupted run whose Arrow file was damaged (say, by a power loss).
+    let cut = dir.path().join("cut");
+    run(&data("grid.toml"), &cut, &["--quiet"]);
+    let partial = cut.join("partial");
+    std::fs::create_dir_all(&partial).unwrap();
+    let m = manifest(&cut);
+    let state = serde_json::json!({
+        "version": m["version"],
+        "study_sha256": m["study"]["sha256"],
+        "bike_sha256": m["bike"]["sha256"],
+        "designs": 36,
+        "chunk": 5,
+    });
+    std::fs::write(partial.join("state.json"), state.to_string()).unwrap();
+    std::fs::write(
+        partial.join("progress.log"),
+        "0 2000 100 100 100 5 0 0 40\n",
+    )
+    .unwrap();
+    for t in TABLES {
+        std::fs::rename(cut.join(t), partial.join(t)).unwrap();
+    }
+    std::fs::remove_file(cut.join("manifest.json")).unwrap();
+    std::fs::write(partial.join("designs.arrow"), vec![7u8; 4000]).unwrap();
+    let out = run(&data("grid.toml"), &cut, &[]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("cannot be resumed"), "{err}");
+    for t in TABLES {
+        assert!(read(&whole.join(t)) == read(&cut.join(t)), "{t} differs");
+    }
+    assert_eq!(manifest(&cut)["resumed_chunks"], 0);
+}
