@@ -31,6 +31,9 @@ pub struct RunArgs {
     /// Remove earlier results in the folder (of this or any study, complete or interrupted) first
     #[arg(long)]
     fresh: bool,
+    /// The TTF font for the study's [[plot]] pictures [default: a system font such as DejaVu Sans]
+    #[arg(long)]
+    font: Option<PathBuf>,
 }
 
 #[derive(Debug, clap::Args)]
@@ -93,6 +96,23 @@ pub fn run(args: RunArgs) -> Result<()> {
     let result = pool.install(|| plan.execute(&|n| bar.inc(n)));
     bar.finish_and_clear();
     let m = result?;
+    // The tables are complete and on disk; the pictures are drawn from them, never recomputed.
+    if study.plots > 0 {
+        let written = whipple::plot::study::plot_study_dir(&out, args.font.as_deref())
+            .with_context(|| {
+                format!(
+                    "{}: the tables are complete, but the study's plots could not be drawn \
+                 (redraw them with `whipple plot study {}`)",
+                    out.display(),
+                    out.display()
+                )
+            })?;
+        if !args.quiet {
+            for path in written {
+                eprintln!("wrote {}", path.display());
+            }
+        }
+    }
     if !args.quiet {
         eprintln!(
             "{}: {} designs ({} ok, {} invalid, {} failed) in {:.3} s, {:.0} designs/s on {} threads",
@@ -276,6 +296,9 @@ fn describe(study: &Study) -> String {
         let _ = write!(tables, ", eigenvalues.* ({rows} rows)");
     }
     let _ = writeln!(s, "  output      results/{}/: {tables}", study.name);
+    if study.plots > 0 {
+        let _ = writeln!(s, "  plots       {}", study.plots);
+    }
     if study.formats.contains(&Format::Parquet) && !study.formats.contains(&Format::Arrow) {
         let arrow = output::expected_sizes(study)
             .into_iter()

@@ -24,6 +24,7 @@
 //! | `[analysis] bounded_radius` | the rideability radius of the bounded-growth speeds (1/s, default 4) |
 //! | `[output] formats` | any of `"arrow"`, `"csv"`, `"parquet"`; default `["arrow", "csv"]` |
 //! | `[run] chunk` | designs per chunk, the unit of resuming (default 65536; 2^18 / (4 count) with eigenvalues) |
+//! | `[[plot]]` | pictures of the finished run, see [`crate::plot::study`] (checked here too) |
 //!
 //! With `params`, `linspace`, `logspace` and `range` take a number (the same for every parameter) or
 //! an array of one number per parameter for `from`, `to` and `step`; the parameters must then have
@@ -68,7 +69,7 @@ pub const MAX_CHUNKS: u64 = 10_000_000;
 pub const MAX_EIGEN_SPEEDS: i64 = 100_000;
 
 /// The top-level keys of a study file.
-const TOP_KEYS: [&str; 8] = [
+const TOP_KEYS: [&str; 9] = [
     "name",
     "description",
     "bike",
@@ -77,6 +78,7 @@ const TOP_KEYS: [&str; 8] = [
     "analysis",
     "output",
     "run",
+    "plot",
 ];
 
 /// An error in a study file or its bike file.
@@ -203,6 +205,8 @@ pub struct Study {
     pub formats: Vec<Format>,
     /// Designs per chunk (`[run] chunk`).
     pub chunk: u64,
+    /// The number of `[[plot]]` tables (checked by [`crate::plot::study::parse_plots`]).
+    pub plots: usize,
     designs: u64,
 }
 
@@ -273,7 +277,7 @@ impl Study {
                 bike_path.display()
             ))
         })?;
-        let mut base = Bike::from_toml_str(&bike_text, &bike_path).map_err(bike_err)?;
+        let mut base = Bike::parse(&bike_text, &bike_path).map_err(bike_err)?;
 
         // Parameters already used, by slot: (name, where).
         let mut used: Vec<(usize, String, String)> = Vec::new();
@@ -282,6 +286,17 @@ impl Study {
         let analysis = parse_analysis(&root)?;
         let formats = parse_output(&root)?;
         let chunk = parse_run(&root, &analysis)?;
+        // The `[[plot]]` tables are the plot module's; check them here so that `check` reports them.
+        let results: Vec<&str> = crate::output::ResultColumn::of(&analysis)
+            .into_iter()
+            .map(crate::output::ResultColumn::name)
+            .collect();
+        let plots = crate::plot::study::parse_plots(
+            &root,
+            &crate::plot::study::plot_params(&axes),
+            &results,
+        )?
+        .len();
 
         let mut designs: Option<u64> = Some(1);
         for a in &axes {
@@ -344,6 +359,7 @@ impl Study {
             analysis,
             formats,
             chunk,
+            plots,
             designs: designs.unwrap_or(0),
         })
     }

@@ -794,3 +794,89 @@ fn a_damaged_interrupted_run_is_computed_again() {
     }
     assert_eq!(manifest(&cut)["resumed_chunks"], 0);
 }
+
+#[test]
+fn check_checks_the_plot_tables() {
+    let plot = "[[plot]]\nkind = \"map\"\nx = \"c\"\ny = \"lam_deg\"\n";
+    let axes = format!("{AXIS}[[axis]]\nparam = \"lam_deg\"\nvalues = [10.0, 20.0]\n");
+    let (code, out, err, _, _dir) = check_text(&format!("{axes}{plot}"), &[]);
+    assert_eq!(code, Some(0), "{err}");
+    assert!(out.contains("plots       1"), "{out}");
+    rejects(
+        &format!("{axes}{}", plot.replace("lam_deg", "lam_dg")),
+        12,
+        &["plot[0].y", "did you mean `lam_deg`?"],
+    );
+}
+
+#[test]
+fn a_study_takes_a_jbini_bike_and_gives_the_same_rows_as_its_toml_original() {
+    // The study's `bike =` is read by content like every other bike file: a full-precision JBini copy
+    // of the Schwinn Crown gives the same rows, byte for byte, as the TOML original.
+    let dir = tmp();
+    let jbini = dir.path().join("JBiniSchwinn_Crown.m");
+    ok(whipple()
+        .arg("convert")
+        .arg(root().join("bikes/schwinn-crown.toml"))
+        .args(["--to", "jbini", "--out"])
+        .arg(&jbini)
+        .output()
+        .unwrap());
+    let original = data("jbike6.toml");
+    let text = std::fs::read_to_string(&original).unwrap();
+    let copy = dir.path().join("jbike6-jbini.toml");
+    std::fs::write(
+        &copy,
+        text.replace(
+            "bike = \"../../../bikes/schwinn-crown.toml\"",
+            "bike = \"JBiniSchwinn_Crown.m\"",
+        ),
+    )
+    .unwrap();
+    run(&original, &dir.path().join("a"), &["--quiet"]);
+    run(&copy, &dir.path().join("b"), &["--quiet"]);
+    let a = read(&dir.path().join("a/designs.csv"));
+    assert_eq!(a, read(&dir.path().join("b/designs.csv")));
+    assert_eq!(csv_rows(&dir.path().join("a/designs.csv")).1.len(), 18);
+}
+
+#[test]
+fn a_run_draws_the_studys_plots_from_its_table() {
+    let dir = tmp();
+    let text = std::fs::read_to_string(data("grid.toml")).unwrap().replace(
+        "bike = \"../../../bikes/benchmark.toml\"",
+        &format!(
+            "bike = {:?}",
+            root().join("bikes/benchmark.toml").display().to_string()
+        ),
+    ) + "\n[[plot]]\nkind = \"map\"\nx = \"c\"\ny = \"lam_deg\"\nat = { mH = 5.0 }\nformats = [\"svg\"]\n";
+    let study = dir.path().join("grid-plot.toml");
+    std::fs::write(&study, text).unwrap();
+    let out = dir.path().join("out");
+    let has_font = whipple::plot::FONT_SEARCH_PATHS
+        .iter()
+        .any(|p| Path::new(p).exists());
+    let result = whipple()
+        .arg("run")
+        .arg(&study)
+        .arg("--out")
+        .arg(&out)
+        .arg("--quiet")
+        .output()
+        .unwrap();
+    // The tables are written before the pictures, whatever happens to the pictures.
+    assert!(out.join("designs.arrow").exists() && out.join("manifest.json").exists());
+    if !has_font {
+        eprintln!("no system font (apt-get install fonts-dejavu-core): picture part skipped");
+        assert_eq!(result.status.code(), Some(2));
+        return;
+    }
+    ok(result);
+    let svg =
+        std::fs::read_to_string(out.join("plots/map-stable_width-c-lam_deg-mH-5.svg")).unwrap();
+    assert!(
+        svg.contains("grid") && svg.contains("<text"),
+        "{}",
+        &svg[..svg.len().min(400)]
+    );
+}
