@@ -787,7 +787,7 @@ pub fn margins(
     // Bounded growth set: candidate knots, then classify the pieces between them.
     let radius = opts.bounded_radius;
     let mut knots: Vec<f64> = vec![lo, hi];
-    for i in stable_intervals(cp, lo, hi) {
+    for i in intervals {
         knots.push(i.from);
         knots.push(i.to);
     }
