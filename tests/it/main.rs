@@ -2,6 +2,7 @@
 
 mod benchmark;
 mod bike;
+mod cli;
 mod import;
 mod plot;
 mod properties;

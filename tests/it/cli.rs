@@ -1,0 +1,243 @@
+//! The one-bike commands through the binary: JBike6's own printout for its Schwinn Crown, the jbike6
+//! sign convention, the eigenvalue table, and exit status 2 (never a panic) on bad input.
+
+use crate::support::{list, mat, num, reference, root};
+use std::path::Path;
+use std::process::{Command, Output};
+use whipple::bike::Bike;
+use whipple::linear::Matrices;
+use whipple::stability::{self, CharPoly};
+
+fn whipple(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_whipple"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+fn json(out: &Output) -> serde_json::Value {
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+fn path(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+#[test]
+fn schwinn_crown_gives_the_weave_and_capsize_speeds_jbike6_printed() {
+    let r = reference("schwinn_crown_jbike6.toml");
+    let p = &r["jbike6_printed"];
+    let bike = Bike::load(root().join("bikes/schwinn-crown.toml")).unwrap();
+    assert_eq!(bike.benchmark().g, 9.80665);
+    let cp = CharPoly::new(&Matrices::from_benchmark(&bike.benchmark()));
+    let c = stability::critical_speeds(&cp, 0.0, 10.0);
+    let (w, k) = (c.weave.unwrap(), c.capsize.unwrap());
+    assert!((w - num(&p["weave_speed"])).abs() < 1e-12, "weave {w}");
+    assert!((k - num(&p["capsize_speed"])).abs() < 1e-12, "capsize {k}");
+    // JBike6 interpolated its double root from a speed grid; the exact one is near it.
+    let d = stability::double_roots(&cp, 0.0, 10.0);
+    assert_eq!(d.len(), 1);
+    assert!(
+        (d[0].speed - num(&p["double_root_speed_interpolated"])).abs() < 1e-3,
+        "{d:?}"
+    );
+    assert!(
+        (d[0].eigenvalue - num(&p["double_root_eigenvalue_interpolated"])).abs() < 1e-3,
+        "{d:?}"
+    );
+
+    // The same through the CLI, and in JBike6's convention with the signs JBike6 printed.
+    let out = json(&whipple(&[
+        "analyze",
+        path(&root().join("bikes/schwinn-crown.toml")),
+        "--convention",
+        "jbike6",
+        "--format",
+        "json",
+    ]));
+    assert!((out["weave_speed"].as_f64().unwrap() - num(&p["weave_speed"])).abs() < 1e-12);
+    assert!((out["capsize_speed"].as_f64().unwrap() - num(&p["capsize_speed"])).abs() < 1e-12);
+    for (key, printed) in [
+        ("M0", "M0"),
+        ("C1", "C1"),
+        ("K0", "K0_times_g"),
+        ("K2", "K2"),
+    ] {
+        let want = mat(&p[printed]);
+        let got = &out["matrices"][key];
+        for i in 0..2 {
+            for j in 0..2 {
+                let g = got[i][j].as_f64().unwrap();
+                // JBike6 printed 4 decimals (g K0 to 0.1 after its 1e3 scale factor).
+                let tol = if key == "K0" { 0.05 } else { 0.5e-4 };
+                assert!(
+                    (g - want[i][j]).abs() <= tol * (1.0 + 1e-9),
+                    "{key}[{i}][{j}] {g} vs {}",
+                    want[i][j]
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn jbike6_convention_of_the_benchmark_bike_matches_jbike6_at_4_6_m_per_s() {
+    let r = reference("schwinn_crown_jbike6.toml");
+    let p = &r["jbike6_printed_benchmark_bike_at_4_6"];
+    let bench = path(&root().join("bikes/benchmark.toml")).to_string();
+    let out = json(&whipple(&[
+        "analyze",
+        &bench,
+        "--convention",
+        "jbike6",
+        "--format",
+        "json",
+    ]));
+    for (key, printed) in [
+        ("M0", "M0"),
+        ("C1", "C1"),
+        ("K0", "K0_times_g"),
+        ("K2", "K2"),
+    ] {
+        let want = mat(&p[printed]);
+        for i in 0..2 {
+            for j in 0..2 {
+                let g = out["matrices"][key][i][j].as_f64().unwrap();
+                assert!(
+                    (g - want[i][j]).abs() < 1e-11,
+                    "{key}[{i}][{j}] {g} vs {}",
+                    want[i][j]
+                );
+            }
+        }
+    }
+    assert!((out["weave_speed"].as_f64().unwrap() - num(&p["weave_speed"])).abs() < 1e-12);
+    assert!((out["capsize_speed"].as_f64().unwrap() - num(&p["capsize_speed"])).abs() < 1e-12);
+    // The eigenvalue table at 4.6 m/s, against JBike6's printout.
+    let eig = json(&whipple(&[
+        "eig",
+        &bench,
+        "--speeds",
+        "4.6:4.6:1",
+        "--format",
+        "json",
+    ]));
+    let rows = eig.as_array().unwrap();
+    assert_eq!(rows.len(), 4);
+    let want = p["eigenvalues_at_4_6"].as_array().unwrap();
+    for w in want {
+        let w = list(w);
+        assert!(
+            rows.iter()
+                .any(|row| (row["re"].as_f64().unwrap() - w[0]).abs() < 1e-12
+                    && (row["im"].as_f64().unwrap() - w[1]).abs() < 1e-12),
+            "{w:?} not in {rows:?}"
+        );
+    }
+}
+
+#[test]
+fn the_eigenvalue_table_has_four_labelled_rows_per_speed() {
+    let out = whipple(&[
+        "eig",
+        path(&root().join("bikes/benchmark.toml")),
+        "--speeds",
+        "0:10:11",
+        "--format",
+        "csv",
+    ]);
+    assert!(out.status.success());
+    let text = String::from_utf8(out.stdout).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(lines.next(), Some("speed,mode,re,im"));
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), 44);
+    for chunk in rows.chunks(4) {
+        let modes: Vec<&str> = chunk.iter().map(|r| r[1]).collect();
+        assert_eq!(modes, ["weave", "weave", "capsize", "castor"]);
+    }
+}
+
+#[test]
+fn bad_input_exits_2_with_the_reason_and_never_panics() {
+    let dir = tempfile::tempdir().unwrap();
+    let bench = std::fs::read_to_string(root().join("bikes/benchmark.toml")).unwrap();
+    let cases: Vec<(&str, String, &str)> = vec![
+        ("empty", String::new(), "empty"),
+        (
+            "wrong-type",
+            bench.replace("mB = 85.0", "mB = \"heavy\""),
+            "mB",
+        ),
+        ("nan", bench.replace("mB = 85.0", "mB = nan"), "finite"),
+        ("inf", bench.replace("mB = 85.0", "mB = inf"), "finite"),
+        (
+            "negative-mass",
+            bench.replace("mB = 85.0", "mB = -85.0"),
+            "mB",
+        ),
+        (
+            "misspelt",
+            bench.replace("IBxz = 2.4", "IBxy = 2.4"),
+            "did you mean `IBxz`",
+        ),
+        ("syntax", bench.replace("mB = 85.0", "mB = = 85.0"), ":"),
+        ("zero-g", bench.replace("g = 9.81", "g = 0.0"), "g"),
+    ];
+    for (name, text, needle) in cases {
+        let file = dir.path().join(format!("{name}.toml"));
+        std::fs::write(&file, text).unwrap();
+        for cmd in [
+            vec!["analyze"],
+            vec!["eig"],
+            vec!["convert", "--to", "benchmark"],
+        ] {
+            let mut args = cmd.clone();
+            args.insert(1, path(&file));
+            let out = whipple(&args);
+            let err = String::from_utf8_lossy(&out.stderr);
+            assert_eq!(out.status.code(), Some(2), "{name} {cmd:?}: {err}");
+            assert!(err.contains(needle), "{name} {cmd:?}: {err}");
+            assert!(
+                err.contains(&format!("{name}.toml")),
+                "{name}: the file is named: {err}"
+            );
+            assert!(!err.contains("panicked"), "{name}: {err}");
+            assert!(out.stdout.is_empty(), "{name}: nothing on stdout");
+        }
+    }
+    // Bad arguments are errors too.
+    let out = whipple(&[
+        "analyze",
+        path(&root().join("bikes/benchmark.toml")),
+        "--speeds",
+        "10:0",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    let out = whipple(&[
+        "eig",
+        path(&root().join("bikes/benchmark.toml")),
+        "--speeds",
+        "0:10:0",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+}
+
+#[test]
+fn the_shipped_benchmark_conversion_is_what_convert_writes() {
+    let out = whipple(&[
+        "convert",
+        path(&root().join("bikes/schwinn-crown.toml")),
+        "--to",
+        "benchmark",
+    ]);
+    assert!(out.status.success());
+    let shipped =
+        std::fs::read_to_string(root().join("bikes/schwinn-crown-benchmark.toml")).unwrap();
+    assert_eq!(String::from_utf8(out.stdout).unwrap(), shipped);
+}
