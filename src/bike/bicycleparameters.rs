@@ -29,7 +29,7 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use super::doc::{DocError, Location, closest};
+use super::doc::{DocError, Location, closest, shown};
 use super::{Benchmark, Bike, BikeError, Description};
 
 /// Meanings of the benchmark symbols, in [`Benchmark::NAMES`] order, for messages.
@@ -71,18 +71,6 @@ const OUT_OF_PLANE: [&str; 6] = ["yB", "yH", "IBxy", "IByz", "IHxy", "IHyz"];
 /// Whether `name` is a symbol of a BicycleParameters benchmark file (for recognising the format).
 pub(crate) fn is_symbol(name: &str) -> bool {
     Benchmark::index_of(name).is_some() || OUT_OF_PLANE.contains(&name)
-}
-
-/// A line for messages: trimmed, shortened to about 80 characters.
-fn shown(line: &str) -> String {
-    let t = line.trim();
-    if t.chars().count() > 80 {
-        let mut s: String = t.chars().take(77).collect();
-        s.push_str("...");
-        s
-    } else {
-        t.to_string()
-    }
 }
 
 /// A finite number in Python's float syntax, or the reason it is not one.

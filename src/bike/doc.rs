@@ -676,6 +676,18 @@ impl<'a, 'i> Table<'a, 'i> {
     }
 }
 
+/// A line for messages: trimmed, shortened to about 80 characters.
+pub(crate) fn shown(line: &str) -> String {
+    let t = line.trim();
+    if t.chars().count() > 80 {
+        let mut s: String = t.chars().take(77).collect();
+        s.push_str("...");
+        s
+    } else {
+        t.to_string()
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -47,7 +47,7 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use super::doc::{DocError, Location};
+use super::doc::{DocError, Location, shown};
 use super::jbike6::Jbike6;
 use super::params::{BASKET, FORK, FRAME, FRONT_WHEEL, JB_SLOTS, RACK, REAR_WHEEL, RIDER};
 use super::{Bike, BikeError, Description};
@@ -706,18 +706,6 @@ fn split_comment(line: &str) -> (&str, Option<&str>) {
         }
     }
     (line, None)
-}
-
-/// A line for messages: trimmed, shortened to about 80 characters.
-fn shown(line: &str) -> String {
-    let t = line.trim();
-    if t.chars().count() > 80 {
-        let mut s: String = t.chars().take(77).collect();
-        s.push_str("...");
-        s
-    } else {
-        t.to_string()
-    }
 }
 
 /// An assignment or special comment found in the file.

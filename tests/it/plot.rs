@@ -6,25 +6,8 @@
 //! installs `fonts-dejavu-core`); without one they say so on stderr and check only the error path.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 
-use crate::support::root;
-
-fn whipple() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_whipple"))
-}
-
-#[track_caller]
-fn ok(out: Output) -> Output {
-    assert!(
-        out.status.success(),
-        "exit {:?}\nstdout:\n{}\nstderr:\n{}",
-        out.status.code(),
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    );
-    out
-}
+use crate::support::{ok, root, whipple};
 
 /// Whether a system font is installed; the drawing tests are skipped (with a note) without one.
 fn have_font() -> bool {

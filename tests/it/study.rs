@@ -2,16 +2,12 @@
 //! thread counts, and resuming a run killed with SIGKILL.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
+use std::process::{Output, Stdio};
 use std::time::{Duration, Instant};
 
-use crate::support::root;
+use crate::support::{ok, root, whipple};
 use arrow_array::{Array, Float64Array, RecordBatch, StringArray, UInt64Array};
 use whipple::bike::Bike;
-
-fn whipple() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_whipple"))
-}
 
 /// A study of `tests/data/studies/`.
 fn data(name: &str) -> PathBuf {
@@ -20,18 +16,6 @@ fn data(name: &str) -> PathBuf {
 
 fn tmp() -> tempfile::TempDir {
     tempfile::tempdir().unwrap()
-}
-
-#[track_caller]
-fn ok(out: Output) -> Output {
-    assert!(
-        out.status.success(),
-        "exit {:?}\nstdout:\n{}\nstderr:\n{}",
-        out.status.code(),
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    );
-    out
 }
 
 /// Runs `whipple run STUDY --out OUT ARGS…` and checks that it succeeded.

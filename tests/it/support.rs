@@ -1,6 +1,7 @@
 //! Shared helpers: the reference files and the bikes shipped with the project.
 
 use std::path::PathBuf;
+use std::process::{Command, Output};
 
 /// The project root.
 pub fn root() -> PathBuf {
@@ -37,4 +38,22 @@ pub fn mat(v: &toml::Value) -> [[f64; 2]; 2] {
 /// A list of floats from a reference value.
 pub fn list(v: &toml::Value) -> Vec<f64> {
     v.as_array().unwrap().iter().map(num).collect()
+}
+
+/// The `whipple` binary built for these tests.
+pub fn whipple() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_whipple"))
+}
+
+/// Checks that a command succeeded, showing its output if not.
+#[track_caller]
+pub fn ok(out: Output) -> Output {
+    assert!(
+        out.status.success(),
+        "exit {:?}\nstdout:\n{}\nstderr:\n{}",
+        out.status.code(),
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    out
 }
