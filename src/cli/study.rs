@@ -96,21 +96,24 @@ pub fn run(args: RunArgs) -> Result<()> {
     let result = pool.install(|| plan.execute(&|n| bar.inc(n)));
     bar.finish_and_clear();
     let m = result?;
-    // The tables are complete and on disk; the pictures are drawn from them, never recomputed.
+    // The tables are complete and on disk, so the run has completed whatever happens to the pictures
+    // (drawn from the tables, never recomputed): a picture that cannot be drawn is a warning that
+    // says how to draw it later, not a failed run.
     if study.plots > 0 {
-        let written = whipple::plot::study::plot_study_dir(&out, args.font.as_deref())
-            .with_context(|| {
-                format!(
-                    "{}: the tables are complete, but the study's plots could not be drawn \
-                 (redraw them with `whipple plot study {}`)",
-                    out.display(),
-                    out.display()
-                )
-            })?;
-        if !args.quiet {
-            for path in written {
-                eprintln!("wrote {}", path.display());
+        match whipple::plot::study::plot_study_dir(&out, args.font.as_deref()) {
+            Ok(written) => {
+                if !args.quiet {
+                    for path in written {
+                        eprintln!("wrote {}", path.display());
+                    }
+                }
             }
+            Err(e) => eprintln!(
+                "warning: {}: the tables are complete, but the study's plots were not drawn: {e}; \
+                 draw them with `whipple plot study {}`",
+                out.display(),
+                out.display()
+            ),
         }
     }
     if !args.quiet {

@@ -850,12 +850,14 @@ fn a_run_draws_the_studys_plots_from_its_table() {
         .unwrap();
     // The tables are written before the pictures, whatever happens to the pictures.
     assert!(out.join("designs.arrow").exists() && out.join("manifest.json").exists());
+    // The run completed even where the pictures cannot be drawn: a warning says so.
+    let result = ok(result);
     if !has_font {
+        let err = String::from_utf8_lossy(&result.stderr);
+        assert!(err.contains("plots were not drawn"), "{err}");
         eprintln!("no system font (apt-get install fonts-dejavu-core): picture part skipped");
-        assert_eq!(result.status.code(), Some(2));
         return;
     }
-    ok(result);
     let svg =
         std::fs::read_to_string(out.join("plots/map-stable_width-c-lam_deg-mH-5.svg")).unwrap();
     assert!(
