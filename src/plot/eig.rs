@@ -137,12 +137,12 @@ pub fn eig(
     out: &Path,
 ) -> Result<PlotInfo, PlotError> {
     let size = opts.size.unwrap_or((1200, 800));
-    check_size(size, (640, 420))?;
-    let format = Format::from_path(out)?;
-    speeds.check()?;
-    let window = checked_window(opts.window)?;
-    let font = Font::load(opts.font.as_deref())?;
-    let data = Data::new(m, speeds)?;
+    let Prepared {
+        format,
+        window,
+        font,
+        data,
+    } = prepare(m, speeds, opts, out, size, (640, 420))?;
 
     // The value axis: Re λ and, with imag, |Im λ|; zero is always in range (the stability boundary).
     let mut vals: Vec<f64> = data.pts.iter().filter(|p| p.rep).map(|p| p.z.re).collect();
@@ -199,12 +199,12 @@ pub fn eig4(
     out: &Path,
 ) -> Result<PlotInfo, PlotError> {
     let size = opts.size.unwrap_or((1600, 1200));
-    check_size(size, (900, 700))?;
-    let format = Format::from_path(out)?;
-    speeds.check()?;
-    let window = checked_window(opts.window)?;
-    let font = Font::load(opts.font.as_deref())?;
-    let data = Data::new(m, speeds)?;
+    let Prepared {
+        format,
+        window,
+        font,
+        data,
+    } = prepare(m, speeds, opts, out, size, (900, 700))?;
 
     let re: Vec<f64> = data.pts.iter().map(|p| p.z.re).collect();
     let im: Vec<f64> = data.pts.iter().map(|p| p.z.im).collect();
@@ -239,6 +239,38 @@ pub fn eig4(
         font: font.path().to_path_buf(),
         value_range: rer,
         hidden,
+    })
+}
+
+/// What both eigenvalue plots need once their inputs are checked.
+struct Prepared {
+    format: Format,
+    window: Option<(f64, f64)>,
+    font: Font,
+    data: Data,
+}
+
+/// The checks both eigenvalue plots make before drawing, in their documented order (size, format,
+/// speeds, window, font, data), so an error writes nothing.
+fn prepare(
+    m: &Matrices,
+    speeds: &SpeedRange,
+    opts: &EigOptions,
+    out: &Path,
+    size: (u32, u32),
+    min_size: (u32, u32),
+) -> Result<Prepared, PlotError> {
+    check_size(size, min_size)?;
+    let format = Format::from_path(out)?;
+    speeds.check()?;
+    let window = checked_window(opts.window)?;
+    let font = Font::load(opts.font.as_deref())?;
+    let data = Data::new(m, speeds)?;
+    Ok(Prepared {
+        format,
+        window,
+        font,
+        data,
     })
 }
 

@@ -323,6 +323,22 @@ fn small_study(plots: &str) -> String {
     )
 }
 
+/// Runs the small study without `[[plot]]` tables into `dir/res` and returns that folder.
+fn run_plain_study(dir: &Path) -> PathBuf {
+    let plain = dir.join("plain.toml");
+    std::fs::write(&plain, small_study("")).unwrap();
+    let res = dir.join("res");
+    ok(whipple()
+        .arg("run")
+        .arg(&plain)
+        .arg("--out")
+        .arg(&res)
+        .arg("--quiet")
+        .output()
+        .unwrap());
+    res
+}
+
 const PLOTS: &str = "\n[[plot]]\nkind = \"surface\"\nx = \"c\"\ny = \"lam_deg\"\nat = { mH = 4 }\n\n\
                      [[plot]]\nkind = \"map\"\nx = \"c\"\ny = \"lam_deg\"\nat = { mH = 4 }\nname = \"map\"\n";
 
@@ -332,18 +348,8 @@ fn plot_study_redraws_surfaces_and_maps_from_the_table() {
         return;
     }
     let dir = tempfile::tempdir().unwrap();
-    // Run the study (without its plots: the runner draws them itself once it reads [[plot]]).
-    let plain = dir.path().join("plain.toml");
-    std::fs::write(&plain, small_study("")).unwrap();
-    let res = dir.path().join("res");
-    ok(whipple()
-        .arg("run")
-        .arg(&plain)
-        .arg("--out")
-        .arg(&res)
-        .arg("--quiet")
-        .output()
-        .unwrap());
+    // Run the study without [[plot]] tables, so the pictures below come from `plot study` alone.
+    let res = run_plain_study(dir.path());
     // Redraw with the [[plot]]s of the study file.
     let with_plots = dir.path().join("plot-test.toml");
     std::fs::write(&with_plots, small_study(PLOTS)).unwrap();
@@ -445,17 +451,7 @@ fn plot_study_checks_the_plot_tables() {
         return;
     }
     let dir = tempfile::tempdir().unwrap();
-    let plain = dir.path().join("plain.toml");
-    std::fs::write(&plain, small_study("")).unwrap();
-    let res = dir.path().join("res");
-    ok(whipple()
-        .arg("run")
-        .arg(&plain)
-        .arg("--out")
-        .arg(&res)
-        .arg("--quiet")
-        .output()
-        .unwrap());
+    let res = run_plain_study(dir.path());
     // The slice left open: the third axis is not fixed.
     let bad = dir.path().join("bad.toml");
     std::fs::write(
