@@ -9,8 +9,12 @@
 #![deny(clippy::print_stdout, clippy::print_stderr)]
 #![warn(missing_docs)]
 
+pub mod benchmark;
 pub mod bike;
+pub mod charpoly;
+pub mod doc;
 pub mod eigen;
+pub mod grid;
 pub mod linear;
 pub mod output;
 pub mod plot;

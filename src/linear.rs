@@ -4,11 +4,10 @@
 //! Meijaard, Papadopoulos, Ruina & Schwab (2007), Appendix A, eqs. (A1)–(A27).
 //! K0 is returned without g, as in the paper.
 
-use crate::bike::Benchmark;
+use crate::benchmark::Benchmark;
+use crate::charpoly::CharPoly;
+pub use crate::charpoly::Mat2;
 use serde::Serialize;
-
-/// A real 2×2 matrix, row-major: `[[a11, a12], [a21, a22]]`.
-pub type Mat2 = [[f64; 2]; 2];
 
 /// The four matrices of the linearized bicycle, benchmark convention (steer right positive, K0 without g).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -174,5 +173,12 @@ impl Matrices {
     /// The determinant of the mass matrix (kg² m⁴); the equations are regular only where it is positive.
     pub fn det_m0(&self) -> f64 {
         self.M0[0][0] * self.M0[1][1] - self.M0[0][1] * self.M0[1][0]
+    }
+}
+
+impl CharPoly {
+    /// The characteristic polynomial of the equations with matrices `m` (and their g).
+    pub fn new(m: &Matrices) -> Self {
+        CharPoly::from_matrices(&m.M0, &m.C1, &m.K0, &m.K2, m.g)
     }
 }

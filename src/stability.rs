@@ -9,152 +9,12 @@
 //! come in closed form: the stable set is found exactly, with no speed grid, as JBike6's `JBvcrit` did
 //! with its interval calculus.
 
-use crate::eigen::{self, C64};
+pub use crate::charpoly::CharPoly;
 use crate::linear::Matrices;
-use crate::poly::{Poly, quadratic_roots};
+use crate::poly::{C64, Poly, quadratic_roots};
 use serde::Serialize;
 
-/// The characteristic polynomial of the linearized bicycle, as polynomials in the speed v.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct CharPoly {
-    /// a4 = det M0 (kg² m⁴).
-    pub a4: f64,
-    /// a3 = A v.
-    pub a3: f64,
-    /// a2 = c0 + c2 v²: [c0, c2].
-    pub a2: [f64; 2],
-    /// a1 = v (d0 + d2 v²): [d0, d2].
-    pub a1: [f64; 2],
-    /// a0 = e0 + e2 v² + e4 v⁴: [e0, e2, e4].
-    pub a0: [f64; 3],
-    /// Δ3 = v² (h0 + h1 v² + h2 v⁴): [h0, h1, h2].
-    pub delta3: [f64; 3],
-}
-
-#[inline]
-fn det(m: &[[f64; 2]; 2]) -> f64 {
-    m[0][0] * m[1][1] - m[0][1] * m[1][0]
-}
-
-/// The mixed determinant det(X + Y) − det X − det Y of two 2×2 matrices.
-#[inline]
-fn mixed(x: &[[f64; 2]; 2], y: &[[f64; 2]; 2]) -> f64 {
-    x[0][0] * y[1][1] + y[0][0] * x[1][1] - x[0][1] * y[1][0] - y[0][1] * x[1][0]
-}
-
 impl CharPoly {
-    /// The characteristic polynomial of the equations with matrices `m` (and their g).
-    pub fn new(m: &Matrices) -> Self {
-        let g = m.g;
-        let k0 = [
-            [g * m.K0[0][0], g * m.K0[0][1]],
-            [g * m.K0[1][0], g * m.K0[1][1]],
-        ];
-        let a4 = det(&m.M0);
-        let a3 = mixed(&m.M0, &m.C1);
-        let c0 = mixed(&m.M0, &k0);
-        let c2 = mixed(&m.M0, &m.K2) + det(&m.C1);
-        let d0 = mixed(&m.C1, &k0);
-        let d2 = mixed(&m.C1, &m.K2);
-        let e0 = det(&k0);
-        let e2 = mixed(&k0, &m.K2);
-        let e4 = det(&m.K2);
-        let h0 = a3 * c0 * d0 - a4 * d0 * d0 - a3 * a3 * e0;
-        let h1 = a3 * (c0 * d2 + c2 * d0) - 2.0 * a4 * d0 * d2 - a3 * a3 * e2;
-        let h2 = a3 * c2 * d2 - a4 * d2 * d2 - a3 * a3 * e4;
-        CharPoly {
-            a4,
-            a3,
-            a2: [c0, c2],
-            a1: [d0, d2],
-            a0: [e0, e2, e4],
-            delta3: [h0, h1, h2],
-        }
-    }
-
-    /// The coefficients `[a0, a1, a2, a3, a4]` at speed `v` (m/s).
-    #[inline]
-    pub fn coefficients(&self, v: f64) -> [f64; 5] {
-        let u = v * v;
-        [
-            self.a0[0] + u * (self.a0[1] + u * self.a0[2]),
-            v * (self.a1[0] + u * self.a1[1]),
-            self.a2[0] + u * self.a2[1],
-            self.a3 * v,
-            self.a4,
-        ]
-    }
-
-    /// The coefficients `[a0, …, a4]` as polynomials in v.
-    pub fn coefficient_polys(&self) -> [Poly; 5] {
-        [
-            Poly::new(vec![self.a0[0], 0.0, self.a0[1], 0.0, self.a0[2]]),
-            Poly::new(vec![0.0, self.a1[0], 0.0, self.a1[1]]),
-            Poly::new(vec![self.a2[0], 0.0, self.a2[1]]),
-            Poly::new(vec![0.0, self.a3]),
-            Poly::constant(self.a4),
-        ]
-    }
-
-    /// The Hurwitz determinant Δ3 at speed `v`.
-    #[inline]
-    pub fn delta3_at(&self, v: f64) -> f64 {
-        let u = v * v;
-        u * (self.delta3[0] + u * (self.delta3[1] + u * self.delta3[2]))
-    }
-
-    /// The Hurwitz determinant Δ3 as a polynomial in v (even, degree ≤ 6).
-    pub fn delta3_poly(&self) -> Poly {
-        let [h0, h1, h2] = self.delta3;
-        Poly::new(vec![0.0, 0.0, h0, 0.0, h1, 0.0, h2])
-    }
-
-    /// The discriminant of the quartic in s, as a polynomial in u = v² (degree ≤ 6).
-    ///
-    /// It vanishes where the quartic has a repeated root; it changes sign where two real eigenvalues
-    /// meet and become a complex pair (or back).
-    pub fn discriminant_in_u(&self) -> Poly {
-        let a = self.a4;
-        let bb = self.a3; // b = v bb
-        let c = Poly::new(vec![self.a2[0], self.a2[1]]);
-        let dd = Poly::new(vec![self.a1[0], self.a1[1]]); // d = v dd
-        let e = Poly::new(vec![self.a0[0], self.a0[1], self.a0[2]]);
-        let u = Poly::new(vec![0.0, 1.0]);
-        let c2 = c.mul(&c);
-        let c3 = c2.mul(&c);
-        let c4 = c3.mul(&c);
-        let d2 = dd.mul(&dd);
-        let d3 = d2.mul(&dd);
-        let d4 = d3.mul(&dd);
-        let e2 = e.mul(&e);
-        let e3 = e2.mul(&e);
-        let u2 = u.mul(&u);
-        let u3 = u2.mul(&u);
-        let (a2, a3) = (a * a, a * a * a);
-        let (b2, b3, b4) = (bb * bb, bb * bb * bb, bb * bb * bb * bb);
-        // The classical discriminant of a s⁴ + b s³ + c s² + d s + e, with every b^i d^j (i + j even)
-        // written as u^((i+j)/2) bb^i dd^j.
-        let terms = [
-            e3.scale(256.0 * a3),
-            u.mul(&dd).mul(&e2).scale(-192.0 * a2 * bb),
-            c2.mul(&e2).scale(-128.0 * a2),
-            u.mul(&c).mul(&d2).mul(&e).scale(144.0 * a2),
-            u2.mul(&d4).scale(-27.0 * a2),
-            u.mul(&c).mul(&e2).scale(144.0 * a * b2),
-            u2.mul(&d2).mul(&e).scale(-6.0 * a * b2),
-            u.mul(&c2).mul(&dd).mul(&e).scale(-80.0 * a * bb),
-            u2.mul(&c).mul(&d3).scale(18.0 * a * bb),
-            c4.mul(&e).scale(16.0 * a),
-            u.mul(&c3).mul(&d2).scale(-4.0 * a),
-            u2.mul(&e2).scale(-27.0 * b4),
-            u2.mul(&c).mul(&dd).mul(&e).scale(18.0 * b3),
-            u3.mul(&d3).scale(-4.0 * b3),
-            u.mul(&c3).mul(&e).scale(-4.0 * b2),
-            u2.mul(&c2).mul(&d2).scale(b2),
-        ];
-        terms.iter().fold(Poly::default(), |acc, t| acc.add(t))
-    }
-
     /// Which stability conditions fail (are ≤ 0) at speed `v`, as a [`Conditions`] mask.
     #[inline]
     fn failing(&self, v: f64) -> u8 {
@@ -591,7 +451,7 @@ pub fn double_roots(cp: &CharPoly, lo: f64, hi: f64) -> Vec<DoubleRoot> {
 /// Newton's method on p(s, v) = ∂p/∂s(s, v) = 0 from speed `v0`, starting at the mean of the two
 /// closest real (or nearly real) eigenvalues there.
 fn polish_double_root(cp: &CharPoly, v0: f64) -> Option<DoubleRoot> {
-    let e = eigen::eigenvalues(cp, v0);
+    let e = cp.eigenvalues(v0);
     let mut best: Option<(f64, f64)> = None;
     for i in 0..4 {
         for j in i + 1..4 {
@@ -703,7 +563,7 @@ pub struct Margins {
 
 /// The largest real part of the eigenvalues at `v` (1/s).
 pub fn largest_real_part(cp: &CharPoly, v: f64) -> f64 {
-    eigen::eigenvalues(cp, v)
+    cp.eigenvalues(v)
         .iter()
         .map(|z| z.re)
         .fold(f64::NEG_INFINITY, f64::max)
@@ -737,10 +597,8 @@ pub fn margins(
 ) -> Margins {
     let stable_width = intervals.iter().map(|i| i.to - i.from).sum();
     let n = opts.scan.max(2);
-    let speeds: Vec<f64> = (0..n)
-        .map(|i| lo + (hi - lo) * i as f64 / (n - 1) as f64)
-        .collect();
-    let eig: Vec<[C64; 4]> = speeds.iter().map(|&v| eigen::eigenvalues(cp, v)).collect();
+    let speeds = crate::grid::linspace(lo, hi, n);
+    let eig: Vec<[C64; 4]> = speeds.iter().map(|&v| cp.eigenvalues(v)).collect();
     let maxre = |e: &[C64; 4]| e.iter().map(|z| z.re).fold(f64::NEG_INFINITY, f64::max);
 
     // Minimum of the largest real part.
@@ -796,7 +654,7 @@ pub fn margins(
         acc.add(&polys[k].scale(radius.powi(k as i32)))
     });
     knots.extend(at_radius.real_roots(lo, hi));
-    let bnd = |v: f64| bounded_at(&eigen::eigenvalues(cp, v), radius);
+    let bnd = |v: f64| bounded_at(&cp.eigenvalues(v), radius);
     for w in 0..n - 1 {
         let (ba, bb) = (bounded_at(&eig[w], radius), bounded_at(&eig[w + 1], radius));
         if ba != bb {

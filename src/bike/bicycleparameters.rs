@@ -29,8 +29,8 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use super::doc::{DocError, Location, closest, shown};
 use super::{Benchmark, Bike, BikeError, Description};
+use crate::doc::{DocError, Location, closest, shown};
 
 /// Meanings of the benchmark symbols, in [`Benchmark::NAMES`] order, for messages.
 const MEANINGS: [&str; 26] = [

@@ -1,7 +1,7 @@
 //! The error type of bike files and bike parameters.
 
-use super::doc::{DocError, Location};
 use super::validate::Violation;
+use crate::doc::{DocError, Location};
 
 /// An error loading a bike or addressing its parameters.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

@@ -7,10 +7,10 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use super::doc::{DocError, Document, Item, Table, closest};
 use super::jbike6::{Body, FrontBody, FrontPosition, Jbike6, Wheel};
 use super::params::JB_SLOTS;
 use super::{Benchmark, Bike, BikeError, Description};
+use crate::doc::{DocError, Document, Item, Table, closest};
 
 /// What an empty bike file should contain.
 const FORMAT_HINT: &str = "a bike file needs `format = \"benchmark\"` or `format = \"jbike6\"`";
@@ -157,7 +157,7 @@ impl Bike {
     pub fn load(path: impl AsRef<Path>) -> Result<Bike, BikeError> {
         let path = path.as_ref();
         let text = std::fs::read_to_string(path).map_err(|e| DocError::Io {
-            location: super::doc::Location::new(path.display().to_string(), None),
+            location: crate::doc::Location::new(path.display().to_string(), None),
             message: e.to_string(),
         })?;
         Bike::parse(&text, path)
@@ -247,7 +247,7 @@ impl Bike {
         let path = path.as_ref();
         std::fs::write(path, self.to_toml_string()).map_err(|e| {
             DocError::Io {
-                location: super::doc::Location::new(path.display().to_string(), None),
+                location: crate::doc::Location::new(path.display().to_string(), None),
                 message: e.to_string(),
             }
             .into()

@@ -47,10 +47,10 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use super::doc::{DocError, Location, shown};
 use super::jbike6::Jbike6;
 use super::params::{BASKET, FORK, FRAME, FRONT_WHEEL, JB_SLOTS, RACK, REAR_WHEEL, RIDER};
 use super::{Bike, BikeError, Description};
+use crate::doc::{DocError, Location, shown};
 use crate::linear::Matrices;
 use crate::stability::{CharPoly, critical_speeds};
 

@@ -4,7 +4,7 @@
 //! `jbike6` (JBike6's bodies, in its own frames). Every description converts to [`Benchmark`], the only
 //! form the equations use.
 //!
-//! - [`doc`]: a spanned TOML document layer (typed access with file/line errors), shared with study files;
+//! - the spanned TOML layer every file error goes through is [`crate::doc`], shared with study files;
 //! - [`Bike`]: a named description, loaded from a bike file ([`Bike::load`], [`Bike::from_toml_str`]) and
 //!   written back at full precision ([`Bike::to_toml_string`]);
 //! - parameters by name for studies ([`Bike::param_names`], [`Bike::set_param`], [`Bike::param_id`]);
@@ -28,10 +28,9 @@
 
 use std::sync::Arc;
 
-pub mod benchmark;
 pub mod bicycleparameters;
 mod convert;
-pub mod doc;
+
 mod error;
 mod io;
 pub mod jbike6;
@@ -40,7 +39,7 @@ mod params;
 mod uncertainty;
 mod validate;
 
-pub use benchmark::Benchmark;
+pub use crate::benchmark::Benchmark;
 pub use convert::{Converted, Exported, OutputFormat};
 pub use error::BikeError;
 pub use io::FileFormat;

@@ -6,9 +6,9 @@
 //! x, y). Any angle name (`lam`, `head_angle`, `*.alpha`) also takes the suffix `_deg`, with the value in
 //! degrees. Internally every parameter is a numbered *slot* of its description.
 
-use super::doc::closest;
 use super::jbike6::{Body, FrontBody, FrontPosition, Jbike6, Wheel};
 use super::{Benchmark, Bike, BikeError, Description};
+use crate::doc::closest;
 
 /// Number of parameter slots of a JBike6 description.
 pub(crate) const JB_SLOTS: usize = 47;

@@ -13,9 +13,9 @@
 
 use std::sync::Arc;
 
-use super::benchmark::Benchmark;
 use super::params::is_angle;
 use super::{Bike, BikeError, Description};
+use crate::benchmark::Benchmark;
 use crate::linear::Matrices;
 use crate::stability::{CharPoly, CriticalSpeeds, critical_speeds};
 

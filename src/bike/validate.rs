@@ -13,10 +13,10 @@
 
 use std::fmt;
 
-use super::doc::Location;
 use super::jbike6::{Body, FrontBody, FrontPosition, Jbike6, Wheel};
 use super::params::{BASKET, FORK, FRAME, FRONT_WHEEL, RACK, REAR_WHEEL, RIDER, jb_name};
 use super::{Benchmark, Bike, Description};
+use crate::doc::Location;
 use crate::linear::Matrices;
 
 /// Relative tolerance of the inequalities between moments of inertia.
@@ -439,6 +439,14 @@ pub fn validate_benchmark(b: &Benchmark) -> Result<Vec<Warning>, Vec<Violation>>
         Ok(warnings(b))
     } else {
         Err(c.out)
+    }
+}
+
+impl Benchmark {
+    /// Check the parameters against the rules of `DESIGN.md` §2 (see [`validate_benchmark`]): the
+    /// warnings when valid, every violation otherwise.
+    pub fn validate(&self) -> Result<Vec<Warning>, Vec<Violation>> {
+        validate_benchmark(self)
     }
 }
 

@@ -82,18 +82,7 @@ pub struct SpeedList {
 impl SpeedList {
     /// The speeds, `min + i (max − min)/(count − 1)`.
     pub fn speeds(&self) -> Vec<f64> {
-        if self.count == 1 {
-            return vec![self.min];
-        }
-        (0..self.count)
-            .map(|i| {
-                if i + 1 == self.count {
-                    self.max
-                } else {
-                    self.min + (self.max - self.min) * i as f64 / (self.count - 1) as f64
-                }
-            })
-            .collect()
+        whipple::grid::linspace(self.min, self.max, self.count)
     }
 }
 

@@ -58,17 +58,7 @@ impl SpeedRange {
 
     /// The speeds, ascending; the first is exactly `min` and the last exactly `max`.
     pub fn values(&self) -> Vec<f64> {
-        let n = self.count.max(2);
-        let step = (self.max - self.min) / (n - 1) as f64;
-        (0..n)
-            .map(|i| {
-                if i + 1 == n {
-                    self.max
-                } else {
-                    self.min + step * i as f64
-                }
-            })
-            .collect()
+        crate::grid::linspace(self.min, self.max, self.count.max(2))
     }
 }
 

@@ -132,7 +132,7 @@ pub enum PlotError {
     },
     /// A `[[plot]]` table of the study is wrong (the message names the file, line, key and rule).
     #[error(transparent)]
-    Spec(#[from] crate::bike::doc::DocError),
+    Spec(#[from] crate::doc::DocError),
     /// The rows a study plot asks for do not form a grid.
     #[error("plot `{plot}`: {reason}")]
     Slice {

@@ -69,13 +69,7 @@ impl Grid {
     pub fn value(&self, j: usize, i: u64) -> f64 {
         match self {
             Grid::Values { k, values } => values[i as usize * *k + j],
-            Grid::Linspace { from, to, n } => {
-                if i + 1 == *n {
-                    to[j]
-                } else {
-                    from[j] + (to[j] - from[j]) * i as f64 / (*n - 1) as f64
-                }
-            }
+            Grid::Linspace { from, to, n } => crate::grid::linspace_at(from[j], to[j], i, *n),
             Grid::Logspace { from, to, n } => {
                 if i + 1 == *n {
                     to[j]

@@ -47,8 +47,8 @@ use std::path::{Path, PathBuf};
 
 pub use grid::{Grid, range_count};
 
-use crate::bike::doc::{DocError, Document, Item, Location, Table, closest};
 use crate::bike::{Bike, BikeError, Description, ParamId};
+use crate::doc::{DocError, Document, Item, Location, Table, closest};
 use crate::output::Format;
 use crate::stability::MarginOptions;
 
@@ -889,17 +889,7 @@ fn parse_analysis(root: &Table<'_, '_>) -> Result<AnalysisSpec, DocError> {
             return Err(item.error("`from` must be below `to` (m/s)"));
         }
         let n = count as usize;
-        spec.eigen_speeds = (0..n)
-            .map(|i| {
-                if n == 1 {
-                    from
-                } else if i + 1 == n {
-                    to
-                } else {
-                    from + (to - from) * i as f64 / (n - 1) as f64
-                }
-            })
-            .collect();
+        spec.eigen_speeds = crate::grid::linspace(from, to, n);
     }
     Ok(spec)
 }

@@ -41,7 +41,7 @@ mod table;
 use super::font::Font;
 use super::style;
 use super::{Format, PlotError, render};
-use crate::bike::doc::{DocError, Document, Table, closest};
+use crate::doc::{DocError, Document, Table, closest};
 use crate::output::{ResultColumn, Status};
 use map::MapFigure;
 use std::path::{Path, PathBuf};

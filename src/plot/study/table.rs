@@ -1,7 +1,7 @@
 //! Reading a designs table (Arrow IPC) and the study text of a finished run.
 
 use super::{ResultTable, Status, TableColumn, distinct};
-use crate::bike::doc::Document;
+use crate::doc::Document;
 use crate::output::META_STUDY;
 use crate::plot::PlotError;
 use arrow_array::cast::AsArray;

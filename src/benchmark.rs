@@ -195,12 +195,6 @@ impl Benchmark {
         })
     }
 
-    /// Check the parameters against the rules of `DESIGN.md` §2 (see [`crate::bike::validate_benchmark`]):
-    /// the warnings when valid, every violation otherwise.
-    pub fn validate(&self) -> Result<Vec<crate::bike::Warning>, Vec<crate::bike::Violation>> {
-        crate::bike::validate_benchmark(self)
-    }
-
     /// The benchmark bicycle of Meijaard et al. (2007), Table 1 (exact values, g = 9.81 m/s²).
     pub fn meijaard2007() -> Self {
         Benchmark {

@@ -4,7 +4,12 @@
 //! stability are polynomials in the speed, so the sets where they hold are unions of intervals whose ends
 //! are real roots. The closed-form quadratic is the hot path of a sweep; [`Poly::real_roots`] is the
 //! general finder (isolation by the roots of the derivative, then safeguarded Newton bisection), used
-//! for the discriminant and other polynomials of higher degree.
+//! for the discriminant and other polynomials of higher degree. [`quartic`] solves the characteristic
+//! quartic in s in closed form.
+
+mod quartic;
+
+pub use quartic::{C64, quartic_roots, sort_roots};
 
 /// A real polynomial `c[0] + c[1] x + … + c[n] xⁿ` (ascending coefficients).
 #[derive(Debug, Clone, PartialEq, Default)]

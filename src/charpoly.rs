@@ -1,0 +1,161 @@
+//! The characteristic polynomial of the linearized bicycle as polynomials in the speed v
+//! (`DESIGN.md` §3), and its roots, the eigenvalues, at a speed.
+//!
+//! det(M0 s² + v C1 s + g K0 + v² K2) = a4 s⁴ + a3 s³ + a2 s² + a1 s + a0, with
+//! a4 = det M0, a3 = A v, a2 = c0 + c2 v², a1 = v (d0 + d2 v²), a0 = e0 + e2 v² + e4 v⁴, and the
+//! Hurwitz determinant Δ3 = a3 a2 a1 − a4 a1² − a3² a0 = v² (h0 + h1 v² + h2 v⁴).
+//!
+//! Numbers only: it is built from the four 2×2 matrices and g (`CharPoly::new` in [`crate::linear`]
+//! takes them from a [`crate::linear::Matrices`]), and imports nothing but [`crate::poly`].
+
+use crate::poly::{C64, Poly, quartic_roots, sort_roots};
+
+/// A real 2×2 matrix, row-major: `[[a11, a12], [a21, a22]]`.
+pub type Mat2 = [[f64; 2]; 2];
+
+/// The characteristic polynomial of the linearized bicycle, as polynomials in the speed v.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CharPoly {
+    /// a4 = det M0 (kg² m⁴).
+    pub a4: f64,
+    /// a3 = A v.
+    pub a3: f64,
+    /// a2 = c0 + c2 v²: [c0, c2].
+    pub a2: [f64; 2],
+    /// a1 = v (d0 + d2 v²): [d0, d2].
+    pub a1: [f64; 2],
+    /// a0 = e0 + e2 v² + e4 v⁴: [e0, e2, e4].
+    pub a0: [f64; 3],
+    /// Δ3 = v² (h0 + h1 v² + h2 v⁴): [h0, h1, h2].
+    pub delta3: [f64; 3],
+}
+
+#[inline]
+fn det(m: &Mat2) -> f64 {
+    m[0][0] * m[1][1] - m[0][1] * m[1][0]
+}
+
+/// The mixed determinant det(X + Y) − det X − det Y of two 2×2 matrices.
+#[inline]
+fn mixed(x: &Mat2, y: &Mat2) -> f64 {
+    x[0][0] * y[1][1] + y[0][0] * x[1][1] - x[0][1] * y[1][0] - y[0][1] * x[1][0]
+}
+
+impl CharPoly {
+    /// The characteristic polynomial of M0 s² + v C1 s + g K0 + v² K2.
+    pub fn from_matrices(m0: &Mat2, c1: &Mat2, k0: &Mat2, k2: &Mat2, g: f64) -> Self {
+        let k0 = [[g * k0[0][0], g * k0[0][1]], [g * k0[1][0], g * k0[1][1]]];
+        let a4 = det(m0);
+        let a3 = mixed(m0, c1);
+        let c0 = mixed(m0, &k0);
+        let c2 = mixed(m0, k2) + det(c1);
+        let d0 = mixed(c1, &k0);
+        let d2 = mixed(c1, k2);
+        let e0 = det(&k0);
+        let e2 = mixed(&k0, k2);
+        let e4 = det(k2);
+        let h0 = a3 * c0 * d0 - a4 * d0 * d0 - a3 * a3 * e0;
+        let h1 = a3 * (c0 * d2 + c2 * d0) - 2.0 * a4 * d0 * d2 - a3 * a3 * e2;
+        let h2 = a3 * c2 * d2 - a4 * d2 * d2 - a3 * a3 * e4;
+        CharPoly {
+            a4,
+            a3,
+            a2: [c0, c2],
+            a1: [d0, d2],
+            a0: [e0, e2, e4],
+            delta3: [h0, h1, h2],
+        }
+    }
+
+    /// The coefficients `[a0, a1, a2, a3, a4]` at speed `v` (m/s).
+    #[inline]
+    pub fn coefficients(&self, v: f64) -> [f64; 5] {
+        let u = v * v;
+        [
+            self.a0[0] + u * (self.a0[1] + u * self.a0[2]),
+            v * (self.a1[0] + u * self.a1[1]),
+            self.a2[0] + u * self.a2[1],
+            self.a3 * v,
+            self.a4,
+        ]
+    }
+
+    /// The coefficients `[a0, …, a4]` as polynomials in v.
+    pub fn coefficient_polys(&self) -> [Poly; 5] {
+        [
+            Poly::new(vec![self.a0[0], 0.0, self.a0[1], 0.0, self.a0[2]]),
+            Poly::new(vec![0.0, self.a1[0], 0.0, self.a1[1]]),
+            Poly::new(vec![self.a2[0], 0.0, self.a2[1]]),
+            Poly::new(vec![0.0, self.a3]),
+            Poly::constant(self.a4),
+        ]
+    }
+
+    /// The Hurwitz determinant Δ3 at speed `v`.
+    #[inline]
+    pub fn delta3_at(&self, v: f64) -> f64 {
+        let u = v * v;
+        u * (self.delta3[0] + u * (self.delta3[1] + u * self.delta3[2]))
+    }
+
+    /// The Hurwitz determinant Δ3 as a polynomial in v (even, degree ≤ 6).
+    pub fn delta3_poly(&self) -> Poly {
+        let [h0, h1, h2] = self.delta3;
+        Poly::new(vec![0.0, 0.0, h0, 0.0, h1, 0.0, h2])
+    }
+
+    /// The discriminant of the quartic in s, as a polynomial in u = v² (degree ≤ 6).
+    ///
+    /// It vanishes where the quartic has a repeated root; it changes sign where two real eigenvalues
+    /// meet and become a complex pair (or back).
+    pub fn discriminant_in_u(&self) -> Poly {
+        let a = self.a4;
+        let bb = self.a3; // b = v bb
+        let c = Poly::new(vec![self.a2[0], self.a2[1]]);
+        let dd = Poly::new(vec![self.a1[0], self.a1[1]]); // d = v dd
+        let e = Poly::new(vec![self.a0[0], self.a0[1], self.a0[2]]);
+        let u = Poly::new(vec![0.0, 1.0]);
+        let c2 = c.mul(&c);
+        let c3 = c2.mul(&c);
+        let c4 = c3.mul(&c);
+        let d2 = dd.mul(&dd);
+        let d3 = d2.mul(&dd);
+        let d4 = d3.mul(&dd);
+        let e2 = e.mul(&e);
+        let e3 = e2.mul(&e);
+        let u2 = u.mul(&u);
+        let u3 = u2.mul(&u);
+        let (a2, a3) = (a * a, a * a * a);
+        let (b2, b3, b4) = (bb * bb, bb * bb * bb, bb * bb * bb * bb);
+        // The classical discriminant of a s⁴ + b s³ + c s² + d s + e, with every b^i d^j (i + j even)
+        // written as u^((i+j)/2) bb^i dd^j.
+        let terms = [
+            e3.scale(256.0 * a3),
+            u.mul(&dd).mul(&e2).scale(-192.0 * a2 * bb),
+            c2.mul(&e2).scale(-128.0 * a2),
+            u.mul(&c).mul(&d2).mul(&e).scale(144.0 * a2),
+            u2.mul(&d4).scale(-27.0 * a2),
+            u.mul(&c).mul(&e2).scale(144.0 * a * b2),
+            u2.mul(&d2).mul(&e).scale(-6.0 * a * b2),
+            u.mul(&c2).mul(&dd).mul(&e).scale(-80.0 * a * bb),
+            u2.mul(&c).mul(&d3).scale(18.0 * a * bb),
+            c4.mul(&e).scale(16.0 * a),
+            u.mul(&c3).mul(&d2).scale(-4.0 * a),
+            u2.mul(&e2).scale(-27.0 * b4),
+            u2.mul(&c).mul(&dd).mul(&e).scale(18.0 * b3),
+            u3.mul(&d3).scale(-4.0 * b3),
+            u.mul(&c3).mul(&e).scale(-4.0 * b2),
+            u2.mul(&c2).mul(&d2).scale(b2),
+        ];
+        terms.iter().fold(Poly::default(), |acc, t| acc.add(t))
+    }
+
+    /// The eigenvalues at speed `v` (m/s): the roots of the quartic, complex pairs adjacent (positive
+    /// imaginary part first), otherwise in descending real part.
+    #[inline]
+    pub fn eigenvalues(&self, v: f64) -> [C64; 4] {
+        let mut r = quartic_roots(self.coefficients(v));
+        sort_roots(&mut r);
+        r
+    }
+}
