@@ -9,6 +9,7 @@
 #![deny(clippy::print_stdout, clippy::print_stderr)]
 #![warn(missing_docs)]
 
+pub mod analysis;
 pub mod benchmark;
 pub mod bike;
 pub mod charpoly;

@@ -10,7 +10,6 @@
 //! with its interval calculus.
 
 pub use crate::charpoly::CharPoly;
-use crate::linear::Matrices;
 use crate::poly::{C64, Poly, quadratic_roots};
 use serde::Serialize;
 
@@ -692,41 +691,5 @@ pub fn margins(
         max_stability_speed: best.0,
         weave_frequency: weave.map(|v| weave_frequency(cp, v)),
         bounded,
-    }
-}
-
-/// Everything computed for one design over one speed range.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Analysis {
-    /// The speed range analysed (m/s).
-    pub range: (f64, f64),
-    /// The stable intervals in the range.
-    pub stable_intervals: Vec<Interval>,
-    /// The weave and capsize speeds.
-    pub critical: CriticalSpeeds,
-    /// The double-root speeds in the range.
-    pub double_roots: Vec<DoubleRoot>,
-    /// The stability margins.
-    pub margins: Margins,
-}
-
-/// The full analysis of the bicycle with matrices `m` over `[lo, hi]` (m/s).
-pub fn analyze(m: &Matrices, lo: f64, hi: f64, opts: MarginOptions) -> Analysis {
-    let cp = CharPoly::new(m);
-    let stable_intervals = stable_intervals(&cp, lo, hi);
-    let critical = stable_intervals
-        .first()
-        .map(critical_of)
-        .unwrap_or(CriticalSpeeds {
-            weave: None,
-            capsize: None,
-        });
-    let margins = margins(&cp, lo, hi, &stable_intervals, critical.weave, opts);
-    Analysis {
-        range: (lo, hi),
-        double_roots: double_roots(&cp, lo, hi),
-        stable_intervals,
-        critical,
-        margins,
     }
 }

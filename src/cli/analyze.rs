@@ -7,8 +7,9 @@ use clap::ValueEnum;
 use serde::Serialize;
 use std::fmt::Write;
 use std::path::PathBuf;
+use whipple::analysis::{self, Analysis};
 use whipple::linear::{Mat2, Matrices};
-use whipple::stability::{self, Analysis, CharPoly, DoubleRoot, Interval, MarginOptions};
+use whipple::stability::{CharPoly, DoubleRoot, Interval, MarginOptions};
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
@@ -148,7 +149,7 @@ fn char_poly(cp: &CharPoly) -> JsonCharPoly {
 pub fn run(args: Args) -> Result<()> {
     let bike = super::load_bike(&args.bike)?;
     let m = Matrices::from_benchmark(&bike.benchmark());
-    let a = stability::analyze(
+    let a = analysis::analyze(
         &m,
         args.speeds.min,
         args.speeds.max,

@@ -13,7 +13,7 @@ use clap::ValueEnum;
 use serde::Serialize;
 use std::collections::HashMap;
 use std::io::Write;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use whipple::eigen::{self, C64, LabelledEigenvalues};
 use whipple::linear::Matrices;
@@ -96,10 +96,8 @@ pub fn run(args: Args) -> Result<()> {
         let Some(path) = &args.out else {
             anyhow::bail!("`--format arrow` writes a binary file: give it with `--out FILE`");
         };
-        let file =
-            std::fs::File::create(path).with_context(|| format!("creating {}", path.display()))?;
-        write_arrow(file, &rows, args.vectors, &bike.name, m.g)
-            .with_context(|| format!("writing {}", path.display()))?;
+        // The writer's errors name the file.
+        write_arrow(path, &rows, args.vectors, &bike.name, m.g)?;
         return Ok(());
     }
     if args.format == Format::Jbike6 && args.vectors {
@@ -226,7 +224,7 @@ fn write_jbike6(
 
 /// The rows as an Arrow IPC file: `speed`, `mode`, `re`, `im` (and the vector columns), units in the
 /// field metadata, the bike's name and g in the schema metadata.
-fn write_arrow(file: std::fs::File, rows: &[Row], vectors: bool, name: &str, g: f64) -> Result<()> {
+fn write_arrow(path: &Path, rows: &[Row], vectors: bool, name: &str, g: f64) -> Result<()> {
     let unit = |u: &str| HashMap::from([("unit".to_string(), u.to_string())]);
     let mut fields = vec![
         Field::new("speed", DataType::Float64, false).with_metadata(unit("m/s")),
@@ -258,9 +256,7 @@ fn write_arrow(file: std::fs::File, rows: &[Row], vectors: bool, name: &str, g: 
         ]),
     ));
     let batch = RecordBatch::try_new(schema.clone(), columns)?;
-    let mut w = arrow_ipc::writer::FileWriter::try_new(std::io::BufWriter::new(file), &schema)?;
-    w.write(&batch)?;
-    w.finish()?;
+    whipple::output::ipc::write_file(path, &schema, &[batch])?;
     Ok(())
 }
 

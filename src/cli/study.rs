@@ -8,7 +8,7 @@ use std::fmt::Write as _;
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
 use whipple::linear::Matrices;
-use whipple::output::{self, Format};
+use whipple::output::Format;
 use whipple::run::{self, Options, Prepared};
 use whipple::study::{DEFAULT_MAX_DESIGNS, Limits, Study};
 
@@ -285,7 +285,7 @@ fn describe(study: &Study) -> String {
         study.chunks(),
         study.chunk
     );
-    let sizes: Vec<String> = output::expected_sizes(study)
+    let sizes: Vec<String> = whipple::run::expected_sizes(study)
         .into_iter()
         .filter(|(f, _)| study.formats.contains(f))
         .map(|(f, b)| {
@@ -303,7 +303,7 @@ fn describe(study: &Study) -> String {
         let _ = writeln!(s, "  plots       {}", study.plots);
     }
     if study.formats.contains(&Format::Parquet) && !study.formats.contains(&Format::Arrow) {
-        let arrow = output::expected_sizes(study)
+        let arrow = whipple::run::expected_sizes(study)
             .into_iter()
             .find(|(f, _)| *f == Format::Arrow)
             .map_or(0, |(_, b)| b);

@@ -22,6 +22,8 @@ use arrow_ipc::writer::{
 };
 use arrow_schema::{ArrowError, SchemaRef};
 
+use super::TableError;
+
 /// The magic at both ends of an IPC file.
 const MAGIC: &[u8; 6] = b"ARROW1";
 
@@ -63,8 +65,37 @@ pub struct IpcFileWriter {
     blocks: Vec<arrow_ipc::Block>,
 }
 
-fn err(path: &Path, e: impl std::fmt::Display) -> String {
-    format!("{}: {e}", path.display())
+/// What went wrong, as the [`TableError`] of a file.
+trait At {
+    fn at(self, path: &Path) -> TableError;
+}
+
+impl At for std::io::Error {
+    fn at(self, path: &Path) -> TableError {
+        TableError::io(path, self)
+    }
+}
+
+impl At for ArrowError {
+    fn at(self, path: &Path) -> TableError {
+        TableError::arrow(path, self)
+    }
+}
+
+impl At for String {
+    fn at(self, path: &Path) -> TableError {
+        TableError::damaged(path, self)
+    }
+}
+
+impl At for &str {
+    fn at(self, path: &Path) -> TableError {
+        TableError::damaged(path, self)
+    }
+}
+
+fn err(path: &Path, e: impl At) -> TableError {
+    e.at(path)
 }
 
 impl IpcFileWriter {
@@ -73,7 +104,7 @@ impl IpcFileWriter {
     /// # Errors
     ///
     /// I/O errors, with the path.
-    pub fn create(path: &Path, schema: &SchemaRef) -> Result<Self, String> {
+    pub fn create(path: &Path, schema: &SchemaRef) -> Result<Self, TableError> {
         let head = header(schema).map_err(|e| err(path, e))?;
         let mut file = BufWriter::new(File::create(path).map_err(|e| err(path, e))?);
         file.write_all(&head).map_err(|e| err(path, e))?;
@@ -93,7 +124,7 @@ impl IpcFileWriter {
     ///
     /// I/O errors; a file that does not start with the header of `schema`, or whose messages do not
     /// end exactly at `len`.
-    pub fn resume(path: &Path, schema: &SchemaRef, len: u64) -> Result<Self, String> {
+    pub fn resume(path: &Path, schema: &SchemaRef, len: u64) -> Result<Self, TableError> {
         let head = header(schema).map_err(|e| err(path, e))?;
         let f = File::open(path).map_err(|e| err(path, e))?;
         let size = f.metadata().map_err(|e| err(path, e))?.len();
@@ -161,7 +192,7 @@ impl IpcFileWriter {
     /// # Errors
     ///
     /// I/O errors, with the path.
-    pub fn write_encoded(&mut self, data: EncodedData) -> Result<(), String> {
+    pub fn write_encoded(&mut self, data: EncodedData) -> Result<(), TableError> {
         let (meta, body) = write_message(&mut self.file, data, &IpcWriteOptions::default())
             .map_err(|e| err(&self.path, e))?;
         self.blocks.push(arrow_ipc::Block::new(
@@ -178,7 +209,7 @@ impl IpcFileWriter {
     /// # Errors
     ///
     /// Encoding and I/O errors, with the path.
-    pub fn write(&mut self, batch: &RecordBatch) -> Result<(), String> {
+    pub fn write(&mut self, batch: &RecordBatch) -> Result<(), TableError> {
         let data = encode(batch).map_err(|e| err(&self.path, e))?;
         self.write_encoded(data)
     }
@@ -188,7 +219,7 @@ impl IpcFileWriter {
     /// # Errors
     ///
     /// I/O errors, with the path.
-    pub fn flush(&mut self) -> Result<u64, String> {
+    pub fn flush(&mut self) -> Result<u64, TableError> {
         self.file.flush().map_err(|e| err(&self.path, e))?;
         Ok(self.len)
     }
@@ -208,7 +239,7 @@ impl IpcFileWriter {
     /// # Errors
     ///
     /// I/O errors, with the path.
-    pub fn finish(mut self) -> Result<(), String> {
+    pub fn finish(mut self) -> Result<(), TableError> {
         let path = self.path.clone();
         // End of stream: continuation marker and a zero length.
         self.file
@@ -258,7 +289,7 @@ pub fn read_prefix(
     path: &Path,
     schema: &SchemaRef,
     len: u64,
-) -> Result<impl Iterator<Item = Result<RecordBatch, String>>, String> {
+) -> Result<impl Iterator<Item = Result<RecordBatch, TableError>>, TableError> {
     let start = stream_start(schema).map_err(|e| err(path, e))?;
     let mut f = File::open(path).map_err(|e| err(path, e))?;
     f.seek(SeekFrom::Start(start)).map_err(|e| err(path, e))?;
@@ -268,12 +299,30 @@ pub fn read_prefix(
     Ok(reader.map(move |b| b.map_err(|e| err(&p, e))))
 }
 
+/// Writes `batches` as a complete Arrow IPC file of `schema` at `path` (what [`IpcFileWriter`] writes
+/// without a resume).
+///
+/// # Errors
+///
+/// I/O and encoding errors, with the path.
+pub fn write_file(
+    path: &Path,
+    schema: &SchemaRef,
+    batches: &[RecordBatch],
+) -> Result<(), TableError> {
+    let mut w = IpcFileWriter::create(path, schema)?;
+    for b in batches {
+        w.write(b)?;
+    }
+    w.finish()
+}
+
 /// Reads every batch of a complete Arrow IPC file.
 ///
 /// # Errors
 ///
 /// An unreadable or damaged file, with the path.
-pub fn read_file(path: &Path) -> Result<Vec<RecordBatch>, String> {
+pub fn read_file(path: &Path) -> Result<Vec<RecordBatch>, TableError> {
     let file = File::open(path).map_err(|e| err(path, e))?;
     let r =
         arrow_ipc::reader::FileReader::try_new_buffered(file, None).map_err(|e| err(path, e))?;

@@ -9,7 +9,8 @@ use std::time::{SystemTime, UNIX_EPOCH};
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 
-use super::{Column, Status};
+use super::Column;
+use crate::analysis::Status;
 
 /// A file the run depends on.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -1,4 +1,5 @@
-//! One design: validity, then the analysis of `DESIGN.md` §3 as the study asks for it, as a row.
+//! One design: validity, then the analysis of `DESIGN.md` §3 as the study asks for it
+//! ([`Summary::of`]), as a row ([`Record::from_summary`]).
 //!
 //! The speeds-only path (no margins, no double roots, no eigenvalues) allocates nothing for a valid
 //! design: benchmark parameters → matrices → characteristic polynomial → closed-form stable intervals.
@@ -7,12 +8,11 @@
 
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
+use crate::analysis::{AnalysisSpec, EigenRow, Record, Summary};
 use crate::bike::Bike;
+use crate::charpoly::CharPoly;
 use crate::eigen;
 use crate::linear::Matrices;
-use crate::output::{EigenRow, Record};
-use crate::stability::{self, CharPoly};
-use crate::study::AnalysisSpec;
 
 /// Evaluates the design `bike` (index `design`), appending its eigenvalue rows (if the study asks for
 /// them) to `eigen`.
@@ -72,41 +72,7 @@ fn evaluate_inner(
                 .to_string(),
         );
     }
-    let (lo, hi) = (spec.speed_from, spec.speed_to);
-    let mut r = Record::default();
-    if spec.margins {
-        let intervals = stability::stable_intervals(&cp, lo, hi);
-        let first = intervals.first();
-        let crit = stability::CriticalSpeeds::of_first(first);
-        let mg = stability::margins(&cp, lo, hi, &intervals, crit.weave, spec.margin_options);
-        r.weave_speed = crit.weave;
-        r.capsize_speed = crit.capsize;
-        r.stable_from = first.map(|i| i.from);
-        r.stable_to = first.map(|i| i.to);
-        r.stable_intervals = Some(intervals.len() as u32);
-        // + 0.0: an empty stable set has width 0, not the -0 of an empty sum.
-        r.stable_width = Some(mg.stable_width + 0.0);
-        r.max_stability = Some(mg.max_stability);
-        r.max_stability_speed = Some(mg.max_stability_speed);
-        r.weave_frequency = mg.weave_frequency;
-        r.bounded_from = mg.bounded.map(|b| b.0);
-        r.bounded_to = mg.bounded.map(|b| b.1);
-    } else {
-        let s = stability::stable_summary(&cp, lo, hi);
-        let crit = s.critical();
-        r.weave_speed = crit.weave;
-        r.capsize_speed = crit.capsize;
-        r.stable_from = s.first.map(|i| i.from);
-        r.stable_to = s.first.map(|i| i.to);
-        r.stable_intervals = Some(s.count as u32);
-        r.stable_width = Some(s.width + 0.0);
-        r.weave_frequency = crit.weave.map(|v| stability::weave_frequency(&cp, v));
-    }
-    if spec.double_roots {
-        r.double_root_speed = stability::double_roots(&cp, lo, hi)
-            .first()
-            .map(|d| d.speed);
-    }
+    let r = Record::from_summary(&Summary::of(&cp, spec));
     if !spec.eigen_speeds.is_empty() {
         for t in eigen::labelled_table(&m, &spec.eigen_speeds) {
             for k in 0..4 {

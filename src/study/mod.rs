@@ -47,6 +47,7 @@ use std::path::{Path, PathBuf};
 
 pub use grid::{Grid, range_count};
 
+pub use crate::analysis::AnalysisSpec;
 use crate::bike::{Bike, BikeError, Description, ParamId};
 use crate::doc::{DocError, Document, Item, Location, Table, closest};
 use crate::output::Format;
@@ -144,23 +145,6 @@ impl Axis {
     pub fn is_empty(&self) -> bool {
         self.grid.is_empty()
     }
-}
-
-/// What is computed for every design.
-#[derive(Debug, Clone, PartialEq)]
-pub struct AnalysisSpec {
-    /// Lowest speed of the stable set, margins and double roots (m/s).
-    pub speed_from: f64,
-    /// Highest speed (m/s).
-    pub speed_to: f64,
-    /// Whether to compute the margins (max_stability, bounded speeds).
-    pub margins: bool,
-    /// Whether to compute the double-root speeds.
-    pub double_roots: bool,
-    /// Speeds of the eigenvalue table (m/s); empty: no table.
-    pub eigen_speeds: Vec<f64>,
-    /// Options of the margins.
-    pub margin_options: MarginOptions,
 }
 
 /// Limits applied while loading a study.
@@ -287,9 +271,9 @@ impl Study {
         let formats = parse_output(&root)?;
         let chunk = parse_run(&root, &analysis)?;
         // The `[[plot]]` tables are the plot module's; check them here so that `check` reports them.
-        let results: Vec<&str> = crate::output::ResultColumn::of(&analysis)
+        let results: Vec<&str> = crate::analysis::ResultColumn::of(&analysis)
             .into_iter()
-            .map(crate::output::ResultColumn::name)
+            .map(|c| c.name)
             .collect();
         let plots = crate::plot::study::parse_plots(
             &root,

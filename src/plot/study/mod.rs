@@ -41,8 +41,8 @@ mod table;
 use super::font::Font;
 use super::style;
 use super::{Format, PlotError, render};
+use crate::analysis::{ResultColumn, Status};
 use crate::doc::{DocError, Document, Table, closest};
-use crate::output::{ResultColumn, Status};
 use map::MapFigure;
 use std::path::{Path, PathBuf};
 use surface::SurfaceFigure;
@@ -739,7 +739,7 @@ pub fn plot_study_text(
     let result_names: Vec<String> = schema.fields()[status_at..]
         .iter()
         .map(|f| f.name().clone())
-        .filter(|n| ResultColumn::ALL.iter().any(|c| c.name() == n))
+        .filter(|n| ResultColumn::named(n).is_some())
         .collect();
     let values = distinct_values(&table_path, &param_names)?;
     let params: Vec<PlotParam> = param_names
@@ -1169,9 +1169,9 @@ mod tests {
             names,
             [("c", 0, 11), ("mH", 1, 2), ("xH", 1, 2), ("lam_deg", 2, 3)]
         );
-        let results: Vec<&str> = crate::output::ResultColumn::of(&study.analysis)
+        let results: Vec<&str> = ResultColumn::of(&study.analysis)
             .into_iter()
-            .map(|c| c.name())
+            .map(|c| c.name)
             .collect();
         let plots = "[[plot]]\nkind = \"map\"\nx = \"c\"\ny = \"lam_deg\"\nat = { xH = 0.9 }\n";
         let doc = Document::parse("p.toml", plots).unwrap();

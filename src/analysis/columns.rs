@@ -1,0 +1,298 @@
+//! The result columns of the designs table, declared once.
+//!
+//! Each entry of the `result_columns!` invocation below gives a column's name (also the field of
+//! [`Record`]), its type, unit, when it is in a study's tables, how it is taken from a design's
+//! [`Summary`], and its description. From it follow the [`Record`] struct, [`Record::from_summary`] and
+//! [`RESULT_COLUMNS`], from which the Arrow, CSV and Parquet schemas, the manifest's column list,
+//! the `[[plot]]` checks and the test of the README's column table all follow. Adding a column is
+//! adding one entry.
+
+use super::{AnalysisSpec, Summary};
+
+/// The outcome of one design.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum Status {
+    /// Analysed.
+    #[default]
+    Ok,
+    /// A validity rule is broken (`DESIGN.md` §2): not analysed; `reason` says which.
+    Invalid,
+    /// The analysis failed (non-finite coefficients, or an internal error): `reason` says why.
+    Failed,
+}
+
+impl Status {
+    /// Every status.
+    pub const ALL: [Status; 3] = [Status::Ok, Status::Invalid, Status::Failed];
+
+    /// The value of the `status` column: `ok`, `invalid`, `failed`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Status::Ok => "ok",
+            Status::Invalid => "invalid",
+            Status::Failed => "failed",
+        }
+    }
+
+    /// The status of a `status` column value.
+    pub fn from_name(s: &str) -> Option<Status> {
+        Status::ALL.into_iter().find(|x| x.as_str() == s)
+    }
+}
+
+/// How a result column's values are stored.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum ValueType {
+    /// A 64-bit float (Arrow `Float64`), written in shortest round-trip form in CSV.
+    F64,
+    /// An unsigned 32-bit count (Arrow `UInt32`).
+    U32,
+}
+
+impl ValueType {
+    /// The type as the README's column table writes it: `f64`, `u32`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            ValueType::F64 => "f64",
+            ValueType::U32 => "u32",
+        }
+    }
+}
+
+/// When a result column is in a study's tables.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Presence {
+    /// Always.
+    Always,
+    /// With `margins = true`.
+    Margins,
+    /// With `double_roots = true`.
+    DoubleRoots,
+}
+
+/// A result column of the designs table (after `design`, the parameters, `status` and `reason`).
+#[derive(Debug, Clone, Copy)]
+pub struct ResultColumn {
+    /// The column name (and the field of [`Record`]).
+    pub name: &'static str,
+    /// How its values are stored.
+    pub value_type: ValueType,
+    /// Its unit (empty for none).
+    pub unit: &'static str,
+    /// When it is in a study's tables.
+    pub presence: Presence,
+    /// What it holds.
+    pub description: &'static str,
+    get: fn(&Record) -> Option<f64>,
+}
+
+impl PartialEq for ResultColumn {
+    fn eq(&self, other: &Self) -> bool {
+        self.name == other.name
+    }
+}
+
+impl Eq for ResultColumn {}
+
+impl ResultColumn {
+    /// The value of this column in a record (a count converted to a float, exactly).
+    #[inline]
+    pub fn get(&self, r: &Record) -> Option<f64> {
+        (self.get)(r)
+    }
+
+    /// Whether a study with this analysis writes the column.
+    pub fn is_in(&self, spec: &AnalysisSpec) -> bool {
+        match self.presence {
+            Presence::Always => true,
+            Presence::Margins => spec.margins,
+            Presence::DoubleRoots => spec.double_roots,
+        }
+    }
+
+    /// The columns a study with this analysis writes, in table order: all but the margin columns
+    /// without `margins = true` and `double_root_speed` without `double_roots = true`.
+    pub fn of(spec: &AnalysisSpec) -> Vec<&'static ResultColumn> {
+        RESULT_COLUMNS.iter().filter(|c| c.is_in(spec)).collect()
+    }
+
+    /// The result column of this name.
+    pub fn named(name: &str) -> Option<&'static ResultColumn> {
+        RESULT_COLUMNS.iter().find(|c| c.name == name)
+    }
+}
+
+/// The [`ValueType`] of a field type.
+macro_rules! value_type {
+    (f64) => {
+        ValueType::F64
+    };
+    (u32) => {
+        ValueType::U32
+    };
+}
+
+/// Declares the result columns: the fields of [`Record`], [`Record::from_summary`] and
+/// [`RESULT_COLUMNS`], in table order.
+macro_rules! result_columns {
+    ($(
+        $(#[doc = $doc:literal])*
+        $field:ident: $ty:ident, unit $unit:literal, $presence:ident,
+        from |$s:ident| $from:expr,
+        $description:literal;
+    )*) => {
+        /// The results of one design: one row of the designs table, less the index and parameter
+        /// values.
+        ///
+        /// `None` is an absent value: not computed (margins or double roots not requested, invalid
+        /// design), or not there (no weave speed in the range).
+        #[derive(Debug, Clone, PartialEq, Default)]
+        pub struct Record {
+            /// The outcome.
+            pub status: Status,
+            /// Why the design is invalid or failed; `None` when ok.
+            pub reason: Option<String>,
+            $(
+                $(#[doc = $doc])*
+                pub $field: Option<$ty>,
+            )*
+        }
+
+        impl Record {
+            /// The row of an analysed design, every column taken from its summary.
+            pub fn from_summary(summary: &Summary) -> Record {
+                Record {
+                    status: Status::Ok,
+                    reason: None,
+                    $($field: { let $s = summary; $from },)*
+                }
+            }
+        }
+
+        /// Every result column, in table order.
+        pub const RESULT_COLUMNS: &[ResultColumn] = &[$(
+            ResultColumn {
+                name: stringify!($field),
+                value_type: value_type!($ty),
+                unit: $unit,
+                presence: Presence::$presence,
+                description: $description,
+                get: |r: &Record| r.$field.map(f64::from),
+            },
+        )*];
+    };
+}
+
+result_columns! {
+    /// Weave speed (m/s).
+    weave_speed: f64, unit "m/s", Always,
+    from |s| s.critical.weave,
+    "lower end of the first stable interval where a complex pair (the weave) crosses; null if none";
+
+    /// Capsize speed (m/s).
+    capsize_speed: f64, unit "m/s", Always,
+    from |s| s.critical.capsize,
+    "upper end of the first stable interval where a real eigenvalue (the capsize) crosses; null if none";
+
+    /// Lower end of the first stable interval (m/s).
+    stable_from: f64, unit "m/s", Always,
+    from |s| s.first.map(|i| i.from),
+    "lower end of the first stable speed interval in the range; null if none";
+
+    /// Upper end of the first stable interval (m/s).
+    stable_to: f64, unit "m/s", Always,
+    from |s| s.first.map(|i| i.to),
+    "upper end of the first stable speed interval in the range; null if none";
+
+    /// Number of stable intervals in the speed range.
+    stable_intervals: u32, unit "", Always,
+    from |s| Some(s.count as u32),
+    "number of stable speed intervals in the range";
+
+    /// Total length of the stable set in the range (m/s).
+    // + 0.0: an empty stable set has width 0, not the -0 of an empty sum.
+    stable_width: f64, unit "m/s", Always,
+    from |s| Some(s.width + 0.0),
+    "total length of the stable speeds in the range";
+
+    /// Minimum over the range of the largest real part of the eigenvalues (1/s).
+    max_stability: f64, unit "1/s", Margins,
+    from |s| s.margins.map(|m| m.max_stability),
+    "minimum over the range of the largest real part of the eigenvalues";
+
+    /// Where `max_stability` is reached (m/s).
+    max_stability_speed: f64, unit "m/s", Margins,
+    from |s| s.margins.map(|m| m.max_stability_speed),
+    "speed where max_stability is reached";
+
+    /// |Im λ| of the weave pair at the weave speed (rad/s).
+    weave_frequency: f64, unit "rad/s", Always,
+    from |s| s.weave_frequency,
+    "|Im| of the weave pair at the weave speed; null without a weave speed";
+
+    /// The lowest double-root speed in the range (m/s).
+    double_root_speed: f64, unit "m/s", DoubleRoots,
+    from |s| s.double_root.map(|d| d.speed),
+    "lowest speed in the range where two real eigenvalues meet; null if none";
+
+    /// Lower end of the first bounded-growth interval (m/s).
+    bounded_from: f64, unit "m/s", Margins,
+    from |s| s.margins.and_then(|m| m.bounded).map(|b| b.0),
+    "lower end of the first interval where every eigenvalue in the right half plane has |λ| <= bounded_radius; null if none";
+
+    /// Upper end of the first bounded-growth interval (m/s).
+    bounded_to: f64, unit "m/s", Margins,
+    from |s| s.margins.and_then(|m| m.bounded).map(|b| b.1),
+    "upper end of that interval; null if none";
+}
+
+impl Record {
+    /// A row for a design that breaks a validity rule.
+    pub fn invalid(reason: String) -> Record {
+        Record {
+            status: Status::Invalid,
+            reason: Some(reason),
+            ..Record::default()
+        }
+    }
+
+    /// A row for a design whose analysis failed.
+    pub fn failed(reason: String) -> Record {
+        Record {
+            status: Status::Failed,
+            reason: Some(reason),
+            ..Record::default()
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_are_unique_and_statuses_round_trip() {
+        for (i, c) in RESULT_COLUMNS.iter().enumerate() {
+            assert!(RESULT_COLUMNS[..i].iter().all(|d| d.name != c.name));
+            assert_eq!(ResultColumn::named(c.name), Some(c));
+        }
+        for s in Status::ALL {
+            assert_eq!(Status::from_name(s.as_str()), Some(s));
+        }
+    }
+
+    #[test]
+    fn a_record_reads_back_through_its_columns() {
+        let r = Record {
+            weave_speed: Some(4.25),
+            stable_intervals: Some(3),
+            bounded_to: Some(10.0),
+            ..Record::default()
+        };
+        let get = |n| ResultColumn::named(n).unwrap().get(&r);
+        assert_eq!(get("weave_speed"), Some(4.25));
+        assert_eq!(get("stable_intervals"), Some(3.0));
+        assert_eq!(get("bounded_to"), Some(10.0));
+        assert_eq!(get("capsize_speed"), None);
+    }
+}

@@ -1,0 +1,142 @@
+//! The analysis of one design as a study asks for it (`DESIGN.md` §3), and the result columns it fills
+//! ([`columns`]): what a row of the designs table holds, declared once.
+//!
+//! [`AnalysisSpec`] says what is computed (speed range, margins, double roots, eigenvalue speeds);
+//! [`Summary`] is what the engine found for one design; [`Record`] is its row, taken from the summary
+//! column by column as [`RESULT_COLUMNS`] declares. The speeds-only path (no margins, no double
+//! roots) allocates nothing.
+//!
+//! [`Analysis`] and [`analyze`] are the full analysis of one bike, every interval and double root, as
+//! `whipple analyze` prints it.
+
+mod columns;
+
+pub use columns::{Presence, RESULT_COLUMNS, Record, ResultColumn, Status, ValueType};
+
+use serde::Serialize;
+
+use crate::charpoly::CharPoly;
+use crate::eigen::Mode;
+use crate::linear::Matrices;
+use crate::stability::{self, CriticalSpeeds, DoubleRoot, Interval, MarginOptions, Margins};
+
+/// What is computed for every design.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AnalysisSpec {
+    /// Lowest speed of the stable set, margins and double roots (m/s).
+    pub speed_from: f64,
+    /// Highest speed (m/s).
+    pub speed_to: f64,
+    /// Whether to compute the margins (max_stability, bounded speeds).
+    pub margins: bool,
+    /// Whether to compute the double-root speeds.
+    pub double_roots: bool,
+    /// Speeds of the eigenvalue table (m/s); empty: no table.
+    pub eigen_speeds: Vec<f64>,
+    /// Options of the margins.
+    pub margin_options: MarginOptions,
+}
+
+/// What the engine found for one design over the speed range of an [`AnalysisSpec`]: the source of
+/// every result column.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Summary {
+    /// The first (lowest) stable interval, if any.
+    pub first: Option<Interval>,
+    /// The number of stable intervals.
+    pub count: usize,
+    /// The total length of the stable set (m/s).
+    pub width: f64,
+    /// The weave and capsize speeds.
+    pub critical: CriticalSpeeds,
+    /// |Im λ| of the weave pair at the weave speed (rad/s); `None` without a weave speed.
+    pub weave_frequency: Option<f64>,
+    /// The margins, when asked for.
+    pub margins: Option<Margins>,
+    /// The lowest double root in the range, when double roots are asked for and there is one.
+    pub double_root: Option<DoubleRoot>,
+}
+
+impl Summary {
+    /// The analysis of the bicycle with characteristic polynomial `cp` as `spec` asks for it.
+    pub fn of(cp: &CharPoly, spec: &AnalysisSpec) -> Summary {
+        let (lo, hi) = (spec.speed_from, spec.speed_to);
+        let mut s = if spec.margins {
+            let intervals = stability::stable_intervals(cp, lo, hi);
+            let first = intervals.first().copied();
+            let critical = CriticalSpeeds::of_first(first.as_ref());
+            let mg =
+                stability::margins(cp, lo, hi, &intervals, critical.weave, spec.margin_options);
+            Summary {
+                first,
+                count: intervals.len(),
+                width: mg.stable_width,
+                critical,
+                weave_frequency: mg.weave_frequency,
+                margins: Some(mg),
+                double_root: None,
+            }
+        } else {
+            let s = stability::stable_summary(cp, lo, hi);
+            let critical = s.critical();
+            Summary {
+                first: s.first,
+                count: s.count,
+                width: s.width,
+                critical,
+                weave_frequency: critical.weave.map(|v| stability::weave_frequency(cp, v)),
+                margins: None,
+                double_root: None,
+            }
+        };
+        if spec.double_roots {
+            s.double_root = stability::double_roots(cp, lo, hi).first().copied();
+        }
+        s
+    }
+}
+
+/// One row of the eigenvalue table.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EigenRow {
+    /// Design index.
+    pub design: u64,
+    /// Speed (m/s).
+    pub speed: f64,
+    /// The mode the eigenvalue belongs to.
+    pub mode: Mode,
+    /// Real part (1/s).
+    pub re: f64,
+    /// Imaginary part (rad/s).
+    pub im: f64,
+}
+
+/// Everything computed for one bike over one speed range.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Analysis {
+    /// The speed range analysed (m/s).
+    pub range: (f64, f64),
+    /// The stable intervals in the range.
+    pub stable_intervals: Vec<Interval>,
+    /// The weave and capsize speeds.
+    pub critical: CriticalSpeeds,
+    /// The double-root speeds in the range.
+    pub double_roots: Vec<DoubleRoot>,
+    /// The stability margins.
+    pub margins: Margins,
+}
+
+/// The full analysis of the bicycle with matrices `m` over `[lo, hi]` (m/s).
+pub fn analyze(m: &Matrices, lo: f64, hi: f64, opts: MarginOptions) -> Analysis {
+    let cp = CharPoly::new(m);
+    let stable_intervals = stability::stable_intervals(&cp, lo, hi);
+    let critical = CriticalSpeeds::of_first(stable_intervals.first());
+    let margins = stability::margins(&cp, lo, hi, &stable_intervals, critical.weave, opts);
+    Analysis {
+        range: (lo, hi),
+        double_roots: stability::double_roots(&cp, lo, hi),
+        stable_intervals,
+        critical,
+        margins,
+    }
+}

@@ -1,0 +1,181 @@
+//! The designs table: `design`, the varied parameters, `status`, `reason`, then the result columns
+//! of [`RESULT_COLUMNS`] that the analysis fills, as Arrow batches and CSV text.
+
+use std::sync::Arc;
+
+use arrow_array::builder::{Float64Builder, StringBuilder, UInt32Builder, UInt64Builder};
+use arrow_array::{ArrayRef, RecordBatch};
+use arrow_schema::{ArrowError, DataType, SchemaRef};
+
+#[cfg(doc)]
+use crate::analysis::RESULT_COLUMNS;
+use crate::analysis::{ResultColumn, ValueType};
+
+use super::{Column, Rows, csv_header, itoa_buf, schema};
+
+/// A varied parameter's column: its name (as in the study file) and unit.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct ParamColumn {
+    /// The column name.
+    pub name: String,
+    /// Its unit (empty for none).
+    pub unit: String,
+}
+
+/// The designs table of a study: its columns, Arrow schema, and the conversion of rows to Arrow
+/// batches and CSV text.
+#[derive(Debug, Clone)]
+pub struct DesignTable {
+    /// The columns, in order.
+    pub columns: Vec<Column>,
+    /// The Arrow schema (with the version and study text as metadata).
+    pub schema: SchemaRef,
+    results: Vec<&'static ResultColumn>,
+    params: usize,
+}
+
+impl DesignTable {
+    /// The designs table with these varied parameters and result columns, the study text in the
+    /// schema metadata.
+    pub fn new(
+        params: &[ParamColumn],
+        results: Vec<&'static ResultColumn>,
+        study_text: &str,
+    ) -> DesignTable {
+        let mut columns = vec![Column::new(
+            "design",
+            DataType::UInt64,
+            false,
+            "",
+            "design index, row-major over the axes (last axis fastest)",
+        )];
+        for p in params {
+            columns.push(Column::new(
+                &p.name,
+                DataType::Float64,
+                false,
+                &p.unit,
+                &format!("varied parameter `{}` of the base bike", p.name),
+            ));
+        }
+        columns.push(Column::new(
+            "status",
+            DataType::Utf8,
+            false,
+            "",
+            "ok, invalid (a validity rule is broken: not analysed) or failed (the analysis failed)",
+        ));
+        columns.push(Column::new(
+            "reason",
+            DataType::Utf8,
+            true,
+            "",
+            "why the design is invalid or failed; null when ok",
+        ));
+        for c in &results {
+            let t = match c.value_type {
+                ValueType::U32 => DataType::UInt32,
+                ValueType::F64 => DataType::Float64,
+            };
+            columns.push(Column::new(c.name, t, true, c.unit, c.description));
+        }
+        DesignTable {
+            schema: schema(&columns, study_text),
+            columns,
+            results,
+            params: params.len(),
+        }
+    }
+
+    /// The Arrow batch of `rows`.
+    ///
+    /// # Errors
+    ///
+    /// If the rows do not match the schema (a bug).
+    pub fn batch(&self, rows: &Rows) -> Result<RecordBatch, ArrowError> {
+        let n = rows.len();
+        let p = self.params;
+        let mut design = UInt64Builder::with_capacity(n);
+        let mut params: Vec<Float64Builder> =
+            (0..p).map(|_| Float64Builder::with_capacity(n)).collect();
+        let mut status = StringBuilder::with_capacity(n, 2 * n);
+        let mut reason = StringBuilder::with_capacity(n, 0);
+        let mut results: Vec<ResultBuilder> = self
+            .results
+            .iter()
+            .map(|c| match c.value_type {
+                ValueType::U32 => ResultBuilder::U32(UInt32Builder::with_capacity(n)),
+                ValueType::F64 => ResultBuilder::F64(Float64Builder::with_capacity(n)),
+            })
+            .collect();
+        // One pass over the rows, appending to every column.
+        for (i, r) in rows.records.iter().enumerate() {
+            design.append_value(rows.first + i as u64);
+            for (j, col) in params.iter_mut().enumerate() {
+                col.append_value(rows.values[i * p + j]);
+            }
+            status.append_value(r.status.as_str());
+            reason.append_option(r.reason.as_deref());
+            for (c, b) in self.results.iter().zip(results.iter_mut()) {
+                match b {
+                    // A count is stored as a float exactly (see `ResultColumn::get`).
+                    ResultBuilder::U32(b) => b.append_option(c.get(r).map(|x| x as u32)),
+                    ResultBuilder::F64(b) => b.append_option(c.get(r)),
+                }
+            }
+        }
+        let mut cols: Vec<ArrayRef> = Vec::with_capacity(self.columns.len());
+        cols.push(Arc::new(design.finish()));
+        for mut c in params {
+            cols.push(Arc::new(c.finish()));
+        }
+        cols.push(Arc::new(status.finish()));
+        cols.push(Arc::new(reason.finish()));
+        for b in results {
+            cols.push(match b {
+                ResultBuilder::U32(mut b) => Arc::new(b.finish()),
+                ResultBuilder::F64(mut b) => Arc::new(b.finish()),
+            });
+        }
+        RecordBatch::try_new(self.schema.clone(), cols)
+    }
+
+    /// Appends the CSV rows (no header) of `rows` to `out`.
+    pub fn csv(&self, rows: &Rows, out: &mut Vec<u8>) {
+        let mut w = csv::WriterBuilder::new()
+            .has_headers(false)
+            .from_writer(std::mem::take(out));
+        let mut num = ryu::Buffer::new();
+        let mut int = itoa_buf::Buffer::new();
+        let p = self.params;
+        for (i, r) in rows.records.iter().enumerate() {
+            let _ = w.write_field(int.format(rows.first + i as u64));
+            for j in 0..p {
+                let _ = w.write_field(num.format(rows.values[i * p + j]));
+            }
+            let _ = w.write_field(r.status.as_str());
+            let _ = w.write_field(r.reason.as_deref().unwrap_or(""));
+            for c in &self.results {
+                let field = match (c.get(r), c.value_type) {
+                    (None, _) => "",
+                    (Some(x), ValueType::U32) => int.format(x as u64),
+                    (Some(x), ValueType::F64) => num.format(x),
+                };
+                let _ = w.write_field(field);
+            }
+            let _ = w.write_record(None::<&[u8]>);
+        }
+        *out = w.into_inner().unwrap_or_default();
+    }
+
+    /// The CSV header row.
+    pub fn csv_header(&self) -> Vec<u8> {
+        csv_header(&self.columns)
+    }
+}
+
+/// The builder of one result column.
+enum ResultBuilder {
+    U32(UInt32Builder),
+    F64(Float64Builder),
+}

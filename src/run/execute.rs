@@ -1,0 +1,254 @@
+//! Running a plan: the chunks computed in parallel on the current rayon pool and appended in index
+//! order, the tables finished and moved out of `partial/`, the manifest written.
+
+use std::fs::{self, OpenOptions};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::time::{Instant, SystemTime};
+
+use rayon::prelude::*;
+
+use super::log::Entry;
+use super::tables::{BlockOut, Sinks};
+use super::{BLOCKS_PER_CHUNK, Plan, RunError, evaluate, io_err, table_files, write_atomic};
+use crate::output::manifest::{ColumnInfo, FileInfo, Manifest, StatusCounts, rfc3339};
+use crate::output::{Format, Rows, TableError, ipc};
+
+impl Plan<'_> {
+    /// The number of chunks left to compute.
+    pub fn chunks_to_compute(&self) -> u64 {
+        self.study.chunks() - self.resumed_chunks
+    }
+
+    /// The results folder.
+    pub fn out(&self) -> &Path {
+        &self.out
+    }
+
+    pub(super) fn path(&self, table: &str, ext: &str) -> PathBuf {
+        self.partial.join(format!("{table}.{ext}"))
+    }
+
+    /// Computes the chunks left on the current rayon pool, finishes the tables and writes the
+    /// manifest. `progress` is called with the number of designs just finished.
+    ///
+    /// # Errors
+    ///
+    /// I/O errors.
+    pub fn execute(self, progress: &(dyn Fn(u64) + Sync)) -> Result<Manifest, RunError> {
+        let started = SystemTime::now();
+        let clock = Instant::now();
+        let threads = rayon::current_num_threads();
+        let study = self.study;
+
+        let (mut designs, mut eigen) = match self.sinks.lock().ok().and_then(|mut s| s.take()) {
+            Some(s) => s,
+            None => self.open(None)?,
+        };
+        let log_path = self.partial.join("progress.log");
+        let mut log_text = String::new();
+        for e in &self.entries {
+            log_text.push_str(&e.line());
+        }
+        write_atomic(&log_path, log_text.as_bytes())?;
+        let mut log = OpenOptions::new()
+            .append(true)
+            .open(&log_path)
+            .map_err(|e| io_err(&log_path, e))?;
+        let mut counts = StatusCounts::default();
+        let mut eigen_rows = 0;
+        for e in &self.entries {
+            counts.add_all(&e.counts);
+            eigen_rows += e.eigen_rows;
+        }
+
+        let mut write = |c: u64, blocks: Vec<BlockOut>| -> Result<(), RunError> {
+            let mut entry = Entry {
+                chunk: c,
+                ..Entry::default()
+            };
+            for mut b in blocks {
+                designs.write(&mut b.designs)?;
+                eigen.write(&mut b.eigen)?;
+                entry.counts.add_all(&b.counts);
+                entry.eigen_rows += b.eigen_rows;
+            }
+            (entry.design_arrow, entry.design_csv) = designs.flush()?;
+            (entry.eigen_arrow, entry.eigen_csv) = eigen.flush()?;
+            log.write_all(entry.line().as_bytes())
+                .map_err(|e| io_err(&log_path, e))?;
+            counts.add_all(&entry.counts);
+            eigen_rows += entry.eigen_rows;
+            Ok(())
+        };
+        let first = self.resumed_chunks;
+        if threads <= 1 {
+            for c in first..study.chunks() {
+                let blocks = self.compute_chunk(c, progress)?;
+                write(c, blocks)?;
+            }
+        } else {
+            // Write chunk k while computing chunk k + 1.
+            let mut pending: Option<(u64, Vec<BlockOut>)> = None;
+            for c in first..study.chunks() {
+                let prev = pending.take();
+                let (written, blocks) = rayon::join(
+                    || prev.map_or(Ok(()), |(pc, b)| write(pc, b)),
+                    || self.compute_chunk(c, progress),
+                );
+                written?;
+                pending = Some((c, blocks?));
+            }
+            if let Some((pc, b)) = pending {
+                write(pc, b)?;
+            }
+        }
+        self.finish(designs, "designs")?;
+        if self.files.eigen {
+            self.finish(eigen, "eigenvalues")?;
+        }
+
+        let wall = clock.elapsed().as_secs_f64();
+        let computed = study.designs() - self.resumed_designs;
+        let manifest = Manifest {
+            tool: "whipple".to_string(),
+            version: env!("CARGO_PKG_VERSION").to_string(),
+            name: study.name.clone(),
+            description: study.description.clone(),
+            study: FileInfo::new(study.path.display().to_string(), &study.text),
+            bike: FileInfo::new(study.bike_path.display().to_string(), &study.bike_text),
+            designs: study.designs(),
+            status: counts,
+            eigenvalue_rows: eigen_rows,
+            chunk: study.chunk,
+            chunks: study.chunks(),
+            resumed_chunks: self.resumed_chunks,
+            threads,
+            started: rfc3339(started),
+            finished: rfc3339(SystemTime::now()),
+            wall_seconds: wall,
+            designs_per_second: if wall > 0.0 {
+                computed as f64 / wall
+            } else {
+                0.0
+            },
+            tables: table_files(study),
+            design_columns: self.designs.columns.iter().map(ColumnInfo::from).collect(),
+            eigenvalue_columns: if self.files.eigen {
+                self.eigen.columns.iter().map(ColumnInfo::from).collect()
+            } else {
+                Vec::new()
+            },
+        };
+        let json = serde_json::to_string_pretty(&manifest).unwrap_or_default() + "\n";
+        write_atomic(&self.out.join("manifest.json"), json.as_bytes())?;
+        fs::remove_dir_all(&self.partial).map_err(|e| io_err(&self.partial, e))?;
+        Ok(manifest)
+    }
+
+    /// Closes a table's files and moves the requested ones to the results folder.
+    fn finish(&self, sinks: Sinks, table: &str) -> Result<(), RunError> {
+        let formats = &self.study.formats;
+        if let Some(w) = sinks.arrow {
+            w.finish()?;
+        }
+        if let Some(w) = sinks.parquet {
+            let p = self.path(table, "parquet");
+            let mut inner = w.into_inner().map_err(|err| TableError::Parquet {
+                path: p.clone(),
+                err,
+            })?;
+            inner.flush().map_err(|e| io_err(&p, e))?;
+        }
+        if let Some(mut w) = sinks.csv {
+            w.flush()?;
+        }
+        for f in Format::ALL {
+            if formats.contains(&f) {
+                let from = self.path(table, f.extension());
+                let to = self.out.join(format!("{table}.{}", f.extension()));
+                fs::rename(&from, &to).map_err(|e| io_err(&to, e))?;
+            }
+        }
+        Ok(())
+    }
+
+    fn compute_chunk(
+        &self,
+        c: u64,
+        progress: &(dyn Fn(u64) + Sync),
+    ) -> Result<Vec<BlockOut>, RunError> {
+        let study = self.study;
+        let range = study.chunk_range(c);
+        let block = study.chunk.div_ceil(BLOCKS_PER_CHUNK).max(1);
+        let starts: Vec<u64> = (range.start..range.end).step_by(block as usize).collect();
+        starts
+            .par_iter()
+            .map(|&first| {
+                let n = block.min(range.end - first);
+                let out = self.compute_block(first, n);
+                progress(n);
+                out
+            })
+            .collect()
+    }
+
+    fn compute_block(&self, first: u64, n: u64) -> Result<BlockOut, RunError> {
+        // Each worker reuses its rows from block to block: no fresh pages per block.
+        thread_local! {
+            static ROWS: std::cell::RefCell<Rows> = std::cell::RefCell::new(Rows::default());
+        }
+        let mut rows = ROWS.with(|r| r.take());
+        rows.first = first;
+        rows.params = self.study.param_count();
+        rows.values.clear();
+        rows.records.clear();
+        rows.eigen.clear();
+        let out = self.compute_rows(first, n, &mut rows);
+        ROWS.with(|r| r.replace(rows));
+        out
+    }
+
+    fn compute_rows(&self, first: u64, n: u64, rows: &mut Rows) -> Result<BlockOut, RunError> {
+        let study = self.study;
+        let mut bike = study.base.clone();
+        let mut cursor = study.cursor(first);
+        study.apply(&cursor, &mut bike);
+        rows.values.reserve(n as usize * rows.params);
+        rows.records.reserve(n as usize);
+        let mut out = BlockOut::default();
+        for i in 0..n {
+            if i > 0 {
+                study.step(&mut cursor, &mut bike);
+            }
+            study.values_into(&cursor, &mut rows.values);
+            let r = evaluate(&bike, &study.analysis, cursor.index, &mut rows.eigen);
+            out.counts.add(r.status, 1);
+            rows.records.push(r);
+        }
+        out.eigen_rows = rows.eigen.len() as u64;
+        let f = self.files;
+        let bad = |err| RunError::Encode { first, err };
+        if f.arrow {
+            let batch = self.designs.batch(rows).map_err(bad)?;
+            out.designs.encoded = Some(ipc::encode(&batch).map_err(bad)?);
+            if f.parquet {
+                out.designs.batch = Some(batch);
+            }
+            if f.eigen {
+                let batch = self.eigen.batch(rows).map_err(bad)?;
+                out.eigen.encoded = Some(ipc::encode(&batch).map_err(bad)?);
+                if f.parquet {
+                    out.eigen.batch = Some(batch);
+                }
+            }
+        }
+        if f.csv {
+            self.designs.csv(rows, &mut out.designs.csv);
+            if f.eigen {
+                self.eigen.csv(rows, &mut out.eigen.csv);
+            }
+        }
+        Ok(out)
+    }
+}

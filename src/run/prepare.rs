@@ -1,0 +1,191 @@
+//! Before a run: the results folder's lock, what it already holds (complete results, an interrupted
+//! run of this or another study), and where to start.
+
+use std::fs::{self, File};
+use std::path::Path;
+use std::sync::Mutex;
+
+use super::log::{Entry, State};
+use super::{
+    Files, Options, PARTIAL, Plan, Prepared, RunError, design_table, io_err, owned_files,
+    remove_outputs, short, write_atomic,
+};
+use crate::output::manifest::{Manifest, sha256_hex};
+use crate::output::{EigenTable, Format};
+use crate::study::Study;
+
+/// Checks the results folder `out` for `study`, takes its lock, and finds where to start.
+///
+/// # Errors
+///
+/// I/O errors; [`RunError::Conflict`] when the folder holds results of another study, bike or tool
+/// version (or tables without a manifest) and `opts.fresh` is not set; [`RunError::Busy`] when
+/// another run holds the lock.
+pub fn prepare<'s>(study: &'s Study, out: &Path, opts: Options) -> Result<Prepared<'s>, RunError> {
+    fs::create_dir_all(out).map_err(|e| io_err(out, e))?;
+    let dir = out.display().to_string();
+    let lock = File::open(out).map_err(|e| io_err(out, e))?;
+    match lock.try_lock() {
+        Ok(()) => {}
+        Err(fs::TryLockError::WouldBlock) => return Err(RunError::Busy { dir }),
+        Err(fs::TryLockError::Error(e)) => return Err(io_err(out, e)),
+    }
+    let state = State {
+        version: env!("CARGO_PKG_VERSION").to_string(),
+        study_sha256: sha256_hex(study.text.as_bytes()),
+        bike_sha256: sha256_hex(study.bike_text.as_bytes()),
+        designs: study.designs(),
+        chunk: study.chunk,
+    };
+    if opts.fresh {
+        remove_outputs(out)?;
+    }
+
+    // Completed results?
+    let manifest_path = out.join("manifest.json");
+    if manifest_path.exists() {
+        let text = fs::read_to_string(&manifest_path).map_err(|e| io_err(&manifest_path, e))?;
+        let m: Manifest = serde_json::from_str(&text).map_err(|_| RunError::Conflict {
+            dir: dir.clone(),
+            what: "its manifest.json is not a whipple manifest".to_string(),
+        })?;
+        let same = m.version == state.version
+            && m.study.sha256 == state.study_sha256
+            && m.bike.sha256 == state.bike_sha256;
+        if !same {
+            return Err(RunError::Conflict {
+                dir,
+                what: format!(
+                    "it holds the complete results of study `{}` (study sha256 {}, bike sha256 {}, \
+                     whipple {}), not of this study file, bike file and version (study sha256 {}, \
+                     bike sha256 {})",
+                    m.name,
+                    short(&m.study.sha256),
+                    short(&m.bike.sha256),
+                    m.version,
+                    short(&state.study_sha256),
+                    short(&state.bike_sha256)
+                ),
+            });
+        }
+        if m.tables.iter().all(|t| out.join(t).exists()) {
+            return Ok(Prepared::UpToDate(Box::new(m)));
+        }
+        // A table of this very study was removed: compute everything again.
+        remove_outputs(out)?;
+    }
+
+    let partial = out.join(PARTIAL);
+    let state_path = partial.join("state.json");
+    let mut entries = Vec::new();
+    if state_path.exists() {
+        let text = fs::read_to_string(&state_path).map_err(|e| io_err(&state_path, e))?;
+        let old: Option<State> = serde_json::from_str(&text).ok();
+        if old.as_ref() != Some(&state) {
+            let what = match old {
+                Some(o) => format!(
+                    "it holds an interrupted run of another study file, bike file or version (study \
+                     sha256 {}, bike sha256 {}, whipple {}; this study file has {}, its bike file {})",
+                    short(&o.study_sha256),
+                    short(&o.bike_sha256),
+                    o.version,
+                    short(&state.study_sha256),
+                    short(&state.bike_sha256)
+                ),
+                None => "its partial/state.json is unreadable".to_string(),
+            };
+            return Err(RunError::Conflict { dir, what });
+        }
+        let log = partial.join("progress.log");
+        if let Ok(text) = fs::read_to_string(&log) {
+            // Complete lines only, for consecutive chunks from 0.
+            for line in text.split_inclusive('\n') {
+                let Some(e) = line.strip_suffix('\n').and_then(Entry::parse) else {
+                    break;
+                };
+                if e.chunk != entries.len() as u64 || e.chunk >= study.chunks() {
+                    break;
+                }
+                entries.push(e);
+            }
+        }
+    } else {
+        let stray: Vec<String> = owned_files()
+            .into_iter()
+            .filter(|f| !f.ends_with(".tmp") && out.join(f).exists())
+            .collect();
+        if !stray.is_empty() {
+            return Err(RunError::Conflict {
+                dir,
+                what: format!(
+                    "it holds {} without a manifest (not from a completed run)",
+                    stray.join(", ")
+                ),
+            });
+        }
+        if partial.exists() {
+            return Err(RunError::Conflict {
+                dir,
+                what: "it holds a partial/ folder without state.json".to_string(),
+            });
+        }
+        fs::create_dir_all(&partial).map_err(|e| io_err(&partial, e))?;
+        let json = serde_json::to_string_pretty(&state).unwrap_or_default();
+        write_atomic(&state_path, json.as_bytes())?;
+    }
+
+    let eigen = !study.analysis.eigen_speeds.is_empty();
+    let files = Files {
+        arrow: study.formats.contains(&Format::Arrow) || study.formats.contains(&Format::Parquet),
+        csv: study.formats.contains(&Format::Csv),
+        parquet: study.formats.contains(&Format::Parquet),
+        eigen,
+    };
+    let mut plan = Plan {
+        study,
+        out: out.to_path_buf(),
+        partial,
+        entries: Vec::new(),
+        resumed_chunks: 0,
+        resumed_designs: 0,
+        restarted: None,
+        designs: design_table(study),
+        eigen: EigenTable::new(&study.text),
+        files,
+        sinks: Mutex::new(None),
+        _lock: lock,
+    };
+    // Keep the longest prefix of chunks whose bytes are all in the files.
+    let lengths = |p: &Path| fs::metadata(p).map(|m| m.len()).unwrap_or(0);
+    let have = [
+        lengths(&plan.path("designs", "arrow")),
+        lengths(&plan.path("designs", "csv")),
+        lengths(&plan.path("eigenvalues", "arrow")),
+        lengths(&plan.path("eigenvalues", "csv")),
+    ];
+    let kept = entries
+        .iter()
+        .take_while(|e| {
+            (!files.arrow || e.design_arrow <= have[0])
+                && (!files.csv || e.design_csv <= have[1])
+                && (!(files.eigen && files.arrow) || e.eigen_arrow <= have[2])
+                && (!(files.eigen && files.csv) || e.eigen_csv <= have[3])
+        })
+        .count();
+    entries.truncate(kept);
+    // Open the files where the interrupted run stopped, or anew when that fails.
+    let sinks = match plan.open(entries.last()) {
+        Ok(s) => s,
+        Err(e) if !entries.is_empty() => {
+            plan.restarted = Some(e.to_string());
+            entries.clear();
+            plan.open(None)?
+        }
+        Err(e) => return Err(e),
+    };
+    plan.sinks = Mutex::new(Some(sinks));
+    plan.resumed_chunks = entries.len() as u64;
+    plan.resumed_designs = (entries.len() as u64 * study.chunk).min(study.designs());
+    plan.entries = entries;
+    Ok(Prepared::Ready(Box::new(plan)))
+}

@@ -1,0 +1,129 @@
+//! The files of a run's tables while it runs: each table's Arrow, CSV and Parquet writers, opened
+//! anew or cut back to the last complete chunk, and the computed blocks appended to them.
+
+use arrow_array::RecordBatch;
+use arrow_ipc::writer::EncodedData;
+
+use super::log::Entry;
+use super::{Plan, RunError};
+use crate::output::ipc::{self, IpcFileWriter};
+use crate::output::manifest::StatusCounts;
+use crate::output::{CsvFileWriter, ParquetWriter, TableError, parquet_writer};
+
+/// The files of one table being written.
+#[derive(Debug, Default)]
+pub(super) struct Sinks {
+    pub(super) arrow: Option<IpcFileWriter>,
+    pub(super) csv: Option<CsvFileWriter>,
+    pub(super) parquet: Option<ParquetWriter>,
+}
+
+impl Sinks {
+    pub(super) fn write(&mut self, out: &mut BlockTable) -> Result<(), RunError> {
+        if let (Some(w), Some(e)) = (self.arrow.as_mut(), out.encoded.take()) {
+            w.write_encoded(e)?;
+        }
+        if let (Some(w), Some(b)) = (self.parquet.as_mut(), out.batch.as_ref()) {
+            w.write(b).map_err(|err| RunError::Parquet { err })?;
+        }
+        if let Some(w) = self.csv.as_mut() {
+            w.write(&out.csv)?;
+        }
+        Ok(())
+    }
+
+    /// Flushes the resumable files; returns the Arrow and CSV lengths.
+    pub(super) fn flush(&mut self) -> Result<(u64, u64), RunError> {
+        let a = match self.arrow.as_mut() {
+            Some(w) => w.flush()?,
+            None => 0,
+        };
+        let c = match self.csv.as_mut() {
+            Some(w) => w.flush()?,
+            None => 0,
+        };
+        Ok((a, c))
+    }
+}
+
+/// One table's part of a computed block.
+#[derive(Default)]
+pub(super) struct BlockTable {
+    pub(super) encoded: Option<EncodedData>,
+    pub(super) batch: Option<RecordBatch>,
+    pub(super) csv: Vec<u8>,
+}
+
+/// A computed block, ready to be appended.
+#[derive(Default)]
+pub(super) struct BlockOut {
+    pub(super) designs: BlockTable,
+    pub(super) eigen: BlockTable,
+    pub(super) counts: StatusCounts,
+    pub(super) eigen_rows: u64,
+}
+
+impl Plan<'_> {
+    /// Opens the table files: anew, or cut back to the last complete chunk.
+    pub(super) fn open(&self, entry: Option<&Entry>) -> Result<(Sinks, Sinks), RunError> {
+        let f = self.files;
+        let mut tables = Vec::new();
+        for (table, schema, header, eigen) in [
+            (
+                "designs",
+                &self.designs.schema,
+                self.designs.csv_header(),
+                false,
+            ),
+            (
+                "eigenvalues",
+                &self.eigen.schema,
+                self.eigen.csv_header(),
+                true,
+            ),
+        ] {
+            let mut s = Sinks::default();
+            if eigen && !f.eigen {
+                tables.push(s);
+                continue;
+            }
+            let (alen, clen) = match entry {
+                Some(e) if eigen => (e.eigen_arrow, e.eigen_csv),
+                Some(e) => (e.design_arrow, e.design_csv),
+                None => (0, 0),
+            };
+            let apath = self.path(table, "arrow");
+            if f.arrow {
+                s.arrow = Some(match entry {
+                    Some(_) => IpcFileWriter::resume(&apath, schema, alen)?,
+                    None => IpcFileWriter::create(&apath, schema)?,
+                });
+            }
+            if f.csv {
+                let cpath = self.path(table, "csv");
+                s.csv = Some(match entry {
+                    Some(_) => CsvFileWriter::resume(cpath, clen)?,
+                    None => CsvFileWriter::create(cpath, &header)?,
+                });
+            }
+            if f.parquet {
+                let ppath = self.path(table, "parquet");
+                let mut w = parquet_writer(&ppath, schema)?;
+                if entry.is_some() {
+                    // Parquet cannot be cut: rebuild it from the Arrow file.
+                    for b in ipc::read_prefix(&apath, schema, alen)? {
+                        w.write(&b?).map_err(|err| TableError::Parquet {
+                            path: ppath.clone(),
+                            err,
+                        })?;
+                    }
+                }
+                s.parquet = Some(w);
+            }
+            tables.push(s);
+        }
+        let eigen = tables.pop().unwrap_or_default();
+        let designs = tables.pop().unwrap_or_default();
+        Ok((designs, eigen))
+    }
+}
