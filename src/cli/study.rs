@@ -99,7 +99,7 @@ pub fn run(args: RunArgs) -> Result<()> {
     // The tables are complete and on disk, so the run has completed whatever happens to the pictures
     // (drawn from the tables, never recomputed): a picture that cannot be drawn is a warning that
     // says how to draw it later, not a failed run.
-    if study.plots > 0 {
+    if !study.plots.is_empty() {
         match whipple::plot::study::plot_study_dir(&out, args.font.as_deref()) {
             Ok(written) => {
                 if !args.quiet {
@@ -299,8 +299,8 @@ fn describe(study: &Study) -> String {
         let _ = write!(tables, ", eigenvalues.* ({rows} rows)");
     }
     let _ = writeln!(s, "  output      results/{}/: {tables}", study.name);
-    if study.plots > 0 {
-        let _ = writeln!(s, "  plots       {}", study.plots);
+    if !study.plots.is_empty() {
+        let _ = writeln!(s, "  plots       {}", study.plots.len());
     }
     if study.formats.contains(&Format::Parquet) && !study.formats.contains(&Format::Arrow) {
         let arrow = whipple::run::expected_sizes(study)

@@ -163,14 +163,7 @@ fn display_paths(paths: &[PathBuf]) -> String {
 }
 
 /// A picture file format, chosen by the output file's extension (case-insensitive).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Format {
-    /// Portable Network Graphics (`.png`), a bitmap.
-    Png,
-    /// Scalable Vector Graphics (`.svg`); its text stays text (font family: the font file's name,
-    /// then `sans-serif`).
-    Svg,
-}
+pub use crate::study::plot::ImageFormat as Format;
 
 impl Format {
     /// The format for the output path `path`: `.png` or `.svg`, anything else is [`PlotError::Format`].

@@ -1,7 +1,6 @@
 //! Reading a designs table (Arrow IPC) and the study text of a finished run.
 
 use super::{ResultTable, Status, TableColumn, distinct};
-use crate::doc::Document;
 use crate::output::META_STUDY;
 use crate::plot::PlotError;
 use arrow_array::cast::AsArray;
@@ -10,56 +9,6 @@ use arrow_array::{Array, RecordBatch};
 use arrow_schema::DataType;
 use std::collections::BTreeSet;
 use std::path::Path;
-
-/// What [`plot_study_dir`] reads from a study's text: the name, description, speed range, and the
-/// parameters of each axis.
-pub(super) struct StudyText {
-    pub(super) name: String,
-    pub(super) description: Option<String>,
-    pub(super) speeds: Option<(f64, f64)>,
-    pub(super) axes: Vec<Vec<String>>,
-}
-
-pub(super) fn study_text(doc: &Document<'_>) -> StudyText {
-    let root = doc.root();
-    let name = root
-        .opt_str("name")
-        .ok()
-        .flatten()
-        .unwrap_or("")
-        .to_string();
-    let description = root
-        .opt_str("description")
-        .ok()
-        .flatten()
-        .map(str::to_string);
-    let speeds = root
-        .opt_table("analysis")
-        .ok()
-        .flatten()
-        .and_then(|a| a.opt_table("speeds").ok().flatten())
-        .and_then(|s| Some((s.f64("from").ok()?, s.f64("to").ok()?)));
-    let mut axes = Vec::new();
-    if let Some(Ok(tables)) = root.get("axis").map(|i| i.as_table_array()) {
-        for t in tables {
-            let names = match (t.get("param"), t.get("params")) {
-                (Some(p), _) => p.as_str().map(|s| vec![s.to_string()]).unwrap_or_default(),
-                (None, Some(p)) => p
-                    .as_str_array()
-                    .map(|v| v.into_iter().map(str::to_string).collect())
-                    .unwrap_or_default(),
-                (None, None) => Vec::new(),
-            };
-            axes.push(names);
-        }
-    }
-    StudyText {
-        name,
-        description,
-        speeds,
-        axes,
-    }
-}
 
 pub(super) fn table_error(path: &Path, e: impl std::fmt::Display) -> PlotError {
     PlotError::Table {

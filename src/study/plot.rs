@@ -1,0 +1,623 @@
+//! A study's `[[plot]]` tables: the pictures of a finished run, parsed and checked with the rest of
+//! the study file (the drawing is [`crate::plot::study`]'s).
+//!
+//! ```toml
+//! [[plot]]
+//! kind = "surface"              # or "map"
+//! x = "trail"                   # a varied parameter
+//! y = "head_angle_deg"          # another one, varied by another axis
+//! z = ["capsize_speed", "weave_speed"]   # result columns (defaults: see `crate::plot::study`)
+//! at = { wheelbase = 1.016 }    # fixes the other axes: a value of each axis
+//! name = "surface-trail-head"   # file name, without extension (default below)
+//! title = "free text"           # default: the study name and what is drawn
+//! formats = ["png", "svg"]      # the default
+//! ```
+//!
+//! A study with more axes than x's and y's picks its slice with `at`: every other axis (with more than
+//! one value) must be fixed by naming one of its parameters and one of its values. The value must be
+//! one of the axis's values up to rounding (1e-9 of the axis's span, so `1.1` matches the
+//! `1.1000000000000003` a linspace computes); a value between two axis values is an error that names
+//! the nearest ones. The default name is `surface-<x>-<y>` or `map-<z>-<x>-<y>`, followed by
+//! `-<param>-<value>` for each `at`.
+
+use crate::doc::{DocError, Table, closest};
+
+use super::Axis;
+
+/// A picture file format: `png` or `svg` (in `[[plot]] formats`, and chosen by the extension of
+/// `whipple plot --out`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ImageFormat {
+    /// Portable Network Graphics (`.png`), a bitmap.
+    Png,
+    /// Scalable Vector Graphics (`.svg`); its text stays text (font family: the font file's name,
+    /// then `sans-serif`).
+    Svg,
+}
+
+/// What a study plot draws.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PlotKind {
+    /// A 3-D surface of result columns over two varied parameters (JBike6Batch).
+    Surface,
+    /// A heat map of one result column over two varied parameters, with the stable region outlined
+    /// and weave and capsize contours.
+    Map,
+}
+
+impl PlotKind {
+    /// The `kind` of a `[[plot]]` table: `surface` or `map`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            PlotKind::Surface => "surface",
+            PlotKind::Map => "map",
+        }
+    }
+}
+
+/// One `[[plot]]` of a study, checked against its parameters and result columns.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlotSpec {
+    /// What is drawn.
+    pub kind: PlotKind,
+    /// The varied parameter along the horizontal axis (column name).
+    pub x: String,
+    /// The varied parameter along the other axis (the depth axis of a surface).
+    pub y: String,
+    /// The result columns drawn: a surface's solid one, then its mesh one (one or two); a map's one.
+    pub z: Vec<String>,
+    /// The slice: a value (an axis value, see the module documentation) for one parameter of each axis
+    /// other than x's and y's.
+    pub at: Vec<(String, f64)>,
+    /// The file name, without extension.
+    pub name: String,
+    /// The title; `None`: the study name and what is drawn.
+    pub title: Option<String>,
+    /// The formats written (`png`, `svg`).
+    pub formats: Vec<ImageFormat>,
+}
+
+/// A varied parameter, as [`parse_plots`] needs it to check a `[[plot]]`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlotParam {
+    /// Its column name (as in the study's `param`).
+    pub name: String,
+    /// The index of the axis that varies it (parameters varied together share it).
+    pub axis: usize,
+    /// The distinct values on the axis, ascending.
+    pub values: Vec<f64>,
+}
+
+/// The varied parameters of a study's axes, for [`parse_plots`] (every value of every axis is
+/// computed: keep axes of plotted studies to sizes that fit in memory).
+pub fn plot_params(axes: &[Axis]) -> Vec<PlotParam> {
+    let mut out = Vec::new();
+    for (a, axis) in axes.iter().enumerate() {
+        for (j, p) in axis.params.iter().enumerate() {
+            let values: Vec<f64> = (0..axis.len()).map(|i| axis.grid.value(j, i)).collect();
+            out.push(PlotParam {
+                name: p.name.clone(),
+                axis: a,
+                values: distinct(values),
+            });
+        }
+    }
+    out
+}
+
+/// The distinct finite values of `v`, ascending.
+pub fn distinct(mut v: Vec<f64>) -> Vec<f64> {
+    v.retain(|x| x.is_finite());
+    v.sort_by(f64::total_cmp);
+    v.dedup();
+    v
+}
+
+/// The keys of a `[[plot]]` table.
+const PLOT_KEYS: [&str; 8] = ["kind", "x", "y", "z", "at", "name", "title", "formats"];
+
+/// The tolerance for matching an `at` value to an axis value: 1e-9 of the axis span (or of the value,
+/// for a one-value axis).
+fn tolerance(values: &[f64]) -> f64 {
+    let span = match (values.first(), values.last()) {
+        (Some(a), Some(b)) => b - a,
+        _ => 0.0,
+    };
+    if span > 0.0 {
+        1e-9 * span
+    } else {
+        1e-12 * values.first().map_or(1.0, |v| v.abs().max(1.0))
+    }
+}
+
+/// The axis value matching `v` (see the module documentation), or the nearest values below and above.
+pub fn snap(values: &[f64], v: f64) -> Result<f64, (Option<f64>, Option<f64>)> {
+    let tol = tolerance(values);
+    let i = values.partition_point(|&a| a < v);
+    let below = i.checked_sub(1).map(|k| values[k]);
+    let above = values.get(i).copied();
+    let best = [below, above]
+        .into_iter()
+        .flatten()
+        .min_by(|a, b| (a - v).abs().total_cmp(&(b - v).abs()));
+    match best {
+        Some(b) if (b - v).abs() <= tol => Ok(b),
+        _ => Err((below, above)),
+    }
+}
+
+/// A short list of axis values for messages: all of up to 8, else the first three, "…", the last two.
+fn value_list(values: &[f64]) -> String {
+    let f = |x: &f64| format!("{x}");
+    if values.len() <= 8 {
+        values.iter().map(f).collect::<Vec<_>>().join(", ")
+    } else {
+        let n = values.len();
+        format!(
+            "{}, …, {} ({n} values)",
+            values[..3].iter().map(f).collect::<Vec<_>>().join(", "),
+            values[n - 2..].iter().map(f).collect::<Vec<_>>().join(", ")
+        )
+    }
+}
+
+/// The study's `[[plot]]` tables, checked: `params` are the varied parameters (with their axes and
+/// values, [`plot_params`]) and `results` the result columns the study writes
+/// ([`crate::analysis::ResultColumn::of`]). No `plot` key: no plots.
+///
+/// # Errors
+///
+/// A [`DocError`] with the file, line, key, value and the rule broken: an unknown key (with the closest
+/// valid one), a `kind` other than `surface` or `map`, an `x` or `y` that is not a varied parameter, `x`
+/// and `y` on one axis, a `z` that is not a result column of the study, an `at` naming something other
+/// than a varied parameter of another axis or a value not on its axis, an axis left unfixed, a bad
+/// `name` or `formats`, two plots with one name.
+pub fn parse_plots(
+    root: &Table<'_, '_>,
+    params: &[PlotParam],
+    results: &[&str],
+) -> Result<Vec<PlotSpec>, DocError> {
+    let Some(item) = root.get("plot") else {
+        return Ok(Vec::new());
+    };
+    if matches!(item.value(), toml::de::DeValue::Table(_)) {
+        return Err(item.error("write each plot as a `[[plot]]` table (two brackets)"));
+    }
+    let names: Vec<&str> = params.iter().map(|p| p.name.as_str()).collect();
+    let param_list = names.join(", ");
+    let find = |n: &str| params.iter().find(|p| p.name == n);
+    let mut specs: Vec<PlotSpec> = Vec::new();
+    for t in item.as_table_array()? {
+        t.check_keys(&PLOT_KEYS)?;
+        let kind_item = t.require("kind")?;
+        let kind = match kind_item.as_str()? {
+            "surface" => PlotKind::Surface,
+            "map" => PlotKind::Map,
+            other => {
+                let hint = closest(other, ["surface", "map"])
+                    .map(|s| format!("; did you mean `{s}`?"))
+                    .unwrap_or_default();
+                return Err(kind_item.error(format!("must be \"surface\" or \"map\"{hint}")));
+            }
+        };
+        // x and y: varied parameters of two different axes.
+        let mut xy: Vec<&PlotParam> = Vec::with_capacity(2);
+        for key in ["x", "y"] {
+            let it = t.require(key)?;
+            let n = it.as_str()?;
+            let Some(p) = find(n) else {
+                let rule = if results.contains(&n) {
+                    format!(
+                        "is a result column; `{key}` must be a varied parameter of the study (one of: {param_list})"
+                    )
+                } else {
+                    let hint = closest(n, names.iter().copied())
+                        .map(|s| format!("did you mean `{s}`? "))
+                        .unwrap_or_default();
+                    format!("not a varied parameter of the study ({hint}varied: {param_list})")
+                };
+                return Err(it.error(rule));
+            };
+            if p.values.len() < 2 {
+                return Err(it.error(format!(
+                    "`{n}` has only one value in this study; a {} needs at least 2 along `{key}`",
+                    kind.as_str()
+                )));
+            }
+            if let Some(x) = xy.first() {
+                if x.name == p.name {
+                    return Err(it.error("must differ from `x`"));
+                }
+                if x.axis == p.axis {
+                    return Err(it.error(format!(
+                        "`{}` and `{n}` are varied together by one axis, so they span no surface; \
+                         pick parameters of two different axes",
+                        x.name
+                    )));
+                }
+            }
+            xy.push(p);
+        }
+        let (px, py) = (xy[0], xy[1]);
+        // z: result columns.
+        let z: Vec<String> = match t.get("z") {
+            None => match kind {
+                PlotKind::Surface => vec!["capsize_speed".into(), "weave_speed".into()],
+                PlotKind::Map => vec!["stable_width".into()],
+            },
+            Some(it) => {
+                let zs: Vec<&str> = match it.value() {
+                    toml::de::DeValue::String(_) => vec![it.as_str()?],
+                    _ => it.as_str_array()?,
+                };
+                let most = match kind {
+                    PlotKind::Surface => 2,
+                    PlotKind::Map => 1,
+                };
+                if zs.is_empty() || zs.len() > most {
+                    return Err(it.error(match kind {
+                        PlotKind::Surface => {
+                            "a surface takes one or two result columns: the solid surface, then the mesh"
+                        }
+                        PlotKind::Map => "a map takes one result column",
+                    }));
+                }
+                for n in &zs {
+                    if !results.contains(n) {
+                        let hint = closest(n, results.iter().copied())
+                            .map(|s| format!("did you mean `{s}`? "))
+                            .unwrap_or_default();
+                        let what = if find(n).is_some() {
+                            "is a varied parameter; `z` must be a result column".to_string()
+                        } else {
+                            "not a result column of this study".to_string()
+                        };
+                        return Err(it.error(format!(
+                            "`{n}` {what} ({hint}results: {})",
+                            results.join(", ")
+                        )));
+                    }
+                }
+                if zs.len() == 2 && zs[0] == zs[1] {
+                    return Err(it.error("the two columns must differ"));
+                }
+                zs.into_iter().map(str::to_string).collect()
+            }
+        };
+        // at: one value for each other axis.
+        let mut at: Vec<(String, f64)> = Vec::new();
+        let mut fixed_axes: Vec<usize> = Vec::new();
+        if let Some(it) = t.get("at") {
+            let at_t = it.as_table()?;
+            for (k, line) in at_t.keys() {
+                let Some(p) = find(k) else {
+                    return Err(DocError::UnknownKey {
+                        location: at_t.doc().location(Some(line)),
+                        key: at_t.path_of(k),
+                        suggestion: closest(k, names.iter().copied()).map(str::to_string),
+                    });
+                };
+                let vi = at_t.require(k)?;
+                let v = vi.as_f64()?;
+                if p.axis == px.axis || p.axis == py.axis {
+                    let which = if p.axis == px.axis { "x" } else { "y" };
+                    return Err(vi.error(format!(
+                        "`{k}` is varied by the axis of `{which}` (`{}`), which the plot spans; `at` fixes the other axes",
+                        if which == "x" { &px.name } else { &py.name }
+                    )));
+                }
+                if fixed_axes.contains(&p.axis) {
+                    return Err(vi.error(format!(
+                        "`{k}` is varied together with another parameter of `at`; give one of them"
+                    )));
+                }
+                let v = snap(&p.values, v).map_err(|(lo, hi)| {
+                    let near = match (lo, hi) {
+                        (Some(a), Some(b)) => format!("the nearest are {a} and {b}"),
+                        (Some(a), None) | (None, Some(a)) => format!("the nearest is {a}"),
+                        (None, None) => "the axis has no values".to_string(),
+                    };
+                    vi.error(format!(
+                        "not a value of the axis of `{k}` ({near}; the axis: {})",
+                        value_list(&p.values)
+                    ))
+                })?;
+                fixed_axes.push(p.axis);
+                at.push((k.to_string(), v));
+            }
+        }
+        let mut loose: Vec<&PlotParam> = Vec::new();
+        for p in params {
+            let axis_done = p.axis == px.axis
+                || p.axis == py.axis
+                || fixed_axes.contains(&p.axis)
+                || loose.iter().any(|q| q.axis == p.axis);
+            if !axis_done && p.values.len() > 1 {
+                loose.push(p);
+            }
+        }
+        if let Some(p) = loose.first() {
+            let example = p.values[p.values.len() / 2];
+            return Err(t.missing(
+                "at",
+                &format!(
+                    ": the study also varies `{}` ({}); pick the slice, e.g. at = {{ {} = {example} }}",
+                    p.name,
+                    value_list(&p.values),
+                    p.name
+                ),
+            ));
+        }
+        // Name, title, formats.
+        let name = match t.get("name") {
+            Some(it) => {
+                let n = it.as_str()?;
+                let ok = !n.is_empty()
+                    && n.len() <= 100
+                    && !n.starts_with('.')
+                    && n.chars()
+                        .all(|c| c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.'));
+                if !ok {
+                    return Err(it.error(
+                        "a plot name is a file name without extension: 1 to 100 letters, digits, `-`, `_` or `.`, not starting with `.`",
+                    ));
+                }
+                n.to_string()
+            }
+            None => default_name(kind, &px.name, &py.name, &z, &at),
+        };
+        let title = t.opt_str("title")?.map(str::to_string);
+        let formats = match t.get("formats") {
+            None => vec![ImageFormat::Png, ImageFormat::Svg],
+            Some(it) => {
+                let fs = it.as_str_array()?;
+                if fs.is_empty() {
+                    return Err(it.error("must name at least one format (\"png\", \"svg\")"));
+                }
+                let mut out = Vec::new();
+                for f in fs {
+                    let fmt = match f {
+                        "png" => ImageFormat::Png,
+                        "svg" => ImageFormat::Svg,
+                        _ => return Err(it.error(format!("`{f}` is not \"png\" or \"svg\""))),
+                    };
+                    if out.contains(&fmt) {
+                        return Err(it.error(format!("`{f}` is named twice")));
+                    }
+                    out.push(fmt);
+                }
+                out
+            }
+        };
+        if specs.iter().any(|s| s.name == name) {
+            let rule =
+                format!("two plots would be written to `{name}`: give this one another `name`");
+            return Err(match t.get("name") {
+                Some(it) => it.error(rule),
+                None => kind_item.error(rule),
+            });
+        }
+        specs.push(PlotSpec {
+            kind,
+            x: px.name.clone(),
+            y: py.name.clone(),
+            z,
+            at,
+            name,
+            title,
+            formats,
+        });
+    }
+    Ok(specs)
+}
+
+/// `surface-<x>-<y>` or `map-<z>-<x>-<y>`, then `-<param>-<value>` for each `at`.
+fn default_name(kind: PlotKind, x: &str, y: &str, z: &[String], at: &[(String, f64)]) -> String {
+    let mut n = match kind {
+        PlotKind::Surface => format!("surface-{x}-{y}"),
+        PlotKind::Map => format!("map-{}-{x}-{y}", z.first().map_or("", String::as_str)),
+    };
+    for (p, v) in at {
+        // The axis value to 10 significant digits: `1.02`, not `1.0200000000000002`.
+        let short: f64 = format!("{v:.9e}").parse().unwrap_or(*v);
+        n.push_str(&format!("-{p}-{short}"));
+    }
+    n.chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.') {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::analysis::ResultColumn;
+    use crate::doc::Document;
+    use std::path::Path;
+
+    fn params() -> Vec<PlotParam> {
+        vec![
+            PlotParam {
+                name: "wheelbase".into(),
+                axis: 0,
+                values: vec![0.9, 1.0, 1.1000000000000003, 1.2],
+            },
+            PlotParam {
+                name: "trail".into(),
+                axis: 1,
+                values: vec![0.0, 0.05, 0.1],
+            },
+            PlotParam {
+                name: "head_angle_deg".into(),
+                axis: 2,
+                values: vec![68.0, 71.0, 74.0],
+            },
+            PlotParam {
+                name: "rider.mass".into(),
+                axis: 2,
+                values: vec![60.0, 80.0, 100.0],
+            },
+        ]
+    }
+
+    const RESULTS: [&str; 4] = [
+        "weave_speed",
+        "capsize_speed",
+        "stable_width",
+        "stable_intervals",
+    ];
+
+    fn parse(text: &str) -> Result<Vec<PlotSpec>, DocError> {
+        let doc = Document::parse("s.toml", text).unwrap();
+        parse_plots(&doc.root(), &params(), &RESULTS)
+    }
+
+    #[test]
+    fn plot_tables_parse_with_defaults() {
+        let specs = parse(
+            "[[plot]]\nkind = \"surface\"\nx = \"trail\"\ny = \"wheelbase\"\nat = { head_angle_deg = 71 }\n\
+             [[plot]]\nkind = \"map\"\nx = \"wheelbase\"\ny = \"head_angle_deg\"\nat = { trail = 0.05 }\nformats = [\"svg\"]\n\
+             [[plot]]\nkind = \"map\"\nx = \"trail\"\ny = \"wheelbase\"\nz = \"weave_speed\"\nat = { \"rider.mass\" = 80 }\nname = \"w\"\n",
+        )
+        .unwrap();
+        assert_eq!(specs.len(), 3);
+        assert_eq!(specs[0].z, ["capsize_speed", "weave_speed"]);
+        assert_eq!(specs[0].at, [("head_angle_deg".to_string(), 71.0)]);
+        assert_eq!(specs[0].name, "surface-trail-wheelbase-head_angle_deg-71");
+        assert_eq!(specs[0].formats, [ImageFormat::Png, ImageFormat::Svg]);
+        assert_eq!(specs[1].z, ["stable_width"]);
+        assert_eq!(specs[1].formats, [ImageFormat::Svg]);
+        assert_eq!(
+            specs[1].name,
+            "map-stable_width-wheelbase-head_angle_deg-trail-0.05"
+        );
+        assert_eq!(specs[2].name, "w");
+        // No [[plot]]: nothing.
+        assert!(parse("name = \"x\"\n").unwrap().is_empty());
+        // An at value is matched to the axis value it rounds to; the file name has the short form.
+        let s = parse("[[plot]]\nkind = \"map\"\nx = \"trail\"\ny = \"head_angle_deg\"\nat = { wheelbase = 1.1 }\n")
+            .unwrap();
+        assert_eq!(s[0].at[0].1, 1.1000000000000003);
+        assert_eq!(
+            s[0].name,
+            "map-stable_width-trail-head_angle_deg-wheelbase-1.1"
+        );
+    }
+
+    #[track_caller]
+    fn fails(text: &str, want: &[&str]) {
+        let e = parse(text).unwrap_err().to_string();
+        for w in want {
+            assert!(e.contains(w), "{e}\n lacks {w:?}");
+        }
+    }
+
+    #[test]
+    fn bad_plot_tables_say_where_and_why() {
+        let head = "[[plot]]\nkind = \"map\"\n";
+        fails(
+            "[[plot]]\nkind = \"mpa\"\nx = \"trail\"\ny = \"wheelbase\"\n",
+            &["s.toml:2", "plot[0].kind", "\"mpa\"", "did you mean `map`"],
+        );
+        fails(
+            &format!("{head}x = \"trial\"\ny = \"wheelbase\"\n"),
+            &["s.toml:3", "plot[0].x", "did you mean `trail`"],
+        );
+        fails(
+            &format!("{head}x = \"weave_speed\"\ny = \"wheelbase\"\n"),
+            &["is a result column"],
+        );
+        fails(
+            &format!("{head}x = \"trail\"\ny = \"wheelbase\"\n"),
+            &["s.toml:1", "missing key `plot[0].at`", "head_angle_deg"],
+        );
+        fails(
+            &format!("{head}x = \"head_angle_deg\"\ny = \"rider.mass\"\n"),
+            &["varied together by one axis"],
+        );
+        fails(
+            &format!(
+                "{head}x = \"trail\"\ny = \"wheelbase\"\nz = \"weave_sped\"\nat = {{ head_angle_deg = 71 }}\n"
+            ),
+            &["plot[0].z", "did you mean `weave_speed`"],
+        );
+        fails(
+            &format!("{head}x = \"trail\"\ny = \"wheelbase\"\nat = {{ head_angle_deg = 70 }}\n"),
+            &[
+                "s.toml:5",
+                "plot[0].at.head_angle_deg",
+                "not a value",
+                "68 and 71",
+            ],
+        );
+        fails(
+            &format!("{head}x = \"trail\"\ny = \"wheelbase\"\nat = {{ head_angel_deg = 71 }}\n"),
+            &[
+                "unknown key `plot[0].at.head_angel_deg`",
+                "did you mean `head_angle_deg`",
+            ],
+        );
+        fails(
+            &format!("{head}x = \"trail\"\ny = \"wheelbase\"\nat = {{ trail = 0.05 }}\n"),
+            &["the axis of `x`"],
+        );
+        fails(
+            &format!(
+                "{head}x = \"trail\"\ny = \"wheelbase\"\nat = {{ head_angle_deg = 71 }}\ncolour = 1\n"
+            ),
+            &["unknown key `plot[0].colour`"],
+        );
+        fails(
+            &format!(
+                "{head}x = \"trail\"\ny = \"wheelbase\"\nat = {{ head_angle_deg = 71 }}\nformats = [\"jpg\"]\n"
+            ),
+            &["`jpg` is not"],
+        );
+        fails(
+            &format!(
+                "{head}x = \"trail\"\ny = \"wheelbase\"\nat = {{ head_angle_deg = 71 }}\n{head}x = \"trail\"\ny = \"wheelbase\"\nat = {{ head_angle_deg = 71 }}\n"
+            ),
+            &["two plots would be written"],
+        );
+        fails("[plot]\nkind = \"map\"\n", &["two brackets"]);
+    }
+
+    #[test]
+    fn a_loaded_study_gives_the_plot_params_of_its_axes() {
+        use crate::study::{Limits, Study};
+        let text = "name = \"t\"\nbike = \"../bikes/benchmark.toml\"\n\
+                    [[axis]]\nparam = \"c\"\nlinspace = { from = 0.0, to = 0.1, count = 11 }\n\
+                    [[axis]]\nparams = [\"mH\", \"xH\"]\nvalues = [[2.0, 0.8], [4.0, 0.9]]\n\
+                    [[axis]]\nparam = \"lam_deg\"\nrange = { from = 10.0, to = 30.0, step = 10.0 }\n";
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/t.toml");
+        let study = Study::from_toml_str(text, &path, Limits::default()).unwrap();
+        let params = plot_params(&study.axes);
+        let names: Vec<(&str, usize, usize)> = params
+            .iter()
+            .map(|p| (p.name.as_str(), p.axis, p.values.len()))
+            .collect();
+        assert_eq!(
+            names,
+            [("c", 0, 11), ("mH", 1, 2), ("xH", 1, 2), ("lam_deg", 2, 3)]
+        );
+        let results: Vec<&str> = ResultColumn::of(&study.analysis)
+            .into_iter()
+            .map(|c| c.name)
+            .collect();
+        let plots = "[[plot]]\nkind = \"map\"\nx = \"c\"\ny = \"lam_deg\"\nat = { xH = 0.9 }\n";
+        let doc = Document::parse("p.toml", plots).unwrap();
+        let specs = parse_plots(&doc.root(), &params, &results).unwrap();
+        assert_eq!(specs[0].at, [("xH".to_string(), 0.9)]);
+        // c = 0.07 of the linspace is 0.07 up to rounding.
+        let plots =
+            "[[plot]]\nkind = \"surface\"\nx = \"mH\"\ny = \"lam_deg\"\nat = { c = 0.07 }\n";
+        let doc = Document::parse("p.toml", plots).unwrap();
+        let specs = parse_plots(&doc.root(), &params, &results).unwrap();
+        assert!((specs[0].at[0].1 - 0.07).abs() < 1e-15);
+    }
+}
