@@ -7,5 +7,6 @@ mod cli;
 mod import;
 mod plot;
 mod properties;
+mod readme;
 mod study;
 mod support;

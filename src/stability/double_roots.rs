@@ -1,0 +1,133 @@
+//! Double-root (bifurcation) speeds: the sign changes of the quartic's discriminant in u = v², each
+//! polished by Newton's method on p(s, v) = ∂p/∂s(s, v) = 0.
+
+use serde::Serialize;
+
+use crate::charpoly::CharPoly;
+use crate::poly::Poly;
+
+/// A speed at which two real eigenvalues meet (and become a complex pair, or back).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct DoubleRoot {
+    /// Speed v (m/s).
+    pub speed: f64,
+    /// The double (real) eigenvalue there (1/s).
+    pub eigenvalue: f64,
+}
+
+/// The double-root (bifurcation) speeds in `[lo, hi]` (m/s), ascending, with their double eigenvalue.
+///
+/// They are the sign changes of the discriminant of the quartic (a polynomial in v², degree ≤ 6),
+/// each polished by Newton's method on the pair of equations p(s, v) = ∂p/∂s(s, v) = 0.
+pub fn double_roots(cp: &CharPoly, lo: f64, hi: f64) -> Vec<DoubleRoot> {
+    if lo.is_nan() || hi.is_nan() || lo > hi {
+        return Vec::new();
+    }
+    let disc = cp.discriminant_in_u();
+    let (ulo, uhi) = if lo <= 0.0 && hi >= 0.0 {
+        (0.0, lo.abs().max(hi.abs()).powi(2))
+    } else {
+        let (a, b) = (lo.abs(), hi.abs());
+        (a.min(b).powi(2), a.max(b).powi(2))
+    };
+    let mut out = Vec::new();
+    for u in disc.real_roots(ulo, uhi) {
+        let r = u.max(0.0).sqrt();
+        for v0 in [r, -r] {
+            if v0 < lo || v0 > hi {
+                continue;
+            }
+            if let Some(d) = polish_double_root(cp, v0)
+                && d.speed >= lo
+                && d.speed <= hi
+                && !out.iter().any(|o: &DoubleRoot| o.speed == d.speed)
+            {
+                out.push(d);
+            }
+            if r == 0.0 {
+                break;
+            }
+        }
+    }
+    out.sort_by(|a, b| a.speed.total_cmp(&b.speed));
+    out
+}
+
+/// Newton's method on p(s, v) = ∂p/∂s(s, v) = 0 from speed `v0`, starting at the mean of the two
+/// closest real (or nearly real) eigenvalues there.
+fn polish_double_root(cp: &CharPoly, v0: f64) -> Option<DoubleRoot> {
+    let e = cp.eigenvalues(v0);
+    let mut best: Option<(f64, f64)> = None;
+    for i in 0..4 {
+        for j in i + 1..4 {
+            let (x, y) = (e[i], e[j]);
+            // Candidate pairs: two real roots, or a conjugate pair.
+            let ok =
+                (x.im == 0.0 && y.im == 0.0) || (x - y.conj()).norm() <= 1e-9 * (1.0 + x.norm());
+            if ok {
+                let d = (x - y).norm();
+                if best.is_none_or(|(bd, _)| d < bd) {
+                    best = Some((d, 0.5 * (x.re + y.re)));
+                }
+            }
+        }
+    }
+    let (_, mut s) = best?;
+    let mut v = v0;
+    let polys = cp.coefficient_polys();
+    let dpolys: Vec<Poly> = polys.iter().map(|p| p.derivative()).collect();
+    for _ in 0..50 {
+        let a: Vec<f64> = polys.iter().map(|p| p.eval(v)).collect();
+        let da: Vec<f64> = dpolys.iter().map(|p| p.eval(v)).collect();
+        let p = (((a[4] * s + a[3]) * s + a[2]) * s + a[1]) * s + a[0];
+        let ps = ((4.0 * a[4] * s + 3.0 * a[3]) * s + 2.0 * a[2]) * s + a[1];
+        let pss = (12.0 * a[4] * s + 6.0 * a[3]) * s + 2.0 * a[2];
+        let pv = (((da[4] * s + da[3]) * s + da[2]) * s + da[1]) * s + da[0];
+        let psv = (3.0 * da[3] * s + 2.0 * da[2]) * s + da[1];
+        // [[ps, pv], [pss, psv]] [ds, dv] = -[p, ps]
+        let det = ps * psv - pv * pss;
+        if det == 0.0 || !det.is_finite() {
+            break;
+        }
+        let ds = (-p * psv + pv * ps) / det;
+        let dv = (-ps * ps + pss * p) / det;
+        s += ds;
+        v += dv;
+        if ds.abs() <= 1e-16 * (1.0 + s.abs()) && dv.abs() <= 1e-16 * (1.0 + v.abs()) {
+            break;
+        }
+    }
+    // Accept only a solution. At a genuine double root the system is regular and Newton converges to
+    // rounding level; a sign change of the discriminant that is rounding noise (three eigenvalues close
+    // together, a complex pair passing a real one, where the discriminant nearly touches zero) leaves
+    // Newton stalled far from p = ∂p/∂s = 0, and is no double root.
+    let (p, ps, size, dsize) = double_root_residuals(cp, s, v);
+    let solved = p.abs() <= 1e4 * f64::EPSILON * size && ps.abs() <= 1e4 * f64::EPSILON * dsize;
+    (solved && v.is_finite() && s.is_finite() && (v - v0).abs() < 1e-3 * (1.0 + v0.abs()))
+        .then_some(DoubleRoot {
+            speed: v,
+            eigenvalue: s,
+        })
+}
+
+/// p(s, v) and ∂p/∂s(s, v) for real s, with their rounding sizes: the sums of the absolute values of
+/// every monomial in s and v of each (the coefficients of p are themselves sums of terms in v).
+fn double_root_residuals(cp: &CharPoly, s: f64, v: f64) -> (f64, f64, f64, f64) {
+    let u = v * v;
+    let a = cp.coefficients(v);
+    let asize = [
+        cp.a0[0].abs() + u * (cp.a0[1].abs() + u * cp.a0[2].abs()),
+        v.abs() * (cp.a1[0].abs() + u * cp.a1[1].abs()),
+        cp.a2[0].abs() + u * cp.a2[1].abs(),
+        (cp.a3 * v).abs(),
+        cp.a4.abs(),
+    ];
+    let (mut p, mut ps, mut size, mut dsize) = (0.0, 0.0, 0.0, 0.0);
+    for k in (0..5).rev() {
+        ps = ps * s + p;
+        dsize = dsize * s.abs() + size;
+        p = p * s + a[k];
+        size = size * s.abs() + asize[k];
+    }
+    (p, ps, size, dsize)
+}
