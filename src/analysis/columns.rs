@@ -249,17 +249,17 @@ result_columns! {
 impl Record {
     /// A row for a design that breaks a validity rule.
     pub fn invalid(reason: String) -> Record {
-        Record {
-            status: Status::Invalid,
-            reason: Some(reason),
-            ..Record::default()
-        }
+        Record::not_analysed(Status::Invalid, reason)
     }
 
     /// A row for a design whose analysis failed.
     pub fn failed(reason: String) -> Record {
+        Record::not_analysed(Status::Failed, reason)
+    }
+
+    fn not_analysed(status: Status, reason: String) -> Record {
         Record {
-            status: Status::Failed,
+            status,
             reason: Some(reason),
             ..Record::default()
         }

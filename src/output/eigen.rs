@@ -6,7 +6,7 @@ use arrow_array::RecordBatch;
 use arrow_array::builder::{Float64Builder, StringBuilder, UInt64Builder};
 use arrow_schema::{ArrowError, DataType, SchemaRef};
 
-use super::{Column, Rows, csv_header, itoa_buf, schema};
+use super::{Column, Rows, append_csv, csv_header, schema};
 
 /// The eigenvalue table: `design, speed, mode, re, im`.
 #[derive(Debug, Clone)]
@@ -84,20 +84,16 @@ impl EigenTable {
 
     /// Appends the CSV rows (no header) of the eigenvalue rows of `rows` to `out`.
     pub fn csv(&self, rows: &Rows, out: &mut Vec<u8>) {
-        let mut w = csv::WriterBuilder::new()
-            .has_headers(false)
-            .from_writer(std::mem::take(out));
-        let mut num = ryu::Buffer::new();
-        let mut int = itoa_buf::Buffer::new();
-        for e in &rows.eigen {
-            let _ = w.write_field(int.format(e.design));
-            let _ = w.write_field(num.format(e.speed));
-            let _ = w.write_field(e.mode.as_str());
-            let _ = w.write_field(num.format(e.re));
-            let _ = w.write_field(num.format(e.im));
-            let _ = w.write_record(None::<&[u8]>);
-        }
-        *out = w.into_inner().unwrap_or_default();
+        append_csv(out, |w, num, int| {
+            for e in &rows.eigen {
+                let _ = w.write_field(int.format(e.design));
+                let _ = w.write_field(num.format(e.speed));
+                let _ = w.write_field(e.mode.as_str());
+                let _ = w.write_field(num.format(e.re));
+                let _ = w.write_field(num.format(e.im));
+                let _ = w.write_record(None::<&[u8]>);
+            }
+        });
     }
 
     /// The CSV header row.

@@ -178,6 +178,24 @@ pub fn csv_header(columns: &[Column]) -> Vec<u8> {
     w.into_inner().unwrap_or_default()
 }
 
+/// Appends CSV rows (no header) to `out`: `write` gets the writer and number formatters for floats
+/// (shortest round-trip) and unsigned integers.
+pub(crate) fn append_csv(
+    out: &mut Vec<u8>,
+    write: impl FnOnce(&mut ::csv::Writer<Vec<u8>>, &mut ryu::Buffer, &mut itoa_buf::Buffer),
+) {
+    let mut w = ::csv::WriterBuilder::new()
+        .has_headers(false)
+        .from_writer(std::mem::take(out));
+    write(
+        &mut w,
+        &mut ryu::Buffer::new(),
+        &mut itoa_buf::Buffer::new(),
+    );
+    // Writing to a Vec cannot fail.
+    *out = w.into_inner().unwrap_or_default();
+}
+
 /// Formatting of unsigned integers without allocation.
 pub(crate) mod itoa_buf {
     /// A buffer for one formatted integer.

@@ -44,7 +44,7 @@ mod grid;
 mod parse;
 
 pub use parse::Outline;
-use parse::{check_name, parse_analysis, parse_axes, parse_output, parse_run, parse_set};
+use parse::{parse_analysis, parse_axes, parse_name, parse_output, parse_run, parse_set};
 pub mod plot;
 
 use std::path::{Path, PathBuf};
@@ -242,10 +242,7 @@ impl Study {
         }
         let root = doc.root();
         root.check_keys_with(&TOP_KEYS, &[("axes", "axis"), ("sweep", "axis")])?;
-        let name_item = root.require("name")?;
-        let name = name_item.as_str()?.to_string();
-        check_name(&name_item, &name)?;
-        let description = root.opt_str("description")?.map(str::to_string);
+        let (name, description) = parse_name(&root)?;
         let bike_item = root.require("bike")?;
         let bike_rel = bike_item.as_str()?;
         let bike_path = path

@@ -12,8 +12,16 @@ use crate::stability::MarginOptions;
 
 use super::{Axis, DEFAULT_CHUNK, Grid, MAX_CHUNK, MAX_EIGEN_SPEEDS, Param, TOP_KEYS, range_count};
 
+/// The study's `name` (checked) and `description`.
+pub(super) fn parse_name(root: &Table<'_, '_>) -> Result<(String, Option<String>), DocError> {
+    let name_item = root.require("name")?;
+    let name = name_item.as_str()?.to_string();
+    check_name(&name_item, &name)?;
+    Ok((name, root.opt_str("description")?.map(str::to_string)))
+}
+
 /// A study name becomes a folder name: letters, digits, `-`, `_`, `.`, not starting with `.`.
-pub(super) fn check_name(item: &Item<'_, '_>, name: &str) -> Result<(), DocError> {
+fn check_name(item: &Item<'_, '_>, name: &str) -> Result<(), DocError> {
     let ok = !name.is_empty()
         && name.len() <= 100
         && !name.starts_with('.')
@@ -531,10 +539,7 @@ impl Outline {
     pub fn parse(doc: &Document<'_>) -> Result<Outline, DocError> {
         let root = doc.root();
         root.check_keys_with(&TOP_KEYS, &[("axes", "axis"), ("sweep", "axis")])?;
-        let name_item = root.require("name")?;
-        let name = name_item.as_str()?.to_string();
-        check_name(&name_item, &name)?;
-        let description = root.opt_str("description")?.map(str::to_string);
+        let (name, description) = parse_name(&root)?;
         let mut axes = Vec::new();
         for t in axis_tables(&root)? {
             let (names, _) = axis_names(&t)?;
