@@ -158,4 +158,27 @@ impl CharPoly {
         sort_roots(&mut r);
         r
     }
+
+    /// p(s, v) and ∂p/∂s(s, v) at a real `s` and speed `v`, with their rounding sizes: the sums of the
+    /// absolute values of every monomial in s and v of each (the coefficients of p are themselves sums
+    /// of terms in v), so that |p| ≤ a few eps × size means p is zero to rounding.
+    pub fn eval_with_size(&self, s: f64, v: f64) -> ([f64; 2], [f64; 2]) {
+        let u = v * v;
+        let a = self.coefficients(v);
+        let asize = [
+            self.a0[0].abs() + u * (self.a0[1].abs() + u * self.a0[2].abs()),
+            v.abs() * (self.a1[0].abs() + u * self.a1[1].abs()),
+            self.a2[0].abs() + u * self.a2[1].abs(),
+            (self.a3 * v).abs(),
+            self.a4.abs(),
+        ];
+        let (mut p, mut ps, mut size, mut dsize) = (0.0, 0.0, 0.0, 0.0);
+        for k in (0..5).rev() {
+            ps = ps * s + p;
+            dsize = dsize * s.abs() + size;
+            p = p * s + a[k];
+            size = size * s.abs() + asize[k];
+        }
+        ([p, ps], [size, dsize])
+    }
 }

@@ -101,33 +101,11 @@ fn polish_double_root(cp: &CharPoly, v0: f64) -> Option<DoubleRoot> {
     // rounding level; a sign change of the discriminant that is rounding noise (three eigenvalues close
     // together, a complex pair passing a real one, where the discriminant nearly touches zero) leaves
     // Newton stalled far from p = ∂p/∂s = 0, and is no double root.
-    let (p, ps, size, dsize) = double_root_residuals(cp, s, v);
+    let ([p, ps], [size, dsize]) = cp.eval_with_size(s, v);
     let solved = p.abs() <= 1e4 * f64::EPSILON * size && ps.abs() <= 1e4 * f64::EPSILON * dsize;
     (solved && v.is_finite() && s.is_finite() && (v - v0).abs() < 1e-3 * (1.0 + v0.abs()))
         .then_some(DoubleRoot {
             speed: v,
             eigenvalue: s,
         })
-}
-
-/// p(s, v) and ∂p/∂s(s, v) for real s, with their rounding sizes: the sums of the absolute values of
-/// every monomial in s and v of each (the coefficients of p are themselves sums of terms in v).
-fn double_root_residuals(cp: &CharPoly, s: f64, v: f64) -> (f64, f64, f64, f64) {
-    let u = v * v;
-    let a = cp.coefficients(v);
-    let asize = [
-        cp.a0[0].abs() + u * (cp.a0[1].abs() + u * cp.a0[2].abs()),
-        v.abs() * (cp.a1[0].abs() + u * cp.a1[1].abs()),
-        cp.a2[0].abs() + u * cp.a2[1].abs(),
-        (cp.a3 * v).abs(),
-        cp.a4.abs(),
-    ];
-    let (mut p, mut ps, mut size, mut dsize) = (0.0, 0.0, 0.0, 0.0);
-    for k in (0..5).rev() {
-        ps = ps * s + p;
-        dsize = dsize * s.abs() + size;
-        p = p * s + a[k];
-        size = size * s.abs() + asize[k];
-    }
-    (p, ps, size, dsize)
 }

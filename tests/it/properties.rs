@@ -527,7 +527,7 @@ fn check_critical(cp: &CharPoly, lo: f64, hi: f64) -> Result<(), TestCaseError> 
 /// A double root that is within 1e-5 m/s of another, or where the count at ±1e-6 is ambiguous (another
 /// pair of eigenvalues close too), is not checked for the count. The pair (s, v) solves p = ∂p/∂s = 0,
 /// a regular system (Newton converges quadratically), so both must vanish to rounding level: within
-/// 64 eps of their sizes as polynomials in s and v (see [`eval_with_size`]). Sizes in s alone would not
+/// 64 eps of their sizes as polynomials in s and v (see `CharPoly::eval_with_size`). Sizes in s alone would not
 /// do: near s = 0 they are tiny, while rounding v to a double still moves p by eps |v ∂p/∂v|. And two
 /// Schur eigenvalues must lie within 1e-6 scale of s: a double eigenvalue is known to about sqrt(eps)
 /// relative.
@@ -552,7 +552,7 @@ fn check_double_roots(m: &Matrices, cp: &CharPoly, lo: f64, hi: f64) -> Result<(
             }
         }
         let s = r.eigenvalue;
-        let ([p, dp], [size, dsize]) = eval_with_size(cp, r.speed, s);
+        let ([p, dp], [size, dsize]) = cp.eval_with_size(s, r.speed);
         prop_assert!(
             p.abs() <= 64.0 * f64::EPSILON * size,
             "{r:?}: p(s) = {p:e} of size {size:e}"
@@ -572,30 +572,6 @@ fn check_double_roots(m: &Matrices, cp: &CharPoly, lo: f64, hi: f64) -> Result<(
         prop_assert!(near >= 2, "{r:?}: Schur eigenvalues there {e:?}");
     }
     Ok(())
-}
-
-/// p(s, v) and ∂p/∂s(s, v) for real s, with their rounding sizes as polynomials in both s and v: the sum
-/// of the absolute values of every monomial c_ij v^j s^i of each, where a_i = Σ_j c_ij v^j.
-fn eval_with_size(cp: &CharPoly, v: f64, s: f64) -> ([f64; 2], [f64; 2]) {
-    let u = v * v;
-    let av = v.abs();
-    let a = cp.coefficients(v);
-    // The size of each coefficient: the sum of the absolute values of its terms in v.
-    let asize = [
-        cp.a0[0].abs() + u * (cp.a0[1].abs() + u * cp.a0[2].abs()),
-        av * (cp.a1[0].abs() + u * cp.a1[1].abs()),
-        cp.a2[0].abs() + u * cp.a2[1].abs(),
-        (cp.a3 * v).abs(),
-        cp.a4.abs(),
-    ];
-    let (mut p, mut dp, mut size, mut dsize) = (0.0, 0.0, 0.0, 0.0);
-    for k in (0..5).rev() {
-        dp = dp * s + p;
-        dsize = dsize * s.abs() + size;
-        p = p * s + a[k];
-        size = size * s.abs() + asize[k];
-    }
-    ([p, dp], [size, dsize])
 }
 
 /// (f) The eigenvector of each eigenvalue at `v` is a null vector of P(s) = M0 s² + v C1 s + g K0 + v² K2
