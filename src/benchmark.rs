@@ -4,154 +4,148 @@
 //! Conventions (the paper's): origin at the rear contact point, x forward, y right, z down.
 //! Body B is the rear frame with the rider, H the front frame with the handlebar, R and F the wheels.
 //! SI units throughout; `lam` in radians.
+//!
+//! This file owns the one table of the parameters ([`Benchmark::PARAMS`]): each parameter's symbol,
+//! unit and meanings, in file order. The struct's fields, [`Benchmark::NAMES`], [`Benchmark::UNITS`] and
+//! the accessors by index all follow from it, so no other place lists the parameters again.
 
 #![allow(non_snake_case)]
 
 use serde::{Deserialize, Serialize};
 
-/// Benchmark parameters of Meijaard et al. (2007), Table 1, plus gravity. SI units throughout.
-///
-/// The field names are the paper's symbols, so that bike files and study files read like the paper.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct Benchmark {
+/// One benchmark parameter: a row of [`Benchmark::PARAMS`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct Param {
+    /// The symbol: the field name of [`Benchmark`], and the key in bike and study files (`IBxz`).
+    pub symbol: &'static str,
+    /// The SI unit as files and messages write it (`kg m^2`).
+    pub unit: &'static str,
+    /// What it is, in the paper's terms, as written bike files say in their comments
+    /// (`rear body inertia tensor element xz`).
+    pub meaning: &'static str,
+    /// A shorter meaning, in the terms of BicycleParameters (`frame/rider product of inertia xz`), for
+    /// messages.
+    pub short: &'static str,
+}
+
+/// Declares [`Benchmark`] and everything that follows from the table of its parameters: one row per
+/// parameter, `symbol: "unit", "meaning", "short meaning";` after the field's documentation, in file
+/// order.
+macro_rules! benchmark_parameters {
+    ($($(#[$doc:meta])* $field:ident: $unit:literal, $meaning:literal, $short:literal;)*) => {
+        /// Benchmark parameters of Meijaard et al. (2007), Table 1, plus gravity. SI units throughout.
+        ///
+        /// The field names are the paper's symbols, so that bike files and study files read like the
+        /// paper.
+        #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+        pub struct Benchmark {
+            $($(#[$doc])* pub $field: f64,)*
+        }
+
+        impl Benchmark {
+            /// The number of parameters (25 and g).
+            pub const COUNT: usize = [$(stringify!($field)),*].len();
+
+            /// The parameters in file order: symbol, unit and meanings.
+            pub const PARAMS: [Param; Self::COUNT] = [$(Param {
+                symbol: stringify!($field),
+                unit: $unit,
+                meaning: $meaning,
+                short: $short,
+            }),*];
+
+            /// The parameter symbols in file order, as used for keys in bike and study files.
+            pub const NAMES: [&'static str; Self::COUNT] = [$(stringify!($field)),*];
+
+            /// The unit of each parameter in [`Benchmark::NAMES`] order.
+            pub const UNITS: [&'static str; Self::COUNT] = [$($unit),*];
+
+            /// The parameters as an array in [`Benchmark::NAMES`] order.
+            pub fn to_array(&self) -> [f64; Self::COUNT] {
+                [$(self.$field),*]
+            }
+
+            /// The parameters from an array in [`Benchmark::NAMES`] order.
+            pub fn from_array(a: [f64; Self::COUNT]) -> Self {
+                let [$($field),*] = a;
+                Benchmark { $($field),* }
+            }
+
+            /// A mutable reference to the parameter at `index` in [`Benchmark::NAMES`] order, `None`
+            /// past the end.
+            pub fn get_mut(&mut self, index: usize) -> Option<&mut f64> {
+                [$(&mut self.$field),*].into_iter().nth(index)
+            }
+        }
+    };
+}
+
+benchmark_parameters! {
     /// Wheelbase `w` (m).
-    pub w: f64,
+    w: "m", "wheelbase", "wheelbase";
     /// Trail `c` (m).
-    pub c: f64,
+    c: "m", "trail", "trail";
     /// Steer axis tilt `λ` from the vertical (rad); λ = π/2 − head angle.
-    pub lam: f64,
+    lam: "rad", "steer axis tilt from the vertical", "steer axis tilt";
     /// Gravitational acceleration `g` (m/s²).
-    pub g: f64,
+    g: "m/s^2", "gravitational acceleration", "gravity";
     /// Rear wheel radius `rR` (m).
-    pub rR: f64,
+    rR: "m", "rear wheel radius", "rear wheel radius";
     /// Rear wheel mass `mR` (kg).
-    pub mR: f64,
+    mR: "kg", "rear wheel mass", "rear wheel mass";
     /// Rear wheel diametral moment of inertia `IRxx` (= IRzz) (kg m²).
-    pub IRxx: f64,
+    IRxx: "kg m^2",
+        "rear wheel diametral moment of inertia",
+        "rear wheel diametral moment of inertia";
     /// Rear wheel polar (spin) moment of inertia `IRyy` (kg m²).
-    pub IRyy: f64,
+    IRyy: "kg m^2", "rear wheel polar moment of inertia", "rear wheel polar moment of inertia";
     /// Rear body centre of mass, forward coordinate `xB` (m).
-    pub xB: f64,
+    xB: "m", "rear body centre of mass, forward", "frame/rider centre of mass x";
     /// Rear body centre of mass, downward coordinate `zB` (m); negative above the ground.
-    pub zB: f64,
+    zB: "m",
+        "rear body centre of mass, down (negative: above the ground)",
+        "frame/rider centre of mass z";
     /// Rear body (frame and rider) mass `mB` (kg).
-    pub mB: f64,
+    mB: "kg", "rear body mass", "frame/rider mass";
     /// Rear body moment of inertia about its centre of mass `IBxx` (kg m²).
-    pub IBxx: f64,
+    IBxx: "kg m^2",
+        "rear body moment of inertia about x (about its centre of mass)",
+        "frame/rider moment of inertia xx";
     /// Rear body moment of inertia `IByy` (kg m²).
-    pub IByy: f64,
+    IByy: "kg m^2", "rear body moment of inertia about y", "frame/rider moment of inertia yy";
     /// Rear body moment of inertia `IBzz` (kg m²).
-    pub IBzz: f64,
+    IBzz: "kg m^2", "rear body moment of inertia about z", "frame/rider moment of inertia zz";
     /// Rear body inertia tensor element `IBxz` (kg m²).
-    pub IBxz: f64,
+    IBxz: "kg m^2", "rear body inertia tensor element xz", "frame/rider product of inertia xz";
     /// Front frame (fork and handlebar) centre of mass, forward coordinate `xH` (m).
-    pub xH: f64,
+    xH: "m", "front frame centre of mass, forward", "handlebar/fork centre of mass x";
     /// Front frame centre of mass, downward coordinate `zH` (m).
-    pub zH: f64,
+    zH: "m", "front frame centre of mass, down", "handlebar/fork centre of mass z";
     /// Front frame mass `mH` (kg).
-    pub mH: f64,
+    mH: "kg", "front frame mass", "handlebar/fork mass";
     /// Front frame moment of inertia `IHxx` (kg m²).
-    pub IHxx: f64,
+    IHxx: "kg m^2",
+        "front frame moment of inertia about x (about its centre of mass)",
+        "handlebar/fork moment of inertia xx";
     /// Front frame moment of inertia `IHyy` (kg m²).
-    pub IHyy: f64,
+    IHyy: "kg m^2", "front frame moment of inertia about y", "handlebar/fork moment of inertia yy";
     /// Front frame moment of inertia `IHzz` (kg m²).
-    pub IHzz: f64,
+    IHzz: "kg m^2", "front frame moment of inertia about z", "handlebar/fork moment of inertia zz";
     /// Front frame inertia tensor element `IHxz` (kg m²).
-    pub IHxz: f64,
+    IHxz: "kg m^2", "front frame inertia tensor element xz", "handlebar/fork product of inertia xz";
     /// Front wheel radius `rF` (m).
-    pub rF: f64,
+    rF: "m", "front wheel radius", "front wheel radius";
     /// Front wheel mass `mF` (kg).
-    pub mF: f64,
+    mF: "kg", "front wheel mass", "front wheel mass";
     /// Front wheel diametral moment of inertia `IFxx` (= IFzz) (kg m²).
-    pub IFxx: f64,
+    IFxx: "kg m^2",
+        "front wheel diametral moment of inertia",
+        "front wheel diametral moment of inertia";
     /// Front wheel polar (spin) moment of inertia `IFyy` (kg m²).
-    pub IFyy: f64,
+    IFyy: "kg m^2", "front wheel polar moment of inertia", "front wheel polar moment of inertia";
 }
 
 impl Benchmark {
-    /// The parameter symbols in file order, as used for keys in bike and study files.
-    pub const NAMES: [&'static str; 26] = [
-        "w", "c", "lam", "g", "rR", "mR", "IRxx", "IRyy", "xB", "zB", "mB", "IBxx", "IByy", "IBzz",
-        "IBxz", "xH", "zH", "mH", "IHxx", "IHyy", "IHzz", "IHxz", "rF", "mF", "IFxx", "IFyy",
-    ];
-
-    /// The unit of each parameter in [`Benchmark::NAMES`] order.
-    pub const UNITS: [&'static str; 26] = [
-        "m", "m", "rad", "m/s^2", "m", "kg", "kg m^2", "kg m^2", "m", "m", "kg", "kg m^2",
-        "kg m^2", "kg m^2", "kg m^2", "m", "m", "kg", "kg m^2", "kg m^2", "kg m^2", "kg m^2", "m",
-        "kg", "kg m^2", "kg m^2",
-    ];
-
-    /// The parameters as an array in [`Benchmark::NAMES`] order.
-    pub fn to_array(&self) -> [f64; 26] {
-        [
-            self.w, self.c, self.lam, self.g, self.rR, self.mR, self.IRxx, self.IRyy, self.xB,
-            self.zB, self.mB, self.IBxx, self.IByy, self.IBzz, self.IBxz, self.xH, self.zH,
-            self.mH, self.IHxx, self.IHyy, self.IHzz, self.IHxz, self.rF, self.mF, self.IFxx,
-            self.IFyy,
-        ]
-    }
-
-    /// The parameters from an array in [`Benchmark::NAMES`] order.
-    pub fn from_array(a: [f64; 26]) -> Self {
-        let [
-            w,
-            c,
-            lam,
-            g,
-            rR,
-            mR,
-            IRxx,
-            IRyy,
-            xB,
-            zB,
-            mB,
-            IBxx,
-            IByy,
-            IBzz,
-            IBxz,
-            xH,
-            zH,
-            mH,
-            IHxx,
-            IHyy,
-            IHzz,
-            IHxz,
-            rF,
-            mF,
-            IFxx,
-            IFyy,
-        ] = a;
-        Benchmark {
-            w,
-            c,
-            lam,
-            g,
-            rR,
-            mR,
-            IRxx,
-            IRyy,
-            xB,
-            zB,
-            mB,
-            IBxx,
-            IByy,
-            IBzz,
-            IBxz,
-            xH,
-            zH,
-            mH,
-            IHxx,
-            IHyy,
-            IHzz,
-            IHxz,
-            rF,
-            mF,
-            IFxx,
-            IFyy,
-        }
-    }
-
     /// The index of a parameter symbol in [`Benchmark::NAMES`].
     pub fn index_of(name: &str) -> Option<usize> {
         Self::NAMES.iter().position(|n| *n == name)
@@ -160,39 +154,6 @@ impl Benchmark {
     /// The parameter at `index` in [`Benchmark::NAMES`] order, `None` past the end.
     pub fn get(&self, index: usize) -> Option<f64> {
         self.to_array().get(index).copied()
-    }
-
-    /// A mutable reference to the parameter at `index` in [`Benchmark::NAMES`] order, `None` past the end.
-    pub fn get_mut(&mut self, index: usize) -> Option<&mut f64> {
-        Some(match index {
-            0 => &mut self.w,
-            1 => &mut self.c,
-            2 => &mut self.lam,
-            3 => &mut self.g,
-            4 => &mut self.rR,
-            5 => &mut self.mR,
-            6 => &mut self.IRxx,
-            7 => &mut self.IRyy,
-            8 => &mut self.xB,
-            9 => &mut self.zB,
-            10 => &mut self.mB,
-            11 => &mut self.IBxx,
-            12 => &mut self.IByy,
-            13 => &mut self.IBzz,
-            14 => &mut self.IBxz,
-            15 => &mut self.xH,
-            16 => &mut self.zH,
-            17 => &mut self.mH,
-            18 => &mut self.IHxx,
-            19 => &mut self.IHyy,
-            20 => &mut self.IHzz,
-            21 => &mut self.IHxz,
-            22 => &mut self.rF,
-            23 => &mut self.mF,
-            24 => &mut self.IFxx,
-            25 => &mut self.IFyy,
-            _ => return None,
-        })
     }
 
     /// The benchmark bicycle of Meijaard et al. (2007), Table 1 (exact values, g = 9.81 m/s²).

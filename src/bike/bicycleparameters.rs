@@ -32,36 +32,6 @@ use std::path::Path;
 use super::{Benchmark, Bike, BikeError, Description};
 use crate::doc::{DocError, Location, closest, shown};
 
-/// Meanings of the benchmark symbols, in [`Benchmark::NAMES`] order, for messages.
-const MEANINGS: [&str; 26] = [
-    "wheelbase, m",
-    "trail, m",
-    "steer axis tilt, rad",
-    "gravity, m/s^2",
-    "rear wheel radius, m",
-    "rear wheel mass, kg",
-    "rear wheel diametral moment of inertia, kg m^2",
-    "rear wheel polar moment of inertia, kg m^2",
-    "frame/rider centre of mass x, m",
-    "frame/rider centre of mass z, m",
-    "frame/rider mass, kg",
-    "frame/rider moment of inertia xx, kg m^2",
-    "frame/rider moment of inertia yy, kg m^2",
-    "frame/rider moment of inertia zz, kg m^2",
-    "frame/rider product of inertia xz, kg m^2",
-    "handlebar/fork centre of mass x, m",
-    "handlebar/fork centre of mass z, m",
-    "handlebar/fork mass, kg",
-    "handlebar/fork moment of inertia xx, kg m^2",
-    "handlebar/fork moment of inertia yy, kg m^2",
-    "handlebar/fork moment of inertia zz, kg m^2",
-    "handlebar/fork product of inertia xz, kg m^2",
-    "front wheel radius, m",
-    "front wheel mass, kg",
-    "front wheel diametral moment of inertia, kg m^2",
-    "front wheel polar moment of inertia, kg m^2",
-];
-
 /// The symbols that may be left out (0 when absent), as in BicycleParameters.
 const OPTIONAL: [&str; 2] = ["IByy", "IHyy"];
 
@@ -254,19 +224,19 @@ impl Bike {
             }
             .into());
         }
-        let mut values = [0.0; 26];
-        let mut lines = vec![None; 26];
+        let mut values = [0.0; Benchmark::COUNT];
+        let mut lines = vec![None; Benchmark::COUNT];
         let mut sigmas = Vec::new();
         let mut missing = Vec::new();
-        for (slot, symbol) in Benchmark::NAMES.iter().enumerate() {
-            match entries.iter().find(|e| e.symbol == *symbol) {
+        for (slot, p) in Benchmark::PARAMS.iter().enumerate() {
+            match entries.iter().find(|e| e.symbol == p.symbol) {
                 Some(e) => {
                     values[slot] = e.value;
                     lines[slot] = Some(e.line);
                     sigmas.push((slot, e.sigma));
                 }
-                None if OPTIONAL.contains(symbol) => {}
-                None => missing.push(format!("`{symbol}` ({})", MEANINGS[slot])),
+                None if OPTIONAL.contains(&p.symbol) => {}
+                None => missing.push(format!("`{}` ({}, {})", p.symbol, p.short, p.unit)),
             }
         }
         if !missing.is_empty() {

@@ -15,36 +15,6 @@ use crate::doc::{DocError, Document, Item, Table, closest};
 /// What an empty bike file should contain.
 const FORMAT_HINT: &str = "a bike file needs `format = \"benchmark\"` or `format = \"jbike6\"`";
 
-/// Short meanings of the benchmark parameters, in [`Benchmark::NAMES`] order, for written files.
-const BENCHMARK_MEANINGS: [&str; 26] = [
-    "wheelbase",
-    "trail",
-    "steer axis tilt from the vertical",
-    "gravitational acceleration",
-    "rear wheel radius",
-    "rear wheel mass",
-    "rear wheel diametral moment of inertia",
-    "rear wheel polar moment of inertia",
-    "rear body centre of mass, forward",
-    "rear body centre of mass, down (negative: above the ground)",
-    "rear body mass",
-    "rear body moment of inertia about x (about its centre of mass)",
-    "rear body moment of inertia about y",
-    "rear body moment of inertia about z",
-    "rear body inertia tensor element xz",
-    "front frame centre of mass, forward",
-    "front frame centre of mass, down",
-    "front frame mass",
-    "front frame moment of inertia about x (about its centre of mass)",
-    "front frame moment of inertia about y",
-    "front frame moment of inertia about z",
-    "front frame inertia tensor element xz",
-    "front wheel radius",
-    "front wheel mass",
-    "front wheel diametral moment of inertia",
-    "front wheel polar moment of inertia",
-];
-
 /// `key = value` padded so that the comments line up.
 fn entry(s: &mut String, key: &str, value: f64, comment: &str) {
     let kv = format!("{key} = {}", toml_f64(value));
@@ -335,8 +305,8 @@ fn parse_benchmark(root: &Table<'_, '_>) -> Result<(Description, Vec<Option<usiz
             ("gravity", "g"),
         ],
     )?;
-    let mut values = [0.0; 26];
-    let mut lines = vec![None; 26];
+    let mut values = [0.0; Benchmark::COUNT];
+    let mut lines = vec![None; Benchmark::COUNT];
     for (i, name) in Benchmark::NAMES.iter().enumerate() {
         let (x, line) = if *name == "lam" {
             root.angle(name)?
@@ -535,12 +505,12 @@ fn write_benchmark(s: &mut String, b: &Benchmark) {
         "\n# Benchmark parameters (Meijaard, Papadopoulos, Ruina & Schwab 2007, Table 1).\n\
          # Origin at the rear contact point, x forward, y right, z down. SI units; lam in radians."
     );
-    for (i, x) in b.to_array().iter().enumerate() {
-        let mut comment = format!("{}, {}", Benchmark::UNITS[i], BENCHMARK_MEANINGS[i]);
-        if Benchmark::NAMES[i] == "lam" {
-            let _ = write!(comment, " ({})", degrees(*x));
+    for (p, x) in Benchmark::PARAMS.iter().zip(b.to_array()) {
+        let mut comment = format!("{}, {}", p.unit, p.meaning);
+        if p.symbol == "lam" {
+            let _ = write!(comment, " ({})", degrees(x));
         }
-        entry(s, Benchmark::NAMES[i], *x, &comment);
+        entry(s, p.symbol, x, &comment);
     }
 }
 
