@@ -674,6 +674,33 @@ impl<'a, 'i> Table<'a, 'i> {
     pub fn table(&self, key: &str) -> Result<Table<'a, 'i>, DocError> {
         self.require(key)?.as_table()
     }
+
+    /// Every entry that is not a table, in file order, sub-tables flattened: each with its name, the
+    /// keys from this table down joined by `.` as written (`rider.mass`, not quoted), and the entry.
+    /// Arrays, arrays of tables included, are entries, not flattened.
+    pub fn flatten(&self) -> Vec<(String, Item<'a, 'i>)> {
+        let mut out = Vec::new();
+        self.flatten_into("", &mut out);
+        out
+    }
+
+    fn flatten_into(&self, prefix: &str, out: &mut Vec<(String, Item<'a, 'i>)>) {
+        for (key, _) in self.keys() {
+            let Some(item) = self.get(key) else { continue };
+            let name = if prefix.is_empty() {
+                key.to_string()
+            } else {
+                format!("{prefix}.{key}")
+            };
+            if matches!(item.value(), DeValue::Table(_))
+                && let Ok(sub) = item.as_table()
+            {
+                sub.flatten_into(&name, out);
+            } else {
+                out.push((name, item));
+            }
+        }
+    }
 }
 
 /// A line for messages: trimmed, shortened to about 80 characters.
@@ -746,5 +773,21 @@ mod tests {
         let e = t.f64("missing").unwrap_err().to_string();
         assert_eq!(e, "f.toml:6: missing key `t.missing`");
         assert_eq!(dotted("a", "b c"), "a.\"b c\"");
+    }
+
+    #[test]
+    fn flatten_joins_keys_of_sub_tables() {
+        let text = "a = 1\n[t]\nb = [1, 2]\nu.\"x y\" = 3\n[t.v]\nc = 4\n";
+        let doc = Document::parse("f.toml", text).unwrap();
+        let names: Vec<(String, usize)> = doc
+            .root()
+            .flatten()
+            .into_iter()
+            .map(|(n, item)| (n, item.line()))
+            .collect();
+        let want = [("a", 1), ("t.b", 3), ("t.u.x y", 4), ("t.v.c", 6)];
+        assert_eq!(names, want.map(|(n, l)| (n.to_string(), l)));
+        let e = doc.root().table("t").unwrap().flatten();
+        assert_eq!(e[1].1.path(), "t.u.\"x y\"");
     }
 }

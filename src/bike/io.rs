@@ -10,7 +10,7 @@ use std::path::Path;
 use super::jbike6::{Body, FrontBody, FrontPosition, Jbike6, Wheel};
 use super::params::JB_SLOTS;
 use super::{Benchmark, Bike, BikeError, Description};
-use crate::doc::{DocError, Document, Item, Table, closest};
+use crate::doc::{DocError, Document, Table, closest};
 
 /// What an empty bike file should contain.
 const FORMAT_HINT: &str = "a bike file needs `format = \"benchmark\"` or `format = \"jbike6\"`";
@@ -228,33 +228,10 @@ impl Bike {
 /// The keys allowed at the top level of every bike file.
 const COMMON_KEYS: [&str; 4] = ["name", "format", "description", "uncertainty"];
 
-/// The entries of an `[uncertainty]` table, sub-tables flattened to dotted names (`rider.mass`).
-fn flatten<'a, 'i>(
-    t: &Table<'a, 'i>,
-    prefix: &str,
-    out: &mut Vec<(String, Item<'a, 'i>)>,
-) -> Result<(), DocError> {
-    for (key, _) in t.keys() {
-        let Some(item) = t.get(key) else { continue };
-        let name = if prefix.is_empty() {
-            key.to_string()
-        } else {
-            format!("{prefix}.{key}")
-        };
-        if matches!(item.value(), toml::de::DeValue::Table(_)) {
-            flatten(&item.as_table()?, &name, out)?;
-        } else {
-            out.push((name, item));
-        }
-    }
-    Ok(())
-}
-
 /// The `[uncertainty]` table of a bike file: standard uncertainties by parameter name, `_deg` names in
 /// degrees, each a finite number >= 0, one per parameter.
 fn parse_uncertainty(t: &Table<'_, '_>, bike: &Bike) -> Result<Vec<(usize, f64)>, DocError> {
-    let mut entries = Vec::new();
-    flatten(t, "", &mut entries)?;
+    let entries = t.flatten();
     let mut out: Vec<(usize, f64)> = Vec::new();
     let mut seen: Vec<(usize, String, usize)> = Vec::new();
     for (name, item) in entries {
