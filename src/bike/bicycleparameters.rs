@@ -30,7 +30,7 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 use super::{Benchmark, Bike, BikeError, Description};
-use crate::doc::{DocError, Location, closest, shown};
+use crate::doc::{DocError, Location, closest};
 
 /// The symbols that may be left out (0 when absent), as in BicycleParameters.
 const OPTIONAL: [&str; 2] = ["IByy", "IHyy"];
@@ -43,15 +43,44 @@ pub(crate) fn is_symbol(name: &str) -> bool {
     Benchmark::index_of(name).is_some() || OUT_OF_PLANE.contains(&name)
 }
 
+/// Why a value of a BicycleParameters file cannot be read.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+enum ValueError {
+    /// Nothing where a number should be.
+    #[error("a number is missing")]
+    Missing,
+    /// NaN or an infinity.
+    #[error("`{0}` must be a finite number")]
+    NotFinite(String),
+    /// A number followed by something else, a unit or junk: `(rest, number)`.
+    #[error(
+        "unexpected `{0}` after the number {1}: values are plain numbers in SI units \
+         (m, kg, kg m^2, rad, m/s^2), without units"
+    )]
+    AfterNumber(String, String),
+    /// Not a number at all.
+    #[error("`{0}` is not a number")]
+    NotANumber(String),
+    /// Something after `(x+/-s)` that is not an exponent letter.
+    #[error("unexpected `{0}` after `)`: expected an exponent such as `e-3`")]
+    AfterParenthesis(String),
+    /// An exponent letter with no integer after it (the text after the letter).
+    #[error("`e{0}` is not an exponent such as `e-3`")]
+    BadExponent(String),
+    /// A negative uncertainty.
+    #[error("the uncertainty {0} must be >= 0")]
+    NegativeSigma(f64),
+}
+
 /// A finite number in Python's float syntax, or the reason it is not one.
-fn number(s: &str) -> Result<f64, String> {
+fn number(s: &str) -> Result<f64, ValueError> {
     let t = s.trim();
     if t.is_empty() {
-        return Err("a number is missing".into());
+        return Err(ValueError::Missing);
     }
     match t.parse::<f64>() {
         Ok(x) if x.is_finite() => Ok(x),
-        Ok(_) => Err(format!("`{t}` must be a finite number")),
+        Ok(_) => Err(ValueError::NotFinite(t.to_string())),
         Err(_) => {
             // The longest prefix that is a number: what follows is then a unit (`0.08 m`) or junk.
             let prefix = (1..=t.len())
@@ -59,20 +88,18 @@ fn number(s: &str) -> Result<f64, String> {
                 .filter(|&k| t.is_char_boundary(k))
                 .find(|&k| t[..k].trim_end().parse::<f64>().is_ok());
             match prefix {
-                Some(k) => Err(format!(
-                    "unexpected `{}` after the number {}: values are plain numbers in SI units \
-                     (m, kg, kg m^2, rad, m/s^2), without units",
-                    t[k..].trim(),
-                    t[..k].trim_end()
+                Some(k) => Err(ValueError::AfterNumber(
+                    t[k..].trim().to_string(),
+                    t[..k].trim_end().to_string(),
                 )),
-                None => Err(format!("`{t}` is not a number")),
+                None => Err(ValueError::NotANumber(t.to_string())),
             }
         }
     }
 }
 
 /// One value, `x`, `x+/-s` or `(x+/-s)e-3`: the value and its uncertainty (0 when not given).
-fn one_value(s: &str) -> Result<(f64, f64), String> {
+fn one_value(s: &str) -> Result<(f64, f64), ValueError> {
     let t = s.trim();
     if let Some(inner) = t.strip_prefix('(')
         && let Some((body, exp)) = inner.split_once(')')
@@ -80,12 +107,12 @@ fn one_value(s: &str) -> Result<(f64, f64), String> {
         let scale = match exp.trim() {
             "" => 1.0,
             e => {
-                let e = e.strip_prefix(['e', 'E']).ok_or_else(|| {
-                    format!("unexpected `{e}` after `)`: expected an exponent such as `e-3`")
-                })?;
+                let e = e
+                    .strip_prefix(['e', 'E'])
+                    .ok_or_else(|| ValueError::AfterParenthesis(e.to_string()))?;
                 let k: i32 = e
                     .parse()
-                    .map_err(|_| format!("`e{e}` is not an exponent such as `e-3`"))?;
+                    .map_err(|_| ValueError::BadExponent(e.to_string()))?;
                 10f64.powi(k)
             }
         };
@@ -97,7 +124,7 @@ fn one_value(s: &str) -> Result<(f64, f64), String> {
             let x = number(x)?;
             let sigma = number(sigma)?;
             if sigma < 0.0 {
-                return Err(format!("the uncertainty {sigma} must be >= 0"));
+                return Err(ValueError::NegativeSigma(sigma));
             }
             Ok((x, sigma))
         }
@@ -130,11 +157,8 @@ impl Bike {
     ) -> Result<Bike, BikeError> {
         let path = path.as_ref();
         let file = path.display().to_string();
-        let line_err = |line: usize, text: &str, message: String| BikeError::Line {
-            location: Location::new(file.clone(), Some(line)),
-            line: shown(text),
-            message,
-        };
+        let line_err =
+            |line: usize, text: &str, message: String| BikeError::line(&file, line, text, message);
         let mut name: Option<String> = None;
         let mut entries: Vec<Entry> = Vec::new();
         for (i, raw) in text.lines().enumerate() {
@@ -193,7 +217,7 @@ impl Bike {
                 .split(',')
                 .map(one_value)
                 .collect::<Result<_, _>>()
-                .map_err(|m| line_err(line, raw, m))?;
+                .map_err(|m| line_err(line, raw, m.to_string()))?;
             let n = values.len() as f64;
             let mean = values.iter().map(|v| v.0).sum::<f64>() / n;
             let sigma = if values.len() == 1 {
@@ -303,15 +327,25 @@ mod tests {
         assert_eq!(one_value("1.02"), Ok((1.02, 0.0)));
         let (x, s) = one_value("(1.20+/-0.05)e-3").unwrap();
         assert!((x - 1.2e-3).abs() < 1e-18 && (s - 5e-5).abs() < 1e-19);
-        assert!(one_value("0.08 m").unwrap_err().contains("without units"));
-        assert!(
-            one_value("0.08+/-0.001 m")
-                .unwrap_err()
-                .contains("without units")
+        let message = |s: &str| one_value(s).unwrap_err().to_string();
+        assert!(message("0.08 m").contains("without units"));
+        assert!(message("0.08+/-0.001 m").contains("without units"));
+        assert_eq!(
+            message("0.08 kg m"),
+            "unexpected `kg m` after the number 0.08: values are plain numbers in SI units \
+             (m, kg, kg m^2, rad, m/s^2), without units"
         );
-        assert!(one_value("abc").unwrap_err().contains("not a number"));
-        assert!(one_value("nan").unwrap_err().contains("finite"));
-        assert!(one_value("1+/--1").unwrap_err().contains(">= 0"));
+        assert!(message("abc").contains("not a number"));
+        assert!(message("nan").contains("finite"));
+        assert_eq!(message("1+/--1"), "the uncertainty -1 must be >= 0");
+        assert_eq!(
+            message("(1+/-0)x"),
+            "unexpected `x` after `)`: expected an exponent such as `e-3`"
+        );
+        assert_eq!(
+            message("(1+/-0)e3.5"),
+            "`e3.5` is not an exponent such as `e-3`"
+        );
     }
 
     #[test]

@@ -1,7 +1,9 @@
 //! The error type of bike files and bike parameters.
 
+use std::fmt;
+
 use super::validate::Violation;
-use crate::doc::{DocError, Location};
+use crate::doc::{DocError, Location, shown};
 
 /// An error loading a bike or addressing its parameters.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -59,6 +61,18 @@ pub enum BikeError {
     /// A bike that breaks validity rules (see [`crate::bike::Bike::validate`]); one line per violation.
     #[error("{}", join_lines(.0))]
     Invalid(Vec<Violation>),
+}
+
+impl BikeError {
+    /// A [`BikeError::Line`]: `message` about line `line` (1-based) of the file `path`, whose text is
+    /// `text` (shown trimmed, shortened when long).
+    pub(crate) fn line(path: &str, line: usize, text: &str, message: impl fmt::Display) -> Self {
+        BikeError::Line {
+            location: Location::new(path, Some(line)),
+            line: shown(text),
+            message: message.to_string(),
+        }
+    }
 }
 
 fn suggestion_text(s: &Option<String>) -> String {
