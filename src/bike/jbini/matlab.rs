@@ -248,42 +248,46 @@ impl Parser<'_> {
         }
     }
 
+    /// A sum or difference of terms.
     fn expr(&mut self, in_list: bool) -> Result<f64, MatlabError> {
-        let mut x = self.term(in_list)?;
-        loop {
-            if in_list && self.starts_element() {
-                return Ok(x);
-            }
-            if self.is_op('+') {
-                self.pos += 1;
-                x += self.term(in_list)?;
-            } else if self.is_op('-') {
-                self.pos += 1;
-                x -= self.term(in_list)?;
-            } else {
-                return Ok(x);
-            }
-        }
+        self.chain(
+            in_list,
+            [('+', |a, b| a + b), ('-', |a, b| a - b)],
+            Self::term,
+        )
     }
 
+    /// A product or quotient of factors.
     fn term(&mut self, in_list: bool) -> Result<f64, MatlabError> {
-        let mut x = self.unary(in_list)?;
+        self.chain(
+            in_list,
+            [('*', |a, b| a * b), ('/', |a, b| a / b)],
+            Self::unary,
+        )
+    }
+
+    /// `operand (op operand)*`, left to right, for the two operators `ops` with their functions;
+    /// in a bracketed list it ends where a new element starts.
+    fn chain(
+        &mut self,
+        in_list: bool,
+        ops: [(char, fn(f64, f64) -> f64); 2],
+        operand: fn(&mut Self, bool) -> Result<f64, MatlabError>,
+    ) -> Result<f64, MatlabError> {
+        let mut x = operand(self, in_list)?;
         loop {
             if in_list && self.starts_element() {
                 return Ok(x);
             }
-            if self.is_op('*') {
-                self.pos += 1;
-                x *= self.unary(in_list)?;
-            } else if self.is_op('/') {
-                self.pos += 1;
-                x /= self.unary(in_list)?;
-            } else {
+            let Some(&(_, f)) = ops.iter().find(|(c, _)| self.is_op(*c)) else {
                 return Ok(x);
-            }
+            };
+            self.pos += 1;
+            x = f(x, operand(self, in_list)?);
         }
     }
 
+    /// A signed power: `-x`, `+x`, `x ^ y` (right to left, binding tighter than a sign on its left).
     fn unary(&mut self, in_list: bool) -> Result<f64, MatlabError> {
         if self.is_op('-') {
             self.pos += 1;
@@ -302,6 +306,7 @@ impl Parser<'_> {
         Ok(base)
     }
 
+    /// A number, `pi` or a parenthesised expression, not followed by a unit.
     fn primary(&mut self, in_list: bool) -> Result<f64, MatlabError> {
         let Some(t) = self.peek().cloned() else {
             return Err(MatlabError::ValueMissing);
