@@ -14,7 +14,7 @@
 //! [`Converted::dropped`], never dropped silently.
 
 use super::jbike6::{Body, FrontBody, FrontPosition, Jbike6};
-use super::params::{BASKET, FORK, FRAME, JB_SLOTS, RACK, RIDER};
+use super::params::{BASKET, FORK, FRAME, FRONT_WHEEL, JB_SLOTS, RACK, REAR_WHEEL, RIDER};
 use super::{Bike, Description, Precision};
 
 /// A bike in another description, and the uncertainties that could not be carried to it.
@@ -68,18 +68,45 @@ fn front_moves_with_axis(j: &Jbike6) -> bool {
         .any(|b| b.mass != 0.0 && matches!(b.position, FrontPosition::SteerAxis { .. }))
 }
 
+/// The parameters that are the same in both descriptions up to a factor, `(JBike6 slot, benchmark
+/// slot, benchmark value per JBike6 value)`: the axis parameters `w`, `lam`, `c` (exact only while no
+/// front mass moves with the axis), `g` and the wheels (radius = diameter / 2).
+const SHARED: [(usize, usize, f64); 12] = [
+    (0, 0, 1.0),
+    (1, 2, 1.0),
+    (2, 1, 1.0),
+    (3, 3, 1.0),
+    (REAR_WHEEL, 4, 0.5),
+    (REAR_WHEEL + 1, 5, 1.0),
+    (REAR_WHEEL + 2, 6, 1.0),
+    (REAR_WHEEL + 3, 7, 1.0),
+    (FRONT_WHEEL, 22, 0.5),
+    (FRONT_WHEEL + 1, 23, 1.0),
+    (FRONT_WHEEL + 2, 24, 1.0),
+    (FRONT_WHEEL + 3, 25, 1.0),
+];
+
+/// The number of axis parameters at the start of [`SHARED`].
+const AXIS: usize = 3;
+
+/// The other side of a parameter in [`SHARED`]: `(slot, factor)` in the benchmark description for a
+/// JBike6 slot (`to_benchmark`), or in the JBike6 description for a benchmark slot; `None` for a
+/// parameter not in the table, or an axis parameter when `axis_free` is false.
+fn shared(slot: usize, to_benchmark: bool, axis_free: bool) -> Option<Option<(usize, f64)>> {
+    let (i, &(jb, bm, k)) = SHARED
+        .iter()
+        .enumerate()
+        .find(|(_, (jb, bm, _))| slot == if to_benchmark { *jb } else { *bm })?;
+    let mapped = if to_benchmark { (bm, k) } else { (jb, 1.0 / k) };
+    Some((i >= AXIS || axis_free).then_some(mapped))
+}
+
 /// The benchmark slot and factor that a JBike6 slot's uncertainty maps to exactly, if any.
 fn jbike6_to_benchmark(j: &Jbike6, slot: usize) -> Option<(usize, f64)> {
-    let axis_free = !front_moves_with_axis(j);
+    if let Some(m) = shared(slot, true, !front_moves_with_axis(j)) {
+        return m;
+    }
     match slot {
-        0 => axis_free.then_some((0, 1.0)),
-        1 => axis_free.then_some((2, 1.0)),
-        2 => axis_free.then_some((1, 1.0)),
-        3 => Some((3, 1.0)),
-        4 => Some((4, 0.5)),
-        5..=7 => Some((slot, 1.0)),
-        8 => Some((22, 0.5)),
-        9..=11 => Some((slot + 14, 1.0)),
         RIDER..FORK => {
             let rear = [(RIDER, &j.rider), (FRAME, &j.frame), (RACK, &j.rack)];
             let (start, body) = rear.iter().rev().find(|(s, _)| slot >= *s)?;
@@ -115,18 +142,12 @@ fn jbike6_to_benchmark(j: &Jbike6, slot: usize) -> Option<(usize, f64)> {
 /// The JBike6 slot and factor that a benchmark slot's uncertainty maps to exactly under
 /// [`Jbike6::from_benchmark`], if any.
 fn benchmark_to_jbike6(j: &Jbike6, slot: usize) -> Option<(usize, f64)> {
-    let axis_free = !front_moves_with_axis(j);
+    if let Some(m) = shared(slot, false, !front_moves_with_axis(j)) {
+        return m;
+    }
     let has_b = j.rider.mass != 0.0;
     let has_h = j.fork.mass != 0.0;
     match slot {
-        0 => axis_free.then_some((0, 1.0)),
-        1 => axis_free.then_some((2, 1.0)),
-        2 => axis_free.then_some((1, 1.0)),
-        3 => Some((3, 1.0)),
-        4 => Some((4, 2.0)),
-        5..=7 => Some((slot, 1.0)),
-        22 => Some((8, 2.0)),
-        23..=25 => Some((slot - 14, 1.0)),
         10 => has_b.then_some((RIDER, 1.0)),
         8 => has_b.then_some((RIDER + 1, 1.0)),
         9 => has_b.then_some((RIDER + 2, 1.0)),
