@@ -10,7 +10,7 @@ use std::path::Path;
 use super::jbike6::{Body, FrontBody, FrontPosition, Jbike6, Wheel};
 use super::params::JB_SLOTS;
 use super::{Benchmark, Bike, BikeError, Description};
-use crate::doc::{DocError, Document, Table, closest};
+use crate::doc::{DocError, Document, Location, Table, closest};
 
 /// What an empty bike file should contain.
 const FORMAT_HINT: &str = "a bike file needs `format = \"benchmark\"` or `format = \"jbike6\"`";
@@ -126,10 +126,7 @@ impl Bike {
     /// Read and parse a bike file of any kind, recognised by its content (see [`Bike::parse`]).
     pub fn load(path: impl AsRef<Path>) -> Result<Bike, BikeError> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|e| DocError::Io {
-            location: crate::doc::Location::new(path.display().to_string(), None),
-            message: e.to_string(),
-        })?;
+        let text = std::fs::read_to_string(path).map_err(|e| io_error(path, &e))?;
         Bike::parse(&text, path)
     }
 
@@ -215,13 +212,15 @@ impl Bike {
     /// Write [`Bike::to_toml_string`] to a file.
     pub fn save(&self, path: impl AsRef<Path>) -> Result<(), BikeError> {
         let path = path.as_ref();
-        std::fs::write(path, self.to_toml_string()).map_err(|e| {
-            DocError::Io {
-                location: crate::doc::Location::new(path.display().to_string(), None),
-                message: e.to_string(),
-            }
-            .into()
-        })
+        std::fs::write(path, self.to_toml_string()).map_err(|e| io_error(path, &e).into())
+    }
+}
+
+/// The error for a bike file that cannot be read or written.
+fn io_error(path: &Path, e: &std::io::Error) -> DocError {
+    DocError::Io {
+        location: Location::new(path.display().to_string(), None),
+        message: e.to_string(),
     }
 }
 
@@ -341,12 +340,27 @@ const FRONT_KEYS: [&str; 10] = [
     "alpha_deg",
 ];
 
-fn wheel(root: &Table<'_, '_>, key: &str, s: &mut Slots<'_>) -> Result<Wheel, DocError> {
+/// The table of a wheel or body, `key`, with its keys checked against `allowed`; `None` when it is
+/// absent, a part of zero mass, with its `slots` skipped.
+fn part<'a, 'i>(
+    root: &Table<'a, 'i>,
+    key: &str,
+    allowed: &[&str],
+    slots: usize,
+    s: &mut Slots<'_>,
+) -> Result<Option<Table<'a, 'i>>, DocError> {
     let Some(t) = root.opt_table(key)? else {
-        s.skip(4);
+        s.skip(slots);
+        return Ok(None);
+    };
+    t.check_keys(allowed)?;
+    Ok(Some(t))
+}
+
+fn wheel(root: &Table<'_, '_>, key: &str, s: &mut Slots<'_>) -> Result<Wheel, DocError> {
+    let Some(t) = part(root, key, &WHEEL_KEYS, 4, s)? else {
         return Ok(Wheel::default());
     };
-    t.check_keys(&WHEEL_KEYS)?;
     Ok(Wheel {
         diameter: s.num(&t, "diameter", "")?,
         mass: s.num(&t, "mass", "")?,
@@ -356,11 +370,9 @@ fn wheel(root: &Table<'_, '_>, key: &str, s: &mut Slots<'_>) -> Result<Wheel, Do
 }
 
 fn rear_body(root: &Table<'_, '_>, key: &str, s: &mut Slots<'_>) -> Result<Body, DocError> {
-    let Some(t) = root.opt_table(key)? else {
-        s.skip(7);
+    let Some(t) = part(root, key, &REAR_KEYS, 7, s)? else {
         return Ok(Body::default());
     };
-    t.check_keys(&REAR_KEYS)?;
     Ok(Body {
         mass: s.num(&t, "mass", "")?,
         x: s.num(&t, "x", "")?,
@@ -373,11 +385,9 @@ fn rear_body(root: &Table<'_, '_>, key: &str, s: &mut Slots<'_>) -> Result<Body,
 }
 
 fn front_body(root: &Table<'_, '_>, key: &str, s: &mut Slots<'_>) -> Result<FrontBody, DocError> {
-    let Some(t) = root.opt_table(key)? else {
-        s.skip(7);
+    let Some(t) = part(root, key, &FRONT_KEYS, 7, s)? else {
         return Ok(FrontBody::default());
     };
-    t.check_keys(&FRONT_KEYS)?;
     let mass = s.num(&t, "mass", "")?;
     let uv = t.contains("u") || t.contains("v");
     let xy = t.contains("x") || t.contains("y");

@@ -389,6 +389,14 @@ fn check_jbike6(j: &Jbike6) -> Checks {
     c
 }
 
+/// The rules of a description in its own terms, all but det M0 > 0.
+fn check_description(d: &Description) -> Checks {
+    match d {
+        Description::Benchmark(b) => check_benchmark(b),
+        Description::Jbike6(j) => check_jbike6(j),
+    }
+}
+
 /// Whether det M0 breaks the rule det M0 > 0.
 fn bad_det(det: f64) -> bool {
     det.is_nan() || det <= 0.0
@@ -456,11 +464,7 @@ impl Bike {
     /// a sweep). `m` must be the matrices of this bike (`Matrices::from_benchmark(&self.benchmark())`),
     /// which the caller has computed anyway; they give det M0.
     pub fn is_valid_with(&self, m: &Matrices) -> bool {
-        let c = match &self.description {
-            Description::Benchmark(b) => check_benchmark(b),
-            Description::Jbike6(j) => check_jbike6(j),
-        };
-        c.out.is_empty() && !bad_det(m.det_m0())
+        check_description(&self.description).out.is_empty() && !bad_det(m.det_m0())
     }
 
     /// Check the bike against every rule (see the module documentation), in the terms of its own
@@ -470,10 +474,7 @@ impl Bike {
     /// parameter was set since ([`Bike::set_param`]).
     pub fn validate(&self) -> Result<Vec<Warning>, Vec<Violation>> {
         let b = self.benchmark();
-        let mut c = match &self.description {
-            Description::Benchmark(b) => check_benchmark(b),
-            Description::Jbike6(j) => check_jbike6(j),
-        };
+        let mut c = check_description(&self.description);
         check_mass_matrix(&mut c, &b);
         if c.out.is_empty() {
             return Ok(warnings(&b));
