@@ -12,9 +12,8 @@
 //! g = 9.81+/-0.0
 //! ```
 //!
-//! The symbols are `w`, `c`, `lam`, `g`, `rR`, `mR`, `IRxx`, `IRyy`, `xB`, `zB`, `mB`, `IBxx`, `IByy`,
-//! `IBzz`, `IBxz`, `xH`, `zH`, `mH`, `IHxx`, `IHyy`, `IHzz`, `IHxz`, `rF`, `mF`, `IFxx`, `IFyy`
-//! ([`crate::bike::Benchmark::NAMES`]); as in BicycleParameters, `IByy` and `IHyy` may be left out (they
+//! The symbols are the benchmark's, [`crate::bike::Benchmark::NAMES`] (`w`, `c`, `lam`, `g`, `rR`, …,
+//! `IFyy`); as in BicycleParameters, `IByy` and `IHyy` may be left out (they
 //! are then 0), and the out-of-plane terms `yB`, `yH`, `IBxy`, `IByz`, `IHxy`, `IHyz` may appear but must
 //! be 0 (the model is symmetric about the bicycle's plane). Lines starting with `#` are comments, as is
 //! anything after a `#`; blank lines are skipped. As BicycleParameters does, several comma-separated

@@ -17,6 +17,14 @@
 //! - parameter uncertainties ([`Bike::uncertainties`]) and the spread of the critical speeds they imply
 //!   ([`Bike::critical_speed_spread`]).
 //!
+//! Files: `mod.rs` the [`Bike`] and its [`Description`]; `io.rs` TOML bike files and the recognition of
+//! formats; `jbini/` JBike6's files (MATLAB reader, variable table, reader, writer);
+//! `bicycleparameters.rs` BicycleParameters' files; `jbike6.rs` the JBike6 description and its
+//! conversion to [`Benchmark`]; `convert.rs` changes of description and [`Bike::export`]; `params.rs`
+//! parameters by name and slot; `uncertainty.rs` uncertainties and the critical-speed spread;
+//! `validate.rs` the validity rules; `error.rs` [`BikeError`]. The table of the benchmark parameters
+//! themselves is [`crate::benchmark`]'s.
+//!
 //! Bike files are TOML. `format = "benchmark"`: the keys are [`Benchmark::NAMES`]. `format = "jbike6"`:
 //! `wheelbase`, `head_angle`, `trail`, `g` and the tables `[rear_wheel]`, `[front_wheel]` (`diameter`,
 //! `mass`, `Ixx`, `Izz`), `[rider]`, `[frame]`, `[rack]` (`mass`, `x`, `y`, `I11`, `I22`, `Izz`, `alpha`)

@@ -206,6 +206,9 @@ pub(super) fn tokenize(code: &str) -> Result<Vec<Token>, MatlabError> {
     Ok(out)
 }
 
+/// A binary operator and what it computes.
+type BinaryOp = (char, fn(f64, f64) -> f64);
+
 /// A recursive-descent parser of one statement's tokens.
 struct Parser<'t> {
     toks: &'t [Token],
@@ -271,7 +274,7 @@ impl Parser<'_> {
     fn chain(
         &mut self,
         in_list: bool,
-        ops: [(char, fn(f64, f64) -> f64); 2],
+        ops: [BinaryOp; 2],
         operand: fn(&mut Self, bool) -> Result<f64, MatlabError>,
     ) -> Result<f64, MatlabError> {
         let mut x = operand(self, in_list)?;
