@@ -10,40 +10,10 @@ use std::path::Path;
 use super::jbike6::{Body, FrontBody, FrontPosition, Jbike6, Wheel};
 use super::params::JB_SLOTS;
 use super::{Benchmark, Bike, BikeError, Description};
-use crate::doc::{DocError, Document, Item, Table, closest};
+use crate::doc::{DocError, Document, Location, Table, closest};
 
 /// What an empty bike file should contain.
 const FORMAT_HINT: &str = "a bike file needs `format = \"benchmark\"` or `format = \"jbike6\"`";
-
-/// Short meanings of the benchmark parameters, in [`Benchmark::NAMES`] order, for written files.
-const BENCHMARK_MEANINGS: [&str; 26] = [
-    "wheelbase",
-    "trail",
-    "steer axis tilt from the vertical",
-    "gravitational acceleration",
-    "rear wheel radius",
-    "rear wheel mass",
-    "rear wheel diametral moment of inertia",
-    "rear wheel polar moment of inertia",
-    "rear body centre of mass, forward",
-    "rear body centre of mass, down (negative: above the ground)",
-    "rear body mass",
-    "rear body moment of inertia about x (about its centre of mass)",
-    "rear body moment of inertia about y",
-    "rear body moment of inertia about z",
-    "rear body inertia tensor element xz",
-    "front frame centre of mass, forward",
-    "front frame centre of mass, down",
-    "front frame mass",
-    "front frame moment of inertia about x (about its centre of mass)",
-    "front frame moment of inertia about y",
-    "front frame moment of inertia about z",
-    "front frame inertia tensor element xz",
-    "front wheel radius",
-    "front wheel mass",
-    "front wheel diametral moment of inertia",
-    "front wheel polar moment of inertia",
-];
 
 /// `key = value` padded so that the comments line up.
 fn entry(s: &mut String, key: &str, value: f64, comment: &str) {
@@ -156,10 +126,7 @@ impl Bike {
     /// Read and parse a bike file of any kind, recognised by its content (see [`Bike::parse`]).
     pub fn load(path: impl AsRef<Path>) -> Result<Bike, BikeError> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|e| DocError::Io {
-            location: crate::doc::Location::new(path.display().to_string(), None),
-            message: e.to_string(),
-        })?;
+        let text = std::fs::read_to_string(path).map_err(|e| io_error(path, &e))?;
         Bike::parse(&text, path)
     }
 
@@ -245,46 +212,25 @@ impl Bike {
     /// Write [`Bike::to_toml_string`] to a file.
     pub fn save(&self, path: impl AsRef<Path>) -> Result<(), BikeError> {
         let path = path.as_ref();
-        std::fs::write(path, self.to_toml_string()).map_err(|e| {
-            DocError::Io {
-                location: crate::doc::Location::new(path.display().to_string(), None),
-                message: e.to_string(),
-            }
-            .into()
-        })
+        std::fs::write(path, self.to_toml_string()).map_err(|e| io_error(path, &e).into())
+    }
+}
+
+/// The error for a bike file that cannot be read or written.
+fn io_error(path: &Path, e: &std::io::Error) -> DocError {
+    DocError::Io {
+        location: Location::new(path.display().to_string(), None),
+        message: e.to_string(),
     }
 }
 
 /// The keys allowed at the top level of every bike file.
 const COMMON_KEYS: [&str; 4] = ["name", "format", "description", "uncertainty"];
 
-/// The entries of an `[uncertainty]` table, sub-tables flattened to dotted names (`rider.mass`).
-fn flatten<'a, 'i>(
-    t: &Table<'a, 'i>,
-    prefix: &str,
-    out: &mut Vec<(String, Item<'a, 'i>)>,
-) -> Result<(), DocError> {
-    for (key, _) in t.keys() {
-        let Some(item) = t.get(key) else { continue };
-        let name = if prefix.is_empty() {
-            key.to_string()
-        } else {
-            format!("{prefix}.{key}")
-        };
-        if matches!(item.value(), toml::de::DeValue::Table(_)) {
-            flatten(&item.as_table()?, &name, out)?;
-        } else {
-            out.push((name, item));
-        }
-    }
-    Ok(())
-}
-
 /// The `[uncertainty]` table of a bike file: standard uncertainties by parameter name, `_deg` names in
 /// degrees, each a finite number >= 0, one per parameter.
 fn parse_uncertainty(t: &Table<'_, '_>, bike: &Bike) -> Result<Vec<(usize, f64)>, DocError> {
-    let mut entries = Vec::new();
-    flatten(t, "", &mut entries)?;
+    let entries = t.flatten();
     let mut out: Vec<(usize, f64)> = Vec::new();
     let mut seen: Vec<(usize, String, usize)> = Vec::new();
     for (name, item) in entries {
@@ -335,8 +281,8 @@ fn parse_benchmark(root: &Table<'_, '_>) -> Result<(Description, Vec<Option<usiz
             ("gravity", "g"),
         ],
     )?;
-    let mut values = [0.0; 26];
-    let mut lines = vec![None; 26];
+    let mut values = [0.0; Benchmark::COUNT];
+    let mut lines = vec![None; Benchmark::COUNT];
     for (i, name) in Benchmark::NAMES.iter().enumerate() {
         let (x, line) = if *name == "lam" {
             root.angle(name)?
@@ -394,12 +340,27 @@ const FRONT_KEYS: [&str; 10] = [
     "alpha_deg",
 ];
 
-fn wheel(root: &Table<'_, '_>, key: &str, s: &mut Slots<'_>) -> Result<Wheel, DocError> {
+/// The table of a wheel or body, `key`, with its keys checked against `allowed`; `None` when it is
+/// absent, a part of zero mass, with its `slots` skipped.
+fn part<'a, 'i>(
+    root: &Table<'a, 'i>,
+    key: &str,
+    allowed: &[&str],
+    slots: usize,
+    s: &mut Slots<'_>,
+) -> Result<Option<Table<'a, 'i>>, DocError> {
     let Some(t) = root.opt_table(key)? else {
-        s.skip(4);
+        s.skip(slots);
+        return Ok(None);
+    };
+    t.check_keys(allowed)?;
+    Ok(Some(t))
+}
+
+fn wheel(root: &Table<'_, '_>, key: &str, s: &mut Slots<'_>) -> Result<Wheel, DocError> {
+    let Some(t) = part(root, key, &WHEEL_KEYS, 4, s)? else {
         return Ok(Wheel::default());
     };
-    t.check_keys(&WHEEL_KEYS)?;
     Ok(Wheel {
         diameter: s.num(&t, "diameter", "")?,
         mass: s.num(&t, "mass", "")?,
@@ -409,11 +370,9 @@ fn wheel(root: &Table<'_, '_>, key: &str, s: &mut Slots<'_>) -> Result<Wheel, Do
 }
 
 fn rear_body(root: &Table<'_, '_>, key: &str, s: &mut Slots<'_>) -> Result<Body, DocError> {
-    let Some(t) = root.opt_table(key)? else {
-        s.skip(7);
+    let Some(t) = part(root, key, &REAR_KEYS, 7, s)? else {
         return Ok(Body::default());
     };
-    t.check_keys(&REAR_KEYS)?;
     Ok(Body {
         mass: s.num(&t, "mass", "")?,
         x: s.num(&t, "x", "")?,
@@ -426,11 +385,9 @@ fn rear_body(root: &Table<'_, '_>, key: &str, s: &mut Slots<'_>) -> Result<Body,
 }
 
 fn front_body(root: &Table<'_, '_>, key: &str, s: &mut Slots<'_>) -> Result<FrontBody, DocError> {
-    let Some(t) = root.opt_table(key)? else {
-        s.skip(7);
+    let Some(t) = part(root, key, &FRONT_KEYS, 7, s)? else {
         return Ok(FrontBody::default());
     };
-    t.check_keys(&FRONT_KEYS)?;
     let mass = s.num(&t, "mass", "")?;
     let uv = t.contains("u") || t.contains("v");
     let xy = t.contains("x") || t.contains("y");
@@ -535,12 +492,12 @@ fn write_benchmark(s: &mut String, b: &Benchmark) {
         "\n# Benchmark parameters (Meijaard, Papadopoulos, Ruina & Schwab 2007, Table 1).\n\
          # Origin at the rear contact point, x forward, y right, z down. SI units; lam in radians."
     );
-    for (i, x) in b.to_array().iter().enumerate() {
-        let mut comment = format!("{}, {}", Benchmark::UNITS[i], BENCHMARK_MEANINGS[i]);
-        if Benchmark::NAMES[i] == "lam" {
-            let _ = write!(comment, " ({})", degrees(*x));
+    for (p, x) in Benchmark::PARAMS.iter().zip(b.to_array()) {
+        let mut comment = format!("{}, {}", p.unit, p.meaning);
+        if p.symbol == "lam" {
+            let _ = write!(comment, " ({})", degrees(x));
         }
-        entry(s, Benchmark::NAMES[i], *x, &comment);
+        entry(s, p.symbol, x, &comment);
     }
 }
 
