@@ -116,10 +116,8 @@ pub(super) fn parse_set(
     let Some(t) = root.opt_table("set")? else {
         return Ok(Vec::new());
     };
-    let mut entries = Vec::new();
-    flatten(&t, "", &mut entries)?;
     let mut out = Vec::new();
-    for (name, item) in entries {
+    for (name, item) in t.flatten() {
         let id = resolve(base, &name, &item)?;
         let x = item.as_f64()?;
         claim(
@@ -133,29 +131,6 @@ pub(super) fn parse_set(
         out.push((name, x));
     }
     Ok(out)
-}
-
-fn flatten<'a, 'i>(
-    t: &Table<'a, 'i>,
-    prefix: &str,
-    out: &mut Vec<(String, Item<'a, 'i>)>,
-) -> Result<(), DocError> {
-    for (k, _) in t.keys() {
-        let Some(item) = t.get(k) else { continue };
-        let name = if prefix.is_empty() {
-            k.to_string()
-        } else {
-            format!("{prefix}.{k}")
-        };
-        if let Ok(sub) = item.as_table()
-            && matches!(item.value(), toml::de::DeValue::Table(_))
-        {
-            flatten(&sub, &name, out)?;
-        } else {
-            out.push((name, item));
-        }
-    }
-    Ok(())
 }
 
 const AXIS_KEYS: [&str; 6] = ["param", "params", "values", "linspace", "logspace", "range"];
