@@ -25,15 +25,18 @@
 //! bitmap backend), because plotters' places glyphs unevenly; SVG text stays text.
 //!
 //! The shared pieces: [`Format`], [`Font`] and [`PlotError`]; the crate-internal `Figure` trait and
-//! `render`, which opens the backend the path's extension names and draws any `Figure` on it; `legend`
-//! (entries drawn outside the data, in a column or wrapped rows); `style` (colours, marker and line
-//! styles, number formats); `marks` (eigenvalue markers on any 2-D or 3-D chart); `contour` (marching
-//! squares and round levels).
+//! `render`, which opens the backend the path's extension names and draws any `Figure` on it; `frame`
+//! (what every figure's drawing starts from: text sizes, title lines, the plotting area with a legend
+//! column or band, 2-D and 3-D axes); `legend` (entries drawn outside the data, in a column or wrapped
+//! rows); `style` (colours, marker and line styles, number formats); `marks` (eigenvalue markers on any
+//! 2-D or 3-D chart); `contour` (marching squares and round levels). Each figure draws itself in named
+//! steps on its frame.
 
 mod contour;
 mod diagram;
 mod eig;
 mod font;
+mod frame;
 mod legend;
 mod marks;
 mod style;

@@ -3,8 +3,8 @@
 
 use super::{PlotSpec, ResultTable, Slice, Status, column_label, titles, unit_of};
 use crate::plot::contour;
-use crate::plot::eig::{Sizes, draw_titles};
 use crate::plot::font::Font;
+use crate::plot::frame::{Chart2d, Frame, Margins, Mesh};
 use crate::plot::legend::{self, Entry, Symbol};
 use crate::plot::style::{self, CAPSIZE, INK, WEAVE};
 use crate::plot::{DrawResult, Figure, de};
@@ -55,6 +55,7 @@ pub(super) fn cell_edges(v: &[f64]) -> Vec<f64> {
     e
 }
 
+/// The map of one plot of a study.
 pub(super) struct MapFigure<'a> {
     pub(super) table: &'a ResultTable,
     pub(super) spec: &'a PlotSpec,
@@ -64,73 +65,162 @@ pub(super) struct MapFigure<'a> {
 
 impl Figure for MapFigure<'_> {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
-        let (w, h) = root.dim_in_pixel();
-        let s = (f64::from(w) / 1200.0).min(f64::from(h) / 800.0);
-        let sz = Sizes::new(s);
         let (table, spec, sl, font) = (self.table, self.spec, self.slice, self.font);
         let zname = spec.z[0].as_str();
         let zlabel = column_label(zname, unit_of(table, zname), font);
         let (title, sub) = titles(table, spec, sl, font, &format!("map of {zlabel}"));
-        let top_h = draw_titles(root, font, sz, &title, &sub, None)?;
-
+        let frame = Frame::open(root, font, (1200.0, 800.0), &title, &sub, &[])?;
+        let sz = frame.sz;
+        let scale = self.colour_scale(zname);
+        let entries = self.legend_entries(&scale);
+        let band_h = frame.band_legend_height(&entries)? + 12;
+        let bar_w = (sz.tick * 9.5).round() as i32;
+        let (main, bar) = frame.above_band(band_h).split_horizontally(frame.w - bar_w);
         let (nx, ny) = (sl.xs.len(), sl.ys.len());
-        let at = |col: &str, i: usize, j: usize| -> f64 {
-            sl.row(i, j).map_or(f64::NAN, |r| table.value(col, r))
+        let ex = cell_edges(&sl.xs);
+        let ey = cell_edges(&sl.ys);
+        let margins = Margins {
+            left: 8,
+            right: 16,
+            top: 8,
+            bottom: 8,
+            y_labels: (sz.tick * 4.8).round() as i32,
+            x_labels: (sz.tick * 3.8).round() as i32,
         };
-        let ok = |i: usize, j: usize| sl.row(i, j).is_some_and(|r| table.status[r] == Status::Ok);
+        let mut chart = margins.build(&main, (ex[0], ex[nx]), (ey[0], ey[ny]))?;
+        let x_desc = column_label(&spec.x, unit_of(table, &spec.x), font);
+        let y_desc = column_label(&spec.y, unit_of(table, &spec.y), font);
+        let mesh = Mesh {
+            x_desc: &x_desc,
+            y_desc: &y_desc,
+            labels: (10, 10),
+            grid: None,
+        };
+        frame.draw_mesh(&mut chart, &mesh)?;
+        self.draw_cells(&frame, &mut chart, &scale, (&ex, &ey))?;
+        // Contours: weave (solid) and capsize (dashed); then the stable outline; then the values, on
+        // top of every line.
+        let mut lines = self.draw_speed_contours(&frame, &chart)?;
+        self.draw_stable_outline(&frame, &chart, &mut lines)?;
+        draw_contour_values(&frame, &lines)?;
+        draw_colour_bar(&frame, &chart, &bar, &scale, &zlabel)?;
+        frame.draw_band_legend(&entries, band_h, 4)
+    }
+}
+
+/// The colour scale of a map, and what its cells hold besides values.
+struct ColourScale<'a> {
+    /// The column shown.
+    zname: &'a str,
+    lo: f64,
+    hi: f64,
+    /// The column is the stable width, whose 0 is "none".
+    is_width: bool,
+    /// Some design is invalid or failed (hatched).
+    any_bad: bool,
+    /// Some ok design has no value (grey).
+    any_none: bool,
+}
+
+/// Whether an ok design's value `v` is "none": not finite, or (`is_width`) no stable width.
+fn no_value(is_width: bool, v: f64) -> bool {
+    !v.is_finite() || (is_width && v <= 0.0)
+}
+
+impl ColourScale<'_> {
+    /// Whether an ok design's value `v` is "none".
+    fn is_none(&self, v: f64) -> bool {
+        no_value(self.is_width, v)
+    }
+
+    /// The colour of the value `v` (the scale quantised to 1/128 of its range: no visible step, and a
+    /// smaller SVG).
+    fn color(&self, v: f64) -> RGBColor {
+        green(((v - self.lo) / (self.hi - self.lo) * 128.0).round() / 128.0)
+    }
+}
+
+impl MapFigure<'_> {
+    /// Whether the design at node (i, j) exists and is ok.
+    fn ok(&self, i: usize, j: usize) -> bool {
+        self.slice
+            .row(i, j)
+            .is_some_and(|r| self.table.status[r] == Status::Ok)
+    }
+
+    /// The value of `col` at node (i, j) (NaN where there is no design).
+    fn at(&self, col: &str, i: usize, j: usize) -> f64 {
+        self.slice
+            .row(i, j)
+            .map_or(f64::NAN, |r| self.table.value(col, r))
+    }
+
+    /// The nodes (i, j), a row at a time.
+    fn nodes(&self) -> impl Iterator<Item = (usize, usize)> + '_ {
+        let nx = self.slice.xs.len();
+        (0..self.slice.ys.len()).flat_map(move |j| (0..nx).map(move |i| (i, j)))
+    }
+
+    /// The colour scale of `zname`: over the finite values (from 0 for the stable width).
+    fn colour_scale<'z>(&self, zname: &'z str) -> ColourScale<'z> {
         let is_width = zname == "stable_width";
-        // The colour scale: over the finite values (from 0 for the stable width, whose 0 is "none").
-        let vals: Vec<f64> = (0..ny)
-            .flat_map(|j| (0..nx).map(move |i| (i, j)))
-            .filter(|&(i, j)| ok(i, j))
-            .map(|(i, j)| at(zname, i, j))
-            .filter(|v| v.is_finite() && !(is_width && *v <= 0.0))
+        let vals: Vec<f64> = self
+            .nodes()
+            .filter(|&(i, j)| self.ok(i, j))
+            .map(|(i, j)| self.at(zname, i, j))
+            .filter(|&v| !no_value(is_width, v))
             .collect();
-        let (mut zlo, mut zhi) = vals
+        let (mut lo, mut hi) = vals
             .iter()
             .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
                 (a.min(v), b.max(v))
             });
         if is_width {
-            zlo = 0.0;
+            lo = 0.0;
         }
-        if !(zlo.is_finite() && zhi.is_finite()) {
-            (zlo, zhi) = (0.0, 1.0);
-        } else if zhi <= zlo {
-            zhi = zlo + 1.0;
+        if !(lo.is_finite() && hi.is_finite()) {
+            (lo, hi) = (0.0, 1.0);
+        } else if hi <= lo {
+            hi = lo + 1.0;
         }
-        let any_bad = (0..ny).any(|j| (0..nx).any(|i| sl.row(i, j).is_some() && !ok(i, j)));
-        let any_none = (0..ny).any(|j| {
-            (0..nx).any(|i| {
-                ok(i, j) && {
-                    let v = at(zname, i, j);
-                    !v.is_finite() || (is_width && v <= 0.0)
-                }
-            })
-        });
+        let any_bad = self
+            .nodes()
+            .any(|(i, j)| self.slice.row(i, j).is_some() && !self.ok(i, j));
+        let any_none = self
+            .nodes()
+            .any(|(i, j)| self.ok(i, j) && no_value(is_width, self.at(zname, i, j)));
+        ColourScale {
+            zname,
+            lo,
+            hi,
+            is_width,
+            any_bad,
+            any_none,
+        }
+    }
 
-        // The legend, below the chart.
-        let has_width = table.column("stable_width").is_some();
-        let has_weave = table.column("weave_speed").is_some();
-        let has_capsize = table.column("capsize_speed").is_some();
+    /// The legend: the stable outline and the contours the table has, the "none" and hatched cells
+    /// there are.
+    fn legend_entries(&self, scale: &ColourScale<'_>) -> Vec<Entry> {
+        let table = self.table;
         let mut entries = Vec::new();
-        if has_width {
+        if table.column("stable_width").is_some() {
             entries.push(Entry::new(
                 Symbol::Line(INK, 3),
                 "stable region (stable width > 0)",
             ));
         }
-        if has_weave {
+        if table.column("weave_speed").is_some() {
             entries.push(Entry::new(Symbol::Line(WEAVE, 2), "weave speed (m/s)"));
         }
-        if has_capsize {
+        if table.column("capsize_speed").is_some() {
             entries.push(Entry::new(
                 Symbol::DashedLine(CAPSIZE),
                 "capsize speed (m/s)",
             ));
         }
-        if any_none {
-            let what = match zname {
+        if scale.any_none {
+            let what = match scale.zname {
                 "stable_width" => "no stable speed".to_string(),
                 "weave_speed" => "no weave speed".to_string(),
                 "capsize_speed" => "no capsize speed".to_string(),
@@ -138,63 +228,38 @@ impl Figure for MapFigure<'_> {
             };
             entries.push(Entry::new(Symbol::Swatch(NONE), what));
         }
-        if any_bad {
+        if scale.any_bad {
             entries.push(Entry::new(Symbol::Hatched(BAD), "invalid or failed design"));
         }
-        let legend_w = w as i32 - 40;
-        let legend_h = legend::height(root, font, &entries, sz.legend, legend_w)? + 12;
-        let bar_w = (sz.tick * 9.5).round() as i32;
-        let (_, rest) = root.split_vertically(top_h);
-        let (body, _) = rest.split_vertically(h as i32 - top_h - legend_h);
-        let (main, bar) = body.split_horizontally(w as i32 - bar_w);
+        entries
+    }
 
-        let ex = cell_edges(&sl.xs);
-        let ey = cell_edges(&sl.ys);
-        let xr = (ex[0], ex[nx]);
-        let yr = (ey[0], ey[ny]);
-        let mut chart = ChartBuilder::on(&main)
-            .margin_left(8)
-            .margin_right(16)
-            .margin_top(8)
-            .margin_bottom(8)
-            .y_label_area_size((sz.tick * 4.8).round() as i32)
-            .x_label_area_size((sz.tick * 3.8).round() as i32)
-            .build_cartesian_2d(xr.0..xr.1, yr.0..yr.1)
-            .map_err(de)?;
-        let fmt = |x: &f64| style::tick(*x);
-        chart
-            .configure_mesh()
-            .disable_mesh()
-            .x_desc(column_label(&spec.x, unit_of(table, &spec.x), font))
-            .y_desc(column_label(&spec.y, unit_of(table, &spec.y), font))
-            .x_labels(10)
-            .y_labels(10)
-            .x_label_formatter(&fmt)
-            .y_label_formatter(&fmt)
-            .label_style(font.text(sz.tick, INK))
-            .axis_desc_style(font.text(sz.desc, INK))
-            .axis_style(style::line(INK, 1))
-            .draw()
-            .map_err(de)?;
-        // The cells, a row at a time, neighbours of one colour merged into one rectangle (the colour
-        // scale is quantised to 1/128 of its range: no visible step, and a smaller SVG).
-        let color_of = |v: f64| green(((v - zlo) / (zhi - zlo) * 128.0).round() / 128.0);
+    /// The cells between the edges `ex`, `ey`, a row at a time, neighbours of one colour merged into
+    /// one rectangle; then the invalid and failed designs, hatched.
+    fn draw_cells<DB: DrawingBackend>(
+        &self,
+        frame: &Frame<'_, DB>,
+        chart: &mut Chart2d<'_, DB>,
+        scale: &ColourScale<'_>,
+        (ex, ey): (&[f64], &[f64]),
+    ) -> DrawResult {
+        let (nx, ny) = (self.slice.xs.len(), self.slice.ys.len());
         let mut cells = Vec::new();
         let mut bad_cells = Vec::new();
         for j in 0..ny {
             let mut run: Option<(usize, RGBColor)> = None;
             for i in 0..=nx {
-                let c = if i == nx || sl.row(i, j).is_none() {
+                let c = if i == nx || self.slice.row(i, j).is_none() {
                     None
-                } else if !ok(i, j) {
+                } else if !self.ok(i, j) {
                     bad_cells.push([(ex[i], ey[j]), (ex[i + 1], ey[j + 1])]);
                     None
                 } else {
-                    let v = at(zname, i, j);
-                    Some(if !v.is_finite() || (is_width && v <= 0.0) {
+                    let v = self.at(scale.zname, i, j);
+                    Some(if scale.is_none(v) {
                         NONE
                     } else {
-                        color_of(v)
+                        scale.color(v)
                     })
                 };
                 if let Some((start, rc)) = run
@@ -216,33 +281,47 @@ impl Figure for MapFigure<'_> {
             let (a, b) = (chart.backend_coord(&r[0]), chart.backend_coord(&r[1]));
             let (x0, x1) = (a.0.min(b.0), a.0.max(b.0));
             let (y0, y1) = (a.1.min(b.1), a.1.max(b.1));
-            root.draw(&Rectangle::new([(x0, y0), (x1, y1)], WHITE.filled()))
+            frame
+                .root
+                .draw(&Rectangle::new([(x0, y0), (x1, y1)], WHITE.filled()))
                 .map_err(de)?;
-            legend::hatch(root, (x0, y0), (x1, y1), 6, BAD)?;
+            legend::hatch(frame.root, (x0, y0), (x1, y1), 6, BAD)?;
         }
+        Ok(())
+    }
 
-        // Contours: weave (solid) and capsize (dashed); then the stable outline; then the values, on
-        // top of every line, each on the longest piece of its contour, where it covers no other line
-        // or label.
-        let mut drawn: Vec<(usize, Vec<(i32, i32)>)> = Vec::new();
-        let mut pending: Vec<Pending> = Vec::new();
+    /// The weave (solid) and capsize (dashed) speed contours, each over a white halo, at round
+    /// levels; returns them with their values waiting to be placed.
+    fn draw_speed_contours<DB: DrawingBackend>(
+        &self,
+        frame: &Frame<'_, DB>,
+        chart: &Chart2d<'_, DB>,
+    ) -> Result<Lines, String> {
+        let (root, sl) = (frame.root, self.slice);
+        let mut lines = Lines::default();
         for (col, color, dashed) in [
             ("weave_speed", WEAVE, false),
             ("capsize_speed", CAPSIZE, true),
         ] {
-            if table.column(col).is_none() {
+            if self.table.column(col).is_none() {
                 continue;
             }
-            let z = |i: usize, j: usize| if ok(i, j) { at(col, i, j) } else { f64::NAN };
-            let (lo, hi) = (0..ny)
-                .flat_map(|j| (0..nx).map(move |i| (i, j)))
+            let z = |i: usize, j: usize| {
+                if self.ok(i, j) {
+                    self.at(col, i, j)
+                } else {
+                    f64::NAN
+                }
+            };
+            let (lo, hi) = self
+                .nodes()
                 .map(|(i, j)| z(i, j))
                 .filter(|v| v.is_finite())
                 .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
                     (a.min(v), b.max(v))
                 });
             for level in contour::levels(lo, hi, 6) {
-                let id = pending.len();
+                let id = lines.pending.len();
                 let mut best: Option<(f64, Vec<(i32, i32)>)> = None;
                 for line in contour::contour(&sl.xs, &sl.ys, &z, level) {
                     let px: Vec<(i32, i32)> = line.iter().map(|p| chart.backend_coord(p)).collect();
@@ -258,133 +337,169 @@ impl Figure for MapFigure<'_> {
                     if best.as_ref().is_none_or(|(l, _)| len > *l) {
                         best = Some((len, px.clone()));
                     }
-                    drawn.push((id, px));
+                    lines.drawn.push((id, px));
                 }
                 if let Some((len, px)) = best
                     && len > 60.0
                 {
-                    pending.push((id, style::tick(level), style::darken(color, 0.2), px));
+                    let text = style::tick(level);
+                    lines
+                        .pending
+                        .push((id, text, style::darken(color, 0.2), px));
                 } else {
-                    pending.push((id, String::new(), color, Vec::new()));
+                    lines.pending.push((id, String::new(), color, Vec::new()));
                 }
             }
         }
-        if has_width {
-            let z = |i: usize, j: usize| {
-                if ok(i, j) {
-                    let v = at("stable_width", i, j);
-                    if v.is_finite() && v > 0.0 { 1.0 } else { 0.0 }
-                } else {
-                    f64::NAN
-                }
-            };
-            for line in contour::contour(&sl.xs, &sl.ys, &z, 0.5) {
-                let px: Vec<(i32, i32)> = line.iter().map(|p| chart.backend_coord(p)).collect();
-                root.draw(&PathElement::new(px.clone(), style::line(WHITE, 6)))
-                    .map_err(de)?;
-                root.draw(&PathElement::new(px.clone(), style::line(INK, 3)))
-                    .map_err(de)?;
-                drawn.push((usize::MAX, px));
-            }
-        }
+        Ok(lines)
+    }
 
-        let mut boxes: Vec<(i32, i32, i32, i32)> = Vec::new();
-        for (id, text, color, px) in pending.iter().filter(|p| !p.1.is_empty()) {
-            let st = font.text(sz.label * 0.9, *color);
-            let (tw, th) = root.estimate_text_size(text, &st).map_err(de)?;
-            let (tw, th) = (tw as i32 + 6, th as i32 + 2);
-            let len = path_len(px);
-            let free = |b: (i32, i32, i32, i32)| {
-                boxes
-                    .iter()
-                    .all(|o| b.2 < o.0 || o.2 < b.0 || b.3 < o.1 || o.3 < b.1)
-                    && drawn
-                        .iter()
-                        .filter(|(other, _)| other != id)
-                        .all(|(_, line)| !crosses(line, b))
-            };
-            let spots = [0.5, 0.35, 0.65, 0.2, 0.8, 0.1, 0.9];
-            let found = spots
+    /// The outline of the stable region (stable width > 0), over a white halo, when the table has the
+    /// stable width; it joins the lines the values avoid.
+    fn draw_stable_outline<DB: DrawingBackend>(
+        &self,
+        frame: &Frame<'_, DB>,
+        chart: &Chart2d<'_, DB>,
+        lines: &mut Lines,
+    ) -> DrawResult {
+        if self.table.column("stable_width").is_none() {
+            return Ok(());
+        }
+        let z = |i: usize, j: usize| {
+            if self.ok(i, j) {
+                let v = self.at("stable_width", i, j);
+                if v.is_finite() && v > 0.0 { 1.0 } else { 0.0 }
+            } else {
+                f64::NAN
+            }
+        };
+        for line in contour::contour(&self.slice.xs, &self.slice.ys, &z, 0.5) {
+            let px: Vec<(i32, i32)> = line.iter().map(|p| chart.backend_coord(p)).collect();
+            frame
+                .root
+                .draw(&PathElement::new(px.clone(), style::line(WHITE, 6)))
+                .map_err(de)?;
+            frame
+                .root
+                .draw(&PathElement::new(px.clone(), style::line(INK, 3)))
+                .map_err(de)?;
+            lines.drawn.push((usize::MAX, px));
+        }
+        Ok(())
+    }
+}
+
+/// The lines drawn on a map and the contour values waiting to be placed.
+#[derive(Default)]
+struct Lines {
+    /// Every piece drawn (pixels), with the id of its contour (`usize::MAX`: the stable outline).
+    drawn: Vec<(usize, Vec<(i32, i32)>)>,
+    /// The value of each contour, by id.
+    pending: Vec<Pending>,
+}
+
+/// The contour values, each on the longest piece of its contour, where it covers no other line or
+/// value, on a white box.
+fn draw_contour_values<DB: DrawingBackend>(frame: &Frame<'_, DB>, lines: &Lines) -> DrawResult {
+    let (root, font, sz) = (frame.root, frame.font, frame.sz);
+    let mut boxes: Vec<(i32, i32, i32, i32)> = Vec::new();
+    for (id, text, color, px) in lines.pending.iter().filter(|p| !p.1.is_empty()) {
+        let st = font.text(sz.label * 0.9, *color);
+        let (tw, th) = root.estimate_text_size(text, &st).map_err(de)?;
+        let (tw, th) = (tw as i32 + 6, th as i32 + 2);
+        let len = path_len(px);
+        let free = |b: (i32, i32, i32, i32)| {
+            boxes
                 .iter()
-                .map(|f| point_along(px, f * len))
-                .map(|(cx, cy)| (cx, cy, (cx - tw / 2, cy - th / 2, cx + tw / 2, cy + th / 2)))
-                .find(|&(_, _, b)| free(b));
-            if let Some((cx, cy, b)) = found {
-                root.draw(&Rectangle::new(
-                    [(b.0, b.1), (b.2, b.3)],
-                    WHITE.mix(0.85).filled(),
-                ))
-                .map_err(de)?;
-                root.draw_text(
-                    text,
-                    &st.pos(Pos::new(HPos::Center, VPos::Center)),
-                    (cx, cy),
-                )
-                .map_err(de)?;
-                boxes.push(b);
-            }
-        }
-
-        // The colour bar.
-        let (bx, _) = bar.get_base_pixel();
-        let (_, rows) = chart.plotting_area().get_pixel_range();
-        let (top, bottom) = (rows.start, rows.end);
-        let (x0, x1) = (bx + 12, bx + 12 + (sz.tick * 1.4).round() as i32);
-        let n = (bottom - top).max(1);
-        for k in 0..n {
-            let t = 1.0 - f64::from(k) / f64::from(n - 1).max(1.0);
+                .all(|o| b.2 < o.0 || o.2 < b.0 || b.3 < o.1 || o.3 < b.1)
+                && lines
+                    .drawn
+                    .iter()
+                    .filter(|(other, _)| other != id)
+                    .all(|(_, line)| !crosses(line, b))
+        };
+        let spots = [0.5, 0.35, 0.65, 0.2, 0.8, 0.1, 0.9];
+        let found = spots
+            .iter()
+            .map(|f| point_along(px, f * len))
+            .map(|(cx, cy)| (cx, cy, (cx - tw / 2, cy - th / 2, cx + tw / 2, cy + th / 2)))
+            .find(|&(_, _, b)| free(b));
+        if let Some((cx, cy, b)) = found {
             root.draw(&Rectangle::new(
-                [(x0, top + k), (x1, top + k + 1)],
-                green(t).filled(),
+                [(b.0, b.1), (b.2, b.3)],
+                WHITE.mix(0.85).filled(),
             ))
             .map_err(de)?;
+            root.draw_text(
+                text,
+                &st.pos(Pos::new(HPos::Center, VPos::Center)),
+                (cx, cy),
+            )
+            .map_err(de)?;
+            boxes.push(b);
         }
+    }
+    Ok(())
+}
+
+/// The colour bar in the column `bar`, as high as the chart's plot area, with its ticks and the
+/// scale's name `zlabel` reading upwards right of them.
+fn draw_colour_bar<DB: DrawingBackend>(
+    frame: &Frame<'_, DB>,
+    chart: &Chart2d<'_, DB>,
+    bar: &DrawingArea<DB, Shift>,
+    scale: &ColourScale<'_>,
+    zlabel: &str,
+) -> DrawResult {
+    let (root, font, sz) = (frame.root, frame.font, frame.sz);
+    let (zlo, zhi) = (scale.lo, scale.hi);
+    let (bx, _) = bar.get_base_pixel();
+    let (_, rows) = chart.plotting_area().get_pixel_range();
+    let (top, bottom) = (rows.start, rows.end);
+    let (x0, x1) = (bx + 12, bx + 12 + (sz.tick * 1.4).round() as i32);
+    let n = (bottom - top).max(1);
+    for k in 0..n {
+        let t = 1.0 - f64::from(k) / f64::from(n - 1).max(1.0);
         root.draw(&Rectangle::new(
-            [(x0, top), (x1, bottom)],
+            [(x0, top + k), (x1, top + k + 1)],
+            green(t).filled(),
+        ))
+        .map_err(de)?;
+    }
+    root.draw(&Rectangle::new(
+        [(x0, top), (x1, bottom)],
+        style::line(INK, 1),
+    ))
+    .map_err(de)?;
+    let tick_st = font
+        .text(sz.tick, INK)
+        .pos(Pos::new(HPos::Left, VPos::Center));
+    let mut ticks = contour::levels(zlo, zhi, 6);
+    if scale.is_width {
+        ticks.insert(0, 0.0);
+    }
+    let mut widest = 0;
+    for v in ticks {
+        let y = bottom - ((v - zlo) / (zhi - zlo) * f64::from(bottom - top)).round() as i32;
+        root.draw(&PathElement::new(
+            vec![(x1, y), (x1 + 5, y)],
             style::line(INK, 1),
         ))
         .map_err(de)?;
-        let tick_st = font
-            .text(sz.tick, INK)
-            .pos(Pos::new(HPos::Left, VPos::Center));
-        let mut ticks = contour::levels(zlo, zhi, 6);
-        if is_width {
-            ticks.insert(0, 0.0);
-        }
-        let mut widest = 0;
-        for v in ticks {
-            let y = bottom - ((v - zlo) / (zhi - zlo) * f64::from(bottom - top)).round() as i32;
-            root.draw(&PathElement::new(
-                vec![(x1, y), (x1 + 5, y)],
-                style::line(INK, 1),
-            ))
-            .map_err(de)?;
-            let text = style::tick(v);
-            widest = widest.max(root.estimate_text_size(&text, &tick_st).map_err(de)?.0 as i32);
-            root.draw_text(&text, &tick_st, (x1 + 8, y)).map_err(de)?;
-        }
-        // The name of the scale, reading upwards, right of the tick labels.
-        let bar_label = font
-            .text(sz.desc, INK)
-            .pos(Pos::new(HPos::Center, VPos::Top))
-            .transform(FontTransform::Rotate270);
-        root.draw_text(
-            &zlabel,
-            &bar_label,
-            (x1 + 8 + widest + 12, (top + bottom) / 2),
-        )
-        .map_err(de)?;
-
-        legend::draw(
-            root,
-            font,
-            &entries,
-            sz.legend,
-            (20, h as i32 - legend_h + 4),
-            legend_w,
-        )?;
-        Ok(())
+        let text = style::tick(v);
+        widest = widest.max(root.estimate_text_size(&text, &tick_st).map_err(de)?.0 as i32);
+        root.draw_text(&text, &tick_st, (x1 + 8, y)).map_err(de)?;
     }
+    let bar_label = font
+        .text(sz.desc, INK)
+        .pos(Pos::new(HPos::Center, VPos::Top))
+        .transform(FontTransform::Rotate270);
+    root.draw_text(
+        zlabel,
+        &bar_label,
+        (x1 + 8 + widest + 12, (top + bottom) / 2),
+    )
+    .map_err(de)
 }
 
 /// The length (px) of a polyline.

@@ -1,0 +1,199 @@
+//! The bike diagram of JBike6 ([`diagram`]): the bicycle drawn to scale in its plane of symmetry, with
+//! each body's mass and inertia shown as a six-disk dumbbell.
+//!
+//! What is drawn (the JBike6 thesis, "The Bike Diagram" and "More on the Bike Diagram"), in JBike6's
+//! frame (origin at the rear contact, x forward, y up; metres both ways, equal scales):
+//!
+//! - the ground (y = 0; what lies below it is shaded, so a body under the ground shows at a glance);
+//! - the wheels: the outer circle at the rim radius r, the inner one at √(r² − m/(400π)) (the rim made of
+//!   2-inch steel, density 7874 kg/m³: 400π R² kg per m² of face), a cross at the hub;
+//! - the steer axis, dotted, and the fork offset (from the front hub, perpendicular to the axis);
+//! - every body with mass at its centre of mass, as a dumbbell on its principal axes: the mass split into
+//!   six point masses m/6 at ±L1 along axis 1, ±L2 along axis 2 and ±Lz along z (out of the plane), so
+//!   that I11 = (m/3)(L2² + Lz²), I22 = (m/3)(L1² + Lz²) and Izz = (m/3)(L1² + L2²) ([`dumbbell_arms`]),
+//!   each point mass a disk of radius √((m/6)/(400π)) (five are visible: the two on z overlap at the
+//!   centre). A jbike6 bike shows its rider, frame, rack, fork and basket; a benchmark bike its bodies B
+//!   and H (from the in-plane tensors, `DESIGN.md` §2, through [`Jbike6::from_benchmark`](crate::bike::Jbike6::from_benchmark));
+//! - the total centre of mass (wheels included), the wheelbase and the trail as dimension lines below
+//!   the ground, the head angle at the top of the steer axis;
+//! - optionally ([`DiagramOptions::axes`]) the xy frame at the rear contact and the steer-axis frame uv
+//!   where the axis meets the ground.
+//!
+//! Implausible inputs are named in red under the title and their bodies labelled in red: a centre of
+//! mass under the ground, a body ahead of the front wheel or behind the rear one, the total centre of
+//! mass outside the wheelbase (the bike tips over), inertias that break the triangle inequality.
+//!
+//! This file owns the public items: the options, what is reported, the dumbbell and rim formulas and
+//! [`diagram`] itself. The submodules: `scene` (the geometry of the bike and its bodies), `warnings`
+//! (what is implausible), `draw` (the figure, in named steps) and `shapes` (its pixel shapes).
+
+mod draw;
+mod scene;
+mod shapes;
+mod warnings;
+
+use super::font::Font;
+use super::{Format, PlotError, check_size, render};
+use crate::bike::Bike;
+use draw::DiagramFigure;
+use scene::Scene;
+use std::f64::consts::PI;
+use std::path::{Path, PathBuf};
+
+/// Options of [`diagram`].
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct DiagramOptions {
+    /// Also draw the xy frame (at the rear contact) and the steer-axis frame uv (where the steer axis
+    /// meets the ground), as JBike6's "show axes" setting did.
+    pub axes: bool,
+    /// Picture size in pixels (width, height); `None`: 1200 × 800. Text scales with the size.
+    pub size: Option<(u32, u32)>,
+    /// The TrueType font file; `None` searches [`super::FONT_SEARCH_PATHS`].
+    pub font: Option<PathBuf>,
+}
+
+/// What [`diagram`] drew.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DiagramInfo {
+    /// The file format written.
+    pub format: Format,
+    /// Picture size in pixels (width, height).
+    pub size: (u32, u32),
+    /// The font file the text was drawn with.
+    pub font: PathBuf,
+    /// The implausible inputs named on the picture (empty for an ordinary bike).
+    pub warnings: Vec<String>,
+}
+
+/// The half-lengths `[L1, L2, Lz]` (m) of the dumbbell arms of a body of mass `m` (kg) with principal
+/// moments `I11`, `I22` (in the plane) and `Izz` (out of it) (kg m²): six point masses m/6 at ±L1 on
+/// axis 1, ±L2 on axis 2 and ±Lz on z have these moments, I11 = (m/3)(L2² + Lz²) and so on, so
+/// L1² = 3 (I22 + Izz − I11) / (2m), L2² = 3 (I11 + Izz − I22) / (2m), Lz² = 3 (I11 + I22 − Izz) / (2m).
+///
+/// The triangle inequalities make every square ≥ 0; a negative one (inertias that break them, or
+/// rounding) is taken as 0. `None` when the mass is not positive.
+#[allow(non_snake_case)]
+pub fn dumbbell_arms(m: f64, I11: f64, I22: f64, Izz: f64) -> Option<[f64; 3]> {
+    if !(m > 0.0 && m.is_finite()) {
+        return None;
+    }
+    let k = 3.0 / (2.0 * m);
+    let arm = |sq: f64| (k * sq).max(0.0).sqrt();
+    Some([
+        arm(I22 + Izz - I11),
+        arm(I11 + Izz - I22),
+        arm(I11 + I22 - Izz),
+    ])
+}
+
+/// The radius (m) of each of the six disks of a body of mass `m` (kg): a 2-inch steel disk of mass
+/// m/6, √((m/6)/(400π)).
+pub fn disk_radius(m: f64) -> f64 {
+    (m.max(0.0) / 6.0 / (400.0 * PI)).sqrt()
+}
+
+/// The inner radius (m) of the rim of a wheel of radius `r` (m) and mass `m` (kg): √(r² − m/(400π)),
+/// 0 when the mass would fill the whole disk.
+pub fn rim_inner_radius(r: f64, m: f64) -> f64 {
+    (r * r - m.max(0.0) / (400.0 * PI)).max(0.0).sqrt()
+}
+
+/// The bike diagram of `bike`, written to `out` (`.png` or `.svg`), titled with the bike's name (see the
+/// module documentation for what it shows).
+///
+/// Errors: [`PlotError::Format`], [`PlotError::Size`] (smaller than 640 × 420), [`PlotError::NoFont`] or
+/// [`PlotError::BadFont`], [`PlotError::NoData`] for a bike whose wheelbase or steer-axis tilt is not
+/// finite, [`PlotError::Draw`].
+pub fn diagram(bike: &Bike, opts: &DiagramOptions, out: &Path) -> Result<DiagramInfo, PlotError> {
+    let size = opts.size.unwrap_or((1200, 800));
+    check_size(size, (640, 420))?;
+    let format = Format::from_path(out)?;
+    let font = Font::load(opts.font.as_deref())?;
+    let scene = Scene::new(bike);
+    if !(scene.wheelbase.is_finite() && scene.lam.is_finite() && scene.trail.is_finite()) {
+        return Err(PlotError::NoData);
+    }
+    let fig = DiagramFigure {
+        scene: &scene,
+        font: &font,
+        name: &bike.name,
+        axes: opts.axes,
+    };
+    render(&fig, out, size)?;
+    Ok(DiagramInfo {
+        format,
+        size,
+        font: font.path().to_path_buf(),
+        warnings: scene.warnings.clone(),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::bike::jbike6::planar_tensor;
+
+    /// The in-plane tensor `[Ixx, Iyy, Ixy]` of a dumbbell (kg m²): its six point masses about its centre.
+    fn dumbbell_tensor(m: f64, arms: [f64; 3], alpha: f64) -> ([f64; 3], f64) {
+        let (s, c) = alpha.sin_cos();
+        let [l1, l2, lz] = arms;
+        let pts = [
+            (l1 * c, l1 * s, 0.0),
+            (-l1 * c, -l1 * s, 0.0),
+            (-l2 * s, l2 * c, 0.0),
+            (l2 * s, -l2 * c, 0.0),
+            (0.0, 0.0, lz),
+            (0.0, 0.0, -lz),
+        ];
+        let mut t = [0.0; 3];
+        let mut zz = 0.0;
+        for (x, y, z) in pts {
+            let q = m / 6.0;
+            t[0] += q * (y * y + z * z);
+            t[1] += q * (x * x + z * z);
+            t[2] -= q * x * y;
+            zz += q * (x * x + y * y);
+        }
+        (t, zz)
+    }
+
+    #[test]
+    fn dumbbells_reproduce_the_inertia() {
+        // The Schwinn Crown's rider and frame, and a slender rod (Izz = I11 + I22 is the limit).
+        for (m, i11, i22, izz, alpha) in [
+            (80.0, 10.531129, 2.468871, 12.0, -0.2596),
+            (2.5, 0.058579, 0.341421, 0.4, 0.4),
+            (1.5, 0.05879, 0.000588, 0.05879, 0.332),
+            (3.0, 1.0, 0.0, 1.0, 0.0),
+        ] {
+            let arms = dumbbell_arms(m, i11, i22, izz).unwrap();
+            let (t, zz) = dumbbell_tensor(m, arms, alpha);
+            let want = planar_tensor(i11, i22, alpha);
+            for k in 0..3 {
+                assert!(
+                    (t[k] - want[k]).abs() < 1e-12,
+                    "{k}: {} vs {}",
+                    t[k],
+                    want[k]
+                );
+            }
+            assert!((zz - izz).abs() < 1e-12);
+        }
+        assert_eq!(dumbbell_arms(0.0, 1.0, 1.0, 1.0), None);
+        // Inertias that break the triangle inequality: the arm is 0, not NaN.
+        let a = dumbbell_arms(1.0, 5.0, 1.0, 1.0).unwrap();
+        assert_eq!(a[0], 0.0);
+        assert!(a.iter().all(|x| x.is_finite()));
+    }
+
+    #[test]
+    fn disks_and_rims_follow_the_seed() {
+        // 400 π R² = m/6.
+        let r = disk_radius(6.0);
+        assert!((400.0 * PI * r * r - 1.0).abs() < 1e-12);
+        // 400 π (R0² − Ri²) = m.
+        let ri = rim_inner_radius(0.35, 3.0);
+        assert!((400.0 * PI * (0.35f64.powi(2) - ri * ri) - 3.0).abs() < 1e-12);
+        assert_eq!(rim_inner_radius(0.01, 100.0), 0.0);
+    }
+}

@@ -1,0 +1,168 @@
+//! The shapes of the bike diagram, in pixels: a filled ring (a wheel's rim), a dotted line (the steer
+//! axis), a dimension line, a labelled coordinate frame, and the boxes of what is placed, for keeping
+//! labels apart.
+
+use super::super::font::Font;
+use super::super::frame::Sizes;
+use super::super::style;
+use super::super::{DrawResult, de};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+use std::f64::consts::PI;
+
+/// Wheels.
+pub(super) const WHEEL: RGBColor = RGBColor(45, 45, 45);
+
+/// A text box already placed (pixels), for avoiding overlaps.
+#[derive(Clone, Copy)]
+pub(super) struct Boxed {
+    pub(super) x0: i32,
+    pub(super) y0: i32,
+    pub(super) x1: i32,
+    pub(super) y1: i32,
+}
+
+impl Boxed {
+    /// The square of half-side `r` around `p`.
+    pub(super) fn around(p: (i32, i32), r: i32) -> Boxed {
+        Boxed {
+            x0: p.0 - r,
+            y0: p.1 - r,
+            x1: p.0 + r,
+            y1: p.1 + r,
+        }
+    }
+
+    /// Whether the two boxes overlap.
+    pub(super) fn overlaps(&self, o: &Boxed) -> bool {
+        self.x0 < o.x1 && o.x0 < self.x1 && self.y0 < o.y1 && o.y0 < self.y1
+    }
+}
+
+/// A filled ring (annulus) centred on `c` (pixels) between radii `ri` and `ro` (pixels), as one
+/// polygon: the outer circle, then the inner one backwards, joined by a cut of no width.
+pub(super) fn ring<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    c: (i32, i32),
+    ro: f64,
+    ri: f64,
+    color: RGBColor,
+) -> DrawResult {
+    let n = ((ro * 0.8) as usize).clamp(48, 360);
+    let pt = |r: f64, k: usize| {
+        let a = 2.0 * PI * k as f64 / n as f64;
+        (
+            c.0 + (r * a.cos()).round() as i32,
+            c.1 - (r * a.sin()).round() as i32,
+        )
+    };
+    let mut pts: Vec<(i32, i32)> = (0..=n).map(|k| pt(ro, k)).collect();
+    if ri > 0.5 {
+        pts.extend((0..=n).rev().map(|k| pt(ri, k)));
+    }
+    root.draw(&Polygon::new(pts, color.filled())).map_err(de)?;
+    root.draw(&Circle::new(c, ro.round() as i32, style::line(WHEEL, 1)))
+        .map_err(de)
+}
+
+/// A dotted line from `a` to `b` (pixels), dots `gap` pixels apart.
+pub(super) fn dotted<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    a: (i32, i32),
+    b: (i32, i32),
+    gap: f64,
+    c: RGBColor,
+) -> DrawResult {
+    let (dx, dy) = (f64::from(b.0 - a.0), f64::from(b.1 - a.1));
+    let len = dx.hypot(dy);
+    let n = (len / gap).floor() as i32;
+    for k in 0..=n {
+        let t = f64::from(k) * gap / len.max(1e-9);
+        let p = (a.0 + (t * dx).round() as i32, a.1 + (t * dy).round() as i32);
+        root.draw(&Circle::new(p, 2, c.filled())).map_err(de)?;
+    }
+    Ok(())
+}
+
+/// A horizontal dimension line at pixel row `y` between the columns `x` (either order), with arrow
+/// heads and thin extension lines up to the ground row `ground`.
+pub(super) fn dimension<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    x: (i32, i32),
+    y: i32,
+    ground: i32,
+    c: RGBColor,
+) -> DrawResult {
+    let (a, b) = (x.0.min(x.1), x.0.max(x.1));
+    for e in [a, b] {
+        root.draw(&PathElement::new(
+            vec![(e, ground + 2), (e, y + 6)],
+            style::line(style::lighten(c, 0.4), 1),
+        ))
+        .map_err(de)?;
+    }
+    root.draw(&PathElement::new(vec![(a, y), (b, y)], style::line(c, 1)))
+        .map_err(de)?;
+    let k = 7.min((b - a) / 2).max(2);
+    for (tip, dir) in [(a, 1), (b, -1)] {
+        root.draw(&Polygon::new(
+            vec![(tip, y), (tip + dir * k, y - 3), (tip + dir * k, y + 3)],
+            c.filled(),
+        ))
+        .map_err(de)?;
+    }
+    Ok(())
+}
+
+/// A coordinate frame: two arrows of `len` pixels from `o` along the unit vectors (y up), labelled.
+pub(super) fn coordinate_frame<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    font: &Font,
+    sz: Sizes,
+    o: (i32, i32),
+    axes: [((f64, f64), &str); 2],
+    len: i32,
+    c: RGBColor,
+) -> DrawResult {
+    for ((ux, uy), name) in axes {
+        let tip = (
+            o.0 + (ux * f64::from(len)).round() as i32,
+            o.1 - (uy * f64::from(len)).round() as i32,
+        );
+        root.draw(&PathElement::new(vec![o, tip], style::line(c, 2)))
+            .map_err(de)?;
+        // Arrow head.
+        let (bx, by) = (-ux, uy);
+        let (nx, ny) = (-by, bx);
+        let k = 9.0;
+        // The two barbs, either side of the shaft.
+        let barb = |side: f64| {
+            (
+                tip.0 + (k * bx + side * 0.45 * k * nx).round() as i32,
+                tip.1 + (k * by + side * 0.45 * k * ny).round() as i32,
+            )
+        };
+        let head = vec![tip, barb(1.0), barb(-1.0)];
+        root.draw(&Polygon::new(head, c.filled())).map_err(de)?;
+        // The name past the tip, on a white box so it reads over wheels and bodies.
+        let st = font.text(sz.label, c);
+        let (tw, th) = root.estimate_text_size(name, &st).map_err(de)?;
+        let (tw, th) = (tw as i32, th as i32);
+        let at = (
+            tip.0 + (ux * 16.0).round() as i32,
+            tip.1 - (uy * 16.0).round() as i32,
+        );
+        root.draw(&Rectangle::new(
+            [
+                (at.0 - tw / 2 - 3, at.1 - th / 2 - 1),
+                (at.0 + tw / 2 + 3, at.1 + th / 2 + 1),
+            ],
+            WHITE.mix(0.85).filled(),
+        ))
+        .map_err(de)?;
+        root.draw_text(name, &st.pos(Pos::new(HPos::Center, VPos::Center)), at)
+            .map_err(de)?;
+    }
+    Ok(())
+}

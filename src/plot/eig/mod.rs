@@ -1,0 +1,190 @@
+//! The eigenvalue plots: [`eig`] (Re λ against speed) and [`eig4`] (four views in one figure).
+//!
+//! This file owns their options, what they report and the checks both make before drawing; the rest
+//! is in the submodules: `data` (the speeds and what is computed at them), `clip` (the eigenvalue
+//! axes and what they leave out), `layers` (what every eigenvalue chart draws), `v_re` (the figure
+//! of [`eig`]) and `four` (the figure of [`eig4`]).
+
+mod clip;
+mod data;
+mod four;
+mod layers;
+mod v_re;
+
+pub use data::SpeedRange;
+
+use super::font::Font;
+use super::{Format, PlotError, check_size, render};
+use crate::linear::Matrices;
+use data::Data;
+use four::Eig4Figure;
+use std::path::{Path, PathBuf};
+use v_re::EigFigure;
+
+/// Options of [`eig`] and [`eig4`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct EigOptions {
+    /// [`eig`] only: also draw |Im λ| of each complex pair (rad/s), as dashed curves in the mode's
+    /// colour ([`eig4`] always shows Im λ).
+    pub imag: bool,
+    /// The window (lo, hi) the eigenvalue axes are clipped to (1/s for Re λ, rad/s for Im λ):
+    /// an axis spans the data with a margin, but no further than the window; what lies outside is not
+    /// drawn and the subtitle says so. `None` shows everything, as JBike6 did. Default: −10 to 10,
+    /// which shows the weave and capsize region of an ordinary bicycle while the castor mode, far
+    /// below at higher speeds, would squash it.
+    pub window: Option<(f64, f64)>,
+    /// Picture size in pixels (width, height); `None`: 1200 × 800 for [`eig`], 1600 × 1200 for
+    /// [`eig4`]. Text scales with the size.
+    pub size: Option<(u32, u32)>,
+    /// The TrueType font file; `None` searches [`super::FONT_SEARCH_PATHS`].
+    pub font: Option<PathBuf>,
+}
+
+impl Default for EigOptions {
+    fn default() -> Self {
+        EigOptions {
+            imag: false,
+            window: Some((-10.0, 10.0)),
+            size: None,
+            font: None,
+        }
+    }
+}
+
+/// What a plot function drew.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlotInfo {
+    /// The file format written.
+    pub format: Format,
+    /// Picture size in pixels (width, height).
+    pub size: (u32, u32),
+    /// The font file the text was drawn with.
+    pub font: PathBuf,
+    /// The range of the Re λ axis (for [`eig`] with `imag`, the axis shared with |Im λ|).
+    pub value_range: (f64, f64),
+    /// How many eigenvalue values fell outside the axes (the window) and were not drawn: for [`eig`]
+    /// Re λ and |Im λ| values, for [`eig4`] eigenvalues with Re λ or Im λ outside.
+    pub hidden: usize,
+}
+
+/// The eigenvalue plot of JBike6: the real parts of the eigenvalues against speed, written to `out`
+/// (`.png` or `.svg`), titled `name`.
+///
+/// Each mode (weave, capsize, castor, labelled along its branch by [`eigen::labelled_table`], each
+/// sign of speed on its own) has a colour; a real eigenvalue is a filled dot at every speed (dense
+/// enough to read as a dark curve), the real part of a complex pair a light line with hollow rings
+/// spaced along it. With `opts.imag`, |Im λ| of each pair is a dashed curve in the mode's colour.
+/// The stable speeds are shaded light green; the weave, capsize and double-root speeds are vertical
+/// lines labelled with their values ("weave 4.2924 m/s") in a strip above the plot area, and the
+/// double eigenvalues are diamonds. The legend is a column to the right of the plot area, the
+/// subtitle gives the speed range, the stable speeds and what the window clipped.
+pub fn eig(
+    m: &Matrices,
+    name: &str,
+    speeds: &SpeedRange,
+    opts: &EigOptions,
+    out: &Path,
+) -> Result<PlotInfo, PlotError> {
+    let size = opts.size.unwrap_or((1200, 800));
+    let p = prepare(m, speeds, opts, out, size, (640, 420))?;
+    let (yr, clip) = clip::eig_axis(&p.data, p.window, opts.imag);
+    let fig = EigFigure {
+        data: &p.data,
+        font: &p.font,
+        name,
+        imag: opts.imag,
+        yr,
+        clip: &clip,
+        window: p.window,
+    };
+    render(&fig, out, size)?;
+    Ok(p.info(size, yr, clip.hidden))
+}
+
+/// JBike6's four eigenvalue views in one 2 × 2 figure, written to `out` (`.png` or `.svg`), titled
+/// `name`: v–Re λ, v–Im λ, Re λ–Im λ (the eigenvalues in the complex plane, traced over speed) and
+/// the 3-D curve (v, Re λ, Im λ).
+///
+/// Markers as in [`eig`]: mode colours, filled dots for real eigenvalues, rings on light lines for
+/// the members of complex pairs (both members in the Im views). The v–Im view shows only the complex
+/// pairs (a real eigenvalue would sit on Im λ = 0); the complex-plane and 3-D views show all. The v
+/// views shade the stable speeds and draw the critical-speed lines, whose values are in the legend
+/// below the views. Both eigenvalue axes use `opts.window` (Im λ symmetric about 0).
+/// `opts.imag` is ignored.
+pub fn eig4(
+    m: &Matrices,
+    name: &str,
+    speeds: &SpeedRange,
+    opts: &EigOptions,
+    out: &Path,
+) -> Result<PlotInfo, PlotError> {
+    let size = opts.size.unwrap_or((1600, 1200));
+    let p = prepare(m, speeds, opts, out, size, (900, 700))?;
+    let (rer, imr, clip) = clip::eig4_axes(&p.data, p.window);
+    let fig = Eig4Figure {
+        data: &p.data,
+        font: &p.font,
+        name,
+        rer,
+        imr,
+        clip: &clip,
+        window: p.window,
+    };
+    render(&fig, out, size)?;
+    Ok(p.info(size, rer, clip.hidden))
+}
+
+/// What both eigenvalue plots need once their inputs are checked.
+struct Prepared {
+    format: Format,
+    window: Option<(f64, f64)>,
+    font: Font,
+    data: Data,
+}
+
+/// The checks both eigenvalue plots make before drawing, in their documented order (size, format,
+/// speeds, window, font, data), so an error writes nothing.
+fn prepare(
+    m: &Matrices,
+    speeds: &SpeedRange,
+    opts: &EigOptions,
+    out: &Path,
+    size: (u32, u32),
+    min_size: (u32, u32),
+) -> Result<Prepared, PlotError> {
+    check_size(size, min_size)?;
+    let format = Format::from_path(out)?;
+    speeds.check()?;
+    let window = checked_window(opts.window)?;
+    let font = Font::load(opts.font.as_deref())?;
+    let data = Data::new(m, speeds)?;
+    Ok(Prepared {
+        format,
+        window,
+        font,
+        data,
+    })
+}
+
+fn checked_window(w: Option<(f64, f64)>) -> Result<Option<(f64, f64)>, PlotError> {
+    match w {
+        Some((lo, hi)) if !(lo.is_finite() && hi.is_finite() && lo < hi) => {
+            Err(PlotError::Window { lo, hi })
+        }
+        w => Ok(w),
+    }
+}
+
+impl Prepared {
+    /// What was drawn, for a picture of `size` whose Re λ axis is `value_range` and which left
+    /// `hidden` values out.
+    fn info(&self, size: (u32, u32), value_range: (f64, f64), hidden: usize) -> PlotInfo {
+        PlotInfo {
+            format: self.format,
+            size,
+            font: self.font.path().to_path_buf(),
+            value_range,
+            hidden,
+        }
+    }
+}
