@@ -296,6 +296,23 @@ pub(crate) struct Margins {
 }
 
 impl Margins {
+    /// Margins `[left, right, top, bottom]` (px), and label areas `(y, x)` as many tick-label sizes of
+    /// `sz` wide (y) and high (x).
+    pub(crate) fn new(
+        [left, right, top, bottom]: [i32; 4],
+        sz: Sizes,
+        (y, x): (f64, f64),
+    ) -> Margins {
+        Margins {
+            left,
+            right,
+            top,
+            bottom,
+            y_labels: (sz.tick * y).round() as i32,
+            x_labels: (sz.tick * x).round() as i32,
+        }
+    }
+
     /// Builds the chart of x range `x` and y range `y` on `area`.
     pub(crate) fn build<'a, DB: DrawingBackend>(
         &self,

@@ -51,14 +51,7 @@ impl Figure for DiagramFigure<'_> {
         let sz = frame.sz;
         let legend_w = (330.0 * frame.s).max(280.0).round() as i32;
         let (main, side) = frame.with_column(legend_w);
-        let margins = Margins {
-            left: 8,
-            right: 24,
-            top: 8,
-            bottom: 8,
-            y_labels: (sz.tick * 4.0).round() as i32,
-            x_labels: (sz.tick * 3.8).round() as i32,
-        };
+        let margins = Margins::new([8, 24, 8, 8], sz, (4.0, 3.8));
         let view = View::fit(sc, sz, margins.plot_size(&main));
         let mut chart = margins.build(&main, view.xr, view.yr)?;
         draw_ground_and_grid(&frame, &mut chart, &view)?;

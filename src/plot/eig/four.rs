@@ -45,14 +45,7 @@ impl Figure for Eig4Figure<'_> {
         let views = Views {
             frame: &frame,
             data,
-            margins: Margins {
-                left: 10,
-                right: 30,
-                top: 4,
-                bottom: 8,
-                y_labels: (sz.tick * 4.6).round() as i32,
-                x_labels: (sz.tick * 3.6).round() as i32,
-            },
+            margins: Margins::new([10, 30, 4, 8], sz, (4.6, 3.6)),
             xr: data.speed_axis(),
             rer: self.rer,
             imr: self.imr,

@@ -41,14 +41,7 @@ impl Figure for EigFigure<'_> {
         )?;
         let sz = frame.sz;
         let legend_w = (300.0 * frame.s).max(260.0).round() as i32;
-        let margins = Margins {
-            left: 8,
-            right: 28,
-            top: 6,
-            bottom: 10,
-            y_labels: (sz.tick * 4.6).round() as i32,
-            x_labels: (sz.tick * 3.8).round() as i32,
-        };
+        let margins = Margins::new([8, 28, 6, 10], sz, (4.6, 3.8));
         let (main, side) = frame.with_column(legend_w);
         let xr = data.speed_axis();
         let strip = LabelStrip::place(&frame, data, margins.plot_columns(&main), xr)?;

@@ -79,14 +79,7 @@ impl Figure for MapFigure<'_> {
         let (nx, ny) = (sl.xs.len(), sl.ys.len());
         let ex = cell_edges(&sl.xs);
         let ey = cell_edges(&sl.ys);
-        let margins = Margins {
-            left: 8,
-            right: 16,
-            top: 8,
-            bottom: 8,
-            y_labels: (sz.tick * 4.8).round() as i32,
-            x_labels: (sz.tick * 3.8).round() as i32,
-        };
+        let margins = Margins::new([8, 16, 8, 8], sz, (4.8, 3.8));
         let mut chart = margins.build(&main, (ex[0], ex[nx]), (ey[0], ey[ny]))?;
         let x_desc = column_label(&spec.x, unit_of(table, &spec.x), font);
         let y_desc = column_label(&spec.y, unit_of(table, &spec.y), font);
