@@ -2,12 +2,12 @@
 //! complex plane (Re λ–Im λ) and the 3-D curve (v, Re λ, Im λ); the legend with the critical speeds'
 //! values in a band below.
 
-use super::super::font::Font;
 use super::super::frame::{Box3d, Frame, Margins, set_view};
 use super::super::marks;
 use super::super::style::{self, INK, NOTE, ZERO};
 use super::super::{DrawResult, Figure, de};
-use super::clip::{Clip, inside};
+use super::Plot;
+use super::clip::inside;
 use super::data::{Data, Pt};
 use super::layers::{draw_eigenvalues, draw_hzero, draw_speed_view, marks_of, mesh};
 use crate::eigen::Mode;
@@ -17,29 +17,19 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 /// The four views.
 pub(super) struct Eig4Figure<'a> {
-    pub(super) data: &'a Data,
-    pub(super) font: &'a Font,
-    pub(super) name: &'a str,
+    pub(super) plot: Plot<'a>,
+    /// The Re λ axis.
     pub(super) rer: (f64, f64),
+    /// The Im λ axis.
     pub(super) imr: (f64, f64),
-    pub(super) clip: &'a Clip,
-    pub(super) window: Option<(f64, f64)>,
 }
 
 impl Figure for Eig4Figure<'_> {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
-        let data = self.data;
-        let note = self.clip.note(self.font, self.window);
-        let frame = Frame::open(
-            root,
-            self.font,
-            (1600.0, 1200.0),
-            self.name,
-            &data.subtitle(),
-            note.as_slice(),
-        )?;
+        let data = &self.plot.p.data;
+        let frame = self.plot.open(root, (1600.0, 1200.0))?;
         let sz = frame.sz;
-        let entries = data.legend(self.font, false, true);
+        let entries = data.legend(frame.font, false, true);
         let band_h = frame.band_legend_height(&entries)? + 16;
         let panels = frame.above_band(band_h).split_evenly((2, 2));
         let views = Views {

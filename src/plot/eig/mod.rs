@@ -14,10 +14,14 @@ mod v_re;
 pub use data::SpeedRange;
 
 use super::font::Font;
+use super::frame::Frame;
 use super::{Format, PlotError, check_size, render};
 use crate::linear::Matrices;
+use clip::Clip;
 use data::Data;
 use four::Eig4Figure;
+use plotters::coord::Shift;
+use plotters::prelude::{DrawingArea, DrawingBackend};
 use std::path::{Path, PathBuf};
 use v_re::EigFigure;
 
@@ -89,13 +93,13 @@ pub fn eig(
     let p = prepare(m, speeds, opts, out, size, (640, 420))?;
     let (yr, clip) = clip::eig_axis(&p.data, p.window, opts.imag);
     let fig = EigFigure {
-        data: &p.data,
-        font: &p.font,
-        name,
+        plot: Plot {
+            p: &p,
+            name,
+            clip: &clip,
+        },
         imag: opts.imag,
         yr,
-        clip: &clip,
-        window: p.window,
     };
     render(&fig, out, size)?;
     Ok(p.info(size, yr, clip.hidden))
@@ -122,13 +126,13 @@ pub fn eig4(
     let p = prepare(m, speeds, opts, out, size, (900, 700))?;
     let (rer, imr, clip) = clip::eig4_axes(&p.data, p.window);
     let fig = Eig4Figure {
-        data: &p.data,
-        font: &p.font,
-        name,
+        plot: Plot {
+            p: &p,
+            name,
+            clip: &clip,
+        },
         rer,
         imr,
-        clip: &clip,
-        window: p.window,
     };
     render(&fig, out, size)?;
     Ok(p.info(size, rer, clip.hidden))
@@ -186,5 +190,33 @@ impl Prepared {
             value_range,
             hidden,
         }
+    }
+}
+
+/// What both figures draw from: the checked inputs, the title, what the eigenvalue axes clip.
+struct Plot<'a> {
+    p: &'a Prepared,
+    name: &'a str,
+    clip: &'a Clip,
+}
+
+impl Plot<'_> {
+    /// Opens the frame of a figure whose text is sized for `reference` (px): the title, the subtitle
+    /// (the speeds and the stable ones) and the note on what the window clipped.
+    fn open<'r, DB: DrawingBackend>(
+        &'r self,
+        root: &'r DrawingArea<DB, Shift>,
+        reference: (f64, f64),
+    ) -> Result<Frame<'r, DB>, String> {
+        let note = self.clip.note(&self.p.font, self.p.window);
+        let sub = self.p.data.subtitle();
+        Frame::open(
+            root,
+            &self.p.font,
+            reference,
+            self.name,
+            &sub,
+            note.as_slice(),
+        )
     }
 }

@@ -2,13 +2,13 @@
 //! strip above it (their labels placed in rows so they never overlap, leader lines down to the
 //! lines), optionally |Im λ| as dashed curves, the legend in a column beside it.
 
-use super::super::font::Font;
 use super::super::frame::{Chart2d, Frame, Margins, Sizes};
 use super::super::legend::Symbol;
 use super::super::marks;
 use super::super::style::{self, INK};
 use super::super::{DrawResult, Figure, de};
-use super::clip::{Clip, inside};
+use super::Plot;
+use super::clip::inside;
 use super::data::Data;
 use super::layers::{draw_eigenvalues, draw_speed_view};
 use crate::eigen::Mode;
@@ -18,27 +18,17 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 /// The eigenvalue plot.
 pub(super) struct EigFigure<'a> {
-    pub(super) data: &'a Data,
-    pub(super) font: &'a Font,
-    pub(super) name: &'a str,
+    pub(super) plot: Plot<'a>,
+    /// Also |Im λ|.
     pub(super) imag: bool,
+    /// The value axis.
     pub(super) yr: (f64, f64),
-    pub(super) clip: &'a Clip,
-    pub(super) window: Option<(f64, f64)>,
 }
 
 impl Figure for EigFigure<'_> {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
-        let data = self.data;
-        let note = self.clip.note(self.font, self.window);
-        let frame = Frame::open(
-            root,
-            self.font,
-            (1200.0, 800.0),
-            self.name,
-            &data.subtitle(),
-            note.as_slice(),
-        )?;
+        let data = &self.plot.p.data;
+        let frame = self.plot.open(root, (1200.0, 800.0))?;
         let sz = frame.sz;
         let legend_w = (300.0 * frame.s).max(260.0).round() as i32;
         let margins = Margins::new([8, 28, 6, 10], sz, (4.6, 3.8));
@@ -51,7 +41,7 @@ impl Figure for EigFigure<'_> {
         let (_, plot_rows) = chart.plotting_area().get_pixel_range();
         let plot_top = plot_rows.start;
         strip.draw(&frame, &chart, self.yr.1, plot_top - margins.top)?;
-        let entries = data.legend(self.font, self.imag, false);
+        let entries = data.legend(frame.font, self.imag, false);
         frame.draw_column_legend(&side, &entries, plot_top)
     }
 }
@@ -64,7 +54,7 @@ impl EigFigure<'_> {
         chart: &mut Chart2d<'c, DB>,
         xr: (f64, f64),
     ) -> DrawResult {
-        let (data, yr) = (self.data, self.yr);
+        let (data, yr) = (&self.plot.p.data, self.yr);
         let l = frame.font.lambda();
         let y_desc = if self.imag {
             format!("Re {l} (1/s),  |Im {l}| (rad/s)")
