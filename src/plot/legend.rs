@@ -136,63 +136,52 @@ pub fn draw<DB: DrawingBackend>(
     Ok(())
 }
 
+/// Draws the symbol `s` of an entry whose symbol column starts at `x`, centred on the row `cy`, for
+/// text of `px` pixels.
 fn draw_symbol<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     s: Symbol,
     (x, cy): (i32, i32),
     px: f64,
 ) -> DrawResult {
-    let u = |v: f64| at(v, px);
-    let sw = u(SYMBOL_W);
-    let mid = x + sw / 2;
-    let half = u(10.0);
-    let r = u(5.0).max(3);
-    let w1 = u(2.0).max(1) as u32;
+    let k = Slot { x, cy, px };
+    let (mid, r, w1) = (k.mid(), k.r(), k.w1());
     match s {
         Symbol::Dot(c) => area
             .draw(&Circle::new((mid, cy), r, style::marker(c, true)))
             .map_err(de),
-        Symbol::Ring(c) => ring(area, (x + u(2.0), x + sw - u(2.0)), mid, cy, r, c, w1),
+        Symbol::Ring(c) => ring(
+            area,
+            (x + k.u(2.0), x + k.sw() - k.u(2.0)),
+            mid,
+            cy,
+            r,
+            c,
+            w1,
+        ),
         Symbol::DotRing(c) => {
-            area.draw(&Circle::new((x + u(7.0), cy), r, style::marker(c, true)))
+            area.draw(&Circle::new((x + k.u(7.0), cy), r, style::marker(c, true)))
                 .map_err(de)?;
-            ring(area, (x + u(16.0), x + sw), x + u(28.0), cy, r, c, w1)
+            ring(
+                area,
+                (x + k.u(16.0), x + k.sw()),
+                x + k.u(28.0),
+                cy,
+                r,
+                c,
+                w1,
+            )
         }
-        Symbol::Dashed(c) => {
-            for k in 0..3 {
-                let x0 = x + u(2.0 + 13.0 * f64::from(k));
-                area.draw(&PathElement::new(
-                    vec![(x0, cy), (x0 + u(8.0), cy)],
-                    style::line(c, w1),
-                ))
-                .map_err(de)?;
-            }
-            Ok(())
-        }
+        Symbol::Dashed(c) => k.dashes(area, 8.0, style::line(c, w1)),
         Symbol::Vertical(c) => area
             .draw(&PathElement::new(
-                vec![(mid, cy - half), (mid, cy + half)],
+                vec![(mid, cy - k.half()), (mid, cy + k.half())],
                 style::line(c, w1 + 1),
             ))
             .map_err(de),
-        Symbol::DoubleRoot(c) => {
-            let mut y0 = cy - half;
-            while y0 < cy + half {
-                let y1 = (y0 + u(5.0)).min(cy + half);
-                area.draw(&PathElement::new(
-                    vec![(mid, y0), (mid, y1)],
-                    style::line(c, w1),
-                ))
-                .map_err(de)?;
-                y0 += u(9.0);
-            }
-            diamond(area, (mid, cy), r + 1, c)
-        }
+        Symbol::DoubleRoot(c) => k.double_root(area, c),
         Symbol::Swatch(c) => {
-            let corners = [
-                (x + u(4.0), cy - half + u(2.0)),
-                (x + sw - u(4.0), cy + half - u(2.0)),
-            ];
+            let corners = k.box_corners();
             area.draw(&Rectangle::new(corners, c.filled()))
                 .map_err(de)?;
             let edge = RGBColor(c.0 / 2 + 60, c.1 / 2 + 60, c.2 / 2 + 60);
@@ -200,17 +189,16 @@ fn draw_symbol<DB: DrawingBackend>(
                 .map_err(de)
         }
         Symbol::Hatched(c) => {
-            let (x0, y0) = (x + u(4.0), cy - half + u(2.0));
-            let (x1, y1) = (x + sw - u(4.0), cy + half - u(2.0));
+            let [(x0, y0), (x1, y1)] = k.box_corners();
             area.draw(&Rectangle::new([(x0, y0), (x1, y1)], WHITE.filled()))
                 .map_err(de)?;
-            hatch(area, (x0, y0), (x1, y1), u(6.0).max(4), c)?;
+            hatch(area, (x0, y0), (x1, y1), k.u(6.0).max(4), c)?;
             area.draw(&Rectangle::new([(x0, y0), (x1, y1)], style::line(c, 1)))
                 .map_err(de)
         }
         Symbol::Line(c, width) => {
             let wpx = (f64::from(width) * px / 17.0).round().max(1.0) as u32;
-            let pts = vec![(x + u(2.0), cy), (x + sw - u(2.0), cy)];
+            let pts = vec![(x + k.u(2.0), cy), (x + k.sw() - k.u(2.0), cy)];
             area.draw(&PathElement::new(pts.clone(), style::line(WHITE, wpx + 4)))
                 .map_err(de)?;
             area.draw(&PathElement::new(pts, style::line(c, wpx)))
@@ -218,65 +206,156 @@ fn draw_symbol<DB: DrawingBackend>(
         }
         Symbol::DashedLine(c) => {
             area.draw(&PathElement::new(
-                vec![(x + u(2.0), cy), (x + sw - u(2.0), cy)],
+                vec![(x + k.u(2.0), cy), (x + k.sw() - k.u(2.0), cy)],
                 style::line(WHITE, w1 + 4),
             ))
             .map_err(de)?;
-            for k in 0..3 {
-                let x0 = x + u(2.0 + 13.0 * f64::from(k));
-                area.draw(&PathElement::new(
-                    vec![(x0, cy), (x0 + u(9.0), cy)],
-                    style::line(c, w1),
-                ))
-                .map_err(de)?;
-            }
-            Ok(())
+            k.dashes(area, 9.0, style::line(c, w1))
         }
         Symbol::Dotted(c) => {
-            let mut x0 = x + u(2.0);
-            while x0 < x + sw - u(2.0) {
+            let mut x0 = x + k.u(2.0);
+            while x0 < x + k.sw() - k.u(2.0) {
                 area.draw(&Circle::new((x0, cy), 1, c.filled()))
                     .map_err(de)?;
-                x0 += u(5.0).max(3);
+                x0 += k.u(5.0).max(3);
             }
             Ok(())
         }
-        Symbol::Dumbbell(c) => {
-            let (a, b) = (x + u(6.0), x + sw - u(6.0));
+        Symbol::Dumbbell(c) => k.dumbbell(area, c),
+        Symbol::CentreOfMass => centre_of_mass(area, (mid, cy), k.u(8.0).max(5)),
+        Symbol::Wheel(c) => k.wheel(area, c),
+    }
+}
+
+/// Where a symbol goes: its column from `x`, centred on the row `cy`, for text of `px` pixels (the
+/// symbols are laid out for 17 px text and scale with it).
+struct Slot {
+    x: i32,
+    cy: i32,
+    px: f64,
+}
+
+impl Slot {
+    /// `v` pixels at 17 px text, scaled.
+    fn u(&self, v: f64) -> i32 {
+        at(v, self.px)
+    }
+
+    /// The symbol's width.
+    fn sw(&self) -> i32 {
+        self.u(SYMBOL_W)
+    }
+
+    /// The symbol's middle column.
+    fn mid(&self) -> i32 {
+        self.x + self.sw() / 2
+    }
+
+    /// Half the symbol's height.
+    fn half(&self) -> i32 {
+        self.u(10.0)
+    }
+
+    /// A marker's radius.
+    fn r(&self) -> i32 {
+        self.u(5.0).max(3)
+    }
+
+    /// A thin line's width.
+    fn w1(&self) -> u32 {
+        self.u(2.0).max(1) as u32
+    }
+
+    /// The corners of a box symbol.
+    fn box_corners(&self) -> [(i32, i32); 2] {
+        let (x, cy, half) = (self.x, self.cy, self.half());
+        [
+            (x + self.u(4.0), cy - half + self.u(2.0)),
+            (x + self.sw() - self.u(4.0), cy + half - self.u(2.0)),
+        ]
+    }
+
+    /// Three horizontal dashes `dash` pixels long (at 17 px text).
+    fn dashes<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+        dash: f64,
+        st: ShapeStyle,
+    ) -> DrawResult {
+        for k in 0..3 {
+            let x0 = self.x + self.u(2.0 + 13.0 * f64::from(k));
             area.draw(&PathElement::new(
-                vec![(a, cy), (b, cy)],
-                style::line(style::darken(c, 0.25), w1),
+                vec![(x0, self.cy), (x0 + self.u(dash), self.cy)],
+                st,
             ))
             .map_err(de)?;
-            for p in [a, mid, b] {
-                area.draw(&Circle::new((p, cy), r, c.mix(0.55).filled()))
-                    .map_err(de)?;
-                area.draw(&Circle::new(
-                    (p, cy),
-                    r,
-                    style::line(style::darken(c, 0.25), 1),
-                ))
-                .map_err(de)?;
-            }
-            Ok(())
         }
-        Symbol::CentreOfMass => centre_of_mass(area, (mid, cy), u(8.0).max(5)),
-        Symbol::Wheel(c) => {
-            let rr = u(9.0).max(5);
-            area.draw(&Circle::new((mid, cy), rr, style::line(c, w1 + 1)))
-                .map_err(de)?;
-            let k = u(4.0).max(2);
+        Ok(())
+    }
+
+    /// A dashed vertical line with a diamond (a double root).
+    fn double_root<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+        c: RGBColor,
+    ) -> DrawResult {
+        let (mid, cy, half) = (self.mid(), self.cy, self.half());
+        let mut y0 = cy - half;
+        while y0 < cy + half {
+            let y1 = (y0 + self.u(5.0)).min(cy + half);
             area.draw(&PathElement::new(
-                vec![(mid - k, cy), (mid + k, cy)],
-                style::line(c, 1),
+                vec![(mid, y0), (mid, y1)],
+                style::line(c, self.w1()),
             ))
             .map_err(de)?;
-            area.draw(&PathElement::new(
-                vec![(mid, cy - k), (mid, cy + k)],
-                style::line(c, 1),
-            ))
-            .map_err(de)
+            y0 += self.u(9.0);
         }
+        diamond(area, (mid, cy), self.r() + 1, c)
+    }
+
+    /// Two disks on an arm, and one at the middle (a body of the bike diagram).
+    fn dumbbell<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+        c: RGBColor,
+    ) -> DrawResult {
+        let (cy, r) = (self.cy, self.r());
+        let (a, b) = (self.x + self.u(6.0), self.x + self.sw() - self.u(6.0));
+        area.draw(&PathElement::new(
+            vec![(a, cy), (b, cy)],
+            style::line(style::darken(c, 0.25), self.w1()),
+        ))
+        .map_err(de)?;
+        for p in [a, self.mid(), b] {
+            area.draw(&Circle::new((p, cy), r, c.mix(0.55).filled()))
+                .map_err(de)?;
+            area.draw(&Circle::new(
+                (p, cy),
+                r,
+                style::line(style::darken(c, 0.25), 1),
+            ))
+            .map_err(de)?;
+        }
+        Ok(())
+    }
+
+    /// A ring with a hub cross (a wheel).
+    fn wheel<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>, c: RGBColor) -> DrawResult {
+        let (mid, cy) = (self.mid(), self.cy);
+        let rr = self.u(9.0).max(5);
+        area.draw(&Circle::new((mid, cy), rr, style::line(c, self.w1() + 1)))
+            .map_err(de)?;
+        let k = self.u(4.0).max(2);
+        area.draw(&PathElement::new(
+            vec![(mid - k, cy), (mid + k, cy)],
+            style::line(c, 1),
+        ))
+        .map_err(de)?;
+        area.draw(&PathElement::new(
+            vec![(mid, cy - k), (mid, cy + k)],
+            style::line(c, 1),
+        ))
+        .map_err(de)
     }
 }
 
