@@ -74,14 +74,15 @@ pub struct PlotInfo {
 /// The eigenvalue plot of JBike6: the real parts of the eigenvalues against speed, written to `out`
 /// (`.png` or `.svg`), titled `name`.
 ///
-/// Each mode (weave, capsize, castor, labelled along its branch by [`eigen::labelled_table`], each
-/// sign of speed on its own) has a colour; a real eigenvalue is a filled dot at every speed (dense
-/// enough to read as a dark curve), the real part of a complex pair a light line with hollow rings
-/// spaced along it. With `opts.imag`, |Im λ| of each pair is a dashed curve in the mode's colour.
-/// The stable speeds are shaded light green; the weave, capsize and double-root speeds are vertical
-/// lines labelled with their values ("weave 4.2924 m/s") in a strip above the plot area, and the
-/// double eigenvalues are diamonds. The legend is a column to the right of the plot area, the
-/// subtitle gives the speed range, the stable speeds and what the window clipped.
+/// Each mode (weave, capsize, castor, labelled along its branch by
+/// [`crate::eigen::labelled_table`], each sign of speed on its own) has a colour; a real eigenvalue
+/// is a filled dot at every speed (dense enough to read as a dark curve), the real part of a
+/// complex pair a light line with hollow rings spaced along it. With `opts.imag`, |Im λ| of each
+/// pair is a dashed curve in the mode's colour. The stable speeds are shaded light green; the
+/// weave, capsize and double-root speeds are vertical lines labelled with their values ("weave
+/// 4.2924 m/s") in a strip above the plot area, and the double eigenvalues are diamonds. The legend
+/// is a column to the right of the plot area, the subtitle gives the speed range, the stable speeds
+/// and what the window clipped.
 pub fn eig(
     m: &Matrices,
     name: &str,
