@@ -29,7 +29,7 @@ fn engine(c: &mut Criterion) {
     c.bench_function("full analysis for one design", |b| {
         b.iter(|| {
             let m = Matrices::from_benchmark(black_box(&bike));
-            stability::analyze(
+            whipple::analysis::analyze(
                 &m,
                 black_box(0.0),
                 black_box(10.0),

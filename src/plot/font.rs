@@ -126,18 +126,34 @@ impl Font {
     }
 }
 
+/// Why a font file cannot be used.
+#[derive(Debug, thiserror::Error)]
+pub enum FontProblem {
+    /// The file cannot be read.
+    #[error("cannot read: {0}")]
+    Unreadable(std::io::Error),
+    /// It is not a TrueType or OpenType font.
+    #[error("not a TrueType/OpenType font")]
+    NotAFont,
+    /// It lacks characters the pictures use.
+    #[error("lacks the characters {0:?}")]
+    Lacks(String),
+    /// plotters refuses it.
+    #[error("plotters cannot use this font")]
+    Refused,
+}
+
 /// Reads, checks and registers the font at `path` (once per process and path).
-fn register(path: &Path) -> Result<Font, String> {
+fn register(path: &Path) -> Result<Font, FontProblem> {
     let key = path.canonicalize().unwrap_or_else(|_| path.to_path_buf());
     let mut reg = REGISTERED.lock().unwrap_or_else(|e| e.into_inner());
     if let Some(f) = reg.iter().find(|f| f.path == key) {
         return Ok(f.clone());
     }
-    let bytes = std::fs::read(path).map_err(|e| format!("cannot read: {e}"))?;
+    let bytes = std::fs::read(path).map_err(FontProblem::Unreadable)?;
     let (greek, missing) = {
         use ab_glyph::Font as _;
-        let font = ab_glyph::FontRef::try_from_slice(&bytes)
-            .map_err(|_| "not a TrueType/OpenType font".to_string())?;
+        let font = ab_glyph::FontRef::try_from_slice(&bytes).map_err(|_| FontProblem::NotAFont)?;
         let has = |c: char| font.glyph_id(c).0 != 0;
         (
             has('λ'),
@@ -148,7 +164,7 @@ fn register(path: &Path) -> Result<Font, String> {
         )
     };
     if !missing.is_empty() {
-        return Err(format!("lacks the characters {missing:?}"));
+        return Err(FontProblem::Lacks(missing));
     }
     let stem = key
         .file_stem()
@@ -164,9 +180,8 @@ fn register(path: &Path) -> Result<Font, String> {
     let bytes: &'static [u8] = Box::leak(bytes.into_boxed_slice());
     let family: &'static str = Box::leak(family.into_boxed_str());
     plotters::style::register_font(family, FontStyle::Normal, bytes)
-        .map_err(|_| "plotters cannot use this font".to_string())?;
-    let parsed = ab_glyph::FontRef::try_from_slice(bytes)
-        .map_err(|_| "not a TrueType/OpenType font".to_string())?;
+        .map_err(|_| FontProblem::Refused)?;
+    let parsed = ab_glyph::FontRef::try_from_slice(bytes).map_err(|_| FontProblem::NotAFont)?;
     GLYPHS
         .lock()
         .unwrap_or_else(|e| e.into_inner())

@@ -11,6 +11,7 @@ use super::font::Font;
 use super::legend::{self, Entry};
 use super::style::{self, GRID_BOLD, GRID_LIGHT, INK, NOTE, WARN};
 use super::{DrawResult, de};
+use crate::plot::DrawError;
 use plotters::coord::Shift;
 use plotters::coord::cartesian::Cartesian3d;
 use plotters::coord::types::RangedCoordf64;
@@ -81,7 +82,7 @@ impl<'a, DB: DrawingBackend> Frame<'a, DB> {
         title: &str,
         sub: &str,
         warnings: &[String],
-    ) -> Result<Self, String> {
+    ) -> Result<Self, DrawError> {
         let (w, h) = root.dim_in_pixel();
         let s = (f64::from(w) / reference.0).min(f64::from(h) / reference.1);
         let mut frame = Frame {
@@ -98,7 +99,12 @@ impl<'a, DB: DrawingBackend> Frame<'a, DB> {
     }
 
     /// Draws the title, subtitle and warning lines; returns the height they take.
-    fn draw_title_lines(&self, title: &str, sub: &str, warnings: &[String]) -> Result<i32, String> {
+    fn draw_title_lines(
+        &self,
+        title: &str,
+        sub: &str,
+        warnings: &[String],
+    ) -> Result<i32, DrawError> {
         let (root, font, sz) = (self.root, self.font, self.sz);
         let cx = self.w / 2;
         let top = Pos::new(HPos::Center, VPos::Top);
@@ -139,12 +145,12 @@ impl<'a, DB: DrawingBackend> Frame<'a, DB> {
     }
 
     /// The height (px) of `entries` wrapped within [`Frame::band_width`].
-    pub(crate) fn band_legend_height(&self, entries: &[Entry]) -> Result<i32, String> {
+    pub(crate) fn band_legend_height(&self, entries: &[Entry]) -> Result<i32, DrawError> {
         self.legend_height(entries, self.band_width())
     }
 
     /// The height (px) of `entries` wrapped within `max_w` px (0: one entry per row).
-    pub(crate) fn legend_height(&self, entries: &[Entry], max_w: i32) -> Result<i32, String> {
+    pub(crate) fn legend_height(&self, entries: &[Entry], max_w: i32) -> Result<i32, DrawError> {
         legend::height(self.root, self.font, entries, self.sz.legend, max_w)
     }
 
@@ -319,7 +325,7 @@ impl Margins {
         area: &'a DrawingArea<DB, Shift>,
         x: (f64, f64),
         y: (f64, f64),
-    ) -> Result<Chart2d<'a, DB>, String> {
+    ) -> Result<Chart2d<'a, DB>, DrawError> {
         ChartBuilder::on(area)
             .margin_left(self.left)
             .margin_right(self.right)
@@ -395,7 +401,7 @@ impl Box3d {
         &self,
         area: &'a DrawingArea<DB, Shift>,
         margin: i32,
-    ) -> Result<Chart3d<'a, DB>, String> {
+    ) -> Result<Chart3d<'a, DB>, DrawError> {
         ChartBuilder::on(area)
             .margin(margin)
             .build_cartesian_3d(self.x.0..self.x.1, self.y.0..self.y.1, self.z.0..self.z.1)

@@ -4,6 +4,7 @@
 use super::font::Font;
 use super::style::{self, INK};
 use super::{DrawResult, de};
+use crate::plot::DrawError;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
@@ -78,7 +79,7 @@ fn layout<DB: DrawingBackend>(
     entries: &[Entry],
     px: f64,
     max_w: i32,
-) -> Result<(Vec<(i32, i32)>, i32), String> {
+) -> Result<(Vec<(i32, i32)>, i32), DrawError> {
     let row_h = (px * 1.65).round() as i32;
     let text = font.text(px, INK);
     let (mut x, mut y) = (0, 0);
@@ -104,7 +105,7 @@ pub fn height<DB: DrawingBackend>(
     entries: &[Entry],
     px: f64,
     max_w: i32,
-) -> Result<i32, String> {
+) -> Result<i32, DrawError> {
     Ok(layout(area, font, entries, px, max_w)?.1)
 }
 

@@ -50,7 +50,7 @@ pub use diagram::{
     DiagramInfo, DiagramOptions, diagram, disk_radius, dumbbell_arms, rim_inner_radius,
 };
 pub use eig::{EigOptions, PlotInfo, SpeedRange, eig, eig4};
-pub use font::{FONT_SEARCH_PATHS, Font};
+pub use font::{FONT_SEARCH_PATHS, Font, FontProblem};
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -76,7 +76,7 @@ pub enum PlotError {
         /// The font file.
         path: PathBuf,
         /// Why it cannot be used.
-        reason: String,
+        reason: FontProblem,
     },
     /// The output file's extension names no supported format.
     #[error("{}: unsupported picture format; the file name must end in .png or .svg", .path.display())]
@@ -150,7 +150,7 @@ pub enum PlotError {
         /// The output path.
         path: PathBuf,
         /// The backend's message.
-        reason: String,
+        reason: DrawError,
     },
 }
 
@@ -185,12 +185,18 @@ impl Format {
     }
 }
 
-/// An error of a drawing backend, as text (the backends' error types differ).
-pub(crate) type DrawResult = Result<(), String>;
+/// An error of a drawing backend, kept as its message: the PNG and SVG backends' error types
+/// differ, and a figure is generic over the backend.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{0}")]
+pub struct DrawError(pub String);
 
-/// Converts any plotters error to the text of a [`PlotError::Draw`].
-pub(crate) fn de<E: std::fmt::Display>(e: E) -> String {
-    e.to_string()
+/// What drawing a figure, or a step of one, returns.
+pub(crate) type DrawResult = Result<(), DrawError>;
+
+/// Converts any plotters error to a [`DrawError`].
+pub(crate) fn de<E: std::fmt::Display>(e: E) -> DrawError {
+    DrawError(e.to_string())
 }
 
 /// A picture that can be drawn on any plotters backend.
@@ -202,7 +208,7 @@ pub(crate) trait Figure {
 /// Draws `fig` into the file `out` of `size` pixels, in the format its extension names.
 pub(crate) fn render(fig: &impl Figure, out: &Path, size: (u32, u32)) -> Result<Format, PlotError> {
     let format = Format::from_path(out)?;
-    let wrap = |reason: String| PlotError::Draw {
+    let wrap = |reason: DrawError| PlotError::Draw {
         path: out.to_path_buf(),
         reason,
     };

@@ -10,6 +10,7 @@ use super::super::style::{self, GRID_LIGHT, INK, NOTE, WARN};
 use super::super::{DrawResult, Figure, de};
 use super::scene::{FORK, Scene};
 use super::shapes::{Boxed, WHEEL, coordinate_frame, dimension, dotted, ring};
+use crate::plot::DrawError;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
@@ -299,7 +300,7 @@ impl<DB: DrawingBackend> Sheet<'_, '_, '_, DB> {
     }
 
     /// The total centre of mass; returns the boxes taken so far: its symbol's and every body's disks.
-    fn draw_total_com(&self) -> Result<Vec<Boxed>, String> {
+    fn draw_total_com(&self) -> Result<Vec<Boxed>, DrawError> {
         let com_r = (self.frame.sz.marker * 3).max(7);
         let mut placed: Vec<Boxed> = Vec::new();
         if let Some((c, _)) = self.scene.com {

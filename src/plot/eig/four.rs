@@ -11,6 +11,7 @@ use super::clip::inside;
 use super::data::{Data, Pt};
 use super::layers::{draw_eigenvalues, draw_hzero, draw_speed_view, marks_of, mesh};
 use crate::eigen::Mode;
+use crate::plot::DrawError;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
@@ -70,7 +71,7 @@ impl<DB: DrawingBackend> Views<'_, '_, DB> {
         &self,
         panel: &DrawingArea<DB, Shift>,
         text: &str,
-    ) -> Result<DrawingArea<DB, Shift>, String> {
+    ) -> Result<DrawingArea<DB, Shift>, DrawError> {
         let sz = self.frame.sz;
         let ch = (sz.desc * 1.7).round() as i32;
         let (cap, rest) = panel.split_vertically(ch);

@@ -17,6 +17,7 @@ use super::font::Font;
 use super::frame::Frame;
 use super::{Format, PlotError, check_size, render};
 use crate::linear::Matrices;
+use crate::plot::DrawError;
 use clip::Clip;
 use data::Data;
 use four::Eig4Figure;
@@ -208,7 +209,7 @@ impl Plot<'_> {
         &'r self,
         root: &'r DrawingArea<DB, Shift>,
         reference: (f64, f64),
-    ) -> Result<Frame<'r, DB>, String> {
+    ) -> Result<Frame<'r, DB>, DrawError> {
         let note = self.clip.note(&self.p.font, self.p.window);
         let sub = self.p.data.subtitle();
         Frame::open(

@@ -12,6 +12,7 @@ use super::clip::inside;
 use super::data::Data;
 use super::layers::{draw_eigenvalues, draw_speed_view};
 use crate::eigen::Mode;
+use crate::plot::DrawError;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
@@ -133,7 +134,7 @@ impl LabelStrip {
         data: &Data,
         (px0, px1): (i32, i32),
         xr: (f64, f64),
-    ) -> Result<LabelStrip, String> {
+    ) -> Result<LabelStrip, DrawError> {
         let (font, sz) = (frame.font, frame.sz);
         let to_px = |v: f64| px0 as f64 + (v - xr.0) / (xr.1 - xr.0) * f64::from(px1 - px0);
         let marked = data.marked_speeds();

@@ -2,6 +2,7 @@
 //! contours.
 
 use super::{PlotSpec, ResultTable, Slice, Status, column_label, titles, unit_of};
+use crate::plot::DrawError;
 use crate::plot::contour;
 use crate::plot::font::Font;
 use crate::plot::frame::{Chart2d, Frame, Margins, Mesh};
@@ -289,7 +290,7 @@ impl MapFigure<'_> {
         &self,
         frame: &Frame<'_, DB>,
         chart: &Chart2d<'_, DB>,
-    ) -> Result<Lines, String> {
+    ) -> Result<Lines, DrawError> {
         let (root, sl) = (frame.root, self.slice);
         let mut lines = Lines::default();
         for (col, color, dashed) in [

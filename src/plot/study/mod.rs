@@ -249,7 +249,7 @@ pub fn draw(
         .collect::<Result<_, _>>()?;
     std::fs::create_dir_all(out_dir).map_err(|e| PlotError::Draw {
         path: out_dir.to_path_buf(),
-        reason: e.to_string(),
+        reason: super::de(e),
     })?;
     let mut written = Vec::new();
     for (spec, slice) in specs.iter().zip(&slices) {
