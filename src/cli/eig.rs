@@ -96,7 +96,9 @@ pub fn run(args: Args) -> Result<()> {
         let Some(path) = &args.out else {
             anyhow::bail!("`--format arrow` writes a binary file: give it with `--out FILE`");
         };
-        // The writer's errors name the file.
+        // Created here first so that a file that cannot be made says so as before; the writer's own
+        // errors name the file.
+        std::fs::File::create(path).with_context(|| format!("creating {}", path.display()))?;
         write_arrow(path, &rows, args.vectors, &bike.name, m.g)?;
         return Ok(());
     }
