@@ -1,5 +1,5 @@
 //! The analysis of one design as a study asks for it (`DESIGN.md` §3), and the result columns it fills
-//! ([`columns`]): what a row of the designs table holds, declared once.
+//! (`columns.rs`): what a row of the designs table holds, declared once.
 //!
 //! [`AnalysisSpec`] says what is computed (speed range, margins, double roots, eigenvalue speeds);
 //! [`Summary`] is what the engine found for one design; [`Record`] is its row, taken from the summary

@@ -4,7 +4,7 @@
 //! stability are polynomials in the speed, so the sets where they hold are unions of intervals whose ends
 //! are real roots. The closed-form quadratic is the hot path of a sweep; [`Poly::real_roots`] is the
 //! general finder (isolation by the roots of the derivative, then safeguarded Newton bisection), used
-//! for the discriminant and other polynomials of higher degree. [`quartic`] solves the characteristic
+//! for the discriminant and other polynomials of higher degree. [`quartic_roots`] solves the characteristic
 //! quartic in s in closed form.
 
 mod quartic;
