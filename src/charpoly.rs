@@ -98,12 +98,6 @@ impl CharPoly {
         u * (self.delta3[0] + u * (self.delta3[1] + u * self.delta3[2]))
     }
 
-    /// The Hurwitz determinant Δ3 as a polynomial in v (even, degree ≤ 6).
-    pub fn delta3_poly(&self) -> Poly {
-        let [h0, h1, h2] = self.delta3;
-        Poly::new(vec![0.0, 0.0, h0, 0.0, h1, 0.0, h2])
-    }
-
     /// The discriminant of the quartic in s, as a polynomial in u = v² (degree ≤ 6).
     ///
     /// It vanishes where the quartic has a repeated root; it changes sign where two real eigenvalues

@@ -1,8 +1,8 @@
 //! The result columns of the designs table, declared once.
 //!
 //! Each entry of the `result_columns!` invocation below gives a column's name (also the field of
-//! [`Record`]), its type, unit, when it is in a study's tables, how it is taken from a design's
-//! [`Summary`], and its description. From it follow the [`Record`] struct, [`Record::from_summary`] and
+//! [`Record`]), its type, unit, when it is in a study's tables, its label in pictures, how it is taken
+//! from a design's [`Summary`], and its description. From it follow the [`Record`] struct, [`Record::from_summary`] and
 //! [`RESULT_COLUMNS`], from which the Arrow, CSV and Parquet schemas, the manifest's column list,
 //! the `[[plot]]` checks and the test of the README's column table all follow. Adding a column is
 //! adding one entry.
@@ -81,6 +81,8 @@ pub struct ResultColumn {
     pub unit: &'static str,
     /// When it is in a study's tables.
     pub presence: Presence,
+    /// Its name in words, for axis labels and colour bars (λ for the eigenvalue).
+    pub label: &'static str,
     /// What it holds.
     pub description: &'static str,
     get: fn(&Record) -> Option<f64>,
@@ -138,6 +140,7 @@ macro_rules! result_columns {
     ($(
         $(#[doc = $doc:literal])*
         $field:ident: $ty:ident, unit $unit:literal, $presence:ident,
+        label $label:literal,
         from |$s:ident| $from:expr,
         $description:literal;
     )*) => {
@@ -176,6 +179,7 @@ macro_rules! result_columns {
                 value_type: value_type!($ty),
                 unit: $unit,
                 presence: Presence::$presence,
+                label: $label,
                 description: $description,
                 get: |r: &Record| r.$field.map(f64::from),
             },
@@ -186,62 +190,74 @@ macro_rules! result_columns {
 result_columns! {
     /// Weave speed (m/s).
     weave_speed: f64, unit "m/s", Always,
+    label "weave speed",
     from |s| s.critical.weave,
     "lower end of the first stable interval where a complex pair (the weave) crosses; null if none";
 
     /// Capsize speed (m/s).
     capsize_speed: f64, unit "m/s", Always,
+    label "capsize speed",
     from |s| s.critical.capsize,
     "upper end of the first stable interval where a real eigenvalue (the capsize) crosses; null if none";
 
     /// Lower end of the first stable interval (m/s).
     stable_from: f64, unit "m/s", Always,
+    label "lowest stable speed",
     from |s| s.first.map(|i| i.from),
     "lower end of the first stable speed interval in the range; null if none";
 
     /// Upper end of the first stable interval (m/s).
     stable_to: f64, unit "m/s", Always,
+    label "highest stable speed",
     from |s| s.first.map(|i| i.to),
     "upper end of the first stable speed interval in the range; null if none";
 
     /// Number of stable intervals in the speed range.
     stable_intervals: u32, unit "", Always,
+    label "stable speed intervals",
     from |s| Some(s.count as u32),
     "number of stable speed intervals in the range";
 
     /// Total length of the stable set in the range (m/s).
     // + 0.0: an empty stable set has width 0, not the -0 of an empty sum.
     stable_width: f64, unit "m/s", Always,
+    label "stable speed width",
     from |s| Some(s.width + 0.0),
     "total length of the stable speeds in the range";
 
     /// Minimum over the range of the largest real part of the eigenvalues (1/s).
     max_stability: f64, unit "1/s", Margins,
+    label "max stability (min of max Re λ)",
     from |s| s.margins.map(|m| m.max_stability),
     "minimum over the range of the largest real part of the eigenvalues";
 
     /// Where `max_stability` is reached (m/s).
     max_stability_speed: f64, unit "m/s", Margins,
+    label "speed of max stability",
     from |s| s.margins.map(|m| m.max_stability_speed),
     "speed where max_stability is reached";
 
     /// |Im λ| of the weave pair at the weave speed (rad/s).
     weave_frequency: f64, unit "rad/s", Always,
+    label "weave frequency",
     from |s| s.weave_frequency,
     "|Im| of the weave pair at the weave speed; null without a weave speed";
 
     /// The lowest double-root speed in the range (m/s).
     double_root_speed: f64, unit "m/s", DoubleRoots,
+    label "double-root speed",
     from |s| s.double_root.map(|d| d.speed),
     "lowest speed in the range where two real eigenvalues meet; null if none";
 
     /// Lower end of the first bounded-growth interval (m/s).
     bounded_from: f64, unit "m/s", Margins,
+    label "bounded from",
     from |s| s.margins.and_then(|m| m.bounded).map(|b| b.0),
     "lower end of the first interval where every eigenvalue in the right half plane has |λ| <= bounded_radius; null if none";
 
     /// Upper end of the first bounded-growth interval (m/s).
     bounded_to: f64, unit "m/s", Margins,
+    label "bounded to",
     from |s| s.margins.and_then(|m| m.bounded).map(|b| b.1),
     "upper end of that interval; null if none";
 }

@@ -1,5 +1,6 @@
-//! The characteristic polynomial in v, exact stable speed intervals, weave and capsize speeds,
-//! double-root speeds ([`double_roots`]) and stability margins ([`margins`]) (`DESIGN.md` §3).
+//! Exact stable speed intervals and the weave and capsize speeds, from the characteristic polynomial
+//! in v ([`CharPoly`]); double-root speeds ([`double_roots`]) and stability margins ([`margins`])
+//! (`DESIGN.md` §3).
 //!
 //! det(M0 s² + v C1 s + g K0 + v² K2) = a4 s⁴ + a3 s³ + a2 s² + a1 s + a0, with
 //! a4 = det M0, a3 = A v, a2 = c0 + c2 v², a1 = v (d0 + d2 v²), a0 = e0 + e2 v² + e4 v⁴.

@@ -490,9 +490,10 @@ pub(super) fn parse_run(root: &Table<'_, '_>, analysis: &AnalysisSpec) -> Result
     Ok(n as u64)
 }
 
-/// The part of a study file that needs no bike: its name, description, speed range and the parameter
-/// names of each axis, every one checked as [`super::Study::from_toml_str`] checks it. It is what
-/// `whipple plot study` reads from a finished run's study text, whose bike file may be gone.
+/// The part of a study file that needs no bike: its name, description, `[analysis]` and the
+/// parameter names and grids of each axis, each checked as [`super::Study::from_toml_str`] checks it
+/// (the top-level keys too; not `[output]`, `[run]`, nor the parameter names against a bike). It is
+/// what `whipple plot study` reads from a finished run's study text, whose bike file may be gone.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Outline {
     /// The study's name.
@@ -501,6 +502,9 @@ pub struct Outline {
     pub description: Option<String>,
     /// The analysis, with its speed range (m/s).
     pub analysis: AnalysisSpec,
+    /// The speed range as the file gives it (`[analysis] speeds`, m/s); `None` when it takes the
+    /// default.
+    pub speeds: Option<(f64, f64)>,
     /// The parameter names of each axis, slowest axis first.
     pub axes: Vec<Vec<String>>,
 }
@@ -521,10 +525,15 @@ impl Outline {
             parse_grid(&t, names.len(), t.get("params").is_some())?;
             axes.push(names);
         }
+        let analysis = parse_analysis(&root)?;
+        let given = root
+            .opt_table("analysis")?
+            .is_some_and(|a| a.get("speeds").is_some());
         Ok(Outline {
             name,
             description,
-            analysis: parse_analysis(&root)?,
+            speeds: given.then_some((analysis.speed_from, analysis.speed_to)),
+            analysis,
             axes,
         })
     }

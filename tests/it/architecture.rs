@@ -69,9 +69,14 @@ fn code_lines(text: &str) -> Vec<&str> {
     while let Some(l) = lines.next() {
         let t = l.trim_start();
         if t.starts_with("#[cfg(test)]") {
-            // Skip the item that follows: up to its closing brace at the same indentation.
+            // Skip the item that follows: one line (`mod tests;`), or up to its closing brace at the
+            // same indentation.
             let indent = l.len() - t.len();
             let closing = format!("{}}}", " ".repeat(indent));
+            if lines.peek().is_some_and(|m| m.trim_end().ends_with(';')) {
+                lines.next();
+                continue;
+            }
             for m in lines.by_ref() {
                 if m == closing || m.trim_end() == closing {
                     break;
@@ -92,8 +97,10 @@ fn code_lines(text: &str) -> Vec<&str> {
 fn references(module: &[String], code: &[&str], binary: bool) -> BTreeSet<String> {
     let mut out = BTreeSet::new();
     let prefix = if binary { "whipple::" } else { "crate::" };
-    for l in code {
-        let mut rest = *l;
+    // One line of code, so that a path or a `use` group split over lines reads as one.
+    let joined = normalize(&code.join(" "));
+    for l in [joined.as_str()] {
+        let mut rest = l;
         while let Some(i) = rest.find(prefix) {
             let before = rest[..i].chars().last();
             rest = &rest[i + prefix.len()..];
@@ -136,7 +143,7 @@ fn references(module: &[String], code: &[&str], binary: bool) -> BTreeSet<String
             }
         }
         // `super::super::x` out of a nested module.
-        let mut rest = *l;
+        let mut rest = l;
         while let Some(i) = rest.find("super::") {
             let mut depth = 0;
             let mut r = &rest[i..];
@@ -158,6 +165,26 @@ fn references(module: &[String], code: &[&str], binary: bool) -> BTreeSet<String
     }
     if let Some(own) = module.first() {
         out.remove(own);
+    }
+    out
+}
+
+/// `code` with every run of whitespace made one space, and none after `::`, `{` or `,` or before `}`
+/// or `,`: `crate::{\n    a,\n    b::c,\n}` becomes `crate::{a,b::c}`.
+fn normalize(code: &str) -> String {
+    let words: Vec<&str> = code.split_whitespace().collect();
+    let mut out = String::with_capacity(code.len());
+    for w in words {
+        let glue = out.ends_with("::")
+            || out.ends_with('{')
+            || out.ends_with(',')
+            || w.starts_with('}')
+            || w.starts_with(',')
+            || w.starts_with("::");
+        if !out.is_empty() && !glue {
+            out.push(' ');
+        }
+        out.push_str(w);
     }
     out
 }

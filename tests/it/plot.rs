@@ -498,3 +498,53 @@ fn plot_study_checks_the_plot_tables() {
     assert!(o.stdout.is_empty());
     assert!(String::from_utf8_lossy(&o.stderr).contains("no [[plot]]"));
 }
+
+#[test]
+fn plot_study_takes_a_file_of_plot_tables_alone() {
+    if !have_font() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let res = run_plain_study(dir.path());
+    // Only [[plot]] tables: the axes, speeds and name are the run's own.
+    let only = dir.path().join("only-plots.toml");
+    let plots = "[[plot]]\nkind = \"map\"\nx = \"c\"\ny = \"lam_deg\"\nat = { mH = 4 }\n\
+                 name = \"m\"\nformats = [\"svg\"]\n";
+    std::fs::write(&only, plots).unwrap();
+    let o = ok(whipple()
+        .args(["plot", "study"])
+        .arg(&res)
+        .arg("--study")
+        .arg(&only)
+        .output()
+        .unwrap());
+    let svg = res.join("plots/m.svg");
+    assert_eq!(
+        String::from_utf8_lossy(&o.stdout).trim(),
+        svg.display().to_string()
+    );
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(
+        text.contains("plot-test: map of"),
+        "title names the run's study"
+    );
+    assert!(
+        text.contains("speeds 0 to 10 m/s"),
+        "subtitle has the run's speeds"
+    );
+    // A bad key of a [[plot]] table is still an error, with the file and line.
+    std::fs::write(&only, format!("{plots}colour = \"red\"\n")).unwrap();
+    let o = whipple()
+        .args(["plot", "study"])
+        .arg(&res)
+        .arg("--study")
+        .arg(&only)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("only-plots.toml:8") && err.contains("colour"),
+        "{err}"
+    );
+}

@@ -301,18 +301,22 @@ pub fn draw(
 /// and those of [`draw`].
 pub fn plot_study_dir(results_dir: &Path, font: Option<&Path>) -> Result<Vec<PathBuf>, PlotError> {
     let text = study_text_of(results_dir)?;
-    // Messages name the study file the run recorded, when the manifest says which.
-    let source = std::fs::read_to_string(results_dir.join("manifest.json"))
+    plot_study_text(results_dir, &text, &recorded_source(results_dir), font)
+}
+
+/// The study file a run recorded in its manifest (for messages), else its `designs.arrow`.
+fn recorded_source(results_dir: &Path) -> PathBuf {
+    std::fs::read_to_string(results_dir.join("manifest.json"))
         .ok()
         .and_then(|s| serde_json::from_str::<serde_json::Value>(&s).ok())
         .and_then(|m| m.pointer("/study/path")?.as_str().map(PathBuf::from))
-        .unwrap_or_else(|| results_dir.join("designs.arrow"));
-    plot_study_text(results_dir, &text, &source, font)
+        .unwrap_or_else(|| results_dir.join("designs.arrow"))
 }
 
-/// Like [`plot_study_dir`], with the `[[plot]]` tables (and the name, description and speed range) of
-/// the study text `study` instead of the run's own: to draw other plots of a finished run. The text's
-/// axes must be those of the run; `source` is the study file's path, for messages.
+/// Like [`plot_study_dir`], with the `[[plot]]` tables of the study text `study` instead of the run's
+/// own: to draw other plots of a finished run. The text may hold only `[[plot]]` tables (and a `name`
+/// and `description` for the titles); the axes and speeds are the run's own. `source` is the study
+/// file's path, for messages.
 ///
 /// # Errors
 ///
@@ -328,8 +332,19 @@ pub fn plot_study_text(
     if doc.root().get("plot").is_none() {
         return Ok(Vec::new());
     }
-    // The study's name, speeds and axes, checked as a study load checks them (its bike may be gone).
-    let st = Outline::parse(&doc).map_err(PlotError::Spec)?;
+    // The run's own study: its name, speeds and axes, checked as a study load checks them (its bike
+    // may be gone). A file of other plots may give its own name and description for the titles.
+    let own_text = study_text_of(results_dir)?;
+    let own_doc =
+        Document::parse(recorded_source(results_dir), &own_text).map_err(PlotError::Spec)?;
+    let mut st = Outline::parse(&own_doc).map_err(PlotError::Spec)?;
+    let root = doc.root();
+    if let Some(name) = root.opt_str("name").map_err(PlotError::Spec)? {
+        st.name = name.to_string();
+    }
+    if let Some(d) = root.opt_str("description").map_err(PlotError::Spec)? {
+        st.description = Some(d.to_string());
+    }
     // The table's columns: parameters between `design` and `status`, then the results.
     let file = std::fs::File::open(&table_path).map_err(|e| table_error(&table_path, e))?;
     let schema = arrow_ipc::reader::FileReader::try_new_buffered(file, None)
@@ -380,7 +395,7 @@ pub fn plot_study_text(
         let mut table = read_table(&table_path, &wanted, &spec.at)?;
         table.name = st.name.clone();
         table.description = st.description.clone();
-        table.speeds = Some((st.analysis.speed_from, st.analysis.speed_to));
+        table.speeds = st.speeds;
         written.extend(draw(&table, std::slice::from_ref(spec), &out_dir, font)?);
     }
     Ok(written)
@@ -418,19 +433,10 @@ fn pretty_name(name: &str, font: &Font) -> String {
         "xH" => "front frame centre xH".into(),
         "zH" => "front frame centre zH".into(),
         "head_angle" => "head angle".into(),
-        "weave_speed" => "weave speed".into(),
-        "capsize_speed" => "capsize speed".into(),
-        "stable_width" => "stable speed width".into(),
-        "stable_from" => "lowest stable speed".into(),
-        "stable_to" => "highest stable speed".into(),
-        "stable_intervals" => "stable speed intervals".into(),
-        "max_stability" => format!("max stability (min of max Re {l})"),
-        "max_stability_speed" => "speed of max stability".into(),
-        "weave_frequency" => "weave frequency".into(),
-        "double_root_speed" => "double-root speed".into(),
-        "bounded_from" => "bounded from".into(),
-        "bounded_to" => "bounded to".into(),
-        other => other.replace(['.', '_'], " "),
+        other => match ResultColumn::named(other) {
+            Some(c) => c.label.replace('λ', l),
+            None => other.replace(['.', '_'], " "),
+        },
     };
     pretty
 }
