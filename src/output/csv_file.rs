@@ -2,7 +2,7 @@
 
 use std::fs::{File, OpenOptions};
 use std::io::{BufWriter, Seek, SeekFrom, Write};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use super::TableError;
 
@@ -74,10 +74,5 @@ impl CsvFileWriter {
             .flush()
             .map_err(|e| TableError::io(&self.path, e))?;
         Ok(self.len)
-    }
-
-    /// The file's path.
-    pub fn path(&self) -> &Path {
-        &self.path
     }
 }

@@ -301,7 +301,12 @@ pub fn draw(
 /// and those of [`draw`].
 pub fn plot_study_dir(results_dir: &Path, font: Option<&Path>) -> Result<Vec<PathBuf>, PlotError> {
     let text = study_text_of(results_dir)?;
-    plot_study_text(results_dir, &text, &recorded_source(results_dir), font)
+    let source = recorded_source(results_dir);
+    let doc = Document::parse(&source, &text).map_err(PlotError::Spec)?;
+    if doc.root().get("plot").is_none() {
+        return Ok(Vec::new());
+    }
+    plot_run(results_dir, &doc, &doc, font)
 }
 
 /// The study file a run recorded in its manifest (for messages), else its `designs.arrow`.
@@ -327,18 +332,28 @@ pub fn plot_study_text(
     source: &Path,
     font: Option<&Path>,
 ) -> Result<Vec<PathBuf>, PlotError> {
-    let table_path = results_dir.join("designs.arrow");
     let doc = Document::parse(source, study).map_err(PlotError::Spec)?;
     if doc.root().get("plot").is_none() {
         return Ok(Vec::new());
     }
-    // The run's own study: its name, speeds and axes, checked as a study load checks them (its bike
-    // may be gone). A file of other plots may give its own name and description for the titles.
     let own_text = study_text_of(results_dir)?;
     let own_doc =
         Document::parse(recorded_source(results_dir), &own_text).map_err(PlotError::Spec)?;
-    let mut st = Outline::parse(&own_doc).map_err(PlotError::Spec)?;
-    let root = doc.root();
+    plot_run(results_dir, &own_doc, &doc, font)
+}
+
+/// Draws the `[[plot]]`s of `plots` from the run in `results_dir`, whose own study text is `own`.
+fn plot_run(
+    results_dir: &Path,
+    own: &Document<'_>,
+    plots: &Document<'_>,
+    font: Option<&Path>,
+) -> Result<Vec<PathBuf>, PlotError> {
+    let table_path = results_dir.join("designs.arrow");
+    // The run's own study: its name, speeds and axes, checked as a study load checks them (its bike
+    // may be gone). A file of other plots may give its own name and description for the titles.
+    let mut st = Outline::parse(own).map_err(PlotError::Spec)?;
+    let root = plots.root();
     if let Some(name) = root.opt_str("name").map_err(PlotError::Spec)? {
         st.name = name.to_string();
     }
@@ -378,7 +393,7 @@ pub fn plot_study_text(
         })
         .collect();
     let results: Vec<&str> = result_names.iter().map(String::as_str).collect();
-    let specs = parse_plots(&doc.root(), &params, &results).map_err(PlotError::Spec)?;
+    let specs = parse_plots(&root, &params, &results).map_err(PlotError::Spec)?;
     let out_dir = results_dir.join("plots");
     let mut written = Vec::new();
     for spec in &specs {
