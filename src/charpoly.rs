@@ -83,10 +83,10 @@ impl CharPoly {
     /// The coefficients `[a0, …, a4]` as polynomials in v.
     pub fn coefficient_polys(&self) -> [Poly; 5] {
         [
-            Poly::new(vec![self.a0[0], 0.0, self.a0[1], 0.0, self.a0[2]]),
-            Poly::new(vec![0.0, self.a1[0], 0.0, self.a1[1]]),
-            Poly::new(vec![self.a2[0], 0.0, self.a2[1]]),
-            Poly::new(vec![0.0, self.a3]),
+            Poly::new(&[self.a0[0], 0.0, self.a0[1], 0.0, self.a0[2]]),
+            Poly::new(&[0.0, self.a1[0], 0.0, self.a1[1]]),
+            Poly::new(&[self.a2[0], 0.0, self.a2[1]]),
+            Poly::new(&[0.0, self.a3]),
             Poly::constant(self.a4),
         ]
     }
@@ -105,10 +105,10 @@ impl CharPoly {
     pub fn discriminant_in_u(&self) -> Poly {
         let a = self.a4;
         let bb = self.a3; // b = v bb
-        let c = Poly::new(vec![self.a2[0], self.a2[1]]);
-        let dd = Poly::new(vec![self.a1[0], self.a1[1]]); // d = v dd
-        let e = Poly::new(vec![self.a0[0], self.a0[1], self.a0[2]]);
-        let u = Poly::new(vec![0.0, 1.0]);
+        let c = Poly::new(&[self.a2[0], self.a2[1]]);
+        let dd = Poly::new(&[self.a1[0], self.a1[1]]); // d = v dd
+        let e = Poly::new(&[self.a0[0], self.a0[1], self.a0[2]]);
+        let u = Poly::new(&[0.0, 1.0]);
         let c2 = c.mul(&c);
         let c3 = c2.mul(&c);
         let c4 = c3.mul(&c);

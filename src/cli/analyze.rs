@@ -133,7 +133,7 @@ fn printed(m: &Matrices, convention: Convention) -> PrintedMatrices {
 fn char_poly(cp: &CharPoly) -> JsonCharPoly {
     let p = cp.coefficient_polys();
     let padded = |k: usize| {
-        let mut c = p[k].0.clone();
+        let mut c = p[k].coeffs().to_vec();
         c.resize(5 - k, 0.0);
         c
     };

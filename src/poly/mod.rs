@@ -11,44 +11,85 @@ mod quartic;
 
 pub use quartic::{C64, quartic_roots, sort_roots};
 
-/// A real polynomial `c[0] + c[1] x + … + c[n] xⁿ` (ascending coefficients).
-#[derive(Debug, Clone, PartialEq, Default)]
-pub struct Poly(pub Vec<f64>);
+/// The most coefficients a [`Poly`] holds (degree ≤ 15): enough for every polynomial of the engine,
+/// the largest being the degree-15 condition in u = v² of a stationary real part of a complex pair.
+pub const CAPACITY: usize = 16;
+
+/// A real polynomial `c[0] + c[1] x + … + c[n] xⁿ` (ascending coefficients) of degree below
+/// [`CAPACITY`], held in a fixed array: nothing allocates, so the per-design polynomials of a sweep
+/// (the discriminant, the margins' conditions) cost no heap traffic.
+#[derive(Debug, Clone, Copy)]
+pub struct Poly {
+    c: [f64; CAPACITY],
+    len: usize,
+}
+
+impl Default for Poly {
+    fn default() -> Self {
+        Poly {
+            c: [0.0; CAPACITY],
+            len: 0,
+        }
+    }
+}
+
+impl PartialEq for Poly {
+    fn eq(&self, other: &Self) -> bool {
+        self.coeffs() == other.coeffs()
+    }
+}
 
 impl Poly {
     /// The polynomial with these ascending coefficients, trailing zeros removed.
-    pub fn new(mut coeffs: Vec<f64>) -> Self {
-        while coeffs.last() == Some(&0.0) {
-            coeffs.pop();
+    ///
+    /// # Panics
+    /// If the degree (after trimming) is [`CAPACITY`] or more: the engine's degrees are fixed by its
+    /// formulas, so this is a bug, never an input.
+    pub fn new(coeffs: &[f64]) -> Self {
+        let mut len = coeffs.len();
+        while len > 0 && coeffs[len - 1] == 0.0 {
+            len -= 1;
         }
-        Poly(coeffs)
+        assert!(
+            len <= CAPACITY,
+            "polynomial of degree {} exceeds the capacity",
+            len - 1
+        );
+        let mut c = [0.0; CAPACITY];
+        c[..len].copy_from_slice(&coeffs[..len]);
+        Poly { c, len }
     }
 
     /// The constant polynomial `c`.
     pub fn constant(c: f64) -> Self {
-        Poly::new(vec![c])
+        Poly::new(&[c])
+    }
+
+    /// The ascending coefficients, without trailing zeros.
+    pub fn coeffs(&self) -> &[f64] {
+        &self.c[..self.len]
     }
 
     /// The degree; the zero polynomial has degree 0 here (check [`Poly::is_zero`]).
     pub fn degree(&self) -> usize {
-        self.0.len().saturating_sub(1)
+        self.len.saturating_sub(1)
     }
 
     /// Whether every coefficient is zero.
     pub fn is_zero(&self) -> bool {
-        self.0.iter().all(|&c| c == 0.0)
+        self.len == 0
     }
 
     /// The value at `x` (Horner).
     pub fn eval(&self, x: f64) -> f64 {
-        self.0.iter().rev().fold(0.0, |acc, &c| acc * x + c)
+        self.coeffs().iter().rev().fold(0.0, |acc, &c| acc * x + c)
     }
 
     /// The value and the first derivative at `x`.
     pub fn eval_with_derivative(&self, x: f64) -> (f64, f64) {
         let mut p = 0.0;
         let mut dp = 0.0;
-        for &c in self.0.iter().rev() {
+        for &c in self.coeffs().iter().rev() {
             dp = dp * x + p;
             p = p * x + c;
         }
@@ -57,83 +98,102 @@ impl Poly {
 
     /// The derivative.
     pub fn derivative(&self) -> Poly {
-        Poly::new(
-            self.0
-                .iter()
-                .enumerate()
-                .skip(1)
-                .map(|(i, &c)| c * i as f64)
-                .collect(),
-        )
+        let mut c = [0.0; CAPACITY];
+        for i in 1..self.len {
+            c[i - 1] = self.c[i] * i as f64;
+        }
+        Poly::new(&c[..self.len.saturating_sub(1)])
     }
 
     /// The sum `self + other`.
     pub fn add(&self, other: &Poly) -> Poly {
-        let n = self.0.len().max(other.0.len());
-        Poly::new(
-            (0..n)
-                .map(|i| self.0.get(i).unwrap_or(&0.0) + other.0.get(i).unwrap_or(&0.0))
-                .collect(),
-        )
+        let n = self.len.max(other.len);
+        let mut c = [0.0; CAPACITY];
+        for (i, x) in c.iter_mut().enumerate().take(n) {
+            *x = self.c[i] + other.c[i];
+        }
+        Poly::new(&c[..n])
+    }
+
+    /// The difference `self − other`.
+    pub fn sub(&self, other: &Poly) -> Poly {
+        self.add(&other.scale(-1.0))
     }
 
     /// The product `self · other`.
+    ///
+    /// # Panics
+    /// If the product's degree reaches [`CAPACITY`] (a bug of the caller's formula).
     pub fn mul(&self, other: &Poly) -> Poly {
-        if self.0.is_empty() || other.0.is_empty() {
+        if self.len == 0 || other.len == 0 {
             return Poly::default();
         }
-        let mut out = vec![0.0; self.0.len() + other.0.len() - 1];
-        for (i, &a) in self.0.iter().enumerate() {
-            for (j, &b) in other.0.iter().enumerate() {
-                out[i + j] += a * b;
+        let n = self.len + other.len - 1;
+        assert!(
+            n <= CAPACITY,
+            "product of degree {} exceeds the capacity",
+            n - 1
+        );
+        let mut c = [0.0; CAPACITY];
+        for (i, &a) in self.coeffs().iter().enumerate() {
+            for (j, &b) in other.coeffs().iter().enumerate() {
+                c[i + j] += a * b;
             }
         }
-        Poly::new(out)
+        Poly::new(&c[..n])
     }
 
     /// The product `k · self`.
     pub fn scale(&self, k: f64) -> Poly {
-        Poly::new(self.0.iter().map(|&c| c * k).collect())
+        let mut c = self.c;
+        for x in c.iter_mut().take(self.len) {
+            *x *= k;
+        }
+        Poly::new(&c[..self.len])
     }
 
     /// The polynomial `q(x) = p(x²)` in the variable x, from `p` in the variable u = x².
     pub fn of_square(&self) -> Poly {
-        let mut out = vec![0.0; 2 * self.0.len()];
-        for (i, &c) in self.0.iter().enumerate() {
-            out[2 * i] = c;
+        let mut c = [0.0; CAPACITY];
+        for (i, &x) in self.coeffs().iter().enumerate() {
+            c[2 * i] = x;
         }
-        Poly::new(out)
+        Poly::new(&c[..(2 * self.len).min(CAPACITY)])
     }
 
     /// The real roots in `[lo, hi]` at which the polynomial changes sign (roots of odd multiplicity),
     /// ascending, each refined to full double precision.
     ///
     /// Roots of even multiplicity (touch points) are reported only where the value there is exactly zero.
-    /// The method isolates roots between consecutive real roots of the derivative (found recursively),
-    /// where the polynomial is monotone, and refines each bracket by Newton's method safeguarded by
-    /// bisection, so no root in the interval is missed however close the roots are.
-    pub fn real_roots(&self, lo: f64, hi: f64) -> Vec<f64> {
-        let p = Poly::new(self.0.clone());
-        if p.0.len() <= 1 || lo > hi {
-            return Vec::new();
+    /// The method isolates roots between consecutive real roots of the derivative (found recursively,
+    /// on the stack), where the polynomial is monotone, and refines each bracket by Newton's method
+    /// safeguarded by bisection, so no root in the interval is missed however close the roots are.
+    pub fn real_roots(&self, lo: f64, hi: f64) -> Roots {
+        let mut roots = Roots::default();
+        if self.len <= 1 || lo > hi {
+            return roots;
         }
-        if p.0.len() == 2 {
-            let r = -p.0[0] / p.0[1];
-            return if (lo..=hi).contains(&r) {
-                vec![r]
-            } else {
-                Vec::new()
-            };
+        if self.len == 2 {
+            let r = -self.c[0] / self.c[1];
+            if (lo..=hi).contains(&r) {
+                roots.push(r);
+            }
+            return roots;
         }
-        let crit = p.derivative().real_roots(lo, hi);
-        let mut knots = Vec::with_capacity(crit.len() + 2);
-        knots.push(lo);
-        knots.extend(crit.into_iter().filter(|&x| x > lo && x < hi));
-        knots.push(hi);
-        let mut roots: Vec<f64> = Vec::new();
-        for pair in knots.windows(2) {
+        let crit = self.derivative().real_roots(lo, hi);
+        let mut knots = [0.0; CAPACITY + 1];
+        let mut k = 0;
+        knots[k] = lo;
+        k += 1;
+        for &x in crit.iter().filter(|&&x| x > lo && x < hi) {
+            knots[k] = x;
+            k += 1;
+        }
+        knots[k] = hi;
+        k += 1;
+        for pair in knots[..k].windows(2) {
             let (a, b) = (pair[0], pair[1]);
-            let (fa, fb) = (p.eval(a), p.eval(b));
+            let (fa, fb) = (self.eval(a), self.eval(b));
             if fa == 0.0 {
                 if roots.last() != Some(&a) {
                     roots.push(a);
@@ -145,7 +205,7 @@ impl Poly {
                 continue;
             }
             if (fa < 0.0) != (fb < 0.0) {
-                roots.push(refine_bracketed(&p, a, b, fa));
+                roots.push(refine_bracketed(self, a, b, fa));
             }
         }
         roots
@@ -153,16 +213,48 @@ impl Poly {
 
     /// A bound on the absolute value of every root (Cauchy), or 0 for constants.
     pub fn root_bound(&self) -> f64 {
-        let p = Poly::new(self.0.clone());
-        let n = p.0.len();
+        let n = self.len;
         if n <= 1 {
             return 0.0;
         }
-        let lead = p.0[n - 1].abs();
-        1.0 + p.0[..n - 1]
+        let lead = self.c[n - 1].abs();
+        1.0 + self.c[..n - 1]
             .iter()
             .map(|c| c.abs() / lead)
             .fold(0.0, f64::max)
+    }
+}
+
+/// The real roots of a [`Poly`], ascending, in a fixed array (at most its degree).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Roots {
+    v: [f64; CAPACITY],
+    len: usize,
+}
+
+impl Roots {
+    fn push(&mut self, x: f64) {
+        // A polynomial of degree n changes sign at most n times; the guard only keeps a rounding
+        // accident from writing past the end.
+        if self.len < CAPACITY {
+            self.v[self.len] = x;
+            self.len += 1;
+        }
+    }
+}
+
+impl std::ops::Deref for Roots {
+    type Target = [f64];
+    fn deref(&self) -> &[f64] {
+        &self.v[..self.len]
+    }
+}
+
+impl IntoIterator for Roots {
+    type Item = f64;
+    type IntoIter = std::iter::Take<std::array::IntoIter<f64, CAPACITY>>;
+    fn into_iter(self) -> Self::IntoIter {
+        self.v.into_iter().take(self.len)
     }
 }
 
@@ -247,32 +339,29 @@ mod tests {
         // (x - 1)(x - 1.000001)(x + 2)(x - 3)(x² + 1)
         let mut p = Poly::constant(1.0);
         for r in [1.0, 1.000001, -2.0, 3.0] {
-            p = p.mul(&Poly::new(vec![-r, 1.0]));
+            p = p.mul(&Poly::new(&[-r, 1.0]));
         }
-        p = p.mul(&Poly::new(vec![1.0, 0.0, 1.0]));
+        p = p.mul(&Poly::new(&[1.0, 0.0, 1.0]));
         let roots = p.real_roots(-10.0, 10.0);
         let expect = [-2.0, 1.0, 1.000001, 3.0];
-        assert_eq!(roots.len(), 4, "{roots:?}");
+        assert_eq!(roots.len(), 4, "{:?}", &roots[..]);
         // The close pair is ill-conditioned in the monomial basis (|p'| ≈ 1e-5 there against rounding
         // of about 1e-14 in p), so it is good to about 1e-9; the separated roots to full precision.
         for ((r, e), tol) in roots.iter().zip(expect).zip([1e-13, 1e-8, 1e-8, 1e-13]) {
             assert!((r - e).abs() < tol, "{r} vs {e}");
         }
         assert!(roots[1] < roots[2]);
-        assert_eq!(p.real_roots(1.5, 2.5), Vec::<f64>::new());
+        assert!(p.real_roots(1.5, 2.5).is_empty());
     }
 
     #[test]
     fn arithmetic() {
-        let p = Poly::new(vec![1.0, 2.0, 3.0, 0.0]);
+        let p = Poly::new(&[1.0, 2.0, 3.0, 0.0]);
         assert_eq!(p.degree(), 2);
         assert_eq!(p.eval(2.0), 17.0);
-        assert_eq!(p.derivative(), Poly::new(vec![2.0, 6.0]));
-        assert_eq!(p.of_square(), Poly::new(vec![1.0, 0.0, 2.0, 0.0, 3.0]));
-        assert_eq!(
-            p.add(&Poly::new(vec![-1.0])),
-            Poly::new(vec![0.0, 2.0, 3.0])
-        );
+        assert_eq!(p.derivative(), Poly::new(&[2.0, 6.0]));
+        assert_eq!(p.of_square(), Poly::new(&[1.0, 0.0, 2.0, 0.0, 3.0]));
+        assert_eq!(p.add(&Poly::new(&[-1.0])), Poly::new(&[0.0, 2.0, 3.0]));
         assert_eq!(p.eval_with_derivative(2.0), (17.0, 14.0));
         assert!(p.root_bound() >= 1.0);
     }

@@ -75,10 +75,10 @@ fn polish_double_root(cp: &CharPoly, v0: f64) -> Option<DoubleRoot> {
     let (_, mut s) = best?;
     let mut v = v0;
     let polys = cp.coefficient_polys();
-    let dpolys: Vec<Poly> = polys.iter().map(|p| p.derivative()).collect();
+    let dpolys: [Poly; 5] = polys.map(|p| p.derivative());
     for _ in 0..50 {
-        let a: Vec<f64> = polys.iter().map(|p| p.eval(v)).collect();
-        let da: Vec<f64> = dpolys.iter().map(|p| p.eval(v)).collect();
+        let a: [f64; 5] = polys.map(|p| p.eval(v));
+        let da: [f64; 5] = dpolys.map(|p| p.eval(v));
         let p = (((a[4] * s + a[3]) * s + a[2]) * s + a[1]) * s + a[0];
         let ps = ((4.0 * a[4] * s + 3.0 * a[3]) * s + 2.0 * a[2]) * s + a[1];
         let pss = (12.0 * a[4] * s + 6.0 * a[3]) * s + 2.0 * a[2];
