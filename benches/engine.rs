@@ -2,7 +2,8 @@
 //! Meijaard et al. (2007): what one design of a sweep costs.
 //!
 //! Run with `cargo bench --bench engine`. Targets: the weave and capsize speeds of one design from its
-//! benchmark parameters under 300 ns, the eigenvalues at one speed under 400 ns.
+//! benchmark parameters under 300 ns, the eigenvalues at one speed under 400 ns, the full analysis
+//! of one design (every interval, double root and bounded interval, margins) under 8 µs.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
@@ -37,6 +38,28 @@ fn engine(c: &mut Criterion) {
             )
         })
     });
+
+    // (b') What a study computes per design with `margins = true` and `double_roots = true`: the
+    // stable set, the first double root, the exact max_stability and the bounded set, without
+    // allocating (the path of `studies/bench-1e6-margins.toml`).
+    let spec = whipple::analysis::AnalysisSpec {
+        speed_from: 0.0,
+        speed_to: 10.0,
+        margins: true,
+        double_roots: true,
+        eigen_speeds: Vec::new(),
+        margin_options: MarginOptions::default(),
+    };
+    c.bench_function(
+        "margins and double roots for one design (study path)",
+        |b| {
+            b.iter(|| {
+                let m = Matrices::from_benchmark(black_box(&bike));
+                let cp = CharPoly::new(&m);
+                whipple::analysis::Summary::of(&cp, black_box(&spec))
+            })
+        },
+    );
 
     // (c) The eigenvalues at one speed, from a characteristic polynomial computed once.
     let cp = CharPoly::new(&Matrices::from_benchmark(&bike));

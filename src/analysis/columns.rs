@@ -260,6 +260,12 @@ result_columns! {
     label "bounded to",
     from |s| s.margins.and_then(|m| m.bounded).map(|b| b.1),
     "upper end of that interval; null if none";
+
+    /// Total length of the bounded-growth set (m/s).
+    bounded_width: f64, unit "m/s", Margins,
+    label "bounded width",
+    from |s| s.margins.map(|m| m.bounded_width),
+    "total length of the speeds in the range where every eigenvalue in the right half plane has |λ| <= bounded_radius";
 }
 
 impl Record {

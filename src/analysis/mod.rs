@@ -18,7 +18,17 @@ use serde::Serialize;
 use crate::charpoly::CharPoly;
 use crate::eigen::Mode;
 use crate::linear::Matrices;
-use crate::stability::{self, CriticalSpeeds, DoubleRoot, Interval, MarginOptions, Margins};
+use crate::stability::{
+    self, BoundedInterval, CriticalSpeeds, DoubleRoot, Interval, MarginOptions, Margins,
+    StableSummary,
+};
+
+/// The largest speed magnitude (m/s) any command or study accepts. Up to it the exact results (stable
+/// intervals, double roots, `max_stability`, the bounded set) are checked against independent
+/// computations; far beyond it the polynomials in v² of degree up to 15 lose the small roots to
+/// rounding (a range to 1e15 m/s loses the benchmark bike's 0.68 m/s double root), so a wider range
+/// is refused rather than answered wrongly.
+pub const MAX_SPEED: f64 = 1e4;
 
 /// What is computed for every design.
 #[derive(Debug, Clone, PartialEq)]
@@ -61,36 +71,32 @@ impl Summary {
     /// The analysis of the bicycle with characteristic polynomial `cp` as `spec` asks for it.
     pub fn of(cp: &CharPoly, spec: &AnalysisSpec) -> Summary {
         let (lo, hi) = (spec.speed_from, spec.speed_to);
-        let mut s = if spec.margins {
-            let intervals = stability::stable_intervals(cp, lo, hi);
-            let first = intervals.first().copied();
-            let critical = CriticalSpeeds::of_first(first.as_ref());
-            let mg =
-                stability::margins(cp, lo, hi, &intervals, critical.weave, spec.margin_options);
-            Summary {
-                first,
-                count: intervals.len(),
-                width: mg.stable_width,
-                critical,
-                weave_frequency: mg.weave_frequency,
-                margins: Some(mg),
-                double_root: None,
-            }
-        } else {
-            let s = stability::stable_summary(cp, lo, hi);
-            let critical = s.critical();
-            Summary {
-                first: s.first,
-                count: s.count,
-                width: s.width,
-                critical,
-                weave_frequency: critical.weave.map(|v| stability::weave_frequency(cp, v)),
-                margins: None,
-                double_root: None,
-            }
+        let doubles =
+            (spec.double_roots || spec.margins).then(|| stability::double_roots(cp, lo, hi));
+        let st = stability::stable_summary(cp, lo, hi);
+        let critical = st.critical();
+        let margins = spec.margins.then(|| {
+            stability::margins(
+                cp,
+                lo,
+                hi,
+                &st,
+                critical.weave,
+                doubles.as_deref().unwrap_or(&[]),
+                spec.margin_options,
+            )
+        });
+        let mut s = Summary {
+            first: st.first,
+            count: st.count,
+            width: st.width,
+            critical,
+            weave_frequency: critical.weave.map(|v| stability::weave_frequency(cp, v)),
+            margins,
+            double_root: None,
         };
         if spec.double_roots {
-            s.double_root = stability::double_roots(cp, lo, hi).first().copied();
+            s.double_root = doubles.and_then(|d| d.first().copied());
         }
         s
     }
@@ -124,6 +130,8 @@ pub struct Analysis {
     pub double_roots: Vec<DoubleRoot>,
     /// The stability margins.
     pub margins: Margins,
+    /// Every bounded-growth interval in the range (the first is `margins.bounded`).
+    pub bounded_intervals: Vec<BoundedInterval>,
 }
 
 /// The full analysis of the bicycle with matrices `m` over `[lo, hi]` (m/s).
@@ -131,12 +139,15 @@ pub fn analyze(m: &Matrices, lo: f64, hi: f64, opts: MarginOptions) -> Analysis 
     let cp = CharPoly::new(m);
     let stable_intervals = stability::stable_intervals(&cp, lo, hi);
     let critical = CriticalSpeeds::of_first(stable_intervals.first());
-    let margins = stability::margins(&cp, lo, hi, &stable_intervals, critical.weave, opts);
+    let doubles = stability::double_roots(&cp, lo, hi);
+    let stable = StableSummary::of(&stable_intervals, stable_intervals.len());
+    let margins = stability::margins(&cp, lo, hi, &stable, critical.weave, &doubles, opts);
     Analysis {
         range: (lo, hi),
-        double_roots: stability::double_roots(&cp, lo, hi),
+        double_roots: doubles.to_vec(),
         stable_intervals,
         critical,
         margins,
+        bounded_intervals: stability::bounded_intervals(&cp, lo, hi, opts.bounded_radius),
     }
 }

@@ -9,7 +9,7 @@ use std::fmt::Write;
 use std::path::PathBuf;
 use whipple::analysis::{self, Analysis};
 use whipple::linear::{Mat2, Matrices};
-use whipple::stability::{CharPoly, DoubleRoot, Interval, MarginOptions};
+use whipple::stability::{BoundedInterval, CharPoly, DoubleRoot, Interval, MarginOptions};
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
@@ -49,9 +49,11 @@ struct JsonMargins {
     stable_width: f64,
     max_stability: f64,
     max_stability_speed: f64,
+    max_stability_kind: &'static str,
     weave_frequency: Option<f64>,
     bounded_from: Option<f64>,
     bounded_to: Option<f64>,
+    bounded_width: f64,
 }
 
 /// The characteristic polynomial's coefficients as polynomials in v (ascending powers of v).
@@ -108,6 +110,7 @@ struct Report {
     stable_intervals: Vec<Interval>,
     double_roots: Vec<DoubleRoot>,
     margins: JsonMargins,
+    bounded_intervals: Vec<BoundedInterval>,
 }
 
 fn printed(m: &Matrices, convention: Convention) -> PrintedMatrices {
@@ -197,7 +200,10 @@ pub fn run(args: Args) -> Result<()> {
             weave_frequency: a.margins.weave_frequency,
             bounded_from: a.margins.bounded.map(|b| b.0),
             bounded_to: a.margins.bounded.map(|b| b.1),
+            bounded_width: a.margins.bounded_width,
+            max_stability_kind: a.margins.max_stability_kind.as_str(),
         },
+        bounded_intervals: a.bounded_intervals.clone(),
     };
     match args.format {
         Format::Json => println!("{}", serde_json::to_string_pretty(&report)?),
@@ -311,5 +317,29 @@ fn text(r: &Report, a: &Analysis, convention: Convention) -> String {
     );
     let _ = writeln!(s, "    bounded_from        = {} m/s", opt(m.bounded_from));
     let _ = writeln!(s, "    bounded_to          = {} m/s", opt(m.bounded_to));
+    let _ = writeln!(s, "    bounded_width       = {} m/s", full(m.bounded_width));
+    let _ = writeln!(
+        s,
+        "    max_stability is reached at a {}",
+        m.max_stability_kind.replace('_', " ")
+    );
+    let _ = writeln!(s);
+    let _ = writeln!(
+        s,
+        "bounded-growth intervals (m/s, every eigenvalue with Re > 0 has |lambda| <= 4 1/s):"
+    );
+    if r.bounded_intervals.is_empty() {
+        let _ = writeln!(s, "    none in the range");
+    }
+    for i in &r.bounded_intervals {
+        let _ = writeln!(
+            s,
+            "    {:>24} ({:<11}) to {:>24} ({})",
+            full(i.from),
+            i.from_kind.as_str(),
+            full(i.to),
+            i.to_kind.as_str()
+        );
+    }
     s
 }

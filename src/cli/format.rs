@@ -1,6 +1,7 @@
 //! Number formatting and speed-range arguments shared by the commands.
 
 use std::fmt::Write;
+use whipple::analysis::MAX_SPEED;
 
 /// `x` in full precision: the shortest decimal that reads back as the same double (at most 17
 /// significant digits, at least the 16 JBike6 printed), fixed notation for ordinary magnitudes,
@@ -51,6 +52,12 @@ fn number(s: &str, what: &str) -> Result<f64, String> {
         .map_err(|_| format!("{what} `{s}` is not a number"))?;
     if !x.is_finite() {
         return Err(format!("{what} `{s}` must be finite"));
+    }
+    if x.abs() > MAX_SPEED {
+        return Err(format!(
+            "{what} = {x} m/s is beyond the speed limit: speeds must be within ±{MAX_SPEED} m/s, \
+             where the exact results are checked"
+        ));
     }
     Ok(x)
 }

@@ -9,7 +9,7 @@
 
 mod quartic;
 
-pub use quartic::{C64, quartic_roots, sort_roots};
+pub use quartic::{C64, quartic_roots, quartic_roots_unpolished, sort_roots};
 
 /// The most coefficients a [`Poly`] holds (degree ≤ 15): enough for every polynomial of the engine,
 /// the largest being the degree-15 condition in u = v² of a stationary real part of a complex pair.

@@ -17,6 +17,15 @@ pub fn sort_roots(r: &mut [C64; 4]) {
 ///
 /// Real roots have an imaginary part of exactly zero and complex roots come in exact conjugate pairs.
 pub fn quartic_roots(a: [f64; 5]) -> [C64; 4] {
+    let mut roots = quartic_roots_unpolished(a);
+    polish(&a, &mut roots);
+    roots
+}
+
+/// The roots of `a[4] s⁴ + … + a[0]` from the closed form alone, without the Newton polish: about a
+/// third of the cost, accurate to ~1e-12 relative for simple roots (~1e-8 near a double root); for
+/// ranking candidates, classifying intervals, never for a reported value.
+pub fn quartic_roots_unpolished(a: [f64; 5]) -> [C64; 4] {
     let inv = 1.0 / a[4];
     let (b, c, d, e) = (a[3] * inv, a[2] * inv, a[1] * inv, a[0] * inv);
     // Depressed quartic y⁴ + p y² + q y + r = 0 with s = y − b/4.
@@ -52,7 +61,6 @@ pub fn quartic_roots(a: [f64; 5]) -> [C64; 4] {
     for x in roots.iter_mut() {
         *x -= b4;
     }
-    polish(&a, &mut roots);
     roots
 }
 

@@ -15,13 +15,46 @@ pub struct DoubleRoot {
     pub eigenvalue: f64,
 }
 
+/// The most double roots: the discriminant has degree ≤ 6 in u = v², so ≤ 12 speeds.
+const MAX_DOUBLE_ROOTS: usize = 12;
+
+/// The double roots of one design, ascending, in a fixed array (nothing allocates).
+#[derive(Debug, Clone, Copy)]
+pub struct DoubleRoots {
+    v: [DoubleRoot; MAX_DOUBLE_ROOTS],
+    n: usize,
+}
+
+impl DoubleRoots {
+    fn push(&mut self, d: DoubleRoot) {
+        if self.n < MAX_DOUBLE_ROOTS {
+            self.v[self.n] = d;
+            self.n += 1;
+        }
+    }
+}
+
+impl std::ops::Deref for DoubleRoots {
+    type Target = [DoubleRoot];
+    fn deref(&self) -> &[DoubleRoot] {
+        &self.v[..self.n]
+    }
+}
+
 /// The double-root (bifurcation) speeds in `[lo, hi]` (m/s), ascending, with their double eigenvalue.
 ///
 /// They are the sign changes of the discriminant of the quartic (a polynomial in v², degree ≤ 6),
 /// each polished by Newton's method on the pair of equations p(s, v) = ∂p/∂s(s, v) = 0.
-pub fn double_roots(cp: &CharPoly, lo: f64, hi: f64) -> Vec<DoubleRoot> {
+pub fn double_roots(cp: &CharPoly, lo: f64, hi: f64) -> DoubleRoots {
+    let mut out = DoubleRoots {
+        v: [DoubleRoot {
+            speed: 0.0,
+            eigenvalue: 0.0,
+        }; MAX_DOUBLE_ROOTS],
+        n: 0,
+    };
     if lo.is_nan() || hi.is_nan() || lo > hi {
-        return Vec::new();
+        return out;
     }
     let disc = cp.discriminant_in_u();
     let (ulo, uhi) = if lo <= 0.0 && hi >= 0.0 {
@@ -30,7 +63,6 @@ pub fn double_roots(cp: &CharPoly, lo: f64, hi: f64) -> Vec<DoubleRoot> {
         let (a, b) = (lo.abs(), hi.abs());
         (a.min(b).powi(2), a.max(b).powi(2))
     };
-    let mut out = Vec::new();
     for u in disc.real_roots(ulo, uhi) {
         let r = u.max(0.0).sqrt();
         for v0 in [r, -r] {
@@ -49,7 +81,7 @@ pub fn double_roots(cp: &CharPoly, lo: f64, hi: f64) -> Vec<DoubleRoot> {
             }
         }
     }
-    out.sort_by(|a, b| a.speed.total_cmp(&b.speed));
+    out.v[..out.n].sort_by(|a, b| a.speed.total_cmp(&b.speed));
     out
 }
 

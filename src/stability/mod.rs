@@ -10,11 +10,15 @@
 //! come in closed form: the stable set is found exactly, with no speed grid, as JBike6's `JBvcrit` did
 //! with its interval calculus.
 
+mod bounded;
 mod double_roots;
+mod extremes;
 mod margins;
 
 pub use crate::charpoly::CharPoly;
-pub use double_roots::{DoubleRoot, double_roots};
+pub use bounded::{BoundedInterval, bounded_intervals};
+pub use double_roots::{DoubleRoot, DoubleRoots, double_roots};
+pub use extremes::{Extreme, ExtremeKind, max_stability};
 pub use margins::{MarginOptions, Margins, largest_real_part, margins, weave_frequency};
 
 use crate::poly::quadratic_roots;
@@ -73,6 +77,10 @@ pub enum EndKind {
     A3,
     /// The end of the requested speed range.
     Range,
+    /// A real eigenvalue crosses the bounded radius (bounded-growth intervals only).
+    RadiusReal,
+    /// A complex pair crosses the circle of the bounded radius (bounded-growth intervals only).
+    RadiusPair,
 }
 
 impl EndKind {
@@ -85,6 +93,8 @@ impl EndKind {
             EndKind::A2 => "a2",
             EndKind::A3 => "a3",
             EndKind::Range => "range",
+            EndKind::RadiusReal => "radius_real",
+            EndKind::RadiusPair => "radius_pair",
         }
     }
 
@@ -351,13 +361,19 @@ pub fn stable_summary(cp: &CharPoly, lo: f64, hi: f64) -> StableSummary {
         count += 1;
         true
     });
-    let stored = count.min(MAX_INTERVALS);
-    // The same expression as in `margins`, so the width is bit-identical.
-    let width = buf[..stored].iter().map(|i| i.to - i.from).sum();
-    StableSummary {
-        first: (count > 0).then_some(buf[0]),
-        count,
-        width,
+    StableSummary::of(&buf[..count.min(MAX_INTERVALS)], count)
+}
+
+impl StableSummary {
+    /// The summary of a list of stable intervals (`count` of them; `intervals` may hold fewer).
+    pub fn of(intervals: &[Interval], count: usize) -> StableSummary {
+        // The same expression for every caller, so the width is bit-identical.
+        let width = intervals.iter().map(|i| i.to - i.from).sum();
+        StableSummary {
+            first: intervals.first().copied(),
+            count,
+            width,
+        }
     }
 }
 

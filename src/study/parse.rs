@@ -4,7 +4,7 @@
 
 use std::fmt::Write as _;
 
-use crate::analysis::AnalysisSpec;
+use crate::analysis::{AnalysisSpec, MAX_SPEED};
 use crate::bike::{Bike, BikeError, Description, ParamId};
 use crate::doc::{DocError, Document, Item, Table, closest};
 use crate::output::Format;
@@ -372,6 +372,18 @@ const ANALYSIS_KEYS: [&str; 6] = [
     "bounded_radius",
 ];
 
+/// A speed key, where given, within ±[`MAX_SPEED`].
+fn check_speed(t: &Table<'_, '_>, key: &str) -> Result<(), DocError> {
+    if let Some(item) = t.get(key)
+        && item.as_f64()?.abs() > MAX_SPEED
+    {
+        return Err(item.error(format!(
+            "speeds must be within ±{MAX_SPEED} m/s, where the exact results are checked"
+        )));
+    }
+    Ok(())
+}
+
 pub(super) fn parse_analysis(root: &Table<'_, '_>) -> Result<AnalysisSpec, DocError> {
     let mut spec = AnalysisSpec {
         speed_from: 0.0,
@@ -390,6 +402,9 @@ pub(super) fn parse_analysis(root: &Table<'_, '_>) -> Result<AnalysisSpec, DocEr
         s.check_keys(&["from", "to"])?;
         spec.speed_from = s.f64("from")?;
         spec.speed_to = s.f64("to")?;
+        for key in ["from", "to"] {
+            check_speed(&s, key)?;
+        }
         if spec.speed_from >= spec.speed_to {
             return Err(item.error("`from` must be below `to` (m/s)"));
         }
@@ -426,6 +441,9 @@ pub(super) fn parse_analysis(root: &Table<'_, '_>) -> Result<AnalysisSpec, DocEr
         }
         let from = e.opt_f64("from")?.unwrap_or(spec.speed_from);
         let to = e.opt_f64("to")?.unwrap_or(spec.speed_to);
+        for key in ["from", "to"] {
+            check_speed(&e, key)?;
+        }
         if count >= 2 && from >= to {
             return Err(item.error("`from` must be below `to` (m/s)"));
         }

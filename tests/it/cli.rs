@@ -241,3 +241,57 @@ fn the_shipped_benchmark_conversion_is_what_convert_writes() {
         std::fs::read_to_string(root().join("bikes/schwinn-crown-benchmark.toml")).unwrap();
     assert_eq!(String::from_utf8(out.stdout).unwrap(), shipped);
 }
+
+/// Any speed range a user can type gives exact results or a clear error: up to ±1e4 m/s the
+/// benchmark bike keeps its stable interval, double root and kink optimum (the old scan gave
+/// max_stability = +0.000237 1/s over 0..1e4 m/s); beyond, every command refuses with exit 2.
+#[test]
+fn wide_speed_ranges_are_exact_up_to_the_limit_and_refused_beyond() {
+    let bike = root().join("bikes/benchmark.toml");
+    let b = path(&bike);
+    for range in [
+        "--speeds=0:1e4",
+        "--speeds=-1e4:1e4",
+        "--speeds=-10000:10000",
+    ] {
+        let j = json(&whipple(&["analyze", b, range, "--format", "json"]));
+        let m = &j["margins"];
+        let x = m["max_stability"].as_f64().unwrap();
+        assert!((x - -0.5107544757270567).abs() < 1e-12, "{range}: {x}");
+        assert_eq!(m["max_stability_kind"], "kink", "{range}");
+        let w = j["weave_speed"].as_f64().unwrap();
+        assert!((w - 4.292382536341103).abs() < 1e-12, "{range}: {w}");
+        let c = j["capsize_speed"].as_f64().unwrap();
+        assert!((c - 6.024262015388353).abs() < 1e-12, "{range}: {c}");
+        let d = j["double_roots"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|d| d["speed"].as_f64().unwrap())
+            .filter(|v| *v > 0.0)
+            .fold(f64::INFINITY, f64::min);
+        assert!((d - 0.6842830788924559).abs() < 1e-12, "{range}: {d}");
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let study = dir.path().join("wide.toml");
+    std::fs::write(
+        &study,
+        "name = \"wide\"\nbike = \"BIKE\"\n[[axis]]\nparam = \"c\"\nvalues = [0.08]\n[analysis]\nspeeds = { from = 0.0, to = 1e5 }\n"
+            .replace("BIKE", b),
+    )
+    .unwrap();
+    for args in [
+        vec!["analyze", b, "--speeds", "0:1e5"],
+        vec!["analyze", b, "--speeds=-1e15:0"],
+        vec!["eig", b, "--speeds", "0:1e5:3"],
+        vec!["plot", "eig", b, "--speeds", "0:2e4:11"],
+        vec!["check", path(&study)],
+        vec!["run", path(&study), "--out", path(dir.path())],
+    ] {
+        let out = whipple(&args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains("10000 m/s"), "{args:?}: {err}");
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+    }
+}

@@ -129,7 +129,7 @@ impl Data {
             pts,
             stable: stability::stable_intervals(&cp, lo, hi),
             critical: stability::critical_speeds(&cp, lo, hi),
-            doubles: stability::double_roots(&cp, lo, hi),
+            doubles: stability::double_roots(&cp, lo, hi).to_vec(),
         })
     }
 

@@ -1,0 +1,211 @@
+//! The bounded-growth set, exactly: the speeds where every eigenvalue in the right half plane has
+//! |λ| ≤ r (the seed's rideability semicircle, r = 4 1/s by default; `DESIGN.md` §3).
+//!
+//! The set can change only where an eigenvalue crosses the imaginary axis (a0 = 0: a real root
+//! through 0; Δ3 = 0: a pair), or crosses the circle |λ| = r in the right half plane: a real root at
+//! s = r, a root of p(r, v) (a quartic in v), or a pair at s = r e^{±iθ}, a root of one polynomial
+//! in u = v² of degree ≤ 6: with bₖ = aₖ rᵏ and D = b4 − b0,
+//! F = (b4 + b0)((b3 − b1)² − 2D²) − (b3² − b1²) D + 2 b2 D² (the resultant in cos θ of the real and
+//! imaginary parts of p(r e^{iθ}) = 0, divided by sin θ). Every such speed is found by closed forms
+//! and root isolation; the pieces between them are classified at their midpoints.
+
+use serde::Serialize;
+
+use super::EndKind;
+use super::extremes::u_range;
+use crate::charpoly::CharPoly;
+use crate::poly::{C64, Poly, quadratic_roots, quartic_roots_unpolished};
+
+/// One interval of speeds with bounded growth.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct BoundedInterval {
+    /// Lower end (m/s).
+    pub from: f64,
+    /// Upper end (m/s).
+    pub to: f64,
+    /// What bounds the interval below.
+    pub from_kind: EndKind,
+    /// What bounds the interval above.
+    pub to_kind: EndKind,
+}
+
+// What vanishes at a knot.
+const WEAVE: u8 = 1;
+const CAPSIZE: u8 = 2;
+const RADIUS_REAL: u8 = 4;
+const RADIUS_PAIR: u8 = 8;
+
+/// The most knots: 2 ends, 4 roots of a0, 5 of Δ3, 4 of p(r, v), 12 of F.
+const MAX_KNOTS: usize = 28;
+
+struct Knots {
+    v: [f64; MAX_KNOTS],
+    mask: [u8; MAX_KNOTS],
+    n: usize,
+    lo: f64,
+    hi: f64,
+}
+
+impl Knots {
+    fn push(&mut self, v: f64, mask: u8) {
+        if !(v.is_finite() && v >= self.lo && v <= self.hi) {
+            return;
+        }
+        if let Some(i) = self.v[..self.n].iter().position(|&x| x == v) {
+            self.mask[i] |= mask;
+        } else if self.n < MAX_KNOTS {
+            self.v[self.n] = v;
+            self.mask[self.n] = mask;
+            self.n += 1;
+        }
+    }
+
+    fn push_u(&mut self, u: f64, mask: u8) {
+        if u >= 0.0 && u.is_finite() {
+            let r = u.sqrt();
+            self.push(r, mask);
+            self.push(-r, mask);
+        }
+    }
+}
+
+/// Whether the growth is bounded for these eigenvalues: every one with Re > 0 has |λ| ≤ radius.
+pub(super) fn bounded_at(e: &[C64; 4], radius: f64) -> bool {
+    e.iter().all(|z| z.re <= 0.0 || z.norm() <= radius)
+}
+
+/// The label of a bounded-interval end from what vanishes there.
+fn kind(mask: u8) -> EndKind {
+    if mask & WEAVE != 0 {
+        EndKind::Weave
+    } else if mask & CAPSIZE != 0 {
+        EndKind::Capsize
+    } else if mask & RADIUS_REAL != 0 {
+        EndKind::RadiusReal
+    } else if mask & RADIUS_PAIR != 0 {
+        EndKind::RadiusPair
+    } else {
+        EndKind::Range
+    }
+}
+
+/// Calls `visit` with each bounded-growth interval in `[lo, hi]` (m/s), ascending. Allocates nothing.
+pub(super) fn for_each_bounded(
+    cp: &CharPoly,
+    lo: f64,
+    hi: f64,
+    radius: f64,
+    mut visit: impl FnMut(BoundedInterval),
+) {
+    if lo.partial_cmp(&hi) != Some(std::cmp::Ordering::Less) || !cp.a4.is_finite() || cp.a4 == 0.0 {
+        return;
+    }
+    let mut k = Knots {
+        v: [0.0; MAX_KNOTS],
+        mask: [0; MAX_KNOTS],
+        n: 0,
+        lo,
+        hi,
+    };
+    k.push(lo, 0);
+    k.push(hi, 0);
+    // Crossings of the imaginary axis.
+    let [e0, e2, e4] = cp.a0;
+    let (n, r) = quadratic_roots(e4, e2, e0);
+    for &u in &r[..n] {
+        k.push_u(u, CAPSIZE);
+    }
+    let [h0, h1, h2] = cp.delta3;
+    let (n, r) = quadratic_roots(h2, h1, h0);
+    for &u in &r[..n] {
+        k.push_u(u, WEAVE);
+    }
+    k.push(0.0, WEAVE);
+    // A real root at s = radius: p(radius, v) = 0, a polynomial in v.
+    let [c0, c2] = cp.a2;
+    let [d0, d2] = cp.a1;
+    let (a4, a) = (cp.a4, cp.a3);
+    let rr = radius;
+    let (r2, r3, r4) = (rr * rr, rr * rr * rr, rr * rr * rr * rr);
+    let at_radius = Poly::new(&[
+        e0 + c0 * r2 + a4 * r4,
+        d0 * rr + a * r3,
+        e2 + c2 * r2,
+        d2 * rr,
+        e4,
+    ]);
+    for v in at_radius.real_roots(lo, hi) {
+        k.push(v, RADIUS_REAL);
+    }
+    // A pair on the circle: F(u) = 0.
+    let u = Poly::new(&[0.0, 1.0]);
+    let b4 = Poly::constant(a4 * r4);
+    let b0 = Poly::new(&[e0, e2, e4]);
+    let b2 = Poly::new(&[c0 * r2, c2 * r2]);
+    let w = Poly::new(&[a * r3 - d0 * rr, -d2 * rr]); // (b3 − b1) = v w
+    let b1h = Poly::new(&[d0 * rr, d2 * rr]); // b1 = v b1h
+    let dd = b4.sub(&b0);
+    let dd2 = dd.mul(&dd);
+    let f = b4
+        .add(&b0)
+        .mul(&u.mul(&w.mul(&w)).sub(&dd2.scale(2.0)))
+        .sub(
+            &u.mul(&Poly::constant(a * a * r4 * r2).sub(&b1h.mul(&b1h)))
+                .mul(&dd),
+        )
+        .add(&b2.mul(&dd2).scale(2.0));
+    let (ulo, uhi) = u_range(lo, hi);
+    for root in f.real_roots(ulo, uhi) {
+        k.push_u(root, RADIUS_PAIR);
+    }
+    // Sort, then classify the pieces.
+    let n = k.n;
+    for i in 1..n {
+        let mut j = i;
+        while j > 0 && k.v[j - 1] > k.v[j] {
+            k.v.swap(j - 1, j);
+            k.mask.swap(j - 1, j);
+            j -= 1;
+        }
+    }
+    let mut open: Option<(f64, EndKind)> = None;
+    for j in 0..n - 1 {
+        let mid = 0.5 * (k.v[j] + k.v[j + 1]);
+        let ok = bounded_at(&quartic_roots_unpolished(cp.coefficients(mid)), radius);
+        match (open, ok) {
+            (None, true) => {
+                let from_kind = if j == 0 {
+                    EndKind::Range
+                } else {
+                    kind(k.mask[j])
+                };
+                open = Some((k.v[j], from_kind));
+            }
+            (Some((from, from_kind)), false) => {
+                visit(BoundedInterval {
+                    from,
+                    to: k.v[j],
+                    from_kind,
+                    to_kind: kind(k.mask[j]),
+                });
+                open = None;
+            }
+            _ => {}
+        }
+    }
+    if let Some((from, from_kind)) = open {
+        visit(BoundedInterval {
+            from,
+            to: k.v[n - 1],
+            from_kind,
+            to_kind: EndKind::Range,
+        });
+    }
+}
+
+/// The bounded-growth intervals in `[lo, hi]` (m/s), ascending, each end labelled.
+pub fn bounded_intervals(cp: &CharPoly, lo: f64, hi: f64, radius: f64) -> Vec<BoundedInterval> {
+    let mut out = Vec::new();
+    for_each_bounded(cp, lo, hi, radius, |i| out.push(i));
+    out
+}

@@ -1,0 +1,589 @@
+//! `max_stability`, exactly: the minimum over a speed range of the largest real part of the
+//! eigenvalues, from a complete list of candidate speeds (`DESIGN.md` §3).
+//!
+//! f(v) = max Re λᵢ(v) is continuous and piecewise analytic, so its minimum over [lo, hi] is reached at
+//! a range end, or where f is not differentiable, or where it is smooth and stationary:
+//!
+//! - **range ends** `lo`, `hi` (and v = 0, where the eigenvalues change from λ to −λ̄ as v → −v);
+//! - **double roots**: where two real eigenvalues meet (the branches are not analytic there);
+//! - **kinks**, where two eigenvalues that are not conjugates have equal real parts: a real eigenvalue
+//!   equal to the real part of a pair (2λₖ − λᵢ − λⱼ = 0: in the depressed quartic
+//!   t⁴ + p t² + q t + r, the six-term condition [`kink_poly`] of degree 6 in u = v²), or two pairs
+//!   with equal real parts (then both equal the mean of the roots and q = 0, in closed form);
+//! - **smooth minima of a real eigenvalue**: dλ/dv = 0, i.e. ∂p/∂v = 0 at a root, the resultant of
+//!   the depressed quartic and the cubic K(t) of [`stationary_real_poly`], of degree 6 in u;
+//! - **smooth minima of a pair's real part**: with y = (λ₁ + λ₂)(λ₃ + λ₄), a root of the resolvent
+//!   cubic, d(λ₁ + λ₂)/dv = 0 exactly when y′² + β² v·(−y′) + β² y = 0 (β = a3 / (a4 v)), a condition of
+//!   degree 15 in u ([`stationary_pair_poly`]).
+//!
+//! Each condition is a polynomial whose real roots are found by isolation (no sampling), so no
+//! candidate is missed; each is a necessary condition, so extra roots only cost an evaluation. Kinks
+//! and real stationary points are polished by Newton's method on their two equations in (σ, v); the
+//! candidates are ranked by an unpolished eigenvalue solve and the best few re-evaluated polished.
+
+use serde::Serialize;
+
+use super::DoubleRoot;
+use crate::charpoly::CharPoly;
+use crate::poly::{C64, Poly, quartic_roots_unpolished};
+
+/// Where `max_stability` is reached: which kind of candidate speed won.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ExtremeKind {
+    /// An end of the speed range (or v = 0).
+    Range,
+    /// A double-root speed.
+    DoubleRoot,
+    /// Two eigenvalues that are not conjugates have equal real parts (a corner of f).
+    Kink,
+    /// A smooth minimum of one eigenvalue's real part.
+    Smooth,
+}
+
+impl ExtremeKind {
+    /// The label as written in JSON.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            ExtremeKind::Range => "range",
+            ExtremeKind::DoubleRoot => "double_root",
+            ExtremeKind::Kink => "kink",
+            ExtremeKind::Smooth => "smooth",
+        }
+    }
+}
+
+/// The minimum of the largest real part over a speed range.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Extreme {
+    /// min over [lo, hi] of max Re λ (1/s).
+    pub value: f64,
+    /// Where it is reached (m/s).
+    pub speed: f64,
+    /// Which kind of candidate it is.
+    pub kind: ExtremeKind,
+}
+
+/// The largest real part of the eigenvalues at `v` (1/s), from the closed form without polishing
+/// (for ranking candidates) or polished (for the reported value).
+fn top(cp: &CharPoly, v: f64, polished: bool) -> f64 {
+    let e = if polished {
+        cp.eigenvalues(v)
+    } else {
+        quartic_roots_unpolished(cp.coefficients(v))
+    };
+    e.iter().map(|z| z.re).fold(f64::NEG_INFINITY, f64::max)
+}
+
+/// The most candidate speeds: 3 ends, 12 double roots, 12 + 3 kinks, 12 + 30 stationary points.
+const MAX_CANDIDATES: usize = 80;
+
+struct Candidates {
+    v: [f64; MAX_CANDIDATES],
+    kind: [ExtremeKind; MAX_CANDIDATES],
+    n: usize,
+    lo: f64,
+    hi: f64,
+}
+
+impl Candidates {
+    fn push(&mut self, v: f64, kind: ExtremeKind) {
+        if v.is_finite() && v >= self.lo && v <= self.hi && self.n < MAX_CANDIDATES {
+            self.v[self.n] = v;
+            self.kind[self.n] = kind;
+            self.n += 1;
+        }
+    }
+
+    /// Pushes ±√u for each root u of `poly` (a polynomial in u = v²) in the range's u-interval,
+    /// each through `polish` (which may move it or keep it).
+    fn push_roots_in_u(
+        &mut self,
+        poly: &Poly,
+        kind: ExtremeKind,
+        mut polish: impl FnMut(f64) -> f64,
+    ) {
+        let (ulo, uhi) = u_range(self.lo, self.hi);
+        for u in poly.real_roots(ulo, uhi) {
+            let r = u.max(0.0).sqrt();
+            for v in [r, -r] {
+                if v >= self.lo && v <= self.hi {
+                    self.push(polish(v), kind);
+                }
+                if r == 0.0 {
+                    break;
+                }
+            }
+        }
+    }
+}
+
+/// The interval of u = v² for v in [lo, hi].
+pub(super) fn u_range(lo: f64, hi: f64) -> (f64, f64) {
+    if lo <= 0.0 && hi >= 0.0 {
+        (0.0, lo.abs().max(hi.abs()).powi(2))
+    } else {
+        let (a, b) = (lo.abs(), hi.abs());
+        (a.min(b).powi(2), a.max(b).powi(2))
+    }
+}
+
+/// The largest real part at a double root (speed `v`, double eigenvalue `s`): the larger of `s` and
+/// the real parts of the other two roots, from the quotient p(s')/(s' − s)². The eigenvalue solver
+/// cannot do better than about √eps at a double root; the polished double root is exact.
+fn top_at_double_root(cp: &CharPoly, v: f64, s: f64) -> f64 {
+    let a = cp.coefficients(v);
+    let q2 = a[4];
+    let q1 = a[3] + 2.0 * s * a[4];
+    let q0 = a[2] + 2.0 * s * q1 - s * s * a[4];
+    let disc = q1 * q1 - 4.0 * q2 * q0;
+    let other = if disc < 0.0 {
+        -0.5 * q1 / q2
+    } else {
+        (-q1 + disc.sqrt().copysign(q2)) / (2.0 * q2)
+    };
+    s.max(other)
+}
+
+/// The minimum over `[lo, hi]` of the largest real part of the eigenvalues, and where it is reached,
+/// given the double roots in the range.
+pub fn max_stability(cp: &CharPoly, lo: f64, hi: f64, double_roots: &[DoubleRoot]) -> Extreme {
+    let mut c = Candidates {
+        v: [0.0; MAX_CANDIDATES],
+        kind: [ExtremeKind::Range; MAX_CANDIDATES],
+        n: 0,
+        lo,
+        hi,
+    };
+    c.push(lo, ExtremeKind::Range);
+    c.push(hi, ExtremeKind::Range);
+    c.push(0.0, ExtremeKind::Range);
+    for d in double_roots {
+        c.push(d.speed, ExtremeKind::DoubleRoot);
+    }
+    if cp.a4 > 0.0 && cp.a4.is_finite() {
+        let d = Depressed::of(cp);
+        // Two pairs with equal real parts: q = v q̂(u) = 0.
+        let [q0, q1] = [d.qh.coeffs().first(), d.qh.coeffs().get(1)].map(|x| x.copied());
+        if let (Some(q0), Some(q1)) = (q0, q1)
+            && q1 != 0.0
+        {
+            let u = -q0 / q1;
+            if u >= 0.0 {
+                c.push(u.sqrt(), ExtremeKind::Kink);
+                c.push(-u.sqrt(), ExtremeKind::Kink);
+            }
+        }
+        c.push_roots_in_u(&d.kink_poly(), ExtremeKind::Kink, |v| polish_kink(cp, v));
+        c.push_roots_in_u(&d.stationary_real_poly(), ExtremeKind::Smooth, |v| {
+            polish_stationary_real(cp, v)
+        });
+        c.push_roots_in_u(&d.stationary_pair_poly(), ExtremeKind::Smooth, |v| v);
+    }
+    // The unpolished largest real part and its slope at each candidate, in speed order.
+    let mut rough = [(0.0, 0.0); MAX_CANDIDATES];
+    for (r, &v) in rough.iter_mut().zip(&c.v[..c.n]) {
+        *r = rough_top(cp, v);
+    }
+    let mut order: [usize; MAX_CANDIDATES] = std::array::from_fn(|i| i);
+    order[..c.n].sort_by(|&i, &j| c.v[i].total_cmp(&c.v[j]));
+    // A safety net for the roots of the condition polynomials, which lose accuracy where two pairs
+    // nearly collide (an exceptional point nearby, the conditions' roots clustered): f decreasing at
+    // one candidate and increasing at the next means a minimum between them that the list missed; it
+    // is found by golden-section search in that bracket, to 1e-12 m/s.
+    let mut repaired = [(0.0, 0.0); 8];
+    let mut nrep = 0;
+    for w in order[..c.n].windows(2) {
+        let (i, j) = (w[0], w[1]);
+        if rough[i].1 < 0.0 && rough[j].1 > 0.0 && c.v[j] > c.v[i] && nrep < repaired.len() {
+            repaired[nrep] = golden_min(cp, c.v[i], c.v[j]);
+            nrep += 1;
+        }
+    }
+    let best_rough = rough[..c.n]
+        .iter()
+        .map(|r| r.0)
+        .chain(repaired[..nrep].iter().map(|r| r.0))
+        .filter(|x| !x.is_nan())
+        .fold(f64::INFINITY, f64::min);
+    // Rank by the unpolished value, then settle the near-ties polished.
+    let tol = 1e-7 * (1.0 + best_rough.abs());
+    let mut best = Extreme {
+        value: f64::INFINITY,
+        speed: lo,
+        kind: ExtremeKind::Range,
+    };
+    let mut consider = |x: f64, v: f64, kind: ExtremeKind| {
+        if x < best.value || (x == best.value && v < best.speed) {
+            best = Extreme {
+                value: x,
+                speed: v,
+                kind,
+            };
+        }
+    };
+    for (i, r) in rough[..c.n].iter().enumerate() {
+        if r.0.is_nan() || r.0 > best_rough + tol {
+            continue;
+        }
+        let x = match c.kind[i] {
+            ExtremeKind::DoubleRoot => double_roots.iter().find(|d| d.speed == c.v[i]).map_or_else(
+                || top(cp, c.v[i], true),
+                |d| top_at_double_root(cp, d.speed, d.eigenvalue),
+            ),
+            _ => top(cp, c.v[i], true),
+        };
+        consider(x, c.v[i], c.kind[i]);
+    }
+    for &(x, v) in &repaired[..nrep] {
+        consider(x, v, ExtremeKind::Smooth);
+    }
+    if !best.value.is_finite() {
+        best.value = top(cp, lo, true);
+    }
+    best
+}
+
+/// The unpolished largest real part at `v` and its slope d Re λ / dv = Re(−(∂p/∂v)/(∂p/∂s)) there.
+fn rough_top(cp: &CharPoly, v: f64) -> (f64, f64) {
+    let e = quartic_roots_unpolished(cp.coefficients(v));
+    let z = e.iter().copied().fold(e[0], |b, z| {
+        if z.re > b.re || (z.re == b.re && z.im > b.im) {
+            z
+        } else {
+            b
+        }
+    });
+    let [a, da, _] = coefficient_derivatives(cp, v);
+    let (mut ps, mut pv, mut zk) = (C64::new(0.0, 0.0), C64::new(0.0, 0.0), C64::new(1.0, 0.0));
+    for k in 0..5 {
+        pv += zk * da[k];
+        if k < 4 {
+            ps += zk * (a[k + 1] * (k + 1) as f64);
+        }
+        zk *= z;
+    }
+    (z.re, (-pv / ps).re)
+}
+
+/// The minimum of the polished largest real part in `[a, b]` by golden-section search, with where.
+fn golden_min(cp: &CharPoly, mut a: f64, mut b: f64) -> (f64, f64) {
+    let f = |v: f64| top(cp, v, true);
+    let g = (5f64.sqrt() - 1.0) / 2.0;
+    let (mut x1, mut x2) = (b - g * (b - a), a + g * (b - a));
+    let (mut f1, mut f2) = (f(x1), f(x2));
+    while b - a > 1e-12 * (1.0 + a.abs().max(b.abs())) {
+        if f1 < f2 {
+            b = x2;
+            x2 = x1;
+            f2 = f1;
+            x1 = b - g * (b - a);
+            f1 = f(x1);
+        } else {
+            a = x1;
+            x1 = x2;
+            f1 = f2;
+            x2 = a + g * (b - a);
+            f2 = f(x2);
+        }
+    }
+    if f1 < f2 { (f1, x1) } else { (f2, x2) }
+}
+
+/// The depressed quartic t⁴ + p t² + q t + r of p(s, v)/a4, s = t − β v/4, as polynomials in u = v²
+/// (q = v q̂(u)).
+struct Depressed {
+    beta: f64,
+    p: Poly,
+    qh: Poly,
+    r: Poly,
+}
+
+impl Depressed {
+    fn of(cp: &CharPoly) -> Depressed {
+        let a4 = cp.a4;
+        let beta = cp.a3 / a4;
+        let [c0, c2] = cp.a2.map(|x| x / a4);
+        let [d0, d2] = cp.a1.map(|x| x / a4);
+        let [e0, e2, e4] = cp.a0.map(|x| x / a4);
+        let b2 = beta * beta;
+        Depressed {
+            beta,
+            p: Poly::new(&[c0, c2 - 3.0 * b2 / 8.0]),
+            qh: Poly::new(&[d0 - 0.5 * beta * c0, d2 - 0.5 * beta * c2 + b2 * beta / 8.0]),
+            r: Poly::new(&[
+                e0,
+                e2 - 0.25 * beta * d0 + b2 * c0 / 16.0,
+                e4 - 0.25 * beta * d2 + b2 * c2 / 16.0 - 3.0 * b2 * b2 / 256.0,
+            ]),
+        }
+    }
+
+    /// ∏ over ordered pairs k ≠ l of (3 tₖ + tₗ) = ∏ (2λₖ − λᵢ − λⱼ): zero where a root equals the
+    /// mean of two others (a real eigenvalue at the real part of a pair), as a polynomial in u:
+    /// 1296 p⁴r + 972 p³q² − 28800 p²r² − 5040 p q² r + 9261 q⁴ + 160000 r³, with q² = u q̂².
+    fn kink_poly(&self) -> Poly {
+        let (p, r) = (&self.p, &self.r);
+        let q2 = self.qh.mul(&self.qh).mul(&Poly::new(&[0.0, 1.0]));
+        let p2 = p.mul(p);
+        let r2 = r.mul(r);
+        let terms = [
+            p2.mul(&p2).mul(r).scale(1296.0),
+            p2.mul(p).mul(&q2).scale(972.0),
+            p2.mul(&r2).scale(-28800.0),
+            p.mul(&q2).mul(r).scale(-5040.0),
+            q2.mul(&q2).scale(9261.0),
+            r2.mul(r).scale(160000.0),
+        ];
+        terms.iter().fold(Poly::default(), |acc, t| acc.add(t))
+    }
+
+    /// The resultant of the depressed quartic and K(t) = β t³ + p′ t² + (β p/2 + q′) t + (β q/4 + r′)
+    /// (′ = d/dv), as a polynomial in u: zero where a root s = t − β v/4 has ds/dv = 0.
+    fn stationary_real_poly(&self) -> Poly {
+        let v = Poly::new(&[0.0, 1.0]);
+        let p = self.p.of_square();
+        let q = self.qh.of_square().mul(&v);
+        let r = self.r.of_square();
+        let b = self.beta;
+        let k = [
+            q.scale(0.25 * b).add(&r.derivative()),
+            p.scale(0.5 * b).add(&q.derivative()),
+            p.derivative(),
+            Poly::constant(b),
+        ];
+        even_part(&resultant_monic(&[r, q, p, Poly::default()], &k))
+    }
+
+    /// The condition of a stationary real part of a pair, as a polynomial in u (degree ≤ 15).
+    ///
+    /// With y a root of the resolvent cubic R(y, u) = y³ − s₁y² + s₂y − s₃ (the three values of
+    /// (λᵢ + λⱼ)(λₖ + λₗ)), the real part of the pair i, j is stationary where
+    /// 4u ẏ² − 2β²u ẏ + β² y = 0 (ẏ = dy/du = −R_u/R_y); times R_y² this is
+    /// M = 4u R_u² + 2β²u R_u R_y + β² y R_y², and the condition is the resultant of R and M in y.
+    fn stationary_pair_poly(&self) -> Poly {
+        // Elementary symmetric functions of the roots s of p(s, v)/a4 in terms of the depressed
+        // coefficients would do as well; from the undepressed ones: e1 = −β v, e2 = C, e3 = −v D̂,
+        // e4 = E, with C, D̂, E recovered from p, q̂, r.
+        let b = self.beta;
+        let b2 = b * b;
+        let u = Poly::new(&[0.0, 1.0]);
+        // Undepressed: C = p + 3β²u/8, D̂ = q̂ + βC/2 − β³u/8, E = r + βuD̂/4 − β²uC/16 + 3β⁴u²/256.
+        let cc = self.p.add(&u.scale(3.0 * b2 / 8.0));
+        let dd = self.qh.add(&cc.scale(0.5 * b)).sub(&u.scale(b2 * b / 8.0));
+        let ee = self
+            .r
+            .add(&u.mul(&dd).scale(0.25 * b))
+            .sub(&u.mul(&cc).scale(b2 / 16.0))
+            .add(&u.mul(&u).scale(3.0 * b2 * b2 / 256.0));
+        let s1 = cc.scale(2.0);
+        let s2 = cc.mul(&cc).add(&u.mul(&dd).scale(b)).sub(&ee.scale(4.0));
+        let s3 = u.mul(&cc.mul(&dd).scale(b).sub(&ee.scale(b2)).sub(&dd.mul(&dd)));
+        let ru = [
+            s3.derivative().scale(-1.0),
+            s2.derivative(),
+            s1.derivative().scale(-1.0),
+        ];
+        let ry = [s2, s1.scale(-2.0), Poly::constant(3.0)];
+        let ru2 = ymul(&ru, &ru);
+        let ruy = ymul(&ru, &ry);
+        let ry2 = ymul(&ry, &ry);
+        let mut m = [Poly::default(); 6];
+        for k in 0..5 {
+            m[k] = m[k]
+                .add(&u.mul(&ru2[k]).scale(4.0))
+                .add(&u.mul(&ruy[k]).scale(2.0 * b2));
+            m[k + 1] = m[k + 1].add(&ry2[k].scale(b2));
+        }
+        resultant_monic(&[s3.scale(-1.0), s2, s1.scale(-1.0)], &m)
+    }
+}
+
+/// The product of two polynomials in y whose coefficients are polynomials (three coefficients each).
+fn ymul(a: &[Poly; 3], b: &[Poly; 3]) -> [Poly; 5] {
+    let mut out = [Poly::default(); 5];
+    for i in 0..3 {
+        for j in 0..3 {
+            out[i + j] = out[i + j].add(&a[i].mul(&b[j]));
+        }
+    }
+    out
+}
+
+/// The even part of a polynomial in v that is even, as a polynomial in u = v².
+fn even_part(p: &Poly) -> Poly {
+    let c = p.coeffs();
+    let mut out = [0.0; crate::poly::CAPACITY];
+    for (i, x) in c.iter().step_by(2).enumerate() {
+        out[i] = *x;
+    }
+    Poly::new(&out[..c.len().div_ceil(2)])
+}
+
+/// ∏ g(xₖ) over the roots xₖ of the monic polynomial xⁿ + f[n−1] xⁿ⁻¹ + … + f[0] (n = `f.len()` ≤ 4),
+/// for g = Σ g[j] xʲ: the resultant of f and g, as the determinant of multiplication by g modulo f.
+/// The coefficients are themselves polynomials (in the speed), so the result is one too.
+pub(super) fn resultant_monic(f: &[Poly], g: &[Poly]) -> Poly {
+    let n = f.len();
+    debug_assert!((1..=4).contains(&n) && g.len() <= 8);
+    // g mod f.
+    let mut r = [Poly::default(); 8];
+    r[..g.len()].copy_from_slice(g);
+    for m in (n..g.len()).rev() {
+        let top = r[m];
+        for i in 0..n {
+            r[m - n + i] = r[m - n + i].sub(&top.mul(&f[i]));
+        }
+        r[m] = Poly::default();
+    }
+    // Columns: g xʲ mod f.
+    let mut a = [[Poly::default(); 4]; 4];
+    let mut col = [Poly::default(); 4];
+    col[..n].copy_from_slice(&r[..n]);
+    for j in 0..n {
+        for (row, x) in a.iter_mut().zip(&col).take(n) {
+            row[j] = *x;
+        }
+        let top = col[n - 1];
+        let mut next = [Poly::default(); 4];
+        next[0] = top.mul(&f[0]).scale(-1.0);
+        for i in 1..n {
+            next[i] = col[i - 1].sub(&top.mul(&f[i]));
+        }
+        col = next;
+    }
+    det(&a, n)
+}
+
+/// The determinant of the leading n × n block (n ≤ 4) of a matrix of polynomials, by cofactors.
+fn det(a: &[[Poly; 4]; 4], n: usize) -> Poly {
+    let d2 = |r0: usize, r1: usize, c0: usize, c1: usize| {
+        a[r0][c0].mul(&a[r1][c1]).sub(&a[r0][c1].mul(&a[r1][c0]))
+    };
+    let d3 = |r: [usize; 3], c: [usize; 3]| {
+        a[r[0]][c[0]]
+            .mul(&d2(r[1], r[2], c[1], c[2]))
+            .sub(&a[r[0]][c[1]].mul(&d2(r[1], r[2], c[0], c[2])))
+            .add(&a[r[0]][c[2]].mul(&d2(r[1], r[2], c[0], c[1])))
+    };
+    match n {
+        1 => a[0][0],
+        2 => d2(0, 1, 0, 1),
+        3 => d3([0, 1, 2], [0, 1, 2]),
+        _ => {
+            const OTHERS: [[usize; 3]; 4] = [[1, 2, 3], [0, 2, 3], [0, 1, 3], [0, 1, 2]];
+            let minor = |j: usize| d3([1, 2, 3], OTHERS[j]);
+            let mut out = Poly::default();
+            for (j, x) in a[0].iter().enumerate() {
+                let t = x.mul(&minor(j));
+                out = if j % 2 == 0 { out.add(&t) } else { out.sub(&t) };
+            }
+            out
+        }
+    }
+}
+
+/// Taylor coefficients at σ: `[p(σ), p′(σ), p″(σ)/2, …]` of the quartic with coefficients `a`.
+fn shift(a: &[f64; 5], s: f64) -> [f64; 5] {
+    let mut b = *a;
+    for k in 0..4 {
+        for i in (k..4).rev() {
+            b[i] += s * b[i + 1];
+        }
+    }
+    b
+}
+
+/// The coefficients a(v), a′(v) and a″(v) of the quartic in s.
+fn coefficient_derivatives(cp: &CharPoly, v: f64) -> [[f64; 5]; 3] {
+    let u = v * v;
+    let [_, e2, e4] = cp.a0;
+    let [d0, d2] = cp.a1;
+    let c2 = cp.a2[1];
+    [
+        cp.coefficients(v),
+        [
+            v * (2.0 * e2 + 4.0 * e4 * u),
+            d0 + 3.0 * d2 * u,
+            2.0 * c2 * v,
+            cp.a3,
+            0.0,
+        ],
+        [2.0 * e2 + 12.0 * e4 * u, 6.0 * d2 * v, 2.0 * c2, 0.0, 0.0],
+    ]
+}
+
+/// Newton's method on two equations in (σ, v) from (σ0, v0); the converged speed, or `v0` if it does
+/// not converge near it. `eqs(σ, v)` gives the two values and their Jacobian rows.
+fn newton2(mut s: f64, v0: f64, eqs: impl Fn(f64, f64) -> ([f64; 2], [[f64; 2]; 2])) -> f64 {
+    let mut v = v0;
+    for _ in 0..30 {
+        let ([f, g], [[fs, fv], [gs, gv]]) = eqs(s, v);
+        let det = fs * gv - fv * gs;
+        if det == 0.0 || !det.is_finite() {
+            return v0;
+        }
+        let ds = -(f * gv - fv * g) / det;
+        let dv = -(fs * g - f * gs) / det;
+        s += ds;
+        v += dv;
+        if !v.is_finite() || (v - v0).abs() > 1e-3 * (1.0 + v0.abs()) {
+            return v0;
+        }
+        if dv.abs() <= 4.0 * f64::EPSILON * (1.0 + v.abs())
+            && ds.abs() <= 4.0 * f64::EPSILON * (1.0 + s.abs())
+        {
+            break;
+        }
+    }
+    v
+}
+
+/// A kink near `v0`: the speed where a real eigenvalue equals the real part of a pair, from
+/// p(σ, v) = 0 and G = b1 b4 − b2 b3 = 0 (b the Taylor coefficients at σ: the cubic p(s)/(s − σ)
+/// has a pair on the line Re s = σ).
+fn polish_kink(cp: &CharPoly, v0: f64) -> f64 {
+    let e = cp.eigenvalues(v0);
+    let mut guess: Option<(f64, f64)> = None;
+    for x in e.iter().filter(|z| z.im == 0.0) {
+        for y in e.iter().filter(|z| z.im > 0.0) {
+            let d = (x.re - y.re).abs();
+            if guess.is_none_or(|(bd, _)| d < bd) {
+                guess = Some((d, 0.5 * (x.re + y.re)));
+            }
+        }
+    }
+    let Some((_, s0)) = guess else { return v0 };
+    newton2(s0, v0, |s, v| {
+        let [a, da, _] = coefficient_derivatives(cp, v);
+        let b = shift(&a, s);
+        let c = shift(&da, s);
+        let g = b[1] * b[4] - b[2] * b[3];
+        let gs = -2.0 * b[2] * b[4] - 3.0 * b[3] * b[3];
+        let gv = c[1] * b[4] - c[2] * b[3] - b[2] * c[3];
+        ([b[0], g], [[b[1], c[0]], [gs, gv]])
+    })
+}
+
+/// A stationary real eigenvalue near `v0`: p(σ, v) = ∂p/∂v(σ, v) = 0.
+fn polish_stationary_real(cp: &CharPoly, v0: f64) -> f64 {
+    let [a, da, _] = coefficient_derivatives(cp, v0);
+    let e = cp.eigenvalues(v0);
+    let mut guess: Option<(f64, f64)> = None;
+    for x in e.iter().filter(|z| z.im == 0.0) {
+        let b = shift(&a, x.re);
+        let c = shift(&da, x.re);
+        let slope = (c[0] / b[1]).abs();
+        if slope.is_finite() && guess.is_none_or(|(bs, _)| slope < bs) {
+            guess = Some((slope, x.re));
+        }
+    }
+    let Some((_, s0)) = guess else { return v0 };
+    newton2(s0, v0, |s, v| {
+        let [a, da, dda] = coefficient_derivatives(cp, v);
+        let b = shift(&a, s);
+        let c = shift(&da, s);
+        let d = shift(&dda, s);
+        ([b[0], c[0]], [[b[1], c[0]], [c[1], d[0]]])
+    })
+}

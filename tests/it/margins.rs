@@ -1,0 +1,478 @@
+//! The exact margins against an independent dense evaluation.
+//!
+//! `max_stability` (the minimum over a speed range of the largest real part of the eigenvalues) is
+//! computed by the engine from a list of candidate speeds (range ends, double roots, kinks, smooth
+//! minima of one branch) found as roots of polynomials. Here it is checked against a scan of 20 001
+//! speeds refined by golden-section search around every local minimum of the scan, on random
+//! designs of four families: bicycles around real ones (negative trail, steep and slack heads),
+//! zero-trail designs without gyroscopic effects, two-mass skates, and the benchmark bicycle with
+//! scaled parameters. The bounded-growth set's ends are checked against a bracketing of its
+//! indicator on the same scan, bisected to rounding. Every candidate kind must win somewhere.
+
+use proptest::prelude::*;
+use proptest::test_runner::{Config, TestCaseError, TestRng, TestRunner};
+use std::f64::consts::PI;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use whipple::bike::Benchmark;
+use whipple::eigen::C64;
+use whipple::linear::Matrices;
+use whipple::poly::quartic_roots_unpolished;
+use whipple::stability::{
+    self, CharPoly, EndKind, ExtremeKind, MarginOptions, bounded_intervals, max_stability,
+};
+
+/// Speeds of the independent scan.
+const SCAN: usize = 20_001;
+
+fn top(e: &[C64; 4]) -> f64 {
+    e.iter().map(|z| z.re).fold(f64::NEG_INFINITY, f64::max)
+}
+
+/// The largest real part at `v`, polished.
+fn f(cp: &CharPoly, v: f64) -> f64 {
+    top(&cp.eigenvalues(v))
+}
+
+/// The minimum of `f` over `[a, b]`: 64 sub-cells, then golden-section search around the best.
+fn refine(cp: &CharPoly, a: f64, b: f64) -> (f64, f64) {
+    let k = 64;
+    let sub = |j: usize| a + (b - a) * j as f64 / k as f64;
+    let (mut jbest, mut fbest) = (0, f64::INFINITY);
+    for j in 0..=k {
+        let x = f(cp, sub(j));
+        if x < fbest {
+            (jbest, fbest) = (j, x);
+        }
+    }
+    let (mut a, mut b) = (sub(jbest.saturating_sub(1)), sub((jbest + 1).min(k)));
+    let g = (5f64.sqrt() - 1.0) / 2.0;
+    let (mut x1, mut x2) = (b - g * (b - a), a + g * (b - a));
+    let (mut f1, mut f2) = (f(cp, x1), f(cp, x2));
+    for _ in 0..90 {
+        if f1 < f2 {
+            b = x2;
+            x2 = x1;
+            f2 = f1;
+            x1 = b - g * (b - a);
+            f1 = f(cp, x1);
+        } else {
+            a = x1;
+            x1 = x2;
+            f1 = f2;
+            x2 = a + g * (b - a);
+            f2 = f(cp, x2);
+        }
+    }
+    [(f1, x1), (f2, x2), (fbest, sub(jbest))]
+        .into_iter()
+        .fold((f64::INFINITY, a), |b, x| if x.0 < b.0 { x } else { b })
+}
+
+/// The minimum of the largest real part over `[lo, hi]` by a dense scan, refined ([`refine`]) in
+/// the two cells around each local minimum of the scan.
+fn dense_min(cp: &CharPoly, lo: f64, hi: f64) -> (f64, f64) {
+    let h = (hi - lo) / (SCAN - 1) as f64;
+    let speed = |i: usize| if i + 1 == SCAN { hi } else { lo + i as f64 * h };
+    let vals: Vec<f64> = (0..SCAN)
+        .map(|i| top(&quartic_roots_unpolished(cp.coefficients(speed(i)))))
+        .collect();
+    let mut best = (f(cp, lo), lo);
+    for (x, v) in [(f(cp, hi), hi)] {
+        if x < best.0 {
+            best = (x, v);
+        }
+    }
+    let global = vals.iter().copied().fold(f64::INFINITY, f64::min);
+    for i in 0..SCAN {
+        let left = if i == 0 { f64::INFINITY } else { vals[i - 1] };
+        let right = if i + 1 == SCAN {
+            f64::INFINITY
+        } else {
+            vals[i + 1]
+        };
+        // Local minima of the scan within reach of the global one.
+        if vals[i] > left || vals[i] > right || vals[i] > global + 1e-3 * (1.0 + global.abs()) {
+            continue;
+        }
+        let x = refine(cp, speed(i.saturating_sub(1)), speed((i + 1).min(SCAN - 1)));
+        if x.0 < best.0 {
+            best = x;
+        }
+    }
+    best
+}
+
+fn bounded_in(e: &[C64; 4], r: f64) -> bool {
+    e.iter().all(|z| z.re <= 0.0 || z.norm() <= r)
+}
+
+fn bounded(cp: &CharPoly, v: f64, r: f64) -> bool {
+    bounded_in(&cp.eigenvalues(v), r)
+}
+
+/// The speeds where the bounded-growth indicator changes on the scan, bisected to rounding.
+fn scan_bounded_changes(cp: &CharPoly, lo: f64, hi: f64, r: f64) -> Vec<f64> {
+    let h = (hi - lo) / (SCAN - 1) as f64;
+    let speed = |i: usize| if i + 1 == SCAN { hi } else { lo + i as f64 * h };
+    let mut out = Vec::new();
+    // The scan unpolished (a change it misplaces by a cell is still bracketed), the bisection polished.
+    let rough = |v: f64| bounded_in(&quartic_roots_unpolished(cp.coefficients(v)), r);
+    let mut prev = rough(lo);
+    for i in 1..SCAN {
+        let now = rough(speed(i));
+        if now != prev {
+            let (mut a, mut b) = (speed(i - 1), speed(i));
+            while b - a > 4.0 * f64::EPSILON * (1.0 + a.abs().max(b.abs())) {
+                let m = 0.5 * (a + b);
+                if m <= a || m >= b {
+                    break;
+                }
+                if bounded(cp, m, r) == prev {
+                    a = m
+                } else {
+                    b = m
+                }
+            }
+            out.push(0.5 * (a + b));
+        }
+        prev = now;
+    }
+    out
+}
+
+static WINS: [AtomicUsize; 4] = [const { AtomicUsize::new(0) }; 4];
+static CHECKED: AtomicUsize = AtomicUsize::new(0);
+
+fn check(b: &Benchmark, lo: f64, hi: f64) -> Result<(), TestCaseError> {
+    let m = Matrices::from_benchmark(b);
+    prop_assume!(m.det_m0() > 0.0);
+    let cp = CharPoly::new(&m);
+    prop_assume!(cp.a3 != 0.0);
+    let doubles = stability::double_roots(&cp, lo, hi);
+    let got = max_stability(&cp, lo, hi, &doubles);
+    let (mut want, mut at) = dense_min(&cp, lo, hi);
+    // The scan's refinement also looks where the engine says the minimum is, in case the scan's
+    // local minimum hid a second, deeper one within a cell.
+    let h = (hi - lo) / (SCAN - 1) as f64;
+    let local = refine(
+        &cp,
+        (got.speed - 2.0 * h).max(lo),
+        (got.speed + 2.0 * h).min(hi),
+    );
+    if local.0 < want {
+        (want, at) = local;
+    }
+    // Next to a double root an eigenvalue solver (this scan's as any other) is good to about √eps
+    // only, while the engine takes the double eigenvalue from its polished double root.
+    let near_double = doubles
+        .iter()
+        .any(|d| (d.speed - got.speed).abs() < 1e-6 || (d.speed - at).abs() < 1e-6);
+    let tol = if near_double { 3e-8 } else { 1e-9 } * (1.0 + want.abs());
+    prop_assert!(
+        (got.value - want).abs() <= tol,
+        "max_stability {} at {} ({:?}) but the scan finds {} at {} (range {lo}..{hi})",
+        got.value,
+        got.speed,
+        got.kind,
+        want,
+        at
+    );
+    // At a double root the eigenvalue solver itself is good to about √eps only.
+    let there = f(&cp, got.speed);
+    let solver = if got.kind == ExtremeKind::DoubleRoot {
+        1e-7
+    } else {
+        1e-12
+    };
+    prop_assert!(
+        (there - got.value).abs() <= solver * (1.0 + there.abs()),
+        "the largest real part at {} is {there}, not {}",
+        got.speed,
+        got.value
+    );
+    let k = match got.kind {
+        ExtremeKind::Range => 0,
+        ExtremeKind::DoubleRoot => 1,
+        ExtremeKind::Kink => 2,
+        ExtremeKind::Smooth => 3,
+    };
+    WINS[k].fetch_add(1, Ordering::Relaxed);
+    CHECKED.fetch_add(1, Ordering::Relaxed);
+
+    // The bounded set.
+    let r = MarginOptions::default().bounded_radius;
+    let iv = bounded_intervals(&cp, lo, hi, r);
+    let mut ends: Vec<(f64, f64)> = Vec::new(); // (end, width of the narrower neighbour piece)
+    let mut pieces = vec![lo];
+    for i in &iv {
+        pieces.push(i.from);
+        pieces.push(i.to);
+    }
+    pieces.push(hi);
+    for (j, i) in iv.iter().enumerate() {
+        let gap_below = i.from - pieces[2 * j];
+        let gap_above = pieces[2 * j + 3] - i.to;
+        let w = i.to - i.from;
+        if i.from_kind != EndKind::Range {
+            ends.push((i.from, w.min(gap_below)));
+        }
+        if i.to_kind != EndKind::Range {
+            ends.push((i.to, w.min(gap_above)));
+        }
+    }
+    let scan = scan_bounded_changes(&cp, lo, hi, r);
+    let near = |x: f64, list: &[f64]| list.iter().any(|y| (x - y).abs() <= 1e-9 * (1.0 + x.abs()));
+    let end_speeds: Vec<f64> = ends.iter().map(|e| e.0).collect();
+    let mut marks = vec![lo];
+    marks.extend(&scan);
+    marks.push(hi);
+    for (j, &s) in scan.iter().enumerate() {
+        // Windows narrower than 1e-6 m/s (a bounded point at v = 0, say) are not compared.
+        if (s - marks[j]).min(marks[j + 2] - s) < 1e-6 {
+            continue;
+        }
+        prop_assert!(
+            near(s, &end_speeds),
+            "the scan's bounded-set change at {s} is no end of {iv:?}"
+        );
+    }
+    for &(e, w) in &ends {
+        if w > 2.0 * h + 1e-6 {
+            prop_assert!(
+                near(e, &scan),
+                "bounded-set end {e} of {iv:?} is not seen by the scan {scan:?}"
+            );
+        }
+    }
+    Ok(())
+}
+
+#[allow(non_snake_case)]
+fn design() -> impl Strategy<Value = (Benchmark, f64, f64)> {
+    let ranges = prop_oneof![
+        4 => Just((0.0, 10.0)),
+        2 => Just((-10.0, 10.0)),
+        1 => Just((0.0, 30.0)),
+        2 => (-10.0..6.0f64, 0.5..12.0f64).prop_map(|(lo, len)| (lo, lo + len)),
+    ];
+    let family = prop_oneof![
+        // Around real bicycles: trail −0.1…0.2 m, steer axis from steep (−0.2 rad) to slack (0.8 rad).
+        3 => (
+            0.6..1.4f64, -0.1..0.2f64, -0.2..0.8f64, 0.2..0.45f64, 0.1..0.8f64,
+            0.5..8.0f64, -0.3..0.05f64, -1.1..-0.3f64, 50.0..110.0f64, -1.3..-0.6f64,
+        )
+            .prop_map(|(w, c, lam, r, xb, mH, dxh, zH, mB, zB)| {
+                let mut b = Benchmark::meijaard2007();
+                b.w = w;
+                b.c = c;
+                b.lam = lam;
+                b.rR = r + 0.05;
+                b.rF = r;
+                b.xB = xb * w;
+                b.zB = zB;
+                b.mB = mB;
+                b.xH = w + dxh;
+                b.zH = zH;
+                b.mH = mH;
+                b
+            }),
+        // Zero trail, no gyroscopic effects (the family of the Science paper).
+        2 => (-0.3..0.3f64, 0.5..20.0f64, -0.4..0.6f64, -1.6..-0.2f64, 0.6..1.4f64)
+            .prop_map(|(lam, mH, dxh, zH, w)| {
+                let mut b = Benchmark::meijaard2007();
+                b.w = w;
+                b.c = 0.0;
+                b.lam = lam;
+                b.IRyy = 0.0;
+                b.IFyy = 0.0;
+                b.mH = mH;
+                b.xH = w + dxh;
+                b.zH = zH;
+                b
+            }),
+        // Two-mass skates: point masses, no wheels.
+        1 => (-0.3..0.3f64, 0.5..3.0f64, 0.2..1.4f64, -1.0..-0.1f64, 0.5..20.0f64, 0.6..1.3f64, -0.8..-0.1f64)
+            .prop_map(|(lam, mH, xH, zH, mB, xB, zB)| {
+                let mut b = Benchmark::meijaard2007();
+                b.c = 0.0;
+                b.w = 1.0;
+                b.lam = lam;
+                for p in [&mut b.rR, &mut b.mR, &mut b.IRxx, &mut b.IRyy, &mut b.rF, &mut b.mF, &mut b.IFxx, &mut b.IFyy] {
+                    *p = 0.0;
+                }
+                for p in [&mut b.IBxx, &mut b.IByy, &mut b.IBzz, &mut b.IBxz, &mut b.IHxx, &mut b.IHyy, &mut b.IHzz, &mut b.IHxz] {
+                    *p = 0.0;
+                }
+                b.mB = mB;
+                b.xB = xB;
+                b.zB = zB;
+                b.mH = mH;
+                b.xH = xH;
+                b.zH = zH;
+                b
+            }),
+        // The benchmark bicycle with every inertia and mass scaled.
+        1 => (0.3..3.0f64, 0.3..3.0f64, -PI / 8.0..PI / 4.0).prop_map(|(km, ki, lam)| {
+            let mut b = Benchmark::meijaard2007();
+            b.lam = lam;
+            for p in [&mut b.mB, &mut b.mH] {
+                *p *= km;
+            }
+            for p in [&mut b.IBxx, &mut b.IByy, &mut b.IBzz, &mut b.IBxz, &mut b.IHxx, &mut b.IHyy, &mut b.IHzz, &mut b.IHxz] {
+                *p *= ki;
+            }
+            b
+        }),
+    ];
+    (family, ranges).prop_map(|(b, (lo, hi))| (b, lo, hi))
+}
+
+/// `max_stability` agrees with the dense evaluation to 1e-9 and the bounded-set ends with the
+/// bracketing, over random designs; every kind of candidate wins somewhere.
+#[test]
+fn exact_margins_agree_with_a_dense_evaluation() {
+    let cases: u32 = std::env::var("WHIPPLE_MARGIN_CASES")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(1500);
+    let mut runner = TestRunner::new_with_rng(
+        Config {
+            cases,
+            max_shrink_iters: 200,
+            failure_persistence: None,
+            ..Config::default()
+        },
+        TestRng::deterministic_rng(proptest::test_runner::RngAlgorithm::ChaCha),
+    );
+    let result = runner.run(&design(), |(b, lo, hi)| check(&b, lo, hi));
+    if let Err(e) = result {
+        panic!("{e}");
+    }
+    let wins: Vec<usize> = WINS.iter().map(|w| w.load(Ordering::Relaxed)).collect();
+    let checked = CHECKED.load(Ordering::Relaxed);
+    eprintln!("{checked} designs checked; wins (range, double root, kink, smooth): {wins:?}");
+    assert!(
+        checked > cases as usize / 2,
+        "only {checked} designs checked"
+    );
+    for (kind, n) in ["range end", "double root", "kink", "smooth minimum"]
+        .iter()
+        .zip(&wins)
+    {
+        assert!(
+            *n > 0,
+            "no design had its max_stability at a {kind}: {wins:?}"
+        );
+    }
+}
+
+/// The benchmark bicycle: the optimum is a kink where the weave pair's real part equals the capsize
+/// root (Meijaard et al. 2007 give the bicycle; the values are the exact method's, to 1e-12).
+#[test]
+fn benchmark_max_stability_is_the_kink() {
+    let m = Matrices::from_benchmark(&Benchmark::meijaard2007());
+    let cp = CharPoly::new(&m);
+    for (lo, hi) in [
+        (0.0, 10.0),
+        (0.0, 1e4),
+        (-10.0, 10.0),
+        (-1e4, 1e4),
+        (4.0, 5.0),
+    ] {
+        let d = stability::double_roots(&cp, lo, hi);
+        let x = max_stability(&cp, lo, hi, &d);
+        assert!(
+            (x.value - -0.5107544757270567).abs() < 1e-12,
+            "{lo}..{hi}: {x:?}"
+        );
+        assert!(
+            (x.speed - 4.723720014700227).abs() < 1e-12,
+            "{lo}..{hi}: {x:?}"
+        );
+        assert_eq!(x.kind, ExtremeKind::Kink);
+    }
+}
+
+/// A two-mass skate whose two pairs nearly collide near 3.534 m/s (equal imaginary parts, real
+/// parts 0.096 1/s apart): the smooth minimum of the top pair there is a cluster of roots of its
+/// condition polynomial, found from the bracket the candidates give.
+#[test]
+fn a_minimum_next_to_an_exceptional_point_is_found() {
+    let mut b = Benchmark::meijaard2007();
+    for p in [
+        &mut b.c,
+        &mut b.rR,
+        &mut b.mR,
+        &mut b.IRxx,
+        &mut b.IRyy,
+        &mut b.IBxx,
+        &mut b.IByy,
+        &mut b.IBzz,
+        &mut b.IBxz,
+        &mut b.IHxx,
+        &mut b.IHyy,
+        &mut b.IHzz,
+        &mut b.IHxz,
+        &mut b.rF,
+        &mut b.mF,
+        &mut b.IFxx,
+        &mut b.IFyy,
+    ] {
+        *p = 0.0;
+    }
+    b.w = 1.0;
+    b.lam = -0.2188078562677727;
+    b.xB = 0.6783323370807257;
+    b.zB = -0.4044497091733995;
+    b.mB = 2.7704138760684818;
+    b.xH = 0.951934817154554;
+    b.zH = -0.9330083239638203;
+    b.mH = 2.247077547319991;
+    let cp = CharPoly::new(&Matrices::from_benchmark(&b));
+    let d = stability::double_roots(&cp, 0.0, 10.0);
+    let x = max_stability(&cp, 0.0, 10.0, &d);
+    let (want, at) = dense_min(&cp, 0.0, 10.0);
+    assert!((x.value - want).abs() < 1e-9, "{x:?} vs {want} at {at}");
+    assert!((x.speed - 3.53408).abs() < 1e-4, "{x:?}");
+    assert_eq!(x.kind, ExtremeKind::Smooth);
+}
+
+/// The benchmark bicycle's bounded-growth set over 0..10 m/s: from where its largest real eigenvalue
+/// falls to 4 1/s (checked here as a root of p(4, v), by bisection on the eigenvalues) to the range end.
+#[test]
+fn benchmark_bounded_set() {
+    let cp = CharPoly::new(&Matrices::from_benchmark(&Benchmark::meijaard2007()));
+    let iv = bounded_intervals(&cp, 0.0, 10.0, 4.0);
+    assert_eq!(iv.len(), 1, "{iv:?}");
+    assert_eq!(
+        (iv[0].from_kind, iv[0].to_kind),
+        (EndKind::RadiusReal, EndKind::Range)
+    );
+    assert_eq!(iv[0].to, 10.0);
+    let (mut a, mut b) = (0.5, 0.7);
+    let above = |v: f64| f(&cp, v) > 4.0;
+    assert!(above(a) && !above(b));
+    for _ in 0..60 {
+        let m = 0.5 * (a + b);
+        if above(m) { a = m } else { b = m }
+    }
+    assert!(
+        (iv[0].from - 0.5 * (a + b)).abs() < 1e-12,
+        "{} vs {}",
+        iv[0].from,
+        0.5 * (a + b)
+    );
+    assert!((iv[0].from - 0.664641527061931).abs() < 1e-12);
+    let m = stability::margins(
+        &cp,
+        0.0,
+        10.0,
+        &stability::stable_summary(&cp, 0.0, 10.0),
+        None,
+        &stability::double_roots(&cp, 0.0, 10.0),
+        MarginOptions::default(),
+    );
+    assert_eq!(m.bounded, Some((iv[0].from, 10.0)));
+    assert_eq!(m.bounded_width, 10.0 - iv[0].from);
+    assert_eq!(m.bounded_count, 1);
+}
