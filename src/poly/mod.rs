@@ -7,6 +7,7 @@
 //! for the discriminant and other polynomials of higher degree. [`quartic_roots`] solves the characteristic
 //! quartic in s in closed form.
 
+mod isolate;
 mod quartic;
 
 pub use quartic::{C64, quartic_roots, quartic_roots_unpolished, sort_roots};
@@ -60,6 +61,16 @@ impl Poly {
         Poly { c, len }
     }
 
+    /// The polynomial with coefficients `c[..len]` (and zeros beyond), trailing zeros removed,
+    /// without copying.
+    #[inline]
+    fn trimmed(c: [f64; CAPACITY], mut len: usize) -> Self {
+        while len > 0 && c[len - 1] == 0.0 {
+            len -= 1;
+        }
+        Poly { c, len }
+    }
+
     /// The constant polynomial `c`.
     pub fn constant(c: f64) -> Self {
         Poly::new(&[c])
@@ -102,7 +113,7 @@ impl Poly {
         for i in 1..self.len {
             c[i - 1] = self.c[i] * i as f64;
         }
-        Poly::new(&c[..self.len.saturating_sub(1)])
+        Poly::trimmed(c, self.len.saturating_sub(1))
     }
 
     /// The sum `self + other`.
@@ -112,7 +123,7 @@ impl Poly {
         for (i, x) in c.iter_mut().enumerate().take(n) {
             *x = self.c[i] + other.c[i];
         }
-        Poly::new(&c[..n])
+        Poly::trimmed(c, n)
     }
 
     /// The difference `self − other`.
@@ -140,7 +151,7 @@ impl Poly {
                 c[i + j] += a * b;
             }
         }
-        Poly::new(&c[..n])
+        Poly::trimmed(c, n)
     }
 
     /// The product `k · self`.
@@ -149,7 +160,7 @@ impl Poly {
         for x in c.iter_mut().take(self.len) {
             *x *= k;
         }
-        Poly::new(&c[..self.len])
+        Poly::trimmed(c, self.len)
     }
 
     /// The polynomial `q(x) = p(x²)` in the variable x, from `p` in the variable u = x².
@@ -233,6 +244,19 @@ pub struct Roots {
 }
 
 impl Roots {
+    fn sort_dedup(&mut self) {
+        let v = &mut self.v[..self.len];
+        v.sort_by(f64::total_cmp);
+        let mut k = 0;
+        for i in 0..self.len {
+            if k == 0 || self.v[i] != self.v[k - 1] {
+                self.v[k] = self.v[i];
+                k += 1;
+            }
+        }
+        self.len = k;
+    }
+
     fn push(&mut self, x: f64) {
         // A polynomial of degree n changes sign at most n times; the guard only keeps a rounding
         // accident from writing past the end.
@@ -258,10 +282,16 @@ impl IntoIterator for Roots {
     }
 }
 
-/// Refines the root of `p` in the bracket `[a, b]` (sign change, `fa = p(a)`), where `p` is monotone.
-fn refine_bracketed(p: &Poly, mut a: f64, mut b: f64, fa: f64) -> f64 {
+/// Refines the root of `p` in the bracket `[a, b]` (sign change, `fa = p(a)`), where `p` is monotone:
+/// Newton's method, falling back to bisection when a step leaves the bracket, until a step changes
+/// the root by no more than a few units in the last place (or the bracket is that narrow).
+fn refine_bracketed(p: &Poly, a: f64, b: f64, fa: f64) -> f64 {
+    refine_bracketed_from(p, a, b, fa, 0.5 * (a + b))
+}
+
+/// [`refine_bracketed`] from the starting point `x` in the bracket.
+fn refine_bracketed_from(p: &Poly, mut a: f64, mut b: f64, fa: f64, mut x: f64) -> f64 {
     let neg_at_a = fa < 0.0;
-    let mut x = 0.5 * (a + b);
     for _ in 0..200 {
         let (fx, dfx) = p.eval_with_derivative(x);
         if fx == 0.0 {
@@ -278,7 +308,10 @@ fn refine_bracketed(p: &Poly, mut a: f64, mut b: f64, fa: f64) -> f64 {
         } else {
             0.5 * (a + b)
         };
-        if next == x || b - a <= f64::EPSILON * a.abs().max(b.abs()) {
+        if next == x
+            || b - a <= f64::EPSILON * a.abs().max(b.abs())
+            || (next - x).abs() <= 2.0 * f64::EPSILON * next.abs()
+        {
             return next;
         }
         x = next;

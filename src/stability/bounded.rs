@@ -134,7 +134,7 @@ pub(super) fn for_each_bounded(
         d2 * rr,
         e4,
     ]);
-    for v in at_radius.real_roots(lo, hi) {
+    for v in at_radius.real_roots_isolated(lo, hi) {
         k.push(v, RADIUS_REAL);
     }
     // A pair on the circle: F(u) = 0.
@@ -155,7 +155,7 @@ pub(super) fn for_each_bounded(
         )
         .add(&b2.mul(&dd2).scale(2.0));
     let (ulo, uhi) = u_range(lo, hi);
-    for root in f.real_roots(ulo, uhi) {
+    for root in f.real_roots_isolated(ulo, uhi) {
         k.push_u(root, RADIUS_PAIR);
     }
     // Sort, then classify the pieces.

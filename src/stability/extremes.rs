@@ -104,7 +104,7 @@ impl Candidates {
         mut polish: impl FnMut(f64) -> f64,
     ) {
         let (ulo, uhi) = u_range(self.lo, self.hi);
-        for u in poly.real_roots(ulo, uhi) {
+        for u in poly.real_roots_isolated(ulo, uhi) {
             let r = u.max(0.0).sqrt();
             for v in [r, -r] {
                 if v >= self.lo && v <= self.hi {
@@ -181,7 +181,7 @@ pub fn max_stability(cp: &CharPoly, lo: f64, hi: f64, double_roots: &[DoubleRoot
         c.push_roots_in_u(&d.stationary_pair_poly(), ExtremeKind::Smooth, |v| v);
     }
     // The unpolished largest real part and its slope at each candidate, in speed order.
-    let mut rough = [(0.0, 0.0); MAX_CANDIDATES];
+    let mut rough = [(0.0, 0.0, 0.0); MAX_CANDIDATES];
     for (r, &v) in rough.iter_mut().zip(&c.v[..c.n]) {
         *r = rough_top(cp, v);
     }
@@ -195,7 +195,7 @@ pub fn max_stability(cp: &CharPoly, lo: f64, hi: f64, double_roots: &[DoubleRoot
     let mut nrep = 0;
     for w in order[..c.n].windows(2) {
         let (i, j) = (w[0], w[1]);
-        if rough[i].1 < 0.0 && rough[j].1 > 0.0 && c.v[j] > c.v[i] && nrep < repaired.len() {
+        if rough[i].2 < 0.0 && rough[j].1 > 0.0 && c.v[j] > c.v[i] && nrep < repaired.len() {
             repaired[nrep] = golden_min(cp, c.v[i], c.v[j]);
             nrep += 1;
         }
@@ -244,26 +244,31 @@ pub fn max_stability(cp: &CharPoly, lo: f64, hi: f64, double_roots: &[DoubleRoot
     best
 }
 
-/// The unpolished largest real part at `v` and its slope d Re λ / dv = Re(−(∂p/∂v)/(∂p/∂s)) there.
-fn rough_top(cp: &CharPoly, v: f64) -> (f64, f64) {
+/// The unpolished largest real part at `v` and its one-sided slopes there, (f, f′(v−), f′(v+)), with
+/// d Re λ / dv = Re(−(∂p/∂v)/(∂p/∂s)): where branches tie (a kink) the left slope is the smaller of
+/// theirs and the right slope the larger.
+fn rough_top(cp: &CharPoly, v: f64) -> (f64, f64, f64) {
     let e = quartic_roots_unpolished(cp.coefficients(v));
-    let z = e.iter().copied().fold(e[0], |b, z| {
-        if z.re > b.re || (z.re == b.re && z.im > b.im) {
-            z
-        } else {
-            b
-        }
-    });
+    let top = e.iter().map(|z| z.re).fold(f64::NEG_INFINITY, f64::max);
     let [a, da, _] = coefficient_derivatives(cp, v);
-    let (mut ps, mut pv, mut zk) = (C64::new(0.0, 0.0), C64::new(0.0, 0.0), C64::new(1.0, 0.0));
-    for k in 0..5 {
-        pv += zk * da[k];
-        if k < 4 {
-            ps += zk * (a[k + 1] * (k + 1) as f64);
+    let (mut left, mut right) = (f64::INFINITY, f64::NEG_INFINITY);
+    for z in e
+        .iter()
+        .filter(|z| z.im >= 0.0 && z.re >= top - 1e-8 * (1.0 + top.abs()))
+    {
+        let (mut ps, mut pv, mut zk) = (C64::new(0.0, 0.0), C64::new(0.0, 0.0), C64::new(1.0, 0.0));
+        for k in 0..5 {
+            pv += zk * da[k];
+            if k < 4 {
+                ps += zk * (a[k + 1] * (k + 1) as f64);
+            }
+            zk *= z;
         }
-        zk *= z;
+        let slope = (-pv / ps).re;
+        left = left.min(slope);
+        right = right.max(slope);
     }
-    (z.re, (-pv / ps).re)
+    (top, left, right)
 }
 
 /// The minimum of the polished largest real part in `[a, b]` by golden-section search, with where.
