@@ -155,7 +155,7 @@ fn refine_from(p: &Poly, a: f64, b: f64, fa: f64) -> f64 {
     } else {
         0.5 * (a + b)
     };
-    refine_bracketed_from(p, a, b, fa, x0)
+    refine_bracketed_from(p, a, b, fa, x0, true)
 }
 
 #[cfg(test)]
