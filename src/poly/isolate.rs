@@ -65,6 +65,12 @@ impl Poly {
     /// The real roots in `[lo, hi]` at which the polynomial changes sign, ascending, refined to full
     /// precision: the same roots as [`Poly::real_roots`], isolated by Bernstein subdivision.
     pub fn real_roots_isolated(&self, lo: f64, hi: f64) -> Roots {
+        self.real_roots_isolated_to(lo, hi, 0.0)
+    }
+
+    /// [`Poly::real_roots_isolated`] with each root refined only until a Newton step moves it by
+    /// less than `rel` (relative; 0: to rounding), for callers that polish the roots themselves.
+    pub fn real_roots_isolated_to(&self, lo: f64, hi: f64, rel: f64) -> Roots {
         let mut roots = Roots::default();
         if self.len <= 1 || lo.partial_cmp(&hi) != Some(std::cmp::Ordering::Less) {
             return roots;
@@ -74,7 +80,7 @@ impl Poly {
         if zeros > 0 {
             let mut c = [0.0; CAPACITY];
             c[..self.len - zeros].copy_from_slice(&self.c[zeros..self.len]);
-            let mut roots = Poly::trimmed(c, self.len - zeros).real_roots_isolated(lo, hi);
+            let mut roots = Poly::trimmed(c, self.len - zeros).real_roots_isolated_to(lo, hi, rel);
             // Reported as an exact zero, whatever its multiplicity (as the derivative cascade does).
             if lo <= 0.0 && hi >= 0.0 {
                 roots.push(0.0);
@@ -123,7 +129,7 @@ impl Poly {
                 .unwrap_or(0.0);
             if v == 1 || b - a <= min_width || top + 2 > STACK {
                 if (fa < 0.0) != (fb < 0.0) {
-                    roots.push(refine_from(self, a, b, fa));
+                    roots.push(refine_from(self, a, b, fa, rel));
                 }
                 continue;
             }
@@ -147,7 +153,7 @@ impl Poly {
 
 /// The root in `[a, b]` (one sign change; `fa` has the sign just inside `a`), from the
 /// secant point of the end values (inside the bracket), by safeguarded Newton.
-fn refine_from(p: &Poly, a: f64, b: f64, fa: f64) -> f64 {
+fn refine_from(p: &Poly, a: f64, b: f64, fa: f64, rel: f64) -> f64 {
     let (pa, pb) = (p.eval(a), p.eval(b));
     let x0 = if pa != 0.0 && pb != 0.0 && (pa < 0.0) != (pb < 0.0) {
         let x = a - pa * (b - a) / (pb - pa);
@@ -155,7 +161,7 @@ fn refine_from(p: &Poly, a: f64, b: f64, fa: f64) -> f64 {
     } else {
         0.5 * (a + b)
     };
-    refine_bracketed_from(p, a, b, fa, x0, true)
+    refine_bracketed_from(p, a, b, fa, x0, rel.max(2.0 * f64::EPSILON))
 }
 
 #[cfg(test)]

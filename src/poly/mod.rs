@@ -286,12 +286,12 @@ impl IntoIterator for Roots {
 /// Newton's method, falling back to bisection when a step leaves the bracket, until it stops moving
 /// or the bracket is a few units in the last place wide.
 fn refine_bracketed(p: &Poly, a: f64, b: f64, fa: f64) -> f64 {
-    refine_bracketed_from(p, a, b, fa, 0.5 * (a + b), false)
+    refine_bracketed_from(p, a, b, fa, 0.5 * (a + b), 0.0)
 }
 
-/// [`refine_bracketed`] from the starting point `x` in the bracket; with `early`, it also stops once a
-/// Newton step moves the root by no more than two units in the last place (the derivative cascade,
-/// whose roots feed the double-root polish, keeps the stricter rule of its first version, so the
+/// [`refine_bracketed`] from the starting point `x` in the bracket; with `early` > 0, it also stops
+/// once a Newton step moves the root by no more than `early` relative (the derivative cascade, whose
+/// roots feed the double-root polish, keeps the stricter rule of its first version, so the
 /// double-root speeds it gives stay bit-identical).
 fn refine_bracketed_from(
     p: &Poly,
@@ -299,7 +299,7 @@ fn refine_bracketed_from(
     mut b: f64,
     fa: f64,
     mut x: f64,
-    early: bool,
+    early: f64,
 ) -> f64 {
     let neg_at_a = fa < 0.0;
     for _ in 0..200 {
@@ -320,7 +320,7 @@ fn refine_bracketed_from(
         };
         if next == x
             || b - a <= f64::EPSILON * a.abs().max(b.abs())
-            || (early && (next - x).abs() <= 2.0 * f64::EPSILON * next.abs())
+            || (early > 0.0 && (next - x).abs() <= early * next.abs())
         {
             return next;
         }

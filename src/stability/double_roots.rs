@@ -107,10 +107,10 @@ fn polish_double_root(cp: &CharPoly, v0: f64) -> Option<DoubleRoot> {
     let (_, mut s) = best?;
     let mut v = v0;
     let polys = cp.coefficient_polys();
-    let dpolys: [Poly; 5] = polys.map(|p| p.derivative());
+    let dpolys: [Poly; 5] = std::array::from_fn(|k| polys[k].derivative());
     for _ in 0..50 {
-        let a: [f64; 5] = polys.map(|p| p.eval(v));
-        let da: [f64; 5] = dpolys.map(|p| p.eval(v));
+        let a: [f64; 5] = std::array::from_fn(|k| polys[k].eval(v));
+        let da: [f64; 5] = std::array::from_fn(|k| dpolys[k].eval(v));
         let p = (((a[4] * s + a[3]) * s + a[2]) * s + a[1]) * s + a[0];
         let ps = ((4.0 * a[4] * s + 3.0 * a[3]) * s + 2.0 * a[2]) * s + a[1];
         let pss = (12.0 * a[4] * s + 6.0 * a[3]) * s + 2.0 * a[2];

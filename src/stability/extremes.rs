@@ -104,7 +104,9 @@ impl Candidates {
         mut polish: impl FnMut(f64) -> f64,
     ) {
         let (ulo, uhi) = u_range(self.lo, self.hi);
-        for u in poly.real_roots_isolated(ulo, uhi) {
+        // To 1e-10 relative: kinks and real stationary points are polished on their own equations
+        // next, and at a smooth minimum of a pair an error δ in v changes the value by O(δ²).
+        for u in poly.real_roots_isolated_to(ulo, uhi, 1e-10) {
             let r = u.max(0.0).sqrt();
             for v in [r, -r] {
                 if v >= self.lo && v <= self.hi {
@@ -548,7 +550,7 @@ fn newton2(mut s: f64, v0: f64, eqs: impl Fn(f64, f64) -> ([f64; 2], [[f64; 2]; 
 /// p(σ, v) = 0 and G = b1 b4 − b2 b3 = 0 (b the Taylor coefficients at σ: the cubic p(s)/(s − σ)
 /// has a pair on the line Re s = σ).
 fn polish_kink(cp: &CharPoly, v0: f64) -> f64 {
-    let e = cp.eigenvalues(v0);
+    let e = quartic_roots_unpolished(cp.coefficients(v0));
     let mut guess: Option<(f64, f64)> = None;
     for x in e.iter().filter(|z| z.im == 0.0) {
         for y in e.iter().filter(|z| z.im > 0.0) {
@@ -573,7 +575,7 @@ fn polish_kink(cp: &CharPoly, v0: f64) -> f64 {
 /// A stationary real eigenvalue near `v0`: p(σ, v) = ∂p/∂v(σ, v) = 0.
 fn polish_stationary_real(cp: &CharPoly, v0: f64) -> f64 {
     let [a, da, _] = coefficient_derivatives(cp, v0);
-    let e = cp.eigenvalues(v0);
+    let e = quartic_roots_unpolished(cp.coefficients(v0));
     let mut guess: Option<(f64, f64)> = None;
     for x in e.iter().filter(|z| z.im == 0.0) {
         let b = shift(&a, x.re);
