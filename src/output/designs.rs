@@ -11,7 +11,7 @@ use arrow_schema::{ArrowError, DataType, SchemaRef};
 use crate::analysis::RESULT_COLUMNS;
 use crate::analysis::{ResultColumn, ValueType};
 
-use super::{Column, Rows, append_csv, csv_header, schema};
+use super::{Column, CsvRows, Rows, csv_header, schema};
 
 /// A varied parameter's column: its name (as in the study file) and unit.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -142,26 +142,25 @@ impl DesignTable {
 
     /// Appends the CSV rows (no header) of `rows` to `out`.
     pub fn csv(&self, rows: &Rows, out: &mut Vec<u8>) {
-        append_csv(out, |w, num, int| {
-            let p = self.params;
-            for (i, r) in rows.records.iter().enumerate() {
-                let _ = w.write_field(int.format(rows.first + i as u64));
-                for j in 0..p {
-                    let _ = w.write_field(num.format(rows.values[i * p + j]));
-                }
-                let _ = w.write_field(r.status.as_str());
-                let _ = w.write_field(r.reason.as_deref().unwrap_or(""));
-                for c in &self.results {
-                    let field = match (c.get(r), c.value_type) {
-                        (None, _) => "",
-                        (Some(x), ValueType::U32) => int.format(x as u64),
-                        (Some(x), ValueType::F64) => num.format(x),
-                    };
-                    let _ = w.write_field(field);
-                }
-                let _ = w.write_record(None::<&[u8]>);
+        let p = self.params;
+        out.reserve(rows.len() * self.columns.len() * 20);
+        let mut w = CsvRows::new(out);
+        for (i, r) in rows.records.iter().enumerate() {
+            w.uint(rows.first + i as u64);
+            for &x in &rows.values[i * p..(i + 1) * p] {
+                w.float(x);
             }
-        });
+            w.text(r.status.as_str());
+            w.text(r.reason.as_deref().unwrap_or(""));
+            for c in &self.results {
+                match (c.get(r), c.value_type) {
+                    (None, _) => w.empty(),
+                    (Some(x), ValueType::U32) => w.uint(x as u64),
+                    (Some(x), ValueType::F64) => w.float(x),
+                }
+            }
+            w.end_row();
+        }
     }
 
     /// The CSV header row.

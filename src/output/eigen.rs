@@ -6,7 +6,7 @@ use arrow_array::RecordBatch;
 use arrow_array::builder::{Float64Builder, StringBuilder, UInt64Builder};
 use arrow_schema::{ArrowError, DataType, SchemaRef};
 
-use super::{Column, Rows, append_csv, csv_header, schema};
+use super::{Column, CsvRows, Rows, csv_header, schema};
 
 /// The eigenvalue table: `design, speed, mode, re, im`.
 #[derive(Debug, Clone)]
@@ -84,16 +84,16 @@ impl EigenTable {
 
     /// Appends the CSV rows (no header) of the eigenvalue rows of `rows` to `out`.
     pub fn csv(&self, rows: &Rows, out: &mut Vec<u8>) {
-        append_csv(out, |w, num, int| {
-            for e in &rows.eigen {
-                let _ = w.write_field(int.format(e.design));
-                let _ = w.write_field(num.format(e.speed));
-                let _ = w.write_field(e.mode.as_str());
-                let _ = w.write_field(num.format(e.re));
-                let _ = w.write_field(num.format(e.im));
-                let _ = w.write_record(None::<&[u8]>);
-            }
-        });
+        out.reserve(rows.eigen.len() * 64);
+        let mut w = CsvRows::new(out);
+        for e in &rows.eigen {
+            w.uint(e.design);
+            w.float(e.speed);
+            w.text(e.mode.as_str());
+            w.float(e.re);
+            w.float(e.im);
+            w.end_row();
+        }
     }
 
     /// The CSV header row.

@@ -23,7 +23,7 @@ pub mod ipc;
 pub mod manifest;
 mod parquet;
 
-pub use csv_file::CsvFileWriter;
+pub use csv_file::{CsvFileWriter, CsvRows, Float};
 pub use designs::{DesignTable, ParamColumn};
 pub use eigen::EigenTable;
 pub use error::TableError;
@@ -178,62 +178,9 @@ pub fn csv_header(columns: &[Column]) -> Vec<u8> {
     w.into_inner().unwrap_or_default()
 }
 
-/// Appends CSV rows (no header) to `out`: `write` gets the writer and number formatters for floats
-/// (shortest round-trip) and unsigned integers.
-pub(crate) fn append_csv(
-    out: &mut Vec<u8>,
-    write: impl FnOnce(&mut ::csv::Writer<Vec<u8>>, &mut ryu::Buffer, &mut itoa_buf::Buffer),
-) {
-    let mut w = ::csv::WriterBuilder::new()
-        .has_headers(false)
-        .from_writer(std::mem::take(out));
-    write(
-        &mut w,
-        &mut ryu::Buffer::new(),
-        &mut itoa_buf::Buffer::new(),
-    );
-    // Writing to a Vec cannot fail.
-    *out = w.into_inner().unwrap_or_default();
-}
-
-/// Formatting of unsigned integers without allocation.
-pub(crate) mod itoa_buf {
-    /// A buffer for one formatted integer.
-    pub struct Buffer([u8; 20]);
-
-    impl Buffer {
-        pub fn new() -> Self {
-            Buffer([0; 20])
-        }
-
-        /// The decimal digits of `x`.
-        pub fn format(&mut self, mut x: u64) -> &str {
-            let mut i = self.0.len();
-            loop {
-                i -= 1;
-                self.0[i] = b'0' + (x % 10) as u8;
-                x /= 10;
-                if x == 0 {
-                    break;
-                }
-            }
-            // Only ASCII digits were written.
-            std::str::from_utf8(&self.0[i..]).unwrap_or("")
-        }
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn integers_format_like_display() {
-        let mut b = itoa_buf::Buffer::new();
-        for x in [0u64, 7, 10, 12345, u64::MAX] {
-            assert_eq!(b.format(x), x.to_string());
-        }
-    }
 
     #[test]
     fn formats_round_trip_their_names() {
