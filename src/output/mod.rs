@@ -27,7 +27,9 @@ pub use csv_file::{CsvFileWriter, CsvRows, Float};
 pub use designs::{DesignTable, ParamColumn};
 pub use eigen::EigenTable;
 pub use error::TableError;
-pub use parquet::{PARQUET_ROW_GROUP, ParquetWriter, parquet_writer};
+pub use parquet::{
+    PARQUET_ROW_GROUP, ParquetEncoder, ParquetFile, RowGroup, parquet_file, parquet_properties,
+};
 
 use std::sync::Arc;
 

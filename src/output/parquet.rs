@@ -1,37 +1,396 @@
-//! The Parquet writer of the tables: Snappy, fixed row groups, the Arrow schema embedded.
+//! The Parquet tables: Snappy, row groups of [`PARQUET_ROW_GROUP`] rows, the Arrow schema embedded,
+//! no dictionary for the `Float64` and `UInt64` columns (their values are all or nearly all distinct,
+//! and a dictionary that fills up and falls back to plain encoding only costs time).
+//!
+//! Writing is split in two so that the workers do the encoding: a [`ParquetEncoder`] turns record
+//! batches into the column chunks of finished row groups (the columns encoded in parallel on the
+//! current rayon pool), and the [`ParquetFile`] only appends those, in order. The row groups are a
+//! function of the row sequence (every [`PARQUET_ROW_GROUP`] rows, whatever the batches), and each
+//! column writer is given the same slices for the same batches, so the file does not depend on the
+//! thread count, nor on whether its batches were encoded one by one (a resumed run rebuilding its
+//! Parquet file from the Arrow file) or a chunk at a time.
 
 use std::fs::File;
-use std::io::BufWriter;
-use std::path::Path;
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
 
-use arrow_schema::SchemaRef;
+use ::parquet::arrow::ArrowWriter;
+use ::parquet::arrow::arrow_writer::{
+    ArrowColumnChunk, ArrowColumnWriter, ArrowRowGroupWriterFactory, compute_leaves,
+};
+use ::parquet::basic::Compression;
+use ::parquet::errors::ParquetError;
+use ::parquet::file::properties::WriterProperties;
+use ::parquet::file::writer::SerializedFileWriter;
+use ::parquet::schema::types::ColumnPath;
+use arrow_array::RecordBatch;
+use arrow_schema::{DataType, SchemaRef};
+use rayon::prelude::*;
 
 use super::TableError;
-
-/// A Parquet writer over a buffered file.
-pub type ParquetWriter = ::parquet::arrow::ArrowWriter<BufWriter<File>>;
 
 /// The number of rows per Parquet row group: a function of the row sequence only, so the file does not
 /// depend on how the rows were batched.
 pub const PARQUET_ROW_GROUP: usize = 65_536;
 
-/// A Parquet writer at `path` for `schema`: Snappy compression, row groups of [`PARQUET_ROW_GROUP`]
-/// rows, the Arrow schema (with its metadata) embedded.
+/// The writer settings of a table of `schema`: Snappy, row groups of [`PARQUET_ROW_GROUP`] rows, no
+/// dictionary for `Float64` and `UInt64` columns (the strings and counts keep theirs).
+pub fn parquet_properties(schema: &SchemaRef) -> WriterProperties {
+    let mut b = WriterProperties::builder()
+        .set_compression(Compression::SNAPPY)
+        .set_max_row_group_row_count(Some(PARQUET_ROW_GROUP));
+    for f in schema.fields() {
+        if matches!(f.data_type(), DataType::Float64 | DataType::UInt64) {
+            b = b.set_column_dictionary_enabled(ColumnPath::from(f.name().as_str()), false);
+        }
+    }
+    b.build()
+}
+
+/// A finished row group: its column chunks, in column order.
+#[derive(Debug)]
+pub struct RowGroup(Vec<ArrowColumnChunk>);
+
+/// A Parquet file being written: the row groups are appended as they come, already encoded.
+pub struct ParquetFile {
+    path: PathBuf,
+    writer: SerializedFileWriter<BufWriter<File>>,
+}
+
+impl std::fmt::Debug for ParquetFile {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("ParquetFile")
+            .field("path", &self.path)
+            .finish_non_exhaustive()
+    }
+}
+
+/// Creates (or truncates) the Parquet file at `path` for `schema`, and the encoder of its row groups.
 ///
 /// # Errors
 ///
 /// I/O errors, with the path.
-pub fn parquet_writer(path: &Path, schema: &SchemaRef) -> Result<ParquetWriter, TableError> {
-    use ::parquet::basic::Compression;
-    use ::parquet::file::properties::WriterProperties;
+pub fn parquet_file(
+    path: &Path,
+    schema: &SchemaRef,
+) -> Result<(ParquetFile, ParquetEncoder), TableError> {
+    let at = |err| TableError::Parquet {
+        path: path.to_path_buf(),
+        err,
+    };
     let file = File::create(path).map_err(|e| TableError::io(path, e))?;
-    let props = WriterProperties::builder()
-        .set_compression(Compression::SNAPPY)
-        .set_max_row_group_row_count(Some(PARQUET_ROW_GROUP))
-        .build();
-    ::parquet::arrow::ArrowWriter::try_new(BufWriter::new(file), schema.clone(), Some(props))
-        .map_err(|err| TableError::Parquet {
-            path: path.to_path_buf(),
+    // The high-level writer sets up the Parquet schema and embeds the Arrow schema; its parts do the
+    // rest.
+    let props = parquet_properties(schema);
+    let (writer, factory) = ArrowWriter::try_new(BufWriter::new(file), schema.clone(), Some(props))
+        .and_then(ArrowWriter::into_serialized_writer)
+        .map_err(at)?;
+    let file = ParquetFile {
+        path: path.to_path_buf(),
+        writer,
+    };
+    let encoder = ParquetEncoder {
+        factory,
+        schema: schema.clone(),
+        open: None,
+        rows: 0,
+        groups: 0,
+    };
+    Ok((file, encoder))
+}
+
+impl ParquetFile {
+    /// Appends finished row groups, in order.
+    ///
+    /// # Errors
+    ///
+    /// I/O errors, with the path.
+    pub fn append(&mut self, groups: Vec<RowGroup>) -> Result<(), TableError> {
+        let at = |err| TableError::Parquet {
+            path: self.path.clone(),
             err,
-        })
+        };
+        for g in groups {
+            let mut rg = self.writer.next_row_group().map_err(at)?;
+            for c in g.0 {
+                c.append_to_row_group(&mut rg).map_err(at)?;
+            }
+            rg.close().map_err(at)?;
+        }
+        Ok(())
+    }
+
+    /// Appends the last row group (the encoder's rest), writes the footer and closes the file.
+    ///
+    /// # Errors
+    ///
+    /// I/O errors, with the path.
+    pub fn finish(mut self, encoder: ParquetEncoder) -> Result<(), TableError> {
+        let path = self.path.clone();
+        let at = |err| TableError::Parquet {
+            path: path.clone(),
+            err,
+        };
+        let rest = encoder.finish().map_err(at)?;
+        self.append(rest.into_iter().collect())?;
+        let mut inner = self.writer.into_inner().map_err(at)?;
+        inner.flush().map_err(|e| TableError::io(&path, e))
+    }
+}
+
+/// The encoder of a Parquet file's row groups: the column writers of the row group being filled.
+pub struct ParquetEncoder {
+    factory: ArrowRowGroupWriterFactory,
+    schema: SchemaRef,
+    /// The column writers of the open row group, if one is open.
+    open: Option<Vec<ArrowColumnWriter>>,
+    /// Rows in the open row group.
+    rows: usize,
+    /// Row groups begun so far.
+    groups: usize,
+}
+
+impl std::fmt::Debug for ParquetEncoder {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("ParquetEncoder")
+            .field("rows", &self.rows)
+            .field("groups", &self.groups)
+            .finish_non_exhaustive()
+    }
+}
+
+/// A run of rows of one batch that go to one row group.
+#[derive(Debug, Clone, Copy)]
+struct Segment {
+    batch: usize,
+    offset: usize,
+    len: usize,
+    /// Whether the row group is full after it.
+    closes: bool,
+}
+
+impl ParquetEncoder {
+    /// Encodes `batches` (of the file's schema, in row order), the columns in parallel; returns the
+    /// row groups that they complete, in order. The rows after the last complete row group stay in
+    /// the encoder.
+    ///
+    /// # Errors
+    ///
+    /// Parquet's encoding errors (batches that do not fit the schema: a bug).
+    pub fn encode(&mut self, batches: &[&RecordBatch]) -> Result<Vec<RowGroup>, ParquetError> {
+        let mut segments = Vec::new();
+        let mut rows = self.rows;
+        for (b, batch) in batches.iter().enumerate() {
+            let n = batch.num_rows();
+            let mut offset = 0;
+            while offset < n {
+                let len = (PARQUET_ROW_GROUP - rows).min(n - offset);
+                rows = (rows + len) % PARQUET_ROW_GROUP;
+                segments.push(Segment {
+                    batch: b,
+                    offset,
+                    len,
+                    closes: rows == 0,
+                });
+                offset += len;
+            }
+        }
+        if segments.is_empty() {
+            return Ok(Vec::new());
+        }
+        self.rows = rows;
+        // The column writers of every row group these rows go to, by column.
+        let sets = 1 + segments[..segments.len() - 1]
+            .iter()
+            .filter(|s| s.closes)
+            .count();
+        let mut columns: Vec<Vec<ArrowColumnWriter>> = Vec::new();
+        for k in 0..sets {
+            let set = match self.open.take() {
+                Some(set) if k == 0 => set,
+                _ => {
+                    self.groups += 1;
+                    self.factory.create_column_writers(self.groups - 1)?
+                }
+            };
+            if columns.is_empty() {
+                columns = set.into_iter().map(|w| vec![w]).collect();
+            } else {
+                for (c, w) in columns.iter_mut().zip(set) {
+                    c.push(w);
+                }
+            }
+        }
+        let fields = self.schema.fields();
+        if fields.len() != columns.len() {
+            return Err(ParquetError::General(
+                "nested columns are not supported".to_string(),
+            ));
+        }
+        // Each column: its slices of the segments, a row group's writer closed when it is full.
+        let encoded: Vec<(Vec<ArrowColumnChunk>, Option<ArrowColumnWriter>)> = columns
+            .into_par_iter()
+            .enumerate()
+            .map(|(j, writers)| {
+                let mut writers = writers.into_iter();
+                let mut current = writers.next();
+                let mut done = Vec::new();
+                for s in &segments {
+                    let Some(w) = current.as_mut() else {
+                        return Err(ParquetError::General("no column writer".to_string()));
+                    };
+                    let array = batches[s.batch].column(j).slice(s.offset, s.len);
+                    for leaf in compute_leaves(&fields[j], &array)? {
+                        w.write(&leaf)?;
+                    }
+                    if s.closes
+                        && let Some(w) = std::mem::replace(&mut current, writers.next())
+                    {
+                        done.push(w.close()?);
+                    }
+                }
+                Ok((done, current))
+            })
+            .collect::<Result<_, ParquetError>>()?;
+        // Back to row groups.
+        let mut groups: Vec<Vec<ArrowColumnChunk>> = Vec::new();
+        let mut open = Vec::new();
+        for (done, current) in encoded {
+            for (k, chunk) in done.into_iter().enumerate() {
+                if groups.len() <= k {
+                    groups.push(Vec::new());
+                }
+                groups[k].push(chunk);
+            }
+            open.extend(current);
+        }
+        self.open = (!open.is_empty()).then_some(open);
+        Ok(groups.into_iter().map(RowGroup).collect())
+    }
+
+    /// Closes the open row group; returns it if it holds rows.
+    ///
+    /// # Errors
+    ///
+    /// Parquet's encoding errors.
+    pub fn finish(self) -> Result<Option<RowGroup>, ParquetError> {
+        match self.open {
+            Some(set) if self.rows > 0 => Ok(Some(RowGroup(
+                set.into_iter()
+                    .map(ArrowColumnWriter::close)
+                    .collect::<Result<_, _>>()?,
+            ))),
+            _ => Ok(None),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use ::parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
+    use ::parquet::basic::Encoding;
+    use ::parquet::file::reader::{FileReader, SerializedFileReader};
+    use arrow_array::{Float64Array, StringArray, UInt64Array};
+    use arrow_schema::{Field, Schema};
+    use std::sync::Arc;
+
+    fn schema() -> SchemaRef {
+        Arc::new(Schema::new(vec![
+            Field::new("design", DataType::UInt64, false),
+            Field::new("x", DataType::Float64, true),
+            Field::new("status", DataType::Utf8, false),
+        ]))
+    }
+
+    fn batch(start: u64, n: u64) -> RecordBatch {
+        let r = start..start + n;
+        RecordBatch::try_new(
+            schema(),
+            vec![
+                Arc::new(UInt64Array::from_iter_values(r.clone())),
+                Arc::new(Float64Array::from_iter(
+                    r.clone().map(|i| (i % 7 != 0).then_some((i as f64).sqrt())),
+                )),
+                Arc::new(StringArray::from_iter_values(
+                    r.map(|i| if i % 5 == 0 { "invalid" } else { "ok" }),
+                )),
+            ],
+        )
+        .unwrap()
+    }
+
+    /// Writes `batches` with `threads` threads, handing the encoder `per_call` batches at a time.
+    fn write(path: &Path, batches: &[RecordBatch], threads: usize, per_call: usize) -> Vec<u8> {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| {
+            let (mut file, mut encoder) = parquet_file(path, &schema()).unwrap();
+            for group in batches.chunks(per_call) {
+                let refs: Vec<&RecordBatch> = group.iter().collect();
+                file.append(encoder.encode(&refs).unwrap()).unwrap();
+            }
+            file.finish(encoder).unwrap();
+        });
+        std::fs::read(path).unwrap()
+    }
+
+    #[test]
+    fn threads_and_calls_do_not_change_the_file_and_floats_have_no_dictionary() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("t.parquet");
+        // 230 000 rows in batches of uneven sizes: row groups end inside batches.
+        let sizes = [30_000, 1, 65_535, 50_000, 64_464, 0, 20_000];
+        let mut batches = Vec::new();
+        let mut start = 0;
+        for n in sizes {
+            batches.push(batch(start, n));
+            start += n;
+        }
+        let whole = write(&path, &batches, 1, batches.len());
+        assert!(whole == write(&path, &batches, 3, batches.len()));
+        assert!(whole == write(&path, &batches, 2, 1));
+        assert!(whole == write(&path, &batches, 1, 3));
+
+        let reader = SerializedFileReader::new(File::open(&path).unwrap()).unwrap();
+        let meta = reader.metadata();
+        let rows: Vec<i64> = meta.row_groups().iter().map(|g| g.num_rows()).collect();
+        assert_eq!(rows, [65_536, 65_536, 65_536, 33_392]);
+        for g in meta.row_groups() {
+            for c in g.columns() {
+                let dict = c.dictionary_page_offset().is_some()
+                    || c.encodings().any(|e| {
+                        matches!(e, Encoding::PLAIN_DICTIONARY | Encoding::RLE_DICTIONARY)
+                    });
+                let name = c.column_path().string();
+                assert_eq!(dict, name == "status", "{name}");
+            }
+        }
+        // The rows read back.
+        let back: Vec<RecordBatch> =
+            ParquetRecordBatchReaderBuilder::try_new(File::open(&path).unwrap())
+                .unwrap()
+                .build()
+                .unwrap()
+                .map(Result::unwrap)
+                .collect();
+        let back = columns_of(&back);
+        assert_eq!(back, columns_of(&batches));
+    }
+
+    /// The rows of `batches` as one list per column, to compare across batch boundaries.
+    fn columns_of(batches: &[RecordBatch]) -> (Vec<u64>, Vec<Option<f64>>, Vec<String>) {
+        let mut out = (Vec::new(), Vec::new(), Vec::new());
+        for b in batches {
+            let d = b.column(0).as_any().downcast_ref::<UInt64Array>().unwrap();
+            let x = b.column(1).as_any().downcast_ref::<Float64Array>().unwrap();
+            let s = b.column(2).as_any().downcast_ref::<StringArray>().unwrap();
+            out.0.extend(d.iter().flatten());
+            out.1.extend(x.iter());
+            out.2.extend(s.iter().flatten().map(str::to_string));
+        }
+        out
+    }
 }

@@ -9,10 +9,10 @@ use std::time::{Instant, SystemTime};
 use rayon::prelude::*;
 
 use super::log::Entry;
-use super::tables::{BlockOut, Sinks};
+use super::tables::{BlockOut, ChunkOut, Sinks};
 use super::{BLOCKS_PER_CHUNK, Plan, RunError, evaluate, io_err, table_files, write_atomic};
 use crate::output::manifest::{ColumnInfo, FileInfo, Manifest, StatusCounts, rfc3339};
-use crate::output::{Format, Rows, TableError, ipc};
+use crate::output::{Format, ParquetEncoder, RowGroup, Rows, ipc};
 
 impl Plan<'_> {
     /// The number of chunks left to compute.
@@ -62,17 +62,21 @@ impl Plan<'_> {
             eigen_rows += e.eigen_rows;
         }
 
-        let mut write = |c: u64, blocks: Vec<BlockOut>| -> Result<(), RunError> {
+        // The Parquet encoders go with the workers, the files stay with the writer.
+        let mut encoders = (designs.encoder.take(), eigen.encoder.take());
+        let mut write = |c: u64, chunk: ChunkOut| -> Result<(), RunError> {
             let mut entry = Entry {
                 chunk: c,
                 ..Entry::default()
             };
-            for mut b in blocks {
+            for mut b in chunk.blocks {
                 designs.write(&mut b.designs)?;
                 eigen.write(&mut b.eigen)?;
                 entry.counts.add_all(&b.counts);
                 entry.eigen_rows += b.eigen_rows;
             }
+            designs.write_parquet(chunk.design_groups)?;
+            eigen.write_parquet(chunk.eigen_groups)?;
             (entry.design_arrow, entry.design_csv) = designs.flush()?;
             (entry.eigen_arrow, entry.eigen_csv) = eigen.flush()?;
             log.write_all(entry.line().as_bytes())
@@ -84,25 +88,27 @@ impl Plan<'_> {
         let first = self.resumed_chunks;
         if threads <= 1 {
             for c in first..study.chunks() {
-                let blocks = self.compute_chunk(c, progress)?;
-                write(c, blocks)?;
+                let chunk = self.compute_chunk(c, progress, &mut encoders)?;
+                write(c, chunk)?;
             }
         } else {
             // Write chunk k while computing chunk k + 1.
-            let mut pending: Option<(u64, Vec<BlockOut>)> = None;
+            let mut pending: Option<(u64, ChunkOut)> = None;
             for c in first..study.chunks() {
                 let prev = pending.take();
-                let (written, blocks) = rayon::join(
+                let (written, chunk) = rayon::join(
                     || prev.map_or(Ok(()), |(pc, b)| write(pc, b)),
-                    || self.compute_chunk(c, progress),
+                    || self.compute_chunk(c, progress, &mut encoders),
                 );
                 written?;
-                pending = Some((c, blocks?));
+                pending = Some((c, chunk?));
             }
             if let Some((pc, b)) = pending {
                 write(pc, b)?;
             }
         }
+        designs.encoder = encoders.0;
+        eigen.encoder = encoders.1;
         self.finish(designs, "designs")?;
         if self.files.eigen {
             self.finish(eigen, "eigenvalues")?;
@@ -152,13 +158,8 @@ impl Plan<'_> {
         if let Some(w) = sinks.arrow {
             w.finish()?;
         }
-        if let Some(w) = sinks.parquet {
-            let p = self.path(table, "parquet");
-            let mut inner = w.into_inner().map_err(|err| TableError::Parquet {
-                path: p.clone(),
-                err,
-            })?;
-            inner.flush().map_err(|e| io_err(&p, e))?;
+        if let (Some(w), Some(encoder)) = (sinks.parquet, sinks.encoder) {
+            w.finish(encoder)?;
         }
         if let Some(mut w) = sinks.csv {
             w.flush()?;
@@ -173,16 +174,19 @@ impl Plan<'_> {
         Ok(())
     }
 
+    /// Computes chunk `c`: its blocks in parallel, then its Parquet row groups, the columns in
+    /// parallel.
     fn compute_chunk(
         &self,
         c: u64,
         progress: &(dyn Fn(u64) + Sync),
-    ) -> Result<Vec<BlockOut>, RunError> {
+        encoders: &mut (Option<ParquetEncoder>, Option<ParquetEncoder>),
+    ) -> Result<ChunkOut, RunError> {
         let study = self.study;
         let range = study.chunk_range(c);
         let block = study.chunk.div_ceil(BLOCKS_PER_CHUNK).max(1);
         let starts: Vec<u64> = (range.start..range.end).step_by(block as usize).collect();
-        starts
+        let mut blocks: Vec<BlockOut> = starts
             .par_iter()
             .map(|&first| {
                 let n = block.min(range.end - first);
@@ -190,7 +194,37 @@ impl Plan<'_> {
                 progress(n);
                 out
             })
-            .collect()
+            .collect::<Result<_, _>>()?;
+        let encode = |encoder: &mut Option<ParquetEncoder>,
+                      batches: Vec<&arrow_array::RecordBatch>|
+         -> Result<Vec<RowGroup>, RunError> {
+            match encoder {
+                Some(e) => e.encode(&batches).map_err(|err| RunError::Parquet { err }),
+                None => Ok(Vec::new()),
+            }
+        };
+        let (design_groups, eigen_groups) = {
+            let (d, e) = encoders;
+            let designs = blocks
+                .iter()
+                .filter_map(|b| b.designs.batch.as_ref())
+                .collect();
+            let eigen = blocks
+                .iter()
+                .filter_map(|b| b.eigen.batch.as_ref())
+                .collect();
+            rayon::join(|| encode(d, designs), || encode(e, eigen))
+        };
+        // The batches are encoded: only their IPC bytes and CSV text go on to the writer.
+        for b in &mut blocks {
+            b.designs.batch = None;
+            b.eigen.batch = None;
+        }
+        Ok(ChunkOut {
+            blocks,
+            design_groups: design_groups?,
+            eigen_groups: eigen_groups?,
+        })
     }
 
     fn compute_block(&self, first: u64, n: u64) -> Result<BlockOut, RunError> {

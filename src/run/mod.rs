@@ -4,9 +4,11 @@
 //! **Chunks.** Designs are split into chunks of [`Study::chunk`] consecutive indices, and each chunk
 //! into 16 blocks (both fixed by the study, independent of the thread count). The rayon workers of the
 //! current pool compute the blocks of a chunk (cloning the base bike once per block) and turn each into
-//! an Arrow batch, already encoded, and CSV text; one thread appends them, in index order, to the
-//! tables in `partial/` while the workers compute the next chunk. So at most two chunks are in memory
-//! whatever the design count, and every byte of a table is written once.
+//! an Arrow batch, already encoded, and CSV text, then encode the chunk's Parquet column chunks (the
+//! columns in parallel); one thread only appends these bytes, in index order, to the tables in
+//! `partial/` while the workers compute the next chunk. So at most two chunks are in memory (and one
+//! open Parquet row group per table) whatever the design count, and every byte of a table is written
+//! once.
 //!
 //! **Progress log.** After each chunk, once its bytes are written out, a line of `partial/progress.log`
 //! records the chunk and the length of every table file after it (and its counts by status). Only

@@ -1,33 +1,42 @@
 //! The files of a run's tables while it runs: each table's Arrow, CSV and Parquet writers, opened
-//! anew or cut back to the last complete chunk, and the computed blocks appended to them.
+//! anew or cut back to the last complete chunk, and the computed chunks appended to them.
 
 use arrow_array::RecordBatch;
 use arrow_ipc::writer::EncodedData;
 
 use super::log::Entry;
 use super::{Plan, RunError};
+use crate::output::TableError;
 use crate::output::ipc::{self, IpcFileWriter};
 use crate::output::manifest::StatusCounts;
-use crate::output::{CsvFileWriter, ParquetWriter, TableError, parquet_writer};
+use crate::output::{CsvFileWriter, ParquetEncoder, ParquetFile, RowGroup, parquet_file};
 
 /// The files of one table being written.
 #[derive(Debug, Default)]
 pub(super) struct Sinks {
     pub(super) arrow: Option<IpcFileWriter>,
     pub(super) csv: Option<CsvFileWriter>,
-    pub(super) parquet: Option<ParquetWriter>,
+    pub(super) parquet: Option<ParquetFile>,
+    /// The encoder of the Parquet file's row groups, taken by the workers while the run goes on.
+    pub(super) encoder: Option<ParquetEncoder>,
 }
 
 impl Sinks {
+    /// Appends a block's Arrow batch and CSV rows.
     pub(super) fn write(&mut self, out: &mut BlockTable) -> Result<(), RunError> {
         if let (Some(w), Some(e)) = (self.arrow.as_mut(), out.encoded.take()) {
             w.write_encoded(e)?;
         }
-        if let (Some(w), Some(b)) = (self.parquet.as_mut(), out.batch.as_ref()) {
-            w.write(b).map_err(|err| RunError::Parquet { err })?;
-        }
         if let Some(w) = self.csv.as_mut() {
             w.write(&out.csv)?;
+        }
+        Ok(())
+    }
+
+    /// Appends the Parquet row groups a chunk completed.
+    pub(super) fn write_parquet(&mut self, groups: Vec<RowGroup>) -> Result<(), RunError> {
+        if let Some(w) = self.parquet.as_mut() {
+            w.append(groups)?;
         }
         Ok(())
     }
@@ -46,7 +55,8 @@ impl Sinks {
     }
 }
 
-/// One table's part of a computed block.
+/// One table's part of a computed block: its Arrow batch encoded, the batch itself (for Parquet),
+/// its CSV rows.
 #[derive(Default)]
 pub(super) struct BlockTable {
     pub(super) encoded: Option<EncodedData>,
@@ -61,6 +71,14 @@ pub(super) struct BlockOut {
     pub(super) eigen: BlockTable,
     pub(super) counts: StatusCounts,
     pub(super) eigen_rows: u64,
+}
+
+/// A computed chunk, ready to be appended: its blocks and the Parquet row groups it completed.
+#[derive(Default)]
+pub(super) struct ChunkOut {
+    pub(super) blocks: Vec<BlockOut>,
+    pub(super) design_groups: Vec<RowGroup>,
+    pub(super) eigen_groups: Vec<RowGroup>,
 }
 
 impl Plan<'_> {
@@ -108,17 +126,20 @@ impl Plan<'_> {
             }
             if f.parquet {
                 let ppath = self.path(table, "parquet");
-                let mut w = parquet_writer(&ppath, schema)?;
+                let (mut w, mut encoder) = parquet_file(&ppath, schema)?;
                 if entry.is_some() {
-                    // Parquet cannot be cut: rebuild it from the Arrow file.
+                    // Parquet cannot be cut: rebuild it from the Arrow file, batch by batch (the
+                    // same bytes as when a chunk's batches are encoded together).
                     for b in ipc::read_prefix(&apath, schema, alen)? {
-                        w.write(&b?).map_err(|err| TableError::Parquet {
+                        let groups = encoder.encode(&[&b?]).map_err(|err| TableError::Parquet {
                             path: ppath.clone(),
                             err,
                         })?;
+                        w.append(groups)?;
                     }
                 }
                 s.parquet = Some(w);
+                s.encoder = Some(encoder);
             }
             tables.push(s);
         }

@@ -236,6 +236,96 @@ fn tables_are_identical_on_one_and_two_threads() {
     assert_eq!(manifest(&b)["threads"], 2);
 }
 
+/// The values of every column of `batches`, one string per value (floats by their bits), to compare
+/// tables across batch boundaries.
+fn table_values(batches: &[RecordBatch]) -> Vec<Vec<String>> {
+    use arrow_array::UInt32Array;
+    let Some(first) = batches.first() else {
+        return Vec::new();
+    };
+    let mut out = vec![Vec::new(); first.num_columns()];
+    for b in batches {
+        for (j, col) in b.columns().iter().enumerate() {
+            let a = col.as_any();
+            let v = &mut out[j];
+            if let Some(x) = a.downcast_ref::<Float64Array>() {
+                v.extend(x.iter().map(|x| format!("{:?}", x.map(f64::to_bits))));
+            } else if let Some(x) = a.downcast_ref::<UInt64Array>() {
+                v.extend(x.iter().map(|x| format!("{x:?}")));
+            } else if let Some(x) = a.downcast_ref::<UInt32Array>() {
+                v.extend(x.iter().map(|x| format!("{x:?}")));
+            } else if let Some(x) = a.downcast_ref::<StringArray>() {
+                v.extend(x.iter().map(|x| format!("{x:?}")));
+            } else {
+                panic!("column {j}: unexpected type {:?}", col.data_type());
+            }
+        }
+    }
+    out
+}
+
+#[test]
+fn parquet_is_identical_on_one_and_three_threads_and_has_no_float_dictionaries() {
+    // 1440 valid designs × 12 speeds × 4 = 69 120 eigenvalue rows: two row groups, the first ending inside
+    // a block of a chunk.
+    let dir = tmp();
+    let study = copy_study(dir.path(), "resume.toml", |t| {
+        t.replace(
+            "eigenvalues = { count = 2 }",
+            "eigenvalues = { count = 12 }",
+        )
+    });
+    let (a, b) = (dir.path().join("t1"), dir.path().join("t3"));
+    run(&study, &a, &["--quiet", "--threads", "1"]);
+    run(&study, &b, &["--quiet", "--threads", "3"]);
+    for t in TABLES {
+        assert!(read(&a.join(t)) == read(&b.join(t)), "{t} differs");
+    }
+    use parquet::basic::Encoding;
+    use parquet::file::reader::{FileReader, SerializedFileReader};
+    for (table, groups) in [
+        ("designs", vec![2400]),
+        ("eigenvalues", vec![65_536, 3_584]),
+    ] {
+        let path = a.join(format!("{table}.parquet"));
+        let reader = SerializedFileReader::new(std::fs::File::open(&path).unwrap()).unwrap();
+        let meta = reader.metadata();
+        let rows: Vec<i64> = meta.row_groups().iter().map(|g| g.num_rows()).collect();
+        assert_eq!(rows, groups, "{table}");
+        let arrow_batches = arrow(&a.join(format!("{table}.arrow")));
+        let schema = arrow_batches[0].schema();
+        for g in meta.row_groups() {
+            for (c, field) in g.columns().iter().zip(schema.fields()) {
+                let dict = c.dictionary_page_offset().is_some()
+                    || c.encodings().any(|e| {
+                        matches!(e, Encoding::PLAIN_DICTIONARY | Encoding::RLE_DICTIONARY)
+                    });
+                // Floats and the design index: no dictionary; text and counts keep theirs.
+                let want = !matches!(
+                    field.data_type(),
+                    arrow_schema::DataType::Float64 | arrow_schema::DataType::UInt64
+                );
+                assert_eq!(dict, want, "{table}.{}", field.name());
+            }
+        }
+        // The Parquet table is the Arrow table: schema (with the study text), rows.
+        let builder = parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder::try_new(
+            std::fs::File::open(&path).unwrap(),
+        )
+        .unwrap();
+        assert_eq!(builder.schema().fields(), schema.fields(), "{table}");
+        assert_eq!(
+            builder.schema().metadata()["whipple.study"],
+            schema.metadata()["whipple.study"]
+        );
+        let pq: Vec<RecordBatch> = builder.build().unwrap().map(Result::unwrap).collect();
+        assert!(
+            table_values(&pq) == table_values(&arrow_batches),
+            "{table} rows differ"
+        );
+    }
+}
+
 const TABLES: [&str; 6] = [
     "designs.arrow",
     "designs.csv",
