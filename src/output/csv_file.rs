@@ -83,28 +83,80 @@ impl CsvFileWriter {
 /// in their shortest round-trip form as `ryu` writes it ([`Float`]).
 ///
 /// Every field is followed by a comma, and [`CsvRows::end_row`] turns the last one into the row's
-/// newline: no per-field state to keep.
+/// newline: no per-field state to keep. A float is formatted once and its text copied again where the
+/// same value comes back soon: in the same column of the next rows ([`CsvRows::float_in`], for the
+/// parameters of a grid, which stay over many rows), or as one of the last two other floats written
+/// ([`CsvRows::float`]: a stable interval's ends are often the weave and capsize speeds).
 pub struct CsvRows<'a> {
     out: &'a mut Vec<u8>,
     float: Float,
     int: itoa::Buffer,
+    /// The last two floats written by [`CsvRows::float`], the older one first.
+    recent: [Written; 2],
+    /// The last float written in each column of [`CsvRows::float_in`].
+    columns: Vec<Written>,
+}
+
+/// A float already in the buffer: its bits and where its text is.
+#[derive(Debug, Clone, Copy, Default)]
+struct Written {
+    bits: u64,
+    at: usize,
+    len: usize,
 }
 
 impl<'a> CsvRows<'a> {
-    /// Rows appended to `out`.
-    pub fn new(out: &'a mut Vec<u8>) -> Self {
+    /// Rows appended to `out`, with `columns` columns for [`CsvRows::float_in`].
+    pub fn new(out: &'a mut Vec<u8>, columns: usize) -> Self {
         CsvRows {
             out,
             float: Float::new(),
             int: itoa::Buffer::new(),
+            recent: [Written::default(); 2],
+            columns: vec![Written::default(); columns],
+        }
+    }
+
+    /// Appends the text of `x`, copied from `seen` if that is the same value; returns where it is.
+    #[inline]
+    fn write(&mut self, x: f64, seen: Written) -> Written {
+        let bits = x.to_bits();
+        let at = self.out.len();
+        if seen.len > 0 && seen.bits == bits {
+            self.out.extend_from_within(seen.at..seen.at + seen.len);
+        } else {
+            self.float.write(x, self.out);
+        }
+        self.out.push(b',');
+        Written {
+            bits,
+            at,
+            len: self.out.len() - at - 1,
         }
     }
 
     /// A float field, in shortest round-trip form.
     #[inline]
     pub fn float(&mut self, x: f64) {
-        self.float.write(x, self.out);
-        self.out.push(b',');
+        let bits = x.to_bits();
+        let [older, newer] = self.recent;
+        if newer.len > 0 && newer.bits == bits {
+            self.write(x, newer);
+        } else {
+            let w = self.write(x, older);
+            self.recent = [newer, w];
+        }
+    }
+
+    /// A float field of column `column` (below the `columns` of [`CsvRows::new`]), whose value often
+    /// stays from row to row.
+    #[inline]
+    pub fn float_in(&mut self, column: usize, x: f64) {
+        let seen = self.columns.get(column).copied().unwrap_or_default();
+        let w = self.write(x, seen);
+        if let Some(c) = self.columns.get_mut(column) {
+            *c = w;
+        }
     }
 
     /// An unsigned integer field.
@@ -267,16 +319,24 @@ mod tests {
             "cr\r",
             "\"",
             "parameter `mH` = -1: masses must be >= 0; x",
+            "a text of more than thirty-two bytes, with no comma",
+            "invalid",
         ];
         let mut rows = Vec::new();
         let mut out = Vec::new();
-        let mut w = CsvRows::new(&mut out);
+        let mut w = CsvRows::new(&mut out, 1);
         for (i, t) in texts.iter().enumerate() {
             w.uint(i as u64);
             w.text(t);
             w.empty();
             w.float(0.25 * i as f64);
             w.text(t);
+            w.float_in(0, 1e20 * (i / 3) as f64);
+            w.float(0.5 * (i % 2) as f64);
+            w.float(f64::NAN);
+            w.float(0.5 * (i % 2) as f64);
+            w.float(0.25 * i as f64);
+            w.uint(u64::MAX >> (6 * i));
             w.end_row();
             rows.push(vec![
                 i.to_string(),
@@ -284,6 +344,12 @@ mod tests {
                 String::new(),
                 ryu(0.25 * i as f64),
                 t.to_string(),
+                ryu(1e20 * (i / 3) as f64),
+                ryu(0.5 * (i % 2) as f64),
+                "NaN".to_string(),
+                ryu(0.5 * (i % 2) as f64),
+                ryu(0.25 * i as f64),
+                (u64::MAX >> (6 * i)).to_string(),
             ]);
         }
         let rows: Vec<Vec<&str>> = rows

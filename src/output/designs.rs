@@ -144,11 +144,12 @@ impl DesignTable {
     pub fn csv(&self, rows: &Rows, out: &mut Vec<u8>) {
         let p = self.params;
         out.reserve(rows.len() * self.columns.len() * 20);
-        let mut w = CsvRows::new(out);
+        // A parameter's value stays over many rows (all but the last axis's do).
+        let mut w = CsvRows::new(out, p);
         for (i, r) in rows.records.iter().enumerate() {
             w.uint(rows.first + i as u64);
-            for &x in &rows.values[i * p..(i + 1) * p] {
-                w.float(x);
+            for (j, &x) in rows.values[i * p..(i + 1) * p].iter().enumerate() {
+                w.float_in(j, x);
             }
             w.text(r.status.as_str());
             w.text(r.reason.as_deref().unwrap_or(""));

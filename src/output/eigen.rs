@@ -85,10 +85,11 @@ impl EigenTable {
     /// Appends the CSV rows (no header) of the eigenvalue rows of `rows` to `out`.
     pub fn csv(&self, rows: &Rows, out: &mut Vec<u8>) {
         out.reserve(rows.eigen.len() * 64);
-        let mut w = CsvRows::new(out);
+        // A speed stays over the four rows of its eigenvalues.
+        let mut w = CsvRows::new(out, 1);
         for e in &rows.eigen {
             w.uint(e.design);
-            w.float(e.speed);
+            w.float_in(0, e.speed);
             w.text(e.mode.as_str());
             w.float(e.re);
             w.float(e.im);

@@ -72,6 +72,8 @@ impl Plan<'_> {
             for mut b in chunk.blocks {
                 designs.write(&mut b.designs)?;
                 eigen.write(&mut b.eigen)?;
+                self.recycle(std::mem::take(&mut b.designs.csv));
+                self.recycle(std::mem::take(&mut b.eigen.csv));
                 entry.counts.add_all(&b.counts);
                 entry.eigen_rows += b.eigen_rows;
             }
@@ -278,11 +280,36 @@ impl Plan<'_> {
             }
         }
         if f.csv {
+            out.designs.csv = self.buffer();
             self.designs.csv(rows, &mut out.designs.csv);
             if f.eigen {
+                out.eigen.csv = self.buffer();
                 self.eigen.csv(rows, &mut out.eigen.csv);
             }
         }
         Ok(out)
+    }
+
+    /// An empty CSV buffer, one written out before if there is one.
+    fn buffer(&self) -> Vec<u8> {
+        self.buffers
+            .lock()
+            .ok()
+            .and_then(|mut b| b.pop())
+            .unwrap_or_default()
+    }
+
+    /// Keeps a written-out CSV buffer for the next blocks: at most as many as one chunk holds, so
+    /// that no more than three chunks' worth are ever allocated.
+    fn recycle(&self, mut buffer: Vec<u8>) {
+        if buffer.capacity() == 0 {
+            return;
+        }
+        buffer.clear();
+        if let Ok(mut b) = self.buffers.lock()
+            && b.len() < 2 * BLOCKS_PER_CHUNK as usize
+        {
+            b.push(buffer);
+        }
     }
 }

@@ -165,6 +165,8 @@ pub struct Plan<'s> {
     files: Files,
     /// The open table files (designs, eigenvalues), taken by [`Plan::execute`].
     sinks: Mutex<Option<(Sinks, Sinks)>>,
+    /// CSV buffers already written out, for the workers to fill again: their pages stay mapped.
+    buffers: Mutex<Vec<Vec<u8>>>,
     _lock: File,
 }
 

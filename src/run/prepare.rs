@@ -153,6 +153,7 @@ pub fn prepare<'s>(study: &'s Study, out: &Path, opts: Options) -> Result<Prepar
         eigen: EigenTable::new(&study.text),
         files,
         sinks: Mutex::new(None),
+        buffers: Mutex::new(Vec::new()),
         _lock: lock,
     };
     // Keep the longest prefix of chunks whose bytes are all in the files.
