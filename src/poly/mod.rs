@@ -293,14 +293,7 @@ fn refine_bracketed(p: &Poly, a: f64, b: f64, fa: f64) -> f64 {
 /// once a Newton step moves the root by no more than `early` relative (the derivative cascade, whose
 /// roots feed the double-root polish, keeps the stricter rule of its first version, so the
 /// double-root speeds it gives stay bit-identical).
-fn refine_bracketed_from(
-    p: &Poly,
-    mut a: f64,
-    mut b: f64,
-    fa: f64,
-    mut x: f64,
-    early: f64,
-) -> f64 {
+fn refine_bracketed_from(p: &Poly, mut a: f64, mut b: f64, fa: f64, mut x: f64, early: f64) -> f64 {
     let neg_at_a = fa < 0.0;
     for _ in 0..200 {
         let (fx, dfx) = p.eval_with_derivative(x);

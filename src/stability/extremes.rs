@@ -8,18 +8,22 @@
 //! - **double roots**: where two real eigenvalues meet (the branches are not analytic there);
 //! - **kinks**, where two eigenvalues that are not conjugates have equal real parts: a real eigenvalue
 //!   equal to the real part of a pair (2λₖ − λᵢ − λⱼ = 0: in the depressed quartic
-//!   t⁴ + p t² + q t + r, the six-term condition [`kink_poly`] of degree 6 in u = v²), or two pairs
+//!   t⁴ + p t² + q t + r, a six-term condition of degree 6 in u = v²), or two pairs
 //!   with equal real parts (then both equal the mean of the roots and q = 0, in closed form);
 //! - **smooth minima of a real eigenvalue**: dλ/dv = 0, i.e. ∂p/∂v = 0 at a root, the resultant of
-//!   the depressed quartic and the cubic K(t) of [`stationary_real_poly`], of degree 6 in u;
+//!   the depressed quartic and a cubic K(t), of degree 6 in u;
 //! - **smooth minima of a pair's real part**: with y = (λ₁ + λ₂)(λ₃ + λ₄), a root of the resolvent
-//!   cubic, d(λ₁ + λ₂)/dv = 0 exactly when y′² + β² v·(−y′) + β² y = 0 (β = a3 / (a4 v)), a condition of
-//!   degree 15 in u ([`stationary_pair_poly`]).
+//!   cubic, λ₁ + λ₂ or λ₃ + λ₄ is stationary in v exactly when y′² − β² v y′ + β² y = 0
+//!   (β = a3 / (a4 v), ′ = d/dv), a condition of degree 15 in u.
 //!
-//! Each condition is a polynomial whose real roots are found by isolation (no sampling), so no
-//! candidate is missed; each is a necessary condition, so extra roots only cost an evaluation. Kinks
-//! and real stationary points are polished by Newton's method on their two equations in (σ, v); the
-//! candidates are ranked by an unpolished eigenvalue solve and the best few re-evaluated polished.
+//! Each condition is a polynomial whose real roots are isolated (Descartes' rule on Bernstein
+//! coefficients, no sampling); each is a necessary condition, so extra roots only cost an
+//! evaluation. Kinks and real stationary points are polished by Newton's method on their two
+//! equations in (σ, v); the candidates are ranked by an unpolished eigenvalue solve and the best few
+//! re-evaluated polished. Where two pairs nearly collide the pair condition's roots cluster and lose
+//! accuracy; f then falls at one candidate and rises at the next, and the minimum between them is
+//! found by golden-section search in that bracket (the property test's 30 000 random designs found
+//! one such design; it is pinned in `tests/it/margins.rs`).
 
 use serde::Serialize;
 
@@ -184,8 +188,14 @@ pub fn max_stability(cp: &CharPoly, lo: f64, hi: f64, double_roots: &[DoubleRoot
     }
     // The unpolished largest real part and its slope at each candidate, in speed order.
     let mut rough = [(0.0, 0.0, 0.0); MAX_CANDIDATES];
-    for (r, &v) in rough.iter_mut().zip(&c.v[..c.n]) {
+    for ((r, &v), &kind) in rough.iter_mut().zip(&c.v[..c.n]).zip(&c.kind[..c.n]) {
         *r = rough_top(cp, v);
+        if kind == ExtremeKind::DoubleRoot {
+            // The slope is infinite on the real side of a double root: its one-sided slopes are
+            // taken just beside it.
+            let d = 1e-6 * (hi - lo);
+            (r.1, r.2) = (rough_top(cp, v - d).1, rough_top(cp, v + d).2);
+        }
     }
     let mut order: [usize; MAX_CANDIDATES] = std::array::from_fn(|i| i);
     order[..c.n].sort_by(|&i, &j| c.v[i].total_cmp(&c.v[j]));
@@ -197,7 +207,11 @@ pub fn max_stability(cp: &CharPoly, lo: f64, hi: f64, double_roots: &[DoubleRoot
     let mut nrep = 0;
     for w in order[..c.n].windows(2) {
         let (i, j) = (w[0], w[1]);
-        if rough[i].2 < 0.0 && rough[j].1 > 0.0 && c.v[j] > c.v[i] && nrep < repaired.len() {
+        // Slopes within rounding of zero (at a stationary candidate) count as zero.
+        let flat = |r: &(f64, f64, f64), s: f64| s.abs() <= 1e-9 * (1.0 + r.0.abs());
+        let falls = rough[i].2 < 0.0 && !flat(&rough[i], rough[i].2);
+        let rises = rough[j].1 > 0.0 && !flat(&rough[j], rough[j].1);
+        if falls && rises && c.v[j] > c.v[i] && nrep < repaired.len() {
             repaired[nrep] = golden_min(cp, c.v[i], c.v[j]);
             nrep += 1;
         }
@@ -369,9 +383,8 @@ impl Depressed {
     /// 4u ẏ² − 2β²u ẏ + β² y = 0 (ẏ = dy/du = −R_u/R_y); times R_y² this is
     /// M = 4u R_u² + 2β²u R_u R_y + β² y R_y², and the condition is the resultant of R and M in y.
     fn stationary_pair_poly(&self) -> Poly {
-        // Elementary symmetric functions of the roots s of p(s, v)/a4 in terms of the depressed
-        // coefficients would do as well; from the undepressed ones: e1 = −β v, e2 = C, e3 = −v D̂,
-        // e4 = E, with C, D̂, E recovered from p, q̂, r.
+        // The elementary symmetric functions of the roots of p(s, v)/a4: e1 = −β v, e2 = C,
+        // e3 = −v D̂, e4 = E, with C, D̂, E recovered from p, q̂, r.
         let b = self.beta;
         let b2 = b * b;
         let u = Poly::new(&[0.0, 1.0]);
