@@ -14,6 +14,12 @@ use serde::Serialize;
 
 pub use crate::poly::C64;
 
+mod order;
+mod stream;
+
+pub use order::Speeds;
+pub use stream::LabelStream;
+
 /// The eigenvalues at speed `v` (m/s) of the bicycle with characteristic polynomial `cp`,
 /// complex pairs adjacent (positive imaginary part first), otherwise in descending real part
 /// ([`CharPoly::eigenvalues`]).
@@ -94,7 +100,7 @@ pub struct LabelledEigenvalues {
 /// real ones the most negative is the castor and the other the capsize. With four real eigenvalues
 /// (below the weave bifurcation) the two largest are the weave branches; with two pairs, the one with
 /// the larger real part is the weave.
-fn reference_labels(values: &[C64; 4]) -> [Mode; 4] {
+pub(crate) fn reference_labels(values: &[C64; 4]) -> [Mode; 4] {
     let complex: Vec<usize> = (0..4).filter(|&i| values[i].im != 0.0).collect();
     let mut idx: Vec<usize> = (0..4).collect();
     let mut modes = [Mode::Castor; 4];
@@ -116,8 +122,13 @@ fn reference_labels(values: &[C64; 4]) -> [Mode; 4] {
     modes
 }
 
+/// Whether the eigenvalues hold exactly one complex pair (what a reference speed needs).
+pub(crate) fn one_pair(e: &[C64; 4]) -> bool {
+    e.iter().filter(|z| z.im > 0.0).count() == 1
+}
+
 /// The permutations of four items, for matching eigenvalues between neighbouring speeds.
-const PERMS: [[usize; 4]; 24] = [
+pub(crate) const PERMS: [[usize; 4]; 24] = [
     [0, 1, 2, 3],
     [0, 1, 3, 2],
     [0, 2, 1, 3],
@@ -144,6 +155,42 @@ const PERMS: [[usize; 4]; 24] = [
     [3, 2, 1, 0],
 ];
 
+/// The cost of matching `prev` to `next` by each of [`PERMS`]: the sum of the squared distances
+/// between matched eigenvalues, added in order of `prev`.
+pub(crate) fn match_costs(prev: &[C64; 4], next: &[C64; 4]) -> [f64; 24] {
+    let mut d = [[0.0; 4]; 4];
+    for (i, row) in d.iter_mut().enumerate() {
+        for (j, x) in row.iter_mut().enumerate() {
+            *x = (next[j] - prev[i]).norm_sqr();
+        }
+    }
+    let mut costs = [0.0; 24];
+    for (c, p) in costs.iter_mut().zip(&PERMS) {
+        *c = d[0][p[0]] + d[1][p[1]] + d[2][p[2]] + d[3][p[3]];
+    }
+    costs
+}
+
+/// The first permutation of least cost: its index in [`PERMS`] and its cost.
+pub(crate) fn best_match(costs: &[f64; 24]) -> (usize, f64) {
+    let mut best = (0usize, f64::INFINITY);
+    for (k, &c) in costs.iter().enumerate() {
+        if c < best.1 {
+            best = (k, c);
+        }
+    }
+    best
+}
+
+/// The labels `prev_modes` carried to the eigenvalues matched by permutation `k` of [`PERMS`].
+pub(crate) fn permuted(k: usize, prev_modes: &[Mode; 4]) -> [Mode; 4] {
+    let mut m = [Mode::Castor; 4];
+    for i in 0..4 {
+        m[PERMS[k][i]] = prev_modes[i];
+    }
+    m
+}
+
 /// Carries the labels `prev_modes` of eigenvalues `prev` (at speed `v0`) to speed `v1`, following the
 /// branches continuously: the step is halved until the best matching of eigenvalues is unambiguous
 /// between differently labelled branches (or a depth limit is reached).
@@ -163,7 +210,26 @@ fn carry_labels(
 /// step (degenerate designs), where no step is ever unambiguous.
 const MAX_HALVINGS: u32 = 8;
 
-fn carry_rec(
+/// The best matching of a step from `v0` to `v1` with these matching costs (as [`best_match`]), and
+/// whether it holds whatever the labels it carries ([`carry_rec`] then stops at once): the step is
+/// too short to halve, or every other permutation, not only those that label differently, costs
+/// more than four times the best.
+pub(crate) fn clear_for_any_labels(costs: &[f64; 24], v0: f64, v1: f64) -> (usize, bool) {
+    // The least cost and the least of the others, in one pass (NaN costs count for neither, as in
+    // `best_match` and `carry_rec`'s rival).
+    let (mut k, mut best, mut second) = (0usize, f64::INFINITY, f64::INFINITY);
+    for (j, &c) in costs.iter().enumerate() {
+        if c < best {
+            second = second.min(best);
+            (k, best) = (j, c);
+        } else {
+            second = second.min(c);
+        }
+    }
+    (k, second > 4.0 * best + 1e-24 || (v1 - v0).abs() < 1e-9)
+}
+
+pub(crate) fn carry_rec(
     cp: &CharPoly,
     v0: f64,
     prev: [C64; 4],
@@ -173,28 +239,15 @@ fn carry_rec(
     depth: u32,
 ) -> ([C64; 4], [Mode; 4]) {
     // Cost of each permutation: sum of squared distances; best and best with different labelling.
-    let mut best = (f64::INFINITY, 0usize);
-    let mut costs = [0.0; 24];
-    for (k, perm) in PERMS.iter().enumerate() {
-        let c: f64 = (0..4).map(|i| (next[perm[i]] - prev[i]).norm_sqr()).sum();
-        costs[k] = c;
-        if c < best.0 {
-            best = (c, k);
-        }
-    }
-    let labels_of = |k: usize| {
-        let mut m = [Mode::Castor; 4];
-        for i in 0..4 {
-            m[PERMS[k][i]] = prev_modes[i];
-        }
-        m
-    };
-    let best_modes = labels_of(best.1);
+    let costs = match_costs(&prev, &next);
+    let best = best_match(&costs);
+    let labels_of = |k: usize| permuted(k, &prev_modes);
+    let best_modes = labels_of(best.0);
     let rival = (0..24)
         .filter(|&k| labels_of(k) != best_modes)
         .map(|k| costs[k])
         .fold(f64::INFINITY, f64::min);
-    let clear = rival > 4.0 * best.0 + 1e-24;
+    let clear = rival > 4.0 * best.1 + 1e-24;
     if clear || depth >= MAX_HALVINGS || (v1 - v0).abs() < 1e-9 {
         return (next, best_modes);
     }
@@ -242,7 +295,6 @@ fn label_speeds(cp: &CharPoly, speeds: &[f64]) -> Vec<LabelledEigenvalues> {
     let mut order: Vec<usize> = (0..speeds.len()).collect();
     order.sort_by(|&i, &j| speeds[i].total_cmp(&speeds[j]));
     let values: Vec<[C64; 4]> = order.iter().map(|&i| eigenvalues(cp, speeds[i])).collect();
-    let one_pair = |e: &[C64; 4]| e.iter().filter(|z| z.im > 0.0).count() == 1;
     let lo = speeds[order[0]];
     let hi = speeds[order[order.len() - 1]];
     let centre = 0.5 * (lo + hi);
@@ -285,7 +337,7 @@ fn label_speeds(cp: &CharPoly, speeds: &[f64]) -> Vec<LabelledEigenvalues> {
 }
 
 /// Orders one speed's eigenvalues weave, capsize, castor (positive imaginary part first in a pair).
-fn arrange(speed: f64, vals: [C64; 4], modes: [Mode; 4]) -> LabelledEigenvalues {
+pub(crate) fn arrange(speed: f64, vals: [C64; 4], modes: [Mode; 4]) -> LabelledEigenvalues {
     let mut idx = [0usize, 1, 2, 3];
     idx.sort_by(|&i, &j| {
         modes[i]
