@@ -10,9 +10,16 @@
 //! no dictionaries).
 //!
 //! Batches are encoded ([`encode`]) by the workers, in parallel; the writer only appends bytes.
+//!
+//! A batch too large to hold can be *placed* instead ([`IpcFileWriter::placed_batch`]): its size is
+//! given first, its message header written as `IpcDataGenerator` would write it for those sizes, and
+//! then its rows arrive in pieces, in any order, each written straight to its place in every column
+//! ([`PlacedRows`], encoded by the workers). The file is the same, byte for byte, as the one the
+//! whole batch would have made.
 
 use std::fs::{File, OpenOptions};
 use std::io::{BufReader, BufWriter, Read, Seek, SeekFrom, Write};
+use std::ops::Range;
 use std::path::{Path, PathBuf};
 
 use arrow_array::RecordBatch;
@@ -20,7 +27,7 @@ use arrow_ipc::writer::{
     DictionaryTracker, EncodedData, FileWriter, IpcDataGenerator, IpcWriteContext, IpcWriteOptions,
     write_message,
 };
-use arrow_schema::{ArrowError, SchemaRef};
+use arrow_schema::{ArrowError, DataType, SchemaRef};
 
 use super::TableError;
 
@@ -270,6 +277,278 @@ impl IpcFileWriter {
     }
 }
 
+/// The body alignment of `IpcWriteOptions::default()`.
+const ALIGN: u64 = 64;
+
+fn padded(len: u64) -> u64 {
+    len.div_ceil(ALIGN) * ALIGN
+}
+
+/// Where a placed column's buffers are in the body of its message: (offset, length).
+#[derive(Debug, Clone)]
+enum Place {
+    F64 {
+        values: (u64, u64),
+    },
+    Utf8 {
+        offsets: (u64, u64),
+        values: (u64, u64),
+    },
+}
+
+/// A record batch being placed into an [`IpcFileWriter`]'s file (see the module documentation).
+#[derive(Debug)]
+pub struct PlacedBatch<'w> {
+    w: &'w mut IpcFileWriter,
+    rows: u64,
+    places: Vec<Place>,
+    /// Where the message starts, its padded header length and its body length.
+    start: u64,
+    header: u64,
+    body: u64,
+    /// Rows and string bytes written so far, to check that every row came.
+    rows_written: u64,
+    bytes_written: u64,
+    bytes_expected: u64,
+}
+
+/// Rows `first..first + len` of a placed batch, each column encoded in its IPC layout.
+#[derive(Debug, Clone, Default)]
+pub struct PlacedRows {
+    first: u64,
+    len: u64,
+    columns: Vec<Encoded>,
+}
+
+#[derive(Debug, Clone)]
+enum Encoded {
+    F64(Vec<u8>),
+    Utf8 {
+        /// The byte offset of the first string in the column's values.
+        start: u64,
+        /// The end offset of each string (the column's offsets after the first).
+        ends: Vec<u8>,
+        bytes: Vec<u8>,
+    },
+}
+
+impl PlacedRows {
+    /// Rows from `first` (the batch's row index), `len` of them; the columns follow, in order.
+    pub fn new(first: u64, len: u64) -> PlacedRows {
+        PlacedRows {
+            first,
+            len,
+            columns: Vec::new(),
+        }
+    }
+
+    /// The next column, `Float64`: its values for these rows.
+    pub fn f64(mut self, values: impl IntoIterator<Item = f64>) -> PlacedRows {
+        let mut out = Vec::with_capacity(8 * self.len as usize);
+        for x in values {
+            out.extend_from_slice(&x.to_le_bytes());
+        }
+        self.columns.push(Encoded::F64(out));
+        self
+    }
+
+    /// The next column, `Utf8`: its strings for these rows, the first starting at byte `start` of
+    /// the column's values (the total length of the strings of the rows before `first`).
+    pub fn utf8<'a>(mut self, start: u64, values: impl IntoIterator<Item = &'a str>) -> PlacedRows {
+        let len = self.len as usize;
+        let (mut ends, mut bytes) = (Vec::with_capacity(4 * len), Vec::with_capacity(8 * len));
+        for s in values {
+            bytes.extend_from_slice(s.as_bytes());
+            ends.extend_from_slice(&((start + bytes.len() as u64) as i32).to_le_bytes());
+        }
+        self.columns.push(Encoded::Utf8 { start, ends, bytes });
+        self
+    }
+}
+
+impl IpcFileWriter {
+    /// Starts a record batch of `rows` rows to be written in place, one piece of rows at a time
+    /// ([`PlacedBatch::write`]). The schema's columns must be `Float64` or `Utf8`, without nulls;
+    /// `utf8_bytes` gives the total length of the strings of each `Utf8` column, in order.
+    ///
+    /// # Errors
+    ///
+    /// Another column type, a wrong count of string lengths, or a string column over 2 GiB; I/O
+    /// errors, with the path.
+    pub fn placed_batch(
+        &mut self,
+        rows: u64,
+        utf8_bytes: &[u64],
+    ) -> Result<PlacedBatch<'_>, TableError> {
+        let path = self.path.clone();
+        let bad = |what: String| err(&path, ArrowError::InvalidArgumentError(what));
+        let mut places = Vec::new();
+        let (mut buffers, mut nodes) = (Vec::new(), Vec::new());
+        let mut offset = 0u64;
+        let mut put = |len: u64, buffers: &mut Vec<arrow_ipc::Buffer>| {
+            buffers.push(arrow_ipc::Buffer::new(offset as i64, len as i64));
+            let at = (offset, len);
+            offset += padded(len);
+            at
+        };
+        let mut strings = utf8_bytes.iter();
+        for field in self.schema.fields() {
+            nodes.push(arrow_ipc::FieldNode::new(rows as i64, 0));
+            // The validity buffer: empty, as there are no nulls.
+            put(0, &mut buffers);
+            match field.data_type() {
+                DataType::Float64 => places.push(Place::F64 {
+                    values: put(8 * rows, &mut buffers),
+                }),
+                DataType::Utf8 => {
+                    let total = *strings
+                        .next()
+                        .ok_or_else(|| bad("a string length for each Utf8 column".into()))?;
+                    if total > i32::MAX as u64 {
+                        return Err(bad(format!("{total} bytes of strings in one column")));
+                    }
+                    let offsets = put(4 * (rows + 1), &mut buffers);
+                    places.push(Place::Utf8 {
+                        offsets,
+                        values: put(total, &mut buffers),
+                    });
+                }
+                t => return Err(bad(format!("a placed column of type {t}"))),
+            }
+        }
+        if strings.next().is_some() {
+            return Err(bad("more string lengths than Utf8 columns".into()));
+        }
+        let body = offset;
+        // The message, built as `IpcDataGenerator::record_batch_to_bytes` builds it.
+        let mut fbb = flatbuffers::FlatBufferBuilder::new();
+        let buffers = fbb.create_vector(&buffers);
+        let nodes = fbb.create_vector(&nodes);
+        let batch = {
+            let mut b = arrow_ipc::RecordBatchBuilder::new(&mut fbb);
+            b.add_length(rows as i64);
+            b.add_nodes(nodes);
+            b.add_buffers(buffers);
+            b.finish()
+        };
+        let root = {
+            let mut m = arrow_ipc::MessageBuilder::new(&mut fbb);
+            m.add_version(arrow_ipc::MetadataVersion::V5);
+            m.add_header_type(arrow_ipc::MessageHeader::RecordBatch);
+            m.add_bodyLength(body as i64);
+            m.add_header(batch.as_union_value());
+            m.finish()
+        };
+        fbb.finish(root, None);
+        let meta = fbb.finished_data();
+        let header = padded(meta.len() as u64 + 8);
+        let mut head = Vec::with_capacity(header as usize);
+        head.extend_from_slice(&[0xff; 4]);
+        head.extend_from_slice(&((header - 8) as i32).to_le_bytes());
+        head.extend_from_slice(meta);
+        head.resize(header as usize, 0);
+        self.file.write_all(&head).map_err(|e| err(&path, e))?;
+        Ok(PlacedBatch {
+            start: self.len,
+            w: self,
+            rows,
+            places,
+            header,
+            body,
+            rows_written: 0,
+            bytes_written: 0,
+            bytes_expected: utf8_bytes.iter().sum(),
+        })
+    }
+}
+
+impl PlacedBatch<'_> {
+    fn put(&mut self, at: u64, bytes: &[u8]) -> Result<(), TableError> {
+        let w = &mut *self.w;
+        let at = self.start + self.header + at;
+        w.file
+            .seek(SeekFrom::Start(at))
+            .and_then(|_| w.file.write_all(bytes))
+            .map_err(|e| err(&w.path, e))
+    }
+
+    /// Writes rows in their places.
+    ///
+    /// # Errors
+    ///
+    /// Rows past the end or columns that do not match the schema; I/O errors, with the path.
+    pub fn write(&mut self, rows: &PlacedRows) -> Result<(), TableError> {
+        let path = self.w.path.clone();
+        let bad = |what: &str| err(&path, ArrowError::InvalidArgumentError(what.into()));
+        let Range { start: r0, end: r1 } = rows.first..rows.first + rows.len;
+        if r1 > self.rows || rows.columns.len() != self.places.len() {
+            return Err(bad("placed rows that do not fit the batch"));
+        }
+        for (place, col) in self.places.clone().iter().zip(&rows.columns) {
+            match (place, col) {
+                (Place::F64 { values }, Encoded::F64(v)) if v.len() as u64 == 8 * rows.len => {
+                    self.put(values.0 + 8 * r0, v)?;
+                }
+                (Place::Utf8 { offsets, values }, Encoded::Utf8 { start, ends, bytes })
+                    if ends.len() as u64 == 4 * rows.len
+                        && start + bytes.len() as u64 <= values.1 =>
+                {
+                    self.put(offsets.0 + 4 * (r0 + 1), ends)?;
+                    self.put(values.0 + start, bytes)?;
+                    self.bytes_written += bytes.len() as u64;
+                }
+                _ => return Err(bad("placed rows that do not match the columns")),
+            }
+        }
+        self.rows_written += r1 - r0;
+        Ok(())
+    }
+
+    /// Writes the padding and the first offset of each string column, checks that every row was
+    /// written, and lists the batch in the footer.
+    ///
+    /// # Errors
+    ///
+    /// Rows missing (or written twice); I/O errors, with the path.
+    pub fn finish(mut self) -> Result<(), TableError> {
+        if self.rows_written != self.rows || self.bytes_written != self.bytes_expected {
+            let what = format!(
+                "{} of {} rows and {} of {} string bytes placed",
+                self.rows_written, self.rows, self.bytes_written, self.bytes_expected
+            );
+            return Err(err(&self.w.path, ArrowError::InvalidArgumentError(what)));
+        }
+        // Zeros: the padding after each buffer, and the first offset of each string column.
+        let pad = |(at, len): (u64, u64)| (at + len, padded(len) - len);
+        let mut zeros = Vec::new();
+        for place in &self.places {
+            match place {
+                Place::F64 { values } => zeros.push(pad(*values)),
+                Place::Utf8 { offsets, values } => {
+                    zeros.extend([(offsets.0, 4), pad(*offsets), pad(*values)]);
+                }
+            }
+        }
+        for (at, len) in zeros {
+            if len > 0 {
+                self.put(at, &[0u8; ALIGN as usize][..len as usize])?;
+            }
+        }
+        let end = self.start + self.header + self.body;
+        let w = &mut *self.w;
+        w.file
+            .seek(SeekFrom::Start(end))
+            .map_err(|e| err(&w.path, e))?;
+        w.blocks.push(arrow_ipc::Block::new(
+            self.start as i64,
+            self.header as i32,
+            self.body as i64,
+        ));
+        w.len = end;
+        Ok(())
+    }
+}
+
 /// Where the stream of messages starts in a file of `schema`: after the magic and its padding.
 fn stream_start(schema: &SchemaRef) -> Result<u64, ArrowError> {
     let head = header(schema)?;
@@ -347,6 +626,70 @@ mod tests {
             ],
         )
         .unwrap()
+    }
+
+    #[test]
+    fn a_placed_batch_is_the_whole_batch() {
+        use arrow_array::StringArray;
+        let dir = tempfile::tempdir().unwrap();
+        let schema: SchemaRef = Arc::new(Schema::new_with_metadata(
+            vec![
+                Field::new("x", DataType::Float64, false),
+                Field::new("name", DataType::Utf8, false),
+                Field::new("y", DataType::Float64, false),
+            ],
+            std::collections::HashMap::from([("k".to_string(), "v".to_string())]),
+        ));
+        let name = |i: u64| ["a", "bcd", "", "efghij"][(i % 4) as usize];
+        let x = |i: u64| i as f64 * 0.25 - 3.0;
+        for n in [1u64, 3, 4, 7, 8, 16, 17, 100, 1001] {
+            let whole = dir.path().join(format!("whole-{n}.arrow"));
+            let batch = RecordBatch::try_new(
+                schema.clone(),
+                vec![
+                    Arc::new(Float64Array::from_iter_values((0..n).map(x))),
+                    Arc::new(StringArray::from_iter_values((0..n).map(name))),
+                    Arc::new(Float64Array::from_iter_values((0..n).map(|i| -x(i)))),
+                ],
+            )
+            .unwrap();
+            write_file(&whole, &schema, &[batch]).unwrap();
+
+            let placed = dir.path().join(format!("placed-{n}.arrow"));
+            let bytes_before = |i: u64| (0..i).map(|k| name(k).len() as u64).sum::<u64>();
+            let mut w = IpcFileWriter::create(&placed, &schema).unwrap();
+            let mut b = w.placed_batch(n, &[bytes_before(n)]).unwrap();
+            // Pieces of 3 rows, the last first, then the others from the start.
+            let mut pieces: Vec<u64> = (0..n).step_by(3).collect();
+            pieces.rotate_right(1);
+            for first in pieces {
+                let len = 3.min(n - first);
+                let rows = PlacedRows::new(first, len)
+                    .f64((first..first + len).map(x))
+                    .utf8(bytes_before(first), (first..first + len).map(name))
+                    .f64((first..first + len).map(|i| -x(i)));
+                b.write(&rows).unwrap();
+            }
+            b.finish().unwrap();
+            w.finish().unwrap();
+            assert_eq!(
+                std::fs::read(&whole).unwrap(),
+                std::fs::read(&placed).unwrap(),
+                "{n} rows"
+            );
+        }
+
+        // A row left out is an error, not a file with zeros in it.
+        let mut w = IpcFileWriter::create(&dir.path().join("short.arrow"), &schema).unwrap();
+        let mut b = w.placed_batch(4, &[4]).unwrap();
+        let rows = PlacedRows::new(0, 3)
+            .f64([1.0; 3])
+            .utf8(0, ["a"; 3])
+            .f64([2.0; 3]);
+        b.write(&rows).unwrap();
+        assert!(b.finish().is_err());
+        let mut b = w.placed_batch(4, &[4]).unwrap();
+        assert!(b.write(&PlacedRows::new(2, 3).f64([1.0; 3])).is_err());
     }
 
     #[test]
