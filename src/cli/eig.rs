@@ -8,15 +8,16 @@
 use super::format::{SpeedList, full, parse_list};
 use anyhow::{Context, Result};
 use arrow_array::{ArrayRef, Float64Array, RecordBatch, StringArray};
-use arrow_schema::{DataType, Field, Schema};
+use arrow_schema::{DataType, Field, Schema, SchemaRef};
 use clap::ValueEnum;
 use serde::Serialize;
 use std::collections::HashMap;
-use std::io::Write;
+use std::io::{Seek, Write};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
-use whipple::eigen::{self, C64, LabelledEigenvalues};
+use whipple::eigen::{self, C64, LabelStream, LabelledEigenvalues, Speeds};
 use whipple::linear::Matrices;
+use whipple::output::ipc::{IpcFileWriter, PlacedRows};
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
@@ -72,40 +73,45 @@ const VECTOR_COLUMNS: [&str; 8] = [
     "deltadot_im",
 ];
 
+/// Speeds per batch of the text formats (a few MB of text per batch at most) and of Arrow.
+const TEXT_BATCH: u64 = 1024;
+const ARROW_BATCH: u64 = 2048;
+
 pub fn run(args: Args) -> Result<()> {
     let bike = super::load_bike(&args.bike)?;
     let m = Matrices::from_benchmark(&bike.benchmark());
-    let table = eigen::labelled_table(&m, &args.speeds.speeds());
-    let mut rows = Vec::with_capacity(4 * table.len());
-    for t in &table {
-        for k in 0..4 {
-            let z = t.values[k];
-            let vector = args
-                .vectors
-                .then(|| eigen::eigenvector(&m, t.speed, z).map(|c: C64| [c.re, c.im]));
-            rows.push(Row {
-                speed: t.speed,
-                mode: t.modes[k].as_str(),
-                re: z.re,
-                im: z.im,
-                vector,
-            });
-        }
-    }
-    if args.format == Format::Arrow {
-        let Some(path) = &args.out else {
-            anyhow::bail!("`--format arrow` writes a binary file: give it with `--out FILE`");
-        };
-        // Created here first so that a file that cannot be made says so as before; the writer's own
-        // errors name the file.
-        std::fs::File::create(path).with_context(|| format!("creating {}", path.display()))?;
-        write_arrow(path, &rows, args.vectors, &bike.name, m.g)?;
-        return Ok(());
+    if args.format == Format::Arrow && args.out.is_none() {
+        anyhow::bail!("`--format arrow` writes a binary file: give it with `--out FILE`");
     }
     if args.format == Format::Jbike6 && args.vectors {
         anyhow::bail!(
             "`--vectors` does not fit JBike6's eigenvalue layout: use csv, json or arrow"
         );
+    }
+    let list = args.speeds;
+    let speeds = Speeds {
+        from: list.min,
+        to: list.max,
+        count: list.count as u64,
+    };
+    let stream = LabelStream::new(&m, speeds);
+    let table = Table {
+        m,
+        vectors: args.vectors,
+        name: bike.name.clone(),
+    };
+    if let (Format::Arrow, Some(path)) = (args.format, &args.out) {
+        // Created here first so that a file that cannot be made says so as before; the writer's own
+        // errors name the file.
+        let mut file =
+            std::fs::File::create(path).with_context(|| format!("creating {}", path.display()))?;
+        let stream = stream.with_block(ARROW_BATCH);
+        // Rows are placed in the file; a pipe (`--out /dev/stdout`) cannot be written out of order,
+        // so it gets the whole table at once, as before.
+        if file.stream_position().is_ok() {
+            return write_arrow(path, stream, &table, speeds.count);
+        }
+        return write_arrow_whole(path, stream, &table);
     }
     let mut out: Box<dyn Write> = match &args.out {
         Some(path) => Box::new(std::io::BufWriter::new(
@@ -113,63 +119,137 @@ pub fn run(args: Args) -> Result<()> {
         )),
         None => Box::new(std::io::BufWriter::new(std::io::stdout().lock())),
     };
-    match args.format {
-        Format::Arrow => unreachable!("handled above"),
-        Format::Jbike6 => write_jbike6(&mut out, &table, &bike.name, m.g)?,
-        Format::Json => writeln!(out, "{}", serde_json::to_string_pretty(&rows)?)?,
-        Format::Csv => {
-            let mut w = csv::Writer::from_writer(&mut out);
-            let mut header = vec!["speed", "mode", "re", "im"];
-            if args.vectors {
-                header.extend(VECTOR_COLUMNS);
-            }
-            w.write_record(&header)?;
-            for r in &rows {
-                let mut rec = vec![
-                    r.speed.to_string(),
-                    r.mode.to_string(),
-                    r.re.to_string(),
-                    r.im.to_string(),
-                ];
-                if let Some(v) = r.vector {
-                    rec.extend(v.iter().flatten().map(|x| x.to_string()));
-                }
-                w.write_record(&rec)?;
-            }
-            w.flush()?;
-        }
-        Format::Text => {
-            write!(
-                out,
-                "{:>24} {:>8} {:>24} {:>24}",
-                "speed (m/s)", "mode", "re (1/s)", "im (rad/s)"
-            )?;
-            if args.vectors {
-                for c in VECTOR_COLUMNS {
-                    write!(out, " {c:>24}")?;
-                }
-            }
-            writeln!(out)?;
-            for r in &rows {
-                write!(
-                    out,
-                    "{:>24} {:>8} {:>24} {:>24}",
-                    full(r.speed),
-                    r.mode,
-                    full(r.re),
-                    full(r.im)
-                )?;
-                if let Some(v) = r.vector {
-                    for x in v.iter().flatten() {
-                        write!(out, " {:>24}", full(*x))?;
-                    }
-                }
-                writeln!(out)?;
-            }
-        }
-    }
+    write_text(&mut out, stream.with_block(TEXT_BATCH), &table, args.format)?;
     out.flush()?;
     Ok(())
+}
+
+/// The table in a text `format`, formatted by the workers a batch at a time and written in order.
+fn write_text(
+    out: &mut dyn Write,
+    stream: LabelStream,
+    table: &Table,
+    format: Format,
+) -> Result<()> {
+    stream.in_order(
+        |first, rows| table.text(format, first, rows),
+        |_, text| -> Result<()> {
+            out.write_all(&text?)?;
+            Ok(())
+        },
+    )?;
+    if format == Format::Json {
+        // The array's end (it always has rows: a speed list is never empty).
+        writeln!(out, "\n]")?;
+    }
+    Ok(())
+}
+
+/// What every batch of the table needs.
+struct Table {
+    m: Matrices,
+    vectors: bool,
+    name: String,
+}
+
+impl Table {
+    /// The four rows of each speed, with eigenvectors if asked for.
+    fn rows(&self, table: &[LabelledEigenvalues]) -> Vec<Row> {
+        let mut rows = Vec::with_capacity(4 * table.len());
+        for t in table {
+            for k in 0..4 {
+                let z = t.values[k];
+                let vector = self
+                    .vectors
+                    .then(|| eigen::eigenvector(&self.m, t.speed, z).map(|c: C64| [c.re, c.im]));
+                rows.push(Row {
+                    speed: t.speed,
+                    mode: t.modes[k].as_str(),
+                    re: z.re,
+                    im: z.im,
+                    vector,
+                });
+            }
+        }
+        rows
+    }
+
+    /// The text of the speeds `first..first + table.len()` in `format`, with the header (or the
+    /// JSON array's start) before the first speed of the list and the JSON separator before the
+    /// others.
+    fn text(&self, format: Format, first: u64, table: &[LabelledEigenvalues]) -> Result<Vec<u8>> {
+        let mut out = Vec::new();
+        match format {
+            Format::Arrow => unreachable!("arrow is written in place"),
+            Format::Jbike6 => write_jbike6(&mut out, first, table, &self.name, self.m.g)?,
+            Format::Json => {
+                // Each batch as a pretty array, less its brackets: the elements and their
+                // separators come out as in the whole array.
+                let json = serde_json::to_string_pretty(&self.rows(table))?;
+                let inner = json
+                    .strip_prefix("[\n")
+                    .and_then(|j| j.strip_suffix("\n]"))
+                    .context("a JSON array of rows")?;
+                out.extend_from_slice(if first == 0 { b"[\n" } else { b",\n" });
+                out.extend_from_slice(inner.as_bytes());
+            }
+            Format::Csv => {
+                let mut w = csv::Writer::from_writer(&mut out);
+                if first == 0 {
+                    let mut header = vec!["speed", "mode", "re", "im"];
+                    if self.vectors {
+                        header.extend(VECTOR_COLUMNS);
+                    }
+                    w.write_record(&header)?;
+                }
+                for r in &self.rows(table) {
+                    let mut rec = vec![
+                        r.speed.to_string(),
+                        r.mode.to_string(),
+                        r.re.to_string(),
+                        r.im.to_string(),
+                    ];
+                    if let Some(v) = r.vector {
+                        rec.extend(v.iter().flatten().map(|x| x.to_string()));
+                    }
+                    w.write_record(&rec)?;
+                }
+                w.flush()?;
+            }
+            Format::Text => {
+                if first == 0 {
+                    write!(
+                        out,
+                        "{:>24} {:>8} {:>24} {:>24}",
+                        "speed (m/s)", "mode", "re (1/s)", "im (rad/s)"
+                    )?;
+                    if self.vectors {
+                        for c in VECTOR_COLUMNS {
+                            write!(out, " {c:>24}")?;
+                        }
+                    }
+                    writeln!(out)?;
+                }
+                for r in &self.rows(table) {
+                    write!(
+                        out,
+                        "{:>24} {:>8} {:>24} {:>24}",
+                        full(r.speed),
+                        r.mode,
+                        full(r.re),
+                        full(r.im)
+                    )?;
+                    if let Some(v) = r.vector {
+                        for x in v.iter().flatten() {
+                            write!(out, " {:>24}", full(*x))?;
+                        }
+                    }
+                    writeln!(out)?;
+                }
+            }
+        }
+        Ok(out)
+    }
 }
 
 /// A number as MATLAB's `save -ascii -double` writes it (`   1.0000000000000000e+00`, three leading
@@ -188,31 +268,35 @@ fn matlab_e(x: f64) -> String {
     format!("{:>25}", format!("{mantissa}e{sign}{:02}", exp.abs()))
 }
 
-/// JBike6's "Save eigenvalues" ASCII layout: `%` header lines, then one row per speed with `v` and the
-/// real and imaginary parts of the four eigenvalues, in the table's order (weave, weave, capsize,
-/// castor). MATLAB reads it with `load(file, '-ascii')` as a matrix of 9 columns.
+/// JBike6's "Save eigenvalues" ASCII layout: `%` header lines (before the first speed of the list,
+/// `first` = 0), then one row per speed with `v` and the real and imaginary parts of the four
+/// eigenvalues, in the table's order (weave, weave, capsize, castor). MATLAB reads it with
+/// `load(file, '-ascii')` as a matrix of 9 columns.
 fn write_jbike6(
     out: &mut dyn Write,
+    first: u64,
     table: &[LabelledEigenvalues],
     name: &str,
     g: f64,
 ) -> Result<()> {
-    let modes = table
-        .first()
-        .map(|t| t.modes.map(|m| m.as_str()).join(", "))
-        .unwrap_or_default();
-    writeln!(
-        out,
-        "% JBike6 eigenvalues of {}, written by whipple {} (g = {} m/s^2)",
-        name.replace(['\n', '\r'], " "),
-        env!("CARGO_PKG_VERSION"),
-        full(g)
-    )?;
-    writeln!(
-        out,
-        "% one row per speed: v (m/s), then Re and Im (1/s) of eigenvalues 1 to 4 ({modes})"
-    )?;
-    writeln!(out, "% columns: v re1 im1 re2 im2 re3 im3 re4 im4")?;
+    if first == 0 {
+        let modes = table
+            .first()
+            .map(|t| t.modes.map(|m| m.as_str()).join(", "))
+            .unwrap_or_default();
+        writeln!(
+            out,
+            "% JBike6 eigenvalues of {}, written by whipple {} (g = {} m/s^2)",
+            name.replace(['\n', '\r'], " "),
+            env!("CARGO_PKG_VERSION"),
+            full(g)
+        )?;
+        writeln!(
+            out,
+            "% one row per speed: v (m/s), then Re and Im (1/s) of eigenvalues 1 to 4 ({modes})"
+        )?;
+        writeln!(out, "% columns: v re1 im1 re2 im2 re3 im3 re4 im4")?;
+    }
     for t in table {
         let mut line = matlab_e(t.speed);
         for z in &t.values {
@@ -224,9 +308,85 @@ fn write_jbike6(
     Ok(())
 }
 
-/// The rows as an Arrow IPC file: `speed`, `mode`, `re`, `im` (and the vector columns), units in the
-/// field metadata, the bike's name and g in the schema metadata.
-fn write_arrow(path: &Path, rows: &[Row], vectors: bool, name: &str, g: f64) -> Result<()> {
+/// The bytes of the mode labels of one speed: two weave rows, a capsize and a castor, always.
+const MODE_BYTES: u64 = 23;
+
+/// The rows as an Arrow IPC file of one record batch: `speed`, `mode`, `re`, `im` (and the vector
+/// columns), units in the field metadata, the bike's name and g in the schema metadata. The batch is
+/// placed: its size is known from the number of speeds, so each run of rows goes straight to its
+/// place in the file, in the order labelling reaches it.
+fn write_arrow(path: &Path, stream: LabelStream, table: &Table, count: u64) -> Result<()> {
+    let schema = arrow_schema(table.vectors, &table.name, table.m.g);
+    let mut w = IpcFileWriter::create(path, &schema)?;
+    let mut batch = w.placed_batch(4 * count, &[MODE_BYTES * count])?;
+    stream.in_any_order(
+        |first, speeds| -> Result<PlacedRows> {
+            let rows = || speeds.iter().flat_map(|t| (0..4).map(move |k| (t, k)));
+            let bytes: usize = rows().map(|(t, k)| t.modes[k].as_str().len()).sum();
+            anyhow::ensure!(
+                bytes as u64 == MODE_BYTES * speeds.len() as u64,
+                "mode labels of {bytes} bytes for {} speeds",
+                speeds.len()
+            );
+            let mut placed = PlacedRows::new(4 * first, 4 * speeds.len() as u64)
+                .f64(rows().map(|(t, _)| t.speed))
+                .utf8(MODE_BYTES * first, rows().map(|(t, k)| t.modes[k].as_str()))
+                .f64(rows().map(|(t, k)| t.values[k].re))
+                .f64(rows().map(|(t, k)| t.values[k].im));
+            if table.vectors {
+                let vectors: Vec<[C64; 4]> = rows()
+                    .map(|(t, k)| eigen::eigenvector(&table.m, t.speed, t.values[k]))
+                    .collect();
+                for c in 0..VECTOR_COLUMNS.len() {
+                    let part = |z: &C64| if c % 2 == 0 { z.re } else { z.im };
+                    placed = placed.f64(vectors.iter().map(|v| part(&v[c / 2])));
+                }
+            }
+            Ok(placed)
+        },
+        |_, placed| -> Result<()> {
+            batch.write(&placed?)?;
+            Ok(())
+        },
+    )?;
+    batch.finish()?;
+    w.finish()?;
+    Ok(())
+}
+
+/// The Arrow file of [`write_arrow`] from one batch held whole, written in order.
+fn write_arrow_whole(path: &Path, stream: LabelStream, table: &Table) -> Result<()> {
+    let mut speeds = Vec::new();
+    stream.in_order(
+        |_, rows| rows.to_vec(),
+        |_, rows| -> Result<()> {
+            speeds.extend(rows);
+            Ok(())
+        },
+    )?;
+    let rows = table.rows(&speeds);
+    let schema = arrow_schema(table.vectors, &table.name, table.m.g);
+    let mut columns: Vec<ArrayRef> = vec![
+        Arc::new(Float64Array::from_iter_values(rows.iter().map(|r| r.speed))),
+        Arc::new(StringArray::from_iter_values(rows.iter().map(|r| r.mode))),
+        Arc::new(Float64Array::from_iter_values(rows.iter().map(|r| r.re))),
+        Arc::new(Float64Array::from_iter_values(rows.iter().map(|r| r.im))),
+    ];
+    if table.vectors {
+        for k in 0..VECTOR_COLUMNS.len() {
+            columns.push(Arc::new(Float64Array::from_iter_values(
+                rows.iter()
+                    .map(|r| r.vector.map_or(f64::NAN, |v| v[k / 2][k % 2])),
+            )));
+        }
+    }
+    let batch = RecordBatch::try_new(schema.clone(), columns)?;
+    whipple::output::ipc::write_file(path, &schema, &[batch])?;
+    Ok(())
+}
+
+/// The schema of the Arrow table.
+fn arrow_schema(vectors: bool, name: &str, g: f64) -> SchemaRef {
     let unit = |u: &str| HashMap::from([("unit".to_string(), u.to_string())]);
     let mut fields = vec![
         Field::new("speed", DataType::Float64, false).with_metadata(unit("m/s")),
@@ -234,37 +394,98 @@ fn write_arrow(path: &Path, rows: &[Row], vectors: bool, name: &str, g: f64) -> 
         Field::new("re", DataType::Float64, false).with_metadata(unit("1/s")),
         Field::new("im", DataType::Float64, false).with_metadata(unit("rad/s")),
     ];
-    let mut columns: Vec<ArrayRef> = vec![
-        Arc::new(Float64Array::from_iter_values(rows.iter().map(|r| r.speed))),
-        Arc::new(StringArray::from_iter_values(rows.iter().map(|r| r.mode))),
-        Arc::new(Float64Array::from_iter_values(rows.iter().map(|r| r.re))),
-        Arc::new(Float64Array::from_iter_values(rows.iter().map(|r| r.im))),
-    ];
     if vectors {
-        for (k, c) in VECTOR_COLUMNS.iter().enumerate() {
-            fields.push(Field::new(*c, DataType::Float64, false).with_metadata(unit("1")));
-            columns.push(Arc::new(Float64Array::from_iter_values(
-                rows.iter()
-                    .map(|r| r.vector.map_or(f64::NAN, |v| v[k / 2][k % 2])),
-            )));
+        for c in VECTOR_COLUMNS {
+            fields.push(Field::new(c, DataType::Float64, false).with_metadata(unit("1")));
         }
     }
-    let schema = Arc::new(Schema::new_with_metadata(
+    Arc::new(Schema::new_with_metadata(
         fields,
         HashMap::from([
             ("bike".to_string(), name.to_string()),
             ("g".to_string(), full(g)),
             ("whipple".to_string(), env!("CARGO_PKG_VERSION").to_string()),
         ]),
-    ));
-    let batch = RecordBatch::try_new(schema.clone(), columns)?;
-    whipple::output::ipc::write_file(path, &schema, &[batch])?;
-    Ok(())
+    ))
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use whipple::bike::Benchmark;
+
+    fn table(vectors: bool) -> Table {
+        Table {
+            m: Matrices::from_benchmark(&Benchmark::meijaard2007()),
+            vectors,
+            name: "benchmark".to_string(),
+        }
+    }
+
+    fn stream(table: &Table, (from, to, count): (f64, f64, u64), block: u64) -> LabelStream {
+        LabelStream::new(&table.m, Speeds { from, to, count }).with_block(block)
+    }
+
+    const GRIDS: [(f64, f64, u64); 4] = [
+        (0.0, 10.0, 11),
+        (-10.0, 10.0, 201),
+        (0.0, 10.0, 101),
+        (5.0, 5.0, 1),
+    ];
+
+    /// Batches of any size write what one batch of the whole list writes (the table formatted at
+    /// once, as before streaming), and the JSON stays one valid array.
+    #[test]
+    fn text_batches_join_into_the_whole_table() {
+        for format in [Format::Text, Format::Csv, Format::Json, Format::Jbike6] {
+            for vectors in [false, true] {
+                if format == Format::Jbike6 && vectors {
+                    continue;
+                }
+                let table = table(vectors);
+                for grid in GRIDS {
+                    let text = |block| {
+                        let mut out = Vec::new();
+                        write_text(&mut out, stream(&table, grid, block), &table, format).unwrap();
+                        out
+                    };
+                    let whole = text(grid.2);
+                    for block in [1, 2, 3, 7, 64] {
+                        assert!(
+                            text(block) == whole,
+                            "{format:?} vectors {vectors} {grid:?} in batches of {block}"
+                        );
+                    }
+                    if format == Format::Json {
+                        let rows: Vec<serde_json::Value> = serde_json::from_slice(&whole).unwrap();
+                        assert_eq!(rows.len() as u64, 4 * grid.2);
+                    }
+                }
+            }
+        }
+    }
+
+    /// Rows placed run by run, in the order labelling reaches them, make the file that the whole
+    /// batch makes.
+    #[test]
+    fn placed_arrow_is_the_whole_batch() {
+        let dir = tempfile::tempdir().unwrap();
+        for vectors in [false, true] {
+            let table = table(vectors);
+            for grid in GRIDS {
+                let whole = dir.path().join("whole.arrow");
+                write_arrow_whole(&whole, stream(&table, grid, 5), &table).unwrap();
+                for block in [1, 3, 64] {
+                    let placed = dir.path().join("placed.arrow");
+                    write_arrow(&placed, stream(&table, grid, block), &table, grid.2).unwrap();
+                    assert!(
+                        std::fs::read(&placed).unwrap() == std::fs::read(&whole).unwrap(),
+                        "vectors {vectors} {grid:?} in runs of {block}"
+                    );
+                }
+            }
+        }
+    }
 
     #[test]
     fn matlab_numbers() {

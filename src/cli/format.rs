@@ -80,7 +80,8 @@ pub struct SpeedList {
 }
 
 impl SpeedList {
-    /// The speeds, `min + i (max − min)/(count − 1)`.
+    /// The speeds, `min + i (max − min)/(count − 1)` (`eig` streams them instead).
+    #[cfg(test)]
     pub fn speeds(&self) -> Vec<f64> {
         whipple::grid::linspace(self.min, self.max, self.count)
     }

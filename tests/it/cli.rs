@@ -164,6 +164,57 @@ fn the_eigenvalue_table_has_four_labelled_rows_per_speed() {
 }
 
 #[test]
+fn eig_arrow_to_a_pipe_is_the_file_and_a_closed_pipe_is_an_error() {
+    let dir = tempfile::tempdir().unwrap();
+    let bike = root().join("bikes/benchmark.toml");
+    let file = dir.path().join("eig.arrow");
+    let run = |out: &str| {
+        let speeds = ["--speeds", "-10:10:2001"];
+        let format = ["--format", "arrow", "--vectors", "--out", out];
+        whipple(&[&["eig", path(&bike)][..], &speeds, &format].concat())
+    };
+    let out = run(path(&file));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    // Standard output is a pipe here: rows cannot be placed out of order in it.
+    let piped = run("/dev/stdout");
+    assert!(
+        piped.status.success(),
+        "{}",
+        String::from_utf8_lossy(&piped.stderr)
+    );
+    assert!(piped.stdout == std::fs::read(&file).unwrap());
+    let batches = whipple::output::ipc::read_file(&file).unwrap();
+    let rows: usize = batches.iter().map(|b| b.num_rows()).sum();
+    assert_eq!(rows, 4 * 2001);
+
+    // A reader that goes away early: exit status 2 and the reason, not a panic.
+    let mut child = Command::new(env!("CARGO_BIN_EXE_whipple"))
+        .args(["eig", path(&bike), "--speeds", "0:10:200001"])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut first = String::new();
+    std::io::BufRead::read_line(
+        &mut std::io::BufReader::new(child.stdout.take().unwrap()),
+        &mut first,
+    )
+    .unwrap();
+    let out = child.wait_with_output().unwrap();
+    assert!(first.contains("speed (m/s)"), "{first}");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("Broken pipe") && !err.contains("panicked"),
+        "{err}"
+    );
+}
+
+#[test]
 fn bad_input_exits_2_with_the_reason_and_never_panics() {
     let dir = tempfile::tempdir().unwrap();
     let bench = std::fs::read_to_string(root().join("bikes/benchmark.toml")).unwrap();
