@@ -66,6 +66,14 @@ pub const DEFAULT_CHUNK: u64 = 65_536;
 /// The largest chunk a study may ask for: two chunks are in memory at once, about 300 bytes a design.
 pub const MAX_CHUNK: u64 = 1_000_000;
 
+/// Eigenvalue rows per chunk by default (the chunk is at least one design): with a chunk computed
+/// while the last is written, a few tens of MB of eigenvalue rows in memory.
+pub const DEFAULT_EIGEN_ROWS: u64 = 262_144;
+
+/// The most eigenvalue rows a study's `[run] chunk` may ask for (a design's own rows, at most
+/// 4 × [`MAX_EIGEN_SPEEDS`], always fit).
+pub const MAX_EIGEN_ROWS: u64 = 1 << 22;
+
 /// The most chunks a study may have (one line of the progress log each).
 pub const MAX_CHUNKS: u64 = 10_000_000;
 
@@ -509,6 +517,27 @@ mod tests {
         let e = study("[analysis]\neigenvalues = { count = 5, from = 1.0, to = 3.0 }\n").unwrap();
         assert_eq!(e.analysis.eigen_speeds, [1.0, 1.5, 2.0, 2.5, 3.0]);
         assert_eq!(e.chunk, 262_144 / 20);
+    }
+
+    #[test]
+    fn chunks_hold_a_bounded_number_of_eigenvalue_rows() {
+        // By default: one design when a design alone has more than 2^18 rows.
+        let e = study("[analysis]\neigenvalues = { count = 100000 }\n").unwrap();
+        assert_eq!(e.chunk, 1);
+        let e = study("[analysis]\neigenvalues = { count = 5000 }\n").unwrap();
+        assert_eq!(e.chunk, 13);
+        // As asked, up to 2^22 rows a chunk.
+        let asked = |chunk: u64| {
+            study(&format!(
+                "[analysis]\neigenvalues = {{ count = 1000 }}\n[run]\nchunk = {chunk}\n"
+            ))
+        };
+        assert_eq!(asked(1048).unwrap().chunk, 1048);
+        let err = asked(1049).unwrap_err().to_string();
+        assert!(
+            err.contains("run.chunk") && err.contains("at most 1048 designs"),
+            "{err}"
+        );
     }
 
     #[test]

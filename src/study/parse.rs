@@ -10,7 +10,10 @@ use crate::doc::{DocError, Document, Item, Table, closest};
 use crate::output::Format;
 use crate::stability::MarginOptions;
 
-use super::{Axis, DEFAULT_CHUNK, Grid, MAX_CHUNK, MAX_EIGEN_SPEEDS, Param, TOP_KEYS, range_count};
+use super::{
+    Axis, DEFAULT_CHUNK, DEFAULT_EIGEN_ROWS, Grid, MAX_CHUNK, MAX_EIGEN_ROWS, MAX_EIGEN_SPEEDS,
+    Param, TOP_KEYS, range_count,
+};
 
 /// The study's `name` (checked) and `description`.
 pub(super) fn parse_name(root: &Table<'_, '_>) -> Result<(String, Option<String>), DocError> {
@@ -468,12 +471,13 @@ pub(super) fn parse_output(root: &Table<'_, '_>) -> Result<Vec<Format>, DocError
 }
 
 pub(super) fn parse_run(root: &Table<'_, '_>, analysis: &AnalysisSpec) -> Result<u64, DocError> {
-    let default = if analysis.eigen_speeds.is_empty() {
-        DEFAULT_CHUNK
-    } else {
-        // About 2^18 eigenvalue rows per chunk.
-        (262_144 / (4 * analysis.eigen_speeds.len() as u64)).max(16)
-    };
+    // Eigenvalue rows per design (4 per speed): a chunk holds them all, twice (one chunk computed
+    // while the last is written).
+    let rows = 4 * analysis.eigen_speeds.len() as u64;
+    // About 2^18 eigenvalue rows per chunk, and at least one design.
+    let default = DEFAULT_EIGEN_ROWS
+        .checked_div(rows)
+        .map_or(DEFAULT_CHUNK, |n| n.max(1));
     let Some(t) = root.opt_table("run")? else {
         return Ok(default);
     };
@@ -485,6 +489,14 @@ pub(super) fn parse_run(root: &Table<'_, '_>, analysis: &AnalysisSpec) -> Result
     if n < 1 || n as u64 > MAX_CHUNK {
         return Err(item.error(format!(
             "must be between 1 and {MAX_CHUNK} (designs per chunk)"
+        )));
+    }
+    if rows > 0 && n as u64 * rows > MAX_EIGEN_ROWS {
+        return Err(item.error(format!(
+            "must be at most {} designs per chunk with {} eigenvalue speeds per design (at most \
+             {MAX_EIGEN_ROWS} eigenvalue rows per chunk, 4 per speed)",
+            (MAX_EIGEN_ROWS / rows).max(1),
+            rows / 4
         )));
     }
     Ok(n as u64)
