@@ -176,8 +176,9 @@ pub fn max_stability(cp: &CharPoly, lo: f64, hi: f64, double_roots: &[DoubleRoot
         {
             let u = -q0 / q1;
             if u >= 0.0 {
-                c.push(u.sqrt(), ExtremeKind::Kink);
-                c.push(-u.sqrt(), ExtremeKind::Kink);
+                let v = polish_pairs_kink(cp, u.sqrt());
+                c.push(v, ExtremeKind::Kink);
+                c.push(-v, ExtremeKind::Kink);
             }
         }
         c.push_roots_in_u(&d.kink_poly(), ExtremeKind::Kink, |v| polish_kink(cp, v));
@@ -222,8 +223,10 @@ pub fn max_stability(cp: &CharPoly, lo: f64, hi: f64, double_roots: &[DoubleRoot
         .chain(repaired[..nrep].iter().map(|r| r.0))
         .filter(|x| !x.is_nan())
         .fold(f64::INFINITY, f64::min);
-    // Rank by the unpolished value, then settle the near-ties polished.
-    let tol = 1e-7 * (1.0 + best_rough.abs());
+    // Rank by the unpolished value, then settle the near-ties polished. The closed form loses
+    // digits exactly where candidates sit (two pairs with equal real parts make its resolvent
+    // degenerate), so the band is wide.
+    let tol = 1e-5 * (1.0 + best_rough.abs());
     let mut best = Extreme {
         value: f64::INFINITY,
         speed: lo,
@@ -254,8 +257,42 @@ pub fn max_stability(cp: &CharPoly, lo: f64, hi: f64, double_roots: &[DoubleRoot
     for &(x, v) in &repaired[..nrep] {
         consider(x, v, ExtremeKind::Smooth);
     }
+    if best.kind == ExtremeKind::Smooth {
+        best = polish_smooth(cp, best, lo, hi);
+    }
     if !best.value.is_finite() {
         best.value = top(cp, lo, true);
+    }
+    best
+}
+
+/// A smooth minimum from a root of a condition polynomial, refined by the secant method on the slope
+/// of the largest real part (where the pair condition's roots cluster they can be off by more than
+/// the O(δ²) the value tolerates); a step is kept only while the polished value goes down.
+fn polish_smooth(cp: &CharPoly, mut best: Extreme, lo: f64, hi: f64) -> Extreme {
+    let mut v0 = best.speed;
+    let mut g0 = rough_top(cp, v0).2;
+    let mut v1 = v0 + 1e-7 * (1.0 + v0.abs()) * if g0 > 0.0 { -1.0 } else { 1.0 };
+    for _ in 0..8 {
+        if !(lo..=hi).contains(&v1) {
+            break;
+        }
+        let g1 = rough_top(cp, v1).2;
+        let x = top(cp, v1, true);
+        if x < best.value {
+            best.value = x;
+            best.speed = v1;
+        }
+        if g1 == g0 || !g1.is_finite() {
+            break;
+        }
+        let next = v1 - g1 * (v1 - v0) / (g1 - g0);
+        if (next - v1).abs() <= 1e-14 * (1.0 + v1.abs())
+            || (next - best.speed).abs() > 1e-3 * (1.0 + v1.abs())
+        {
+            break;
+        }
+        (v0, g0, v1) = (v1, g1, next);
     }
     best
 }
@@ -583,6 +620,35 @@ fn polish_kink(cp: &CharPoly, v0: f64) -> f64 {
         let gv = c[1] * b[4] - c[2] * b[3] - b[2] * c[3];
         ([b[0], g], [[b[1], c[0]], [gs, gv]])
     })
+}
+
+/// Two pairs with equal real parts near `v0`: there the cubic coefficient b1 of p(s + σ) vanishes at
+/// the mean σ = −a3/(4 a4) of the roots; the closed form −q̂0/q̂1 loses digits to cancellation in its
+/// coefficients, so b1 is evaluated from the quartic at each speed and its root refined by the
+/// secant method.
+fn polish_pairs_kink(cp: &CharPoly, v0: f64) -> f64 {
+    let h = |v: f64| {
+        let a = cp.coefficients(v);
+        shift(&a, -a[3] / (4.0 * a[4]))[1]
+    };
+    let (mut x0, mut x1) = (v0, v0 * (1.0 + 1e-7) + 1e-12);
+    let (mut h0, mut h1) = (h(x0), h(x1));
+    for _ in 0..20 {
+        if h1 == h0 || !h1.is_finite() {
+            break;
+        }
+        let next = x1 - h1 * (x1 - x0) / (h1 - h0);
+        if !next.is_finite() || (next - v0).abs() > 1e-3 * (1.0 + v0.abs()) {
+            return v0;
+        }
+        (x0, h0) = (x1, h1);
+        x1 = next;
+        h1 = h(x1);
+        if (x1 - x0).abs() <= 4.0 * f64::EPSILON * (1.0 + x1.abs()) {
+            break;
+        }
+    }
+    if h1.abs() <= h(v0).abs() { x1 } else { v0 }
 }
 
 /// A stationary real eigenvalue near `v0`: p(σ, v) = ∂p/∂v(σ, v) = 0.
