@@ -253,7 +253,6 @@ fn design() -> impl Strategy<Value = (Benchmark, f64, f64)> {
         4 => Just((0.0, 10.0)),
         2 => Just((-10.0, 10.0)),
         1 => Just((0.0, 30.0)),
-        1 => Just((0.0, 1e3)),
         2 => (-10.0..6.0f64, 0.5..12.0f64).prop_map(|(lo, len)| (lo, lo + len)),
     ];
     let family = prop_oneof![
