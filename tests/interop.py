@@ -42,6 +42,7 @@ def main(out: Path) -> None:
         ("double_root_speed", pa.float64()),
         ("bounded_from", pa.float64()),
         ("bounded_to", pa.float64()),
+        ("bounded_width", pa.float64()),
     ]
     got = [(f.name, f.type) for f in designs.schema]
     assert got == expect, got
@@ -50,6 +51,7 @@ def main(out: Path) -> None:
     assert units["lam_deg"] == "deg", units
     assert units["max_stability"] == "1/s", units
     assert units["weave_frequency"] == "rad/s", units
+    assert units["bounded_width"] == "m/s", units
     meta = designs.schema.metadata
     assert set(meta) == {b"whipple.version", b"whipple.study"}, meta
     assert meta[b"whipple.study"].decode() == manifest["study"]["text"]
