@@ -312,17 +312,23 @@ fn text(r: &Report, a: &Analysis, convention: Convention) -> String {
     );
     let _ = writeln!(
         s,
+        "    max_stability_kind  = {} ({})",
+        m.max_stability_kind,
+        match m.max_stability_kind {
+            "range" => "at an end of the speed range",
+            "double_root" => "at a double root",
+            "kink" => "where two eigenvalues' real parts meet",
+            _ => "at a smooth minimum of one eigenvalue's real part",
+        }
+    );
+    let _ = writeln!(
+        s,
         "    weave_frequency     = {} rad/s",
         opt(m.weave_frequency)
     );
     let _ = writeln!(s, "    bounded_from        = {} m/s", opt(m.bounded_from));
     let _ = writeln!(s, "    bounded_to          = {} m/s", opt(m.bounded_to));
     let _ = writeln!(s, "    bounded_width       = {} m/s", full(m.bounded_width));
-    let _ = writeln!(
-        s,
-        "    max_stability is reached at a {}",
-        m.max_stability_kind.replace('_', " ")
-    );
     let _ = writeln!(s);
     let _ = writeln!(
         s,
