@@ -160,6 +160,9 @@ pub(super) fn for_each_bounded(
     }
     // Sort, then classify the pieces.
     let n = k.n;
+    if n < 2 {
+        return; // lo or hi not finite
+    }
     for i in 1..n {
         let mut j = i;
         while j > 0 && k.v[j - 1] > k.v[j] {

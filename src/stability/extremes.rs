@@ -194,7 +194,7 @@ pub fn max_stability(cp: &CharPoly, lo: f64, hi: f64, double_roots: &[DoubleRoot
         if kind == ExtremeKind::DoubleRoot {
             // The slope is infinite on the real side of a double root: its one-sided slopes are
             // taken just beside it.
-            let d = 1e-6 * (hi - lo);
+            let d = (1e-7 * (1.0 + v.abs())).min(1e-6 * (hi - lo));
             (r.1, r.2) = (rough_top(cp, v - d).1, rough_top(cp, v + d).2);
         }
     }
