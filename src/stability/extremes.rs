@@ -27,7 +27,7 @@
 
 use serde::Serialize;
 
-use super::DoubleRoot;
+use super::{DoubleRoot, largest_real_part};
 use crate::charpoly::CharPoly;
 use crate::poly::{C64, Poly, quartic_roots_unpolished};
 
@@ -66,17 +66,6 @@ pub struct Extreme {
     pub speed: f64,
     /// Which kind of candidate it is.
     pub kind: ExtremeKind,
-}
-
-/// The largest real part of the eigenvalues at `v` (1/s), from the closed form without polishing
-/// (for ranking candidates) or polished (for the reported value).
-fn top(cp: &CharPoly, v: f64, polished: bool) -> f64 {
-    let e = if polished {
-        cp.eigenvalues(v)
-    } else {
-        quartic_roots_unpolished(cp.coefficients(v))
-    };
-    e.iter().map(|z| z.re).fold(f64::NEG_INFINITY, f64::max)
 }
 
 /// The most candidate speeds: 3 ends, 12 double roots, 12 + 3 kinks, 12 + 30 stationary points.
@@ -247,10 +236,10 @@ pub fn max_stability(cp: &CharPoly, lo: f64, hi: f64, double_roots: &[DoubleRoot
         }
         let x = match c.kind[i] {
             ExtremeKind::DoubleRoot => double_roots.iter().find(|d| d.speed == c.v[i]).map_or_else(
-                || top(cp, c.v[i], true),
+                || largest_real_part(cp, c.v[i]),
                 |d| top_at_double_root(cp, d.speed, d.eigenvalue),
             ),
-            _ => top(cp, c.v[i], true),
+            _ => largest_real_part(cp, c.v[i]),
         };
         consider(x, c.v[i], c.kind[i]);
     }
@@ -261,7 +250,7 @@ pub fn max_stability(cp: &CharPoly, lo: f64, hi: f64, double_roots: &[DoubleRoot
         best = polish_smooth(cp, best, lo, hi);
     }
     if !best.value.is_finite() {
-        best.value = top(cp, lo, true);
+        best.value = largest_real_part(cp, lo);
     }
     best
 }
@@ -278,7 +267,7 @@ fn polish_smooth(cp: &CharPoly, mut best: Extreme, lo: f64, hi: f64) -> Extreme 
             break;
         }
         let g1 = rough_top(cp, v1).2;
-        let x = top(cp, v1, true);
+        let x = largest_real_part(cp, v1);
         if x < best.value {
             best.value = x;
             best.speed = v1;
@@ -326,7 +315,7 @@ fn rough_top(cp: &CharPoly, v: f64) -> (f64, f64, f64) {
 
 /// The minimum of the polished largest real part in `[a, b]` by golden-section search, with where.
 fn golden_min(cp: &CharPoly, mut a: f64, mut b: f64) -> (f64, f64) {
-    let f = |v: f64| top(cp, v, true);
+    let f = |v: f64| largest_real_part(cp, v);
     let g = (5f64.sqrt() - 1.0) / 2.0;
     let (mut x1, mut x2) = (b - g * (b - a), a + g * (b - a));
     let (mut f1, mut f2) = (f(x1), f(x2));
