@@ -108,40 +108,39 @@ impl CharPoly {
         let c = Poly::new(&[self.a2[0], self.a2[1]]);
         let dd = Poly::new(&[self.a1[0], self.a1[1]]); // d = v dd
         let e = Poly::new(&[self.a0[0], self.a0[1], self.a0[2]]);
-        let u = Poly::new(&[0.0, 1.0]);
         let c2 = c.mul(&c);
         let c3 = c2.mul(&c);
-        let c4 = c3.mul(&c);
         let d2 = dd.mul(&dd);
         let d3 = d2.mul(&dd);
-        let d4 = d3.mul(&dd);
         let e2 = e.mul(&e);
-        let e3 = e2.mul(&e);
-        let u2 = u.mul(&u);
-        let u3 = u2.mul(&u);
+        let one = Poly::constant(1.0);
         let (a2, a3) = (a * a, a * a * a);
         let (b2, b3, b4) = (bb * bb, bb * bb * bb, bb * bb * bb * bb);
         // The classical discriminant of a s⁴ + b s³ + c s² + d s + e, with every b^i d^j (i + j even)
-        // written as u^((i+j)/2) bb^i dd^j.
+        // written as u^((i+j)/2) bb^i dd^j: a sum of (factor, X, Y, power of u) for factor X Y uᵏ.
         let terms = [
-            e3.scale(256.0 * a3),
-            u.mul(&dd).mul(&e2).scale(-192.0 * a2 * bb),
-            c2.mul(&e2).scale(-128.0 * a2),
-            u.mul(&c).mul(&d2).mul(&e).scale(144.0 * a2),
-            u2.mul(&d4).scale(-27.0 * a2),
-            u.mul(&c).mul(&e2).scale(144.0 * a * b2),
-            u2.mul(&d2).mul(&e).scale(-6.0 * a * b2),
-            u.mul(&c2).mul(&dd).mul(&e).scale(-80.0 * a * bb),
-            u2.mul(&c).mul(&d3).scale(18.0 * a * bb),
-            c4.mul(&e).scale(16.0 * a),
-            u.mul(&c3).mul(&d2).scale(-4.0 * a),
-            u2.mul(&e2).scale(-27.0 * b4),
-            u2.mul(&c).mul(&dd).mul(&e).scale(18.0 * b3),
-            u3.mul(&d3).scale(-4.0 * b3),
-            u.mul(&c3).mul(&e).scale(-4.0 * b2),
-            u2.mul(&c2).mul(&d2).scale(b2),
+            (256.0 * a3, &e2, &e, 0),
+            (-192.0 * a2 * bb, &dd, &e2, 1),
+            (-128.0 * a2, &c2, &e2, 0),
+            (144.0 * a2, &c.mul(&d2), &e, 1),
+            (-27.0 * a2, &d2, &d2, 2),
+            (144.0 * a * b2, &c, &e2, 1),
+            (-6.0 * a * b2, &d2, &e, 2),
+            (-80.0 * a * bb, &c2.mul(&dd), &e, 1),
+            (18.0 * a * bb, &c, &d3, 2),
+            (16.0 * a, &c2.mul(&c2), &e, 0),
+            (-4.0 * a, &c3, &d2, 1),
+            (-27.0 * b4, &e2, &one, 2),
+            (18.0 * b3, &c.mul(&dd), &e, 2),
+            (-4.0 * b3, &d3, &one, 3),
+            (-4.0 * b2, &c3, &e, 1),
+            (b2, &c2, &d2, 2),
         ];
-        terms.iter().fold(Poly::default(), |acc, t| acc.add(t))
+        let mut disc = Poly::default();
+        for (factor, x, y, k) in terms {
+            disc.add_product(x, y, k, factor);
+        }
+        disc
     }
 
     /// The eigenvalues at speed `v` (m/s): the roots of the quartic, complex pairs adjacent (positive

@@ -18,6 +18,26 @@ const MIN_WIDTH: f64 = 1e-14;
 
 type Bern = [f64; CAPACITY];
 
+/// C(i, k) / C(n, k) for every degree n below [`CAPACITY`]: the monomial-to-Bernstein conversion.
+static RATIOS: std::sync::LazyLock<[[[f64; CAPACITY]; CAPACITY]; CAPACITY]> =
+    std::sync::LazyLock::new(|| {
+        let mut all = [[[0.0; CAPACITY]; CAPACITY]; CAPACITY];
+        for (n, ratio) in all.iter_mut().enumerate() {
+            let mut binom_n = [1.0f64; CAPACITY];
+            for k in 1..=n {
+                binom_n[k] = binom_n[k - 1] * (n + 1 - k) as f64 / k as f64;
+            }
+            for (i, row) in ratio.iter_mut().enumerate().take(n + 1) {
+                let mut binom_i = 1.0;
+                for k in 0..=i {
+                    row[k] = binom_i / binom_n[k];
+                    binom_i = binom_i * (i - k) as f64 / (k + 1) as f64;
+                }
+            }
+        }
+        all
+    });
+
 /// Sign changes of the Bernstein coefficients, zeros skipped.
 fn variations(b: &[f64]) -> usize {
     let mut last = 0.0f64;
@@ -42,8 +62,11 @@ impl Poly {
         let h = b - a;
         let mut c = self.c;
         for k in 0..n {
-            for i in (k..n).rev() {
-                c[i] += a * c[i + 1];
+            // c[i] += a c[i + 1] for i = n − 1 down to k.
+            let mut carry = c[n];
+            for x in c[k..n].iter_mut().rev() {
+                *x += a * carry;
+                carry = *x;
             }
         }
         let mut hk = 1.0;
@@ -53,8 +76,8 @@ impl Poly {
         }
         // b_i = Σ_{k ≤ i} C(i, k) / C(n, k) c_k.
         let mut out: Bern = [0.0; CAPACITY];
-        for (i, bi) in out.iter_mut().enumerate().take(n + 1) {
-            *bi = (0..=i).map(|k| ratio[i][k] * c[k]).sum();
+        for ((bi, row), i) in out.iter_mut().zip(ratio).zip(0..n) {
+            *bi = row[..=i].iter().zip(&c[..=i]).map(|(r, x)| r * x).sum();
         }
         // The end values by Horner, as the neighbouring interval computes its own (its Taylor
         // shift's constant term is the same Horner sum), so both agree on the sign at a split.
@@ -93,18 +116,7 @@ impl Poly {
             roots.push(lo);
         }
         // C(i, k) / C(n, k), the same for every subinterval.
-        let mut ratio = [[0.0; CAPACITY]; CAPACITY];
-        let mut binom_n = [1.0f64; CAPACITY];
-        for k in 1..=n {
-            binom_n[k] = binom_n[k - 1] * (n + 1 - k) as f64 / k as f64;
-        }
-        for (i, row) in ratio.iter_mut().enumerate().take(n + 1) {
-            let mut binom_i = 1.0;
-            for k in 0..=i {
-                row[k] = binom_i / binom_n[k];
-                binom_i = binom_i * (i - k) as f64 / (k + 1) as f64;
-            }
-        }
+        let ratio = &RATIOS[n];
         let min_width = MIN_WIDTH * (hi - lo);
         let mut stack = [(0.0, 0.0); STACK];
         stack[0] = (lo, hi);
@@ -112,7 +124,7 @@ impl Poly {
         while top > 0 {
             top -= 1;
             let (a, b) = stack[top];
-            let bern = self.bernstein(a, b, &ratio);
+            let bern = self.bernstein(a, b, ratio);
             let v = variations(&bern[..=n]);
             if v == 0 {
                 continue;

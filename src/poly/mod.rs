@@ -65,6 +65,7 @@ impl Poly {
     /// without copying.
     #[inline]
     fn trimmed(c: [f64; CAPACITY], mut len: usize) -> Self {
+        debug_assert!(c[len..].iter().all(|&x| x == 0.0));
         while len > 0 && c[len - 1] == 0.0 {
             len -= 1;
         }
@@ -92,6 +93,7 @@ impl Poly {
     }
 
     /// The value at `x` (Horner).
+    #[inline]
     pub fn eval(&self, x: f64) -> f64 {
         self.coeffs().iter().rev().fold(0.0, |acc, &c| acc * x + c)
     }
@@ -108,6 +110,7 @@ impl Poly {
     }
 
     /// The derivative.
+    #[inline]
     pub fn derivative(&self) -> Poly {
         let mut c = [0.0; CAPACITY];
         for i in 1..self.len {
@@ -117,44 +120,97 @@ impl Poly {
     }
 
     /// The sum `self + other`.
+    #[inline]
     pub fn add(&self, other: &Poly) -> Poly {
-        let n = self.len.max(other.len);
-        let mut c = [0.0; CAPACITY];
-        for (i, x) in c.iter_mut().enumerate().take(n) {
-            *x = self.c[i] + other.c[i];
+        // Every coefficient past `len` is zero, so all lanes are added at once.
+        let mut c = self.c;
+        for (x, y) in c.iter_mut().zip(&other.c) {
+            *x += y;
         }
-        Poly::trimmed(c, n)
+        Poly::trimmed(c, self.len.max(other.len))
     }
 
     /// The difference `self − other`.
+    #[inline]
     pub fn sub(&self, other: &Poly) -> Poly {
-        self.add(&other.scale(-1.0))
+        let mut c = self.c;
+        for (x, y) in c.iter_mut().zip(&other.c) {
+            *x -= y;
+        }
+        Poly::trimmed(c, self.len.max(other.len))
     }
 
     /// The product `self · other`.
     ///
     /// # Panics
     /// If the product's degree reaches [`CAPACITY`] (a bug of the caller's formula).
+    #[inline]
     pub fn mul(&self, other: &Poly) -> Poly {
-        if self.len == 0 || other.len == 0 {
+        let (m, k) = (self.len, other.len);
+        if m == 0 || k == 0 {
             return Poly::default();
         }
-        let n = self.len + other.len - 1;
+        let n = m + k - 1;
         assert!(
             n <= CAPACITY,
             "product of degree {} exceeds the capacity",
             n - 1
         );
         let mut c = [0.0; CAPACITY];
-        for (i, &a) in self.coeffs().iter().enumerate() {
-            for (j, &b) in other.coeffs().iter().enumerate() {
-                c[i + j] += a * b;
+        for (i, &a) in self.c[..m].iter().enumerate() {
+            for (x, &b) in c[i..i + k].iter_mut().zip(&other.c[..k]) {
+                *x += a * b;
             }
         }
         Poly::trimmed(c, n)
     }
 
+    /// The product `x · self` (a shift of the coefficients: exactly what multiplying by the
+    /// polynomial x gives).
+    #[inline]
+    pub fn times_x(&self) -> Poly {
+        if self.len == 0 {
+            return *self;
+        }
+        assert!(
+            self.len < CAPACITY,
+            "product of degree {} exceeds the capacity",
+            self.len
+        );
+        let mut c = [0.0; CAPACITY];
+        c[1..=self.len].copy_from_slice(&self.c[..self.len]);
+        Poly::trimmed(c, self.len + 1)
+    }
+
+    /// `self += factor · a · b · xᵏ` in place, without forming the product: the discriminant and the
+    /// determinants and resultants of the margins' conditions are sums of such products.
+    ///
+    /// # Panics
+    /// If the result's degree reaches [`CAPACITY`] (a bug of the caller's formula).
+    #[inline]
+    pub fn add_product(&mut self, a: &Poly, b: &Poly, k: usize, factor: f64) {
+        let (m, n) = (a.len, b.len);
+        if m == 0 || n == 0 {
+            return;
+        }
+        let len = m + n - 1 + k;
+        assert!(
+            len <= CAPACITY,
+            "product of degree {} exceeds the capacity",
+            len - 1
+        );
+        for (i, &x) in a.c[..m].iter().enumerate() {
+            let x = factor * x;
+            for (y, &z) in self.c[i + k..i + k + n].iter_mut().zip(&b.c[..n]) {
+                *y += x * z;
+            }
+        }
+        let len = self.len.max(len);
+        *self = Poly::trimmed(self.c, len);
+    }
+
     /// The product `k · self`.
+    #[inline]
     pub fn scale(&self, k: f64) -> Poly {
         let mut c = self.c;
         for x in c.iter_mut().take(self.len) {
@@ -290,9 +346,8 @@ fn refine_bracketed(p: &Poly, a: f64, b: f64, fa: f64) -> f64 {
 }
 
 /// [`refine_bracketed`] from the starting point `x` in the bracket; with `early` > 0, it also stops
-/// once a Newton step moves the root by no more than `early` relative (the derivative cascade, whose
-/// roots feed the double-root polish, keeps the stricter rule of its first version, so the
-/// double-root speeds it gives stay bit-identical).
+/// once a Newton step moves the root by no more than `early` relative (for callers that polish the
+/// roots on their own equations next).
 fn refine_bracketed_from(p: &Poly, mut a: f64, mut b: f64, fa: f64, mut x: f64, early: f64) -> f64 {
     let neg_at_a = fa < 0.0;
     for _ in 0..200 {

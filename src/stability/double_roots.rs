@@ -43,8 +43,9 @@ impl std::ops::Deref for DoubleRoots {
 
 /// The double-root (bifurcation) speeds in `[lo, hi]` (m/s), ascending, with their double eigenvalue.
 ///
-/// They are the sign changes of the discriminant of the quartic (a polynomial in v², degree ≤ 6),
-/// each polished by Newton's method on the pair of equations p(s, v) = ∂p/∂s(s, v) = 0.
+/// They are the sign changes of the discriminant of the quartic (a polynomial in v², degree ≤ 6,
+/// its roots isolated on Bernstein coefficients), each polished by Newton's method on the pair of
+/// equations p(s, v) = ∂p/∂s(s, v) = 0.
 pub fn double_roots(cp: &CharPoly, lo: f64, hi: f64) -> DoubleRoots {
     let mut out = DoubleRoots {
         v: [DoubleRoot {
@@ -63,7 +64,7 @@ pub fn double_roots(cp: &CharPoly, lo: f64, hi: f64) -> DoubleRoots {
         let (a, b) = (lo.abs(), hi.abs());
         (a.min(b).powi(2), a.max(b).powi(2))
     };
-    for u in disc.real_roots(ulo, uhi) {
+    for u in disc.real_roots_isolated(ulo, uhi) {
         let r = u.max(0.0).sqrt();
         for v0 in [r, -r] {
             if v0 < lo || v0 > hi {
