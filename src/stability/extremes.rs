@@ -18,7 +18,10 @@
 //!
 //! Each condition is a polynomial whose real roots are isolated (Descartes' rule on Bernstein
 //! coefficients, no sampling); each is a necessary condition, so extra roots only cost an
-//! evaluation. Kinks and real stationary points are polished by Newton's method on their two
+//! evaluation. The range ends, double roots and kinks cut the range into pieces on each of which one
+//! branch is the largest; the two stationarity conditions are built and isolated only on the pieces
+//! where a branch of their kind (real, or a pair) is the largest, found by one unpolished solve at
+//! each piece's midpoint. Kinks and real stationary points are polished by Newton's method on their two
 //! equations in (σ, v); the candidates are ranked by an unpolished eigenvalue solve and the best few
 //! re-evaluated polished. Where two pairs nearly collide the pair condition's roots cluster and lose
 //! accuracy; f then falls at one candidate and rises at the next, and the minimum between them is
@@ -27,6 +30,7 @@
 
 use serde::Serialize;
 
+use super::conditions::Depressed;
 use super::{DoubleRoot, largest_real_part};
 use crate::charpoly::CharPoly;
 use crate::poly::{C64, Poly, quartic_roots_unpolished};
@@ -113,6 +117,107 @@ impl Candidates {
     }
 }
 
+const REAL: u8 = 1;
+const PAIR: u8 = 2;
+
+/// The pieces of the speed range between consecutive structural candidates (range ends, v = 0,
+/// double roots, kinks), each with which kind of branch is the largest on it.
+struct Pieces {
+    /// (from, to, kinds) of each piece, ascending.
+    v: [(f64, f64, u8); MAX_CANDIDATES],
+    n: usize,
+}
+
+impl Pieces {
+    fn of(cp: &CharPoly, c: &Candidates) -> Pieces {
+        let mut s = c.v;
+        let s = &mut s[..c.n];
+        s.sort_by(f64::total_cmp);
+        let mut p = Pieces {
+            v: [(0.0, 0.0, 0); MAX_CANDIDATES],
+            n: 0,
+        };
+        for w in s.windows(2) {
+            let (a, b) = (w[0], w[1]);
+            if b <= a {
+                continue;
+            }
+            let e = quartic_roots_unpolished(cp.coefficients(0.5 * (a + b)));
+            let top = e.iter().map(|z| z.re).fold(f64::NEG_INFINITY, f64::max);
+            let mut kinds = 0;
+            for z in e.iter().filter(|z| z.re >= top - 1e-9 * (1.0 + top.abs())) {
+                let nearly_real = z.im.abs() <= 1e-6 * (1.0 + z.re.abs());
+                if z.im == 0.0 || nearly_real {
+                    kinds |= REAL;
+                }
+                if z.im != 0.0 {
+                    kinds |= PAIR;
+                }
+            }
+            if !top.is_finite() {
+                kinds = REAL | PAIR;
+            }
+            p.v[p.n] = (a, b, kinds);
+            p.n += 1;
+        }
+        p
+    }
+
+    fn any(&self, kind: u8) -> bool {
+        self.v[..self.n].iter().any(|p| p.2 & kind != 0)
+    }
+
+    /// Pushes ±√u for each root u of `poly` (in u = v²) that falls in a piece of this kind, through
+    /// `polish`; the roots are isolated only on the pieces' u-intervals.
+    fn push_roots(
+        &self,
+        c: &mut Candidates,
+        poly: &Poly,
+        kind: u8,
+        mut polish: impl FnMut(f64) -> f64,
+    ) {
+        // The pieces' u-intervals, merged.
+        let mut u = [(0.0, 0.0); MAX_CANDIDATES];
+        let mut nu = 0;
+        for &(a, b, k) in &self.v[..self.n] {
+            if k & kind != 0 {
+                u[nu] = u_range(a, b);
+                nu += 1;
+            }
+        }
+        let u = &mut u[..nu];
+        u.sort_by(|x, y| x.0.total_cmp(&y.0));
+        let mut merged = [(0.0, 0.0); MAX_CANDIDATES];
+        let mut nm = 0;
+        for &(a, b) in u.iter() {
+            if nm > 0 && a <= merged[nm - 1].1 {
+                merged[nm - 1].1 = merged[nm - 1].1.max(b);
+            } else {
+                merged[nm] = (a, b);
+                nm += 1;
+            }
+        }
+        let inside = |v: f64| {
+            self.v[..self.n]
+                .iter()
+                .any(|&(a, b, k)| k & kind != 0 && v >= a && v <= b)
+        };
+        for &(ua, ub) in &merged[..nm] {
+            for x in poly.real_roots_isolated_to(ua, ub, 1e-10) {
+                let r = x.max(0.0).sqrt();
+                for v in [r, -r] {
+                    if inside(v) {
+                        c.push(polish(v), ExtremeKind::Smooth);
+                    }
+                    if r == 0.0 {
+                        break;
+                    }
+                }
+            }
+        }
+    }
+}
+
 /// The interval of u = v² for v in [lo, hi].
 pub(super) fn u_range(lo: f64, hi: f64) -> (f64, f64) {
     if lo <= 0.0 && hi >= 0.0 {
@@ -171,10 +276,19 @@ pub fn max_stability(cp: &CharPoly, lo: f64, hi: f64, double_roots: &[DoubleRoot
             }
         }
         c.push_roots_in_u(&d.kink_poly(), ExtremeKind::Kink, |v| polish_kink(cp, v));
-        c.push_roots_in_u(&d.stationary_real_poly(), ExtremeKind::Smooth, |v| {
-            polish_stationary_real(cp, v)
-        });
-        c.push_roots_in_u(&d.stationary_pair_poly(), ExtremeKind::Smooth, |v| v);
+        // The structural candidates so far cut the range into pieces on each of which one branch is
+        // the largest (its identity changes only at a kink or a double root); a smooth minimum of a
+        // real eigenvalue is looked for only on the pieces where a real one is the largest, of a
+        // pair only where a pair is.
+        let pieces = Pieces::of(cp, &c);
+        if pieces.any(REAL) {
+            let poly = d.stationary_real_poly();
+            pieces.push_roots(&mut c, &poly, REAL, |v| polish_stationary_real(cp, v));
+        }
+        if pieces.any(PAIR) {
+            let poly = d.stationary_pair_poly();
+            pieces.push_roots(&mut c, &poly, PAIR, |v| v);
+        }
     }
     // The unpolished largest real part and its slope at each candidate, in speed order.
     let mut rough = [(0.0, 0.0, 0.0); MAX_CANDIDATES];
@@ -335,198 +449,6 @@ fn golden_min(cp: &CharPoly, mut a: f64, mut b: f64) -> (f64, f64) {
         }
     }
     if f1 < f2 { (f1, x1) } else { (f2, x2) }
-}
-
-/// The depressed quartic t⁴ + p t² + q t + r of p(s, v)/a4, s = t − β v/4, as polynomials in u = v²
-/// (q = v q̂(u)).
-struct Depressed {
-    beta: f64,
-    p: Poly,
-    qh: Poly,
-    r: Poly,
-}
-
-impl Depressed {
-    fn of(cp: &CharPoly) -> Depressed {
-        let a4 = cp.a4;
-        let beta = cp.a3 / a4;
-        let [c0, c2] = cp.a2.map(|x| x / a4);
-        let [d0, d2] = cp.a1.map(|x| x / a4);
-        let [e0, e2, e4] = cp.a0.map(|x| x / a4);
-        let b2 = beta * beta;
-        Depressed {
-            beta,
-            p: Poly::new(&[c0, c2 - 3.0 * b2 / 8.0]),
-            qh: Poly::new(&[d0 - 0.5 * beta * c0, d2 - 0.5 * beta * c2 + b2 * beta / 8.0]),
-            r: Poly::new(&[
-                e0,
-                e2 - 0.25 * beta * d0 + b2 * c0 / 16.0,
-                e4 - 0.25 * beta * d2 + b2 * c2 / 16.0 - 3.0 * b2 * b2 / 256.0,
-            ]),
-        }
-    }
-
-    /// ∏ over ordered pairs k ≠ l of (3 tₖ + tₗ) = ∏ (2λₖ − λᵢ − λⱼ): zero where a root equals the
-    /// mean of two others (a real eigenvalue at the real part of a pair), as a polynomial in u:
-    /// 1296 p⁴r + 972 p³q² − 28800 p²r² − 5040 p q² r + 9261 q⁴ + 160000 r³, with q² = u q̂².
-    fn kink_poly(&self) -> Poly {
-        let (p, r) = (&self.p, &self.r);
-        let q2 = self.qh.mul(&self.qh).mul(&Poly::new(&[0.0, 1.0]));
-        let p2 = p.mul(p);
-        let r2 = r.mul(r);
-        let terms = [
-            p2.mul(&p2).mul(r).scale(1296.0),
-            p2.mul(p).mul(&q2).scale(972.0),
-            p2.mul(&r2).scale(-28800.0),
-            p.mul(&q2).mul(r).scale(-5040.0),
-            q2.mul(&q2).scale(9261.0),
-            r2.mul(r).scale(160000.0),
-        ];
-        terms.iter().fold(Poly::default(), |acc, t| acc.add(t))
-    }
-
-    /// The resultant of the depressed quartic and K(t) = β t³ + p′ t² + (β p/2 + q′) t + (β q/4 + r′)
-    /// (′ = d/dv), as a polynomial in u: zero where a root s = t − β v/4 has ds/dv = 0.
-    fn stationary_real_poly(&self) -> Poly {
-        let v = Poly::new(&[0.0, 1.0]);
-        let p = self.p.of_square();
-        let q = self.qh.of_square().mul(&v);
-        let r = self.r.of_square();
-        let b = self.beta;
-        let k = [
-            q.scale(0.25 * b).add(&r.derivative()),
-            p.scale(0.5 * b).add(&q.derivative()),
-            p.derivative(),
-            Poly::constant(b),
-        ];
-        even_part(&resultant_monic(&[r, q, p, Poly::default()], &k))
-    }
-
-    /// The condition of a stationary real part of a pair, as a polynomial in u (degree ≤ 15).
-    ///
-    /// With y a root of the resolvent cubic R(y, u) = y³ − s₁y² + s₂y − s₃ (the three values of
-    /// (λᵢ + λⱼ)(λₖ + λₗ)), the real part of the pair i, j is stationary where
-    /// 4u ẏ² − 2β²u ẏ + β² y = 0 (ẏ = dy/du = −R_u/R_y); times R_y² this is
-    /// M = 4u R_u² + 2β²u R_u R_y + β² y R_y², and the condition is the resultant of R and M in y.
-    fn stationary_pair_poly(&self) -> Poly {
-        // The elementary symmetric functions of the roots of p(s, v)/a4: e1 = −β v, e2 = C,
-        // e3 = −v D̂, e4 = E, with C, D̂, E recovered from p, q̂, r.
-        let b = self.beta;
-        let b2 = b * b;
-        let u = Poly::new(&[0.0, 1.0]);
-        // Undepressed: C = p + 3β²u/8, D̂ = q̂ + βC/2 − β³u/8, E = r + βuD̂/4 − β²uC/16 + 3β⁴u²/256.
-        let cc = self.p.add(&u.scale(3.0 * b2 / 8.0));
-        let dd = self.qh.add(&cc.scale(0.5 * b)).sub(&u.scale(b2 * b / 8.0));
-        let ee = self
-            .r
-            .add(&u.mul(&dd).scale(0.25 * b))
-            .sub(&u.mul(&cc).scale(b2 / 16.0))
-            .add(&u.mul(&u).scale(3.0 * b2 * b2 / 256.0));
-        let s1 = cc.scale(2.0);
-        let s2 = cc.mul(&cc).add(&u.mul(&dd).scale(b)).sub(&ee.scale(4.0));
-        let s3 = u.mul(&cc.mul(&dd).scale(b).sub(&ee.scale(b2)).sub(&dd.mul(&dd)));
-        let ru = [
-            s3.derivative().scale(-1.0),
-            s2.derivative(),
-            s1.derivative().scale(-1.0),
-        ];
-        let ry = [s2, s1.scale(-2.0), Poly::constant(3.0)];
-        let ru2 = ymul(&ru, &ru);
-        let ruy = ymul(&ru, &ry);
-        let ry2 = ymul(&ry, &ry);
-        let mut m = [Poly::default(); 6];
-        for k in 0..5 {
-            m[k] = m[k]
-                .add(&u.mul(&ru2[k]).scale(4.0))
-                .add(&u.mul(&ruy[k]).scale(2.0 * b2));
-            m[k + 1] = m[k + 1].add(&ry2[k].scale(b2));
-        }
-        resultant_monic(&[s3.scale(-1.0), s2, s1.scale(-1.0)], &m)
-    }
-}
-
-/// The product of two polynomials in y whose coefficients are polynomials (three coefficients each).
-fn ymul(a: &[Poly; 3], b: &[Poly; 3]) -> [Poly; 5] {
-    let mut out = [Poly::default(); 5];
-    for i in 0..3 {
-        for j in 0..3 {
-            out[i + j] = out[i + j].add(&a[i].mul(&b[j]));
-        }
-    }
-    out
-}
-
-/// The even part of a polynomial in v that is even, as a polynomial in u = v².
-fn even_part(p: &Poly) -> Poly {
-    let c = p.coeffs();
-    let mut out = [0.0; crate::poly::CAPACITY];
-    for (i, x) in c.iter().step_by(2).enumerate() {
-        out[i] = *x;
-    }
-    Poly::new(&out[..c.len().div_ceil(2)])
-}
-
-/// ∏ g(xₖ) over the roots xₖ of the monic polynomial xⁿ + f[n−1] xⁿ⁻¹ + … + f[0] (n = `f.len()` ≤ 4),
-/// for g = Σ g[j] xʲ: the resultant of f and g, as the determinant of multiplication by g modulo f.
-/// The coefficients are themselves polynomials (in the speed), so the result is one too.
-pub(super) fn resultant_monic(f: &[Poly], g: &[Poly]) -> Poly {
-    let n = f.len();
-    debug_assert!((1..=4).contains(&n) && g.len() <= 8);
-    // g mod f.
-    let mut r = [Poly::default(); 8];
-    r[..g.len()].copy_from_slice(g);
-    for m in (n..g.len()).rev() {
-        let top = r[m];
-        for i in 0..n {
-            r[m - n + i] = r[m - n + i].sub(&top.mul(&f[i]));
-        }
-        r[m] = Poly::default();
-    }
-    // Columns: g xʲ mod f.
-    let mut a = [[Poly::default(); 4]; 4];
-    let mut col = [Poly::default(); 4];
-    col[..n].copy_from_slice(&r[..n]);
-    for j in 0..n {
-        for (row, x) in a.iter_mut().zip(&col).take(n) {
-            row[j] = *x;
-        }
-        let top = col[n - 1];
-        let mut next = [Poly::default(); 4];
-        next[0] = top.mul(&f[0]).scale(-1.0);
-        for i in 1..n {
-            next[i] = col[i - 1].sub(&top.mul(&f[i]));
-        }
-        col = next;
-    }
-    det(&a, n)
-}
-
-/// The determinant of the leading n × n block (n ≤ 4) of a matrix of polynomials, by cofactors.
-fn det(a: &[[Poly; 4]; 4], n: usize) -> Poly {
-    let d2 = |r0: usize, r1: usize, c0: usize, c1: usize| {
-        a[r0][c0].mul(&a[r1][c1]).sub(&a[r0][c1].mul(&a[r1][c0]))
-    };
-    let d3 = |r: [usize; 3], c: [usize; 3]| {
-        a[r[0]][c[0]]
-            .mul(&d2(r[1], r[2], c[1], c[2]))
-            .sub(&a[r[0]][c[1]].mul(&d2(r[1], r[2], c[0], c[2])))
-            .add(&a[r[0]][c[2]].mul(&d2(r[1], r[2], c[0], c[1])))
-    };
-    match n {
-        1 => a[0][0],
-        2 => d2(0, 1, 0, 1),
-        3 => d3([0, 1, 2], [0, 1, 2]),
-        _ => {
-            const OTHERS: [[usize; 3]; 4] = [[1, 2, 3], [0, 2, 3], [0, 1, 3], [0, 1, 2]];
-            let minor = |j: usize| d3([1, 2, 3], OTHERS[j]);
-            let mut out = Poly::default();
-            for (j, x) in a[0].iter().enumerate() {
-                let t = x.mul(&minor(j));
-                out = if j % 2 == 0 { out.add(&t) } else { out.sub(&t) };
-            }
-            out
-        }
-    }
 }
 
 /// Taylor coefficients at σ: `[p(σ), p′(σ), p″(σ)/2, …]` of the quartic with coefficients `a`.

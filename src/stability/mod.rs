@@ -11,6 +11,7 @@
 //! with its interval calculus.
 
 mod bounded;
+mod conditions;
 mod double_roots;
 mod extremes;
 mod margins;
