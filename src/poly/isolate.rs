@@ -2,15 +2,18 @@
 //! (the Vincent–Collins–Akritas method in the Bernstein basis): the polynomial is written in the
 //! Bernstein basis of the interval; the number of sign changes of those coefficients bounds the
 //! number of roots inside (and has its parity), so an interval with no change has no root, one with
-//! one change has exactly one, and any other is split in two, its halves' coefficients computed afresh. Each
-//! isolated root is then refined on the polynomial itself. No derivative cascade, nothing allocates:
-//! a polynomial of degree 15 with two roots in range costs a few splits instead of the roots of
-//! fourteen derivatives.
+//! one change has exactly one, and any other is split in two. The halves' coefficients come from the
+//! interval's own by de Casteljau's algorithm, or afresh from the monomial ones (a Taylor shift)
+//! where they have become small beside those last computed afresh, so their rounding stays small
+//! beside their size. Each isolated root is then refined on the polynomial itself. No derivative
+//! cascade, nothing allocates (the recursion is on the call stack, at most 60 deep): a polynomial
+//! of degree 15 with two roots in range costs a few splits instead of the roots of fourteen
+//! derivatives.
 
 use super::{CAPACITY, Poly, Roots, refine_bracketed_from};
 
-/// The most intervals waiting on the subdivision stack.
-const STACK: usize = 48;
+/// The most splits of one interval (a width of 2⁻⁶⁰ of the range, far below [`MIN_WIDTH`]).
+const MAX_DEPTH: usize = 60;
 
 /// Subdivision stops at this width (relative to the interval): the rest is a root cluster or a
 /// double root, reported only where the polynomial changes sign across it.
@@ -37,6 +40,32 @@ static RATIOS: std::sync::LazyLock<[[[f64; CAPACITY]; CAPACITY]; CAPACITY]> =
         }
         all
     });
+
+/// The coefficients of a subinterval are computed afresh from the monomial ones once their largest
+/// has fallen below this fraction of the last fresh interval's largest.
+const REFRESH: f64 = 1.0 / 64.0;
+
+/// The largest absolute value of the coefficients.
+fn size(b: &[f64]) -> f64 {
+    b.iter().fold(0.0, |m, x| m.max(x.abs()))
+}
+
+/// The Bernstein coefficients of the two halves of an interval from the interval's own (degree `n`),
+/// by de Casteljau's algorithm at ½.
+fn split(b: &Bern, n: usize) -> (Bern, Bern) {
+    let (mut left, mut right) = ([0.0; CAPACITY], [0.0; CAPACITY]);
+    // After round k, w[..=n − k] holds the k-th column of the triangle; the left half's coefficients
+    // are its first entries, the right half's its last.
+    let mut w = *b;
+    for k in 0..=n {
+        left[k] = w[0];
+        right[n - k] = w[n - k];
+        for i in 0..n - k {
+            w[i] = 0.5 * (w[i] + w[i + 1]);
+        }
+    }
+    (left, right)
+}
 
 /// Sign changes of the Bernstein coefficients, zeros skipped.
 fn variations(b: &[f64]) -> usize {
@@ -117,49 +146,82 @@ impl Poly {
         }
         // C(i, k) / C(n, k), the same for every subinterval.
         let ratio = &RATIOS[n];
-        let min_width = MIN_WIDTH * (hi - lo);
-        let mut stack = [(0.0, 0.0); STACK];
-        stack[0] = (lo, hi);
-        let mut top = 1;
-        while top > 0 {
-            top -= 1;
-            let (a, b) = stack[top];
-            let bern = self.bernstein(a, b, ratio);
-            let v = variations(&bern[..=n]);
-            if v == 0 {
-                continue;
-            }
-            // The signs just inside the ends: the first and last nonzero coefficients (an end that
-            // is itself a root has a zero there).
-            let inner = &bern[..=n];
-            let fa = inner.iter().copied().find(|&x| x != 0.0).unwrap_or(0.0);
-            let fb = inner
-                .iter()
-                .rev()
-                .copied()
-                .find(|&x| x != 0.0)
-                .unwrap_or(0.0);
-            if v == 1 || b - a <= min_width || top + 2 > STACK {
-                if (fa < 0.0) != (fb < 0.0) {
-                    roots.push(refine_from(self, a, b, fa, rel));
-                }
-                continue;
-            }
-            let m = 0.5 * (a + b);
-            if self.eval(m) == 0.0 {
-                // A root exactly at the split point, which neither half counts.
-                roots.push(m);
-            }
-            // Depth first, the left half taken first.
-            stack[top] = (m, b);
-            stack[top + 1] = (a, m);
-            top += 2;
-        }
+        let mut job = Job {
+            p: self,
+            n,
+            ratio,
+            min_width: MIN_WIDTH * (hi - lo),
+            rel,
+            roots,
+        };
+        let bern = self.bernstein(lo, hi, ratio);
+        job.isolate(lo, hi, &bern, size(&bern[..=n]), 0);
+        let mut roots = job.roots;
         if self.eval(hi) == 0.0 {
             roots.push(hi);
         }
         roots.sort_dedup();
         roots
+    }
+}
+
+/// One isolation: the polynomial, its degree, the conversion table, where to stop, the roots so far.
+struct Job<'a> {
+    p: &'a Poly,
+    n: usize,
+    ratio: &'a [[f64; CAPACITY]; CAPACITY],
+    min_width: f64,
+    rel: f64,
+    roots: Roots,
+}
+
+impl Job<'_> {
+    /// The roots in `[a, b]`, whose Bernstein coefficients are `bern`; `fresh` is the size of the
+    /// coefficients of the last interval computed afresh, `depth` the number of splits so far.
+    fn isolate(&mut self, a: f64, b: f64, bern: &Bern, fresh: f64, depth: usize) {
+        let n = self.n;
+        let inner = &bern[..=n];
+        let v = variations(inner);
+        if v == 0 {
+            return;
+        }
+        // The signs just inside the ends: the first and last nonzero coefficients (an end that is
+        // itself a root has a zero there).
+        let fa = inner.iter().copied().find(|&x| x != 0.0).unwrap_or(0.0);
+        let fb = inner
+            .iter()
+            .rev()
+            .copied()
+            .find(|&x| x != 0.0)
+            .unwrap_or(0.0);
+        if v == 1 || b - a <= self.min_width || depth >= MAX_DEPTH {
+            if (fa < 0.0) != (fb < 0.0) {
+                self.roots.push(refine_from(self.p, a, b, fa, self.rel));
+            }
+            return;
+        }
+        let m = 0.5 * (a + b);
+        // The halves' coefficients by de Casteljau's algorithm (exact in exact arithmetic, its
+        // rounding a few units of the parent's largest coefficient), computed afresh instead where
+        // they have become small beside those of the last fresh interval: near a root, or after many
+        // splits of a wide range over which the polynomial spans many decades.
+        let (mut left, mut right) = split(bern, n);
+        if left[n] == 0.0 {
+            // A root exactly at the split point, which neither half counts.
+            self.roots.push(m);
+        }
+        let (mut lf, mut rf) = (fresh, fresh);
+        if size(&left[..=n]) < REFRESH * fresh {
+            left = self.p.bernstein(a, m, self.ratio);
+            lf = size(&left[..=n]);
+        }
+        if size(&right[..=n]) < REFRESH * fresh {
+            right = self.p.bernstein(m, b, self.ratio);
+            rf = size(&right[..=n]);
+        }
+        // Depth first, the left half first, so the roots come ascending.
+        self.isolate(a, m, &left, lf, depth + 1);
+        self.isolate(m, b, &right, rf, depth + 1);
     }
 }
 

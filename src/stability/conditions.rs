@@ -110,27 +110,21 @@ impl Depressed {
             s1.derivative().scale(-1.0),
         ];
         let ry = [s2, s1.scale(-2.0), Poly::constant(3.0)];
-        let ru2 = ymul(&ru, &ru);
-        let ruy = ymul(&ru, &ry);
-        let ry2 = ymul(&ry, &ry);
+        // M = 4u R_u² + 2β²u R_u R_y + β² y R_y², each product of quadratics in y accumulated
+        // coefficient by coefficient (the squares' cross terms once, doubled).
         let mut m = [Poly::default(); 6];
-        for k in 0..5 {
-            m[k] = m[k].add(&ru2[k].scale(4.0).add(&ruy[k].scale(2.0 * b2)).times_x());
-            m[k + 1] = m[k + 1].add(&ry2[k].scale(b2));
+        for i in 0..3 {
+            for j in 0..3 {
+                m[i + j].add_product(&ru[i], &ry[j], 1, 2.0 * b2);
+                if j >= i {
+                    let twice = if i == j { 1.0 } else { 2.0 };
+                    m[i + j].add_product(&ru[i], &ru[j], 1, 4.0 * twice);
+                    m[i + j + 1].add_product(&ry[i], &ry[j], 0, b2 * twice);
+                }
+            }
         }
         resultant_monic(&[s3.scale(-1.0), s2, s1.scale(-1.0)], &m)
     }
-}
-
-/// The product of two polynomials in y whose coefficients are polynomials (three coefficients each).
-fn ymul(a: &[Poly; 3], b: &[Poly; 3]) -> [Poly; 5] {
-    let mut out = [Poly::default(); 5];
-    for i in 0..3 {
-        for j in 0..3 {
-            out[i + j].add_product(&a[i], &b[j], 0, 1.0);
-        }
-    }
-    out
 }
 
 /// The arithmetic the resultants need, on polynomials ([`Poly`]) and on polynomials with a parity
@@ -141,6 +135,7 @@ pub(super) trait Ring: Copy + Default {
 }
 
 impl Ring for Poly {
+    #[inline]
     fn add_product(&mut self, a: &Self, b: &Self, sign: f64) {
         Poly::add_product(self, a, b, 0, sign)
     }
@@ -204,6 +199,7 @@ impl Graded {
 }
 
 impl Ring for Graded {
+    #[inline]
     fn add_product(&mut self, a: &Self, b: &Self, sign: f64) {
         if a.p.is_zero() || b.p.is_zero() {
             return;

@@ -64,7 +64,8 @@ pub fn double_roots(cp: &CharPoly, lo: f64, hi: f64) -> DoubleRoots {
         let (a, b) = (lo.abs(), hi.abs());
         (a.min(b).powi(2), a.max(b).powi(2))
     };
-    for u in disc.real_roots_isolated(ulo, uhi) {
+    // To 1e-10 relative: each root is the start of the polish next.
+    for u in disc.real_roots_isolated_to(ulo, uhi, 1e-10) {
         let r = u.max(0.0).sqrt();
         for v0 in [r, -r] {
             if v0 < lo || v0 > hi {

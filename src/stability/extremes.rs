@@ -85,7 +85,8 @@ struct Candidates {
 
 impl Candidates {
     fn push(&mut self, v: f64, kind: ExtremeKind) {
-        if v.is_finite() && v >= self.lo && v <= self.hi && self.n < MAX_CANDIDATES {
+        let known = (0..self.n).any(|i| self.v[i] == v && self.kind[i] == kind);
+        if v.is_finite() && v >= self.lo && v <= self.hi && self.n < MAX_CANDIDATES && !known {
             self.v[self.n] = v;
             self.kind[self.n] = kind;
             self.n += 1;
