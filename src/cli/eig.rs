@@ -15,7 +15,7 @@ use std::collections::HashMap;
 use std::io::{Seek, Write};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
-use whipple::eigen::{self, C64, LabelStream, LabelledEigenvalues, Speeds};
+use whipple::eigen::{self, C64, LabelStream, LabelledEigenvalues, Mode, Speeds};
 use whipple::linear::Matrices;
 use whipple::output::ipc::{IpcFileWriter, PlacedRows};
 
@@ -321,19 +321,9 @@ fn write_arrow(path: &Path, stream: LabelStream, table: &Table, count: u64) -> R
     let mut batch = w.placed_batch(4 * count, &[MODE_BYTES * count])?;
     stream.in_any_order(
         |first, speeds| -> Result<PlacedRows> {
-            let rows = || speeds.iter().flat_map(|t| (0..4).map(move |k| (t, k)));
-            let bytes: usize = rows().map(|(t, k)| t.modes[k].as_str().len()).sum();
-            anyhow::ensure!(
-                bytes as u64 == MODE_BYTES * speeds.len() as u64,
-                "mode labels of {bytes} bytes for {} speeds",
-                speeds.len()
-            );
-            let mut placed = PlacedRows::new(4 * first, 4 * speeds.len() as u64)
-                .f64(rows().map(|(t, _)| t.speed))
-                .utf8(MODE_BYTES * first, rows().map(|(t, k)| t.modes[k].as_str()))
-                .f64(rows().map(|(t, k)| t.values[k].re))
-                .f64(rows().map(|(t, k)| t.values[k].im));
+            let mut placed = arrow_rows(first, speeds)?;
             if table.vectors {
+                let rows = || speeds.iter().flat_map(|t| (0..4).map(move |k| (t, k)));
                 let vectors: Vec<[C64; 4]> = rows()
                     .map(|(t, k)| eigen::eigenvector(&table.m, t.speed, t.values[k]))
                     .collect();
@@ -352,6 +342,52 @@ fn write_arrow(path: &Path, stream: LabelStream, table: &Table, count: u64) -> R
     batch.finish()?;
     w.finish()?;
     Ok(())
+}
+
+/// The `speed`, `mode`, `re` and `im` columns of the rows of the speeds `first..`, encoded straight
+/// into their bytes, four rows per speed.
+fn arrow_rows(first: u64, speeds: &[LabelledEigenvalues]) -> Result<PlacedRows> {
+    const ARRANGED: [Mode; 4] = [Mode::Weave, Mode::Weave, Mode::Capsize, Mode::Castor];
+    const LABELS: &[u8] = b"weaveweavecapsizecastor";
+    const ENDS: [u64; 4] = [5, 10, 17, 23];
+    let n = speeds.len();
+    let (mut speed, mut re, mut im) = (
+        Vec::with_capacity(32 * n),
+        Vec::with_capacity(32 * n),
+        Vec::with_capacity(32 * n),
+    );
+    let (mut ends, mut labels) = (
+        Vec::with_capacity(16 * n),
+        Vec::with_capacity(LABELS.len() * n),
+    );
+    let start = MODE_BYTES * first;
+    for t in speeds {
+        speed.extend_from_slice([t.speed.to_le_bytes(); 4].as_flattened());
+        re.extend_from_slice(t.values.map(|z| z.re.to_le_bytes()).as_flattened());
+        im.extend_from_slice(t.values.map(|z| z.im.to_le_bytes()).as_flattened());
+        let at = start + labels.len() as u64;
+        if t.modes == ARRANGED {
+            // Every speed's labels, as `arrange` orders them.
+            labels.extend_from_slice(LABELS);
+            ends.extend_from_slice(ENDS.map(|e| ((at + e) as i32).to_le_bytes()).as_flattened());
+        } else {
+            for m in t.modes {
+                labels.extend_from_slice(m.as_str().as_bytes());
+                let end = (start + labels.len() as u64) as i32;
+                ends.extend_from_slice(&end.to_le_bytes());
+            }
+        }
+    }
+    let bytes = labels.len();
+    anyhow::ensure!(
+        bytes as u64 == MODE_BYTES * n as u64,
+        "mode labels of {bytes} bytes for {n} speeds"
+    );
+    Ok(PlacedRows::new(4 * first, 4 * n as u64)
+        .f64_encoded(speed)
+        .utf8_encoded(start, ends, labels)
+        .f64_encoded(re)
+        .f64_encoded(im))
 }
 
 /// The Arrow file of [`write_arrow`] from one batch held whole, written in order.

@@ -229,6 +229,45 @@ pub(crate) fn clear_for_any_labels(costs: &[f64; 24], v0: f64, v1: f64) -> (usiz
     (k, second > 4.0 * best + 1e-24 || (v1 - v0).abs() < 1e-9)
 }
 
+/// [`clear_for_any_labels`] of the costs of matching `prev` to `next` ([`match_costs`]), the same
+/// answer, but mostly without the 24 costs: every matching other than the identity (`PERMS[0]`)
+/// moves at least two eigenvalues, each to another, so it costs at least the sum of the two least
+/// row minima off the diagonal of the squared distances; where that bound is clear of four times
+/// the identity's cost (with room for the rounding of the costs' sums), the identity is the best
+/// matching and it holds whatever the labels. Elsewhere (eigenvalues that meet or cross) the costs
+/// are computed.
+pub(crate) fn clear_step(prev: &[C64; 4], next: &[C64; 4], v0: f64, v1: f64) -> (usize, bool) {
+    let mut d = [[0.0; 4]; 4];
+    for (i, row) in d.iter_mut().enumerate() {
+        for (j, x) in row.iter_mut().enumerate() {
+            *x = (next[j] - prev[i]).norm_sqr();
+        }
+    }
+    // Summed as `match_costs` sums `PERMS[0]`, so that it is the same number.
+    let identity = d[0][0] + d[1][1] + d[2][2] + d[3][3];
+    let off = |i: usize| {
+        let r = &d[i];
+        match i {
+            0 => r[1].min(r[2]).min(r[3]),
+            1 => r[0].min(r[2]).min(r[3]),
+            2 => r[0].min(r[1]).min(r[3]),
+            _ => r[0].min(r[1]).min(r[2]),
+        }
+    };
+    let m = [off(0), off(1), off(2), off(3)];
+    let (lo, hi) = (m[0].min(m[1]), m[0].max(m[1]));
+    let (lo2, hi2) = (m[2].min(m[3]), m[2].max(m[3]));
+    let bound = lo.min(lo2) + lo.max(lo2).min(hi.min(hi2));
+    // A cost is a sum of four non-negative terms, rounded three times: at least (1 − 4ε) times its
+    // exact value; the bound's one sum is at most (1 + ε) times its own. NaN and infinite
+    // distances fail the test and take the costs.
+    let threshold = 4.0 * identity + 1e-24;
+    if bound * (1.0 - 1e-15) > threshold {
+        return (0, true);
+    }
+    clear_for_any_labels(&match_costs(prev, next), v0, v1)
+}
+
 pub(crate) fn carry_rec(
     cp: &CharPoly,
     v0: f64,
@@ -338,6 +377,17 @@ fn label_speeds(cp: &CharPoly, speeds: &[f64]) -> Vec<LabelledEigenvalues> {
 
 /// Orders one speed's eigenvalues weave, capsize, castor (positive imaginary part first in a pair).
 pub(crate) fn arrange(speed: f64, vals: [C64; 4], modes: [Mode; 4]) -> LabelledEigenvalues {
+    let idx = arranged_labels(&vals, &modes).unwrap_or_else(|| sorted_labels(&vals, &modes));
+    LabelledEigenvalues {
+        speed,
+        values: idx.map(|i| vals[i]),
+        modes: idx.map(|i| modes[i]),
+    }
+}
+
+/// The indices of one speed's eigenvalues in the order weave, capsize, castor (positive imaginary
+/// part first in a pair, then the larger real part; a stable sort).
+fn sorted_labels(vals: &[C64; 4], modes: &[Mode; 4]) -> [usize; 4] {
     let mut idx = [0usize, 1, 2, 3];
     idx.sort_by(|&i, &j| {
         modes[i]
@@ -345,11 +395,35 @@ pub(crate) fn arrange(speed: f64, vals: [C64; 4], modes: [Mode; 4]) -> LabelledE
             .then(vals[j].im.total_cmp(&vals[i].im))
             .then(vals[j].re.total_cmp(&vals[i].re))
     });
-    LabelledEigenvalues {
-        speed,
-        values: idx.map(|i| vals[i]),
-        modes: idx.map(|i| modes[i]),
+    idx
+}
+
+/// The order [`arrange`]'s sort gives labels that are the reference's permuted (two weaves, a
+/// capsize and a castor, as every labelled speed has them), without sorting: the weaves by falling
+/// imaginary, then real part (the lower index first on ties, as the stable sort keeps them), then
+/// the capsize and the castor. `None` for other labels.
+fn arranged_labels(vals: &[C64; 4], modes: &[Mode; 4]) -> Option<[usize; 4]> {
+    let (mut weave, mut w) = ([0usize; 2], 0);
+    let (mut capsize, mut castor) = (None, None);
+    for (i, m) in modes.iter().enumerate() {
+        match m {
+            Mode::Weave if w < 2 => {
+                weave[w] = i;
+                w += 1;
+            }
+            Mode::Capsize if capsize.is_none() => capsize = Some(i),
+            Mode::Castor if castor.is_none() => castor = Some(i),
+            _ => return None,
+        }
     }
+    let [a, b] = weave;
+    let b_first = vals[a]
+        .im
+        .total_cmp(&vals[b].im)
+        .then(vals[a].re.total_cmp(&vals[b].re))
+        .is_lt();
+    let (first, second) = if b_first { (b, a) } else { (a, b) };
+    Some([first, second, capsize?, castor?])
 }
 
 #[cfg(test)]
@@ -371,6 +445,73 @@ mod labelling_tests {
         let speeds: Vec<f64> = (0..50).map(|i| i as f64 * 0.2).collect();
         let t = labelled_table(&m, &speeds);
         assert_eq!(t.len(), 50);
+    }
+
+    #[test]
+    fn arranging_without_a_sort_is_the_sort() {
+        let w = [
+            C64::new(-1.0, 2.0),
+            C64::new(-1.0, -2.0),
+            C64::new(0.5, 0.0),
+            C64::new(-0.0, 0.0),
+            C64::new(0.0, 0.0),
+            C64::new(-3.0, 0.0),
+        ];
+        let reference = [Mode::Weave, Mode::Weave, Mode::Capsize, Mode::Castor];
+        for (k, perm) in PERMS.iter().enumerate() {
+            let modes = permuted(k, &reference);
+            for a in 0..w.len() {
+                for b in 0..w.len() {
+                    for c in 0..w.len() {
+                        let vals = [w[a], w[b], w[c], w[(a + b + c) % w.len()]];
+                        let fast = arranged_labels(&vals, &modes).expect("the reference's labels");
+                        assert_eq!(fast, sorted_labels(&vals, &modes), "{perm:?} {vals:?}");
+                    }
+                }
+            }
+        }
+        let odd = [Mode::Weave, Mode::Capsize, Mode::Capsize, Mode::Castor];
+        assert!(arranged_labels(&[C64::new(1.0, 0.0); 4], &odd).is_none());
+        assert!(arranged_labels(&[C64::new(1.0, 0.0); 4], &[Mode::Weave; 4]).is_none());
+    }
+
+    /// The bound of `clear_step` decides as the 24 costs do, on steps near and far from meeting
+    /// eigenvalues and on values that are not numbers.
+    #[test]
+    fn clear_step_is_the_costs_decision() {
+        let m = Matrices::from_benchmark(&Benchmark::meijaard2007());
+        let cp = CharPoly::new(&m);
+        let mut checked = 0;
+        for i in 0..20_000 {
+            let v0 = i as f64 * 5e-4;
+            for h in [1e-9, 1e-6, 1e-4, 1e-2, 0.3] {
+                let (a, b) = (eigenvalues(&cp, v0), eigenvalues(&cp, v0 + h));
+                let want = clear_for_any_labels(&match_costs(&a, &b), v0, v0 + h);
+                assert_eq!(clear_step(&a, &b, v0, v0 + h), want, "{v0} + {h}");
+                let swapped = [b[1], b[0], b[3], b[2]];
+                let want = clear_for_any_labels(&match_costs(&a, &swapped), v0, v0 + h);
+                assert_eq!(clear_step(&a, &swapped, v0, v0 + h), want, "{v0} + {h}");
+                checked += 1;
+            }
+        }
+        assert_eq!(checked, 100_000);
+        let z = C64::new(0.0, 0.0);
+        for bad in [f64::NAN, f64::INFINITY, -f64::INFINITY, 1e300] {
+            for k in 0..4 {
+                let mut a = [
+                    C64::new(1.0, 0.0),
+                    C64::new(2.0, 0.0),
+                    z,
+                    C64::new(-5.0, 1.0),
+                ];
+                let b = a;
+                a[k].re = bad;
+                for (p, q) in [(a, b), (b, a), (a, a)] {
+                    let want = clear_for_any_labels(&match_costs(&p, &q), 1.0, 1.1);
+                    assert_eq!(clear_step(&p, &q, 1.0, 1.1), want, "{p:?} {q:?}");
+                }
+            }
+        }
     }
 
     #[test]

@@ -95,17 +95,34 @@ impl Order {
 
     /// The positions `p0..p1` as (index, |v|), in order.
     pub(super) fn walk(&self, p0: u64, p1: u64) -> impl Iterator<Item = (u64, f64)> + '_ {
+        self.walk_signed(p0, p1).map(|(i, v)| (i, v.abs()))
+    }
+
+    /// The positions `p0..p1` as (index, v), in order: [`Self::walk`] with the speeds' signs.
+    pub(super) fn walk_signed(&self, p0: u64, p1: u64) -> impl Iterator<Item = (u64, f64)> + '_ {
         let mut a = self.split(p0);
         let mut b = p0 - a;
         let (na, nb) = (self.neg, self.len() - self.neg);
+        // The next speed of each side (computed once each), while there is one.
+        let at = |i: u64| self.speeds.at(i);
+        let mut next_a = (a < na).then(|| at(self.neg - 1 - a));
+        let mut next_b = (b < nb).then(|| at(self.neg + b));
         (p0..p1).map(move |_| {
-            let take_a = a < na && (b >= nb || self.abs_a(a) <= self.abs_b(b));
+            let take_a = match (next_a, next_b) {
+                (Some(va), Some(vb)) => va.abs() <= vb.abs(),
+                (Some(_), None) => true,
+                _ => false,
+            };
             if take_a {
+                let v = next_a.expect("a negative speed left");
                 a += 1;
-                (self.neg - a, self.abs_a(a - 1))
+                next_a = (a < na).then(|| at(self.neg - 1 - a));
+                (self.neg - a, v)
             } else {
+                let v = next_b.expect("a speed left");
                 b += 1;
-                (self.neg + b - 1, self.abs_b(b - 1))
+                next_b = (b < nb).then(|| at(self.neg + b));
+                (self.neg + b - 1, v)
             }
         })
     }

@@ -27,8 +27,8 @@ use rayon::prelude::*;
 
 use super::order::{Order, Speeds};
 use super::{
-    C64, LabelledEigenvalues, Mode, arrange, carry_rec, clear_for_any_labels, eigenvalues,
-    labelled_table, match_costs, one_pair, permuted, reference_labels,
+    C64, LabelledEigenvalues, Mode, arrange, carry_rec, clear_step, eigenvalues, labelled_table,
+    one_pair, permuted, reference_labels,
 };
 use crate::charpoly::CharPoly;
 use crate::linear::Matrices;
@@ -59,6 +59,9 @@ struct Pre {
     j: usize,
     p0: u64,
     index: Vec<u64>,
+    /// The speeds, signed (m/s).
+    v: Vec<f64>,
+    /// |v| (m/s).
     speed: Vec<f64>,
     values: Vec<[C64; 4]>,
     step: Vec<Step>,
@@ -334,7 +337,8 @@ impl Blocks {
     /// Block `j`'s eigenvalues and steps (no labels needed).
     fn pre(&self, j: usize) -> Pre {
         let (p0, p1) = self.range(j);
-        let (index, speed): (Vec<u64>, Vec<f64>) = self.order.walk(p0, p1).unzip();
+        let (index, v): (Vec<u64>, Vec<f64>) = self.order.walk_signed(p0, p1).unzip();
+        let speed: Vec<f64> = v.iter().map(|v| v.abs()).collect();
         let values: Vec<[C64; 4]> = speed.iter().map(|&s| eigenvalues(&self.cp, s)).collect();
         let step = (p0..p1)
             .map(|p| {
@@ -351,8 +355,7 @@ impl Blocks {
                     (sq, eigenvalues(&self.cp, sq))
                 };
                 let t = (p - p0) as usize;
-                let (best, clear) =
-                    clear_for_any_labels(&match_costs(&prev, &values[t]), sq, speed[t]);
+                let (best, clear) = clear_step(&prev, &values[t], sq, speed[t]);
                 Step {
                     best: best as u8,
                     clear,
@@ -363,6 +366,7 @@ impl Blocks {
             j,
             p0,
             index,
+            v,
             speed,
             values,
             step,
@@ -478,7 +482,7 @@ impl Blocks {
 
     /// The arranged row of local position `t` of a labelled block.
     fn row(&self, f: &Folded, t: usize) -> LabelledEigenvalues {
-        let v = self.order.speeds.at(f.pre.index[t]);
+        let v = f.pre.v[t];
         let values = f.pre.values[t];
         if v < 0.0 {
             arrange(v, values.map(|z| -z), f.modes[t])

@@ -352,15 +352,29 @@ impl PlacedRows {
         self
     }
 
+    /// The next column, `Float64`, already encoded: its values' little-endian bytes, 8 per row (what
+    /// [`Self::f64`] makes), for a caller that builds them without an iterator of values.
+    pub fn f64_encoded(mut self, bytes: Vec<u8>) -> PlacedRows {
+        self.columns.push(Encoded::F64(bytes));
+        self
+    }
+
     /// The next column, `Utf8`: its strings for these rows, the first starting at byte `start` of
     /// the column's values (the total length of the strings of the rows before `first`).
-    pub fn utf8<'a>(mut self, start: u64, values: impl IntoIterator<Item = &'a str>) -> PlacedRows {
+    pub fn utf8<'a>(self, start: u64, values: impl IntoIterator<Item = &'a str>) -> PlacedRows {
         let len = self.len as usize;
         let (mut ends, mut bytes) = (Vec::with_capacity(4 * len), Vec::with_capacity(8 * len));
         for s in values {
             bytes.extend_from_slice(s.as_bytes());
             ends.extend_from_slice(&((start + bytes.len() as u64) as i32).to_le_bytes());
         }
+        self.utf8_encoded(start, ends, bytes)
+    }
+
+    /// The next column, `Utf8`, already encoded (what [`Self::utf8`] makes): the first string's
+    /// byte offset `start` in the column's values, the end offset of each string after it (`i32`,
+    /// little-endian, 4 bytes per row) and the strings' bytes.
+    pub fn utf8_encoded(mut self, start: u64, ends: Vec<u8>, bytes: Vec<u8>) -> PlacedRows {
         self.columns.push(Encoded::Utf8 { start, ends, bytes });
         self
     }
