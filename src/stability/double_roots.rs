@@ -110,6 +110,9 @@ fn polish_double_root(cp: &CharPoly, v0: f64) -> Option<DoubleRoot> {
     let mut v = v0;
     let polys = cp.coefficient_polys();
     let dpolys: [Poly; 5] = std::array::from_fn(|k| polys[k].derivative());
+    // Until the step reaches rounding, or stops shrinking once small (the noise floor of p and ∂p/∂s
+    // near a double root, about 1e-11 relative in v: below it the iterates only wander).
+    let mut last = f64::INFINITY;
     for _ in 0..50 {
         let a: [f64; 5] = std::array::from_fn(|k| polys[k].eval(v));
         let da: [f64; 5] = std::array::from_fn(|k| dpolys[k].eval(v));
@@ -125,9 +128,14 @@ fn polish_double_root(cp: &CharPoly, v0: f64) -> Option<DoubleRoot> {
         }
         let ds = (-p * psv + pv * ps) / det;
         let dv = (-ps * ps + pss * p) / det;
+        let step = (ds / (1.0 + s.abs())).abs().max((dv / (1.0 + v.abs())).abs());
+        if step >= last && step <= 1e-8 {
+            break;
+        }
         s += ds;
         v += dv;
-        if ds.abs() <= 1e-16 * (1.0 + s.abs()) && dv.abs() <= 1e-16 * (1.0 + v.abs()) {
+        last = step;
+        if step <= 4.0 * f64::EPSILON {
             break;
         }
     }
