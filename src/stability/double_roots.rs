@@ -4,7 +4,7 @@
 use serde::Serialize;
 
 use crate::charpoly::CharPoly;
-use crate::poly::Poly;
+use crate::poly::{Poly, quartic_roots_unpolished};
 
 /// A speed at which two real eigenvalues meet (and become a complex pair, or back).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -90,7 +90,8 @@ pub fn double_roots(cp: &CharPoly, lo: f64, hi: f64) -> DoubleRoots {
 /// Newton's method on p(s, v) = ∂p/∂s(s, v) = 0 from speed `v0`, starting at the mean of the two
 /// closest real (or nearly real) eigenvalues there.
 fn polish_double_root(cp: &CharPoly, v0: f64) -> Option<DoubleRoot> {
-    let e = cp.eigenvalues(v0);
+    // Only the start of the polish: the closed form without its own polish.
+    let e = quartic_roots_unpolished(cp.coefficients(v0));
     let mut best: Option<(f64, f64)> = None;
     for i in 0..4 {
         for j in i + 1..4 {
@@ -128,7 +129,9 @@ fn polish_double_root(cp: &CharPoly, v0: f64) -> Option<DoubleRoot> {
         }
         let ds = (-p * psv + pv * ps) / det;
         let dv = (-ps * ps + pss * p) / det;
-        let step = (ds / (1.0 + s.abs())).abs().max((dv / (1.0 + v.abs())).abs());
+        let step = (ds / (1.0 + s.abs()))
+            .abs()
+            .max((dv / (1.0 + v.abs())).abs());
         if step >= last && step <= 1e-8 {
             break;
         }

@@ -125,17 +125,22 @@ const PAIR: u8 = 2;
 /// double roots, kinks), each with which kind of branch is the largest on it.
 struct Pieces {
     /// (from, to, kinds) of each piece, ascending.
-    v: [(f64, f64, u8); MAX_CANDIDATES],
+    v: [(f64, f64, u8); MAX_PIECES],
     n: usize,
 }
 
+/// The most pieces: between 3 ends, 12 double roots and 14 kinks.
+const MAX_PIECES: usize = 32;
+
 impl Pieces {
     fn of(cp: &CharPoly, c: &Candidates) -> Pieces {
-        let mut s = c.v;
-        let s = &mut s[..c.n];
+        let mut s = [0.0; MAX_PIECES + 1];
+        let n = c.n.min(MAX_PIECES + 1);
+        s[..n].copy_from_slice(&c.v[..n]);
+        let s = &mut s[..n];
         s.sort_by(f64::total_cmp);
         let mut p = Pieces {
-            v: [(0.0, 0.0, 0); MAX_CANDIDATES],
+            v: [(0.0, 0.0, 0); MAX_PIECES],
             n: 0,
         };
         for w in s.windows(2) {
@@ -178,7 +183,7 @@ impl Pieces {
         mut polish: impl FnMut(f64) -> f64,
     ) {
         // The pieces' u-intervals, merged.
-        let mut u = [(0.0, 0.0); MAX_CANDIDATES];
+        let mut u = [(0.0, 0.0); MAX_PIECES];
         let mut nu = 0;
         for &(a, b, k) in &self.v[..self.n] {
             if k & kind != 0 {
@@ -188,7 +193,7 @@ impl Pieces {
         }
         let u = &mut u[..nu];
         u.sort_by(|x, y| x.0.total_cmp(&y.0));
-        let mut merged = [(0.0, 0.0); MAX_CANDIDATES];
+        let mut merged = [(0.0, 0.0); MAX_PIECES];
         let mut nm = 0;
         for &(a, b) in u.iter() {
             if nm > 0 && a <= merged[nm - 1].1 {
