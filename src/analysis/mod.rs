@@ -140,13 +140,22 @@ pub fn analyze(m: &Matrices, lo: f64, hi: f64, opts: MarginOptions) -> Analysis 
     let critical = CriticalSpeeds::of_first(stable_intervals.first());
     let doubles = stability::double_roots(&cp, lo, hi);
     let stable = StableSummary::of(&stable_intervals, stable_intervals.len());
-    let margins = stability::margins(&cp, lo, hi, &stable, critical.weave, &doubles, opts);
+    let bounded_intervals = stability::bounded_intervals(&cp, lo, hi, opts.bounded_radius);
+    let margins = stability::margins_with_bounded(
+        &cp,
+        lo,
+        hi,
+        &stable,
+        critical.weave,
+        &doubles,
+        &bounded_intervals,
+    );
     Analysis {
         range: (lo, hi),
         double_roots: doubles.to_vec(),
         stable_intervals,
         critical,
         margins,
-        bounded_intervals: stability::bounded_intervals(&cp, lo, hi, opts.bounded_radius),
+        bounded_intervals,
     }
 }

@@ -4,7 +4,7 @@
 
 use serde::Serialize;
 
-use super::bounded::for_each_bounded;
+use super::bounded::{BoundedInterval, for_each_bounded};
 use super::extremes::{ExtremeKind, max_stability};
 use super::{DoubleRoot, StableSummary};
 use crate::charpoly::CharPoly;
@@ -77,26 +77,65 @@ pub fn margins(
     double_roots: &[DoubleRoot],
     opts: MarginOptions,
 ) -> Margins {
-    let stable_width = stable.width;
-    let best = max_stability(cp, lo, hi, double_roots);
-    let mut bounded = None;
-    let mut bounded_width = 0.0;
-    let mut bounded_count = 0;
-    for_each_bounded(cp, lo, hi, opts.bounded_radius, |i| {
-        if bounded.is_none() {
-            bounded = Some((i.from, i.to));
+    let mut bounded = BoundedSummary::default();
+    for_each_bounded(cp, lo, hi, opts.bounded_radius, |i| bounded.add(&i));
+    assemble(cp, lo, hi, stable, weave, double_roots, bounded)
+}
+
+/// [`margins`] with the bounded-growth intervals already computed (by
+/// [`super::bounded_intervals`] with the same radius), so they are not computed twice.
+pub fn margins_with_bounded(
+    cp: &CharPoly,
+    lo: f64,
+    hi: f64,
+    stable: &StableSummary,
+    weave: Option<f64>,
+    double_roots: &[DoubleRoot],
+    bounded_intervals: &[BoundedInterval],
+) -> Margins {
+    let mut bounded = BoundedSummary::default();
+    for i in bounded_intervals {
+        bounded.add(i);
+    }
+    assemble(cp, lo, hi, stable, weave, double_roots, bounded)
+}
+
+/// The first bounded-growth interval, the total width and the count.
+#[derive(Default)]
+struct BoundedSummary {
+    first: Option<(f64, f64)>,
+    width: f64,
+    count: usize,
+}
+
+impl BoundedSummary {
+    fn add(&mut self, i: &BoundedInterval) {
+        if self.first.is_none() {
+            self.first = Some((i.from, i.to));
         }
-        bounded_width += i.to - i.from;
-        bounded_count += 1;
-    });
+        self.width += i.to - i.from;
+        self.count += 1;
+    }
+}
+
+fn assemble(
+    cp: &CharPoly,
+    lo: f64,
+    hi: f64,
+    stable: &StableSummary,
+    weave: Option<f64>,
+    double_roots: &[DoubleRoot],
+    bounded: BoundedSummary,
+) -> Margins {
+    let best = max_stability(cp, lo, hi, double_roots);
     Margins {
-        stable_width,
+        stable_width: stable.width,
         max_stability: best.value,
         max_stability_speed: best.speed,
         max_stability_kind: best.kind,
         weave_frequency: weave.map(|v| weave_frequency(cp, v)),
-        bounded,
-        bounded_width,
-        bounded_count,
+        bounded: bounded.first,
+        bounded_width: bounded.width,
+        bounded_count: bounded.count,
     }
 }

@@ -20,7 +20,9 @@ pub use crate::charpoly::CharPoly;
 pub use bounded::{BoundedInterval, bounded_intervals};
 pub use double_roots::{DoubleRoot, DoubleRoots, double_roots};
 pub use extremes::{Extreme, ExtremeKind, max_stability};
-pub use margins::{MarginOptions, Margins, largest_real_part, margins, weave_frequency};
+pub use margins::{
+    MarginOptions, Margins, largest_real_part, margins, margins_with_bounded, weave_frequency,
+};
 
 use crate::poly::quadratic_roots;
 use serde::Serialize;
