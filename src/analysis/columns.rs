@@ -103,6 +103,14 @@ impl ResultColumn {
         (self.get)(r)
     }
 
+    /// The column's place in [`RESULT_COLUMNS`] (and in [`Record::values`]).
+    pub fn index(&self) -> usize {
+        RESULT_COLUMNS
+            .iter()
+            .position(|c| c.name == self.name)
+            .unwrap_or(usize::MAX)
+    }
+
     /// Whether a study with this analysis writes the column.
     pub fn is_in(&self, spec: &AnalysisSpec) -> bool {
         match self.presence {
@@ -169,6 +177,14 @@ macro_rules! result_columns {
                     reason: None,
                     $($field: { let $s = summary; $from },)*
                 }
+            }
+
+            /// Every result column's value, in [`RESULT_COLUMNS`] order (a count converted to a
+            /// float, exactly): [`ResultColumn::get`] of every column at once, for a writer's
+            /// inner loop.
+            #[inline]
+            pub fn values(&self) -> [Option<f64>; RESULT_COLUMNS.len()] {
+                [$(self.$field.map(f64::from),)*]
             }
         }
 

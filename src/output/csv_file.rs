@@ -82,56 +82,215 @@ impl CsvFileWriter {
 /// quoted only when it holds `,`, `"`, `\r` or `\n`, its quotes doubled; `\n` ends a row), with floats
 /// in their shortest round-trip form as `ryu` writes it ([`Float`]).
 ///
-/// Every field is followed by a comma, and [`CsvRows::end_row`] turns the last one into the row's
-/// newline: no per-field state to keep. A float is formatted once and its text copied again where the
-/// same value comes back soon: in the same column of the next rows ([`CsvRows::float_in`], for the
-/// parameters of a grid, which stay over many rows), or as one of the last two other floats written
-/// ([`CsvRows::float`]: a stable interval's ends are often the weave and capsize speeds).
+/// A row is put together in a fixed array and appended to the buffer whole, so a field is a few
+/// fixed-size copies into the array (a short field's 32 bytes, then the position moved on by its
+/// length), with no length or capacity of the buffer to update. Every field is followed by a comma,
+/// and [`CsvRows::end_row`] turns the last one into the row's newline. A float is formatted once and
+/// its text kept where the same value comes back soon: in a column of the next rows
+/// ([`CsvRows::float_in`], for the parameters of a grid, which come back over many rows; a table per
+/// thread, kept from block to block), or among the recent other floats ([`CsvRows::float`]: a stable
+/// interval's ends are often the weave and capsize speeds). Consecutive integers
+/// ([`CsvRows::index`], the design index) are counted up in decimal instead of formatted.
 pub struct CsvRows<'a> {
     out: &'a mut Vec<u8>,
-    float: Float,
-    int: itoa::Buffer,
-    /// The last two floats written by [`CsvRows::float`], the older one first.
-    recent: [Written; 2],
-    /// The last float written in each column of [`CsvRows::float_in`].
-    columns: Vec<Written>,
+    /// The row being put together: `row[..at]`.
+    row: [u8; ROW],
+    at: usize,
+    /// The recent floats of [`CsvRows::float`], by a hash of their bits.
+    recent: [Text; RECENT],
+    /// The floats of [`CsvRows::float_in`], by a hash of their bits (this thread's table).
+    columns: Vec<Text>,
+    /// The last [`CsvRows::index`] field, in decimal.
+    index: Counter,
 }
 
-/// A float already in the buffer: its bits and where its text is.
-#[derive(Debug, Clone, Copy, Default)]
-struct Written {
+/// The bytes of the row array; a longer row goes to the buffer in pieces.
+const ROW: usize = 1024;
+
+/// The slots of [`CsvRows::float`]'s recent floats.
+const RECENT: usize = 16;
+
+/// The slots of the table of [`CsvRows::float_in`]: 4096 texts (192 KiB) keep the values of a few
+/// grid axes of hundreds of values each.
+const COLUMN_SLOTS: usize = 4096;
+
+thread_local! {
+    /// The table of [`CsvRows::float_in`], kept by each thread from block to block: a slot holds the
+    /// text of its bits or nothing, whatever rows wrote it.
+    static COLUMN_TEXTS: std::cell::Cell<Vec<Text>> = const { std::cell::Cell::new(Vec::new()) };
+}
+
+/// The text of a float (at most 24 bytes), padded to 32 bytes, with the float's bits.
+#[derive(Debug, Clone, Copy)]
+struct Text {
     bits: u64,
-    at: usize,
+    /// The length of the text; 0 for an empty slot.
     len: usize,
+    bytes: [u8; 32],
+}
+
+impl Text {
+    const EMPTY: Text = Text {
+        bits: 0,
+        len: 0,
+        bytes: [0; 32],
+    };
+
+    /// Whether this is the text of `bits`.
+    #[inline]
+    fn is(&self, bits: u64) -> bool {
+        self.len > 0 && self.bits == bits
+    }
+}
+
+/// A slot of a table of `slots` (a power of two) for `bits`: the high bits of a multiplicative hash.
+#[inline]
+fn slot(bits: u64, slots: usize) -> usize {
+    (bits.wrapping_mul(0x9e37_79b9_7f4a_7c15) >> (64 - slots.trailing_zeros())) as usize
+}
+
+/// Copies `s` (at most 32 bytes) to the start of `d` (32 bytes) by fixed-size copies.
+#[inline]
+fn copy_short(d: &mut [u8], s: &[u8]) {
+    let d = &mut d[..32];
+    let n = s.len();
+    if n >= 16 {
+        let n = n.min(32);
+        d[..16].copy_from_slice(&s[..16]);
+        d[n - 16..n].copy_from_slice(&s[n - 16..n]);
+    } else if n >= 8 {
+        d[..8].copy_from_slice(&s[..8]);
+        d[n - 8..n].copy_from_slice(&s[n - 8..]);
+    } else if n >= 4 {
+        d[..4].copy_from_slice(&s[..4]);
+        d[n - 4..n].copy_from_slice(&s[n - 4..]);
+    } else if n > 0 {
+        d[0] = s[0];
+        d[n / 2] = s[n / 2];
+        d[n - 1] = s[n - 1];
+    }
+}
+
+/// Appends the kept text `t` at `at` of `row` (which has room for it), moving `at` past it.
+#[inline(always)]
+fn put_text(row: &mut [u8; ROW], at: &mut usize, t: &Text) {
+    let a = *at;
+    row[a..a + 32].copy_from_slice(&t.bytes);
+    row[a + t.len] = b',';
+    *at = a + t.len + 1;
+}
+
+/// A decimal counter: the digits of a number, right-aligned in 24 bytes.
+#[derive(Debug, Clone, Copy)]
+struct Counter {
+    /// The number, if one was written.
+    value: Option<u64>,
+    digits: [u8; 24],
+    /// Where the digits start.
+    start: usize,
+}
+
+impl Counter {
+    /// The counter at `x`.
+    fn set(&mut self, x: u64) {
+        let mut int = itoa::Buffer::new();
+        let s = int.format(x).as_bytes();
+        self.start = 24 - s.len();
+        self.digits[self.start..].copy_from_slice(s);
+        self.value = Some(x);
+    }
+
+    /// Counts one up (from a value below `u64::MAX`).
+    #[inline]
+    fn increment(&mut self) {
+        self.value = self.value.map(|v| v + 1);
+        let mut i = 24;
+        while i > self.start {
+            i -= 1;
+            if self.digits[i] == b'9' {
+                self.digits[i] = b'0';
+            } else {
+                self.digits[i] += 1;
+                return;
+            }
+        }
+        self.start -= 1;
+        self.digits[self.start] = b'1';
+    }
 }
 
 impl<'a> CsvRows<'a> {
-    /// Rows appended to `out`, with `columns` columns for [`CsvRows::float_in`].
-    pub fn new(out: &'a mut Vec<u8>, columns: usize) -> Self {
+    /// Rows appended to `out`.
+    pub fn new(out: &'a mut Vec<u8>) -> Self {
+        let mut table = COLUMN_TEXTS.with(std::cell::Cell::take);
+        table.resize(COLUMN_SLOTS, Text::EMPTY);
         CsvRows {
             out,
-            float: Float::new(),
-            int: itoa::Buffer::new(),
-            recent: [Written::default(); 2],
-            columns: vec![Written::default(); columns],
+            row: [0; ROW],
+            at: 0,
+            recent: [Text::EMPTY; RECENT],
+            columns: table,
+            index: Counter {
+                value: None,
+                digits: [b'0'; 24],
+                start: 24,
+            },
         }
     }
 
-    /// Appends the text of `x`, copied from `seen` if that is the same value; returns where it is.
-    #[inline]
-    fn write(&mut self, x: f64, seen: Written) -> Written {
-        let bits = x.to_bits();
-        let at = self.out.len();
-        if seen.len > 0 && seen.bits == bits {
-            self.out.extend_from_within(seen.at..seen.at + seen.len);
-        } else {
-            self.float.write(x, self.out);
+    /// Makes room for a field of up to 32 bytes and its comma in the row array (the row so far is
+    /// moved to the buffer if there is none).
+    #[inline(always)]
+    fn room(&mut self) {
+        if self.at > ROW - 33 {
+            self.spill();
         }
-        self.out.push(b',');
-        Written {
-            bits,
-            at,
-            len: self.out.len() - at - 1,
+    }
+
+    /// Moves the row so far to the buffer.
+    #[cold]
+    fn spill(&mut self) {
+        self.out.extend_from_slice(&self.row[..self.at]);
+        self.at = 0;
+    }
+
+    /// Appends a field of `s` (at most 32 bytes); returns where it starts in the row array.
+    #[inline(always)]
+    fn put_short(&mut self, s: &[u8]) -> usize {
+        self.room();
+        let at = self.at;
+        let len = s.len();
+        copy_short(&mut self.row[at..at + 32], s);
+        self.row[at + len] = b',';
+        self.at = at + len + 1;
+        at
+    }
+
+    /// Appends the text of `x`; returns where it starts in the row array.
+    #[inline(always)]
+    fn put_float(&mut self, x: f64) -> usize {
+        let mut buffer = zmij::Buffer::new();
+        let s = buffer.format(x).as_bytes();
+        // Only numbers from 1e16 up are written with a positive exponent (and `+` only there).
+        if x.abs() >= 1e16 && s.contains(&b'+') {
+            let t = Float::new().text(x);
+            self.room();
+            let at = self.at;
+            put_text(&mut self.row, &mut self.at, &t);
+            return at;
+        }
+        self.put_short(s)
+    }
+
+    /// The text of the field that starts at `at`, the last one of the row array.
+    #[inline(always)]
+    fn kept(&self, x: f64, at: usize) -> Text {
+        let mut bytes = [0; 32];
+        bytes.copy_from_slice(&self.row[at..at + 32]);
+        Text {
+            bits: x.to_bits(),
+            len: self.at - at - 1,
+            bytes,
         }
     }
 
@@ -139,37 +298,73 @@ impl<'a> CsvRows<'a> {
     #[inline]
     pub fn float(&mut self, x: f64) {
         let bits = x.to_bits();
-        let [older, newer] = self.recent;
-        if newer.len > 0 && newer.bits == bits {
-            self.write(x, newer);
+        let k = slot(bits, RECENT);
+        if self.recent[k].is(bits) {
+            self.room();
+            put_text(&mut self.row, &mut self.at, &self.recent[k]);
         } else {
-            let w = self.write(x, older);
-            self.recent = [newer, w];
+            let at = self.put_float(x);
+            self.recent[k] = self.kept(x, at);
         }
     }
 
-    /// A float field of column `column` (below the `columns` of [`CsvRows::new`]), whose value often
-    /// stays from row to row.
+    /// A float field of a column whose values come back over the rows (a grid's parameters).
     #[inline]
-    pub fn float_in(&mut self, column: usize, x: f64) {
-        let seen = self.columns.get(column).copied().unwrap_or_default();
-        let w = self.write(x, seen);
-        if let Some(c) = self.columns.get_mut(column) {
-            *c = w;
+    pub fn float_in(&mut self, x: f64) {
+        let bits = x.to_bits();
+        let k = slot(bits, COLUMN_SLOTS);
+        self.room();
+        match self.columns.get(k) {
+            Some(t) if t.is(bits) => put_text(&mut self.row, &mut self.at, t),
+            _ => {
+                let at = self.put_float(x);
+                let t = self.kept(x, at);
+                if let Some(s) = self.columns.get_mut(k) {
+                    *s = t;
+                }
+            }
         }
     }
 
     /// An unsigned integer field.
     #[inline]
     pub fn uint(&mut self, x: u64) {
-        self.out.extend_from_slice(self.int.format(x).as_bytes());
-        self.out.push(b',');
+        let mut int = itoa::Buffer::new();
+        self.put_short(int.format(x).as_bytes());
+    }
+
+    /// An unsigned integer field that is often one more than the last one written by `index`.
+    #[inline]
+    pub fn index(&mut self, x: u64) {
+        match self.index.value {
+            Some(v) if v < u64::MAX && x == v + 1 => self.index.increment(),
+            Some(v) if x == v => {}
+            _ => self.index.set(x),
+        }
+        self.room();
+        let c = &self.index;
+        let at = self.at;
+        let len = 24 - c.start;
+        copy_short(&mut self.row[at..at + 32], &c.digits[c.start..]);
+        self.row[at + len] = b',';
+        self.at = at + len + 1;
     }
 
     /// A text field, quoted if it must be.
     #[inline]
     pub fn text(&mut self, s: &str) {
         let b = s.as_bytes();
+        if b.len() <= 32 && !b.iter().any(|&c| matches!(c, b',' | b'"' | b'\r' | b'\n')) {
+            self.put_short(b);
+        } else {
+            self.long_text(b);
+        }
+    }
+
+    /// A text field too long for the row array's fixed copies, or to be quoted.
+    #[cold]
+    fn long_text(&mut self, b: &[u8]) {
+        self.spill();
         if b.iter().any(|&c| matches!(c, b',' | b'"' | b'\r' | b'\n')) {
             self.out.push(b'"');
             for &c in b {
@@ -188,15 +383,36 @@ impl<'a> CsvRows<'a> {
     /// An empty field (an absent value).
     #[inline]
     pub fn empty(&mut self) {
-        self.out.push(b',');
+        self.room();
+        self.row[self.at] = b',';
+        self.at += 1;
     }
 
     /// Ends the row (which must have at least two fields, or one that is not empty).
     #[inline]
     pub fn end_row(&mut self) {
-        if let Some(last) = self.out.last_mut() {
-            *last = b'\n';
+        match self.at.checked_sub(1) {
+            Some(last) => {
+                self.row[last] = b'\n';
+                self.out.extend_from_slice(&self.row[..self.at]);
+                self.at = 0;
+            }
+            None => {
+                if let Some(last) = self.out.last_mut() {
+                    *last = b'\n';
+                }
+            }
         }
+    }
+}
+
+impl Drop for CsvRows<'_> {
+    /// Gives the table of [`CsvRows::float_in`] back to the thread, for its next rows (and appends an
+    /// unfinished row, which a caller does not leave).
+    fn drop(&mut self) {
+        self.spill();
+        let table = std::mem::take(&mut self.columns);
+        COLUMN_TEXTS.with(|t| t.set(table));
     }
 }
 
@@ -211,19 +427,31 @@ impl Float {
         Float(zmij::Buffer::new())
     }
 
+    /// The text of `x`.
+    #[inline]
+    fn text(&mut self, x: f64) -> Text {
+        let s = self.0.format(x).as_bytes();
+        let mut t = Text {
+            bits: x.to_bits(),
+            len: s.len(),
+            bytes: [0; 32],
+        };
+        copy_short(&mut t.bytes, s);
+        // Only numbers from 1e16 up are written with a positive exponent.
+        if x.abs() >= 1e16
+            && let Some(p) = s.iter().position(|&c| c == b'+')
+        {
+            t.bytes.copy_within(p + 1..32, p);
+            t.len -= 1;
+        }
+        t
+    }
+
     /// Appends the form of `x` to `out`.
     #[inline]
     pub fn write(&mut self, x: f64, out: &mut Vec<u8>) {
-        let s = self.0.format(x).as_bytes();
-        // Only numbers from 1e16 up are written with a positive exponent.
-        if x.abs() < 1e16 {
-            out.extend_from_slice(s);
-        } else if let Some(p) = s.iter().position(|&c| c == b'+') {
-            out.extend_from_slice(&s[..p]);
-            out.extend_from_slice(&s[p + 1..]);
-        } else {
-            out.extend_from_slice(s);
-        }
+        let t = self.text(x);
+        out.extend_from_slice(&t.bytes[..t.len]);
     }
 }
 
@@ -309,6 +537,37 @@ mod tests {
     }
 
     #[test]
+    fn kept_texts_are_the_texts_of_their_values() {
+        // More values than slots, coming back in another order: every field is its value's text.
+        let values: Vec<f64> = (0..3 * COLUMN_SLOTS)
+            .map(|i| (i as f64 * 0.37).sin() * 10f64.powi(i as i32 % 40 - 20))
+            .collect();
+        let mut out = Vec::new();
+        let mut expected = String::new();
+        let mut w = CsvRows::new(&mut out);
+        for pass in 0..3 {
+            for k in 0..values.len() {
+                let x = values[(k * (2 * pass + 1)) % values.len()];
+                w.float_in(x);
+                w.float(-x);
+                w.float(x);
+                w.end_row();
+                expected.push_str(&format!("{},{},{}\n", ryu(x), ryu(-x), ryu(x)));
+            }
+        }
+        drop(w);
+        let mut w = CsvRows::new(&mut out);
+        for i in (0..20).chain(u64::MAX - 3..=u64::MAX) {
+            w.index(i);
+            w.index(i);
+            w.end_row();
+            expected.push_str(&format!("{i},{i}\n"));
+        }
+        drop(w);
+        assert_eq!(String::from_utf8(out).unwrap(), expected);
+    }
+
+    #[test]
     fn rows_are_the_bytes_of_the_csv_crate() {
         let texts = [
             "ok",
@@ -324,14 +583,17 @@ mod tests {
         ];
         let mut rows = Vec::new();
         let mut out = Vec::new();
-        let mut w = CsvRows::new(&mut out, 1);
+        let mut w = CsvRows::new(&mut out);
+        // Indices that count up, stay, jump and carry over digits.
+        let indices = [8, 9, 10, 10, 11, 99, 100, 7, 999_999, 1_000_000];
         for (i, t) in texts.iter().enumerate() {
             w.uint(i as u64);
+            w.index(indices[i]);
             w.text(t);
             w.empty();
             w.float(0.25 * i as f64);
             w.text(t);
-            w.float_in(0, 1e20 * (i / 3) as f64);
+            w.float_in(1e20 * (i / 3) as f64);
             w.float(0.5 * (i % 2) as f64);
             w.float(f64::NAN);
             w.float(0.5 * (i % 2) as f64);
@@ -340,6 +602,7 @@ mod tests {
             w.end_row();
             rows.push(vec![
                 i.to_string(),
+                indices[i].to_string(),
                 t.to_string(),
                 String::new(),
                 ryu(0.25 * i as f64),
@@ -352,6 +615,7 @@ mod tests {
                 (u64::MAX >> (6 * i)).to_string(),
             ]);
         }
+        drop(w);
         let rows: Vec<Vec<&str>> = rows
             .iter()
             .map(|r| r.iter().map(String::as_str).collect())

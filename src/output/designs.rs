@@ -144,17 +144,26 @@ impl DesignTable {
     pub fn csv(&self, rows: &Rows, out: &mut Vec<u8>) {
         let p = self.params;
         out.reserve(rows.len() * self.columns.len() * 20);
-        // A parameter's value stays over many rows (all but the last axis's do).
-        let mut w = CsvRows::new(out, p);
+        // A parameter's values come back over the rows (a grid's values over and over).
+        let columns: Vec<(usize, ValueType)> = self
+            .results
+            .iter()
+            .map(|c| (c.index(), c.value_type))
+            .collect();
+        let mut w = CsvRows::new(out);
         for (i, r) in rows.records.iter().enumerate() {
-            w.uint(rows.first + i as u64);
-            for (j, &x) in rows.values[i * p..(i + 1) * p].iter().enumerate() {
-                w.float_in(j, x);
+            w.index(rows.first + i as u64);
+            for &x in &rows.values[i * p..(i + 1) * p] {
+                w.float_in(x);
             }
             w.text(r.status.as_str());
-            w.text(r.reason.as_deref().unwrap_or(""));
-            for c in &self.results {
-                match (c.get(r), c.value_type) {
+            match r.reason.as_deref() {
+                Some(reason) => w.text(reason),
+                None => w.empty(),
+            }
+            let values = r.values();
+            for &(k, t) in &columns {
+                match (values.get(k).copied().flatten(), t) {
                     (None, _) => w.empty(),
                     (Some(x), ValueType::U32) => w.uint(x as u64),
                     (Some(x), ValueType::F64) => w.float(x),

@@ -86,10 +86,10 @@ impl EigenTable {
     pub fn csv(&self, rows: &Rows, out: &mut Vec<u8>) {
         out.reserve(rows.eigen.len() * 64);
         // A speed stays over the four rows of its eigenvalues.
-        let mut w = CsvRows::new(out, 1);
+        let mut w = CsvRows::new(out);
         for e in &rows.eigen {
-            w.uint(e.design);
-            w.float_in(0, e.speed);
+            w.index(e.design);
+            w.float_in(e.speed);
             w.text(e.mode.as_str());
             w.float(e.re);
             w.float(e.im);
