@@ -12,10 +12,12 @@
 
 use super::{CAPACITY, Poly, Roots, refine_bracketed_from};
 
-/// The most splits of one interval (a width of 2⁻⁶⁰ of the range, far below [`MIN_WIDTH`]).
-const MAX_DEPTH: usize = 60;
+/// The most splits of one interval: enough to reach a width of 1e-14 relative around a root 10⁻²⁰
+/// of the range from an end at 0 (double roots at speeds of 1e-8 m/s on a range of 1e4 m/s).
+const MAX_DEPTH: usize = 140;
 
-/// Subdivision stops at this width (relative to the interval): the rest is a root cluster or a
+/// Subdivision stops at this width relative to the interval's distance from 0 (the precision of its
+/// numbers, so roots near 0 are separated as finely as any): the rest is a root cluster or a
 /// double root, reported only where the polynomial changes sign across it.
 const MIN_WIDTH: f64 = 1e-14;
 
@@ -150,7 +152,6 @@ impl Poly {
             p: self,
             n,
             ratio,
-            min_width: MIN_WIDTH * (hi - lo),
             rel,
             roots,
         };
@@ -170,7 +171,6 @@ struct Job<'a> {
     p: &'a Poly,
     n: usize,
     ratio: &'a [[f64; CAPACITY]; CAPACITY],
-    min_width: f64,
     rel: f64,
     roots: Roots,
 }
@@ -194,7 +194,7 @@ impl Job<'_> {
             .copied()
             .find(|&x| x != 0.0)
             .unwrap_or(0.0);
-        if v == 1 || b - a <= self.min_width || depth >= MAX_DEPTH {
+        if v == 1 || b - a <= MIN_WIDTH * a.abs().max(b.abs()) || depth >= MAX_DEPTH {
             if (fa < 0.0) != (fb < 0.0) {
                 self.roots.push(refine_from(self.p, a, b, fa, self.rel));
             }
@@ -206,10 +206,6 @@ impl Job<'_> {
         // they have become small beside those of the last fresh interval: near a root, or after many
         // splits of a wide range over which the polynomial spans many decades.
         let (mut left, mut right) = split(bern, n);
-        if left[n] == 0.0 {
-            // A root exactly at the split point, which neither half counts.
-            self.roots.push(m);
-        }
         let (mut lf, mut rf) = (fresh, fresh);
         if size(&left[..=n]) < REFRESH * fresh {
             left = self.p.bernstein(a, m, self.ratio);
@@ -218,6 +214,15 @@ impl Job<'_> {
         if size(&right[..=n]) < REFRESH * fresh {
             right = self.p.bernstein(m, b, self.ratio);
             rf = size(&right[..=n]);
+        }
+        // Both halves take one value at the split point, the polynomial's own (Horner), as a fresh
+        // half has it: a root within rounding of m then changes sign in exactly one half, whichever
+        // way each half's coefficients were computed.
+        let pm = self.p.eval(m);
+        (left[n], right[0]) = (pm, pm);
+        if pm == 0.0 {
+            // A root exactly at the split point, which neither half counts.
+            self.roots.push(m);
         }
         // Depth first, the left half first, so the roots come ascending.
         self.isolate(a, m, &left, lf, depth + 1);
@@ -245,6 +250,29 @@ mod tests {
     fn from_roots(r: &[f64]) -> Poly {
         r.iter()
             .fold(Poly::constant(1.0), |p, &x| p.mul(&Poly::new(&[-x, 1.0])))
+    }
+
+    #[test]
+    fn a_root_within_rounding_of_a_split_point_is_kept() {
+        // A root at 0.5 + 1.2e-15, where [0, 1] is first split: a half computed by de Casteljau and
+        // a half computed afresh once disagreed on the sign at 0.5 and both lost it.
+        let p = Poly::new(&[
+            -0.0023579384766977095,
+            0.0178515178699181,
+            -0.04362954210691427,
+            0.034716520547737814,
+        ]);
+        assert_eq!(p.real_roots(0.0, 1.0).len(), 3);
+        assert_eq!(p.real_roots_isolated(0.0, 1.0).len(), 3);
+    }
+
+    #[test]
+    fn close_roots_near_zero_are_separated_on_a_wide_range() {
+        // Double roots at speeds of 1e-8 m/s on a range of 1e4 m/s: u = 1.4e-16 and 1.9e-16 in [0, 1e8].
+        let p = from_roots(&[1.4e-16, 1.9e-16, 50.0]);
+        let r = p.real_roots_isolated(0.0, 1e8);
+        assert_eq!(r.len(), 3, "{:?}", &r[..]);
+        assert!((r[0] - 1.4e-16).abs() <= 1e-28 && (r[1] - 1.9e-16).abs() <= 1e-28);
     }
 
     #[test]

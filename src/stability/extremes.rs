@@ -150,13 +150,22 @@ impl Pieces {
             }
             let e = quartic_roots_unpolished(cp.coefficients(0.5 * (a + b)));
             let top = e.iter().map(|z| z.re).fold(f64::NEG_INFINITY, f64::max);
+            // Both kinds where the largest is near a fold: a pair nearly real, or a real root
+            // beside another, close beside the size of the roots. There a double root can be lost to
+            // the discriminant's rounding (two small roots beside a large one), so the branch's kind
+            // may change inside the piece.
+            let near = 1e-4 * e.iter().map(|z| z.norm()).fold(f64::MIN_POSITIVE, f64::max);
             let mut kinds = 0;
             for z in e.iter().filter(|z| z.re >= top - 1e-9 * (1.0 + top.abs())) {
-                let nearly_real = z.im.abs() <= 1e-6 * (1.0 + z.re.abs());
+                let nearly_real = z.im.abs() <= 1e-6 * (1.0 + z.re.abs()) || z.im.abs() <= near;
                 if z.im == 0.0 || nearly_real {
                     kinds |= REAL;
                 }
-                if z.im != 0.0 {
+                let beside = e
+                    .iter()
+                    .filter(|w| w.im == 0.0 && !std::ptr::eq(*w, z))
+                    .any(|w| (w.re - z.re).abs() <= near);
+                if z.im != 0.0 || (z.im == 0.0 && beside) {
                     kinds |= PAIR;
                 }
             }
