@@ -6,7 +6,7 @@
 //! interval's own by de Casteljau's algorithm, or afresh from the monomial ones (a Taylor shift)
 //! where they have become small beside those last computed afresh, so their rounding stays small
 //! beside their size. Each isolated root is then refined on the polynomial itself. No derivative
-//! cascade, nothing allocates (the recursion is on the call stack, at most 60 deep): a polynomial
+//! cascade, nothing allocates (the recursion is on the call stack, at most 140 deep): a polynomial
 //! of degree 15 with two roots in range costs a few splits instead of the roots of fourteen
 //! derivatives.
 
