@@ -3,6 +3,7 @@
 
 use serde::Serialize;
 
+use super::extremes::u_range;
 use crate::charpoly::CharPoly;
 use crate::poly::{Poly, quartic_roots_unpolished};
 
@@ -58,12 +59,7 @@ pub fn double_roots(cp: &CharPoly, lo: f64, hi: f64) -> DoubleRoots {
         return out;
     }
     let disc = cp.discriminant_in_u();
-    let (ulo, uhi) = if lo <= 0.0 && hi >= 0.0 {
-        (0.0, lo.abs().max(hi.abs()).powi(2))
-    } else {
-        let (a, b) = (lo.abs(), hi.abs());
-        (a.min(b).powi(2), a.max(b).powi(2))
-    };
+    let (ulo, uhi) = u_range(lo, hi);
     // To 1e-10 relative: each root is the start of the polish next.
     for u in disc.real_roots_isolated_to(ulo, uhi, 1e-10) {
         let r = u.max(0.0).sqrt();

@@ -93,21 +93,22 @@ impl Candidates {
         }
     }
 
-    /// Pushes ±√u for each root u of `poly` (a polynomial in u = v²) in the range's u-interval,
-    /// each through `polish` (which may move it or keep it).
+    /// Pushes ±√u for each root u of `poly` (a polynomial in u = v²) in `[ulo, uhi]` whose speed
+    /// passes `keep`, each through `polish` (which may move it or keep it).
     fn push_roots_in_u(
         &mut self,
         poly: &Poly,
+        (ulo, uhi): (f64, f64),
         kind: ExtremeKind,
+        keep: impl Fn(f64) -> bool,
         mut polish: impl FnMut(f64) -> f64,
     ) {
-        let (ulo, uhi) = u_range(self.lo, self.hi);
         // To 1e-10 relative: kinks and real stationary points are polished on their own equations
         // next, and at a smooth minimum of a pair an error δ in v changes the value by O(δ²).
         for u in poly.real_roots_isolated_to(ulo, uhi, 1e-10) {
             let r = u.max(0.0).sqrt();
             for v in [r, -r] {
-                if v >= self.lo && v <= self.hi {
+                if v >= self.lo && v <= self.hi && keep(v) {
                     self.push(polish(v), kind);
                 }
                 if r == 0.0 {
@@ -217,18 +218,8 @@ impl Pieces {
                 .iter()
                 .any(|&(a, b, k)| k & kind != 0 && v >= a && v <= b)
         };
-        for &(ua, ub) in &merged[..nm] {
-            for x in poly.real_roots_isolated_to(ua, ub, 1e-10) {
-                let r = x.max(0.0).sqrt();
-                for v in [r, -r] {
-                    if inside(v) {
-                        c.push(polish(v), ExtremeKind::Smooth);
-                    }
-                    if r == 0.0 {
-                        break;
-                    }
-                }
-            }
+        for &range in &merged[..nm] {
+            c.push_roots_in_u(poly, range, ExtremeKind::Smooth, inside, &mut polish);
         }
     }
 }
@@ -290,7 +281,13 @@ pub fn max_stability(cp: &CharPoly, lo: f64, hi: f64, double_roots: &[DoubleRoot
                 c.push(-v, ExtremeKind::Kink);
             }
         }
-        c.push_roots_in_u(&d.kink_poly(), ExtremeKind::Kink, |v| polish_kink(cp, v));
+        c.push_roots_in_u(
+            &d.kink_poly(),
+            u_range(lo, hi),
+            ExtremeKind::Kink,
+            |_| true,
+            |v| polish_kink(cp, v),
+        );
         // The structural candidates so far cut the range into pieces on each of which one branch is
         // the largest (its identity changes only at a kink or a double root); a smooth minimum of a
         // real eigenvalue is looked for only on the pieces where a real one is the largest, of a
