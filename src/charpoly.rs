@@ -10,6 +10,12 @@
 
 use crate::poly::{C64, Poly, quartic_roots, sort_roots};
 
+/// The largest speed magnitude (m/s) any command or study accepts. Far beyond it the polynomials in
+/// v² of degree up to 15 lose the small roots to rounding (a range to 1e15 m/s loses the benchmark
+/// bike's 0.68 m/s double root), so a wider range is refused rather than answered wrongly; the tests
+/// check the benchmark bikes up to it (random designs up to 30 m/s).
+pub const MAX_SPEED: f64 = 1e4;
+
 /// A real 2×2 matrix, row-major: `[[a11, a12], [a21, a22]]`.
 pub type Mat2 = [[f64; 2]; 2];
 

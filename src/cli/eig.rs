@@ -99,19 +99,20 @@ pub fn run(args: Args) -> Result<()> {
         m,
         vectors: args.vectors,
         name: bike.name.clone(),
+        mode_width: mode_width(&stream),
     };
     if let (Format::Arrow, Some(path)) = (args.format, &args.out) {
         // Created here first so that a file that cannot be made says so as before; the writer's own
         // errors name the file.
         let mut file =
             std::fs::File::create(path).with_context(|| format!("creating {}", path.display()))?;
-        let stream = stream.with_block(ARROW_BATCH);
         // Rows are placed in the file; a pipe (`--out /dev/stdout`) cannot be written out of order,
         // so it gets the whole table at once, as before.
         if file.stream_position().is_ok() {
+            let stream = || LabelStream::new(&m, speeds).with_block(ARROW_BATCH);
             return write_arrow(path, stream, &table, speeds.count);
         }
-        return write_arrow_whole(path, stream, &table);
+        return write_arrow_whole(path, stream.with_block(ARROW_BATCH), &table);
     }
     let mut out: Box<dyn Write> = match &args.out {
         Some(path) => Box::new(std::io::BufWriter::new(
@@ -122,6 +123,15 @@ pub fn run(args: Args) -> Result<()> {
     write_text(&mut out, stream.with_block(TEXT_BATCH), &table, args.format)?;
     out.flush()?;
     Ok(())
+}
+
+/// The width of the text format's mode column: 8, or the longest label the speeds can take.
+fn mode_width(stream: &LabelStream) -> usize {
+    stream
+        .modes()
+        .iter()
+        .map(|m| m.as_str().len())
+        .fold(8, usize::max)
 }
 
 /// The table in a text `format`, formatted by the workers a batch at a time and written in order.
@@ -150,6 +160,8 @@ struct Table {
     m: Matrices,
     vectors: bool,
     name: String,
+    /// The width of the text format's mode column.
+    mode_width: usize,
 }
 
 impl Table {
@@ -220,8 +232,12 @@ impl Table {
                 if first == 0 {
                     write!(
                         out,
-                        "{:>24} {:>8} {:>24} {:>24}",
-                        "speed (m/s)", "mode", "re (1/s)", "im (rad/s)"
+                        "{:>24} {:>w$} {:>24} {:>24}",
+                        "speed (m/s)",
+                        "mode",
+                        "re (1/s)",
+                        "im (rad/s)",
+                        w = self.mode_width
                     )?;
                     if self.vectors {
                         for c in VECTOR_COLUMNS {
@@ -233,11 +249,12 @@ impl Table {
                 for r in &self.rows(table) {
                     write!(
                         out,
-                        "{:>24} {:>8} {:>24} {:>24}",
+                        "{:>24} {:>w$} {:>24} {:>24}",
                         full(r.speed),
                         r.mode,
                         full(r.re),
-                        full(r.im)
+                        full(r.im),
+                        w = self.mode_width
                     )?;
                     if let Some(v) = r.vector {
                         for x in v.iter().flatten() {
@@ -308,20 +325,95 @@ fn write_jbike6(
     Ok(())
 }
 
-/// The bytes of the mode labels of one speed: two weave rows, a capsize and a castor, always.
-const MODE_BYTES: u64 = 23;
+/// A block whose label texts are not as long as predicted (a speed within rounding of a double root
+/// took the labels of the interval beyond it): the file is written again with the lengths counted.
+#[derive(Debug)]
+struct Mispredicted;
+
+impl std::fmt::Display for Mispredicted {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("mode labels of another length than predicted")
+    }
+}
+
+impl std::error::Error for Mispredicted {}
 
 /// The rows as an Arrow IPC file of one record batch: `speed`, `mode`, `re`, `im` (and the vector
 /// columns), units in the field metadata, the bike's name and g in the schema metadata. The batch is
-/// placed: its size is known from the number of speeds, so each run of rows goes straight to its
-/// place in the file, in the order labelling reaches it.
-fn write_arrow(path: &Path, stream: LabelStream, table: &Table, count: u64) -> Result<()> {
+/// placed: its size is known from the number of speeds and the labels' lengths, predicted from the
+/// intervals between double roots ([`LabelStream::predicted_label_bytes`]), so each run of rows goes
+/// straight to its place in the file. Where a block's labels are not as predicted, the file is
+/// written again with the lengths counted first.
+fn write_arrow(
+    path: &Path,
+    stream: impl Fn() -> LabelStream,
+    table: &Table,
+    count: u64,
+) -> Result<()> {
+    let predicted = {
+        let s = stream();
+        let block = s.block();
+        (0..count.div_ceil(block))
+            .map(|b| s.predicted_label_bytes(b * block, ((b + 1) * block).min(count)))
+            .collect::<Vec<u64>>()
+    };
+    write_arrow_predicted(path, stream, table, count, &predicted)
+}
+
+/// [`write_arrow`] with the label bytes of each block predicted as `predicted`.
+fn write_arrow_predicted(
+    path: &Path,
+    stream: impl Fn() -> LabelStream,
+    table: &Table,
+    count: u64,
+    predicted: &[u64],
+) -> Result<()> {
+    match write_placed(path, stream(), table, count, predicted) {
+        Err(e) if e.is::<Mispredicted>() => {
+            let mut counted = Vec::with_capacity(predicted.len());
+            stream().in_order(
+                |_, rows| {
+                    rows.iter()
+                        .flat_map(|t| t.modes)
+                        .map(|m| m.as_str().len() as u64)
+                        .sum::<u64>()
+                },
+                |_, bytes| -> Result<()> {
+                    counted.push(bytes);
+                    Ok(())
+                },
+            )?;
+            write_placed(path, stream(), table, count, &counted)
+        }
+        r => r,
+    }
+}
+
+/// [`write_arrow`] with the label bytes of each block given.
+fn write_placed(
+    path: &Path,
+    stream: LabelStream,
+    table: &Table,
+    count: u64,
+    block_bytes: &[u64],
+) -> Result<()> {
+    let block = stream.block();
+    let starts: Vec<u64> = block_bytes
+        .iter()
+        .scan(0, |at, &b| {
+            let start = *at;
+            *at += b;
+            Some(start)
+        })
+        .collect();
+    let total: u64 = block_bytes.iter().sum();
     let schema = arrow_schema(table.vectors, &table.name, table.m.g);
     let mut w = IpcFileWriter::create(path, &schema)?;
-    let mut batch = w.placed_batch(4 * count, &[MODE_BYTES * count])?;
+    let mut batch = w.placed_batch(4 * count, &[total])?;
     stream.in_any_order(
         |first, speeds| -> Result<PlacedRows> {
-            let mut placed = arrow_rows(first, speeds)?;
+            let b = (first / block) as usize;
+            let mut placed = arrow_rows(first, speeds, starts[b], block_bytes[b])?;
             if table.vectors {
                 let rows = || speeds.iter().flat_map(|t| (0..4).map(move |k| (t, k)));
                 let vectors: Vec<[C64; 4]> = rows()
@@ -345,8 +437,14 @@ fn write_arrow(path: &Path, stream: LabelStream, table: &Table, count: u64) -> R
 }
 
 /// The `speed`, `mode`, `re` and `im` columns of the rows of the speeds `first..`, encoded straight
-/// into their bytes, four rows per speed.
-fn arrow_rows(first: u64, speeds: &[LabelledEigenvalues]) -> Result<PlacedRows> {
+/// into their bytes, four rows per speed; the label texts start at byte `start` of the column and
+/// fill `bytes` ([`Mispredicted`] otherwise).
+fn arrow_rows(
+    first: u64,
+    speeds: &[LabelledEigenvalues],
+    start: u64,
+    bytes: u64,
+) -> Result<PlacedRows> {
     const ARRANGED: [Mode; 4] = [Mode::Weave, Mode::Weave, Mode::Capsize, Mode::Castor];
     const LABELS: &[u8] = b"weaveweavecapsizecastor";
     const ENDS: [u64; 4] = [5, 10, 17, 23];
@@ -358,16 +456,15 @@ fn arrow_rows(first: u64, speeds: &[LabelledEigenvalues]) -> Result<PlacedRows> 
     );
     let (mut ends, mut labels) = (
         Vec::with_capacity(16 * n),
-        Vec::with_capacity(LABELS.len() * n),
+        Vec::with_capacity(bytes as usize),
     );
-    let start = MODE_BYTES * first;
     for t in speeds {
         speed.extend_from_slice([t.speed.to_le_bytes(); 4].as_flattened());
         re.extend_from_slice(t.values.map(|z| z.re.to_le_bytes()).as_flattened());
         im.extend_from_slice(t.values.map(|z| z.im.to_le_bytes()).as_flattened());
         let at = start + labels.len() as u64;
         if t.modes == ARRANGED {
-            // Every speed's labels, as `arrange` orders them.
+            // The labels of most speeds, as `arrange` orders them.
             labels.extend_from_slice(LABELS);
             ends.extend_from_slice(ENDS.map(|e| ((at + e) as i32).to_le_bytes()).as_flattened());
         } else {
@@ -378,11 +475,9 @@ fn arrow_rows(first: u64, speeds: &[LabelledEigenvalues]) -> Result<PlacedRows> 
             }
         }
     }
-    let bytes = labels.len();
-    anyhow::ensure!(
-        bytes as u64 == MODE_BYTES * n as u64,
-        "mode labels of {bytes} bytes for {n} speeds"
-    );
+    if labels.len() as u64 != bytes {
+        return Err(Mispredicted.into());
+    }
     Ok(PlacedRows::new(4 * first, 4 * n as u64)
         .f64_encoded(speed)
         .utf8_encoded(start, ends, labels)
@@ -450,12 +545,29 @@ mod tests {
     use super::*;
     use whipple::bike::Benchmark;
 
-    fn table(vectors: bool) -> Table {
-        Table {
-            m: Matrices::from_benchmark(&Benchmark::meijaard2007()),
-            vectors,
-            name: "benchmark".to_string(),
-        }
+    /// The benchmark bicycle, and one without trail or gyroscopic effect whose capsize and castor
+    /// eigenvalues merge into a second pair (labels of other lengths).
+    fn tables(vectors: bool) -> [Table; 2] {
+        let mut two = Benchmark::meijaard2007();
+        (two.mH, two.xH, two.zH, two.lam, two.c, two.IRyy, two.IFyy) =
+            (4.0, 1.02, -1.6, (-2f64).to_radians(), 0.0, 0.0, 0.0);
+        [Benchmark::meijaard2007(), two].map(|b| {
+            let m = Matrices::from_benchmark(&b);
+            let s = LabelStream::new(
+                &m,
+                Speeds {
+                    from: -10.0,
+                    to: 10.0,
+                    count: 3,
+                },
+            );
+            Table {
+                m,
+                vectors,
+                name: "benchmark".to_string(),
+                mode_width: mode_width(&s),
+            }
+        })
     }
 
     fn stream(table: &Table, (from, to, count): (f64, f64, u64), block: u64) -> LabelStream {
@@ -478,11 +590,10 @@ mod tests {
                 if format == Format::Jbike6 && vectors {
                     continue;
                 }
-                let table = table(vectors);
-                for grid in GRIDS {
+                for (table, grid) in tables(vectors).iter().flat_map(|t| GRIDS.map(|g| (t, g))) {
                     let text = |block| {
                         let mut out = Vec::new();
-                        write_text(&mut out, stream(&table, grid, block), &table, format).unwrap();
+                        write_text(&mut out, stream(table, grid, block), table, format).unwrap();
                         out
                     };
                     let whole = text(grid.2);
@@ -507,16 +618,24 @@ mod tests {
     fn placed_arrow_is_the_whole_batch() {
         let dir = tempfile::tempdir().unwrap();
         for vectors in [false, true] {
-            let table = table(vectors);
-            for grid in GRIDS {
+            for (table, grid) in tables(vectors).iter().flat_map(|t| GRIDS.map(|g| (t, g))) {
                 let whole = dir.path().join("whole.arrow");
-                write_arrow_whole(&whole, stream(&table, grid, 5), &table).unwrap();
+                write_arrow_whole(&whole, stream(table, grid, 5), table).unwrap();
                 for block in [1, 3, 64] {
                     let placed = dir.path().join("placed.arrow");
-                    write_arrow(&placed, stream(&table, grid, block), &table, grid.2).unwrap();
+                    let make = || stream(table, grid, block);
+                    write_arrow(&placed, make, table, grid.2).unwrap();
                     assert!(
                         std::fs::read(&placed).unwrap() == std::fs::read(&whole).unwrap(),
                         "vectors {vectors} {grid:?} in runs of {block}"
+                    );
+                    // A wrong prediction (as within rounding of a double root) is found and the
+                    // file written again.
+                    let wrong = vec![1; grid.2.div_ceil(block) as usize];
+                    write_arrow_predicted(&placed, make, table, grid.2, &wrong).unwrap();
+                    assert!(
+                        std::fs::read(&placed).unwrap() == std::fs::read(&whole).unwrap(),
+                        "vectors {vectors} {grid:?} in runs of {block}, mispredicted"
                     );
                 }
             }

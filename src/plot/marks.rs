@@ -38,7 +38,7 @@ where
     let mut lines: Vec<(RGBColor, Vec<CT::From>)> = Vec::new();
     let mut rings: Vec<usize> = Vec::new();
     let min_d2 = f64::from(4 * r + 4).powi(2);
-    for mode in [Mode::Weave, Mode::Capsize, Mode::Castor] {
+    for mode in Mode::ALL {
         for sign in [1i8, -1] {
             let mut run: Vec<usize> = Vec::new();
             let series = marks

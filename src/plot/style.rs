@@ -9,6 +9,12 @@ pub const WEAVE: RGBColor = RGBColor(0, 114, 178);
 pub const CAPSIZE: RGBColor = RGBColor(213, 94, 0);
 /// Castor: dark purple.
 pub const CASTOR: RGBColor = RGBColor(128, 48, 150);
+/// The capsize-castor pair: bluish green (Okabe–Ito).
+pub const CAPSIZE_CASTOR: RGBColor = RGBColor(0, 158, 115);
+/// A weave-capsize pair: orange (Okabe–Ito).
+pub const WEAVE_CAPSIZE: RGBColor = RGBColor(230, 159, 0);
+/// A weave-castor pair: sky blue (Okabe–Ito).
+pub const WEAVE_CASTOR: RGBColor = RGBColor(86, 180, 233);
 /// Double-root lines and markers.
 pub const DOUBLE: RGBColor = RGBColor(70, 70, 70);
 /// The shading of the stable speeds.
@@ -32,6 +38,9 @@ pub fn mode_color(m: Mode) -> RGBColor {
         Mode::Weave => WEAVE,
         Mode::Capsize => CAPSIZE,
         Mode::Castor => CASTOR,
+        Mode::CapsizeCastor => CAPSIZE_CASTOR,
+        Mode::WeaveCapsize => WEAVE_CAPSIZE,
+        Mode::WeaveCastor => WEAVE_CASTOR,
     }
 }
 

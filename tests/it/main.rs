@@ -5,6 +5,7 @@ mod benchmark;
 mod bike;
 mod cli;
 mod import;
+mod labels;
 mod margins;
 mod plot;
 mod properties;

@@ -248,7 +248,7 @@ fn check(b: &Benchmark, lo: f64, hi: f64) -> Result<(), TestCaseError> {
 }
 
 #[allow(non_snake_case)]
-fn design() -> impl Strategy<Value = (Benchmark, f64, f64)> {
+pub(crate) fn design() -> impl Strategy<Value = (Benchmark, f64, f64)> {
     let ranges = prop_oneof![
         4 => Just((0.0, 10.0)),
         2 => Just((-10.0, 10.0)),

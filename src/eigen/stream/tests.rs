@@ -3,6 +3,7 @@
 
 use super::*;
 use crate::bike::Benchmark;
+use crate::eigen::{Mode, labelled_table};
 
 fn speeds(from: f64, to: f64, count: u64) -> Speeds {
     Speeds { from, to, count }
@@ -73,8 +74,8 @@ fn benchmark() -> Matrices {
 }
 
 /// Designs whose labels switch differently: the benchmark bicycle, one with little trail and a
-/// heavy front frame (its weave and capsize meet elsewhere), and matrices whose eigenvalues coincide
-/// everywhere (no step is ever clear, no speed has one complex pair).
+/// heavy front frame (its weave and capsize meet elsewhere), one without trail or gyroscopic effect
+/// with two oscillatory pairs, and matrices whose eigenvalues coincide everywhere.
 fn designs() -> Vec<Matrices> {
     let mut b = Benchmark::meijaard2007();
     b.c = 0.02;
@@ -87,7 +88,15 @@ fn designs() -> Vec<Matrices> {
         K2: z,
         g: 9.81,
     };
-    vec![benchmark(), Matrices::from_benchmark(&b), degenerate]
+    let mut two = Benchmark::meijaard2007();
+    (two.mH, two.xH, two.zH, two.lam, two.c, two.IRyy, two.IFyy) =
+        (4.0, 1.02, -1.6, (-2f64).to_radians(), 0.0, 0.0, 0.0);
+    vec![
+        benchmark(),
+        Matrices::from_benchmark(&b),
+        Matrices::from_benchmark(&two),
+        degenerate,
+    ]
 }
 
 #[test]
@@ -120,60 +129,9 @@ fn a_long_list_in_default_blocks() {
 }
 
 #[test]
-fn repeated_speeds_are_labelled_whole() {
+fn repeated_speeds() {
     let s = speeds(-1.0000000000000002, -1.0, 7);
-    assert!(LabelStream::new(&benchmark(), s).start.is_none());
     check(&benchmark(), s, &[1, 2, 3, 64]);
-}
-
-/// The positions, in the order of |v|, where the number of complex eigenvalues changes or where a
-/// step is ambiguous for some labels: where labels switch.
-fn switches(m: &Matrices, s: Speeds) -> (Vec<u64>, usize) {
-    let order = Order::new(s).unwrap();
-    let cp = CharPoly::new(m);
-    let (r, values) = find_reference(&cp, &order);
-    let reference = State {
-        speed: order.at(r).1,
-        values,
-        modes: reference_labels(&values),
-    };
-    let b = Blocks::new(cp, order, s.count, r, reference);
-    let pre = b.pre(0);
-    let complex = |e: &[C64; 4]| e.iter().filter(|z| z.im != 0.0).count();
-    let mut at: Vec<u64> = (1..s.count as usize)
-        .filter(|&t| complex(&pre.values[t]) != complex(&pre.values[t - 1]))
-        .map(|t| t as u64)
-        .collect();
-    let ambiguous = pre.step.iter().filter(|st| !st.clear).count();
-    at.extend(
-        pre.step
-            .iter()
-            .enumerate()
-            .filter(|(_, st)| !st.clear)
-            .map(|(t, _)| t as u64),
-    );
-    at.push(r);
-    (at, ambiguous)
-}
-
-#[test]
-fn block_boundaries_at_label_switches() {
-    for s in [speeds(0.0, 10.0, 1001), speeds(0.0, 10.0, 11)] {
-        let m = benchmark();
-        let (at, _) = switches(&m, s);
-        assert!(at.len() > 1, "{s:?}: the weave bifurcation is a switch");
-        let mut blocks: Vec<u64> = at
-            .iter()
-            .flat_map(|&p| [p.saturating_sub(1), p, p + 1])
-            .filter(|&b| b > 0)
-            .collect();
-        blocks.sort_unstable();
-        blocks.dedup();
-        check(&m, s, &blocks);
-    }
-    // Coarse steps are ambiguous somewhere, so the exact carry is taken inside blocks too.
-    let (_, ambiguous) = switches(&benchmark(), speeds(0.0, 10.0, 11));
-    assert!(ambiguous > 0);
 }
 
 #[test]

@@ -93,9 +93,9 @@ impl Data {
         }
         let vs = speeds.values();
         let mut pts = Vec::with_capacity(4 * vs.len());
-        // Mode labels are continuous along each branch, and the branches connect differently across
-        // v = 0 (the weave pair of forward speeds continues into two real eigenvalues that become
-        // capsize and castor backwards), so each sign of speed is labelled on its own.
+        // The branches connect differently across v = 0 (the weave pair of forward speeds continues
+        // into two real eigenvalues that are capsize and castor backwards), so each sign of speed is
+        // drawn on its own.
         let split = vs.partition_point(|&v| v < 0.0);
         let mut table = eigen::labelled_table(m, &vs[..split]);
         table.extend(eigen::labelled_table(m, &vs[split..]));
@@ -195,9 +195,20 @@ impl Data {
             Entry::new(Symbol::DotRing(WEAVE), "weave"),
             Entry::new(Symbol::DotRing(CAPSIZE), "capsize"),
             Entry::new(Symbol::DotRing(style::CASTOR), "castor"),
+        ];
+        // The pair names beyond the three, where a pair of this design has one.
+        for mode in &Mode::ALL[3..] {
+            if self.pts.iter().any(|p| p.mode == *mode) {
+                e.push(Entry::new(
+                    Symbol::DotRing(style::mode_color(*mode)),
+                    mode.as_str(),
+                ));
+            }
+        }
+        e.extend([
             Entry::new(Symbol::Dot(INK), "real eigenvalue"),
             Entry::new(Symbol::Ring(INK), format!("complex pair (Re {l})")),
-        ];
+        ]);
         if imag {
             e.push(Entry::new(
                 Symbol::Dashed(INK),

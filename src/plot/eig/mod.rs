@@ -75,8 +75,8 @@ pub struct PlotInfo {
 /// The eigenvalue plot of JBike6: the real parts of the eigenvalues against speed, written to `out`
 /// (`.png` or `.svg`), titled `name`.
 ///
-/// Each mode (weave, capsize, castor, labelled along its branch by
-/// [`crate::eigen::labelled_table`], each sign of speed on its own) has a colour; a real eigenvalue
+/// Each mode (weave, capsize, castor and the pair names, labelled along its branch by
+/// [`crate::eigen::labelled_table`]) has a colour; a real eigenvalue
 /// is a filled dot at every speed (dense enough to read as a dark curve), the real part of a
 /// complex pair a light line with hollow rings spaced along it. With `opts.imag`, |Im λ| of each
 /// pair is a dashed curve in the mode's colour. The stable speeds are shaded light green; the

@@ -88,7 +88,7 @@ fn draw_abs_im<DB: DrawingBackend>(
     sz: Sizes,
 ) -> DrawResult {
     let width = (sz.marker - 1).max(2) as u32;
-    for mode in [Mode::Castor, Mode::Capsize, Mode::Weave] {
+    for mode in Mode::ALL.into_iter().rev() {
         let mut runs: Vec<Vec<(f64, f64)>> = vec![Vec::new()];
         // The points come grouped by speed, ascending.
         for at_speed in data.pts.chunk_by(|a, b| a.v == b.v) {
