@@ -46,6 +46,7 @@ pub mod jbini;
 mod params;
 mod uncertainty;
 mod validate;
+mod warning;
 
 pub use crate::benchmark::Benchmark;
 pub use convert::{Converted, Exported, OutputFormat};
@@ -55,7 +56,8 @@ pub use jbike6::{Body, FrontBody, FrontPosition, Jbike6, Wheel};
 pub use jbini::Precision;
 pub use params::ParamId;
 pub use uncertainty::{Spread, SpreadTerm};
-pub use validate::{Violation, Warning, validate_benchmark, warnings};
+pub use validate::{Violation, validate_benchmark, warnings};
+pub use warning::{FileNote, Severity, TriangleBound, Warning};
 
 /// A bicycle description in one of the supported forms.
 #[derive(Debug, Clone, PartialEq)]
@@ -89,6 +91,8 @@ impl Description {
 pub(crate) struct Origin {
     pub(crate) path: String,
     pub(crate) lines: Vec<Option<usize>>,
+    /// What the file's reader had to say ([`Bike::file_notes`]).
+    pub(crate) notes: Vec<FileNote>,
 }
 
 /// A named bicycle: its description and, when loaded from a file, where each parameter came from.
@@ -164,9 +168,29 @@ impl Bike {
     }
 
     pub(crate) fn with_origin(mut self, path: String, lines: Vec<Option<usize>>) -> Self {
-        self.origin = Some(Arc::new(Origin { path, lines }));
+        self.origin = Some(Arc::new(Origin {
+            path,
+            lines,
+            notes: Vec::new(),
+        }));
         self.modified = 0;
         self
+    }
+
+    /// The same bike with `notes` added to what its file's reader had to say (a bike not from a file
+    /// keeps none).
+    pub(crate) fn with_notes(mut self, notes: Vec<FileNote>) -> Self {
+        if let Some(o) = &mut self.origin {
+            Arc::make_mut(o).notes.extend(notes);
+        }
+        self
+    }
+
+    /// What the reader of this bike's file had to say about it: values read as 0, redundant values
+    /// that disagree with the ones used, a rider added ([`FileNote`]); empty for most files. The CLI
+    /// prints them on stderr.
+    pub fn file_notes(&self) -> &[FileNote] {
+        self.origin.as_deref().map_or(&[], |o| o.notes.as_slice())
     }
 }
 

@@ -2,11 +2,14 @@
 //!
 //! Errors ([`Violation`]): every value finite; wheelbase ≠ 0; each wheel radius ≥ 0, and > 0 unless the
 //! wheel's spin inertia is 0; all masses ≥ 0; at least one front mass > 0; some mass above the ground;
-//! principal moments of inertia ≥ 0 and obeying the triangle inequalities (I11 + I22 ≥ Izz and the two
-//! others, with a relative tolerance of 1e-12 of the largest moment, so that thin rods and disks pass);
-//! g > 0; det M0 > 0.
-//! Warnings ([`Warning`]): the total centre of mass ahead of the front contact or behind the rear one
-//! (the bike tips over), wheels overlapping (|w| < rR + rF).
+//! principal moments of inertia ≥ 0 (for a benchmark body, the smaller in-plane one too); g > 0;
+//! det M0 > 0.
+//! Warnings ([`Warning`]): principal moments breaking a triangle inequality (I11 + I22 ≥ Izz and the two
+//! others, a wheel's polar moment at most twice its diametral one, a benchmark body's Iyy at least the
+//! difference of its in-plane principal moments; with a relative tolerance of 1e-12 of the largest
+//! moment, so that thin rods and disks pass): measured bodies break them by a few percent, and the
+//! equations are formed all the same (issue 10); the total centre of mass ahead of the front contact or
+//! behind the rear one (the bike tips over); wheels overlapping (|w| < rR + rF).
 //!
 //! Violations name the parameter in the description's own terms (`mB`, `rider.I11`), its value and the
 //! rule, and, for a bike loaded from a file, the file and line.
@@ -15,6 +18,8 @@ use std::fmt;
 
 use super::jbike6::{Body, FrontBody, FrontPosition, Jbike6, Wheel};
 use super::params::{BASKET, FORK, FRAME, FRONT_WHEEL, RACK, REAR_WHEEL, RIDER, jb_name};
+pub(crate) use super::warning::num;
+use super::warning::{TriangleBound, Warning};
 use super::{Benchmark, Bike, Description};
 use crate::doc::Location;
 use crate::linear::Matrices;
@@ -52,66 +57,45 @@ impl fmt::Display for Violation {
     }
 }
 
-/// A number for a message: plain when reasonable, scientific when very large or small.
-pub(crate) fn num(x: f64) -> String {
-    if x == 0.0 || !x.is_finite() || (1e-4..1e15).contains(&x.abs()) {
-        format!("{x}")
-    } else {
-        format!("{x:e}")
-    }
-}
-
-/// A property of a valid design that is probably not intended.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Warning {
-    /// The total centre of mass is not between the wheel contacts: the bike tips over.
-    TipsOver {
-        /// Forward position of the total centre of mass from the rear contact (m).
-        x_t: f64,
-        /// Wheelbase (m).
-        w: f64,
-    },
-    /// The wheels overlap: |w| < rR + rF.
-    WheelsOverlap {
-        /// Wheelbase (m).
-        w: f64,
-        /// Sum of the wheel radii rR + rF (m).
-        radii: f64,
-    },
-}
-
-impl fmt::Display for Warning {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match *self {
-            Warning::TipsOver { x_t, w } => {
-                let place = if (w >= 0.0 && x_t > w) || (w < 0.0 && x_t < w) {
-                    "ahead of the front contact"
-                } else {
-                    "behind the rear contact"
-                };
-                write!(
-                    f,
-                    "the total centre of mass (x = {x_t:.4} m) is {place} (wheelbase {} m): the bike tips over",
-                    num(w)
-                )
-            }
-            Warning::WheelsOverlap { w, radii } => write!(
-                f,
-                "the wheels overlap: |w| = {} m < rR + rF = {} m",
-                num(w.abs()),
-                num(radii)
-            ),
-        }
-    }
-}
-
-/// Collects violations.
+/// Collects violations and, when `collect` is set, warnings.
 #[derive(Default)]
 struct Checks {
     out: Vec<Violation>,
+    warnings: Vec<Warning>,
+    collect: bool,
 }
 
 impl Checks {
+    /// Checks that collect the warnings too.
+    fn collecting() -> Checks {
+        Checks {
+            collect: true,
+            ..Checks::default()
+        }
+    }
+
+    fn warn(&mut self, w: Warning) {
+        if self.collect {
+            self.warnings.push(w);
+        }
+    }
+
+    /// A broken triangle inequality: a warning (see [`Warning::Triangle`]).
+    fn triangle_warning(
+        &mut self,
+        param: &'static str,
+        value: f64,
+        bound: TriangleBound,
+        limit: f64,
+    ) {
+        self.warn(Warning::Triangle {
+            param,
+            value,
+            bound,
+            limit,
+        });
+    }
+
     fn push(&mut self, param: &str, value: f64, rule: impl Into<String>) {
         self.out.push(Violation {
             param: param.to_string(),
@@ -168,49 +152,44 @@ impl Checks {
         }
     }
 
-    /// The triangle inequalities on three principal moments (names and values).
-    fn triangle(&mut self, m: [(&str, f64); 3]) {
+    /// The triangle inequalities on three principal moments (names and values): warnings.
+    fn triangle(&mut self, m: [(&'static str, f64); 3]) {
         let tol = INERTIA_RTOL * m.iter().fold(0.0_f64, |a, (_, x)| a.max(x.abs()));
         for i in 0..3 {
             let (j, k) = ((i + 1) % 3, (i + 2) % 3);
             let sum = m[j].1 + m[k].1;
             if m[i].1 > sum + tol {
-                self.push(
-                    m[i].0,
-                    m[i].1,
-                    format!(
-                        "principal moments of inertia must obey the triangle inequality: {} <= {} + {} = {}",
-                        m[i].0,
-                        m[j].0,
-                        m[k].0,
-                        num(sum)
-                    ),
-                );
+                self.triangle_warning(m[i].0, m[i].1, TriangleBound::Sum(m[j].0, m[k].0), sum);
             }
         }
     }
 
-    /// A wheel: diametral moment twice and the polar one form the principal moments.
-    fn wheel_inertia(&mut self, diametral: (&str, f64), polar: (&str, f64)) {
+    /// A wheel: diametral moment twice and the polar one form the principal moments; the triangle
+    /// inequality polar <= 2 diametral is a warning.
+    fn wheel_inertia(&mut self, diametral: (&'static str, f64), polar: (&'static str, f64)) {
         self.moment(diametral.0, diametral.1);
         self.moment(polar.0, polar.1);
         let tol = INERTIA_RTOL * diametral.1.abs().max(polar.1.abs());
         if polar.1 > 2.0 * diametral.1 + tol {
-            self.push(
+            self.triangle_warning(
                 polar.0,
                 polar.1,
-                format!(
-                    "principal moments of inertia must obey the triangle inequality: {} <= 2 {} = {}",
-                    polar.0,
-                    diametral.0,
-                    num(2.0 * diametral.1)
-                ),
+                TriangleBound::TwiceDiametral(diametral.0),
+                2.0 * diametral.1,
             );
         }
     }
 
-    /// A benchmark body (B or H): in-plane Ixx, Izz, Ixz and the out-of-plane Iyy.
-    fn benchmark_body(&mut self, n: [&str; 4], xx: f64, yy: f64, zz: f64, xz: f64) {
+    /// A benchmark body (B or H, or a rider): in-plane Ixx, Izz, Ixz and the out-of-plane Iyy. A
+    /// negative principal moment is a violation, a broken triangle inequality a warning.
+    pub(crate) fn benchmark_body(
+        &mut self,
+        n: [&'static str; 4],
+        xx: f64,
+        yy: f64,
+        zz: f64,
+        xz: f64,
+    ) {
         let [nxx, nyy, nzz, nxz] = n;
         self.moment(nxx, xx);
         self.moment(nyy, yy);
@@ -231,26 +210,10 @@ impl Checks {
             );
         }
         if yy > xx + zz + tol {
-            self.push(
-                nyy,
-                yy,
-                format!(
-                    "principal moments of inertia must obey the triangle inequality: \
-                     {nyy} <= {nxx} + {nzz} = {}",
-                    num(xx + zz)
-                ),
-            );
+            self.triangle_warning(nyy, yy, TriangleBound::Sum(nxx, nzz), xx + zz);
         }
         if yy < diff - tol {
-            self.push(
-                nyy,
-                yy,
-                format!(
-                    "principal moments of inertia must obey the triangle inequality: {nyy} >= the \
-                     difference of the in-plane principal moments, sqrt(({nxx} - {nzz})^2 + 4 {nxz}^2) = {}",
-                    num(diff)
-                ),
-            );
+            self.triangle_warning(nyy, yy, TriangleBound::InPlaneDifference(nxx, nzz, nxz), diff);
         }
     }
 
@@ -292,8 +255,11 @@ impl Checks {
     }
 }
 
-fn check_benchmark(b: &Benchmark) -> Checks {
-    let mut c = Checks::default();
+fn check_benchmark(b: &Benchmark, collect: bool) -> Checks {
+    let mut c = Checks {
+        collect,
+        ..Checks::default()
+    };
     for (name, x) in Benchmark::NAMES.iter().zip(b.to_array()) {
         c.finite(name, x);
     }
@@ -330,8 +296,11 @@ fn check_benchmark(b: &Benchmark) -> Checks {
     c
 }
 
-fn check_jbike6(j: &Jbike6) -> Checks {
-    let mut c = Checks::default();
+fn check_jbike6(j: &Jbike6, collect: bool) -> Checks {
+    let mut c = Checks {
+        collect,
+        ..Checks::default()
+    };
     let (fork_xy, basket_xy) = (
         matches!(j.fork.position, FrontPosition::Ground { .. }),
         matches!(j.basket.position, FrontPosition::Ground { .. }),
@@ -389,11 +358,12 @@ fn check_jbike6(j: &Jbike6) -> Checks {
     c
 }
 
-/// The rules of a description in its own terms, all but det M0 > 0.
-fn check_description(d: &Description) -> Checks {
+/// The rules of a description in its own terms, all but det M0 > 0; the triangle inequalities'
+/// warnings too when `collect`.
+fn check_description(d: &Description, collect: bool) -> Checks {
     match d {
-        Description::Benchmark(b) => check_benchmark(b),
-        Description::Jbike6(j) => check_jbike6(j),
+        Description::Benchmark(b) => check_benchmark(b, collect),
+        Description::Jbike6(j) => check_jbike6(j, collect),
     }
 }
 
@@ -416,8 +386,16 @@ fn check_mass_matrix(c: &mut Checks, b: &Benchmark) {
     }
 }
 
-/// The warnings for benchmark parameters (see [`Warning`]); no validity check.
+/// The warnings for benchmark parameters (see [`Warning`]): the broken triangle inequalities, in
+/// parameter order, then the bike tipping over and the wheels overlapping; no validity check.
 pub fn warnings(b: &Benchmark) -> Vec<Warning> {
+    let mut out = check_benchmark(b, true).warnings;
+    out.extend(layout_warnings(b));
+    out
+}
+
+/// The warnings on where the masses and wheels are: tipping over, overlapping wheels.
+fn layout_warnings(b: &Benchmark) -> Vec<Warning> {
     let mut out = Vec::new();
     let m_t = b.mR + b.mB + b.mH + b.mF;
     if m_t > 0.0 {
@@ -441,10 +419,11 @@ pub fn warnings(b: &Benchmark) -> Vec<Warning> {
 /// Returns the warnings when the design is valid, and every violation (with no location, the names being
 /// benchmark symbols) otherwise. Cheap enough to call per design in a sweep.
 pub fn validate_benchmark(b: &Benchmark) -> Result<Vec<Warning>, Vec<Violation>> {
-    let mut c = check_benchmark(b);
+    let mut c = check_benchmark(b, true);
     check_mass_matrix(&mut c, b);
     if c.out.is_empty() {
-        Ok(warnings(b))
+        c.warnings.extend(layout_warnings(b));
+        Ok(c.warnings)
     } else {
         Err(c.out)
     }
@@ -459,12 +438,25 @@ impl Benchmark {
 }
 
 impl Bike {
+    /// The file and line of parameter `name` (in the description's own names), when the bike was
+    /// loaded from a file that gives it on a line and it was not set since: where a warning about it
+    /// points.
+    pub fn location_of(&self, name: &str) -> Option<Location> {
+        let origin = self.origin.as_ref()?;
+        let slot = self.description.slot_of(name)?;
+        if self.is_modified(slot) {
+            return None;
+        }
+        let line = origin.lines.get(slot).copied().flatten()?;
+        Some(Location::new(origin.path.clone(), Some(line)))
+    }
+
     /// Whether the bike breaks no validity rule: the same answer as `self.validate().is_ok()`, but
     /// without building messages or warnings, so it allocates nothing for a valid bike (the hot path of
     /// a sweep). `m` must be the matrices of this bike (`Matrices::from_benchmark(&self.benchmark())`),
     /// which the caller has computed anyway; they give det M0.
     pub fn is_valid_with(&self, m: &Matrices) -> bool {
-        check_description(&self.description).out.is_empty() && !bad_det(m.det_m0())
+        check_description(&self.description, false).out.is_empty() && !bad_det(m.det_m0())
     }
 
     /// Check the bike against every rule (see the module documentation), in the terms of its own
@@ -474,10 +466,11 @@ impl Bike {
     /// parameter was set since ([`Bike::set_param`]).
     pub fn validate(&self) -> Result<Vec<Warning>, Vec<Violation>> {
         let b = self.benchmark();
-        let mut c = check_description(&self.description);
+        let mut c = check_description(&self.description, true);
         check_mass_matrix(&mut c, &b);
         if c.out.is_empty() {
-            return Ok(warnings(&b));
+            c.warnings.extend(layout_warnings(&b));
+            return Ok(c.warnings);
         }
         if let Some(origin) = &self.origin {
             for v in &mut c.out {

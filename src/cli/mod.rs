@@ -12,7 +12,7 @@ mod study;
 use anyhow::{Context, Result};
 use clap::{Parser, Subcommand, ValueEnum};
 use std::path::{Path, PathBuf};
-use whipple::bike::Bike;
+use whipple::bike::{Bike, Warning};
 
 /// whipple: exact self-stability of bicycles, one bike or a whole design space.
 #[derive(Debug, Parser)]
@@ -96,14 +96,26 @@ pub fn run(cli: Cli) -> Result<()> {
     }
 }
 
+/// Prints a bike's file notes and the warnings of its validation on stderr (`warning: file:line: …`
+/// where the warning is about one parameter of the file).
+pub fn print_warnings(bike: &Bike, warnings: &[Warning]) {
+    for n in bike.file_notes() {
+        eprintln!("{}: {n}", n.severity.word());
+    }
+    for w in warnings {
+        match w.param().and_then(|p| bike.location_of(p)) {
+            Some(loc) => eprintln!("warning: {loc}: {w}"),
+            None => eprintln!("warning: {w}"),
+        }
+    }
+}
+
 /// Loads and validates a bike file, printing its warnings on stderr.
 pub fn load_bike(path: &Path) -> Result<Bike> {
     let bike = Bike::load(path)?;
     match bike.validate() {
         Ok(warnings) => {
-            for w in warnings {
-                eprintln!("warning: {w}");
-            }
+            print_warnings(&bike, &warnings);
             Ok(bike)
         }
         Err(violations) => {

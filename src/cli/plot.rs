@@ -141,12 +141,9 @@ fn default_out(bike: &Path, what: &str) -> PathBuf {
 fn load_for_diagram(path: &Path) -> Result<Bike> {
     let bike = Bike::load(path)?;
     match bike.validate() {
-        Ok(warnings) => {
-            for w in warnings {
-                eprintln!("warning: {w}");
-            }
-        }
+        Ok(warnings) => super::print_warnings(&bike, &warnings),
         Err(violations) => {
+            super::print_warnings(&bike, &[]);
             for v in violations {
                 eprintln!("warning: invalid bike: {v}");
             }

@@ -856,57 +856,76 @@ fn negative_principal_inertias_are_invalid() {
     );
 }
 
+/// The warnings of a bike file that must parse and validate.
+#[track_caller]
+fn warnings_of(text: &str) -> (Bike, Vec<Warning>) {
+    let bike = parse(text).unwrap_or_else(|e| panic!("{e}"));
+    let w = bike
+        .validate()
+        .unwrap_or_else(|v| panic!("invalid, but should be valid: {v:?}"));
+    (bike, w)
+}
+
+/// The one warning of a bike file, as text, and the line it points to.
+#[track_caller]
+fn one_warning(text: &str) -> (String, Option<usize>) {
+    let (bike, w) = warnings_of(text);
+    assert_eq!(w.len(), 1, "{w:?}");
+    let line = w[0].param().and_then(|p| bike.location_of(p)).and_then(|l| l.line);
+    (w[0].to_string(), line)
+}
+
 #[test]
-fn triangle_inequalities_are_enforced() {
+fn broken_triangle_inequalities_are_warnings() {
+    // Measured bodies break them by a few percent (issue 10): the equations are formed all the same.
     // IBxx + IBzz = 12 < IByy.
-    let msg = violation_msg(&benchmark_with("IByy", "IByy = 12.5"), "IByy");
-    assert_contains(
-        &msg,
-        &[
-            "`IByy` = 12.5",
-            "triangle inequality",
-            "IByy <= IBxx + IBzz = 12",
-        ],
+    let text = benchmark_with("IByy", "IByy = 12.5");
+    let (msg, line) = one_warning(&text);
+    assert_eq!(
+        msg,
+        "parameter `IByy` = 12.5: principal moments of inertia should obey the triangle inequality \
+         IByy <= IBxx + IBzz = 12 (off by 4.17 %); IByy does not enter the linearized equations, which \
+         are formed all the same"
     );
-    // The in-plane principal moments differ by 8 > IByy.
-    let msg = violation_msg(&benchmark_with("IByy", "IByy = 7.5"), "IByy");
+    assert_eq!(line, Some(line_of(&text, "IByy = 12.5")));
+    // The in-plane principal moments differ by sqrt((9.2 - 2.8)^2 + 4 2.4^2) = 8 > IByy.
+    let (msg, _) = one_warning(&benchmark_with("IByy", "IByy = 7.5"));
     assert_contains(
         &msg,
         &[
-            "`IByy` = 7.5",
-            "triangle inequality",
-            "difference of the in-plane principal moments",
+            "parameter `IByy` = 7.5: principal moments of inertia should obey the triangle inequality \
+             IByy >= the difference of the in-plane principal moments, sqrt((IBxx - IBzz)^2 + 4 IBxz^2) \
+             = 7.99999999", // 8 but for rounding
+            "(off by 6.25 %); IByy does not enter the linearized equations",
         ],
     );
     let text = schwinn_with("rider", "Izz", "Izz = 13.5");
-    let line = line_of(&text, "Izz = 13.5");
-    let msg = violation_msg(&text, "rider.Izz");
+    let (msg, line) = one_warning(&text);
+    assert_eq!(line, Some(line_of(&text, "Izz = 13.5")));
     assert_contains(
         &msg,
         &[
-            &format!("{PATH}:{line}:"),
             "parameter `rider.Izz` = 13.5",
-            "triangle inequality",
-            "rider.Izz <= rider.I11 + rider.I22 = 13",
+            "triangle inequality rider.Izz <= rider.I11 + rider.I22 = 13 (off by 3.85 %)",
+            "; the linearized equations are formed all the same",
         ],
     );
-    let msg = violation_msg(&schwinn_with("fork", "I11", "I11 = 0.07"), "fork.I11");
-    assert_contains(&msg, &["`fork.I11` = 0.07", "triangle inequality"]);
+    let (msg, _) = one_warning(&schwinn_with("fork", "I11", "I11 = 0.07"));
+    assert_contains(&msg, &["`fork.I11` = 0.07", "fork.I11 <= fork.I22 + fork.Izz"]);
     // Wheels: polar <= 2 diametral.
-    let msg = violation_msg(&benchmark_with("IRyy", "IRyy = 0.13"), "IRyy");
+    let (msg, _) = one_warning(&benchmark_with("IRyy", "IRyy = 0.13"));
     assert_contains(
         &msg,
-        &[
-            "`IRyy` = 0.13",
-            "triangle inequality",
-            "IRyy <= 2 IRxx = 0.1206",
-        ],
+        &["`IRyy` = 0.13", "triangle inequality IRyy <= 2 IRxx = 0.1206"],
     );
-    let msg = violation_msg(
-        &schwinn_with("rear_wheel", "Izz", "Izz = 0.2"),
-        "rear_wheel.Izz",
-    );
-    assert_contains(&msg, &["triangle inequality", "2 rear_wheel.Ixx"]);
+    let (msg, _) = one_warning(&schwinn_with("rear_wheel", "Izz", "Izz = 0.2"));
+    assert_contains(&msg, &["rear_wheel.Izz <= 2 rear_wheel.Ixx"]);
+    // A design that breaks one is valid in a sweep too.
+    let (bike, _) = warnings_of(&benchmark_with("IByy", "IByy = 12.5"));
+    assert!(bike.is_valid_with(&Matrices::from_benchmark(&bike.benchmark())));
+    // What makes the model meaningless stays an error: a negative principal moment.
+    let msg = violation_msg(&benchmark_with("IByy", "IByy = -1.0"), "IByy");
+    assert_contains(&msg, &["principal moments of inertia must be >= 0"]);
 }
 
 #[test]
@@ -922,14 +941,14 @@ fn bodies_exactly_on_the_triangle_limit_are_valid() {
     b.IHzz = i * c * c;
     b.IHxz = i * s * c;
     b.IHyy = i;
-    assert_eq!(validate_benchmark(&b).map(|_| ()), Ok(()));
+    assert_eq!(validate_benchmark(&b), Ok(vec![]));
     // A lamina in the jbike6 plane: Izz = I11 + I22.
     let mut j = Jbike6::schwinn_crown();
     j.rider.I11 = 0.1;
     j.rider.I22 = 0.2;
     j.rider.Izz = 0.1 + 0.2;
     let bike = Bike::new("lamina", Description::Jbike6(j));
-    assert!(bike.validate().is_ok());
+    assert_eq!(bike.validate(), Ok(vec![]));
 }
 
 #[test]

@@ -266,8 +266,9 @@ fn table_values(batches: &[RecordBatch]) -> Vec<Vec<String>> {
 
 #[test]
 fn parquet_is_identical_on_one_and_three_threads_and_has_no_float_dictionaries() {
-    // 1440 valid designs × 12 speeds × 4 = 69 120 eigenvalue rows: two row groups, the first ending inside
-    // a block of a chunk.
+    // 2160 valid designs (9 of the 10 IRyy, IFyy pairs: only IRyy = -0.1 is invalid; those that break a
+    // wheel's triangle inequality are valid, with a warning) × 12 speeds × 4 = 103 680 eigenvalue rows:
+    // two row groups, the first ending inside a block of a chunk.
     let dir = tmp();
     let study = copy_study(dir.path(), "resume.toml", |t| {
         t.replace(
@@ -285,7 +286,7 @@ fn parquet_is_identical_on_one_and_three_threads_and_has_no_float_dictionaries()
     use parquet::file::reader::{FileReader, SerializedFileReader};
     for (table, groups) in [
         ("designs", vec![2400]),
-        ("eigenvalues", vec![65_536, 3_584]),
+        ("eigenvalues", vec![65_536, 38_144]),
     ] {
         let path = a.join(format!("{table}.parquet"));
         let reader = SerializedFileReader::new(std::fs::File::open(&path).unwrap()).unwrap();
