@@ -28,18 +28,50 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
+use super::inertia::{PlanarBody, combine_uncertain};
+use super::warning::{FileNote, Severity, num};
 use super::{Benchmark, Bike, BikeError, Description};
 use crate::doc::{DocError, Location, closest};
 
 /// The symbols that may be left out (0 when absent), as in BicycleParameters.
 const OPTIONAL: [&str; 2] = ["IByy", "IHyy"];
 
-/// Out-of-plane symbols that BicycleParameters allows; the symmetric model needs them to be 0.
-const OUT_OF_PLANE: [&str; 6] = ["yB", "yH", "IBxy", "IByz", "IHxy", "IHyz"];
+/// Out-of-plane symbols that BicycleParameters allows (of the bodies B and H, of a rider, and of the
+/// split front frame G and S); the symmetric model needs them to be 0.
+const OUT_OF_PLANE: [&str; 12] = [
+    "yB", "yH", "IBxy", "IByz", "IHxy", "IHyz", "yG", "yS", "IGxy", "IGyz", "ISxy", "ISyz",
+];
+
+/// An out-of-plane value within this of 0 is read as 0 (`yB = 2.8e-08` in a measured rider).
+pub const OUT_OF_PLANE_TOL: f64 = 1e-6;
+
+/// A wheel's moment about its z axis, redundant with the diametral one: (symbol, the diametral one).
+const WHEEL_ZZ: [(&str, &str); 2] = [("IRzz", "IRxx"), ("IFzz", "IFxx")];
+
+/// A body's symbols in the order of [`PlanarBody::to_array`]: the rear frame B (or a rider).
+pub(crate) const BODY_B: [&str; 7] = ["mB", "xB", "zB", "IBxx", "IBxz", "IByy", "IBzz"];
+/// The front frame H.
+const BODY_H: [&str; 7] = ["mH", "xH", "zH", "IHxx", "IHxz", "IHyy", "IHzz"];
+/// The front frame split: the handlebar G.
+const BODY_G: [&str; 7] = ["mG", "xG", "zG", "IGxx", "IGxz", "IGyy", "IGzz"];
+/// The front frame split: the fork S.
+const BODY_S: [&str; 7] = ["mS", "xS", "zS", "ISxx", "ISxz", "ISyy", "ISzz"];
+
+/// Relative tolerance for rounding in the redundant values' checks.
+const ROUNDING: f64 = 1e-9;
 
 /// Whether `name` is a symbol of a BicycleParameters benchmark file (for recognising the format).
 pub(crate) fn is_symbol(name: &str) -> bool {
-    Benchmark::index_of(name).is_some() || OUT_OF_PLANE.contains(&name)
+    Benchmark::index_of(name).is_some()
+        || OUT_OF_PLANE.contains(&name)
+        || WHEEL_ZZ.iter().any(|&(zz, _)| zz == name)
+        || BODY_G.contains(&name)
+        || BODY_S.contains(&name)
+}
+
+/// Whether `name` is a symbol of a rider's file (the rider's body B, out-of-plane terms included).
+pub(crate) fn is_rider_symbol(name: &str) -> bool {
+    BODY_B.contains(&name) || ["yB", "IBxy", "IByz"].contains(&name)
 }
 
 /// Why a value of a BicycleParameters file cannot be read.
@@ -132,146 +164,319 @@ fn one_value(s: &str) -> Result<(f64, f64), ValueError> {
 }
 
 /// A parsed line: symbol, value, uncertainty.
-struct Entry {
-    symbol: String,
-    value: f64,
-    sigma: f64,
-    line: usize,
+pub(crate) struct Entry {
+    pub(crate) symbol: String,
+    pub(crate) value: f64,
+    pub(crate) sigma: f64,
+    pub(crate) line: usize,
+}
+
+/// The lines of a BicycleParameters file: the `# name:` comment, the entries in file order, and the
+/// notes on what was read (out-of-plane values within [`OUT_OF_PLANE_TOL`] of 0 read as 0).
+pub(crate) struct Entries {
+    pub(crate) file: String,
+    pub(crate) name: Option<String>,
+    pub(crate) list: Vec<Entry>,
+    pub(crate) notes: Vec<FileNote>,
+}
+
+impl Entries {
+    /// The entry of `symbol`, if given.
+    pub(crate) fn get(&self, symbol: &str) -> Option<&Entry> {
+        self.list.iter().find(|e| e.symbol == symbol)
+    }
+
+    /// The location of line `line`.
+    pub(crate) fn at(&self, line: Option<usize>) -> Location {
+        Location::new(self.file.clone(), line)
+    }
+
+    /// A body's values and uncertainties from its seven symbols (all given: the caller checks).
+    fn body(&self, symbols: &[&str; 7]) -> (PlanarBody, [f64; 7]) {
+        let e = symbols.map(|s| self.get(s).map_or((0.0, 0.0), |e| (e.value, e.sigma)));
+        (PlanarBody::from_array(e.map(|p| p.0)), e.map(|p| p.1))
+    }
+}
+
+/// Read the lines of a BicycleParameters file (see the module documentation): every line a known
+/// symbol ([`is_symbol`]) given once, with a value that is a number.
+pub(crate) fn read_entries(text: &str, path: &Path) -> Result<Entries, BikeError> {
+    let file = path.display().to_string();
+    let line_err =
+        |line: usize, text: &str, message: String| BikeError::line(&file, line, text, message);
+    let mut name: Option<String> = None;
+    let mut entries: Vec<Entry> = Vec::new();
+    let mut notes = Vec::new();
+    for (i, raw) in text.lines().enumerate() {
+        let line = i + 1;
+        let t = raw.trim();
+        if let Some(comment) = t.strip_prefix('#') {
+            if name.is_none()
+                && let Some(n) = comment.trim().strip_prefix("name:")
+            {
+                name = Some(n.trim().to_string());
+            }
+            continue;
+        }
+        let code = t.split('#').next().unwrap_or("").trim();
+        if code.is_empty() {
+            continue;
+        }
+        let Some((symbol, value)) = code.split_once('=') else {
+            return Err(line_err(
+                line,
+                raw,
+                "expected `symbol = value` or `symbol = value+/-uncertainty`".into(),
+            ));
+        };
+        let symbol = symbol.trim();
+        if symbol.is_empty()
+            || !symbol
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || c == '_')
+        {
+            return Err(line_err(
+                line,
+                raw,
+                format!("`{symbol}` is not a parameter symbol such as `c` or `IBxz`"),
+            ));
+        }
+        if !is_symbol(symbol) {
+            let names = Benchmark::NAMES
+                .iter()
+                .chain(OUT_OF_PLANE.iter())
+                .chain(WHEEL_ZZ.iter().map(|(zz, _)| zz))
+                .chain(BODY_G.iter())
+                .chain(BODY_S.iter())
+                .copied();
+            let hint = closest(symbol, names)
+                .map(|c| format!("; did you mean `{c}`?"))
+                .unwrap_or_default();
+            return Err(line_err(
+                line,
+                raw,
+                format!("unknown parameter `{symbol}`: not a benchmark symbol{hint}"),
+            ));
+        }
+        if let Some(first) = entries.iter().find(|e| e.symbol == symbol) {
+            return Err(line_err(
+                line,
+                raw,
+                format!("`{symbol}` is given twice: first on line {}", first.line),
+            ));
+        }
+        let values: Vec<(f64, f64)> = value
+            .split(',')
+            .map(one_value)
+            .collect::<Result<_, _>>()
+            .map_err(|m| line_err(line, raw, m.to_string()))?;
+        let n = values.len() as f64;
+        let mut mean = values.iter().map(|v| v.0).sum::<f64>() / n;
+        let mut sigma = if values.len() == 1 {
+            values[0].1
+        } else {
+            values.iter().map(|v| v.1 * v.1).sum::<f64>().sqrt() / n
+        };
+        if OUT_OF_PLANE.contains(&symbol) {
+            if mean.abs() > OUT_OF_PLANE_TOL {
+                return Err(line_err(
+                    line,
+                    raw,
+                    format!(
+                        "`{symbol}` must be 0 (it is {}; values within {OUT_OF_PLANE_TOL:e} of 0 are read \
+                         as 0): the Whipple model here is symmetric about the bicycle's plane",
+                        num(mean)
+                    ),
+                ));
+            }
+            if mean != 0.0 || sigma != 0.0 {
+                let given = if sigma != 0.0 {
+                    format!("{}+/-{}", num(mean), num(sigma))
+                } else {
+                    num(mean)
+                };
+                notes.push(FileNote::new(
+                    Severity::Note,
+                    Location::new(file.clone(), Some(line)),
+                    format!(
+                        "`{symbol}` = {given} is read as 0: the model is symmetric about the bicycle's \
+                         plane, and an out-of-plane value within {OUT_OF_PLANE_TOL:e} of 0 is taken as \
+                         rounding"
+                    ),
+                ));
+            }
+            (mean, sigma) = (0.0, 0.0);
+        }
+        entries.push(Entry {
+            symbol: symbol.to_string(),
+            value: mean,
+            sigma,
+            line,
+        });
+    }
+    if entries.is_empty() {
+        return Err(DocError::Empty {
+            location: Location::new(file.clone(), None),
+            hint: ": a BicycleParameters file has lines such as `c = 0.08+/-0.001`".into(),
+        }
+        .into());
+    }
+    Ok(Entries {
+        file,
+        name,
+        list: entries,
+        notes,
+    })
+}
+
+/// `|a - b|` within their combined uncertainty, and rounding.
+fn agree(a: (f64, f64), b: (f64, f64)) -> bool {
+    (a.0 - b.0).abs() <= a.1.hypot(b.1) + ROUNDING * a.0.abs().max(b.0.abs())
+}
+
+/// A value with its uncertainty for a message: `0.3 +/- 0.01`, or `0.3` without one.
+fn with_sigma(x: f64, s: f64) -> String {
+    if s == 0.0 {
+        num(x)
+    } else {
+        format!("{} +/- {}", num(x), num(s))
+    }
+}
+
+/// `IRzz` and `IFzz`, the wheels' moments about their z axes: equal to the diametral ones within
+/// their uncertainty, else a warning (the model uses the diametral ones).
+fn check_wheel_zz(e: &Entries, notes: &mut Vec<FileNote>) {
+    for (zz, xx) in WHEEL_ZZ {
+        let (Some(z), Some(x)) = (e.get(zz), e.get(xx)) else {
+            continue;
+        };
+        if !agree((z.value, z.sigma), (x.value, x.sigma)) {
+            notes.push(FileNote::new(
+                Severity::Warning,
+                e.at(Some(z.line)),
+                format!(
+                    "`{zz}` = {} differs from the diametral moment `{xx}` = {} by {}, more than their \
+                     uncertainty {}: the model takes the wheel as symmetric about its axle and uses `{xx}`",
+                    with_sigma(z.value, z.sigma),
+                    with_sigma(x.value, x.sigma),
+                    num((z.value - x.value).abs()),
+                    num(z.sigma.hypot(x.sigma))
+                ),
+            ));
+        }
+    }
+}
+
+/// The front frame split into the handlebar G and the fork S (as BicycleParameters measures some
+/// bicycles), beside H itself: G + S combined by the parallel-axis theorem must give H within the
+/// uncertainties, else a warning for each value that differs; H is what the model uses.
+fn check_split_front(e: &Entries, notes: &mut Vec<FileNote>) -> Result<(), BikeError> {
+    let split = BODY_G.iter().chain(BODY_S.iter());
+    if !split.clone().any(|s| e.get(s).is_some()) {
+        return Ok(());
+    }
+    let missing: Vec<String> = split
+        .filter(|s| e.get(s).is_none())
+        .map(|s| format!("`{s}`"))
+        .collect();
+    if !missing.is_empty() {
+        return Err(BikeError::Missing {
+            location: e.at(None),
+            what: "parameters of the split front frame (handlebar G and fork S; or leave them all out)"
+                .into(),
+            missing,
+        });
+    }
+    let ((g, sg), (s, ss)) = (e.body(&BODY_G), e.body(&BODY_S));
+    let (gs, gs_sigma) = combine_uncertain(g, &sg, s, &ss);
+    let mut agreeing = true;
+    for (k, symbol) in BODY_H.iter().enumerate() {
+        let Some(h) = e.get(symbol) else {
+            continue;
+        };
+        if agree((gs[k], gs_sigma[k]), (h.value, h.sigma)) {
+            continue;
+        }
+        agreeing = false;
+        notes.push(FileNote::new(
+            Severity::Warning,
+            e.at(Some(h.line)),
+            format!(
+                "the split front frame gives `{symbol}` = {} (the handlebar G and the fork S combined by \
+                 the parallel-axis theorem), but the file has `{symbol}` = {}: they differ by {}, more \
+                 than their combined uncertainty {}; the model uses H",
+                with_sigma(gs[k], gs_sigma[k]),
+                with_sigma(h.value, h.sigma),
+                num((gs[k] - h.value).abs()),
+                num(gs_sigma[k].hypot(h.sigma))
+            ),
+        ));
+    }
+    if agreeing {
+        notes.push(FileNote::new(
+            Severity::Note,
+            e.at(None),
+            "the front frame is also given split into the handlebar G and the fork S; G + S combined by \
+             the parallel-axis theorem agree with H within the uncertainties, and the model uses H",
+        ));
+    }
+    Ok(())
 }
 
 impl Bike {
     /// Parse the text of a BicycleParameters benchmark file (see the module documentation); `path` is
     /// used in messages, for the bike's name when the file has no `# name:` comment, and kept as the
-    /// bike's origin. The uncertainties become the bike's ([`Bike::uncertainties`]).
+    /// bike's origin. The uncertainties become the bike's ([`Bike::uncertainties`]); what the reader
+    /// has to say about redundant values and values read as 0 becomes its [`Bike::file_notes`].
     ///
     /// # Errors
     ///
     /// A line that is not `symbol = value[+/-uncertainty]` ([`BikeError::Line`], with the file, the line
     /// number and the line), a value that is not a number or has a unit, an unknown or repeated symbol,
-    /// a non-zero out-of-plane term, or missing parameters ([`BikeError::Missing`], naming each).
-    /// Validity rules are not checked here: see [`Bike::validate`].
+    /// an out-of-plane term farther than [`OUT_OF_PLANE_TOL`] from 0, missing parameters
+    /// ([`BikeError::Missing`], naming each), a split front frame with some of its values missing, or a
+    /// file that holds only a rider ([`BikeError::RiderOnly`]). Validity rules are not checked here: see
+    /// [`Bike::validate`].
     pub fn from_bicycleparameters_str(
         text: &str,
         path: impl AsRef<Path>,
     ) -> Result<Bike, BikeError> {
         let path = path.as_ref();
-        let file = path.display().to_string();
-        let line_err =
-            |line: usize, text: &str, message: String| BikeError::line(&file, line, text, message);
-        let mut name: Option<String> = None;
-        let mut entries: Vec<Entry> = Vec::new();
-        for (i, raw) in text.lines().enumerate() {
-            let line = i + 1;
-            let t = raw.trim();
-            if let Some(comment) = t.strip_prefix('#') {
-                if name.is_none()
-                    && let Some(n) = comment.trim().strip_prefix("name:")
-                {
-                    name = Some(n.trim().to_string());
-                }
-                continue;
-            }
-            let code = t.split('#').next().unwrap_or("").trim();
-            if code.is_empty() {
-                continue;
-            }
-            let Some((symbol, value)) = code.split_once('=') else {
-                return Err(line_err(
-                    line,
-                    raw,
-                    "expected `symbol = value` or `symbol = value+/-uncertainty`".into(),
-                ));
-            };
-            let symbol = symbol.trim();
-            if symbol.is_empty()
-                || !symbol
-                    .chars()
-                    .all(|c| c.is_ascii_alphanumeric() || c == '_')
-            {
-                return Err(line_err(
-                    line,
-                    raw,
-                    format!("`{symbol}` is not a parameter symbol such as `c` or `IBxz`"),
-                ));
-            }
-            if !is_symbol(symbol) {
-                let names = Benchmark::NAMES.iter().chain(OUT_OF_PLANE.iter()).copied();
-                let hint = closest(symbol, names)
-                    .map(|c| format!("; did you mean `{c}`?"))
-                    .unwrap_or_default();
-                return Err(line_err(
-                    line,
-                    raw,
-                    format!("unknown parameter `{symbol}`: not a benchmark symbol{hint}"),
-                ));
-            }
-            if let Some(first) = entries.iter().find(|e| e.symbol == symbol) {
-                return Err(line_err(
-                    line,
-                    raw,
-                    format!("`{symbol}` is given twice: first on line {}", first.line),
-                ));
-            }
-            let values: Vec<(f64, f64)> = value
-                .split(',')
-                .map(one_value)
-                .collect::<Result<_, _>>()
-                .map_err(|m| line_err(line, raw, m.to_string()))?;
-            let n = values.len() as f64;
-            let mean = values.iter().map(|v| v.0).sum::<f64>() / n;
-            let sigma = if values.len() == 1 {
-                values[0].1
-            } else {
-                values.iter().map(|v| v.1 * v.1).sum::<f64>().sqrt() / n
-            };
-            if OUT_OF_PLANE.contains(&symbol) && (mean != 0.0 || sigma != 0.0) {
-                return Err(line_err(
-                    line,
-                    raw,
-                    format!(
-                        "`{symbol}` must be 0: the Whipple model here is symmetric about the bicycle's plane"
-                    ),
-                ));
-            }
-            entries.push(Entry {
-                symbol: symbol.to_string(),
-                value: mean,
-                sigma,
-                line,
-            });
-        }
-        if entries.is_empty() {
-            return Err(DocError::Empty {
-                location: Location::new(file.clone(), None),
-                hint: ": a BicycleParameters file has lines such as `c = 0.08+/-0.001`".into(),
-            }
-            .into());
-        }
+        let e = read_entries(text, path)?;
         let mut values = [0.0; Benchmark::COUNT];
         let mut lines = vec![None; Benchmark::COUNT];
         let mut sigmas = Vec::new();
         let mut missing = Vec::new();
         for (slot, p) in Benchmark::PARAMS.iter().enumerate() {
-            match entries.iter().find(|e| e.symbol == p.symbol) {
-                Some(e) => {
-                    values[slot] = e.value;
-                    lines[slot] = Some(e.line);
-                    sigmas.push((slot, e.sigma));
+            match e.get(p.symbol) {
+                Some(entry) => {
+                    values[slot] = entry.value;
+                    lines[slot] = Some(entry.line);
+                    sigmas.push((slot, entry.sigma));
                 }
                 None if OPTIONAL.contains(&p.symbol) => {}
                 None => missing.push(format!("`{}` ({}, {})", p.symbol, p.short, p.unit)),
             }
         }
         if !missing.is_empty() {
+            if e.list.iter().all(|x| is_rider_symbol(&x.symbol)) {
+                return Err(BikeError::RiderOnly {
+                    location: e.at(None),
+                });
+            }
             return Err(BikeError::Missing {
-                location: Location::new(file.clone(), None),
+                location: e.at(None),
                 what: "parameters of a BicycleParameters file".into(),
                 missing,
             });
         }
-        let name = name.unwrap_or_else(|| name_from_path(path));
+        let mut notes = e.notes.clone();
+        check_wheel_zz(&e, &mut notes);
+        check_split_front(&e, &mut notes)?;
+        let name = e.name.clone().unwrap_or_else(|| name_from_path(path));
         let bike = Bike::new(name, Description::Benchmark(Benchmark::from_array(values)))
-            .with_origin(file, lines);
+            .with_origin(e.file, lines)
+            .with_notes(notes);
         Ok(bike.with_sigma_slots(sigmas))
     }
 
@@ -304,7 +509,7 @@ impl Bike {
 }
 
 /// The bike name from a BicycleParameters file name: `CrescendoBenchmark.txt` is `Crescendo`.
-fn name_from_path(path: &Path) -> String {
+pub(crate) fn name_from_path(path: &Path) -> String {
     let stem = path
         .file_stem()
         .and_then(|s| s.to_str())

@@ -50,6 +50,29 @@ pub enum BikeError {
         /// Each missing parameter, with its meaning, e.g. `` `mrack` (rear rack mass, kg) ``.
         missing: Vec<String>,
     },
+    /// A file that holds only a rider's body (BicycleParameters' `<Rider><Bike>Benchmark.txt`) where a
+    /// bike is expected.
+    #[error(
+        "{location}: this file holds only a rider (the body B alone: mB, xB, zB, IBxx, IBxz, IByy, IBzz, as \
+         BicycleParameters' <Rider><Bike>Benchmark.txt files do), not a bicycle: give it with `--rider {}` \
+         beside the bicycle's file (in a study, `rider = \"…\"` beside `bike =`)",
+        .location.path
+    )]
+    RiderOnly {
+        /// The file.
+        location: Location,
+    },
+    /// A file given as a rider that does not hold a rider's body alone.
+    #[error(
+        "{location}: not a rider file: {why} (a rider file, as BicycleParameters' \
+         <Rider><Bike>Benchmark.txt, holds the rider's body alone: mB, xB, zB, IBxx, IBxz, IByy, IBzz)"
+    )]
+    NotARider {
+        /// The file, and the line when one line tells.
+        location: Location,
+        /// Why it is not one.
+        why: String,
+    },
     /// An uncertainty (standard deviation) that is negative, NaN or infinite.
     #[error("uncertainty of `{name}` = {value}: must be a finite number >= 0")]
     Uncertainty {

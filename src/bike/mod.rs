@@ -40,6 +40,7 @@ pub mod bicycleparameters;
 mod convert;
 
 mod error;
+mod inertia;
 mod io;
 pub mod jbike6;
 pub mod jbini;
@@ -51,6 +52,7 @@ mod warning;
 pub use crate::benchmark::Benchmark;
 pub use convert::{Converted, Exported, OutputFormat};
 pub use error::BikeError;
+pub use inertia::{PlanarBody, combine_uncertain};
 pub use io::FileFormat;
 pub use jbike6::{Body, FrontBody, FrontPosition, Jbike6, Wheel};
 pub use jbini::Precision;
