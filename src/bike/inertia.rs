@@ -42,7 +42,9 @@ impl PlanarBody {
 
     /// The values in the order m, x, z, Ixx, Ixz, Iyy, Izz.
     pub fn to_array(self) -> [f64; 7] {
-        [self.m, self.x, self.z, self.ixx, self.ixz, self.iyy, self.izz]
+        [
+            self.m, self.x, self.z, self.ixx, self.ixz, self.iyy, self.izz,
+        ]
     }
 
     /// A body from its values in the order of [`PlanarBody::to_array`].
@@ -195,8 +197,14 @@ mod tests {
         for i in 0..14 {
             let shift = |h: f64| {
                 let (mut va, mut vb) = (a.to_array(), b.to_array());
-                if i < 7 { va[i] += h } else { vb[i - 7] += h }
-                PlanarBody::from_array(va).combine(PlanarBody::from_array(vb)).to_array()
+                if i < 7 {
+                    va[i] += h
+                } else {
+                    vb[i - 7] += h
+                }
+                PlanarBody::from_array(va)
+                    .combine(PlanarBody::from_array(vb))
+                    .to_array()
             };
             let s = if i < 7 { sa[i] } else { sb[i - 7] };
             let h = 1e-6 * s;
@@ -207,7 +215,11 @@ mod tests {
         }
         for k in 0..7 {
             let e = expected[k].sqrt();
-            assert!((sigmas[k] - e).abs() <= 1e-6 * e, "{k}: {} vs {e}", sigmas[k]);
+            assert!(
+                (sigmas[k] - e).abs() <= 1e-6 * e,
+                "{k}: {} vs {e}",
+                sigmas[k]
+            );
         }
     }
 

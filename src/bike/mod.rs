@@ -19,10 +19,11 @@
 //!
 //! Files: `mod.rs` the [`Bike`] and its [`Description`]; `io.rs` TOML bike files and the recognition of
 //! formats; `jbini/` JBike6's files (MATLAB reader, variable table, reader, writer);
-//! `bicycleparameters.rs` BicycleParameters' files; `jbike6.rs` the JBike6 description and its
+//! `bicycleparameters.rs` BicycleParameters' files; `rider.rs` their riders and [`Bike::with_rider`];
+//! `inertia.rs` bodies combined by the parallel-axis theorem; `jbike6.rs` the JBike6 description and its
 //! conversion to [`Benchmark`]; `convert.rs` changes of description and [`Bike::export`]; `params.rs`
 //! parameters by name and slot; `uncertainty.rs` uncertainties and the critical-speed spread;
-//! `validate.rs` the validity rules; `error.rs` [`BikeError`]. The table of the benchmark parameters
+//! `validate.rs` the validity rules; `warning.rs` [`Warning`] and [`FileNote`]; `error.rs` [`BikeError`]. The table of the benchmark parameters
 //! themselves is [`crate::benchmark`]'s.
 //!
 //! Bike files are TOML. `format = "benchmark"`: the keys are [`Benchmark::NAMES`]. `format = "jbike6"`:
@@ -45,6 +46,7 @@ mod io;
 pub mod jbike6;
 pub mod jbini;
 mod params;
+mod rider;
 mod uncertainty;
 mod validate;
 mod warning;
@@ -57,6 +59,7 @@ pub use io::FileFormat;
 pub use jbike6::{Body, FrontBody, FrontPosition, Jbike6, Wheel};
 pub use jbini::Precision;
 pub use params::ParamId;
+pub use rider::{Mounted, Rider};
 pub use uncertainty::{Spread, SpreadTerm};
 pub use validate::{Violation, validate_benchmark, warnings};
 pub use warning::{FileNote, Severity, TriangleBound, Warning};
@@ -116,6 +119,8 @@ pub struct Bike {
     sigmas: Option<Arc<[(usize, f64)]>>,
     /// One bit per parameter slot: set by [`Bike::set`] once a value no longer comes from the file.
     modified: u64,
+    /// The rider added to B ([`Bike::with_rider`]), for the bike diagram.
+    rider: Option<Arc<Mounted>>,
 }
 
 impl PartialEq for Bike {
@@ -137,6 +142,7 @@ impl Bike {
             origin: None,
             sigmas: None,
             modified: 0,
+            rider: None,
         }
     }
 

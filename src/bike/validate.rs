@@ -16,6 +16,7 @@
 
 use std::fmt;
 
+use super::inertia::PlanarBody;
 use super::jbike6::{Body, FrontBody, FrontPosition, Jbike6, Wheel};
 use super::params::{BASKET, FORK, FRAME, FRONT_WHEEL, RACK, REAR_WHEEL, RIDER, jb_name};
 pub(crate) use super::warning::num;
@@ -213,7 +214,12 @@ impl Checks {
             self.triangle_warning(nyy, yy, TriangleBound::Sum(nxx, nzz), xx + zz);
         }
         if yy < diff - tol {
-            self.triangle_warning(nyy, yy, TriangleBound::InPlaneDifference(nxx, nzz, nxz), diff);
+            self.triangle_warning(
+                nyy,
+                yy,
+                TriangleBound::InPlaneDifference(nxx, nzz, nxz),
+                diff,
+            );
         }
     }
 
@@ -365,6 +371,18 @@ fn check_description(d: &Description, collect: bool) -> Checks {
         Description::Benchmark(b) => check_benchmark(b, collect),
         Description::Jbike6(j) => check_jbike6(j, collect),
     }
+}
+
+/// The rules of a lone body such as a rider (names in the order of [`PlanarBody::to_array`]): the
+/// violations (without locations) and the warnings.
+pub(crate) fn check_body(n: &[&'static str; 7], b: &PlanarBody) -> (Vec<Violation>, Vec<Warning>) {
+    let mut c = Checks::collecting();
+    for (name, x) in n.iter().zip(b.to_array()) {
+        c.finite(name, x);
+    }
+    c.mass(n[0], b.m);
+    c.benchmark_body([n[3], n[5], n[6], n[4]], b.ixx, b.iyy, b.izz, b.ixz);
+    (c.out, c.warnings)
 }
 
 /// Whether det M0 breaks the rule det M0 > 0.

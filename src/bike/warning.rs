@@ -114,7 +114,9 @@ impl fmt::Display for Warning {
                     String::new()
                 };
                 let formed = if matches!(param, "IByy" | "IHyy") {
-                    format!("{param} does not enter the linearized equations, which are formed all the same")
+                    format!(
+                        "{param} does not enter the linearized equations, which are formed all the same"
+                    )
                 } else {
                     "the linearized equations are formed all the same".to_string()
                 };

@@ -15,6 +15,9 @@ use whipple::stability::{BoundedInterval, CharPoly, DoubleRoot, Interval, Margin
 pub struct Args {
     /// The bike file (TOML, JBini .m or BicycleParameters .txt)
     bike: PathBuf,
+    /// A rider file (BicycleParameters' <Rider><Bike>Benchmark.txt), added to the rear frame B
+    #[arg(long, value_name = "FILE")]
+    rider: Option<PathBuf>,
     /// The speed range MIN:MAX (m/s) of the stable set, double roots and margins
     #[arg(long, default_value = "0:10", value_parser = parse_range, allow_hyphen_values = true)]
     speeds: SpeedRange,
@@ -150,7 +153,7 @@ fn char_poly(cp: &CharPoly) -> JsonCharPoly {
 }
 
 pub fn run(args: Args) -> Result<()> {
-    let bike = super::load_bike(&args.bike)?;
+    let bike = super::load_bike(&args.bike, args.rider.as_deref())?;
     let m = Matrices::from_benchmark(&bike.benchmark());
     let a = analysis::analyze(
         &m,

@@ -23,6 +23,9 @@ use whipple::output::ipc::{IpcFileWriter, PlacedRows};
 pub struct Args {
     /// The bike file (TOML, JBini .m or BicycleParameters .txt)
     bike: PathBuf,
+    /// A rider file (BicycleParameters' <Rider><Bike>Benchmark.txt), added to the rear frame B
+    #[arg(long, value_name = "FILE")]
+    rider: Option<PathBuf>,
     /// Speeds MIN:MAX:COUNT (m/s), evenly spaced, computed from their index
     #[arg(long, default_value = "0:10:11", value_parser = parse_list, allow_hyphen_values = true)]
     speeds: SpeedList,
@@ -78,7 +81,7 @@ const TEXT_BATCH: u64 = 1024;
 const ARROW_BATCH: u64 = 2048;
 
 pub fn run(args: Args) -> Result<()> {
-    let bike = super::load_bike(&args.bike)?;
+    let bike = super::load_bike(&args.bike, args.rider.as_deref())?;
     let m = Matrices::from_benchmark(&bike.benchmark());
     if args.format == Format::Arrow && args.out.is_none() {
         anyhow::bail!("`--format arrow` writes a binary file: give it with `--out FILE`");

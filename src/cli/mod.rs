@@ -12,7 +12,7 @@ mod study;
 use anyhow::{Context, Result};
 use clap::{Parser, Subcommand, ValueEnum};
 use std::path::{Path, PathBuf};
-use whipple::bike::{Bike, Warning};
+use whipple::bike::{Bike, Rider, Warning};
 
 /// whipple: exact self-stability of bicycles, one bike or a whole design space.
 #[derive(Debug, Parser)]
@@ -53,6 +53,9 @@ pub enum Convention {
 struct ConvertArgs {
     /// The bike file (TOML, JBini .m or BicycleParameters .txt, recognised by content)
     bike: PathBuf,
+    /// A rider file (BicycleParameters' <Rider><Bike>Benchmark.txt), added to the rear frame B
+    #[arg(long, value_name = "FILE")]
+    rider: Option<PathBuf>,
     /// The description or format to write
     #[arg(long, value_enum)]
     to: Target,
@@ -103,16 +106,29 @@ pub fn print_warnings(bike: &Bike, warnings: &[Warning]) {
         eprintln!("{}: {n}", n.severity.word());
     }
     for w in warnings {
-        match w.param().and_then(|p| bike.location_of(p)) {
+        let param = w.param();
+        match param.and_then(|p| bike.location_of(p)) {
             Some(loc) => eprintln!("warning: {loc}: {w}"),
+            None if bike.rider().is_some() && param.is_some_and(|p| p.starts_with("IB")) => {
+                eprintln!("warning: the rear frame B with the rider: {w}")
+            }
             None => eprintln!("warning: {w}"),
         }
     }
 }
 
-/// Loads and validates a bike file, printing its warnings on stderr.
-pub fn load_bike(path: &Path) -> Result<Bike> {
+/// Loads a bike file and, with `rider`, adds the rider of that file to its rear frame B.
+pub fn read_bike(path: &Path, rider: Option<&Path>) -> Result<Bike> {
     let bike = Bike::load(path)?;
+    Ok(match rider {
+        Some(r) => bike.with_rider(&Rider::load(r)?),
+        None => bike,
+    })
+}
+
+/// Loads and validates a bike file (with its rider, if any), printing its warnings on stderr.
+pub fn load_bike(path: &Path, rider: Option<&Path>) -> Result<Bike> {
+    let bike = read_bike(path, rider)?;
     match bike.validate() {
         Ok(warnings) => {
             print_warnings(&bike, &warnings);
@@ -127,7 +143,7 @@ pub fn load_bike(path: &Path) -> Result<Bike> {
 
 fn convert(args: ConvertArgs) -> Result<()> {
     use whipple::bike::{OutputFormat, Precision};
-    let bike = load_bike(&args.bike)?;
+    let bike = load_bike(&args.bike, args.rider.as_deref())?;
     let format = match args.to {
         Target::Benchmark => OutputFormat::Benchmark,
         Target::Jbike6 => OutputFormat::Jbike6,

@@ -50,6 +50,9 @@ pub struct Common {
 pub struct EigArgs {
     /// The bike file (TOML, JBini .m or BicycleParameters .txt)
     bike: PathBuf,
+    /// A rider file (BicycleParameters' <Rider><Bike>Benchmark.txt), added to the rear frame B
+    #[arg(long, value_name = "FILE")]
+    rider: Option<PathBuf>,
     /// Speeds MIN:MAX:COUNT (m/s), evenly spaced
     #[arg(long, default_value = "0:10:201", value_parser = parse_list, allow_hyphen_values = true)]
     speeds: SpeedList,
@@ -67,6 +70,9 @@ pub struct EigArgs {
 pub struct BikeArgs {
     /// The bike file (TOML, JBini .m or BicycleParameters .txt)
     bike: PathBuf,
+    /// A rider file (BicycleParameters' <Rider><Bike>Benchmark.txt), added to the rear frame B
+    #[arg(long, value_name = "FILE")]
+    rider: Option<PathBuf>,
     /// Also draw the xy frame (at the rear contact) and the steer-axis frame uv
     #[arg(long)]
     axes: bool,
@@ -138,8 +144,8 @@ fn default_out(bike: &Path, what: &str) -> PathBuf {
 
 /// Loads a bike file for a picture: a bike that breaks a validity rule is still drawn by `plot bike`
 /// (that is what the diagram is for), with the violations as warnings.
-fn load_for_diagram(path: &Path) -> Result<Bike> {
-    let bike = Bike::load(path)?;
+fn load_for_diagram(path: &Path, rider: Option<&Path>) -> Result<Bike> {
+    let bike = super::read_bike(path, rider)?;
     match bike.validate() {
         Ok(warnings) => super::print_warnings(&bike, &warnings),
         Err(violations) => {
@@ -162,7 +168,7 @@ pub fn run(cmd: PlotCommand) -> Result<()> {
 }
 
 fn eig(args: EigArgs, four: bool) -> Result<()> {
-    let bike = super::load_bike(&args.bike)?;
+    let bike = super::load_bike(&args.bike, args.rider.as_deref())?;
     let m = Matrices::from_benchmark(&bike.benchmark());
     let speeds = SpeedRange::new(args.speeds.min, args.speeds.max, args.speeds.count)?;
     let opts = EigOptions {
@@ -195,7 +201,7 @@ fn eig(args: EigArgs, four: bool) -> Result<()> {
 }
 
 fn bike(args: BikeArgs) -> Result<()> {
-    let bike = load_for_diagram(&args.bike)?;
+    let bike = load_for_diagram(&args.bike, args.rider.as_deref())?;
     let opts = DiagramOptions {
         axes: args.axes,
         size: args.common.size,

@@ -53,6 +53,7 @@ pub fn run(args: RunArgs) -> Result<()> {
             max_designs: args.max_designs,
         },
     )?;
+    print_notes(&study);
     let out = args
         .out
         .clone()
@@ -153,7 +154,10 @@ pub fn check(args: CheckArgs) -> Result<()> {
                 max_designs: args.max_designs,
             },
         ) {
-            Ok(study) => print!("{}", describe(&study)),
+            Ok(study) => {
+                print_notes(&study);
+                print!("{}", describe(&study));
+            }
             Err(e) => {
                 eprintln!("error: {e}");
                 failed += 1;
@@ -167,6 +171,13 @@ pub fn check(args: CheckArgs) -> Result<()> {
             "{n} of {} studies have errors",
             args.studies.len()
         )),
+    }
+}
+
+/// The notes of the readers of the study's bike and rider files, on stderr.
+fn print_notes(study: &Study) {
+    for n in study.base.file_notes() {
+        eprintln!("{}: {n}", n.severity.word());
     }
 }
 
@@ -185,6 +196,9 @@ fn describe(study: &Study) -> String {
         study.base.format(),
         study.base.name
     );
+    if let Some(r) = &study.rider {
+        let _ = writeln!(s, "  rider       {}", r.path.display());
+    }
     if !study.set.is_empty() {
         let set: Vec<String> = study
             .set

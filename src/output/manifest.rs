@@ -108,6 +108,9 @@ pub struct Manifest {
     pub study: FileInfo,
     /// The bike file.
     pub bike: FileInfo,
+    /// The rider file added to the bike (`rider =` in the study), if any.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rider: Option<FileInfo>,
     /// The number of designs (rows of the designs table).
     pub designs: u64,
     /// Rows by status.

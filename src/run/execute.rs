@@ -125,6 +125,10 @@ impl Plan<'_> {
             description: study.description.clone(),
             study: FileInfo::new(study.path.display().to_string(), &study.text),
             bike: FileInfo::new(study.bike_path.display().to_string(), &study.bike_text),
+            rider: study
+                .rider
+                .as_ref()
+                .map(|r| FileInfo::new(r.path.display().to_string(), &r.text)),
             designs: study.designs(),
             status: counts,
             eigenvalue_rows: eigen_rows,

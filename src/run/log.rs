@@ -11,6 +11,9 @@ pub(super) struct State {
     pub(super) version: String,
     pub(super) study_sha256: String,
     pub(super) bike_sha256: String,
+    /// The rider file's, when the study has one (absent otherwise, as before riders).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub(super) rider_sha256: Option<String>,
     pub(super) designs: u64,
     pub(super) chunk: u64,
 }

@@ -34,6 +34,7 @@ pub fn prepare<'s>(study: &'s Study, out: &Path, opts: Options) -> Result<Prepar
         version: env!("CARGO_PKG_VERSION").to_string(),
         study_sha256: sha256_hex(study.text.as_bytes()),
         bike_sha256: sha256_hex(study.bike_text.as_bytes()),
+        rider_sha256: study.rider.as_ref().map(|r| sha256_hex(r.text.as_bytes())),
         designs: study.designs(),
         chunk: study.chunk,
     };
@@ -51,7 +52,8 @@ pub fn prepare<'s>(study: &'s Study, out: &Path, opts: Options) -> Result<Prepar
         })?;
         let same = m.version == state.version
             && m.study.sha256 == state.study_sha256
-            && m.bike.sha256 == state.bike_sha256;
+            && m.bike.sha256 == state.bike_sha256
+            && m.rider.as_ref().map(|r| &r.sha256) == state.rider_sha256.as_ref();
         if !same {
             return Err(RunError::Conflict {
                 dir,

@@ -8,6 +8,7 @@
 //! | `name`* | the study's name, a folder name: results go to `results/<name>/` unless `--out` |
 //! | `description` | free text, copied to the manifest |
 //! | `bike`* | the base bike file, relative to the study file |
+//! | `rider` | a rider file (BicycleParameters' `<Rider><Bike>Benchmark.txt`), relative to the study file: the rider is added to the base bike's rear frame B ([`Bike::with_rider`]) before `[set]`, and the parameters address the combined B |
 //! | `[set]` | fixed overrides for every design, `param = value`; dotted names (`rider.mass = 80`) work |
 //! | `[[axis]]` | one axis of the design space; designs are the cartesian product, last axis fastest |
 //! | `axis.param` | the parameter varied, in the base bike's own names, `_deg` for angles in degrees |
@@ -52,7 +53,7 @@ use std::path::{Path, PathBuf};
 pub use grid::{Grid, range_count};
 
 pub use crate::analysis::AnalysisSpec;
-use crate::bike::{Bike, BikeError, ParamId};
+use crate::bike::{Bike, BikeError, ParamId, Rider};
 use crate::doc::{DocError, Document, Location};
 use crate::output::Format;
 
@@ -81,10 +82,11 @@ pub const MAX_CHUNKS: u64 = 10_000_000;
 pub const MAX_EIGEN_SPEEDS: i64 = 100_000;
 
 /// The top-level keys of a study file.
-const TOP_KEYS: [&str; 9] = [
+const TOP_KEYS: [&str; 10] = [
     "name",
     "description",
     "bike",
+    "rider",
     "set",
     "axis",
     "analysis",
@@ -107,6 +109,16 @@ pub enum StudyError {
         location: Location,
         /// The bike file's path as resolved.
         bike: String,
+        /// What is wrong with it.
+        source: Box<BikeError>,
+    },
+    /// The rider file named by the study could not be loaded.
+    #[error("{location}: rider `{rider}`: {source}")]
+    Rider {
+        /// The `rider` key of the study file.
+        location: Location,
+        /// The rider file's path as resolved.
+        rider: String,
         /// What is wrong with it.
         source: Box<BikeError>,
     },
@@ -188,6 +200,8 @@ pub struct Study {
     pub bike_path: PathBuf,
     /// The bike file's text.
     pub bike_text: String,
+    /// The rider file (`rider =`), if any.
+    pub rider: Option<RiderFile>,
     /// The base bike with the `[set]` overrides applied.
     pub base: Bike,
     /// The `[set]` overrides, by parameter name, in file order.
@@ -203,6 +217,15 @@ pub struct Study {
     /// The `[[plot]]` tables, checked ([`plot::parse_plots`]).
     pub plots: Vec<plot::PlotSpec>,
     designs: u64,
+}
+
+/// The rider file of a study.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RiderFile {
+    /// The file, resolved relative to the study file.
+    pub path: PathBuf,
+    /// Its text.
+    pub text: String,
 }
 
 /// The position of a design in the grid: one digit per axis.
@@ -270,6 +293,28 @@ impl Study {
             ))
         })?;
         let mut base = Bike::parse(&bike_text, &bike_path).map_err(bike_err)?;
+        let rider = match root.get("rider") {
+            None => None,
+            Some(item) => {
+                let path = path
+                    .parent()
+                    .unwrap_or_else(|| Path::new(""))
+                    .join(item.as_str()?);
+                let text = std::fs::read_to_string(&path).map_err(|e| {
+                    item.error(format!(
+                        "cannot read the rider file {}: {e}",
+                        path.display()
+                    ))
+                })?;
+                let r = Rider::parse(&text, &path).map_err(|source| StudyError::Rider {
+                    location: doc.location(Some(item.line())),
+                    rider: path.display().to_string(),
+                    source: Box::new(source),
+                })?;
+                base = base.with_rider(&r);
+                Some(RiderFile { path, text })
+            }
+        };
 
         // Parameters already used, by slot: (name, where).
         let mut used: Vec<(usize, String, String)> = Vec::new();
@@ -339,6 +384,7 @@ impl Study {
             text: text.to_string(),
             bike_path,
             bike_text,
+            rider,
             base,
             set,
             axes,

@@ -871,7 +871,10 @@ fn warnings_of(text: &str) -> (Bike, Vec<Warning>) {
 fn one_warning(text: &str) -> (String, Option<usize>) {
     let (bike, w) = warnings_of(text);
     assert_eq!(w.len(), 1, "{w:?}");
-    let line = w[0].param().and_then(|p| bike.location_of(p)).and_then(|l| l.line);
+    let line = w[0]
+        .param()
+        .and_then(|p| bike.location_of(p))
+        .and_then(|l| l.line);
     (w[0].to_string(), line)
 }
 
@@ -911,12 +914,18 @@ fn broken_triangle_inequalities_are_warnings() {
         ],
     );
     let (msg, _) = one_warning(&schwinn_with("fork", "I11", "I11 = 0.07"));
-    assert_contains(&msg, &["`fork.I11` = 0.07", "fork.I11 <= fork.I22 + fork.Izz"]);
+    assert_contains(
+        &msg,
+        &["`fork.I11` = 0.07", "fork.I11 <= fork.I22 + fork.Izz"],
+    );
     // Wheels: polar <= 2 diametral.
     let (msg, _) = one_warning(&benchmark_with("IRyy", "IRyy = 0.13"));
     assert_contains(
         &msg,
-        &["`IRyy` = 0.13", "triangle inequality IRyy <= 2 IRxx = 0.1206"],
+        &[
+            "`IRyy` = 0.13",
+            "triangle inequality IRyy <= 2 IRxx = 0.1206",
+        ],
     );
     let (msg, _) = one_warning(&schwinn_with("rear_wheel", "Izz", "Izz = 0.2"));
     assert_contains(&msg, &["rear_wheel.Izz <= 2 rear_wheel.Ixx"]);

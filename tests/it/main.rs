@@ -2,6 +2,7 @@
 
 mod architecture;
 mod benchmark;
+mod bicycleparameters;
 mod bike;
 mod cli;
 mod import;

@@ -4,7 +4,7 @@
 use super::super::style;
 use super::warnings;
 use super::{disk_radius, dumbbell_arms, rim_inner_radius};
-use crate::bike::{Bike, Body, Description, FrontBody, Jbike6};
+use crate::bike::{Benchmark, Bike, Body, Description, FrontBody, Jbike6, PlanarBody};
 use plotters::style::RGBColor;
 
 /// Body colours (Okabe–Ito): rider, frame, rack, fork, basket.
@@ -205,6 +205,33 @@ fn described(bike: &Bike) -> (Jbike6, [(&'static str, &'static str, RGBColor); 5
                 ("basket", "basket", BASKET),
             ],
         ),
+        Description::Benchmark(b) if bike.rider().is_some() => {
+            // A rider added to B (`--rider`): the bare rear frame and the rider, each its own body.
+            let mounted = bike.rider().expect("a rider");
+            let with_b = |body: PlanarBody| {
+                let mut v = b.to_array();
+                for (symbol, x) in ["mB", "xB", "zB", "IBxx", "IBxz", "IByy", "IBzz"]
+                    .iter()
+                    .zip(body.to_array())
+                {
+                    v[Benchmark::index_of(symbol).expect("a benchmark symbol")] = x;
+                }
+                Jbike6::from_benchmark(&Benchmark::from_array(v))
+            };
+            let mut j = with_b(mounted.frame);
+            j.frame = j.rider;
+            j.rider = with_b(mounted.rider).rider;
+            (
+                j,
+                [
+                    ("rider", "rider", RIDER),
+                    ("B", "B: rear frame", FRAME),
+                    ("rack", "rack", RACK),
+                    ("H", "H: front frame and handlebar", FORK),
+                    ("basket", "basket", BASKET),
+                ],
+            )
+        }
         Description::Benchmark(b) => (
             Jbike6::from_benchmark(b),
             [
