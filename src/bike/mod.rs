@@ -19,10 +19,11 @@
 //!
 //! Files: `mod.rs` the [`Bike`] and its [`Description`]; `io.rs` TOML bike files and the recognition of
 //! formats; `jbini/` JBike6's files (MATLAB reader, variable table, reader, writer);
-//! `bicycleparameters.rs` BicycleParameters' files; `jbike6.rs` the JBike6 description and its
+//! `bicycleparameters.rs` BicycleParameters' files; `rider.rs` their riders and [`Bike::with_rider`];
+//! `inertia.rs` bodies combined by the parallel-axis theorem; `jbike6.rs` the JBike6 description and its
 //! conversion to [`Benchmark`]; `convert.rs` changes of description and [`Bike::export`]; `params.rs`
 //! parameters by name and slot; `uncertainty.rs` uncertainties and the critical-speed spread;
-//! `validate.rs` the validity rules; `error.rs` [`BikeError`]. The table of the benchmark parameters
+//! `validate.rs` the validity rules; `warning.rs` [`Warning`] and [`FileNote`]; `error.rs` [`BikeError`]. The table of the benchmark parameters
 //! themselves is [`crate::benchmark`]'s.
 //!
 //! Bike files are TOML. `format = "benchmark"`: the keys are [`Benchmark::NAMES`]. `format = "jbike6"`:
@@ -40,22 +41,28 @@ pub mod bicycleparameters;
 mod convert;
 
 mod error;
+mod inertia;
 mod io;
 pub mod jbike6;
 pub mod jbini;
 mod params;
+mod rider;
 mod uncertainty;
 mod validate;
+mod warning;
 
 pub use crate::benchmark::Benchmark;
 pub use convert::{Converted, Exported, OutputFormat};
 pub use error::BikeError;
+pub use inertia::{PlanarBody, combine_uncertain};
 pub use io::FileFormat;
 pub use jbike6::{Body, FrontBody, FrontPosition, Jbike6, Wheel};
 pub use jbini::Precision;
 pub use params::ParamId;
+pub use rider::{Mounted, Rider};
 pub use uncertainty::{Spread, SpreadTerm};
-pub use validate::{Violation, Warning, validate_benchmark, warnings};
+pub use validate::{Violation, validate_benchmark, warnings};
+pub use warning::{FileNote, Severity, TriangleBound, Warning};
 
 /// A bicycle description in one of the supported forms.
 #[derive(Debug, Clone, PartialEq)]
@@ -89,6 +96,8 @@ impl Description {
 pub(crate) struct Origin {
     pub(crate) path: String,
     pub(crate) lines: Vec<Option<usize>>,
+    /// What the file's reader had to say ([`Bike::file_notes`]).
+    pub(crate) notes: Vec<FileNote>,
 }
 
 /// A named bicycle: its description and, when loaded from a file, where each parameter came from.
@@ -110,6 +119,8 @@ pub struct Bike {
     sigmas: Option<Arc<[(usize, f64)]>>,
     /// One bit per parameter slot: set by [`Bike::set`] once a value no longer comes from the file.
     modified: u64,
+    /// The rider added to B ([`Bike::with_rider`]), for the bike diagram.
+    rider: Option<Arc<Mounted>>,
 }
 
 impl PartialEq for Bike {
@@ -131,6 +142,7 @@ impl Bike {
             origin: None,
             sigmas: None,
             modified: 0,
+            rider: None,
         }
     }
 
@@ -164,9 +176,29 @@ impl Bike {
     }
 
     pub(crate) fn with_origin(mut self, path: String, lines: Vec<Option<usize>>) -> Self {
-        self.origin = Some(Arc::new(Origin { path, lines }));
+        self.origin = Some(Arc::new(Origin {
+            path,
+            lines,
+            notes: Vec::new(),
+        }));
         self.modified = 0;
         self
+    }
+
+    /// The same bike with `notes` added to what its file's reader had to say (a bike not from a file
+    /// keeps none).
+    pub(crate) fn with_notes(mut self, notes: Vec<FileNote>) -> Self {
+        if let Some(o) = &mut self.origin {
+            Arc::make_mut(o).notes.extend(notes);
+        }
+        self
+    }
+
+    /// What the reader of this bike's file had to say about it: values read as 0, redundant values
+    /// that disagree with the ones used, a rider added ([`FileNote`]); empty for most files. The CLI
+    /// prints them on stderr.
+    pub fn file_notes(&self) -> &[FileNote] {
+        self.origin.as_deref().map_or(&[], |o| o.notes.as_slice())
     }
 }
 
