@@ -1,7 +1,7 @@
 //! `whipple analyze`: what JBike6 printed in its command window, and more, for one bike.
 
 use super::Convention;
-use super::format::{SpeedRange, full, matrix, opt, parse_range};
+use super::format::{SpeedRange, full, matrix, opt, opt_unit, parse_range};
 use anyhow::Result;
 use clap::ValueEnum;
 use serde::Serialize;
@@ -18,7 +18,8 @@ pub struct Args {
     /// A rider file (BicycleParameters' <Rider><Bike>Benchmark.txt), added to the rear frame B
     #[arg(long, value_name = "FILE")]
     rider: Option<PathBuf>,
-    /// The speed range MIN:MAX (m/s) of the stable set, double roots and margins
+    /// The speed range MIN:MAX (m/s) of the stable set, double roots and margins (a COUNT after them,
+    /// as in `eig`, is not used)
     #[arg(long, default_value = "0:10", value_parser = parse_range, allow_hyphen_values = true)]
     speeds: SpeedRange,
     /// The sign convention of the printed matrices
@@ -153,6 +154,12 @@ fn char_poly(cp: &CharPoly) -> JsonCharPoly {
 }
 
 pub fn run(args: Args) -> Result<()> {
+    if let Some(count) = args.speeds.count {
+        eprintln!(
+            "note: `--speeds` COUNT = {count} is not used: analyze finds the stable speeds, double \
+             roots and margins exactly over MIN:MAX, without a speed grid"
+        );
+    }
     let bike = super::load_bike(&args.bike, args.rider.as_deref())?;
     let m = Matrices::from_benchmark(&bike.benchmark());
     let a = analysis::analyze(
@@ -209,7 +216,10 @@ pub fn run(args: Args) -> Result<()> {
         bounded_intervals: a.bounded_intervals.clone(),
     };
     match args.format {
-        Format::Json => println!("{}", serde_json::to_string_pretty(&report)?),
+        Format::Json => println!(
+            "{}",
+            super::format::without_negative_zeros(&serde_json::to_string_pretty(&report)?)
+        ),
         Format::Text => print!("{}", text(&report, &a, args.convention)),
     }
     Ok(())
@@ -259,8 +269,8 @@ fn text(r: &Report, a: &Analysis, convention: Convention) -> String {
             i.to_kind.as_str()
         );
     }
-    let _ = writeln!(s, "weave speed   = {} m/s", opt(r.weave_speed));
-    let _ = writeln!(s, "capsize speed = {} m/s", opt(r.capsize_speed));
+    let _ = writeln!(s, "weave speed   = {}", opt_unit(r.weave_speed, "m/s"));
+    let _ = writeln!(s, "capsize speed = {}", opt_unit(r.capsize_speed, "m/s"));
     if let Some(sp) = &r.spread {
         let _ = writeln!(s);
         let _ = writeln!(
@@ -269,13 +279,13 @@ fn text(r: &Report, a: &Analysis, convention: Convention) -> String {
         );
         let _ = writeln!(
             s,
-            "    weave_speed_sigma   = {} m/s",
-            opt(sp.weave_speed_sigma)
+            "    weave_speed_sigma   = {}",
+            opt_unit(sp.weave_speed_sigma, "m/s")
         );
         let _ = writeln!(
             s,
-            "    capsize_speed_sigma = {} m/s",
-            opt(sp.capsize_speed_sigma)
+            "    capsize_speed_sigma = {}",
+            opt_unit(sp.capsize_speed_sigma, "m/s")
         );
         for t in &sp.uncertainty.parameters {
             let _ = writeln!(
@@ -326,11 +336,19 @@ fn text(r: &Report, a: &Analysis, convention: Convention) -> String {
     );
     let _ = writeln!(
         s,
-        "    weave_frequency     = {} rad/s",
-        opt(m.weave_frequency)
+        "    weave_frequency     = {}",
+        opt_unit(m.weave_frequency, "rad/s")
     );
-    let _ = writeln!(s, "    bounded_from        = {} m/s", opt(m.bounded_from));
-    let _ = writeln!(s, "    bounded_to          = {} m/s", opt(m.bounded_to));
+    let _ = writeln!(
+        s,
+        "    bounded_from        = {}",
+        opt_unit(m.bounded_from, "m/s")
+    );
+    let _ = writeln!(
+        s,
+        "    bounded_to          = {}",
+        opt_unit(m.bounded_to, "m/s")
+    );
     let _ = writeln!(s, "    bounded_width       = {} m/s", full(m.bounded_width));
     let _ = writeln!(s);
     let _ = writeln!(

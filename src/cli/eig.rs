@@ -26,7 +26,7 @@ pub struct Args {
     /// A rider file (BicycleParameters' <Rider><Bike>Benchmark.txt), added to the rear frame B
     #[arg(long, value_name = "FILE")]
     rider: Option<PathBuf>,
-    /// Speeds MIN:MAX:COUNT (m/s), evenly spaced, computed from their index
+    /// Speeds MIN:MAX:COUNT (m/s), evenly spaced, computed from their index (MIN:MAX: 11 speeds)
     #[arg(long, default_value = "0:10:11", value_parser = parse_list, allow_hyphen_values = true)]
     speeds: SpeedList,
     /// Output format

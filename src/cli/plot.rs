@@ -9,7 +9,7 @@
 //! The files written are printed on stdout, one per line; notes (values outside the window, warnings
 //! about the bike) go to stderr.
 
-use super::format::{SpeedList, parse_list};
+use super::format::{SpeedList, parse_plot_list};
 use anyhow::{Context, Result};
 use clap::Subcommand;
 use std::path::{Path, PathBuf};
@@ -53,8 +53,8 @@ pub struct EigArgs {
     /// A rider file (BicycleParameters' <Rider><Bike>Benchmark.txt), added to the rear frame B
     #[arg(long, value_name = "FILE")]
     rider: Option<PathBuf>,
-    /// Speeds MIN:MAX:COUNT (m/s), evenly spaced
-    #[arg(long, default_value = "0:10:201", value_parser = parse_list, allow_hyphen_values = true)]
+    /// Speeds MIN:MAX:COUNT (m/s), evenly spaced (MIN:MAX: 201 speeds)
+    #[arg(long, default_value = "0:10:201", value_parser = parse_plot_list, allow_hyphen_values = true)]
     speeds: SpeedList,
     /// eig: also draw |Im λ| of the complex pairs (rad/s), dashed (eig4 always shows Im λ)
     #[arg(long)]

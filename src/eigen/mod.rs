@@ -51,7 +51,7 @@ pub fn eigenvector(m: &Matrices, v: f64, s: C64) -> [C64; 4] {
         .copied()
         .max_by(|a, b| a.norm_sqr().total_cmp(&b.norm_sqr()))
         .unwrap_or(C64::new(1.0, 0.0));
-    let mut out = state.map(|z| z / big);
+    let mut out = state.map(|z| plus_zero(z / big));
     // The largest component is 1 exactly, not 1 ± rounding.
     for z in out.iter_mut() {
         if (z.re - 1.0).abs() < 1e-15 && z.im.abs() < 1e-15 {
@@ -144,11 +144,14 @@ pub fn labelled_table(m: &Matrices, speeds: &[f64]) -> Vec<LabelledEigenvalues> 
 pub(crate) fn labelled_at(cp: &CharPoly, map: &LabelMap, v: f64) -> LabelledEigenvalues {
     let values = eigenvalues(cp, v.abs());
     let modes = map.modes(cp, v.abs(), &values);
-    if v < 0.0 {
-        arrange(v, values.map(|z| -z), modes)
-    } else {
-        arrange(v, values, modes)
-    }
+    let sign = if v < 0.0 { -1.0 } else { 1.0 };
+    arrange(v + 0.0, values.map(|z| plus_zero(z * sign)), modes)
+}
+
+/// `z` with a zero part made +0 (a negative zero, as a root on an axis or a mirror image can have,
+/// would print as `-0`).
+fn plus_zero(z: C64) -> C64 {
+    C64::new(z.re + 0.0, z.im + 0.0)
 }
 
 /// Orders one speed's eigenvalues by mode, as [`Mode::ALL`] lists them (positive imaginary part first
