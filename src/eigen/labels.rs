@@ -21,9 +21,13 @@
 //!   `capsize-castor`, and, where a weave eigenvalue merges with a capsize or a castor one,
 //!   `weave-capsize` or `weave-castor`.
 //!
-//! At a speed within rounding of a double root, where the closed form puts the eigenvalues on the
-//! other side of it, the labels of the interval on that side are used; where the eigenvalues agree
-//! with neither (a double root lost to rounding), labels are given by rank as at the lowest speeds.
+//! At a speed within rounding of a double root ([`NEAR_BREAK`]), where the closed form puts the
+//! eigenvalues on the other side of it, the labels of the interval on that side are used. Elsewhere,
+//! where the closed form sees a nearly real pair as two close real eigenvalues or the reverse (it can
+//! at thousands of m/s, where the small eigenvalues lose their digits next to the large ones), the
+//! interval's own names are kept: the two close real eigenvalues take the pair's name, a pair the
+//! name of the two real slots it sits between. Only where neither fits (four eigenvalues on the other
+//! side, or not numbers) are labels given by rank, as at the lowest speeds.
 
 use super::{C64, Mode, eigenvalues};
 use crate::charpoly::{CharPoly, MAX_SPEED};
@@ -87,6 +91,15 @@ struct State {
     knots: Vec<Knot>,
 }
 
+/// How near a double root (relative) a speed takes the labels of the interval on its other side where
+/// its eigenvalues lie there: the closed form's real-or-complex decision near a double root errs over
+/// a relative width of a few units of rounding times the root's condition.
+const NEAR_BREAK: f64 = 1e-8;
+
+/// The speed (m/s) above which [`LabelMap::modes_between`] counts on the closed form seeing nearly
+/// real pairs as two real eigenvalues and the reverse, far from any double root.
+const LOST_PAIRS: f64 = 100.0;
+
 /// The mode labels of one design at any speed ≥ 0 up to the speed it was made for.
 #[derive(Debug, Clone)]
 pub struct LabelMap {
@@ -102,6 +115,9 @@ fn next_knot(v: f64) -> f64 {
     const FIRST: f64 = 1.0 / (1u64 << 30) as f64;
     if v.is_nan() || v < FIRST {
         return FIRST;
+    }
+    if v >= f64::MAX / 2.0 {
+        return f64::INFINITY;
     }
     let e = v.log2().floor() as i32;
     let base = 2f64.powi(e);
@@ -162,10 +178,10 @@ fn by_rank(nr: usize, entry: f64, values: &[C64; 4]) -> State {
 
 /// Whether carrying the pairs at `z0` to the members `z1` swaps them: by least squared distance,
 /// halving the step from `v0` to `v1` until one matching costs less than a quarter of the other.
-/// Each decision spends at most this many eigenvalue evaluations (where the pairs coincide over a
+/// Each decision spends at most 64 eigenvalue evaluations (where the pairs coincide over a
 /// whole step no halving is ever clear).
 fn swaps(cp: &CharPoly, v0: f64, z0: [C64; 2], v1: f64, z1: [C64; 2]) -> bool {
-    let mut budget = 256u32;
+    let mut budget = 64u32;
     swaps_within(cp, v0, z0, v1, z1, &mut budget)
 }
 
@@ -233,10 +249,15 @@ fn away_from(values: &[C64; 4], x: f64) -> [usize; 2] {
 }
 
 impl LabelMap {
-    /// The labels of the design with characteristic polynomial `cp` at speeds up to `vmax` (m/s);
-    /// a larger `vmax` gives the same labels at the lower speeds.
+    /// The labels of the design with characteristic polynomial `cp` at speeds up to `vmax` (m/s, at
+    /// most [`MAX_SPEED`]; NaN stands for it); a larger `vmax` gives the same labels at the lower
+    /// speeds.
     pub fn new(cp: &CharPoly, vmax: f64) -> LabelMap {
-        let vmax = if vmax.is_finite() { vmax.abs() } else { 0.0 };
+        let vmax = if vmax.is_nan() {
+            MAX_SPEED
+        } else {
+            vmax.abs().min(MAX_SPEED)
+        };
         let (breaks, xs): (Vec<f64>, Vec<f64>) = double_roots(cp, 0.0, MAX_SPEED)
             .iter()
             .filter(|d| d.speed > 0.0)
@@ -291,16 +312,19 @@ impl LabelMap {
     }
 
     /// Every label a speed from `lo` to `hi` (0 ≤ `lo` ≤ `hi`) can take: those of the intervals
-    /// between double roots there and of their neighbours, in the order of [`Mode::ALL`].
+    /// between double roots there and of their neighbours, in the order of [`Mode::ALL`]; above
+    /// [`LOST_PAIRS`] also the pair names of two neighbouring real slots, which a nearly real pair the
+    /// closed form sees as such takes (`assign_across`).
     pub fn modes_between(&self, lo: f64, hi: f64) -> Vec<Mode> {
         let (a, b) = (self.interval(lo).saturating_sub(1), self.interval(hi) + 1);
-        let mut modes: Vec<Mode> = self.states[a..=b.min(self.states.len() - 1)]
-            .iter()
-            .flat_map(|s| {
-                let reals = s.reals.iter().map(|r| r.mode());
-                reals.chain(s.pairs.iter().map(|p| p.mode()))
-            })
-            .collect();
+        let mut modes: Vec<Mode> = Vec::new();
+        for s in &self.states[a..=b.min(self.states.len() - 1)] {
+            modes.extend(s.reals.iter().map(|r| r.mode()));
+            modes.extend(s.pairs.iter().map(|p| p.mode()));
+            if hi > LOST_PAIRS {
+                modes.extend(s.reals.windows(2).map(|w| Pair::new(w[0], w[1]).mode()));
+            }
+        }
         modes.sort();
         modes.dedup();
         modes
@@ -311,9 +335,19 @@ impl LabelMap {
         let nr = real_count(values);
         let j = self.interval(v);
         let fits = |j: usize| self.states[j].reals.len() == nr;
-        // Within rounding of a double root the eigenvalues may lie on its other side.
-        let below = j.checked_sub(1).map(|i| (v - self.breaks[i], i));
-        let above = self.breaks.get(j).map(|&b| (b - v, j + 1));
+        // Within rounding of a double root the eigenvalues may lie on its other side; farther off,
+        // a structure other than the interval's is the closed form losing a nearly real pair (at
+        // high speeds), and the interval's own names are kept (`assign_across`).
+        let near = |d: f64, b: f64| d <= NEAR_BREAK * b.max(1e-3);
+        let below = j
+            .checked_sub(1)
+            .map(|i| (v - self.breaks[i], i))
+            .filter(|&(d, i)| near(d, self.breaks[i]));
+        let above = self
+            .breaks
+            .get(j)
+            .map(|&b| (b - v, j + 1))
+            .filter(|&(d, i)| near(d, self.breaks[i - 1]));
         let neighbours = match (below, above) {
             (Some(a), Some(b)) if b.0 < a.0 => [Some(b), Some(a)],
             (a, b) => [a, b],
@@ -515,4 +549,78 @@ fn transition(cp: &CharPoly, prev: &State, b: f64, x: f64) -> State {
         };
     }
     by_rank(nr, b, &values)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::bike::Benchmark;
+    use crate::linear::Matrices;
+
+    /// Zero trail and no gyroscopic effect, the front frame at (xH, zH) with mass mH, tilt in degrees.
+    fn zero_trail(m_h: f64, x_h: f64, z_h: f64, lam_deg: f64) -> CharPoly {
+        let mut b = Benchmark::meijaard2007();
+        (b.c, b.IRyy, b.IFyy, b.lam, b.mH, b.xH, b.zH) =
+            (0.0, 0.0, 0.0, lam_deg.to_radians(), m_h, x_h, z_h);
+        CharPoly::new(&Matrices::from_benchmark(&b))
+    }
+
+    #[test]
+    fn canonical_knots() {
+        assert_eq!(next_knot(0.0), 1.0 / (1u64 << 30) as f64);
+        assert_eq!(next_knot(1.0), 1.0625);
+        assert_eq!(next_knot(1.9999), 2.0);
+        assert_eq!(next_knot(2.0), 2.125);
+        assert_eq!(next_knot(f64::INFINITY), f64::INFINITY);
+        assert_eq!(next_knot(f64::MAX), f64::INFINITY);
+        assert_eq!(next_knot(f64::NAN), 1.0 / (1u64 << 30) as f64);
+    }
+
+    /// At thousands of m/s the closed form sees the stable capsize-castor pair of this design as two
+    /// real eigenvalues at some speeds; they keep the pair's name, never capsize and castor.
+    #[test]
+    fn a_pair_the_closed_form_splits_at_high_speed_keeps_its_name() {
+        let cp = zero_trail(
+            11.65718947735042,
+            1.0637946183986826,
+            -1.2093864244174979,
+            -2.8890501916196123,
+        );
+        let map = LabelMap::new(&cp, MAX_SPEED);
+        let mut split = 0;
+        for i in 0..=4000 {
+            let v = 6000.0 + i as f64;
+            let e = eigenvalues(&cp, v);
+            split += usize::from(real_count(&e) == 2);
+            let modes = map.modes(&cp, v, &e);
+            assert!(
+                modes
+                    .iter()
+                    .all(|m| matches!(m, Mode::Weave | Mode::CapsizeCastor)),
+                "{v} m/s: {modes:?} for {e:?}"
+            );
+        }
+        assert!(split > 0, "the closed form never split the pair: no test");
+        // Every label of those speeds is in the labels the list can take.
+        let can = map.modes_between(6000.0, 10_000.0);
+        assert!(can.contains(&Mode::CapsizeCastor) && can.contains(&Mode::Weave));
+    }
+
+    /// Matrices whose two pairs coincide at every speed: the work per decision stays bounded.
+    #[test]
+    fn coinciding_pairs_cost_bounded_work() {
+        let i = [[1.0, 0.0], [0.0, 1.0]];
+        let cp = CharPoly::new(&Matrices {
+            M0: i,
+            C1: i,
+            K0: i,
+            K2: i,
+            g: 9.81,
+        });
+        let map = LabelMap::new(&cp, MAX_SPEED);
+        for v in [0.0, 1.0, 10.0, 1e4] {
+            let e = eigenvalues(&cp, v);
+            let _ = map.modes(&cp, v, &e);
+        }
+    }
 }

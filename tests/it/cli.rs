@@ -356,11 +356,17 @@ fn absent_values_negative_zeros_and_both_speed_forms() {
     let out = whipple(&["analyze", path(&tms)]);
     let text = String::from_utf8(out.stdout).unwrap();
     assert!(text.contains("capsize speed = none\n"), "{text}");
-    assert!(!text.contains("none m/s") && !text.contains("none rad/s"), "{text}");
+    assert!(
+        !text.contains("none m/s") && !text.contains("none rad/s"),
+        "{text}"
+    );
     // The tms bike's C1 has a negative zero entry; JSON shows it as 0.0.
     let out = whipple(&["analyze", path(&tms), "--format", "json"]);
     let text = String::from_utf8(out.stdout.clone()).unwrap();
-    assert!(!text.contains("-0.0,") && !text.contains("-0.0\n"), "{text}");
+    assert!(
+        !text.contains("-0.0,") && !text.contains("-0.0\n"),
+        "{text}"
+    );
     assert_eq!(json(&out)["matrices"]["C1"][1][0], 0.0);
     // Real eigenvalues mirrored to negative speeds, and eigenvector components, are +0.
     let out = whipple(&[
@@ -375,12 +381,28 @@ fn absent_values_negative_zeros_and_both_speed_forms() {
     let csv = String::from_utf8(out.stdout).unwrap();
     let fields = csv.lines().skip(1).flat_map(|l| l.split(','));
     assert_eq!(fields.filter(|f| *f == "-0" || *f == "-0.0").count(), 0);
-    let json_rows = whipple(&["eig", path(&bench), "--speeds=-10:10:21", "--format", "json"]);
+    let json_rows = whipple(&[
+        "eig",
+        path(&bench),
+        "--speeds=-10:10:21",
+        "--format",
+        "json",
+    ]);
     let text = String::from_utf8(json_rows.stdout).unwrap();
-    assert!(!text.contains("-0.0,") && !text.contains("-0.0\n"), "{text}");
+    assert!(
+        !text.contains("-0.0,") && !text.contains("-0.0\n"),
+        "{text}"
+    );
     // MIN:MAX for eig (11 speeds), MIN:MAX:COUNT for analyze (a note, the same analysis).
     let short = whipple(&["eig", path(&bench), "--speeds", "0:10", "--format", "csv"]);
-    let long = whipple(&["eig", path(&bench), "--speeds", "0:10:11", "--format", "csv"]);
+    let long = whipple(&[
+        "eig",
+        path(&bench),
+        "--speeds",
+        "0:10:11",
+        "--format",
+        "csv",
+    ]);
     assert!(short.status.success() && short.stdout == long.stdout);
     let a = whipple(&["analyze", path(&bench), "--speeds", "0:10:11"]);
     let b = whipple(&["analyze", path(&bench), "--speeds", "0:10"]);
