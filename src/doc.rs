@@ -593,13 +593,22 @@ impl<'a, 'i> Table<'a, 'i> {
         allowed: &[&str],
         aliases: &[(&str, &str)],
     ) -> Result<(), DocError> {
+        match self.unknown_keys(allowed, aliases).into_iter().next() {
+            Some(e) => Err(e),
+            None => Ok(()),
+        }
+    }
+
+    /// Every key not in `allowed`, in file order, as [`Table::check_keys_with`] reports the first.
+    pub fn unknown_keys(&self, allowed: &[&str], aliases: &[(&str, &str)]) -> Vec<DocError> {
+        let mut out = Vec::new();
         for (k, line) in self.keys() {
             if !allowed.contains(&k) {
                 let alias = aliases
                     .iter()
                     .find(|(wrong, _)| *wrong == k)
                     .map(|(_, r)| *r);
-                return Err(DocError::UnknownKey {
+                out.push(DocError::UnknownKey {
                     location: self.doc.location(Some(line)),
                     key: self.path_of(k),
                     suggestion: alias
@@ -608,7 +617,7 @@ impl<'a, 'i> Table<'a, 'i> {
                 });
             }
         }
-        Ok(())
+        out
     }
 
     /// The required entry `key`.
