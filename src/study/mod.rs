@@ -41,11 +41,16 @@
 //! parameters change the JBike6 description, which is converted for each design, so front bodies given
 //! in (u, v) move with the steer axis.
 
+mod axis;
+mod error;
 mod grid;
 mod parse;
 
+use axis::parse_axes;
+use error::Errors;
+pub use error::{MAX_ERRORS, StudyError};
 pub use parse::Outline;
-use parse::{parse_analysis, parse_axes, parse_name, parse_output, parse_run, parse_set};
+use parse::{keep, parse_analysis, parse_name, parse_output, parse_run, parse_set};
 pub mod plot;
 
 use std::path::{Path, PathBuf};
@@ -53,7 +58,7 @@ use std::path::{Path, PathBuf};
 pub use grid::{Grid, range_count};
 
 pub use crate::analysis::AnalysisSpec;
-use crate::bike::{Bike, BikeError, ParamId, Rider};
+use crate::bike::{Bike, ParamId, Rider};
 use crate::doc::{DocError, Document, Location};
 use crate::output::Format;
 
@@ -95,46 +100,8 @@ const TOP_KEYS: [&str; 10] = [
     "plot",
 ];
 
-/// An error in a study file or its bike file.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum StudyError {
-    /// A problem in the study file: unreadable, bad TOML, unknown or missing key, bad value, unknown
-    /// parameter, empty range, duplicate axis…
-    #[error(transparent)]
-    Doc(#[from] DocError),
-    /// The bike file named by the study could not be loaded.
-    #[error("{location}: bike `{bike}`: {source}")]
-    Bike {
-        /// The `bike` key of the study file.
-        location: Location,
-        /// The bike file's path as resolved.
-        bike: String,
-        /// What is wrong with it.
-        source: Box<BikeError>,
-    },
-    /// The rider file named by the study could not be loaded.
-    #[error("{location}: rider `{rider}`: {source}")]
-    Rider {
-        /// The `rider` key of the study file.
-        location: Location,
-        /// The rider file's path as resolved.
-        rider: String,
-        /// What is wrong with it.
-        source: Box<BikeError>,
-    },
-    /// More designs than the limit.
-    #[error(
-        "{location}: the study has {designs} designs, above the limit of {limit}; raise it with --max-designs"
-    )]
-    TooManyDesigns {
-        /// The study file (and the first axis).
-        location: Location,
-        /// The count, as the product of the axis lengths (may exceed u64).
-        designs: String,
-        /// The limit.
-        limit: u64,
-    },
-}
+/// Misspellings of top-level keys, with the key meant.
+const TOP_ALIASES: [(&str, &str); 2] = [("axes", "axis"), ("sweep", "axis")];
 
 /// A parameter varied by an axis.
 #[derive(Debug, Clone, PartialEq)]
@@ -272,110 +239,76 @@ impl Study {
                 .into());
         }
         let root = doc.root();
-        root.check_keys_with(&TOP_KEYS, &[("axes", "axis"), ("sweep", "axis")])?;
-        let (name, description) = parse_name(&root)?;
-        let bike_item = root.require("bike")?;
-        let bike_rel = bike_item.as_str()?;
-        let bike_path = path
-            .parent()
-            .unwrap_or_else(|| Path::new(""))
-            .join(bike_rel);
-        let bike_location = doc.location(Some(bike_item.line()));
-        let bike_err = |source: BikeError| StudyError::Bike {
-            location: bike_location.clone(),
-            bike: bike_path.display().to_string(),
-            source: Box::new(source),
-        };
-        let bike_text = std::fs::read_to_string(&bike_path).map_err(|e| {
-            bike_item.error(format!(
-                "cannot read the bike file {}: {e}",
-                bike_path.display()
-            ))
-        })?;
-        let mut base = Bike::parse(&bike_text, &bike_path).map_err(bike_err)?;
-        let rider = match root.get("rider") {
-            None => None,
-            Some(item) => {
-                let path = path
-                    .parent()
-                    .unwrap_or_else(|| Path::new(""))
-                    .join(item.as_str()?);
-                let text = std::fs::read_to_string(&path).map_err(|e| {
-                    item.error(format!(
-                        "cannot read the rider file {}: {e}",
-                        path.display()
-                    ))
-                })?;
-                let r = Rider::parse(&text, &path).map_err(|source| StudyError::Rider {
-                    location: doc.location(Some(item.line())),
-                    rider: path.display().to_string(),
-                    source: Box::new(source),
-                })?;
-                base = base.with_rider(&r);
-                Some(RiderFile { path, text })
+        let dir = path.parent().unwrap_or_else(|| Path::new(""));
+        // Every independent error: a section is checked unless one it needs has failed.
+        let mut errs = root.unknown_keys(&TOP_KEYS, &TOP_ALIASES);
+        let mut others = Errors::default();
+        let named = parse_name(&root, &mut errs);
+        let bike = load_bike(&doc, dir, &mut errs, &mut others);
+        let rider = load_rider(&doc, dir, &mut errs, &mut others);
+        let mut base = match (bike, &rider) {
+            (Some((path, text, bike)), Some(Some((_, r)))) => {
+                Some((path, text, bike.with_rider(r)))
             }
+            (bike, _) => bike,
         };
-
         // Parameters already used, by slot: (name, where).
         let mut used: Vec<(usize, String, String)> = Vec::new();
-        let set = parse_set(&root, &mut base, &mut used)?;
-        let axes = parse_axes(&root, &base, &mut used)?;
-        let analysis = parse_analysis(&root)?;
-        let formats = parse_output(&root)?;
-        let chunk = parse_run(&root, &analysis)?;
-        let results: Vec<&str> = crate::analysis::ResultColumn::of(&analysis)
-            .into_iter()
-            .map(|c| c.name)
-            .collect();
-        let plots = plot::parse_plots(&root, &plot::plot_params(&axes), &results)?;
-
-        let mut designs: Option<u64> = Some(1);
-        for a in &axes {
-            designs = designs.and_then(|d| d.checked_mul(a.len()));
-        }
-        let location = doc.location(axes.first().map(|a| a.line));
-        let factors = || {
-            axes.iter()
-                .map(|a| a.len().to_string())
-                .collect::<Vec<_>>()
-                .join(" × ")
+        let set = match &mut base {
+            Some((_, _, bike)) => parse_set(&root, bike, &mut used, &mut errs),
+            None => None,
         };
-        match designs {
-            Some(d) if d <= limits.max_designs => {}
-            Some(d) => {
-                let designs = if axes.len() > 1 {
-                    format!("{} = {d}", factors())
-                } else {
-                    d.to_string()
-                };
-                return Err(StudyError::TooManyDesigns {
-                    location,
-                    designs,
-                    limit: limits.max_designs,
-                });
+        let axes = parse_axes(&root, base.as_ref().map(|b| &b.2), &mut used, &mut errs);
+        let analysis = parse_analysis(&root, &mut errs);
+        let formats = parse_output(&root, &mut errs);
+        let chunk = parse_run(&root, analysis.as_ref(), &mut errs);
+        let plots = match (&base, &axes, &analysis) {
+            (Some(_), Some(axes), Some(analysis)) => {
+                let results: Vec<&str> = crate::analysis::ResultColumn::of(analysis)
+                    .into_iter()
+                    .map(|c| c.name)
+                    .collect();
+                plot::check_plots(&root, &plot::plot_params(axes), &results, &mut errs)
             }
-            None => {
-                return Err(StudyError::TooManyDesigns {
-                    location,
-                    designs: format!("{} > 2^64", factors()),
-                    limit: limits.max_designs,
-                });
-            }
-        }
-        if let Some(d) = designs
+            _ => None,
+        };
+        let designs = axes
+            .as_ref()
+            .and_then(|axes| others.ok(count_designs(&doc, axes, limits)));
+        if let (Some(d), Some(chunk), Some(_)) = (designs, chunk, &analysis)
             && d.div_ceil(chunk) > MAX_CHUNKS
         {
-            let location = doc.location(root.get("run").map(|i| i.line()));
-            return Err(DocError::Invalid {
-                location,
+            errs.push(DocError::Invalid {
+                location: doc.location(root.get("run").map(|i| i.line())),
                 key: "run.chunk".to_string(),
                 value: chunk.to_string(),
                 rule: format!(
                     "{d} designs make {} chunks, more than {MAX_CHUNKS}: raise `chunk` in [run]",
                     d.div_ceil(chunk)
                 ),
-            }
-            .into());
+            });
+        }
+        others.extend(errs);
+        let parts = (
+            named, base, rider, set, axes, analysis, formats, chunk, plots, designs,
+        );
+        let (
+            Some((name, description)),
+            Some((bike_path, bike_text, base)),
+            Some(rider),
+            Some(set),
+            Some(axes),
+            Some(analysis),
+            Some(formats),
+            Some(chunk),
+            Some(plots),
+            Some(designs),
+        ) = parts
+        else {
+            return Err(others.into_error(doc.path()));
+        };
+        if !others.is_empty() {
+            return Err(others.into_error(doc.path()));
         }
         Ok(Study {
             name,
@@ -384,7 +317,7 @@ impl Study {
             text: text.to_string(),
             bike_path,
             bike_text,
-            rider,
+            rider: rider.map(|(file, _)| file),
             base,
             set,
             axes,
@@ -392,7 +325,7 @@ impl Study {
             formats,
             chunk,
             plots,
-            designs: designs.unwrap_or(0),
+            designs,
         })
     }
 
@@ -487,6 +420,88 @@ impl Study {
         let mut v = Vec::with_capacity(self.param_count());
         self.values_into(&self.cursor(index), &mut v);
         v
+    }
+}
+
+/// The base bike (`bike =`): its resolved path, its text and the bike; `None` when it cannot be
+/// loaded, with the error kept.
+fn load_bike(
+    doc: &Document<'_>,
+    dir: &Path,
+    errs: &mut Vec<DocError>,
+    others: &mut Errors,
+) -> Option<(PathBuf, String, Bike)> {
+    let item = keep(errs, doc.root().require("bike"))?;
+    let path = dir.join(keep(errs, item.as_str())?);
+    let text = std::fs::read_to_string(&path)
+        .map_err(|e| item.error(format!("cannot read the bike file {}: {e}", path.display())));
+    let text = keep(errs, text)?;
+    let bike = Bike::parse(&text, &path).map_err(|source| StudyError::Bike {
+        location: doc.location(Some(item.line())),
+        bike: path.display().to_string(),
+        source: Box::new(source),
+    });
+    let bike = others.ok(bike)?;
+    Some((path, text, bike))
+}
+
+/// The rider file (`rider =`): `Some(None)` without one; `None` when it cannot be loaded, with the
+/// error kept.
+fn load_rider(
+    doc: &Document<'_>,
+    dir: &Path,
+    errs: &mut Vec<DocError>,
+    others: &mut Errors,
+) -> Option<Option<(RiderFile, Rider)>> {
+    let Some(item) = doc.root().get("rider") else {
+        return Some(None);
+    };
+    let path = dir.join(keep(errs, item.as_str())?);
+    let text = std::fs::read_to_string(&path).map_err(|e| {
+        item.error(format!(
+            "cannot read the rider file {}: {e}",
+            path.display()
+        ))
+    });
+    let text = keep(errs, text)?;
+    let rider = Rider::parse(&text, &path).map_err(|source| StudyError::Rider {
+        location: doc.location(Some(item.line())),
+        rider: path.display().to_string(),
+        source: Box::new(source),
+    });
+    let rider = others.ok(rider)?;
+    Some(Some((RiderFile { path, text }, rider)))
+}
+
+/// The number of designs, the product of the axis lengths, within `limits`.
+fn count_designs(doc: &Document<'_>, axes: &[Axis], limits: Limits) -> Result<u64, StudyError> {
+    let mut designs: Option<u64> = Some(1);
+    for a in axes {
+        designs = designs.and_then(|d| d.checked_mul(a.len()));
+    }
+    let location = doc.location(axes.first().map(|a| a.line));
+    let factors = || {
+        axes.iter()
+            .map(|a| a.len().to_string())
+            .collect::<Vec<_>>()
+            .join(" × ")
+    };
+    match designs {
+        Some(d) if d <= limits.max_designs => Ok(d),
+        Some(d) => Err(StudyError::TooManyDesigns {
+            location,
+            designs: if axes.len() > 1 {
+                format!("{} = {d}", factors())
+            } else {
+                d.to_string()
+            },
+            limit: limits.max_designs,
+        }),
+        None => Err(StudyError::TooManyDesigns {
+            location,
+            designs: format!("{} > 2^64", factors()),
+            limit: limits.max_designs,
+        }),
     }
 }
 

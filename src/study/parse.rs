@@ -1,6 +1,9 @@
-//! The sections of a study file, each parsed and checked: `name`, `[set]`, `[[axis]]` (parameters
-//! and grids), `[analysis]`, `[output]`, `[run]`; and the [`Outline`] of a study, the part that
+//! The sections of a study file, each parsed and checked: `name`, `[set]`, `[analysis]`, `[output]`,
+//! `[run]` (the `[[axis]]` tables are `axis.rs`'s); and the [`Outline`] of a study, the part that
 //! needs no bike file.
+//!
+//! Each parser keeps every error it finds in `errs` and goes on with the next key that does not
+//! depend on the failed one; it returns `None` when its section has an error.
 
 use std::fmt::Write as _;
 
@@ -10,17 +13,46 @@ use crate::doc::{DocError, Document, Item, Table, closest};
 use crate::output::Format;
 use crate::stability::MarginOptions;
 
+use super::axis::axis_names_of;
+use super::error::first;
 use super::{
-    Axis, DEFAULT_CHUNK, DEFAULT_EIGEN_ROWS, Grid, MAX_CHUNK, MAX_EIGEN_ROWS, MAX_EIGEN_SPEEDS,
-    Param, TOP_KEYS, range_count,
+    DEFAULT_CHUNK, DEFAULT_EIGEN_ROWS, MAX_CHUNK, MAX_EIGEN_ROWS, MAX_EIGEN_SPEEDS, TOP_ALIASES,
+    TOP_KEYS,
 };
 
-/// The study's `name` (checked) and `description`.
-pub(super) fn parse_name(root: &Table<'_, '_>) -> Result<(String, Option<String>), DocError> {
-    let name_item = root.require("name")?;
-    let name = name_item.as_str()?.to_string();
-    check_name(&name_item, &name)?;
-    Ok((name, root.opt_str("description")?.map(str::to_string)))
+/// The value of `r`, or `None` with its error kept in `errs`.
+pub(super) fn keep<T>(errs: &mut Vec<DocError>, r: Result<T, DocError>) -> Option<T> {
+    r.map_err(|e| errs.push(e)).ok()
+}
+
+/// The table `key` of `root` (`None` inside when absent), its unknown keys kept in `errs`; `None`
+/// when `key` is not a table.
+fn section<'a, 'i>(
+    root: &Table<'a, 'i>,
+    key: &str,
+    allowed: &[&str],
+    errs: &mut Vec<DocError>,
+) -> Option<Option<Table<'a, 'i>>> {
+    let t = keep(errs, root.opt_table(key))?;
+    if let Some(t) = &t {
+        errs.extend(t.unknown_keys(allowed, &[]));
+    }
+    Some(t)
+}
+
+/// The study's `name` (checked) and `description`, each checked on its own.
+pub(super) fn parse_name(
+    root: &Table<'_, '_>,
+    errs: &mut Vec<DocError>,
+) -> Option<(String, Option<String>)> {
+    let name = root.require("name").and_then(|item| {
+        let name = item.as_str()?;
+        check_name(&item, name)?;
+        Ok(name.to_string())
+    });
+    let name = keep(errs, name);
+    let description = keep(errs, root.opt_str("description"));
+    Some((name?, description?.map(str::to_string)))
 }
 
 /// A study name becomes a folder name: letters, digits, `-`, `_`, `.`, not starting with `.`.
@@ -41,7 +73,7 @@ fn check_name(item: &Item<'_, '_>, name: &str) -> Result<(), DocError> {
 }
 
 /// The unit of a parameter in the file's units.
-fn param_unit(bike: &Bike, id: ParamId) -> &'static str {
+pub(super) fn param_unit(bike: &Bike, id: ParamId) -> &'static str {
     if id.degrees() {
         return "deg";
     }
@@ -66,7 +98,7 @@ fn param_unit(bike: &Bike, id: ParamId) -> &'static str {
 }
 
 /// Resolve a parameter name on the base bike; an unknown name is an error at `item`.
-fn resolve(bike: &Bike, name: &str, item: &Item<'_, '_>) -> Result<ParamId, DocError> {
+pub(super) fn resolve(bike: &Bike, name: &str, item: &Item<'_, '_>) -> Result<ParamId, DocError> {
     bike.param_id(name).map_err(|e| match e {
         BikeError::UnknownParam {
             format, suggestion, ..
@@ -88,7 +120,7 @@ fn resolve(bike: &Bike, name: &str, item: &Item<'_, '_>) -> Result<ParamId, DocE
 }
 
 /// Check that a parameter is not used twice (by slot), and record it.
-fn claim(
+pub(super) fn claim(
     used: &mut Vec<(usize, String, String)>,
     id: ParamId,
     name: &str,
@@ -110,260 +142,31 @@ fn claim(
 }
 
 /// The `[set]` overrides, flattened (`rider.mass = 80` is the table `rider` with `mass`), applied to
-/// `base`.
+/// `base`, each checked on its own.
 pub(super) fn parse_set(
     root: &Table<'_, '_>,
     base: &mut Bike,
     used: &mut Vec<(usize, String, String)>,
-) -> Result<Vec<(String, f64)>, DocError> {
-    let Some(t) = root.opt_table("set")? else {
-        return Ok(Vec::new());
+    errs: &mut Vec<DocError>,
+) -> Option<Vec<(String, f64)>> {
+    let Some(t) = keep(errs, root.opt_table("set"))? else {
+        return Some(Vec::new());
     };
+    let before = errs.len();
     let mut out = Vec::new();
     for (name, item) in t.flatten() {
-        let id = resolve(base, &name, &item)?;
-        let x = item.as_f64()?;
-        claim(
-            used,
-            id,
-            &name,
-            format!("set in [set] (line {})", item.line()),
-            &item,
-        )?;
-        base.set(id, x);
-        out.push((name, x));
-    }
-    Ok(out)
-}
-
-const AXIS_KEYS: [&str; 6] = ["param", "params", "values", "linspace", "logspace", "range"];
-
-/// The parameter names of an `[[axis]]` table (its keys checked), and the item that names them.
-fn axis_names<'a, 'i>(t: &Table<'a, 'i>) -> Result<(Vec<String>, Item<'a, 'i>), DocError> {
-    t.check_keys(&AXIS_KEYS)?;
-    match (t.get("param"), t.get("params")) {
-        (Some(_), Some(p)) => Err(p.error("give `param` (one) or `params` (several), not both")),
-        (Some(p), None) => Ok((vec![p.as_str()?.to_string()], p)),
-        (None, Some(p)) => {
-            let v = p.as_str_array()?;
-            if v.is_empty() {
-                return Err(p.error("must name at least one parameter"));
-            }
-            Ok((v.into_iter().map(str::to_string).collect(), p))
-        }
-        (None, None) => Err(t.missing("param", " (or `params` for several varied together)")),
-    }
-}
-
-/// The `[[axis]]` tables of a study (none without the key).
-fn axis_tables<'a, 'i>(root: &Table<'a, 'i>) -> Result<Vec<Table<'a, 'i>>, DocError> {
-    let Some(item) = root.get("axis") else {
-        return Ok(Vec::new());
-    };
-    if matches!(item.value(), toml::de::DeValue::Table(_)) {
-        return Err(item.error("write each axis as an `[[axis]]` table (two brackets)"));
-    }
-    item.as_table_array()
-}
-
-pub(super) fn parse_axes(
-    root: &Table<'_, '_>,
-    base: &Bike,
-    used: &mut Vec<(usize, String, String)>,
-) -> Result<Vec<Axis>, DocError> {
-    let tables = axis_tables(root)?;
-    let mut axes = Vec::with_capacity(tables.len());
-    for (n, t) in tables.iter().enumerate() {
-        let line = t.line().unwrap_or(1);
-        let (names, names_item) = axis_names(t)?;
-        let mut params = Vec::with_capacity(names.len());
-        for name in &names {
-            let id = resolve(base, name, &names_item)?;
-            claim(
-                used,
-                id,
-                name,
-                format!("varied by axis[{n}] (line {line})"),
-                &names_item,
-            )?;
-            params.push(Param {
-                name: name.clone(),
-                id,
-                unit: param_unit(base, id),
-            });
-        }
-        let grid = parse_grid(t, names.len(), t.get("params").is_some())?;
-        axes.push(Axis { params, grid, line });
-    }
-    Ok(axes)
-}
-
-/// The grid of an axis of `k` parameters (`multi`: given as `params`).
-fn parse_grid(t: &Table<'_, '_>, k: usize, multi: bool) -> Result<Grid, DocError> {
-    let kinds: Vec<&str> = ["values", "linspace", "logspace", "range"]
-        .into_iter()
-        .filter(|key| t.contains(key))
-        .collect();
-    if kinds.len() > 1 {
-        let second = t.get(kinds[1]).ok_or_else(|| t.missing(kinds[1], ""))?;
-        return Err(second.error(format!(
-            "give one of `values`, `linspace`, `logspace` or `range`, not both `{}` and `{}`",
-            kinds[0], kinds[1]
-        )));
-    }
-    let Some(&kind) = kinds.first() else {
-        return Err(t.missing(
-            "values",
-            " (or `linspace`, `logspace` or `range`: the values of the axis)",
-        ));
-    };
-    let item = t.require(kind)?;
-    match kind {
-        "values" => {
-            let values = if multi {
-                let rows = item.as_f64_rows().map_err(|_| {
-                    item.error(format!(
-                        "must be an array of arrays of {k} numbers, one array per step, e.g. [[{}], …]",
-                        vec!["x"; k].join(", ")
-                    ))
-                })?;
-                let mut flat = Vec::with_capacity(rows.len() * k);
-                for (i, r) in rows.iter().enumerate() {
-                    if r.len() != k {
-                        return Err(item.error(format!(
-                            "element {i} has {} numbers; each must have {k}, one per parameter of `params`",
-                            r.len()
-                        )));
-                    }
-                    flat.extend_from_slice(r);
-                }
-                flat
-            } else {
-                item.as_f64_array()?
-            };
-            if values.is_empty() {
-                return Err(item.error("empty: give at least one value"));
-            }
-            Ok(Grid::Values { k, values })
-        }
-        "linspace" | "logspace" => {
-            let s = item.as_table()?;
-            s.check_keys(&["from", "to", "count"])?;
-            let from = numbers(&s, "from", k)?;
-            let to = numbers(&s, "to", k)?;
-            let count_item = s.require("count")?;
-            let count = count_item.as_i64()?;
-            if count < 2 {
-                return Err(count_item.error(
-                    "must be at least 2 (for a single value, use `values = [x]` or [set])",
-                ));
-            }
-            if from.iter().zip(&to).all(|(a, b)| a == b) {
-                return Err(item.error(format!(
-                    "empty range: `from` and `to` are equal, so all {count} values would be the same"
-                )));
-            }
-            if kind == "logspace" {
-                for (j, (a, b)) in from.iter().zip(&to).enumerate() {
-                    if *a == 0.0 || *b == 0.0 || (*a < 0.0) != (*b < 0.0) {
-                        let which = if k > 1 {
-                            format!(" (parameter {j})")
-                        } else {
-                            String::new()
-                        };
-                        return Err(item.error(format!(
-                            "a logspace needs nonzero `from` and `to` of the same sign{which}: they are \
-                             the first and last values (not exponents)"
-                        )));
-                    }
-                }
-                Ok(Grid::Logspace {
-                    from,
-                    to,
-                    n: count as u64,
-                })
-            } else {
-                Ok(Grid::Linspace {
-                    from,
-                    to,
-                    n: count as u64,
-                })
-            }
-        }
-        _ => {
-            let s = item.as_table()?;
-            s.check_keys(&["from", "to", "step"])?;
-            let from = numbers(&s, "from", k)?;
-            let to = numbers(&s, "to", k)?;
-            let step = numbers(&s, "step", k)?;
-            let step_item = s.require("step")?;
-            let mut n: Option<f64> = None;
-            let mut last = Vec::with_capacity(k);
-            for j in 0..k {
-                let which = if k > 1 {
-                    format!(" (parameter {j})")
-                } else {
-                    String::new()
-                };
-                if step[j] == 0.0 {
-                    return Err(step_item.error(format!("the step must not be 0{which}")));
-                }
-                let Some((nj, hits)) = range_count(from[j], to[j], step[j]) else {
-                    let rule = if from[j] == to[j] {
-                        format!(
-                            "empty range: `from` = `to`{which}; use `values = [x]` for one value"
-                        )
-                    } else {
-                        format!(
-                            "empty range: the step {} goes away from `to`{which}; its sign must be that of `to` - `from`",
-                            step[j]
-                        )
-                    };
-                    return Err(item.error(rule));
-                };
-                if let Some(n0) = n
-                    && n0 != nj
-                {
-                    return Err(item.error(format!(
-                        "the parameters of the axis must have the same number of values: parameter 0 \
-                         has {n0}, parameter {j} has {nj}"
-                    )));
-                }
-                n = Some(nj);
-                last.push(if hits {
-                    to[j]
-                } else {
-                    from[j] + (nj - 1.0) * step[j]
-                });
-            }
-            let n = n.unwrap_or(1.0);
-            if n > 1e18 {
-                return Err(item.error(format!("the range has {n} values, too many")));
-            }
-            Ok(Grid::Range {
-                from,
-                step,
-                last,
-                n: n as u64,
-            })
+        let r = resolve(base, &name, &item).and_then(|id| {
+            let x = item.as_f64()?;
+            let place = format!("set in [set] (line {})", item.line());
+            claim(used, id, &name, place, &item)?;
+            Ok((id, x))
+        });
+        if let Some((id, x)) = keep(errs, r) {
+            base.set(id, x);
+            out.push((name, x));
         }
     }
-}
-
-/// `key` of `t` as `k` numbers: one number (the same for every parameter) or an array of `k`.
-fn numbers(t: &Table<'_, '_>, key: &str, k: usize) -> Result<Vec<f64>, DocError> {
-    let item = t.require(key)?;
-    if let toml::de::DeValue::Array(_) = item.value() {
-        let v = item.as_f64_array()?;
-        if v.len() != k {
-            return Err(item.error(format!(
-                "must have {k} numbers, one per parameter of the axis (or be one number for all)"
-            )));
-        }
-        Ok(v)
-    } else {
-        Ok(vec![item.as_f64()?; k])
-    }
+    (errs.len() == before).then_some(out)
 }
 
 const ANALYSIS_KEYS: [&str; 6] = [
@@ -387,7 +190,11 @@ fn check_speed(t: &Table<'_, '_>, key: &str) -> Result<(), DocError> {
     Ok(())
 }
 
-pub(super) fn parse_analysis(root: &Table<'_, '_>) -> Result<AnalysisSpec, DocError> {
+/// `[analysis]`, each key checked on its own.
+pub(super) fn parse_analysis(
+    root: &Table<'_, '_>,
+    errs: &mut Vec<DocError>,
+) -> Option<AnalysisSpec> {
     let mut spec = AnalysisSpec {
         speed_from: 0.0,
         speed_to: 10.0,
@@ -396,75 +203,98 @@ pub(super) fn parse_analysis(root: &Table<'_, '_>) -> Result<AnalysisSpec, DocEr
         eigen_speeds: Vec::new(),
         margin_options: MarginOptions::default(),
     };
-    let Some(t) = root.opt_table("analysis")? else {
-        return Ok(spec);
+    let before = errs.len();
+    let Some(t) = section(root, "analysis", &ANALYSIS_KEYS, errs)? else {
+        return Some(spec);
     };
-    t.check_keys(&ANALYSIS_KEYS)?;
     if let Some(item) = t.get("speeds") {
-        let s = item.as_table()?;
-        s.check_keys(&["from", "to"])?;
-        spec.speed_from = s.f64("from")?;
-        spec.speed_to = s.f64("to")?;
-        for key in ["from", "to"] {
-            check_speed(&s, key)?;
-        }
-        if spec.speed_from >= spec.speed_to {
-            return Err(item.error("`from` must be below `to` (m/s)"));
+        let speeds = item.as_table().and_then(|s| {
+            s.check_keys(&["from", "to"])?;
+            let (from, to) = (s.f64("from")?, s.f64("to")?);
+            for key in ["from", "to"] {
+                check_speed(&s, key)?;
+            }
+            if from >= to {
+                return Err(item.error("`from` must be below `to` (m/s)"));
+            }
+            Ok((from, to))
+        });
+        if let Some((from, to)) = keep(errs, speeds) {
+            (spec.speed_from, spec.speed_to) = (from, to);
         }
     }
     if let Some(item) = t.get("margins") {
-        spec.margins = item.as_bool()?;
+        spec.margins = keep(errs, item.as_bool()).unwrap_or(false);
     }
     if let Some(item) = t.get("double_roots") {
-        spec.double_roots = item.as_bool()?;
+        spec.double_roots = keep(errs, item.as_bool()).unwrap_or(false);
     }
     if let Some(item) = t.get("margin_scan") {
-        let n = item.as_i64()?;
-        if !(2..=100_000).contains(&n) {
-            return Err(item.error("must be between 2 and 100000 (speeds scanned per design)"));
+        let n = item.as_i64().and_then(|n| {
+            if !(2..=100_000).contains(&n) {
+                return Err(item.error("must be between 2 and 100000 (speeds scanned per design)"));
+            }
+            Ok(n as usize)
+        });
+        if let Some(n) = keep(errs, n) {
+            spec.margin_options.scan = n;
         }
-        spec.margin_options.scan = n as usize;
     }
     if let Some(item) = t.get("bounded_radius") {
-        let r = item.as_f64()?;
-        if r <= 0.0 {
-            return Err(item.error("must be > 0 (1/s)"));
+        let r = item.as_f64().and_then(|r| {
+            if r <= 0.0 {
+                return Err(item.error("must be > 0 (1/s)"));
+            }
+            Ok(r)
+        });
+        if let Some(r) = keep(errs, r) {
+            spec.margin_options.bounded_radius = r;
         }
-        spec.margin_options.bounded_radius = r;
     }
     if let Some(item) = t.get("eigenvalues") {
-        let e = item.as_table()?;
-        e.check_keys(&["count", "from", "to"])?;
-        let count_item = e.require("count")?;
-        let count = count_item.as_i64()?;
-        if !(0..=MAX_EIGEN_SPEEDS).contains(&count) {
-            return Err(count_item.error(format!(
-                "must be between 0 (no table) and {MAX_EIGEN_SPEEDS} (speeds per design)"
-            )));
+        let speeds = eigen_speeds(&item, &spec);
+        if let Some(speeds) = keep(errs, speeds) {
+            spec.eigen_speeds = speeds;
         }
-        let from = e.opt_f64("from")?.unwrap_or(spec.speed_from);
-        let to = e.opt_f64("to")?.unwrap_or(spec.speed_to);
-        for key in ["from", "to"] {
-            check_speed(&e, key)?;
-        }
-        if count >= 2 && from >= to {
-            return Err(item.error("`from` must be below `to` (m/s)"));
-        }
-        let n = count as usize;
-        spec.eigen_speeds = crate::grid::linspace(from, to, n);
     }
-    Ok(spec)
+    (errs.len() == before).then_some(spec)
 }
 
-pub(super) fn parse_output(root: &Table<'_, '_>) -> Result<Vec<Format>, DocError> {
+/// The speeds of `[analysis] eigenvalues` (`from` and `to` default to the speed range of `spec`).
+fn eigen_speeds(item: &Item<'_, '_>, spec: &AnalysisSpec) -> Result<Vec<f64>, DocError> {
+    let e = item.as_table()?;
+    e.check_keys(&["count", "from", "to"])?;
+    let count_item = e.require("count")?;
+    let count = count_item.as_i64()?;
+    if !(0..=MAX_EIGEN_SPEEDS).contains(&count) {
+        return Err(count_item.error(format!(
+            "must be between 0 (no table) and {MAX_EIGEN_SPEEDS} (speeds per design)"
+        )));
+    }
+    let from = e.opt_f64("from")?.unwrap_or(spec.speed_from);
+    let to = e.opt_f64("to")?.unwrap_or(spec.speed_to);
+    for key in ["from", "to"] {
+        check_speed(&e, key)?;
+    }
+    if count >= 2 && from >= to {
+        return Err(item.error("`from` must be below `to` (m/s)"));
+    }
+    Ok(crate::grid::linspace(from, to, count as usize))
+}
+
+/// `[output]`.
+pub(super) fn parse_output(root: &Table<'_, '_>, errs: &mut Vec<DocError>) -> Option<Vec<Format>> {
     let default = vec![Format::Arrow, Format::Csv];
-    let Some(t) = root.opt_table("output")? else {
-        return Ok(default);
+    let before = errs.len();
+    let t = section(root, "output", &["formats"], errs)?;
+    let formats = match t.as_ref().and_then(|t| t.get("formats")) {
+        None => default,
+        Some(item) => keep(errs, formats(&item))?,
     };
-    t.check_keys(&["formats"])?;
-    let Some(item) = t.get("formats") else {
-        return Ok(default);
-    };
+    (errs.len() == before).then_some(formats)
+}
+
+fn formats(item: &Item<'_, '_>) -> Result<Vec<Format>, DocError> {
     let names = item.as_str_array()?;
     if names.is_empty() {
         return Err(item.error("name at least one format: \"arrow\", \"csv\" or \"parquet\""));
@@ -488,36 +318,43 @@ pub(super) fn parse_output(root: &Table<'_, '_>) -> Result<Vec<Format>, DocError
     Ok(out)
 }
 
-pub(super) fn parse_run(root: &Table<'_, '_>, analysis: &AnalysisSpec) -> Result<u64, DocError> {
+/// `[run]`: the chunk, checked against the eigenvalue rows of `analysis` (when it is `None`, as
+/// after an error in `[analysis]`, only against [`MAX_CHUNK`]).
+pub(super) fn parse_run(
+    root: &Table<'_, '_>,
+    analysis: Option<&AnalysisSpec>,
+    errs: &mut Vec<DocError>,
+) -> Option<u64> {
     // Eigenvalue rows per design (4 per speed): a chunk holds them all, twice (one chunk computed
     // while the last is written).
-    let rows = 4 * analysis.eigen_speeds.len() as u64;
+    let rows = analysis.map_or(0, |a| 4 * a.eigen_speeds.len() as u64);
     // About 2^18 eigenvalue rows per chunk, and at least one design.
     let default = DEFAULT_EIGEN_ROWS
         .checked_div(rows)
         .map_or(DEFAULT_CHUNK, |n| n.max(1));
-    let Some(t) = root.opt_table("run")? else {
-        return Ok(default);
+    let before = errs.len();
+    let t = section(root, "run", &["chunk"], errs)?;
+    let Some(item) = t.as_ref().and_then(|t| t.get("chunk")) else {
+        return (errs.len() == before).then_some(default);
     };
-    t.check_keys(&["chunk"])?;
-    let Some(item) = t.get("chunk") else {
-        return Ok(default);
-    };
-    let n = item.as_i64()?;
-    if n < 1 || n as u64 > MAX_CHUNK {
-        return Err(item.error(format!(
-            "must be between 1 and {MAX_CHUNK} (designs per chunk)"
-        )));
-    }
-    if rows > 0 && n as u64 * rows > MAX_EIGEN_ROWS {
-        return Err(item.error(format!(
-            "must be at most {} designs per chunk with {} eigenvalue speeds per design (at most \
-             {MAX_EIGEN_ROWS} eigenvalue rows per chunk, 4 per speed)",
-            (MAX_EIGEN_ROWS / rows).max(1),
-            rows / 4
-        )));
-    }
-    Ok(n as u64)
+    let chunk = item.as_i64().and_then(|n| {
+        if n < 1 || n as u64 > MAX_CHUNK {
+            return Err(item.error(format!(
+                "must be between 1 and {MAX_CHUNK} (designs per chunk)"
+            )));
+        }
+        if rows > 0 && n as u64 * rows > MAX_EIGEN_ROWS {
+            return Err(item.error(format!(
+                "must be at most {} designs per chunk with {} eigenvalue speeds per design (at most \
+                 {MAX_EIGEN_ROWS} eigenvalue rows per chunk, 4 per speed)",
+                (MAX_EIGEN_ROWS / rows).max(1),
+                rows / 4
+            )));
+        }
+        Ok(n as u64)
+    });
+    let chunk = keep(errs, chunk)?;
+    (errs.len() == before).then_some(chunk)
 }
 
 /// The part of a study file that needs no bike: its name, description, `[analysis]` and the
@@ -544,27 +381,29 @@ impl Outline {
     ///
     /// # Errors
     ///
-    /// A [`DocError`] with the file, line, key, value and rule, as in a full load.
+    /// A [`DocError`] with the file, line, key, value and rule, as in a full load: the first in file
+    /// order, when there are several.
     pub fn parse(doc: &Document<'_>) -> Result<Outline, DocError> {
         let root = doc.root();
-        root.check_keys_with(&TOP_KEYS, &[("axes", "axis"), ("sweep", "axis")])?;
-        let (name, description) = parse_name(&root)?;
-        let mut axes = Vec::new();
-        for t in axis_tables(&root)? {
-            let (names, _) = axis_names(&t)?;
-            parse_grid(&t, names.len(), t.get("params").is_some())?;
-            axes.push(names);
-        }
-        let analysis = parse_analysis(&root)?;
+        let mut errs = root.unknown_keys(&TOP_KEYS, &TOP_ALIASES);
+        let named = parse_name(&root, &mut errs);
+        let axes = axis_names_of(&root, &mut errs);
+        let analysis = parse_analysis(&root, &mut errs);
         let given = root
-            .opt_table("analysis")?
+            .opt_table("analysis")
+            .ok()
+            .flatten()
             .is_some_and(|a| a.get("speeds").is_some());
-        Ok(Outline {
-            name,
-            description,
-            speeds: given.then_some((analysis.speed_from, analysis.speed_to)),
-            analysis,
-            axes,
-        })
+        match (named, axes, analysis, first(errs)) {
+            (Some((name, description)), Some(axes), Some(analysis), None) => Ok(Outline {
+                name,
+                description,
+                speeds: given.then_some((analysis.speed_from, analysis.speed_to)),
+                analysis,
+                axes,
+            }),
+            (.., Some(e)) => Err(e),
+            _ => Err(doc.empty_error("a study file needs `name`, `bike` and `[[axis]]` tables")),
+        }
     }
 }

@@ -23,6 +23,8 @@
 use crate::doc::{DocError, Table, closest};
 
 use super::Axis;
+use super::error::first;
+use super::parse::keep;
 
 /// A picture file format: `png` or `svg` (in `[[plot]] formats`, and chosen by the extension of
 /// `whipple plot --out`).
@@ -177,238 +179,279 @@ pub fn parse_plots(
     params: &[PlotParam],
     results: &[&str],
 ) -> Result<Vec<PlotSpec>, DocError> {
+    let mut errs = Vec::new();
+    let specs = check_plots(root, params, results, &mut errs);
+    match (specs, first(errs)) {
+        (_, Some(e)) => Err(e),
+        (Some(specs), None) => Ok(specs),
+        (None, None) => Ok(Vec::new()),
+    }
+}
+
+/// The `[[plot]]` tables as [`parse_plots`] checks them, each on its own, every error kept in
+/// `errs`: an unknown key is a table's only error (what it misspells would be missing); else its
+/// first error. `None` when a table has an error.
+pub(super) fn check_plots(
+    root: &Table<'_, '_>,
+    params: &[PlotParam],
+    results: &[&str],
+    errs: &mut Vec<DocError>,
+) -> Option<Vec<PlotSpec>> {
     let Some(item) = root.get("plot") else {
-        return Ok(Vec::new());
+        return Some(Vec::new());
     };
     if matches!(item.value(), toml::de::DeValue::Table(_)) {
-        return Err(item.error("write each plot as a `[[plot]]` table (two brackets)"));
+        errs.push(item.error("write each plot as a `[[plot]]` table (two brackets)"));
+        return None;
     }
+    let tables = keep(errs, item.as_table_array())?;
+    let mut specs: Vec<PlotSpec> = Vec::new();
+    let mut ok = true;
+    for t in tables {
+        let unknown = t.unknown_keys(&PLOT_KEYS, &[]);
+        if !unknown.is_empty() {
+            errs.extend(unknown);
+            ok = false;
+            continue;
+        }
+        match parse_plot(&t, params, results, &specs) {
+            Ok(spec) => specs.push(spec),
+            Err(e) => {
+                errs.push(e);
+                ok = false;
+            }
+        }
+    }
+    ok.then_some(specs)
+}
+
+/// One `[[plot]]` table, its keys checked; `specs` are the plots before it (for their names).
+fn parse_plot(
+    t: &Table<'_, '_>,
+    params: &[PlotParam],
+    results: &[&str],
+    specs: &[PlotSpec],
+) -> Result<PlotSpec, DocError> {
     let names: Vec<&str> = params.iter().map(|p| p.name.as_str()).collect();
     let param_list = names.join(", ");
     let find = |n: &str| params.iter().find(|p| p.name == n);
-    let mut specs: Vec<PlotSpec> = Vec::new();
-    for t in item.as_table_array()? {
-        t.check_keys(&PLOT_KEYS)?;
-        let kind_item = t.require("kind")?;
-        let kind = match kind_item.as_str()? {
-            "surface" => PlotKind::Surface,
-            "map" => PlotKind::Map,
-            other => {
-                let hint = closest(other, ["surface", "map"])
-                    .map(|s| format!("; did you mean `{s}`?"))
+    let kind_item = t.require("kind")?;
+    let kind = match kind_item.as_str()? {
+        "surface" => PlotKind::Surface,
+        "map" => PlotKind::Map,
+        other => {
+            let hint = closest(other, ["surface", "map"])
+                .map(|s| format!("; did you mean `{s}`?"))
+                .unwrap_or_default();
+            return Err(kind_item.error(format!("must be \"surface\" or \"map\"{hint}")));
+        }
+    };
+    // x and y: varied parameters of two different axes.
+    let mut xy: Vec<&PlotParam> = Vec::with_capacity(2);
+    for key in ["x", "y"] {
+        let it = t.require(key)?;
+        let n = it.as_str()?;
+        let Some(p) = find(n) else {
+            let rule = if results.contains(&n) {
+                format!(
+                    "is a result column; `{key}` must be a varied parameter of the study (one of: {param_list})"
+                )
+            } else {
+                let hint = closest(n, names.iter().copied())
+                    .map(|s| format!("did you mean `{s}`? "))
                     .unwrap_or_default();
-                return Err(kind_item.error(format!("must be \"surface\" or \"map\"{hint}")));
-            }
-        };
-        // x and y: varied parameters of two different axes.
-        let mut xy: Vec<&PlotParam> = Vec::with_capacity(2);
-        for key in ["x", "y"] {
-            let it = t.require(key)?;
-            let n = it.as_str()?;
-            let Some(p) = find(n) else {
-                let rule = if results.contains(&n) {
-                    format!(
-                        "is a result column; `{key}` must be a varied parameter of the study (one of: {param_list})"
-                    )
-                } else {
-                    let hint = closest(n, names.iter().copied())
-                        .map(|s| format!("did you mean `{s}`? "))
-                        .unwrap_or_default();
-                    format!("not a varied parameter of the study ({hint}varied: {param_list})")
-                };
-                return Err(it.error(rule));
+                format!("not a varied parameter of the study ({hint}varied: {param_list})")
             };
-            if p.values.len() < 2 {
+            return Err(it.error(rule));
+        };
+        if p.values.len() < 2 {
+            return Err(it.error(format!(
+                "`{n}` has only one value in this study; a {} needs at least 2 along `{key}`",
+                kind.as_str()
+            )));
+        }
+        if let Some(x) = xy.first() {
+            if x.name == p.name {
+                return Err(it.error("must differ from `x`"));
+            }
+            if x.axis == p.axis {
                 return Err(it.error(format!(
-                    "`{n}` has only one value in this study; a {} needs at least 2 along `{key}`",
-                    kind.as_str()
+                    "`{}` and `{n}` are varied together by one axis, so they span no surface; \
+                     pick parameters of two different axes",
+                    x.name
                 )));
             }
-            if let Some(x) = xy.first() {
-                if x.name == p.name {
-                    return Err(it.error("must differ from `x`"));
-                }
-                if x.axis == p.axis {
+        }
+        xy.push(p);
+    }
+    let (px, py) = (xy[0], xy[1]);
+    // z: result columns.
+    let z: Vec<String> = match t.get("z") {
+        None => match kind {
+            PlotKind::Surface => vec!["capsize_speed".into(), "weave_speed".into()],
+            PlotKind::Map => vec!["stable_width".into()],
+        },
+        Some(it) => {
+            let zs: Vec<&str> = match it.value() {
+                toml::de::DeValue::String(_) => vec![it.as_str()?],
+                _ => it.as_str_array()?,
+            };
+            let most = match kind {
+                PlotKind::Surface => 2,
+                PlotKind::Map => 1,
+            };
+            if zs.is_empty() || zs.len() > most {
+                return Err(it.error(match kind {
+                    PlotKind::Surface => {
+                        "a surface takes one or two result columns: the solid surface, then the mesh"
+                    }
+                    PlotKind::Map => "a map takes one result column",
+                }));
+            }
+            for n in &zs {
+                if !results.contains(n) {
+                    let hint = closest(n, results.iter().copied())
+                        .map(|s| format!("did you mean `{s}`? "))
+                        .unwrap_or_default();
+                    let what = if find(n).is_some() {
+                        "is a varied parameter; `z` must be a result column".to_string()
+                    } else {
+                        "not a result column of this study".to_string()
+                    };
                     return Err(it.error(format!(
-                        "`{}` and `{n}` are varied together by one axis, so they span no surface; \
-                         pick parameters of two different axes",
-                        x.name
+                        "`{n}` {what} ({hint}results: {})",
+                        results.join(", ")
                     )));
                 }
             }
-            xy.push(p);
+            if zs.len() == 2 && zs[0] == zs[1] {
+                return Err(it.error("the two columns must differ"));
+            }
+            zs.into_iter().map(str::to_string).collect()
         }
-        let (px, py) = (xy[0], xy[1]);
-        // z: result columns.
-        let z: Vec<String> = match t.get("z") {
-            None => match kind {
-                PlotKind::Surface => vec!["capsize_speed".into(), "weave_speed".into()],
-                PlotKind::Map => vec!["stable_width".into()],
-            },
-            Some(it) => {
-                let zs: Vec<&str> = match it.value() {
-                    toml::de::DeValue::String(_) => vec![it.as_str()?],
-                    _ => it.as_str_array()?,
+    };
+    // at: one value for each other axis.
+    let mut at: Vec<(String, f64)> = Vec::new();
+    let mut fixed_axes: Vec<usize> = Vec::new();
+    if let Some(it) = t.get("at") {
+        let at_t = it.as_table()?;
+        for (k, line) in at_t.keys() {
+            let Some(p) = find(k) else {
+                return Err(DocError::UnknownKey {
+                    location: at_t.doc().location(Some(line)),
+                    key: at_t.path_of(k),
+                    suggestion: closest(k, names.iter().copied()).map(str::to_string),
+                });
+            };
+            let vi = at_t.require(k)?;
+            let v = vi.as_f64()?;
+            if p.axis == px.axis || p.axis == py.axis {
+                let which = if p.axis == px.axis { "x" } else { "y" };
+                return Err(vi.error(format!(
+                    "`{k}` is varied by the axis of `{which}` (`{}`), which the plot spans; `at` fixes the other axes",
+                    if which == "x" { &px.name } else { &py.name }
+                )));
+            }
+            if fixed_axes.contains(&p.axis) {
+                return Err(vi.error(format!(
+                    "`{k}` is varied together with another parameter of `at`; give one of them"
+                )));
+            }
+            let v = snap(&p.values, v).map_err(|(lo, hi)| {
+                let near = match (lo, hi) {
+                    (Some(a), Some(b)) => format!("the nearest are {a} and {b}"),
+                    (Some(a), None) | (None, Some(a)) => format!("the nearest is {a}"),
+                    (None, None) => "the axis has no values".to_string(),
                 };
-                let most = match kind {
-                    PlotKind::Surface => 2,
-                    PlotKind::Map => 1,
+                vi.error(format!(
+                    "not a value of the axis of `{k}` ({near}; the axis: {})",
+                    value_list(&p.values)
+                ))
+            })?;
+            fixed_axes.push(p.axis);
+            at.push((k.to_string(), v));
+        }
+    }
+    let mut loose: Vec<&PlotParam> = Vec::new();
+    for p in params {
+        let axis_done = p.axis == px.axis
+            || p.axis == py.axis
+            || fixed_axes.contains(&p.axis)
+            || loose.iter().any(|q| q.axis == p.axis);
+        if !axis_done && p.values.len() > 1 {
+            loose.push(p);
+        }
+    }
+    if let Some(p) = loose.first() {
+        let example = p.values[p.values.len() / 2];
+        return Err(t.missing(
+            "at",
+            &format!(
+                ": the study also varies `{}` ({}); pick the slice, e.g. at = {{ {} = {example} }}",
+                p.name,
+                value_list(&p.values),
+                p.name
+            ),
+        ));
+    }
+    // Name, title, formats.
+    let name = match t.get("name") {
+        Some(it) => {
+            let n = it.as_str()?;
+            let ok = !n.is_empty()
+                && n.len() <= 100
+                && !n.starts_with('.')
+                && n.chars()
+                    .all(|c| c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.'));
+            if !ok {
+                return Err(it.error(
+                    "a plot name is a file name without extension: 1 to 100 letters, digits, `-`, `_` or `.`, not starting with `.`",
+                ));
+            }
+            n.to_string()
+        }
+        None => default_name(kind, &px.name, &py.name, &z, &at),
+    };
+    let title = t.opt_str("title")?.map(str::to_string);
+    let formats = match t.get("formats") {
+        None => vec![ImageFormat::Png, ImageFormat::Svg],
+        Some(it) => {
+            let fs = it.as_str_array()?;
+            if fs.is_empty() {
+                return Err(it.error("must name at least one format (\"png\", \"svg\")"));
+            }
+            let mut out = Vec::new();
+            for f in fs {
+                let fmt = match f {
+                    "png" => ImageFormat::Png,
+                    "svg" => ImageFormat::Svg,
+                    _ => return Err(it.error(format!("`{f}` is not \"png\" or \"svg\""))),
                 };
-                if zs.is_empty() || zs.len() > most {
-                    return Err(it.error(match kind {
-                        PlotKind::Surface => {
-                            "a surface takes one or two result columns: the solid surface, then the mesh"
-                        }
-                        PlotKind::Map => "a map takes one result column",
-                    }));
+                if out.contains(&fmt) {
+                    return Err(it.error(format!("`{f}` is named twice")));
                 }
-                for n in &zs {
-                    if !results.contains(n) {
-                        let hint = closest(n, results.iter().copied())
-                            .map(|s| format!("did you mean `{s}`? "))
-                            .unwrap_or_default();
-                        let what = if find(n).is_some() {
-                            "is a varied parameter; `z` must be a result column".to_string()
-                        } else {
-                            "not a result column of this study".to_string()
-                        };
-                        return Err(it.error(format!(
-                            "`{n}` {what} ({hint}results: {})",
-                            results.join(", ")
-                        )));
-                    }
-                }
-                if zs.len() == 2 && zs[0] == zs[1] {
-                    return Err(it.error("the two columns must differ"));
-                }
-                zs.into_iter().map(str::to_string).collect()
+                out.push(fmt);
             }
-        };
-        // at: one value for each other axis.
-        let mut at: Vec<(String, f64)> = Vec::new();
-        let mut fixed_axes: Vec<usize> = Vec::new();
-        if let Some(it) = t.get("at") {
-            let at_t = it.as_table()?;
-            for (k, line) in at_t.keys() {
-                let Some(p) = find(k) else {
-                    return Err(DocError::UnknownKey {
-                        location: at_t.doc().location(Some(line)),
-                        key: at_t.path_of(k),
-                        suggestion: closest(k, names.iter().copied()).map(str::to_string),
-                    });
-                };
-                let vi = at_t.require(k)?;
-                let v = vi.as_f64()?;
-                if p.axis == px.axis || p.axis == py.axis {
-                    let which = if p.axis == px.axis { "x" } else { "y" };
-                    return Err(vi.error(format!(
-                        "`{k}` is varied by the axis of `{which}` (`{}`), which the plot spans; `at` fixes the other axes",
-                        if which == "x" { &px.name } else { &py.name }
-                    )));
-                }
-                if fixed_axes.contains(&p.axis) {
-                    return Err(vi.error(format!(
-                        "`{k}` is varied together with another parameter of `at`; give one of them"
-                    )));
-                }
-                let v = snap(&p.values, v).map_err(|(lo, hi)| {
-                    let near = match (lo, hi) {
-                        (Some(a), Some(b)) => format!("the nearest are {a} and {b}"),
-                        (Some(a), None) | (None, Some(a)) => format!("the nearest is {a}"),
-                        (None, None) => "the axis has no values".to_string(),
-                    };
-                    vi.error(format!(
-                        "not a value of the axis of `{k}` ({near}; the axis: {})",
-                        value_list(&p.values)
-                    ))
-                })?;
-                fixed_axes.push(p.axis);
-                at.push((k.to_string(), v));
-            }
+            out
         }
-        let mut loose: Vec<&PlotParam> = Vec::new();
-        for p in params {
-            let axis_done = p.axis == px.axis
-                || p.axis == py.axis
-                || fixed_axes.contains(&p.axis)
-                || loose.iter().any(|q| q.axis == p.axis);
-            if !axis_done && p.values.len() > 1 {
-                loose.push(p);
-            }
-        }
-        if let Some(p) = loose.first() {
-            let example = p.values[p.values.len() / 2];
-            return Err(t.missing(
-                "at",
-                &format!(
-                    ": the study also varies `{}` ({}); pick the slice, e.g. at = {{ {} = {example} }}",
-                    p.name,
-                    value_list(&p.values),
-                    p.name
-                ),
-            ));
-        }
-        // Name, title, formats.
-        let name = match t.get("name") {
-            Some(it) => {
-                let n = it.as_str()?;
-                let ok = !n.is_empty()
-                    && n.len() <= 100
-                    && !n.starts_with('.')
-                    && n.chars()
-                        .all(|c| c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.'));
-                if !ok {
-                    return Err(it.error(
-                        "a plot name is a file name without extension: 1 to 100 letters, digits, `-`, `_` or `.`, not starting with `.`",
-                    ));
-                }
-                n.to_string()
-            }
-            None => default_name(kind, &px.name, &py.name, &z, &at),
-        };
-        let title = t.opt_str("title")?.map(str::to_string);
-        let formats = match t.get("formats") {
-            None => vec![ImageFormat::Png, ImageFormat::Svg],
-            Some(it) => {
-                let fs = it.as_str_array()?;
-                if fs.is_empty() {
-                    return Err(it.error("must name at least one format (\"png\", \"svg\")"));
-                }
-                let mut out = Vec::new();
-                for f in fs {
-                    let fmt = match f {
-                        "png" => ImageFormat::Png,
-                        "svg" => ImageFormat::Svg,
-                        _ => return Err(it.error(format!("`{f}` is not \"png\" or \"svg\""))),
-                    };
-                    if out.contains(&fmt) {
-                        return Err(it.error(format!("`{f}` is named twice")));
-                    }
-                    out.push(fmt);
-                }
-                out
-            }
-        };
-        if specs.iter().any(|s| s.name == name) {
-            let rule =
-                format!("two plots would be written to `{name}`: give this one another `name`");
-            return Err(match t.get("name") {
-                Some(it) => it.error(rule),
-                None => kind_item.error(rule),
-            });
-        }
-        specs.push(PlotSpec {
-            kind,
-            x: px.name.clone(),
-            y: py.name.clone(),
-            z,
-            at,
-            name,
-            title,
-            formats,
+    };
+    if specs.iter().any(|s| s.name == name) {
+        let rule = format!("two plots would be written to `{name}`: give this one another `name`");
+        return Err(match t.get("name") {
+            Some(it) => it.error(rule),
+            None => kind_item.error(rule),
         });
     }
-    Ok(specs)
+    Ok(PlotSpec {
+        kind,
+        x: px.name.clone(),
+        y: py.name.clone(),
+        z,
+        at,
+        name,
+        title,
+        formats,
+    })
 }
 
 /// `surface-<x>-<y>` or `map-<z>-<x>-<y>`, then `-<param>-<value>` for each `at`.
