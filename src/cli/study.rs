@@ -10,7 +10,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use whipple::linear::Matrices;
 use whipple::output::Format;
 use whipple::run::{self, Options, Prepared};
-use whipple::study::{DEFAULT_MAX_DESIGNS, Limits, Study};
+use whipple::study::{DEFAULT_MAX_DESIGNS, Limits, Study, StudyError};
 
 #[derive(Debug, clap::Args)]
 pub struct RunArgs {
@@ -52,7 +52,8 @@ pub fn run(args: RunArgs) -> Result<()> {
         Limits {
             max_designs: args.max_designs,
         },
-    )?;
+    )
+    .map_err(last_line)?;
     print_notes(&study);
     let out = args
         .out
@@ -158,19 +159,35 @@ pub fn check(args: CheckArgs) -> Result<()> {
                 print_notes(&study);
                 print!("{}", describe(&study));
             }
+            // One study: its last line is the command's error.
+            Err(e) if args.studies.len() == 1 => return Err(last_line(e)),
             Err(e) => {
-                eprintln!("error: {e}");
+                let last = last_line(e);
+                eprintln!("error: {last}");
                 failed += 1;
             }
         }
     }
     match failed {
         0 => Ok(()),
-        1 if args.studies.len() == 1 => Err(anyhow::anyhow!("the study has an error")),
         n => Err(anyhow::anyhow!(
             "{n} of {} studies have errors",
             args.studies.len()
         )),
+    }
+}
+
+/// Prints the errors of a study file, each on its own `error:` line, but the last line: the error
+/// itself when there is one, else the line that counts them, which is returned (`main` prints it).
+fn last_line(e: StudyError) -> anyhow::Error {
+    match e.count_line() {
+        None => anyhow::anyhow!("{e}"),
+        Some(count) => {
+            for e in e.errors() {
+                eprintln!("error: {e}");
+            }
+            anyhow::anyhow!(count)
+        }
     }
 }
 

@@ -957,3 +957,242 @@ fn a_run_draws_the_studys_plots_from_its_table() {
         &svg[..svg.len().min(400)]
     );
 }
+
+// ---- Every error of a study file ----
+
+/// The `error:` lines of `check`'s stderr, without the prefix and with `path` shortened to `study`.
+fn error_lines(err: &str, path: &Path) -> Vec<String> {
+    err.lines()
+        .map(|l| {
+            let l = l.strip_prefix("error: ").unwrap_or_else(|| panic!("{l:?}"));
+            l.replace(&path.display().to_string(), "study")
+        })
+        .collect()
+}
+
+/// A study file whose sections are out of the order in which they are parsed, with an error in
+/// each of three of them.
+const THREE_ERRORS: &str = "[analysis]\nspeeds = { from = 5.0, to = 1.0 }\n\
+     [[axis]]\nparam = \"c\"\nrange = { from = 0.1, to = 0.0, step = 0.01 }\n\
+     [output]\nformats = [\"arow\"]\n";
+
+#[test]
+fn check_reports_every_independent_error_in_line_order() {
+    let (code, out, err, path, _dir) = check_text(THREE_ERRORS, &[]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(out.is_empty(), "{out}");
+    assert_eq!(
+        error_lines(&err, &path),
+        [
+            "study:4: key `analysis.speeds` = (a table): `from` must be below `to` (m/s)",
+            "study:7: key `axis[0].range` = (a table): empty range: the \
+             step 0.01 goes away from `to`; its sign must be that of `to` - `from`",
+            "study:9: key `output.formats` = [\"arow\"]: unknown format \"arow\" (expected \"arrow\", \
+             \"csv\" or \"parquet\"); did you mean \"arrow\"?",
+            "study: 3 errors",
+        ]
+    );
+    // The library's view: one error holding the three, in the same order.
+    let e = whipple::study::Study::load(&path, whipple::study::Limits::default()).unwrap_err();
+    assert_eq!(e.count(), 3);
+    let lines: Vec<Option<usize>> = e
+        .errors()
+        .iter()
+        .map(|e| match e {
+            whipple::study::StudyError::Doc(d) => d.location().line,
+            other => panic!("{other}"),
+        })
+        .collect();
+    assert_eq!(lines, [Some(4), Some(7), Some(9)]);
+    assert_eq!(
+        e.count_line(),
+        Some(format!("{}: 3 errors", path.display()))
+    );
+    assert!(e.to_string().ends_with(": 3 errors"), "{e}");
+}
+
+#[test]
+fn an_unknown_top_level_key_and_a_bad_value_elsewhere_are_both_reported() {
+    let (code, _, err, path, _dir) =
+        check_text(&format!("sweeps = 3\n{AXIS}[run]\nchunk = 0\n"), &[]);
+    assert_eq!(code, Some(2));
+    let lines = error_lines(&err, &path);
+    assert_eq!(lines.len(), 3, "{err}");
+    assert!(
+        lines[0].starts_with("study:3: unknown key `sweeps`"),
+        "{err}"
+    );
+    assert!(
+        lines[1].starts_with("study:8: key `run.chunk` = 0"),
+        "{err}"
+    );
+    assert_eq!(lines[2], "study: 2 errors");
+}
+
+#[test]
+fn two_bad_axes_give_two_errors() {
+    let (code, _, err, path, _dir) = check_text(
+        "[[axis]]\nparam = \"cc\"\nvalues = [0.1]\n\
+         [[axis]]\nparam = \"w\"\nlinspace = { from = 1.0, to = 1.0, count = 3 }\n\
+         [[axis]]\nparam = \"lam_deg\"\nvalues = [10.0, 20.0]\n",
+        &[],
+    );
+    assert_eq!(code, Some(2));
+    let lines = error_lines(&err, &path);
+    assert_eq!(lines.len(), 3, "{err}");
+    assert!(
+        lines[0].starts_with("study:4: key `axis[0].param` = \"cc\"")
+            && lines[0].ends_with("did you mean `c`?"),
+        "{err}"
+    );
+    assert!(
+        lines[1].starts_with("study:8: key `axis[1].linspace`") && lines[1].contains("empty range"),
+        "{err}"
+    );
+    assert_eq!(lines[2], "study: 2 errors");
+    // Within one axis, a misspelt parameter and a bad grid are two errors too; a misspelt key is
+    // its only one (the grid it names would be reported missing).
+    let (_, _, err, path, _dir) = check_text(
+        "[[axis]]\nparam = \"cc\"\nvalues = []\n[[axis]]\nparam = \"w\"\nlinspac = { from = 1.0, to = 1.1, count = 3 }\n",
+        &[],
+    );
+    let lines = error_lines(&err, &path);
+    assert_eq!(lines.len(), 4, "{err}");
+    assert!(lines[0].contains("axis[0].param"), "{err}");
+    assert!(
+        lines[1].contains("axis[0].values") && lines[1].contains("empty"),
+        "{err}"
+    );
+    assert!(
+        lines[2].starts_with("study:8: unknown key `axis[1].linspac`; did you mean `linspace`?"),
+        "{err}"
+    );
+}
+
+#[test]
+fn a_failed_bike_skips_the_sections_that_need_it() {
+    let dir = tmp();
+    let path = dir.path().join("s.toml");
+    // Every parameter name here is wrong, but nothing can say so without the bike; the plot needs
+    // the axes' parameters. The grids and [analysis] need no bike.
+    let body = "name = \"s\"\nbike = \"nope.toml\"\n[set]\nmh = 3.0\n\
+        [[axis]]\nparam = \"cc\"\nvalues = [0.1, 0.2]\n[[axis]]\nparam = \"ww\"\nvalues = [1.0, 1.1]\n\
+        [[plot]]\nkind = \"map\"\nx = \"cc\"\ny = \"ww\"\nz = \"nope\"\n";
+    std::fs::write(&path, body).unwrap();
+    let out = whipple().arg("check").arg(&path).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(
+        error_lines(&err, &path),
+        [format!(
+            "study:2: key `bike` = \"nope.toml\": cannot read the bike file {}: No such file or \
+             directory (os error 2)",
+            dir.path().join("nope.toml").display()
+        )],
+        "one error, and no count line"
+    );
+    // A bad bike file (not only a missing one) does the same; an error that needs no bike is
+    // still found.
+    std::fs::write(
+        dir.path().join("nope.toml"),
+        "format = \"benchmark\"\nname = \"b\"\n",
+    )
+    .unwrap();
+    std::fs::write(&path, format!("{body}[analysis]\nmargins = \"yes\"\n")).unwrap();
+    let out = whipple().arg("check").arg(&path).output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    let lines = error_lines(&err, &path);
+    assert_eq!(lines.len(), 3, "{err}");
+    assert!(lines[0].starts_with("study:2: bike `") && lines[0].contains("missing key `w`"));
+    assert!(
+        lines[1].starts_with("study:17: key `analysis.margins`"),
+        "{err}"
+    );
+    assert_eq!(lines[2], "study: 2 errors");
+}
+
+#[test]
+fn a_misspelt_key_is_not_also_missing() {
+    let dir = tmp();
+    let path = dir.path().join("s.toml");
+    let bike = root().join("bikes/benchmark.toml");
+    std::fs::write(
+        &path,
+        format!(
+            "nme = \"s\"\nbike = {:?}\n[run]\nchunk = 0\n",
+            bike.display().to_string()
+        ),
+    )
+    .unwrap();
+    let out = whipple().arg("check").arg(&path).output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    let lines = error_lines(&err, &path);
+    assert_eq!(lines.len(), 3, "{err}");
+    assert_eq!(lines[0], "study:1: unknown key `nme`; did you mean `name`?");
+    assert!(
+        lines[1].starts_with("study:4: key `run.chunk` = 0"),
+        "{err}"
+    );
+    assert!(!err.contains("missing key `name`"), "{err}");
+}
+
+#[test]
+fn errors_are_capped_at_twenty_and_counted() {
+    let axes: String = (0..25)
+        .map(|i| format!("[[axis]]\nparam = \"nope{i}\"\nvalues = [1.0]\n"))
+        .collect();
+    let (code, _, err, path, _dir) = check_text(&axes, &[]);
+    assert_eq!(code, Some(2));
+    let lines = error_lines(&err, &path);
+    assert_eq!(lines.len(), 21, "{err}");
+    assert!(
+        lines[0].starts_with("study:4: key `axis[0].param` = \"nope0\""),
+        "{err}"
+    );
+    assert!(lines[19].contains("axis[19].param"), "{err}");
+    assert_eq!(lines[20], "study: 25 errors (the first 20 are shown)");
+    assert_eq!(whipple::study::MAX_ERRORS, 20);
+}
+
+#[test]
+fn run_prints_every_error_and_the_count_and_exits_2() {
+    let (_, _, _, path, _dir) = check_text(THREE_ERRORS, &[]);
+    let out_dir = path.with_extension("out");
+    let out = whipple()
+        .arg("run")
+        .arg(&path)
+        .arg("--out")
+        .arg(&out_dir)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    let lines = error_lines(&err, &path);
+    assert_eq!(lines.len(), 4, "{err}");
+    assert_eq!(lines[3], "study: 3 errors");
+    assert!(!out_dir.exists());
+}
+
+#[test]
+fn check_of_several_studies_gives_each_files_errors_then_the_count_of_bad_files() {
+    let (_, _, _, three, _dir3) = check_text(THREE_ERRORS, &[]);
+    let (_, _, _, one, _dir1) = check_text("[[axis]]\nparam = \"cc\"\nvalues = [1.0]\n", &[]);
+    let (_, _, _, good, _dirg) = check_text(AXIS, &[]);
+    let out = whipple()
+        .arg("check")
+        .args([&three, &good, &one])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stdout).contains(": ok\n"));
+    let err = String::from_utf8_lossy(&out.stderr);
+    let lines: Vec<&str> = err.lines().collect();
+    assert_eq!(lines.len(), 6, "{err}");
+    assert_eq!(lines[3], format!("error: {}: 3 errors", three.display()));
+    assert!(
+        lines[4].starts_with(&format!("error: {}:4: ", one.display())),
+        "{err}"
+    );
+    assert_eq!(lines[5], "error: 2 of 3 studies have errors");
+    assert!(!err.contains("the study has an error"), "{err}");
+}
