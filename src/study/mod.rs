@@ -35,7 +35,10 @@
 //! [`Study::load`] reads and checks the file and its bike. Every problem is an error with the file, the
 //! line, the key, the value as written and the rule broken, with the closest valid name for a
 //! misspelling: unknown keys and parameters, empty ranges, zero steps, a parameter set or varied twice,
-//! more designs than [`Limits::max_designs`]. Designs are numbered densely, row-major (last axis
+//! more designs than [`Limits::max_designs`]. Every independent error of the file is found: a section
+//! is checked unless one it needs has failed (`[set]` and the axes' parameters need the bike,
+//! `[[plot]]` the axes and `[analysis]`), each `[[axis]]` and `[[plot]]` table on its own; several
+//! errors are one [`StudyError::Several`], in file order, at most [`MAX_ERRORS`]. Designs are numbered densely, row-major (last axis
 //! fastest); [`Study::cursor`] decodes an index and [`Study::step`] moves to the next design, setting
 //! only the parameters that change, so the grid is never held in memory. For a JBike6 base bike the
 //! parameters change the JBike6 description, which is converted for each design, so front bodies given
