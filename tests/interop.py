@@ -107,7 +107,9 @@ def main(out: Path) -> None:
     epq = str(out / "eigenvalues.parquet")
     assert con.execute(f"select count(*) from read_parquet('{epq}')").fetchone()[0] == eig.num_rows
     modes = set(eig.column("mode").to_pylist())
-    assert modes <= {"weave", "capsize", "castor"}, modes
+    # The mode labels of eigen::Mode (pairs of two slots have their own names since "Mode labels are
+    # a function of the design and the speed alone").
+    assert modes <= {"weave", "capsize", "castor", "capsize-castor", "weave-capsize", "weave-castor"}, modes
 
     print(f"interop: ok ({n} designs, {eig.num_rows} eigenvalue rows; pyarrow {pa.__version__}, duckdb {duckdb.__version__})")
 
