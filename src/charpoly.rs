@@ -158,6 +158,17 @@ impl CharPoly {
         r
     }
 
+    /// Whether every coefficient (and Δ3's) is a finite number.
+    pub fn is_finite(&self) -> bool {
+        let [c0, c2] = self.a2;
+        let [d0, d2] = self.a1;
+        let [e0, e2, e4] = self.a0;
+        let [h0, h1, h2] = self.delta3;
+        [self.a4, self.a3, c0, c2, d0, d2, e0, e2, e4, h0, h1, h2]
+            .iter()
+            .all(|x| x.is_finite())
+    }
+
     /// p(s, v) and ∂p/∂s(s, v) at a real `s` and speed `v`, with their rounding sizes: the sums of the
     /// absolute values of every monomial in s and v of each (the coefficients of p are themselves sums
     /// of terms in v), so that |p| ≤ a few eps × size means p is zero to rounding.

@@ -45,6 +45,7 @@ mod inertia;
 mod io;
 pub mod jbike6;
 pub mod jbini;
+mod numeric;
 mod params;
 mod rider;
 mod uncertainty;

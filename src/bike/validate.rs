@@ -21,7 +21,7 @@ use super::jbike6::{Body, FrontBody, FrontPosition, Jbike6, Wheel};
 use super::params::{BASKET, FORK, FRAME, FRONT_WHEEL, RACK, REAR_WHEEL, RIDER, jb_name};
 pub(crate) use super::warning::num;
 use super::warning::{TriangleBound, Warning};
-use super::{Benchmark, Bike, Description};
+use super::{Benchmark, Bike, Description, numeric};
 use crate::doc::Location;
 use crate::linear::Matrices;
 
@@ -390,17 +390,57 @@ fn bad_det(det: f64) -> bool {
     det.is_nan() || det <= 0.0
 }
 
-/// det M0 > 0, checked once the other rules hold.
+/// det M0 > 0 and equations that double precision holds, checked once the other rules hold: the
+/// matrices and the characteristic polynomial finite, det M0 not cancelled to rounding; the
+/// parameters responsible named ([`numeric::culprits`]).
 fn check_mass_matrix(c: &mut Checks, b: &Benchmark) {
-    if c.out.is_empty() {
-        let det = Matrices::from_benchmark(b).det_m0();
-        if bad_det(det) {
-            c.push(
-                "det M0",
-                det,
-                "the mass matrix M0 must be positive definite: det M0 must be > 0",
-            );
-        }
+    if !c.out.is_empty() {
+        return;
+    }
+    let listed = |v: &[(&str, f64)]| {
+        let names: Vec<&str> = v.iter().map(|p| p.0).collect();
+        let values: Vec<String> = v
+            .iter()
+            .map(|p| format!("{} = {}", p.0, num(p.1)))
+            .collect();
+        (names.join(", "), values.join(", "))
+    };
+    let overflows = |b: &Benchmark| !numeric::equations_finite(&Matrices::from_benchmark(b));
+    if overflows(b) {
+        let who = numeric::culprits(b, overflows);
+        let (names, values) = listed(&who);
+        c.push(
+            &names,
+            who[0].1,
+            format!(
+                "the equations overflow double precision (the matrices or the characteristic \
+                 polynomial are not finite numbers): {values} too large (benchmark parameters)"
+            ),
+        );
+        return;
+    }
+    let m = Matrices::from_benchmark(b);
+    if numeric::det_cancels(&m) {
+        let who = numeric::culprits(b, |b| numeric::det_cancels(&Matrices::from_benchmark(b)));
+        let (names, values) = listed(&who);
+        c.push(
+            &names,
+            who[0].1,
+            format!(
+                "det M0 = {} is zero to rounding (its two products cancel): the mass matrix cannot be \
+                 formed in double precision with {values} (benchmark parameters)",
+                num(m.det_m0())
+            ),
+        );
+        return;
+    }
+    let det = m.det_m0();
+    if bad_det(det) {
+        c.push(
+            "det M0",
+            det,
+            "the mass matrix M0 must be positive definite: det M0 must be > 0",
+        );
     }
 }
 
@@ -469,12 +509,16 @@ impl Bike {
         Some(Location::new(origin.path.clone(), Some(line)))
     }
 
-    /// Whether the bike breaks no validity rule: the same answer as `self.validate().is_ok()`, but
+    /// Whether the bike breaks no validity rule: the same answer as `self.validate().is_ok()` where the
+    /// characteristic polynomial of `m` is finite (the caller builds it next and checks
+    /// [`crate::charpoly::CharPoly::is_finite`]; an overflowing one is invalid too), but
     /// without building messages or warnings, so it allocates nothing for a valid bike (the hot path of
     /// a sweep). `m` must be the matrices of this bike (`Matrices::from_benchmark(&self.benchmark())`),
     /// which the caller has computed anyway; they give det M0.
     pub fn is_valid_with(&self, m: &Matrices) -> bool {
-        check_description(&self.description, false).out.is_empty() && !bad_det(m.det_m0())
+        check_description(&self.description, false).out.is_empty()
+            && !bad_det(m.det_m0())
+            && !numeric::det_cancels(m)
     }
 
     /// Check the bike against every rule (see the module documentation), in the terms of its own

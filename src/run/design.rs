@@ -3,8 +3,9 @@
 //!
 //! The speeds-only path (no margins, no double roots, no eigenvalues) allocates nothing for a valid
 //! design: benchmark parameters → matrices → characteristic polynomial → closed-form stable intervals.
-//! An invalid design is a row with the broken rules as its reason; a failed analysis (non-finite
-//! coefficients, or a panic, which is caught) is a row with status `failed`. Nothing escapes a design.
+//! An invalid design (a broken rule, or equations that overflow double precision) is a row with the
+//! broken rules as its reason; a failed analysis (a panic, which is caught) is a row with status
+//! `failed`. Nothing escapes a design.
 
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
@@ -51,26 +52,9 @@ fn evaluate_inner(
         return Record::invalid(invalid_reason(bike));
     }
     let cp = CharPoly::new(&m);
-    let coefficients = [
-        cp.a4,
-        cp.a3,
-        cp.a2[0],
-        cp.a2[1],
-        cp.a1[0],
-        cp.a1[1],
-        cp.a0[0],
-        cp.a0[1],
-        cp.a0[2],
-        cp.delta3[0],
-        cp.delta3[1],
-        cp.delta3[2],
-    ];
-    let finite = coefficients.iter().all(|x| x.is_finite());
-    if !finite {
-        return Record::failed(
-            "the characteristic polynomial has non-finite coefficients (parameters too large)"
-                .to_string(),
-        );
+    if !cp.is_finite() {
+        // The equations overflow: a validity rule, which names the parameters responsible.
+        return Record::invalid(invalid_reason(bike));
     }
     let r = Record::from_summary(&Summary::of(&cp, spec));
     if !spec.eigen_speeds.is_empty() {

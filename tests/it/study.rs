@@ -1196,3 +1196,62 @@ fn check_of_several_studies_gives_each_files_errors_then_the_count_of_bad_files(
     assert_eq!(lines[5], "error: 2 of 3 studies have errors");
     assert!(!err.contains("the study has an error"), "{err}");
 }
+
+/// Designs whose equations overflow double precision, or whose det M0 cancels to rounding, are
+/// invalid rows naming the parameter, as `analyze` refuses the same bike (issue 11, item 6).
+#[test]
+fn overflowing_designs_are_invalid_rows_naming_the_parameter() {
+    let dir = tmp();
+    let study = dir.path().join("overflow.toml");
+    let bike = root().join("bikes/benchmark.toml");
+    std::fs::write(
+        &study,
+        format!(
+            "name = \"overflow\"\nbike = {:?}\n[[axis]]\nparam = \"mB\"\nvalues = [85.0, 1e23]\n\
+             [[axis]]\nparam = \"IBxx\"\nvalues = [9.2, 1e200]\n",
+            bike.display().to_string()
+        ),
+    )
+    .unwrap();
+    let out = dir.path().join("out");
+    run(&study, &out, &["--quiet"]);
+    let (_, rows) = csv_rows(&out.join("designs.csv"));
+    let status: Vec<&str> = rows.iter().map(|r| r[3].as_str()).collect();
+    assert_eq!(status, ["ok", "invalid", "invalid", "invalid"], "{rows:?}");
+    assert!(
+        rows[1][4].contains("IBxx = 1e200 too large"),
+        "{}",
+        rows[1][4]
+    );
+    assert!(
+        rows[2][4].contains("det M0 = 0 is zero to rounding"),
+        "{}",
+        rows[2][4]
+    );
+    assert!(rows[2][4].contains("mB = 1e23"), "{}", rows[2][4]);
+    for (key, value, says) in [
+        ("IBxx", "1e200", "IBxx = 1e200 too large"),
+        ("g", "1e308", "g = 1e308 too large"),
+        ("mB", "1e23", "det M0 = 0 is zero to rounding"),
+    ] {
+        let text = std::fs::read_to_string(&bike).unwrap();
+        let line = text
+            .lines()
+            .find(|l| l.starts_with(&format!("{key} = ")))
+            .unwrap();
+        let file = dir.path().join(format!("{key}.toml"));
+        std::fs::write(&file, text.replace(line, &format!("{key} = {value}"))).unwrap();
+        for cmd in ["analyze", "eig"] {
+            let out = whipple()
+                .args([cmd, file.to_str().unwrap()])
+                .output()
+                .unwrap();
+            assert_eq!(out.status.code(), Some(2), "{cmd} {key}");
+            let err = String::from_utf8(out.stderr).unwrap();
+            assert!(
+                err.contains(says) && err.contains(&format!("parameter `{key}`")),
+                "{err}"
+            );
+        }
+    }
+}
