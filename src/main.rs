@@ -1,4 +1,5 @@
-//! The `whipple` binary: parse the arguments, run the command, map errors to exit status 2.
+//! The `whipple` binary: parse the arguments, run the command, map errors to exit status 2
+//! (a closed standard output: exit 0, quietly).
 
 mod cli;
 
@@ -9,6 +10,8 @@ fn main() -> ExitCode {
     let args = cli::Cli::parse();
     match cli::run(args) {
         Ok(()) => ExitCode::SUCCESS,
+        // A closed pipe (`whipple … | head -1`) ends the command quietly, as grep and ripgrep do.
+        Err(err) if cli::is_broken_pipe(&err) => ExitCode::SUCCESS,
         Err(err) => {
             eprintln!("error: {err:#}");
             ExitCode::from(2)

@@ -216,13 +216,12 @@ pub fn run(args: Args) -> Result<()> {
         bounded_intervals: a.bounded_intervals.clone(),
     };
     match args.format {
-        Format::Json => println!(
-            "{}",
+        Format::Json => super::out(&format!(
+            "{}\n",
             super::format::without_negative_zeros(&serde_json::to_string_pretty(&report)?)
-        ),
-        Format::Text => print!("{}", text(&report, &a, args.convention)),
+        )),
+        Format::Text => super::out(&text(&report, &a, args.convention)),
     }
-    Ok(())
 }
 
 fn text(r: &Report, a: &Analysis, convention: Convention) -> String {

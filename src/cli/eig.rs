@@ -123,9 +123,13 @@ pub fn run(args: Args) -> Result<()> {
         )),
         None => Box::new(std::io::BufWriter::new(std::io::stdout().lock())),
     };
-    write_text(&mut out, stream.with_block(TEXT_BATCH), &table, args.format)?;
-    out.flush()?;
-    Ok(())
+    let target = match &args.out {
+        Some(path) => path.display().to_string(),
+        None => "standard output".to_string(),
+    };
+    write_text(&mut out, stream.with_block(TEXT_BATCH), &table, args.format)
+        .and_then(|()| Ok(out.flush()?))
+        .with_context(|| format!("writing to {target}"))
 }
 
 /// The width of the text format's mode column: 8, or the longest label the speeds can take.

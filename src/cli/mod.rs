@@ -176,9 +176,27 @@ fn convert(args: ConvertArgs) -> Result<()> {
         Some(path) => {
             std::fs::write(&path, text).with_context(|| format!("writing {}", path.display()))
         }
-        None => {
-            print!("{text}");
-            Ok(())
-        }
+        None => out(&text),
     }
+}
+
+/// Writes `text` to standard output, locked, and flushes it: the one way the commands print their
+/// results. An error keeps its `std::io::Error` (`main` ends quietly on a broken pipe and reports any
+/// other, a full disk say, as `error: writing to standard output: …`).
+pub fn out(text: &str) -> Result<()> {
+    use std::io::Write;
+    let mut stdout = std::io::stdout().lock();
+    stdout
+        .write_all(text.as_bytes())
+        .and_then(|()| stdout.flush())
+        .context("writing to standard output")
+}
+
+/// Whether an error is a closed pipe (the reader went away: `whipple … | head -1`), which ends a
+/// command quietly, as grep and ripgrep do.
+pub fn is_broken_pipe(err: &anyhow::Error) -> bool {
+    err.chain().any(|e| {
+        e.downcast_ref::<std::io::Error>()
+            .is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe)
+    })
 }

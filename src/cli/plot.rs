@@ -196,8 +196,7 @@ fn eig(args: EigArgs, four: bool) -> Result<()> {
             info.hidden
         );
     }
-    println!("{}", out.display());
-    Ok(())
+    super::out(&format!("{}\n", out.display()))
 }
 
 fn bike(args: BikeArgs) -> Result<()> {
@@ -217,8 +216,7 @@ fn bike(args: BikeArgs) -> Result<()> {
     for w in &info.warnings {
         eprintln!("warning: {w}");
     }
-    println!("{}", out.display());
-    Ok(())
+    super::out(&format!("{}\n", out.display()))
 }
 
 fn study(args: StudyArgs) -> Result<()> {
@@ -236,8 +234,6 @@ fn study(args: StudyArgs) -> Result<()> {
             "note: the study has no [[plot]] tables: nothing drawn (add some, or pass --study FILE)"
         );
     }
-    for f in files {
-        println!("{}", f.display());
-    }
-    Ok(())
+    let list: String = files.iter().map(|f| format!("{}\n", f.display())).collect();
+    super::out(&list)
 }

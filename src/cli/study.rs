@@ -157,7 +157,7 @@ pub fn check(args: CheckArgs) -> Result<()> {
         ) {
             Ok(study) => {
                 print_notes(&study);
-                print!("{}", describe(&study));
+                super::out(&describe(&study))?;
             }
             // One study: its last line is the command's error.
             Err(e) if args.studies.len() == 1 => return Err(last_line(e)),

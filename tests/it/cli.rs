@@ -191,7 +191,7 @@ fn eig_arrow_to_a_pipe_is_the_file_and_a_closed_pipe_is_an_error() {
     let rows: usize = batches.iter().map(|b| b.num_rows()).sum();
     assert_eq!(rows, 4 * 2001);
 
-    // A reader that goes away early: exit status 2 and the reason, not a panic.
+    // A reader that goes away early: a quiet end, as grep and ripgrep, not a panic.
     let mut child = Command::new(env!("CARGO_BIN_EXE_whipple"))
         .args(["eig", path(&bike), "--speeds", "0:10:200001"])
         .stdout(std::process::Stdio::piped())
@@ -207,11 +207,73 @@ fn eig_arrow_to_a_pipe_is_the_file_and_a_closed_pipe_is_an_error() {
     let out = child.wait_with_output().unwrap();
     assert!(first.contains("speed (m/s)"), "{first}");
     let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{err}");
-    assert!(
-        err.contains("Broken pipe") && !err.contains("panicked"),
-        "{err}"
-    );
+    assert_eq!(out.status.code(), Some(0), "{err}");
+    assert!(err.is_empty(), "{err}");
+}
+
+/// The commands that print their results on standard output, with arguments that print a lot.
+fn printing_commands() -> Vec<Vec<String>> {
+    let bike = root().join("bikes/benchmark.toml");
+    let bike = path(&bike).to_string();
+    let study = root().join("studies/smoke.toml");
+    let study = path(&study).to_string();
+    let v = |a: &[&str]| a.iter().map(|s| s.to_string()).collect::<Vec<_>>();
+    vec![
+        v(&["analyze", &bike]),
+        v(&["analyze", &bike, "--format", "json"]),
+        v(&["check", &study, &study]),
+        v(&["convert", &bike, "--to", "jbini"]),
+        v(&["eig", &bike, "--speeds", "0:10:200001"]),
+    ]
+}
+
+#[test]
+fn a_full_disk_on_standard_output_is_an_error_never_a_panic() {
+    for args in printing_commands() {
+        let full = std::fs::OpenOptions::new()
+            .write(true)
+            .open("/dev/full")
+            .unwrap();
+        let out = Command::new(env!("CARGO_BIN_EXE_whipple"))
+            .args(&args)
+            .stdout(full)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(
+            err.contains("error: writing to standard output: No space left on device")
+                && !err.contains("panicked"),
+            "{args:?}: {err}"
+        );
+    }
+}
+
+#[test]
+fn a_closed_pipe_ends_every_command_quietly() {
+    for (n, args) in (0..2).flat_map(|_| printing_commands()).enumerate() {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_whipple"))
+            .args(&args)
+            .stdout(std::process::Stdio::piped())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap();
+        let stdout = child.stdout.take().unwrap();
+        // Closed at once (before a small output is written), then after the first line.
+        if n >= printing_commands().len() {
+            let mut first = String::new();
+            std::io::BufRead::read_line(&mut std::io::BufReader::new(stdout), &mut first).unwrap();
+        } else {
+            drop(stdout);
+        }
+        let out = child.wait_with_output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(0), "{args:?}: {err}");
+        assert!(
+            !err.contains("panicked") && !err.contains("error"),
+            "{args:?}: {err}"
+        );
+    }
 }
 
 #[test]
