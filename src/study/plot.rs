@@ -22,9 +22,9 @@
 
 use crate::doc::{DocError, Table, closest};
 
-use super::Axis;
 use super::error::first;
 use super::parse::keep;
+use super::{Axis, Grid};
 
 /// A picture file format: `png` or `svg` (in `[[plot]] formats`, and chosen by the extension of
 /// `whipple plot --out`).
@@ -87,20 +87,143 @@ pub struct PlotParam {
     /// The index of the axis that varies it (parameters varied together share it).
     pub axis: usize,
     /// The distinct values on the axis, ascending.
-    pub values: Vec<f64>,
+    pub values: AxisValues,
 }
 
-/// The varied parameters of a study's axes, for [`parse_plots`] (every value of every axis is
-/// computed: keep axes of plotted studies to sizes that fit in memory).
+/// Axes with at most this many values are listed by [`plot_params`]; longer generated ones are
+/// searched by index, so that loading a study costs nothing proportional to an axis's length.
+const LISTED_VALUES: u64 = 1 << 16;
+
+/// The values of a varied parameter, ascending: listed, or (a long generated axis) computed from
+/// their index when asked for.
+#[derive(Debug, Clone, PartialEq)]
+pub enum AxisValues {
+    /// The distinct finite values, ascending.
+    List(Vec<f64>),
+    /// Parameter `j` of a generated (monotone) grid: `linspace`, `logspace` or `range`.
+    Grid {
+        /// The axis's grid.
+        grid: Grid,
+        /// Which of its parameters.
+        j: usize,
+    },
+}
+
+impl From<Vec<f64>> for AxisValues {
+    fn from(values: Vec<f64>) -> AxisValues {
+        AxisValues::List(values)
+    }
+}
+
+impl AxisValues {
+    /// The number of distinct values (of a long generated grid: its length, or 1 when it starts and
+    /// ends at one value).
+    pub fn len(&self) -> usize {
+        match self {
+            AxisValues::List(v) => v.len(),
+            AxisValues::Grid { grid, j } => {
+                let n = grid.len();
+                if grid.value(*j, 0) == grid.value(*j, n - 1) {
+                    1
+                } else {
+                    n as usize
+                }
+            }
+        }
+    }
+
+    /// Whether there are no values.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The `i`-th value in ascending order (`i < len`).
+    fn at(&self, i: usize) -> f64 {
+        match self {
+            AxisValues::List(v) => v[i],
+            AxisValues::Grid { grid, j } => {
+                let n = grid.len();
+                let i = i as u64;
+                if grid.value(*j, 0) <= grid.value(*j, n - 1) {
+                    grid.value(*j, i)
+                } else {
+                    grid.value(*j, n - 1 - i)
+                }
+            }
+        }
+    }
+
+    /// The value matching `v` (see [`snap`]).
+    fn snap(&self, v: f64) -> Result<f64, (Option<f64>, Option<f64>)> {
+        match self {
+            AxisValues::List(values) => snap(values, v),
+            AxisValues::Grid { .. } => {
+                let n = self.len();
+                // The first value not below `v`, by bisection over the index.
+                let (mut lo, mut hi) = (0, n);
+                while lo < hi {
+                    let mid = lo + (hi - lo) / 2;
+                    if self.at(mid) < v {
+                        lo = mid + 1;
+                    } else {
+                        hi = mid;
+                    }
+                }
+                snap_at(
+                    lo,
+                    n,
+                    |k| self.at(k),
+                    tolerance(self.at(0), self.at(n - 1)),
+                    v,
+                )
+            }
+        }
+    }
+
+    /// A short list for messages (see [`value_list`]).
+    fn list(&self) -> String {
+        match self {
+            AxisValues::List(values) => value_list(values),
+            AxisValues::Grid { .. } => {
+                let n = self.len();
+                let f = |k: usize| format!("{}", self.at(k));
+                if n <= 8 {
+                    return (0..n).map(f).collect::<Vec<_>>().join(", ");
+                }
+                format!(
+                    "{}, {}, {}, …, {}, {} ({n} values)",
+                    f(0),
+                    f(1),
+                    f(2),
+                    f(n - 2),
+                    f(n - 1)
+                )
+            }
+        }
+    }
+}
+
+/// The varied parameters of a study's axes, for [`parse_plots`]: an axis's values are listed when
+/// it has at most 2^16 or gives them explicitly, else computed from their index when a `[[plot]]`
+/// asks for them (loading a study with an axis of 10⁹ values costs no more than one of ten).
 pub fn plot_params(axes: &[Axis]) -> Vec<PlotParam> {
     let mut out = Vec::new();
     for (a, axis) in axes.iter().enumerate() {
         for (j, p) in axis.params.iter().enumerate() {
-            let values: Vec<f64> = (0..axis.len()).map(|i| axis.grid.value(j, i)).collect();
+            let values = if axis.len() <= LISTED_VALUES || matches!(axis.grid, Grid::Values { .. })
+            {
+                let values: Vec<f64> = (0..axis.len()).map(|i| axis.grid.value(j, i)).collect();
+                AxisValues::List(distinct(values))
+            } else {
+                AxisValues::Grid {
+                    grid: axis.grid.clone(),
+                    j,
+                }
+            };
             out.push(PlotParam {
                 name: p.name.clone(),
                 axis: a,
-                values: distinct(values),
+                values,
             });
         }
     }
@@ -118,26 +241,37 @@ pub fn distinct(mut v: Vec<f64>) -> Vec<f64> {
 /// The keys of a `[[plot]]` table.
 const PLOT_KEYS: [&str; 8] = ["kind", "x", "y", "z", "at", "name", "title", "formats"];
 
-/// The tolerance for matching an `at` value to an axis value: 1e-9 of the axis span (or of the value,
-/// for a one-value axis).
-fn tolerance(values: &[f64]) -> f64 {
-    let span = match (values.first(), values.last()) {
-        (Some(a), Some(b)) => b - a,
-        _ => 0.0,
-    };
+/// The tolerance for matching an `at` value to an axis value: 1e-9 of the axis span (`first` to
+/// `last`, ascending), or of the value, for a one-value axis.
+fn tolerance(first: f64, last: f64) -> f64 {
+    let span = last - first;
     if span > 0.0 {
         1e-9 * span
     } else {
-        1e-12 * values.first().map_or(1.0, |v| v.abs().max(1.0))
+        1e-12 * first.abs().max(1.0)
     }
 }
 
 /// The axis value matching `v` (see the module documentation), or the nearest values below and above.
 pub fn snap(values: &[f64], v: f64) -> Result<f64, (Option<f64>, Option<f64>)> {
-    let tol = tolerance(values);
+    let tol = match (values.first(), values.last()) {
+        (Some(&a), Some(&b)) => tolerance(a, b),
+        _ => tolerance(1.0, 1.0),
+    };
     let i = values.partition_point(|&a| a < v);
-    let below = i.checked_sub(1).map(|k| values[k]);
-    let above = values.get(i).copied();
+    snap_at(i, values.len(), |k| values[k], tol, v)
+}
+
+/// [`snap`] of the `n` ascending values `at(k)`, the first `i` of which are below `v`.
+fn snap_at(
+    i: usize,
+    n: usize,
+    at: impl Fn(usize) -> f64,
+    tol: f64,
+    v: f64,
+) -> Result<f64, (Option<f64>, Option<f64>)> {
+    let below = i.checked_sub(1).map(&at);
+    let above = (i < n).then(|| at(i));
     let best = [below, above]
         .into_iter()
         .flatten()
@@ -357,7 +491,7 @@ fn parse_plot(
                     "`{k}` is varied together with another parameter of `at`; give one of them"
                 )));
             }
-            let v = snap(&p.values, v).map_err(|(lo, hi)| {
+            let v = p.values.snap(v).map_err(|(lo, hi)| {
                 let near = match (lo, hi) {
                     (Some(a), Some(b)) => format!("the nearest are {a} and {b}"),
                     (Some(a), None) | (None, Some(a)) => format!("the nearest is {a}"),
@@ -365,7 +499,7 @@ fn parse_plot(
                 };
                 vi.error(format!(
                     "not a value of the axis of `{k}` ({near}; the axis: {})",
-                    value_list(&p.values)
+                    p.values.list()
                 ))
             })?;
             fixed_axes.push(p.axis);
@@ -383,13 +517,13 @@ fn parse_plot(
         }
     }
     if let Some(p) = loose.first() {
-        let example = p.values[p.values.len() / 2];
+        let example = p.values.at(p.values.len() / 2);
         return Err(t.missing(
             "at",
             &format!(
                 ": the study also varies `{}` ({}); pick the slice, e.g. at = {{ {} = {example} }}",
                 p.name,
-                value_list(&p.values),
+                p.values.list(),
                 p.name
             ),
         ));
@@ -488,22 +622,22 @@ mod tests {
             PlotParam {
                 name: "wheelbase".into(),
                 axis: 0,
-                values: vec![0.9, 1.0, 1.1000000000000003, 1.2],
+                values: vec![0.9, 1.0, 1.1000000000000003, 1.2].into(),
             },
             PlotParam {
                 name: "trail".into(),
                 axis: 1,
-                values: vec![0.0, 0.05, 0.1],
+                values: vec![0.0, 0.05, 0.1].into(),
             },
             PlotParam {
                 name: "head_angle_deg".into(),
                 axis: 2,
-                values: vec![68.0, 71.0, 74.0],
+                values: vec![68.0, 71.0, 74.0].into(),
             },
             PlotParam {
                 name: "rider.mass".into(),
                 axis: 2,
-                values: vec![60.0, 80.0, 100.0],
+                values: vec![60.0, 80.0, 100.0].into(),
             },
         ]
     }
@@ -628,6 +762,37 @@ mod tests {
             &["two plots would be written"],
         );
         fails("[plot]\nkind = \"map\"\n", &["two brackets"]);
+    }
+
+    #[test]
+    fn a_long_axis_is_searched_by_index_as_its_list_would_be() {
+        for grid in [
+            Grid::Linspace {
+                from: vec![0.3],
+                to: vec![-0.2],
+                n: 100_001,
+            },
+            Grid::Range {
+                from: vec![1.0],
+                step: vec![0.25],
+                last: vec![1.0 + 0.25 * 99_999.0],
+                n: 100_000,
+            },
+        ] {
+            let lazy = AxisValues::Grid {
+                grid: grid.clone(),
+                j: 0,
+            };
+            let listed = distinct((0..grid.len()).map(|i| grid.value(0, i)).collect());
+            assert_eq!(lazy.len(), listed.len());
+            assert_eq!(lazy.list(), value_list(&listed));
+            for k in [0, 1, 7, 50_000, listed.len() - 1] {
+                let x = listed[k];
+                for v in [x, x + 1e-12, x - 1e-12, x + 1e-6, -1e9, 1e9] {
+                    assert_eq!(lazy.snap(v), snap(&listed, v), "{grid:?} {v}");
+                }
+            }
+        }
     }
 
     #[test]

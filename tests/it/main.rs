@@ -4,6 +4,7 @@ mod architecture;
 mod benchmark;
 mod bicycleparameters;
 mod bike;
+mod bounds;
 mod cli;
 mod import;
 mod labels;

@@ -389,7 +389,7 @@ fn plot_run(
                 .iter()
                 .position(|a| a.contains(n))
                 .unwrap_or(st.axes.len() + k),
-            values,
+            values: values.into(),
         })
         .collect();
     let results: Vec<&str> = result_names.iter().map(String::as_str).collect();
