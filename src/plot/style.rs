@@ -93,13 +93,18 @@ pub fn short(x: f64) -> String {
     if x == 0.0 || !x.is_finite() {
         return format!("{x}");
     }
+    if x.abs() >= 1e15 {
+        // Not 51 digits for 1e50 kg: a mantissa and an exponent.
+        return format!("{x:.3e}");
+    }
     let digits = (3 - x.abs().log10().floor() as i32).clamp(0, 8) as usize;
     format!("{x:.digits$}")
 }
 
 /// A number with 4 significant digits, trailing zeros dropped ("80", "2.5", "0.09097").
 pub fn sig4(x: f64) -> String {
-    tick_trim(&short(x))
+    let s = short(x);
+    if s.contains('e') { s } else { tick_trim(&s) }
 }
 
 fn tick_trim(s: &str) -> String {

@@ -92,3 +92,40 @@ fn an_axis_of_a_billion_values_is_checked_without_listing_them() {
         "{err}"
     );
 }
+
+#[test]
+fn a_bike_of_absurd_sizes_is_drawn_out_of_scale_and_said_so() {
+    if !whipple::plot::FONT_SEARCH_PATHS
+        .iter()
+        .any(|p| Path::new(p).is_file())
+    {
+        eprintln!("no system font (apt-get install fonts-dejavu-core): picture test skipped");
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(root().join("bikes/benchmark.toml")).unwrap();
+    let mut huge = String::new();
+    for line in text.lines() {
+        let line = match line.split_whitespace().next() {
+            Some("mB") => "mB = 1e50",
+            Some("rR") => "rR = 1e30",
+            Some("IBxx") => "IBxx = 1e40",
+            _ => line,
+        };
+        huge.push_str(line);
+        huge.push('\n');
+    }
+    let bike = dir.path().join("huge.toml");
+    std::fs::write(&bike, huge).unwrap();
+    let png = dir.path().join("huge.png");
+    let mut c = whipple();
+    c.args(["plot", "bike"]).arg(&bike).arg("--out").arg(&png);
+    let out = within(c, 60);
+    let err = stderr(&out);
+    assert!(out.status.success(), "{err}");
+    assert!(
+        err.contains("warning: drawn out of scale, at 10.2 m (10 wheelbases): the rear wheel's radius (1.000e30 m)"),
+        "{err}"
+    );
+    assert!(image::open(&png).unwrap().width() == 1200);
+}

@@ -139,18 +139,19 @@ impl View {
     }
 
     /// The grid step: 0.1, 0.2, 0.5, 1, 2, 5… m, the finest with at most 16 lines along the longer
-    /// side.
+    /// side (of any finite span: the step is computed from the span's decade, not searched).
     fn grid_step(&self) -> f64 {
         let span = (self.xr.1 - self.xr.0).max(self.yr.1 - self.yr.0);
-        let mut step = 0.1;
-        for k in 0..40 {
-            let mag = 10f64.powi(k / 3 - 1);
-            step = [1.0, 2.0, 5.0][(k % 3) as usize] * mag;
-            if span / step <= 16.0 {
-                break;
-            }
+        if !(span.is_finite() && span > 1.6) {
+            return 0.1;
         }
-        step
+        let need = span / 16.0;
+        let mag = 10f64.powi(need.log10().floor() as i32);
+        [1.0, 2.0, 5.0, 10.0]
+            .into_iter()
+            .map(|k| k * mag)
+            .find(|&step| span / step <= 16.0)
+            .unwrap_or(10.0 * mag)
     }
 }
 
@@ -168,8 +169,9 @@ fn draw_ground_and_grid<DB: DrawingBackend>(
         )))
         .map_err(de)?;
     let step = view.grid_step();
-    let nx = ((xr.1 - xr.0) / step).round() as usize + 1;
-    let ny = ((yr.1 - yr.0) / step).round() as usize + 1;
+    // At most about 17 labels a side, whatever the ranges (a step of 0.1 m for a tiny view).
+    let nx = ((xr.1 - xr.0) / step).round().min(40.0) as usize + 1;
+    let ny = ((yr.1 - yr.0) / step).round().min(40.0) as usize + 1;
     let mesh = Mesh {
         x_desc: "x: forward from the rear contact (m)",
         y_desc: "y: height (m)",

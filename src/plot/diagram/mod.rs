@@ -22,6 +22,8 @@
 //! Implausible inputs are named in red under the title and their bodies labelled in red: a centre of
 //! mass under the ground, a body ahead of the front wheel or behind the rear one, the total centre of
 //! mass outside the wheelbase (the bike tips over), inertias that break the triangle inequality.
+//! What lies or reaches beyond 10 wheelbases from the rear contact (a wheel radius, a body's centre,
+//! arm or disk, the total centre of mass) is drawn at that distance, with a warning that names it.
 //!
 //! This file owns the public items: the options, what is reported, the dumbbell and rim formulas and
 //! [`diagram`] itself. The submodules: `scene` (the geometry of the bike and its bodies), `warnings`

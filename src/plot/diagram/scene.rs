@@ -15,6 +15,10 @@ const RACK: RGBColor = RGBColor(230, 159, 0);
 pub(super) const FORK: RGBColor = RGBColor(0, 158, 115);
 const BASKET: RGBColor = RGBColor(86, 180, 233);
 
+/// How far from the rear contact, in wheelbases (or metres, for a wheelbase under 1 m), the
+/// diagram draws anything ([`Scene::bound`]).
+const REACH: f64 = 10.0;
+
 /// One body of the diagram.
 #[derive(Debug, Clone, PartialEq)]
 pub(super) struct BodyShape {
@@ -134,7 +138,7 @@ impl Scene {
         ];
         let com = centre_of_mass(parts.into_iter().chain(masses.iter().map(|r| (r.m, r.at))));
         warnings.extend(warnings::of_total(com, w));
-        Scene {
+        let mut scene = Scene {
             wheelbase: w,
             trail: j.trail,
             lam: j.lam(),
@@ -142,6 +146,46 @@ impl Scene {
             bodies,
             com,
             warnings,
+        };
+        scene.bound();
+        scene
+    }
+
+    /// Draws what lies beyond [`REACH`] wheelbases (at least [`REACH`] m) from the rear contact, or
+    /// is that large, at that distance or size, and says so in a warning: a wheel's radius, a body's
+    /// centre, arms and disks, the total centre of mass. (A bike of absurd sizes is drawn on purpose;
+    /// unbounded, its picture would ask for billions of grid lines.)
+    fn bound(&mut self) {
+        let lim = REACH * self.wheelbase.abs().max(1.0);
+        let mut over: Vec<String> = Vec::new();
+        let mut clip = |what: String, v: &mut f64| {
+            if v.abs() > lim {
+                over.push(format!("{what} ({:.3e} m)", *v));
+                *v = lim.copysign(*v);
+            }
+        };
+        for (wh, name) in self.wheels.iter_mut().zip(["rear", "front"]) {
+            clip(format!("the {name} wheel's radius"), &mut wh.r);
+            wh.inner = wh.inner.min(wh.r.abs());
+        }
+        for b in &mut self.bodies {
+            clip(format!("{}'s centre x", b.name), &mut b.at.0);
+            clip(format!("{}'s centre y", b.name), &mut b.at.1);
+            for (arm, axis) in b.arms.iter_mut().zip(["1", "2", "z"]) {
+                clip(format!("{}'s dumbbell arm {axis}", b.name), arm);
+            }
+            clip(format!("{}'s disks", b.name), &mut b.disk);
+        }
+        if let Some(((x, y), _)) = &mut self.com {
+            clip("the total centre of mass x".to_string(), x);
+            clip("the total centre of mass y".to_string(), y);
+        }
+        if !over.is_empty() {
+            self.warnings.push(format!(
+                "drawn out of scale, at {} m ({REACH} wheelbases): {}",
+                style::sig4(lim),
+                over.join(", ")
+            ));
         }
     }
 
