@@ -63,6 +63,7 @@ pub fn run(args: RunArgs) -> Result<()> {
         .num_threads(args.threads.unwrap_or(0) as usize)
         .build()
         .context("starting the worker threads")?;
+    results_folder(&out)?;
     let plan = match run::prepare(&study, &out, Options { fresh: args.fresh })? {
         Prepared::UpToDate(m) => {
             if !args.quiet {
@@ -132,6 +133,27 @@ pub fn run(args: RunArgs) -> Result<()> {
         );
     }
     Ok(())
+}
+
+/// Refuses a results folder `out` that is a file, or lies under one (rather than "File exists").
+fn results_folder(out: &std::path::Path) -> Result<()> {
+    let existing = out
+        .ancestors()
+        .find(|a| !a.as_os_str().is_empty() && a.exists());
+    match existing {
+        Some(a) if !a.is_dir() => {
+            let what = if a == out {
+                String::new()
+            } else {
+                format!(" (for the results folder {})", out.display())
+            };
+            anyhow::bail!(
+                "{}: the output of `run` (--out) must be a folder, and this is a file{what}",
+                a.display()
+            )
+        }
+        _ => Ok(()),
+    }
 }
 
 /// Shows the first panic of a design (a bug: the design becomes a `failed` row) and hides the others.

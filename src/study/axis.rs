@@ -226,6 +226,24 @@ fn parse_grid(t: &Table<'_, '_>, k: usize, multi: bool) -> Result<Grid, DocError
                 if step[j] == 0.0 {
                     return Err(step_item.error(format!("the step must not be 0{which}")));
                 }
+                // A step towards `to` that the values cannot resolve: say so (not "goes away from
+                // `to`"), with the count in scientific form.
+                let m = from[j].abs().max(to[j].abs());
+                let q = (to[j] - from[j]) / step[j];
+                if from[j] != to[j]
+                    && (to[j] - from[j]).signum() == step[j].signum()
+                    && (m + step[j].abs() == m || q.is_infinite())
+                {
+                    let count = if q.is_finite() {
+                        format!("about {:.3e} values", q + 1.0)
+                    } else {
+                        "more values than a float can count (over 1.8e308)".to_string()
+                    };
+                    return Err(step_item.error(format!(
+                        "the step is below the rounding of the values ({m} + step rounds to {m}, so \
+                         values would repeat){which}; the range would have {count}"
+                    )));
+                }
                 let Some((nj, hits)) = range_count(from[j], to[j], step[j]) else {
                     let rule = if from[j] == to[j] {
                         format!(
@@ -234,7 +252,7 @@ fn parse_grid(t: &Table<'_, '_>, k: usize, multi: bool) -> Result<Grid, DocError
                     } else {
                         format!(
                             "empty range: the step {} goes away from `to`{which}; its sign must be that of `to` - `from`",
-                            step[j]
+                            short(step[j])
                         )
                     };
                     return Err(item.error(rule));
@@ -256,7 +274,9 @@ fn parse_grid(t: &Table<'_, '_>, k: usize, multi: bool) -> Result<Grid, DocError
             }
             let n = n.unwrap_or(1.0);
             if n > 1e18 {
-                return Err(item.error(format!("the range has {n} values, too many")));
+                return Err(item.error(format!(
+                    "the range has {n:.3e} values, too many (at most 1e18)"
+                )));
             }
             Ok(Grid::Range {
                 from,
@@ -266,6 +286,14 @@ fn parse_grid(t: &Table<'_, '_>, k: usize, multi: bool) -> Result<Grid, DocError
             })
         }
     }
+}
+
+/// A number as written (`0.01`), or in scientific form when that is shorter (`-1e-300`, not 300
+/// digits).
+fn short(x: f64) -> String {
+    let plain = format!("{x}");
+    let sci = format!("{x:e}");
+    if sci.len() < plain.len() { sci } else { plain }
 }
 
 /// `key` of `t` as `k` numbers: one number (the same for every parameter) or an array of `k`.

@@ -129,3 +129,72 @@ fn a_bike_of_absurd_sizes_is_drawn_out_of_scale_and_said_so() {
     );
     assert!(image::open(&png).unwrap().width() == 1200);
 }
+
+/// `whipple check` of a study over trail by `range = { from = 0.0, to = 0.2, step = STEP }`.
+fn check_range(step: &str) -> String {
+    let dir = tempfile::tempdir().unwrap();
+    let bike = root().join("bikes/benchmark.toml");
+    let study = dir.path().join("r.toml");
+    let text = format!(
+        "name = \"r\"\nbike = {:?}\n[[axis]]\nparam = \"c\"\n\
+         range = {{ from = 0.0, to = 0.2, step = {step} }}\n",
+        bike.to_str().unwrap()
+    );
+    std::fs::write(&study, text).unwrap();
+    let out = whipple().arg("check").arg(&study).output().unwrap();
+    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+    stderr(&out)
+}
+
+#[test]
+fn a_step_below_rounding_says_so_with_a_short_count() {
+    let err = check_range("1e-300");
+    assert!(
+        err.contains(
+            "`axis[0].range.step` = 1e-300: the step is below the rounding of the values \
+             (0.2 + step rounds to 0.2, so values would repeat); the range would have about \
+             2.000e299 values"
+        ),
+        "{err}"
+    );
+    let err = check_range("5e-324");
+    assert!(
+        err.contains("the step is below the rounding of the values")
+            && err.contains("more values than a float can count")
+            && !err.contains("goes away"),
+        "{err}"
+    );
+    // A step of the wrong sign does go away from `to`, written short.
+    let err = check_range("-1e-300");
+    assert!(
+        err.contains("empty range: the step -1e-300 goes away from `to`"),
+        "{err}"
+    );
+}
+
+#[test]
+fn a_results_folder_that_is_a_file_is_named_as_such() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("results");
+    std::fs::write(&file, "not a folder").unwrap();
+    for out in [file.clone(), file.join("smoke")] {
+        let o = whipple()
+            .arg("run")
+            .arg(root().join("studies/smoke.toml"))
+            .arg("--out")
+            .arg(&out)
+            .arg("--quiet")
+            .output()
+            .unwrap();
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{err}");
+        assert!(
+            err.contains(&format!(
+                "error: {}: the output of `run` (--out) must be a folder, and this is a file",
+                file.display()
+            )) && !err.contains("os error"),
+            "{err}"
+        );
+    }
+    assert_eq!(std::fs::read_to_string(&file).unwrap(), "not a folder");
+}
