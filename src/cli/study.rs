@@ -63,7 +63,11 @@ pub fn run(args: RunArgs) -> Result<()> {
         .num_threads(args.threads.unwrap_or(0) as usize)
         .build()
         .context("starting the worker threads")?;
-    let plan = match run::prepare(&study, &out, Options { fresh: args.fresh })? {
+    let opts = Options {
+        fresh: args.fresh,
+        fault: test_fault(),
+    };
+    let plan = match run::prepare(&study, &out, opts)? {
         Prepared::UpToDate(m) => {
             if !args.quiet {
                 eprintln!(
@@ -74,6 +78,17 @@ pub fn run(args: RunArgs) -> Result<()> {
                 );
             }
             return Ok(());
+        }
+        Prepared::Completed(m) => {
+            if !args.quiet {
+                eprintln!(
+                    "{}: the interrupted run there had computed every design ({}); its tables are \
+                     moved into place, nothing was computed again",
+                    out.display(),
+                    m.designs
+                );
+            }
+            return draw_plots(&study, &out, &args);
         }
         Prepared::Ready(plan) => plan,
     };
@@ -98,11 +113,40 @@ pub fn run(args: RunArgs) -> Result<()> {
     let result = pool.install(|| plan.execute(&|n| bar.inc(n)));
     bar.finish_and_clear();
     let m = result?;
+    draw_plots(&study, &out, &args)?;
+    if !args.quiet {
+        eprintln!(
+            "{}: {} designs ({} ok, {} invalid, {} failed) in {:.3} s, {:.0} designs/s on {} threads",
+            out.display(),
+            m.designs,
+            m.status.ok,
+            m.status.invalid,
+            m.status.failed,
+            m.wall_seconds,
+            m.designs_per_second,
+            m.threads
+        );
+    }
+    Ok(())
+}
+
+/// The write step at which the tests of interruptions abort a run (`WHIPPLE_TEST_ABORT_AT_STEP`, see
+/// `run::Fault`); never set by a user.
+fn test_fault() -> Option<run::Fault> {
+    let step = std::env::var("WHIPPLE_TEST_ABORT_AT_STEP").ok()?;
+    Some(run::Fault {
+        step: step.parse().ok()?,
+        abort: true,
+    })
+}
+
+/// Draws the study's `[[plot]]` pictures from its complete tables.
+fn draw_plots(study: &Study, out: &std::path::Path, args: &RunArgs) -> Result<()> {
     // The tables are complete and on disk, so the run has completed whatever happens to the pictures
     // (drawn from the tables, never recomputed): a picture that cannot be drawn is a warning that
     // says how to draw it later, not a failed run.
     if !study.plots.is_empty() {
-        match whipple::plot::study::plot_study_dir(&out, args.font.as_deref()) {
+        match whipple::plot::study::plot_study_dir(out, args.font.as_deref()) {
             Ok(written) => {
                 if !args.quiet {
                     for path in written {
@@ -117,19 +161,6 @@ pub fn run(args: RunArgs) -> Result<()> {
                 out.display()
             ),
         }
-    }
-    if !args.quiet {
-        eprintln!(
-            "{}: {} designs ({} ok, {} invalid, {} failed) in {:.3} s, {:.0} designs/s on {} threads",
-            out.display(),
-            m.designs,
-            m.status.ok,
-            m.status.invalid,
-            m.status.failed,
-            m.wall_seconds,
-            m.designs_per_second,
-            m.threads
-        );
     }
     Ok(())
 }

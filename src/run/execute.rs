@@ -1,5 +1,5 @@
 //! Running a plan: the chunks computed in parallel on the current rayon pool and appended in index
-//! order, the tables finished and moved out of `partial/`, the manifest written.
+//! order, the tables finished, the manifest written in `partial/`, then all moved out of it.
 
 use std::fs::{self, OpenOptions};
 use std::io::Write;
@@ -10,9 +10,12 @@ use rayon::prelude::*;
 
 use super::log::Entry;
 use super::tables::{BlockOut, ChunkOut, Sinks};
-use super::{BLOCKS_PER_CHUNK, Plan, RunError, evaluate, io_err, table_files, write_atomic};
+use super::{
+    BLOCKS_PER_CHUNK, Plan, RunError, Steps, evaluate, io_err, remove_partial, table_files,
+    write_atomic,
+};
 use crate::output::manifest::{ColumnInfo, FileInfo, Manifest, StatusCounts, rfc3339};
-use crate::output::{Format, ParquetEncoder, RowGroup, Rows, ipc};
+use crate::output::{ParquetEncoder, RowGroup, Rows, ipc};
 
 impl Plan<'_> {
     /// The number of chunks left to compute.
@@ -50,6 +53,7 @@ impl Plan<'_> {
         for e in &self.entries {
             log_text.push_str(&e.line());
         }
+        self.steps.next("writing partial/progress.log")?;
         write_atomic(&log_path, log_text.as_bytes())?;
         let mut log = OpenOptions::new()
             .append(true)
@@ -69,6 +73,7 @@ impl Plan<'_> {
                 chunk: c,
                 ..Entry::default()
             };
+            self.steps.next("writing a chunk's tables")?;
             for mut b in chunk.blocks {
                 designs.write(&mut b.designs)?;
                 eigen.write(&mut b.eigen)?;
@@ -81,6 +86,7 @@ impl Plan<'_> {
             eigen.write_parquet(chunk.eigen_groups)?;
             (entry.design_arrow, entry.design_csv) = designs.flush()?;
             (entry.eigen_arrow, entry.eigen_csv) = eigen.flush()?;
+            self.steps.next("writing a line of partial/progress.log")?;
             log.write_all(entry.line().as_bytes())
                 .map_err(|e| io_err(&log_path, e))?;
             counts.add_all(&entry.counts);
@@ -111,9 +117,14 @@ impl Plan<'_> {
         }
         designs.encoder = encoders.0;
         eigen.encoder = encoders.1;
-        self.finish(designs, "designs")?;
+        // Every chunk is complete: from here on, a failure keeps them for the next run.
+        let unfinished = |err| RunError::Finishing {
+            partial: self.partial.display().to_string(),
+            err: Box::new(err),
+        };
+        self.finish(designs).map_err(unfinished)?;
         if self.files.eigen {
-            self.finish(eigen, "eigenvalues")?;
+            self.finish(eigen).map_err(unfinished)?;
         }
 
         let wall = clock.elapsed().as_secs_f64();
@@ -153,14 +164,19 @@ impl Plan<'_> {
             },
         };
         let json = serde_json::to_string_pretty(&manifest).unwrap_or_default() + "\n";
-        write_atomic(&self.out.join("manifest.json"), json.as_bytes())?;
-        fs::remove_dir_all(&self.partial).map_err(|e| io_err(&self.partial, e))?;
+        // The manifest goes in `partial/` first: once it is there, the run is complete and a rerun
+        // only moves the files.
+        self.steps
+            .next("writing partial/manifest.json")
+            .map_err(unfinished)?;
+        write_atomic(&self.partial.join("manifest.json"), json.as_bytes()).map_err(unfinished)?;
+        move_out(&self.out, &self.partial, &manifest.tables, &self.steps).map_err(unfinished)?;
         Ok(manifest)
     }
 
-    /// Closes a table's files and moves the requested ones to the results folder.
-    fn finish(&self, sinks: Sinks, table: &str) -> Result<(), RunError> {
-        let formats = &self.study.formats;
+    /// Closes a table's files (their footers), in `partial/`.
+    fn finish(&self, sinks: Sinks) -> Result<(), RunError> {
+        self.steps.next("writing the footers of a table")?;
         if let Some(w) = sinks.arrow {
             w.finish()?;
         }
@@ -169,13 +185,6 @@ impl Plan<'_> {
         }
         if let Some(mut w) = sinks.csv {
             w.flush()?;
-        }
-        for f in Format::ALL {
-            if formats.contains(&f) {
-                let from = self.path(table, f.extension());
-                let to = self.out.join(format!("{table}.{}", f.extension()));
-                fs::rename(&from, &to).map_err(|e| io_err(&to, e))?;
-            }
         }
         Ok(())
     }
@@ -316,4 +325,25 @@ impl Plan<'_> {
             b.push(buffer);
         }
     }
+}
+
+/// The last steps of a run whose tables and manifest are complete in `partial/`: each table that is
+/// still there moves to the results folder, then the manifest, then `partial/` is removed. Each step
+/// can be interrupted and the whole done again.
+pub(super) fn move_out(
+    out: &Path,
+    partial: &Path,
+    tables: &[String],
+    steps: &Steps,
+) -> Result<(), RunError> {
+    for t in tables.iter().map(String::as_str).chain(["manifest.json"]) {
+        let from = partial.join(t);
+        if t == "manifest.json" || from.exists() {
+            let to = out.join(t);
+            steps.next("moving a file out of partial/")?;
+            fs::rename(&from, &to).map_err(|e| io_err(&to, e))?;
+        }
+    }
+    steps.next("removing partial/")?;
+    remove_partial(partial)
 }

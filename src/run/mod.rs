@@ -23,12 +23,17 @@
 //! a changed study, bike or tool is refused unless [`Options::fresh`].
 //!
 //! **Finishing.** When every chunk is written, the Arrow files get their footers, the Parquet files
-//! theirs, the tables move from `partial/` to the results folder, `manifest.json` is written and
-//! `partial/` removed. Only the manifest holds times, so the tables are byte-identical on any thread
-//! count and after any interruption.
+//! theirs, and `manifest.json` is written *inside* `partial/`: from then on the run is complete. Then
+//! the tables move from `partial/` to the results folder, the manifest last, and `partial/` is
+//! removed. Every step can be interrupted: a run that finds `partial/manifest.json` of this study only
+//! completes the moves (nothing is computed again); one that fails before it (a full disk) keeps every
+//! chunk in `partial/` and resumes after the last, so the tables never take twice their room. A stale
+//! `partial/` beside a complete manifest is removed. Only the manifest holds times, so the tables are
+//! byte-identical on any thread count and after any interruption.
 //!
 //! **The results folder.** A run writes only `manifest.json`, `designs.*`, `eigenvalues.*` and
-//! `partial/`, and removes only those (with `fresh`). It refuses, unless `fresh`, to replace completed
+//! `partial/` (with its own files, [`partial_files`]), and removes only those (with `fresh`; a
+//! `partial/` that holds other files is left, with them). It refuses, unless `fresh`, to replace completed
 //! results of another study, bike or tool version, or tables without a manifest. Completed results of
 //! the same study are left as they are (the run reports them up to date). A lock (`flock` on the
 //! folder) keeps two runs from writing one folder.
@@ -105,6 +110,25 @@ pub enum RunError {
         /// What is there.
         what: String,
     },
+    /// Finishing a run whose every chunk is complete failed (a full disk): the chunks are kept.
+    #[error(
+        "finishing the run failed: {err}; every chunk is complete and kept in {partial}: run the same \
+         command again (after freeing disk space, if the disk is full) to finish without computing them again"
+    )]
+    Finishing {
+        /// The `partial/` folder.
+        partial: String,
+        /// What failed.
+        err: Box<RunError>,
+    },
+    /// The fault injected by [`Options::fault`] (tests).
+    #[error("injected fault at write step {step} ({what})")]
+    Fault {
+        /// The step (from 1).
+        step: u64,
+        /// What the step writes.
+        what: &'static str,
+    },
     /// Another run holds the folder's lock.
     #[error("{dir}: another whipple run is writing this folder")]
     Busy {
@@ -125,6 +149,48 @@ fn io_err(path: &Path, err: io::Error) -> RunError {
 pub struct Options {
     /// Remove earlier outputs (complete or partial, of any study) in the results folder first.
     pub fresh: bool,
+    /// For tests: stop at one write step of the run (see [`Fault`]).
+    pub fault: Option<Fault>,
+}
+
+/// A fault injected at a write step, to test that a run survives an interruption at every step.
+///
+/// The write steps of a run are numbered from 1 in the order they happen: creating `partial/`,
+/// writing `state.json`, the progress log, each chunk's tables, each chunk's log line, each table's
+/// footers, the manifest in `partial/`, each move to the results folder, the removal of `partial/`
+/// (and, when a run completes an interrupted finish, its moves and the removal).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Fault {
+    /// The step at which to stop, from 1; the step does not happen.
+    pub step: u64,
+    /// Abort the process there (as a kill would) rather than return [`RunError::Fault`].
+    pub abort: bool,
+}
+
+/// Counts the write steps of a run and injects the fault of [`Options::fault`].
+#[derive(Debug, Default)]
+struct Steps {
+    fault: Option<Fault>,
+    done: std::sync::atomic::AtomicU64,
+}
+
+impl Steps {
+    fn new(fault: Option<Fault>) -> Self {
+        Steps {
+            fault,
+            done: Default::default(),
+        }
+    }
+
+    /// Called before each write step.
+    fn next(&self, what: &'static str) -> Result<(), RunError> {
+        let step = self.done.fetch_add(1, std::sync::atomic::Ordering::SeqCst) + 1;
+        match self.fault {
+            Some(f) if f.step == step && f.abort => std::process::abort(),
+            Some(f) if f.step == step => Err(RunError::Fault { step, what }),
+            _ => Ok(()),
+        }
+    }
 }
 
 /// The outcome of [`prepare`].
@@ -132,6 +198,9 @@ pub struct Options {
 pub enum Prepared<'s> {
     /// The folder already holds the complete results of this study, bike and tool version.
     UpToDate(Box<Manifest>),
+    /// An interrupted run had computed and finished every table: its finish is completed now (the
+    /// tables moved to the results folder), nothing computed again.
+    Completed(Box<Manifest>),
     /// Ready to run (possibly resuming).
     Ready(Box<Plan<'s>>),
 }
@@ -167,6 +236,7 @@ pub struct Plan<'s> {
     sinks: Mutex<Option<(Sinks, Sinks)>>,
     /// CSV buffers already written out, for the workers to fill again: their pages stay mapped.
     buffers: Mutex<Vec<Vec<u8>>>,
+    steps: Steps,
     _lock: File,
 }
 
@@ -187,10 +257,9 @@ pub fn table_files(study: &Study) -> Vec<String> {
     out
 }
 
-/// The files of the results folder that runs write (and `fresh` removes): the manifest and the tables
-/// in every format.
-fn owned_files() -> Vec<String> {
-    let mut v = vec!["manifest.json".to_string(), "manifest.json.tmp".to_string()];
+/// The table files of every format.
+fn all_tables() -> Vec<String> {
+    let mut v = Vec::new();
     for table in ["designs", "eigenvalues"] {
         for f in Format::ALL {
             v.push(format!("{table}.{}", f.extension()));
@@ -199,21 +268,57 @@ fn owned_files() -> Vec<String> {
     v
 }
 
-fn remove_outputs(out: &Path) -> Result<(), RunError> {
-    for f in owned_files() {
-        let p = out.join(f);
-        match fs::remove_file(&p) {
-            Ok(()) => {}
-            Err(e) if e.kind() == io::ErrorKind::NotFound => {}
-            Err(e) => return Err(io_err(&p, e)),
-        }
-    }
-    let partial = out.join(PARTIAL);
-    match fs::remove_dir_all(&partial) {
+/// The files of the results folder that runs write (and `fresh` removes): the manifest and the tables
+/// in every format.
+fn owned_files() -> Vec<String> {
+    let mut v = vec!["manifest.json".to_string(), "manifest.json.tmp".to_string()];
+    v.extend(all_tables());
+    v
+}
+
+/// The files that runs write in `partial/` (and remove, with it): the bookkeeping, the finished
+/// manifest, the tables. `state.json` comes last: it is removed last.
+pub fn partial_files() -> Vec<String> {
+    let mut v = owned_files();
+    v.extend(
+        [
+            "progress.log",
+            "progress.log.tmp",
+            "state.json.tmp",
+            "state.json",
+        ]
+        .map(String::from),
+    );
+    v
+}
+
+fn remove_file(p: &Path) -> Result<(), RunError> {
+    match fs::remove_file(p) {
         Ok(()) => Ok(()),
         Err(e) if e.kind() == io::ErrorKind::NotFound => Ok(()),
-        Err(e) => Err(io_err(&partial, e)),
+        Err(e) => Err(io_err(p, e)),
     }
+}
+
+/// Removes whipple's files in `partial/`, then the folder unless it holds other files.
+fn remove_partial(partial: &Path) -> Result<(), RunError> {
+    for f in partial_files() {
+        remove_file(&partial.join(f))?;
+    }
+    match fs::remove_dir(partial) {
+        Ok(()) => Ok(()),
+        Err(e) if e.kind() == io::ErrorKind::NotFound => Ok(()),
+        // Someone else's files are there: leave them, with the folder.
+        Err(_) if fs::read_dir(partial).is_ok_and(|mut d| d.next().is_some()) => Ok(()),
+        Err(e) => Err(io_err(partial, e)),
+    }
+}
+
+fn remove_outputs(out: &Path) -> Result<(), RunError> {
+    for f in owned_files() {
+        remove_file(&out.join(f))?;
+    }
+    remove_partial(&out.join(PARTIAL))
 }
 
 /// Write `bytes` to `path` through a temporary file and a rename.
@@ -221,7 +326,11 @@ fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), RunError> {
     let mut t = path.as_os_str().to_owned();
     t.push(".tmp");
     let t = PathBuf::from(t);
-    fs::write(&t, bytes).map_err(|e| io_err(&t, e))?;
+    if let Err(e) = fs::write(&t, bytes) {
+        // Do not leave part of a file on a full disk.
+        let _ = fs::remove_file(&t);
+        return Err(io_err(&t, e));
+    }
     fs::rename(&t, path).map_err(|e| io_err(path, e))
 }
 

@@ -7,8 +7,8 @@ use std::sync::Mutex;
 
 use super::log::{Entry, State};
 use super::{
-    Files, Options, PARTIAL, Plan, Prepared, RunError, design_table, io_err, owned_files,
-    remove_outputs, short, write_atomic,
+    Files, Options, PARTIAL, Plan, Prepared, RunError, Steps, design_table, io_err, owned_files,
+    remove_outputs, remove_partial, short, write_atomic,
 };
 use crate::output::manifest::{Manifest, sha256_hex};
 use crate::output::{EigenTable, Format};
@@ -38,9 +38,11 @@ pub fn prepare<'s>(study: &'s Study, out: &Path, opts: Options) -> Result<Prepar
         designs: study.designs(),
         chunk: study.chunk,
     };
+    let steps = Steps::new(opts.fault);
     if opts.fresh {
         remove_outputs(out)?;
     }
+    let partial = out.join(PARTIAL);
 
     // Completed results?
     let manifest_path = out.join("manifest.json");
@@ -71,13 +73,16 @@ pub fn prepare<'s>(study: &'s Study, out: &Path, opts: Options) -> Result<Prepar
             });
         }
         if m.tables.iter().all(|t| out.join(t).exists()) {
+            // A run killed after its manifest was moved, before `partial/` was removed.
+            if partial.exists() {
+                remove_partial(&partial)?;
+            }
             return Ok(Prepared::UpToDate(Box::new(m)));
         }
         // A table of this very study was removed: compute everything again.
         remove_outputs(out)?;
     }
 
-    let partial = out.join(PARTIAL);
     let state_path = partial.join("state.json");
     let mut entries = Vec::new();
     if state_path.exists() {
@@ -97,6 +102,11 @@ pub fn prepare<'s>(study: &'s Study, out: &Path, opts: Options) -> Result<Prepar
                 None => "its partial/state.json is unreadable".to_string(),
             };
             return Err(RunError::Conflict { dir, what });
+        }
+        // Interrupted while finishing, after the manifest was written: only the moves are left.
+        if let Some(m) = finished(out, &partial) {
+            super::execute::move_out(out, &partial, &m.tables, &steps)?;
+            return Ok(Prepared::Completed(Box::new(m)));
         }
         let log = partial.join("progress.log");
         if let Ok(text) = fs::read_to_string(&log) {
@@ -126,13 +136,24 @@ pub fn prepare<'s>(study: &'s Study, out: &Path, opts: Options) -> Result<Prepar
             });
         }
         if partial.exists() {
-            return Err(RunError::Conflict {
-                dir,
-                what: "it holds a partial/ folder without state.json".to_string(),
-            });
+            // A run killed before it wrote state.json leaves `partial/` empty or with part of
+            // `state.json.tmp`, and no work: start again. Anything else is not a run's.
+            let strays = fs::read_dir(&partial)
+                .map_err(|e| io_err(&partial, e))?
+                .filter_map(Result::ok)
+                .any(|e| e.file_name() != "state.json.tmp");
+            if strays && !opts.fresh {
+                return Err(RunError::Conflict {
+                    dir,
+                    what: "it holds a partial/ folder without state.json".to_string(),
+                });
+            }
+            super::remove_file(&partial.join("state.json.tmp"))?;
         }
+        steps.next("creating partial/")?;
         fs::create_dir_all(&partial).map_err(|e| io_err(&partial, e))?;
         let json = serde_json::to_string_pretty(&state).unwrap_or_default();
+        steps.next("writing partial/state.json")?;
         write_atomic(&state_path, json.as_bytes())?;
     }
 
@@ -156,6 +177,7 @@ pub fn prepare<'s>(study: &'s Study, out: &Path, opts: Options) -> Result<Prepar
         files,
         sinks: Mutex::new(None),
         buffers: Mutex::new(Vec::new()),
+        steps,
         _lock: lock,
     };
     // Keep the longest prefix of chunks whose bytes are all in the files.
@@ -191,4 +213,15 @@ pub fn prepare<'s>(study: &'s Study, out: &Path, opts: Options) -> Result<Prepar
     plan.resumed_designs = (entries.len() as u64 * study.chunk).min(study.designs());
     plan.entries = entries;
     Ok(Prepared::Ready(Box::new(plan)))
+}
+
+/// The manifest that a run wrote in `partial/` once its tables were finished, if it is there and each
+/// of its tables is either still in `partial/` or already moved.
+fn finished(out: &Path, partial: &Path) -> Option<Manifest> {
+    let text = fs::read_to_string(partial.join("manifest.json")).ok()?;
+    let m: Manifest = serde_json::from_str(&text).ok()?;
+    m.tables
+        .iter()
+        .all(|t| partial.join(t).exists() || out.join(t).exists())
+        .then_some(m)
 }
