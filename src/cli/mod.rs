@@ -9,6 +9,8 @@ mod plot;
 mod progress;
 mod study;
 
+pub use study::Interrupted;
+
 use anyhow::{Context, Result};
 use clap::{Parser, Subcommand, ValueEnum};
 use std::path::{Path, PathBuf};

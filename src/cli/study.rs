@@ -47,6 +47,7 @@ pub struct CheckArgs {
 }
 
 pub fn run(args: RunArgs) -> Result<()> {
+    catch_signals();
     let study = Study::load(
         &args.study,
         Limits {
@@ -110,9 +111,15 @@ pub fn run(args: RunArgs) -> Result<()> {
     }
     quiet_panics();
     let bar = progress::bar(study.designs(), plan.resumed_designs, args.quiet);
-    let result = pool.install(|| plan.execute(&|n| bar.inc(n)));
+    let result =
+        pool.install(|| plan.execute_until(&|n| bar.inc(n), &|| STOP.load(Ordering::Relaxed)));
     bar.finish_and_clear();
-    let m = result?;
+    let m = match result {
+        Err(e @ run::RunError::Stopped { .. }) => {
+            return Err(Interrupted(format!("{}: interrupted: {e}", out.display())).into());
+        }
+        r => r?,
+    };
     draw_plots(&study, &out, &args)?;
     if !args.quiet {
         eprintln!(
@@ -129,6 +136,32 @@ pub fn run(args: RunArgs) -> Result<()> {
     }
     Ok(())
 }
+
+/// Set by the first SIGINT, SIGTERM or SIGHUP: the run stops once the chunk being written is safe.
+static STOP: AtomicBool = AtomicBool::new(false);
+
+/// Ctrl-C (and SIGTERM, SIGHUP) ask the run to stop after the current chunk; a second one ends it at
+/// once (the run resumes after a kill all the same).
+fn catch_signals() {
+    // Without a handler (it cannot be set), a signal kills the run, which resumes as well.
+    let _ = ctrlc::set_handler(|| {
+        if STOP.swap(true, Ordering::Relaxed) {
+            std::process::exit(130);
+        }
+    });
+}
+
+/// A run stopped by a signal, its chunks kept: exit status 130, the message without `error:`.
+#[derive(Debug)]
+pub struct Interrupted(String);
+
+impl std::fmt::Display for Interrupted {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for Interrupted {}
 
 /// The write step at which the tests of interruptions abort a run (`WHIPPLE_TEST_ABORT_AT_STEP`, see
 /// `run::Fault`); never set by a user.

@@ -39,6 +39,20 @@ impl Plan<'_> {
     ///
     /// I/O errors.
     pub fn execute(self, progress: &(dyn Fn(u64) + Sync)) -> Result<Manifest, RunError> {
+        self.execute_until(progress, &|| false)
+    }
+
+    /// [`Plan::execute`], stopping once `stop` returns true (a signal): the chunk being written is
+    /// completed and logged, then the run ends with [`RunError::Stopped`], resumable.
+    ///
+    /// # Errors
+    ///
+    /// I/O errors; [`RunError::Stopped`].
+    pub fn execute_until(
+        self,
+        progress: &(dyn Fn(u64) + Sync),
+        stop: &(dyn Fn() -> bool + Sync),
+    ) -> Result<Manifest, RunError> {
         let started = SystemTime::now();
         let clock = Instant::now();
         let threads = rayon::current_num_threads();
@@ -94,8 +108,18 @@ impl Plan<'_> {
             Ok(())
         };
         let first = self.resumed_chunks;
+        let stopped = |c: u64| RunError::Stopped {
+            chunks: c,
+            of: study.chunks(),
+            designs: (c * study.chunk).min(study.designs()),
+            of_designs: study.designs(),
+            partial: self.partial.display().to_string(),
+        };
         if threads <= 1 {
             for c in first..study.chunks() {
+                if stop() {
+                    return Err(stopped(c));
+                }
                 let chunk = self.compute_chunk(c, progress, &mut encoders)?;
                 write(c, chunk)?;
             }
@@ -103,6 +127,12 @@ impl Plan<'_> {
             // Write chunk k while computing chunk k + 1.
             let mut pending: Option<(u64, ChunkOut)> = None;
             for c in first..study.chunks() {
+                if stop() {
+                    if let Some((pc, b)) = pending.take() {
+                        write(pc, b)?;
+                    }
+                    return Err(stopped(c));
+                }
                 let prev = pending.take();
                 let (written, chunk) = rayon::join(
                     || prev.map_or(Ok(()), |(pc, b)| write(pc, b)),

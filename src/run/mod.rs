@@ -121,6 +121,23 @@ pub enum RunError {
         /// What failed.
         err: Box<RunError>,
     },
+    /// The run was asked to stop (a signal): the chunks before `chunks` are complete and kept.
+    #[error(
+        "stopped after {chunks} of {of} chunks ({designs} of {of_designs} designs), kept in {partial}; \
+         run the same command again to resume"
+    )]
+    Stopped {
+        /// Complete chunks.
+        chunks: u64,
+        /// All chunks.
+        of: u64,
+        /// Designs in the complete chunks.
+        designs: u64,
+        /// All designs.
+        of_designs: u64,
+        /// The `partial/` folder.
+        partial: String,
+    },
     /// The fault injected by [`Options::fault`] (tests).
     #[error("injected fault at write step {step} ({what})")]
     Fault {

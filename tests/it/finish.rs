@@ -1,6 +1,6 @@
 //! Nothing lost, nothing hangs: a run interrupted or failing at any of its write steps (chunks, log
 //! lines, footers, the manifest, every move out of `partial/`) resumes to the same tables without
-//! computing complete chunks again; `--fresh` and a stale or empty `partial/`.
+//! computing complete chunks again; `--fresh` and a stale or empty `partial/`; SIGINT and SIGTERM.
 
 use std::path::{Path, PathBuf};
 use std::process::Output;
@@ -265,4 +265,69 @@ fn a_stale_partial_folder_beside_a_complete_manifest_is_removed() {
     let again = ok(run_in(dir.path(), &out, &[], None));
     assert!(String::from_utf8_lossy(&again.stderr).contains("up to date"));
     assert!(!out.join("partial").exists());
+}
+
+/// Starts `tests/data/studies/resume.toml` (60 chunks), sends `signal` once 2 chunks are logged, and
+/// returns the run's output, or None if it finished first.
+fn run_and_signal(cwd: &Path, out: &Path, signal: &str) -> Option<Output> {
+    use std::time::{Duration, Instant};
+    let child = whipple()
+        .current_dir(cwd)
+        .arg("run")
+        .arg(root().join("tests/data/studies/resume.toml"))
+        .arg("--out")
+        .arg(out)
+        .arg("--quiet")
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let start = Instant::now();
+    while logged_chunks(out) < 2 {
+        assert!(start.elapsed() < Duration::from_secs(300), "run too slow");
+        std::thread::sleep(Duration::from_millis(2));
+    }
+    let sent = std::process::Command::new("kill")
+        .arg(format!("-{signal}"))
+        .arg(child.id().to_string())
+        .status()
+        .unwrap();
+    assert!(sent.success());
+    let done = child.wait_with_output().unwrap();
+    (!done.status.success()).then_some(done)
+}
+
+#[test]
+fn sigint_and_sigterm_stop_after_a_complete_chunk_and_say_how_to_resume() {
+    let dir = tempfile::tempdir().unwrap();
+    let whole = dir.path().join("whole");
+    ok(run_in_study(dir.path(), &whole));
+    for signal in ["INT", "TERM"] {
+        let out = dir.path().join(signal);
+        let stopped = run_and_signal(dir.path(), &out, signal).expect("finished before the signal");
+        assert_eq!(stopped.status.code(), Some(130), "{stopped:?}");
+        let err = String::from_utf8_lossy(&stopped.stderr);
+        let chunks = logged_chunks(&out);
+        assert!(
+            err.contains(&format!("interrupted: stopped after {chunks} of 60 chunks"))
+                && err.contains("run the same command again to resume")
+                && !err.contains("error:"),
+            "{err}"
+        );
+        ok(run_in_study(dir.path(), &out));
+        assert_same_tables(&whole, &out);
+        assert_eq!(manifest(&out)["resumed_chunks"], chunks);
+    }
+}
+
+/// `whipple run resume.toml --out OUT --quiet`.
+fn run_in_study(cwd: &Path, out: &Path) -> Output {
+    whipple()
+        .current_dir(cwd)
+        .arg("run")
+        .arg(root().join("tests/data/studies/resume.toml"))
+        .arg("--out")
+        .arg(out)
+        .arg("--quiet")
+        .output()
+        .unwrap()
 }
