@@ -1,5 +1,5 @@
-//! The `whipple` binary: parse the arguments, run the command, map errors to exit status 2
-//! (a closed standard output: exit 0, quietly).
+//! The `whipple` binary: parse the arguments, run the command, map errors to exit status 2 (a closed
+//! standard output: exit 0, quietly; a run stopped by a signal: 130).
 
 mod cli;
 
@@ -12,6 +12,10 @@ fn main() -> ExitCode {
         Ok(()) => ExitCode::SUCCESS,
         // A closed pipe (`whipple … | head -1`) ends the command quietly, as grep and ripgrep do.
         Err(err) if cli::is_broken_pipe(&err) => ExitCode::SUCCESS,
+        Err(err) if err.is::<cli::Interrupted>() => {
+            eprintln!("{err}");
+            ExitCode::from(130)
+        }
         Err(err) => {
             eprintln!("error: {err:#}");
             ExitCode::from(2)

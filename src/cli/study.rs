@@ -47,6 +47,7 @@ pub struct CheckArgs {
 }
 
 pub fn run(args: RunArgs) -> Result<()> {
+    catch_signals();
     let study = Study::load(
         &args.study,
         Limits {
@@ -64,7 +65,11 @@ pub fn run(args: RunArgs) -> Result<()> {
         .build()
         .context("starting the worker threads")?;
     results_folder(&out)?;
-    let plan = match run::prepare(&study, &out, Options { fresh: args.fresh })? {
+    let opts = Options {
+        fresh: args.fresh,
+        fault: test_fault(),
+    };
+    let plan = match run::prepare(&study, &out, opts)? {
         Prepared::UpToDate(m) => {
             if !args.quiet {
                 eprintln!(
@@ -75,6 +80,17 @@ pub fn run(args: RunArgs) -> Result<()> {
                 );
             }
             return Ok(());
+        }
+        Prepared::Completed(m) => {
+            if !args.quiet {
+                eprintln!(
+                    "{}: the interrupted run there had computed every design ({}); its tables are \
+                     moved into place, nothing was computed again",
+                    out.display(),
+                    m.designs
+                );
+            }
+            return draw_plots(&study, &out, &args);
         }
         Prepared::Ready(plan) => plan,
     };
@@ -96,14 +112,75 @@ pub fn run(args: RunArgs) -> Result<()> {
     }
     quiet_panics();
     let bar = progress::bar(study.designs(), plan.resumed_designs, args.quiet);
-    let result = pool.install(|| plan.execute(&|n| bar.inc(n)));
+    let result =
+        pool.install(|| plan.execute_until(&|n| bar.inc(n), &|| STOP.load(Ordering::Relaxed)));
     bar.finish_and_clear();
-    let m = result?;
+    let m = match result {
+        Err(e @ run::RunError::Stopped { .. }) => {
+            return Err(Interrupted(format!("{}: interrupted: {e}", out.display())).into());
+        }
+        r => r?,
+    };
+    draw_plots(&study, &out, &args)?;
+    if !args.quiet {
+        eprintln!(
+            "{}: {} designs ({} ok, {} invalid, {} failed) in {:.3} s, {:.0} designs/s on {} threads",
+            out.display(),
+            m.designs,
+            m.status.ok,
+            m.status.invalid,
+            m.status.failed,
+            m.wall_seconds,
+            m.designs_per_second,
+            m.threads
+        );
+    }
+    Ok(())
+}
+
+/// Set by the first SIGINT, SIGTERM or SIGHUP: the run stops once the chunk being written is safe.
+static STOP: AtomicBool = AtomicBool::new(false);
+
+/// Ctrl-C (and SIGTERM, SIGHUP) ask the run to stop after the current chunk; a second one ends it at
+/// once (the run resumes after a kill all the same).
+fn catch_signals() {
+    // Without a handler (it cannot be set), a signal kills the run, which resumes as well.
+    let _ = ctrlc::set_handler(|| {
+        if STOP.swap(true, Ordering::Relaxed) {
+            std::process::exit(130);
+        }
+    });
+}
+
+/// A run stopped by a signal, its chunks kept: exit status 130, the message without `error:`.
+#[derive(Debug)]
+pub struct Interrupted(String);
+
+impl std::fmt::Display for Interrupted {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for Interrupted {}
+
+/// The write step at which the tests of interruptions abort a run (`WHIPPLE_TEST_ABORT_AT_STEP`, see
+/// `run::Fault`); never set by a user.
+fn test_fault() -> Option<run::Fault> {
+    let step = std::env::var("WHIPPLE_TEST_ABORT_AT_STEP").ok()?;
+    Some(run::Fault {
+        step: step.parse().ok()?,
+        abort: true,
+    })
+}
+
+/// Draws the study's `[[plot]]` pictures from its complete tables.
+fn draw_plots(study: &Study, out: &std::path::Path, args: &RunArgs) -> Result<()> {
     // The tables are complete and on disk, so the run has completed whatever happens to the pictures
     // (drawn from the tables, never recomputed): a picture that cannot be drawn is a warning that
     // says how to draw it later, not a failed run.
     if !study.plots.is_empty() {
-        match whipple::plot::study::plot_study_dir(&out, args.font.as_deref()) {
+        match whipple::plot::study::plot_study_dir(out, args.font.as_deref()) {
             Ok(written) => {
                 if !args.quiet {
                     for path in written {
@@ -118,19 +195,6 @@ pub fn run(args: RunArgs) -> Result<()> {
                 out.display()
             ),
         }
-    }
-    if !args.quiet {
-        eprintln!(
-            "{}: {} designs ({} ok, {} invalid, {} failed) in {:.3} s, {:.0} designs/s on {} threads",
-            out.display(),
-            m.designs,
-            m.status.ok,
-            m.status.invalid,
-            m.status.failed,
-            m.wall_seconds,
-            m.designs_per_second,
-            m.threads
-        );
     }
     Ok(())
 }

@@ -6,6 +6,7 @@ mod bicycleparameters;
 mod bike;
 mod bounds;
 mod cli;
+mod finish;
 mod import;
 mod labels;
 mod margins;
