@@ -7,6 +7,7 @@ mod bike;
 mod bounds;
 mod cli;
 mod finish;
+mod fuzz;
 mod import;
 mod labels;
 mod margins;
