@@ -77,7 +77,17 @@ pub(super) enum MatlabError {
     /// A line that ends inside brackets.
     #[error("unclosed bracket: the line ends inside `[`, `(` or `{{`")]
     UnclosedBracket,
+    /// Parentheses nested deeper than [`MAX_DEPTH`] (the variable, when known).
+    #[error(
+        "{}nests parentheses deeper than {MAX_DEPTH} levels: write a plain number",
+        .0.as_ref().map_or_else(|| "the value ".to_string(), |n| format!("the value of `{n}` "))
+    )]
+    TooDeep(Option<String>),
 }
+
+/// The deepest nesting of parentheses an expression may have: deeper ones are an error, not a stack
+/// overflow (signs and `^` chains are read without recursion and have no limit).
+pub(super) const MAX_DEPTH: usize = 256;
 
 /// A token of a MATLAB statement, with whether white space precedes it.
 #[derive(Debug, Clone, PartialEq)]
@@ -213,6 +223,8 @@ type BinaryOp = (char, fn(f64, f64) -> f64);
 struct Parser<'t> {
     toks: &'t [Token],
     pos: usize,
+    /// How many `(` enclose the current position.
+    depth: usize,
 }
 
 fn tok_text(t: &Tok) -> String {
@@ -291,22 +303,37 @@ impl Parser<'_> {
     }
 
     /// A signed power: `-x`, `+x`, `x ^ y` (right to left, binding tighter than a sign on its left).
+    ///
+    /// Read as a chain `signs operand ^ signs operand ^ …` and folded from the right, without
+    /// recursion, so that a long chain of signs or powers cannot overflow the stack.
     fn unary(&mut self, in_list: bool) -> Result<f64, MatlabError> {
-        if self.is_op('-') {
-            self.pos += 1;
-            return Ok(-self.unary(in_list)?);
+        // Each link: whether its signs negate, and its operand.
+        let mut links: Vec<(bool, f64)> = Vec::new();
+        loop {
+            let mut negative = false;
+            loop {
+                if self.is_op('-') {
+                    negative = !negative;
+                } else if !self.is_op('+') {
+                    break;
+                }
+                self.pos += 1;
+            }
+            links.push((negative, self.primary(in_list)?));
+            if self.is_op('^') && !(in_list && self.starts_element()) {
+                self.pos += 1;
+            } else {
+                break;
+            }
         }
-        if self.is_op('+') {
-            self.pos += 1;
-            return self.unary(in_list);
+        let mut links = links.into_iter().rev();
+        let sign = |negative: bool, x: f64| if negative { -x } else { x };
+        let (negative, last) = links.next().unwrap_or((false, 0.0));
+        let mut x = sign(negative, last);
+        for (negative, base) in links {
+            x = sign(negative, base.powf(x));
         }
-        let base = self.primary(in_list)?;
-        if self.is_op('^') && !(in_list && self.starts_element()) {
-            self.pos += 1;
-            let e = self.unary(in_list)?;
-            return Ok(base.powf(e));
-        }
-        Ok(base)
+        Ok(x)
     }
 
     /// A number, `pi` or a parenthesised expression, not followed by a unit.
@@ -322,7 +349,12 @@ impl Parser<'_> {
                 return Err(MatlabError::UnknownName(name.clone()));
             }
             Tok::Op('(') => {
+                if self.depth >= MAX_DEPTH {
+                    return Err(MatlabError::TooDeep(None));
+                }
+                self.depth += 1;
                 let x = self.expr(false)?;
+                self.depth -= 1;
                 if !self.is_op(')') {
                     return Err(MatlabError::UnclosedParenthesis);
                 }
@@ -440,8 +472,12 @@ pub(super) fn statement(toks: &[Token]) -> Result<(String, Value), MatlabError> 
     let mut p = Parser {
         toks: &toks[2..],
         pos: 0,
+        depth: 0,
     };
-    let value = p.value()?;
+    let value = p.value().map_err(|e| match e {
+        MatlabError::TooDeep(None) => MatlabError::TooDeep(Some(name.clone())),
+        e => e,
+    })?;
     if let Value::Num(x) = value
         && !x.is_finite()
     {
@@ -482,12 +518,25 @@ pub(super) fn statements(toks: Vec<Token>) -> Result<Vec<Vec<Token>>, MatlabErro
 }
 
 /// Splits a line into code and comment at the first `%` outside a string.
+///
+/// MATLAB's rules: inside a string a doubled quote (`''`, or `""` in double quotes) is the quote
+/// itself and `%` is text; a `'` right after an operand is the transpose, not a string.
 pub(super) fn split_comment(line: &str) -> (&str, Option<&str>) {
     let mut quote: Option<char> = None;
     let mut prev: Option<char> = None;
-    for (i, c) in line.char_indices() {
+    let mut chars = line.char_indices().peekable();
+    while let Some((i, c)) = chars.next() {
         match quote {
-            Some(q) if c == q => quote = None,
+            Some(q) if c == q => {
+                if chars.peek().is_some_and(|&(_, d)| d == q) {
+                    chars.next();
+                } else {
+                    quote = None;
+                    // A string is an operand: a `'` right after it is the transpose.
+                    prev = Some(')');
+                    continue;
+                }
+            }
             Some(_) => {}
             None if c == '%' => return (&line[..i], Some(&line[i + 1..])),
             None if c == '"' => quote = Some(c),
@@ -513,6 +562,7 @@ pub(super) fn expression(code: &str) -> Result<f64, MatlabError> {
     let mut p = Parser {
         toks: &toks,
         pos: 0,
+        depth: 0,
     };
     let x = p.expr(false)?;
     match p.peek() {
@@ -618,6 +668,57 @@ mod tests {
         assert_eq!(
             value("d = {'one' 'two'};"),
             Ok(Value::Cell(vec!["one".into(), "two".into()]))
+        );
+    }
+    #[test]
+    fn doubled_quotes_and_percent_inside_strings() {
+        let line = "name = 'Jim''s commuter, 30% lighter fork'; % c";
+        assert_eq!(
+            split_comment(line),
+            ("name = 'Jim''s commuter, 30% lighter fork'; ", Some(" c"))
+        );
+        assert_eq!(
+            value(split_comment(line).0),
+            Ok(Value::Str("Jim's commuter, 30% lighter fork".into()))
+        );
+        assert_eq!(split_comment("a = '''%'''; %c").1, Some("c"));
+        assert_eq!(split_comment("a = \"x \"\"%\"; %c").1, Some("c"));
+        assert_eq!(split_comment("a = 'x'' % c").1, None);
+    }
+
+    #[test]
+    fn deep_nesting_is_an_error_not_a_stack_overflow() {
+        let nested = |n: usize| format!("mrider = {}85{};", "(".repeat(n), ")".repeat(n));
+        assert_eq!(value(&nested(MAX_DEPTH)), Ok(Value::Num(85.0)));
+        assert_eq!(
+            message(&nested(17_500)),
+            "the value of `mrider` nests parentheses deeper than 256 levels: write a plain number"
+        );
+        let deep = format!(
+            "{}1{}",
+            "(".repeat(MAX_DEPTH + 1),
+            ")".repeat(MAX_DEPTH + 1)
+        );
+        assert!(matches!(expression(&deep), Err(MatlabError::TooDeep(None))));
+        // Signs and powers have no depth: they are read without recursion.
+        assert_eq!(
+            value(&format!("a = {}85;", "-".repeat(26_001))),
+            Ok(Value::Num(-85.0))
+        );
+        assert_eq!(
+            value(&format!("a = {}85;", "- +".repeat(26_000))),
+            Ok(Value::Num(85.0))
+        );
+        assert_eq!(
+            value(&format!("a = 1{};", "^2".repeat(30_000))),
+            Ok(Value::Num(1.0))
+        );
+        assert_eq!(value("a = 2^3^2;"), Ok(Value::Num(512.0)));
+        assert_eq!(value("a = 2^-3^2;"), Ok(Value::Num(2f64.powf(-9.0))));
+        assert_eq!(value("a = -2^-2;"), Ok(Value::Num(-0.25)));
+        assert_eq!(
+            value("a = [2 -2^2 -+3];"),
+            Ok(Value::Vector(vec![2.0, -4.0, -3.0]))
         );
     }
 }
