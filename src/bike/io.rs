@@ -126,7 +126,7 @@ impl Bike {
     /// Read and parse a bike file of any kind, recognised by its content (see [`Bike::parse`]).
     pub fn load(path: impl AsRef<Path>) -> Result<Bike, BikeError> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|e| io_error(path, &e))?;
+        let text = crate::doc::read_text(path).map_err(|e| io_error(path, &e))?;
         Bike::parse(&text, path)
     }
 

@@ -58,7 +58,7 @@ impl Rider {
     /// [`Rider::notes`].
     pub fn load(path: impl AsRef<Path>) -> Result<Rider, BikeError> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|e| {
+        let text = crate::doc::read_text(path).map_err(|e| {
             BikeError::from(crate::doc::DocError::Io {
                 location: Location::new(path.display().to_string(), None),
                 message: format!("{e} (the rider file)"),

@@ -224,7 +224,7 @@ fn bike(args: BikeArgs) -> Result<()> {
 fn study(args: StudyArgs) -> Result<()> {
     let files = match &args.study {
         Some(path) => {
-            let text = std::fs::read_to_string(path)
+            let text = whipple::doc::read_text(path)
                 .with_context(|| format!("reading {}", path.display()))?;
             plot::study::plot_study_text(&args.dir, &text, path, args.font.as_deref())
         }

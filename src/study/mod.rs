@@ -221,7 +221,7 @@ impl Study {
     /// Every problem of the study file (see the module documentation) or of its bike file.
     pub fn load(path: impl AsRef<Path>, limits: Limits) -> Result<Study, StudyError> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|e| DocError::Io {
+        let text = crate::doc::read_text(path).map_err(|e| DocError::Io {
             location: Location::new(path.display().to_string(), None),
             message: e.to_string(),
         })?;
@@ -436,7 +436,7 @@ fn load_bike(
 ) -> Option<(PathBuf, String, Bike)> {
     let item = keep(errs, doc.root().require("bike"))?;
     let path = dir.join(keep(errs, item.as_str())?);
-    let text = std::fs::read_to_string(&path)
+    let text = crate::doc::read_text(&path)
         .map_err(|e| item.error(format!("cannot read the bike file {}: {e}", path.display())));
     let text = keep(errs, text)?;
     let bike = Bike::parse(&text, &path).map_err(|source| StudyError::Bike {
@@ -460,7 +460,7 @@ fn load_rider(
         return Some(None);
     };
     let path = dir.join(keep(errs, item.as_str())?);
-    let text = std::fs::read_to_string(&path).map_err(|e| {
+    let text = crate::doc::read_text(&path).map_err(|e| {
         item.error(format!(
             "cannot read the rider file {}: {e}",
             path.display()
