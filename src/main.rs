@@ -10,7 +10,11 @@ fn main() -> ExitCode {
     match cli::run(args) {
         Ok(()) => ExitCode::SUCCESS,
         Err(err) => {
-            eprintln!("error: {err:#}");
+            // Control characters from a file (in a quoted line or name) are shown, not sent raw.
+            eprintln!(
+                "error: {}",
+                whipple::doc::visible_controls(&format!("{err:#}"), true)
+            );
             ExitCode::from(2)
         }
     }

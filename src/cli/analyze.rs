@@ -227,7 +227,7 @@ pub fn run(args: Args) -> Result<()> {
 
 fn text(r: &Report, a: &Analysis, convention: Convention) -> String {
     let mut s = String::new();
-    let _ = writeln!(s, "name = {}", r.name);
+    let _ = writeln!(s, "name = {}", super::format::shown(&r.name));
     let _ = writeln!(s, "g = {} m/s^2", full(r.g));
     let _ = writeln!(
         s,

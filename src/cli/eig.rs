@@ -307,7 +307,7 @@ fn write_jbike6(
         writeln!(
             out,
             "% JBike6 eigenvalues of {}, written by whipple {} (g = {} m/s^2)",
-            name.replace(['\n', '\r'], " "),
+            super::format::shown(&name.replace(['\n', '\r'], " ")),
             env!("CARGO_PKG_VERSION"),
             full(g)
         )?;

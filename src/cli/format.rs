@@ -21,6 +21,12 @@ pub fn full(x: f64) -> String {
     }
 }
 
+/// A name or other text from a file as the terminal shows it: its control characters (ESC, BEL,
+/// newlines…) written `\x1b`, `\x07`, `\x0a`, so that no escape sequence reaches the terminal.
+pub fn shown(text: &str) -> std::borrow::Cow<'_, str> {
+    whipple::doc::visible_controls(text, false)
+}
+
 /// JSON text with every number `-0.0` written `0.0` (strings left alone): no output shows a negative
 /// zero.
 pub fn without_negative_zeros(json: &str) -> String {

@@ -202,8 +202,9 @@ fn print_notes(study: &Study) {
 fn describe(study: &Study) -> String {
     let mut s = String::new();
     let _ = writeln!(s, "{}: ok", study.path.display());
-    let _ = writeln!(s, "  name        {}", study.name);
+    let _ = writeln!(s, "  name        {}", super::format::shown(&study.name));
     if let Some(d) = &study.description {
+        let d = whipple::doc::visible_controls(d, true);
         let _ = writeln!(s, "  description {d}");
     }
     let _ = writeln!(
@@ -211,7 +212,7 @@ fn describe(study: &Study) -> String {
         "  bike        {} ({}, \"{}\")",
         study.bike_path.display(),
         study.base.format(),
-        study.base.name
+        super::format::shown(&study.base.name)
     );
     if let Some(r) = &study.rider {
         let _ = writeln!(s, "  rider       {}", r.path.display());

@@ -220,7 +220,7 @@ pub(crate) fn render(fig: &impl Figure, out: &Path, size: (u32, u32)) -> Result<
             root.present().map_err(de).map_err(wrap)?;
         }
         Format::Svg => {
-            let root = SVGBackend::new(out, size).into_drawing_area();
+            let root = text::XmlText::new(SVGBackend::new(out, size)).into_drawing_area();
             root.fill(&WHITE).map_err(de).map_err(wrap)?;
             fig.draw(&root).map_err(wrap)?;
             root.present().map_err(de).map_err(wrap)?;

@@ -1,4 +1,4 @@
-//! Crisp text for bitmap pictures.
+//! Crisp text for bitmap pictures, and text that XML allows for SVG ([`XmlText`]).
 //!
 //! plotters' `ab_glyph` text renderer places each glyph at its integer advance but ignores the glyph's
 //! left side bearing, so letters sit unevenly ("cap size"). [`CrispText`] wraps a backend and draws
@@ -175,5 +175,116 @@ impl<B: DrawingBackend> DrawingBackend for CrispText<B> {
             }
         }
         Ok(())
+    }
+}
+
+/// A backend whose text has its control characters made visible (`\x1b`, see
+/// [`crate::doc::visible_controls`]) and the noncharacters U+FFFE and U+FFFF replaced by U+FFFD,
+/// for SVG: XML 1.0 forbids them, and a name from a file may hold them. plotters escapes `<`, `>`
+/// and `&` itself. Everything else is passed to the wrapped backend unchanged.
+pub struct XmlText<B> {
+    inner: B,
+}
+
+impl<B> XmlText<B> {
+    /// Wraps `inner`.
+    pub fn new(inner: B) -> Self {
+        XmlText { inner }
+    }
+}
+
+/// `text` as XML 1.0 allows it in character data (see [`XmlText`]).
+pub(crate) fn xml_text(text: &str) -> std::borrow::Cow<'_, str> {
+    let text = crate::doc::visible_controls(text, true);
+    if text.contains(['\u{fffe}', '\u{ffff}']) {
+        text.replace(['\u{fffe}', '\u{ffff}'], "\u{fffd}").into()
+    } else {
+        text
+    }
+}
+
+impl<B: DrawingBackend> DrawingBackend for XmlText<B> {
+    type ErrorType = B::ErrorType;
+
+    fn get_size(&self) -> (u32, u32) {
+        self.inner.get_size()
+    }
+
+    fn ensure_prepared(&mut self) -> Res<B> {
+        self.inner.ensure_prepared()
+    }
+
+    fn present(&mut self) -> Res<B> {
+        self.inner.present()
+    }
+
+    fn draw_pixel(&mut self, point: BackendCoord, color: BackendColor) -> Res<B> {
+        self.inner.draw_pixel(point, color)
+    }
+
+    fn draw_line<S: BackendStyle>(
+        &mut self,
+        from: BackendCoord,
+        to: BackendCoord,
+        style: &S,
+    ) -> Res<B> {
+        self.inner.draw_line(from, to, style)
+    }
+
+    fn draw_rect<S: BackendStyle>(
+        &mut self,
+        ul: BackendCoord,
+        br: BackendCoord,
+        style: &S,
+        fill: bool,
+    ) -> Res<B> {
+        self.inner.draw_rect(ul, br, style, fill)
+    }
+
+    fn draw_path<S: BackendStyle, I: IntoIterator<Item = BackendCoord>>(
+        &mut self,
+        path: I,
+        style: &S,
+    ) -> Res<B> {
+        self.inner.draw_path(path, style)
+    }
+
+    fn draw_circle<S: BackendStyle>(
+        &mut self,
+        center: BackendCoord,
+        radius: u32,
+        style: &S,
+        fill: bool,
+    ) -> Res<B> {
+        self.inner.draw_circle(center, radius, style, fill)
+    }
+
+    fn fill_polygon<S: BackendStyle, I: IntoIterator<Item = BackendCoord>>(
+        &mut self,
+        vert: I,
+        style: &S,
+    ) -> Res<B> {
+        self.inner.fill_polygon(vert, style)
+    }
+
+    fn blit_bitmap(&mut self, pos: BackendCoord, size: (u32, u32), src: &[u8]) -> Res<B> {
+        self.inner.blit_bitmap(pos, size, src)
+    }
+
+    fn estimate_text_size<S: BackendTextStyle>(
+        &self,
+        text: &str,
+        style: &S,
+    ) -> Result<(u32, u32), DrawingErrorKind<Self::ErrorType>> {
+        self.inner.estimate_text_size(&xml_text(text), style)
+    }
+
+    fn draw_text<S: BackendTextStyle>(
+        &mut self,
+        text: &str,
+        style: &S,
+        pos: BackendCoord,
+    ) -> Res<B> {
+        self.inner.draw_text(&xml_text(text), style, pos)
     }
 }
