@@ -5,6 +5,7 @@ mod benchmark;
 mod bicycleparameters;
 mod bike;
 mod cli;
+mod hostile;
 mod import;
 mod labels;
 mod margins;
