@@ -15,85 +15,8 @@ use std::path::Path;
 
 use toml::de::{DeTable, DeValue};
 
-/// The largest bike, rider or study file whipple reads (64 MB): a larger file is an error, not a
-/// read until memory runs out.
-pub const MAX_FILE_BYTES: u64 = 64 * 1024 * 1024;
-
-/// The text of a bike, rider or study file, read with the checks that keep a read from hanging or
-/// exhausting memory: only a regular file is read (a FIFO, a device such as `/dev/zero`, a
-/// directory or a socket is refused before it is opened), and at most [`MAX_FILE_BYTES`].
-///
-/// # Errors
-///
-/// The operating system's error, or one of kind `InvalidInput` that says what the path is (`it is
-/// a FIFO, not a regular file`) or that the file is too large. The caller adds the path.
-pub fn read_text(path: &Path) -> std::io::Result<String> {
-    use std::io::Read as _;
-    let refuse = |m: String| std::io::Error::new(std::io::ErrorKind::InvalidInput, m);
-    let kind = |t: std::fs::FileType| {
-        #[cfg(unix)]
-        {
-            use std::os::unix::fs::FileTypeExt as _;
-            if t.is_fifo() {
-                return "a FIFO (named pipe)";
-            } else if t.is_char_device() {
-                return "a character device";
-            } else if t.is_block_device() {
-                return "a block device";
-            } else if t.is_socket() {
-                return "a socket";
-            }
-        }
-        if t.is_dir() {
-            "a directory"
-        } else {
-            "something else"
-        }
-    };
-    let meta = std::fs::metadata(path)?;
-    if !meta.is_file() {
-        return Err(refuse(format!(
-            "it is {}, not a regular file",
-            kind(meta.file_type())
-        )));
-    }
-    let too_large = || {
-        refuse(format!(
-            "the file is larger than {} MB, the limit for bike, rider and study files",
-            MAX_FILE_BYTES / (1024 * 1024)
-        ))
-    };
-    if meta.len() > MAX_FILE_BYTES {
-        return Err(too_large());
-    }
-    let mut text = String::new();
-    std::fs::File::open(path)?
-        .take(MAX_FILE_BYTES + 1)
-        .read_to_string(&mut text)?;
-    if text.len() as u64 > MAX_FILE_BYTES {
-        return Err(too_large());
-    }
-    Ok(text)
-}
-
-/// `text` with its control characters made visible, for a terminal or a picture: ESC is `\x1b`, BEL
-/// `\x07`, DEL `\x7f`, a C1 control `\u{85}`; with `keep_lines`, newlines and tabs stay as they are.
-/// Anything else, backslashes included, is unchanged.
-pub fn visible_controls(text: &str, keep_lines: bool) -> std::borrow::Cow<'_, str> {
-    let escaped = |c: char| c.is_control() && !(keep_lines && matches!(c, '\n' | '\t'));
-    if !text.chars().any(escaped) {
-        return std::borrow::Cow::Borrowed(text);
-    }
-    let mut out = String::with_capacity(text.len() + 8);
-    for c in text.chars() {
-        match c {
-            c if !escaped(c) => out.push(c),
-            c if (c as u32) < 0x80 => out.push_str(&format!("\\x{:02x}", c as u32)),
-            c => out.push_str(&format!("\\u{{{:x}}}", c as u32)),
-        }
-    }
-    std::borrow::Cow::Owned(out)
-}
+mod files;
+pub use files::{MAX_FILE_BYTES, read_text, visible_controls};
 
 /// Where something is in a file: its path and, when known, its 1-based line.
 #[derive(Debug, Clone, PartialEq, Eq, Hash)]
