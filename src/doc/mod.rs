@@ -715,15 +715,16 @@ impl<'a, 'i> Table<'a, 'i> {
     }
 }
 
-/// A line for messages: trimmed, shortened to about 80 characters.
+/// A line for messages: trimmed, shortened to about 80 characters, control characters but tabs made
+/// visible (`\x1b`).
 pub(crate) fn shown(line: &str) -> String {
     let t = line.trim();
     if t.chars().count() > 80 {
         let mut s: String = t.chars().take(77).collect();
         s.push_str("...");
-        visible_controls(&s, false).into_owned()
+        visible_controls(&s, true).into_owned()
     } else {
-        visible_controls(t, false).into_owned()
+        visible_controls(t, true).into_owned()
     }
 }
 

@@ -43,6 +43,10 @@
 //! an `e` or `d` exponent). Other variables are ignored; a line that is none of this is an error naming
 //! the file, the line number and the line, as is a number followed by a unit, a variable given twice and
 //! a missing variable.
+//!
+//! Strings follow MATLAB's rules: inside `'…'` a doubled `''` is a quote and `%` is text, so the writer
+//! quotes any name or description (newlines become spaces) and the reader gives it back unchanged.
+//! Parentheses nest at most 256 deep: deeper is an error, not a stack overflow.
 
 //!
 //! The reading and the writing are split by responsibility: `matlab` reads the MATLAB (tokens,
