@@ -8,6 +8,7 @@ mod bounds;
 mod cli;
 mod finish;
 mod fuzz;
+mod hostile;
 mod import;
 mod labels;
 mod margins;

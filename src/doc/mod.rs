@@ -15,6 +15,9 @@ use std::path::Path;
 
 use toml::de::{DeTable, DeValue};
 
+mod files;
+pub use files::{MAX_FILE_BYTES, read_text, visible_controls};
+
 /// Where something is in a file: its path and, when known, its 1-based line.
 #[derive(Debug, Clone, PartialEq, Eq, Hash)]
 pub struct Location {
@@ -712,15 +715,16 @@ impl<'a, 'i> Table<'a, 'i> {
     }
 }
 
-/// A line for messages: trimmed, shortened to about 80 characters.
+/// A line for messages: trimmed, shortened to about 80 characters, control characters but tabs made
+/// visible (`\x1b`).
 pub(crate) fn shown(line: &str) -> String {
     let t = line.trim();
     if t.chars().count() > 80 {
         let mut s: String = t.chars().take(77).collect();
         s.push_str("...");
-        s
+        visible_controls(&s, true).into_owned()
     } else {
-        t.to_string()
+        visible_controls(t, true).into_owned()
     }
 }
 
