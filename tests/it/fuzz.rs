@@ -129,26 +129,27 @@ fn mutate(rng: &mut Rng, text: &[u8]) -> Vec<u8> {
     t
 }
 
-/// Runs the binary with `args` in `cwd`; its exit code, or a failure for a hang.
+/// Runs the binary with `args` in `cwd`; its exit code, or a failure for a panic or a hang. Its
+/// stderr goes to a file beside `cwd` (a pipe would fill and block a long message).
 fn run(cwd: &Path, args: &[&str]) -> Result<Option<i32>, String> {
+    let log = cwd.with_extension("stderr");
+    let err_file = std::fs::File::create(&log).map_err(|e| e.to_string())?;
     let mut child = Command::new(env!("CARGO_BIN_EXE_whipple"))
         .args(args)
         .current_dir(cwd)
         .stdin(Stdio::null())
         .stdout(Stdio::null())
-        .stderr(Stdio::piped())
+        .stderr(err_file)
         .spawn()
         .map_err(|e| e.to_string())?;
     let start = Instant::now();
     loop {
         if let Some(status) = child.try_wait().map_err(|e| e.to_string())? {
-            let mut err = String::new();
-            if let Some(mut e) = child.stderr.take() {
-                use std::io::Read;
-                let _ = e.read_to_string(&mut err);
-            }
+            let err =
+                String::from_utf8_lossy(&std::fs::read(&log).unwrap_or_default()).into_owned();
             if err.contains("panicked") {
-                return Err(format!("panic: {err}"));
+                let shown: String = err.chars().take(2000).collect();
+                return Err(format!("panic: {shown}"));
             }
             return Ok(status.code());
         }
@@ -267,11 +268,17 @@ fn mutated_bikes_and_studies_exit_0_or_2() {
                 args.join(" "),
                 String::from_utf8_lossy(&bytes)
             );
+            let keep = || {
+                // The failing case, kept for a rerun by hand.
+                let kept = std::env::temp_dir().join(format!("whipple-fuzz-case-{case}-{name}"));
+                let _ = std::fs::write(&kept, &bytes);
+                kept.display().to_string()
+            };
             match run(&work, args) {
                 Ok(Some(0)) => exits[0] += 1,
                 Ok(Some(2)) => exits[1] += 1,
-                Ok(code) => panic!("{what}: exit {code:?}"),
-                Err(e) => panic!("{what}: {e}"),
+                Ok(code) => panic!("exit {code:?} (case kept as {})\n{what}", keep()),
+                Err(e) => panic!("{e} (case kept as {})\n{what}", keep()),
             }
         }
         assert_eq!(
