@@ -34,6 +34,13 @@ pub struct RunArgs {
     /// The TTF font for the study's [[plot]] pictures [default: a system font such as DejaVu Sans]
     #[arg(long)]
     font: Option<PathBuf>,
+    /// Compute nothing: read every table of the complete results and check its length and SHA-256
+    /// against manifest.json
+    #[arg(long, conflicts_with = "fresh")]
+    verify: bool,
+    /// Start even when the estimated size of the tables exceeds the free space of the disk
+    #[arg(long)]
+    no_space_check: bool,
 }
 
 #[derive(Debug, clap::Args)]
@@ -65,6 +72,12 @@ pub fn run(args: RunArgs) -> Result<()> {
         .build()
         .context("starting the worker threads")?;
     results_folder(&out)?;
+    if args.verify {
+        return verify(&study, &out);
+    }
+    if !args.no_space_check {
+        run::check_space(&study, &out, args.fresh)?;
+    }
     let opts = Options {
         fresh: args.fresh,
         fault: test_fault(),
@@ -136,6 +149,38 @@ pub fn run(args: RunArgs) -> Result<()> {
         );
     }
     Ok(())
+}
+
+/// `run --verify`: one line per table on standard output, an error if one is damaged.
+fn verify(study: &Study, out: &std::path::Path) -> Result<()> {
+    let checks = run::verify(study, out)?;
+    let mut text = String::new();
+    let mut damaged = Vec::new();
+    for c in &checks {
+        match &c.damage {
+            None => {
+                let _ = writeln!(
+                    text,
+                    "{}: ok ({} bytes, SHA-256 as recorded)",
+                    c.path, c.bytes
+                );
+            }
+            Some(d) => {
+                let _ = writeln!(text, "{}: damaged: {d}", c.path);
+                damaged.push(c.path.as_str());
+            }
+        }
+    }
+    super::out(&text)?;
+    if damaged.is_empty() {
+        return Ok(());
+    }
+    anyhow::bail!(
+        "{}: {} damaged (not what manifest.json records); nothing was removed: run again with \
+         --fresh to compute the results again, or restore the damaged tables from a copy",
+        out.display(),
+        damaged.join(", ")
+    )
 }
 
 /// Set by the first SIGINT, SIGTERM or SIGHUP: the run stops once the chunk being written is safe.

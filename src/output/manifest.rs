@@ -139,13 +139,53 @@ pub struct Manifest {
     pub design_columns: Vec<ColumnInfo>,
     /// The columns of the eigenvalue table (empty when not requested).
     pub eigenvalue_columns: Vec<ColumnInfo>,
+    /// Each table file's length and SHA-256, in the order of `tables` (empty in the manifests of
+    /// earlier versions).
+    #[serde(default)]
+    pub table_files: Vec<TableFile>,
+}
+
+/// A table file as the run left it: what a later run checks it against.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct TableFile {
+    /// The file, relative to the results folder (as in `tables`).
+    pub path: String,
+    /// Its length in bytes.
+    pub bytes: u64,
+    /// The SHA-256 of its bytes, lowercase hexadecimal.
+    pub sha256: String,
+}
+
+/// The SHA-256 of what `r` reads (lowercase hexadecimal) and its length, read in blocks of 1 MiB.
+///
+/// # Errors
+///
+/// A failed read.
+pub fn sha256_reader(mut r: impl std::io::Read) -> std::io::Result<(String, u64)> {
+    let mut h = Sha256::new();
+    let mut buf = vec![0u8; 1 << 20];
+    let mut len = 0u64;
+    loop {
+        let n = match r.read(&mut buf) {
+            Ok(0) => break,
+            Ok(n) => n,
+            Err(e) if e.kind() == std::io::ErrorKind::Interrupted => continue,
+            Err(e) => return Err(e),
+        };
+        h.update(&buf[..n]);
+        len += n as u64;
+    }
+    Ok((hex(&h.finalize()), len))
 }
 
 /// The SHA-256 of `bytes`, lowercase hexadecimal.
 pub fn sha256_hex(bytes: &[u8]) -> String {
-    let digest = Sha256::digest(bytes);
+    hex(&Sha256::digest(bytes))
+}
+
+fn hex(digest: &[u8]) -> String {
     let mut s = String::with_capacity(64);
-    for b in digest.iter() {
+    for b in digest {
         s.push(char::from_digit(u32::from(b >> 4), 16).unwrap_or('0'));
         s.push(char::from_digit(u32::from(b & 15), 16).unwrap_or('0'));
     }
@@ -200,5 +240,8 @@ mod tests {
             sha256_hex(b"abc"),
             "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad"
         );
+        let long = vec![7u8; 3 << 20];
+        let (sha, len) = sha256_reader(&long[..]).unwrap();
+        assert_eq!((sha, len), (sha256_hex(&long), 3 << 20));
     }
 }

@@ -157,6 +157,11 @@ impl Plan<'_> {
             self.finish(eigen).map_err(unfinished)?;
         }
 
+        // Each table's length and SHA-256, for the manifest: the finished files read once, in
+        // parallel (their bytes mostly still in the page cache).
+        let tables = table_files(study);
+        let table_checks =
+            super::verify::hash_tables(&self.partial, &tables).map_err(unfinished)?;
         let wall = clock.elapsed().as_secs_f64();
         let computed = study.designs() - self.resumed_designs;
         let manifest = Manifest {
@@ -185,13 +190,14 @@ impl Plan<'_> {
             } else {
                 0.0
             },
-            tables: table_files(study),
+            tables,
             design_columns: self.designs.columns.iter().map(ColumnInfo::from).collect(),
             eigenvalue_columns: if self.files.eigen {
                 self.eigen.columns.iter().map(ColumnInfo::from).collect()
             } else {
                 Vec::new()
             },
+            table_files: table_checks,
         };
         let json = serde_json::to_string_pretty(&manifest).unwrap_or_default() + "\n";
         // The manifest goes in `partial/` first: once it is there, the run is complete and a rerun

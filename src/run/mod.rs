@@ -47,10 +47,12 @@ mod log;
 mod prepare;
 mod sizes;
 mod tables;
+mod verify;
 
 pub use design::evaluate;
 pub use prepare::prepare;
-pub use sizes::expected_sizes;
+pub use sizes::{check_space, expected_sizes, expected_table_sizes, free_space};
+pub use verify::{TableCheck, verify};
 
 use std::fs::{self, File};
 use std::io;
@@ -145,6 +147,42 @@ pub enum RunError {
         step: u64,
         /// What the step writes.
         what: &'static str,
+    },
+    /// A table of complete results is not what the manifest records: nothing was removed.
+    #[error(
+        "{dir}: {table} is damaged ({what} that manifest.json records); nothing was removed: run \
+         again with --fresh to compute the results again, or restore {table} from a copy"
+    )]
+    Damaged {
+        /// The results folder.
+        dir: String,
+        /// The table file.
+        table: String,
+        /// What differs.
+        what: String,
+    },
+    /// `--verify` found nothing it can check.
+    #[error("{dir}: nothing to verify: {why}")]
+    NothingToVerify {
+        /// The results folder.
+        dir: String,
+        /// Why.
+        why: String,
+    },
+    /// The tables the run would write do not fit the free space of the results folder's disk.
+    #[error(
+        "{dir}: the run needs about {} for its tables but the disk has {} free; free some space, \
+         choose another folder with --out, or run with --no-space-check if the estimate is too high",
+        human_bytes(*needed),
+        human_bytes(*free)
+    )]
+    NoSpace {
+        /// The results folder.
+        dir: String,
+        /// The estimated bytes still to write.
+        needed: u64,
+        /// The bytes available.
+        free: u64,
     },
     /// Another run holds the folder's lock.
     #[error("{dir}: another whipple run is writing this folder")]
@@ -349,6 +387,22 @@ fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), RunError> {
         return Err(io_err(&t, e));
     }
     fs::rename(&t, path).map_err(|e| io_err(path, e))
+}
+
+/// A byte count for people: kB, MB, GB, TB, PB (powers of 1000), and the exact count.
+pub fn human_bytes(b: u64) -> String {
+    let units = ["B", "kB", "MB", "GB", "TB", "PB", "EB"];
+    let mut x = b as f64;
+    let mut u = 0;
+    while x >= 1000.0 && u + 1 < units.len() {
+        x /= 1000.0;
+        u += 1;
+    }
+    if u == 0 {
+        format!("{b} B")
+    } else {
+        format!("{x:.1} {} ({b} bytes)", units[u])
+    }
 }
 
 fn short(sha: &str) -> &str {

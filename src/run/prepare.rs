@@ -30,14 +30,7 @@ pub fn prepare<'s>(study: &'s Study, out: &Path, opts: Options) -> Result<Prepar
         Err(fs::TryLockError::WouldBlock) => return Err(RunError::Busy { dir }),
         Err(fs::TryLockError::Error(e)) => return Err(io_err(out, e)),
     }
-    let state = State {
-        version: env!("CARGO_PKG_VERSION").to_string(),
-        study_sha256: sha256_hex(study.text.as_bytes()),
-        bike_sha256: sha256_hex(study.bike_text.as_bytes()),
-        rider_sha256: study.rider.as_ref().map(|r| sha256_hex(r.text.as_bytes())),
-        designs: study.designs(),
-        chunk: study.chunk,
-    };
+    let state = state_of(study);
     let steps = Steps::new(opts.fault);
     if opts.fresh {
         remove_outputs(out)?;
@@ -45,34 +38,10 @@ pub fn prepare<'s>(study: &'s Study, out: &Path, opts: Options) -> Result<Prepar
     let partial = out.join(PARTIAL);
 
     // Completed results?
-    let manifest_path = out.join("manifest.json");
-    if manifest_path.exists() {
-        let text = fs::read_to_string(&manifest_path).map_err(|e| io_err(&manifest_path, e))?;
-        let m: Manifest = serde_json::from_str(&text).map_err(|_| RunError::Conflict {
-            dir: dir.clone(),
-            what: "its manifest.json is not a whipple manifest".to_string(),
-        })?;
-        let same = m.version == state.version
-            && m.study.sha256 == state.study_sha256
-            && m.bike.sha256 == state.bike_sha256
-            && m.rider.as_ref().map(|r| &r.sha256) == state.rider_sha256.as_ref();
-        if !same {
-            return Err(RunError::Conflict {
-                dir,
-                what: format!(
-                    "it holds the complete results of study `{}` (study sha256 {}, bike sha256 {}, \
-                     whipple {}), not of this study file, bike file and version (study sha256 {}, \
-                     bike sha256 {})",
-                    m.name,
-                    short(&m.study.sha256),
-                    short(&m.bike.sha256),
-                    m.version,
-                    short(&state.study_sha256),
-                    short(&state.bike_sha256)
-                ),
-            });
-        }
+    if let Some(m) = complete_results(out, &state)? {
         if m.tables.iter().all(|t| out.join(t).exists()) {
+            // Every table as long as the manifest says (cheap; `--verify` reads them all).
+            super::verify::check_lengths(out, &m)?;
             // A run killed after its manifest was moved, before `partial/` was removed.
             if partial.exists() {
                 remove_partial(&partial)?;
@@ -213,6 +182,54 @@ pub fn prepare<'s>(study: &'s Study, out: &Path, opts: Options) -> Result<Prepar
     plan.resumed_designs = (entries.len() as u64 * study.chunk).min(study.designs());
     plan.entries = entries;
     Ok(Prepared::Ready(Box::new(plan)))
+}
+
+/// What `partial/state.json` records of `study`.
+pub(super) fn state_of(study: &Study) -> State {
+    State {
+        version: env!("CARGO_PKG_VERSION").to_string(),
+        study_sha256: sha256_hex(study.text.as_bytes()),
+        bike_sha256: sha256_hex(study.bike_text.as_bytes()),
+        rider_sha256: study.rider.as_ref().map(|r| sha256_hex(r.text.as_bytes())),
+        designs: study.designs(),
+        chunk: study.chunk,
+    }
+}
+
+/// The manifest of the complete results in `out`, if there is one; [`RunError::Conflict`] when they
+/// are not of the study, bike and version of `state`.
+pub(super) fn complete_results(out: &Path, state: &State) -> Result<Option<Manifest>, RunError> {
+    let dir = out.display().to_string();
+    let manifest_path = out.join("manifest.json");
+    if !manifest_path.exists() {
+        return Ok(None);
+    }
+    let text = fs::read_to_string(&manifest_path).map_err(|e| io_err(&manifest_path, e))?;
+    let m: Manifest = serde_json::from_str(&text).map_err(|_| RunError::Conflict {
+        dir: dir.clone(),
+        what: "its manifest.json is not a whipple manifest".to_string(),
+    })?;
+    let same = m.version == state.version
+        && m.study.sha256 == state.study_sha256
+        && m.bike.sha256 == state.bike_sha256
+        && m.rider.as_ref().map(|r| &r.sha256) == state.rider_sha256.as_ref();
+    if !same {
+        return Err(RunError::Conflict {
+            dir,
+            what: format!(
+                "it holds the complete results of study `{}` (study sha256 {}, bike sha256 {}, \
+                 whipple {}), not of this study file, bike file and version (study sha256 {}, \
+                 bike sha256 {})",
+                m.name,
+                short(&m.study.sha256),
+                short(&m.bike.sha256),
+                m.version,
+                short(&state.study_sha256),
+                short(&state.bike_sha256)
+            ),
+        });
+    }
+    Ok(Some(m))
 }
 
 /// The manifest that a run wrote in `partial/` once its tables were finished, if it is there and each

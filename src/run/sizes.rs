@@ -1,5 +1,9 @@
-//! What `whipple check` says a study will write: the expected size of its designs table.
+//! What a study will write: the expected size of its designs table (`whipple check`), of all its
+//! tables, and whether they fit the results folder's disk (`whipple run`).
 
+use std::path::Path;
+
+use super::RunError;
 use crate::analysis::ResultColumn;
 use crate::output::Format;
 use crate::study::Study;
@@ -21,11 +25,91 @@ pub fn expected_sizes(study: &Study) -> Vec<(Format, u64)> {
         .map(|f| {
             (
                 f,
-                n * match f {
+                n.saturating_mul(match f {
                     Format::Arrow | Format::Parquet => arrow_row,
                     Format::Csv => csv_row,
-                },
+                }),
             )
         })
         .collect()
+}
+
+/// The expected size (bytes) of every file a run of `study` writes at once: each table in each of
+/// its formats, and the Arrow copies that `partial/` holds for resuming when Parquet is written
+/// without Arrow. Like [`expected_sizes`]: Arrow closely, CSV roughly, Parquet as an upper bound.
+pub fn expected_table_sizes(study: &Study) -> Vec<(String, u64)> {
+    let mut formats = study.formats.clone();
+    if formats.contains(&Format::Parquet) && !formats.contains(&Format::Arrow) {
+        formats.push(Format::Arrow);
+    }
+    let mut out = Vec::new();
+    for (f, b) in expected_sizes(study) {
+        if formats.contains(&f) {
+            out.push((format!("designs.{}", f.extension()), b));
+        }
+    }
+    let speeds = study.analysis.eigen_speeds.len() as u64;
+    if speeds > 0 {
+        let rows = study.designs().saturating_mul(4 * speeds);
+        // Arrow: design, speed, re, im (8 bytes each), the mode (offset and about 7 characters).
+        // CSV: the design's digits, three floats of ~18 characters, the mode, commas.
+        let digits = study.designs().max(1).ilog10() as u64 + 1;
+        for f in Format::ALL {
+            if formats.contains(&f) {
+                let row = match f {
+                    Format::Arrow | Format::Parquet => 43,
+                    Format::Csv => digits + 3 * 19 + 8 + 1,
+                };
+                out.push((
+                    format!("eigenvalues.{}", f.extension()),
+                    rows.saturating_mul(row),
+                ));
+            }
+        }
+    }
+    out
+}
+
+/// The bytes available to an unprivileged writer on the file system of `path`, or of the nearest
+/// folder above it that exists.
+///
+/// # Errors
+///
+/// What `statvfs` says.
+pub fn free_space(path: &Path) -> std::io::Result<u64> {
+    let existing = path
+        .ancestors()
+        .find(|a| !a.as_os_str().is_empty() && a.exists())
+        .unwrap_or(Path::new("."));
+    let s = rustix::fs::statvfs(existing)?;
+    Ok(s.f_bavail.saturating_mul(s.f_frsize))
+}
+
+/// [`RunError::NoSpace`] when the tables a run of `study` in `out` would write (less what its
+/// files there already hold, an interrupted run's tables, unless they are to be removed: `fresh`) cannot fit the free space of its disk.
+///
+/// # Errors
+///
+/// [`RunError::NoSpace`]; the error of `statvfs`.
+pub fn check_space(study: &Study, out: &Path, fresh: bool) -> Result<(), RunError> {
+    let total = expected_table_sizes(study)
+        .iter()
+        .fold(0u64, |a, (_, b)| a.saturating_add(*b));
+    let held: u64 = super::owned_files()
+        .iter()
+        .flat_map(|f| [out.join(f), out.join(super::PARTIAL).join(f)])
+        .filter(|_| !fresh)
+        .filter_map(|p| std::fs::metadata(p).ok())
+        .map(|m| m.len())
+        .sum();
+    let needed = total.saturating_sub(held);
+    let free = free_space(out).map_err(|e| super::io_err(out, e))?;
+    if needed > free {
+        return Err(RunError::NoSpace {
+            dir: out.display().to_string(),
+            needed,
+            free,
+        });
+    }
+    Ok(())
 }

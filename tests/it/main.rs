@@ -10,6 +10,7 @@ mod finish;
 mod fuzz;
 mod hostile;
 mod import;
+mod integrity;
 mod labels;
 mod margins;
 mod plot;
