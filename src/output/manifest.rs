@@ -183,7 +183,8 @@ pub fn sha256_hex(bytes: &[u8]) -> String {
     hex(&Sha256::digest(bytes))
 }
 
-fn hex(digest: &[u8]) -> String {
+/// A digest's bytes as lowercase hexadecimal.
+pub fn hex(digest: &[u8]) -> String {
     let mut s = String::with_capacity(64);
     for b in digest {
         s.push(char::from_digit(u32::from(b >> 4), 16).unwrap_or('0'));

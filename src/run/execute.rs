@@ -14,7 +14,7 @@ use super::{
     BLOCKS_PER_CHUNK, Plan, RunError, Steps, evaluate, io_err, remove_partial, table_files,
     write_atomic,
 };
-use crate::output::manifest::{ColumnInfo, FileInfo, Manifest, StatusCounts, rfc3339};
+use crate::output::manifest::{ColumnInfo, FileInfo, Manifest, StatusCounts, TableFile, rfc3339};
 use crate::output::{ParquetEncoder, RowGroup, Rows, ipc};
 
 impl Plan<'_> {
@@ -152,16 +152,17 @@ impl Plan<'_> {
             partial: self.partial.display().to_string(),
             err: Box::new(err),
         };
-        self.finish(designs).map_err(unfinished)?;
+        let mut digests = self.finish(designs).map_err(unfinished)?;
         if self.files.eigen {
-            self.finish(eigen).map_err(unfinished)?;
+            digests.extend(self.finish(eigen).map_err(unfinished)?);
         }
-
-        // Each table's length and SHA-256, for the manifest: the finished files read once, in
-        // parallel (their bytes mostly still in the page cache).
+        // Each table's length and SHA-256, in the order of `tables` (not the Arrow copies that only
+        // `partial/` holds, for Parquet).
         let tables = table_files(study);
-        let table_checks =
-            super::verify::hash_tables(&self.partial, &tables).map_err(unfinished)?;
+        let table_checks = tables
+            .iter()
+            .filter_map(|t| digests.iter().find(|d| &d.path == t).cloned())
+            .collect();
         let wall = clock.elapsed().as_secs_f64();
         let computed = study.designs() - self.resumed_designs;
         let manifest = Manifest {
@@ -210,8 +211,8 @@ impl Plan<'_> {
         Ok(manifest)
     }
 
-    /// Closes a table's files (their footers), in `partial/`.
-    fn finish(&self, sinks: Sinks) -> Result<(), RunError> {
+    /// Closes a table's files (their footers), in `partial/`; their lengths and SHA-256.
+    fn finish(&self, sinks: Sinks) -> Result<Vec<TableFile>, RunError> {
         self.steps.next("writing the footers of a table")?;
         if let Some(w) = sinks.arrow {
             w.finish()?;
@@ -222,7 +223,11 @@ impl Plan<'_> {
         if let Some(mut w) = sinks.csv {
             w.flush()?;
         }
-        Ok(())
+        sinks
+            .digests
+            .into_iter()
+            .map(|(name, d)| d.finish(name))
+            .collect()
     }
 
     /// Computes chunk `c`: its blocks in parallel, then its Parquet row groups, the columns in

@@ -5,6 +5,7 @@ use arrow_array::RecordBatch;
 use arrow_ipc::writer::EncodedData;
 
 use super::log::Entry;
+use super::verify::Running;
 use super::{Plan, RunError};
 use crate::output::TableError;
 use crate::output::ipc::{self, IpcFileWriter};
@@ -19,6 +20,8 @@ pub(super) struct Sinks {
     pub(super) parquet: Option<ParquetFile>,
     /// The encoder of the Parquet file's row groups, taken by the workers while the run goes on.
     pub(super) encoder: Option<ParquetEncoder>,
+    /// The SHA-256 of each file (its name, `designs.arrow`, …), kept up after each chunk.
+    pub(super) digests: Vec<(String, Running)>,
 }
 
 impl Sinks {
@@ -51,6 +54,10 @@ impl Sinks {
             Some(w) => w.flush()?,
             None => 0,
         };
+        // The bytes flushed are final: every file is only appended to.
+        for (_, d) in &mut self.digests {
+            d.catch_up(None)?;
+        }
         Ok((a, c))
     }
 }
@@ -116,13 +123,19 @@ impl Plan<'_> {
                     Some(_) => IpcFileWriter::resume(&apath, schema, alen)?,
                     None => IpcFileWriter::create(&apath, schema)?,
                 });
+                s.digests.push((
+                    format!("{table}.arrow"),
+                    Running::open(apath.clone(), alen)?,
+                ));
             }
             if f.csv {
                 let cpath = self.path(table, "csv");
                 s.csv = Some(match entry {
-                    Some(_) => CsvFileWriter::resume(cpath, clen)?,
-                    None => CsvFileWriter::create(cpath, &header)?,
+                    Some(_) => CsvFileWriter::resume(cpath.clone(), clen)?,
+                    None => CsvFileWriter::create(cpath.clone(), &header)?,
                 });
+                s.digests
+                    .push((format!("{table}.csv"), Running::open(cpath, clen)?));
             }
             if f.parquet {
                 let ppath = self.path(table, "parquet");
@@ -140,6 +153,8 @@ impl Plan<'_> {
                 }
                 s.parquet = Some(w);
                 s.encoder = Some(encoder);
+                s.digests
+                    .push((format!("{table}.parquet"), Running::open(ppath, 0)?));
             }
             tables.push(s);
         }

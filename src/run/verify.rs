@@ -2,29 +2,82 @@
 //! and SHA-256 (`whipple run --verify`, which reads them all). Nothing here removes a file.
 
 use std::fs::{self, File};
-use std::path::Path;
+use std::io::{Read, Seek, SeekFrom};
+use std::path::{Path, PathBuf};
 
 use rayon::prelude::*;
+use sha2::{Digest, Sha256};
 
 use super::{RunError, io_err, prepare};
-use crate::output::manifest::{Manifest, TableFile, sha256_reader};
+use crate::output::manifest::{Manifest, TableFile, hex, sha256_reader};
 use crate::study::Study;
 
-/// The length and SHA-256 of each of `tables` in `dir`, the tables read in parallel.
-pub(super) fn hash_tables(dir: &Path, tables: &[String]) -> Result<Vec<TableFile>, RunError> {
-    tables
-        .par_iter()
-        .map(|t| {
-            let path = dir.join(t);
-            let f = File::open(&path).map_err(|e| io_err(&path, e))?;
-            let (sha256, bytes) = sha256_reader(f).map_err(|e| io_err(&path, e))?;
-            Ok(TableFile {
-                path: t.clone(),
-                bytes,
-                sha256,
-            })
+/// The SHA-256 of a table file that a run appends to, kept up with its bytes as each chunk is
+/// flushed (read back from the page cache by the writer thread, while the workers compute the next
+/// chunk), so that finishing reads only the footer. On resume the kept prefix is read once.
+#[derive(Debug)]
+pub(super) struct Running {
+    path: PathBuf,
+    file: File,
+    hasher: Sha256,
+    len: u64,
+    buf: Vec<u8>,
+}
+
+impl Running {
+    /// Starts on the file at `path`, hashing its first `prefix` bytes (those a resumed run keeps).
+    pub(super) fn open(path: PathBuf, prefix: u64) -> Result<Self, RunError> {
+        let file = File::open(&path).map_err(|e| io_err(&path, e))?;
+        let mut r = Running {
+            path,
+            file,
+            hasher: Sha256::new(),
+            len: 0,
+            buf: vec![0; 1 << 20],
+        };
+        r.catch_up(Some(prefix))?;
+        Ok(r)
+    }
+
+    /// Hashes the file's bytes from where it stopped up to `to` (or its end).
+    pub(super) fn catch_up(&mut self, to: Option<u64>) -> Result<(), RunError> {
+        let path = &self.path;
+        self.file
+            .seek(SeekFrom::Start(self.len))
+            .map_err(|e| io_err(path, e))?;
+        loop {
+            let want = match to {
+                Some(t) if t <= self.len => return Ok(()),
+                Some(t) => (t - self.len).min(self.buf.len() as u64) as usize,
+                None => self.buf.len(),
+            };
+            let n = match self.file.read(&mut self.buf[..want]) {
+                Ok(0) if to.is_none() => return Ok(()),
+                Ok(0) => {
+                    let e = std::io::Error::new(
+                        std::io::ErrorKind::UnexpectedEof,
+                        "the file is shorter than what was written",
+                    );
+                    return Err(io_err(path, e));
+                }
+                Ok(n) => n,
+                Err(e) if e.kind() == std::io::ErrorKind::Interrupted => continue,
+                Err(e) => return Err(io_err(path, e)),
+            };
+            self.hasher.update(&self.buf[..n]);
+            self.len += n as u64;
+        }
+    }
+
+    /// The finished file's length and SHA-256, named `name`.
+    pub(super) fn finish(mut self, name: String) -> Result<TableFile, RunError> {
+        self.catch_up(None)?;
+        Ok(TableFile {
+            path: name,
+            bytes: self.len,
+            sha256: hex(&self.hasher.finalize()),
         })
-        .collect()
+    }
 }
 
 /// [`RunError::Damaged`] for the first table of `m` in `out` whose length is not the recorded one.

@@ -119,6 +119,12 @@ fn a_kill_at_every_write_step_resumes_to_identical_tables_without_recomputing() 
         assert_same_tables(&whole, &out);
         assert!(!out.join("partial").exists(), "step {k}: partial/ left");
         assert_eq!(manifest(&out)["designs"], 36);
+        // The lengths and SHA-256, kept up while a resumed run appends, are those of the tables.
+        assert_eq!(
+            manifest(&out)["table_files"],
+            manifest(&whole)["table_files"],
+            "step {k}"
+        );
         if finished {
             assert!(
                 stderr.contains("nothing was computed again") || stderr.contains("up to date"),
