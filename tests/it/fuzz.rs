@@ -5,7 +5,7 @@
 //! The seeds are the shipped bikes, a JBini file and a BicycleParameters file written by `convert`,
 //! and a small study. The mutations: bit flips, byte deletions and insertions, truncation, a line
 //! repeated, a number replaced by a huge, tiny, negative or non-finite one, control characters, and
-//! deep nesting. `WHIPPLE_FUZZ_CASES` sets the number of cases (default 1200).
+//! deep nesting. `WHIPPLE_FUZZ_CASES` sets the number of cases (default 2000).
 
 use crate::support::root;
 use std::path::{Path, PathBuf};
@@ -185,7 +185,7 @@ fn mutated_bikes_and_studies_exit_0_or_2() {
     let cases: usize = std::env::var("WHIPPLE_FUZZ_CASES")
         .ok()
         .and_then(|s| s.parse().ok())
-        .unwrap_or(1200);
+        .unwrap_or(2000);
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
     let bench = root().join("bikes/benchmark.toml");
