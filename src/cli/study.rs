@@ -481,16 +481,5 @@ fn describe(study: &Study) -> String {
 
 /// A byte count for people: kB, MB, GB, TB (powers of 1000).
 fn bytes(b: u64) -> String {
-    let units = ["B", "kB", "MB", "GB", "TB", "PB"];
-    let mut x = b as f64;
-    let mut u = 0;
-    while x >= 1000.0 && u + 1 < units.len() {
-        x /= 1000.0;
-        u += 1;
-    }
-    if u == 0 {
-        format!("{b} B")
-    } else {
-        format!("{x:.1} {}", units[u])
-    }
+    run::short_bytes(b)
 }

@@ -391,6 +391,15 @@ fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), RunError> {
 
 /// A byte count for people: kB, MB, GB, TB, PB (powers of 1000), and the exact count.
 pub fn human_bytes(b: u64) -> String {
+    if b < 1000 {
+        short_bytes(b)
+    } else {
+        format!("{} ({b} bytes)", short_bytes(b))
+    }
+}
+
+/// A byte count for people, one decimal: `57.9 kB`, `946.2 MB` (powers of 1000).
+pub fn short_bytes(b: u64) -> String {
     let units = ["B", "kB", "MB", "GB", "TB", "PB", "EB"];
     let mut x = b as f64;
     let mut u = 0;
@@ -401,7 +410,7 @@ pub fn human_bytes(b: u64) -> String {
     if u == 0 {
         format!("{b} B")
     } else {
-        format!("{x:.1} {} ({b} bytes)", units[u])
+        format!("{x:.1} {}", units[u])
     }
 }
 
