@@ -2,31 +2,13 @@
 //! lines, footers, the manifest, every move out of `partial/`) resumes to the same tables without
 //! computing complete chunks again; `--fresh` and a stale or empty `partial/`; SIGINT and SIGTERM.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Output;
 
-use crate::support::{ok, root, whipple};
+use crate::support::{TABLES, grid_study, ok, read, root, whipple};
 use whipple::output::manifest::Manifest;
 use whipple::run::{self, Fault, Options, Prepared, RunError};
 use whipple::study::{Limits, Study};
-
-const TABLES: [&str; 6] = [
-    "designs.arrow",
-    "designs.csv",
-    "designs.parquet",
-    "eigenvalues.arrow",
-    "eigenvalues.csv",
-    "eigenvalues.parquet",
-];
-
-/// `tests/data/studies/grid.toml`: 36 designs in 8 chunks, every format.
-fn grid() -> PathBuf {
-    root().join("tests/data/studies/grid.toml")
-}
-
-fn read(path: &Path) -> Vec<u8> {
-    std::fs::read(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
-}
 
 fn manifest(out: &Path) -> serde_json::Value {
     serde_json::from_slice(&read(&out.join("manifest.json"))).unwrap()
@@ -37,7 +19,7 @@ fn run_in(cwd: &Path, out: &Path, args: &[&str], abort_at: Option<u64>) -> Outpu
     let mut cmd = whipple();
     cmd.current_dir(cwd)
         .arg("run")
-        .arg(grid())
+        .arg(grid_study())
         .arg("--out")
         .arg(out)
         .args(args);
@@ -73,7 +55,7 @@ fn listing(dir: &Path) -> Vec<String> {
 
 /// Runs the grid study in this process with `opts`.
 fn run_lib(out: &Path, opts: Options) -> Result<Option<Manifest>, RunError> {
-    let study = Study::load(grid(), Limits::default()).unwrap();
+    let study = Study::load(grid_study(), Limits::default()).unwrap();
     // The folder's lock (`flock`) can be held for an instant by a child that another test is
     // spawning (forked, not yet exec'd, the descriptor still open): try again.
     let mut tries = 0;

@@ -7,20 +7,7 @@ use std::process::Output;
 
 use sha2::{Digest, Sha256};
 
-use crate::support::{ok, root, whipple};
-
-const TABLES: [&str; 6] = [
-    "designs.arrow",
-    "designs.csv",
-    "designs.parquet",
-    "eigenvalues.arrow",
-    "eigenvalues.csv",
-    "eigenvalues.parquet",
-];
-
-fn grid() -> PathBuf {
-    root().join("tests/data/studies/grid.toml")
-}
+use crate::support::{TABLES, grid_study, ok, root, whipple};
 
 fn run(study: &Path, out: &Path, args: &[&str]) -> Output {
     whipple()
@@ -52,7 +39,7 @@ fn hex(bytes: &[u8]) -> String {
 fn complete() -> (tempfile::TempDir, PathBuf) {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("out");
-    ok(run(&grid(), &out, &["--quiet"]));
+    ok(run(&grid_study(), &out, &["--quiet"]));
     (dir, out)
 }
 
@@ -91,7 +78,7 @@ fn the_manifest_records_each_tables_length_and_sha256() {
 #[test]
 fn an_intact_run_verifies_ok() {
     let (_dir, out) = complete();
-    let v = ok(run(&grid(), &out, &["--verify"]));
+    let v = ok(run(&grid_study(), &out, &["--verify"]));
     let text = stdout(&v);
     for t in TABLES {
         assert!(text.contains(&format!("{t}: ok")), "{text}");
@@ -109,7 +96,7 @@ fn a_cut_table_is_named_on_the_rerun_and_nothing_is_removed() {
     f.set_len(100).unwrap();
     drop(f);
     let before = listing(&out);
-    let again = run(&grid(), &out, &[]);
+    let again = run(&grid_study(), &out, &[]);
     assert_eq!(again.status.code(), Some(2), "{again:?}");
     let e = stderr(&again);
     assert!(e.contains("designs.arrow is damaged"), "{e}");
@@ -118,13 +105,13 @@ fn a_cut_table_is_named_on_the_rerun_and_nothing_is_removed() {
     assert!(!e.contains("up to date"), "{e}");
     assert_eq!(listing(&out), before);
     // --verify says the same.
-    let v = run(&grid(), &out, &["--verify"]);
+    let v = run(&grid_study(), &out, &["--verify"]);
     assert_eq!(v.status.code(), Some(2), "{v:?}");
     assert!(stdout(&v).contains("designs.arrow: damaged"), "{v:?}");
     assert!(stdout(&v).contains("designs.csv: ok"), "{v:?}");
     // --fresh computes them again.
-    ok(run(&grid(), &out, &["--quiet", "--fresh"]));
-    ok(run(&grid(), &out, &["--verify"]));
+    ok(run(&grid_study(), &out, &["--quiet", "--fresh"]));
+    ok(run(&grid_study(), &out, &["--verify"]));
 }
 
 #[test]
@@ -140,9 +127,9 @@ fn garbage_inside_a_table_of_the_same_length_is_found_by_verify() {
     drop(f);
     assert_eq!(std::fs::metadata(&path).unwrap().len(), len);
     // The cheap check of a rerun sees nothing (the lengths are right) ...
-    ok(run(&grid(), &out, &[]));
+    ok(run(&grid_study(), &out, &[]));
     // ... the SHA-256 does.
-    let v = run(&grid(), &out, &["--verify"]);
+    let v = run(&grid_study(), &out, &["--verify"]);
     assert_eq!(v.status.code(), Some(2), "{v:?}");
     let text = stdout(&v);
     assert!(
@@ -160,7 +147,7 @@ fn garbage_inside_a_table_of_the_same_length_is_found_by_verify() {
 fn verify_without_complete_results_says_so() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("out");
-    let v = run(&grid(), &out, &["--verify"]);
+    let v = run(&grid_study(), &out, &["--verify"]);
     assert_eq!(v.status.code(), Some(2), "{v:?}");
     assert!(stderr(&v).contains("nothing to verify"), "{v:?}");
     assert!(!out.join("partial").exists());

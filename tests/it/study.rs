@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Output, Stdio};
 use std::time::{Duration, Instant};
 
-use crate::support::{ok, root, whipple};
+use crate::support::{TABLES, ok, read, root, whipple};
 use arrow_array::{Array, Float64Array, RecordBatch, StringArray, UInt64Array};
 use whipple::bike::Bike;
 
@@ -29,10 +29,6 @@ fn run(study: &Path, out: &Path, args: &[&str]) -> Output {
         .args(args)
         .output()
         .unwrap())
-}
-
-fn read(path: &Path) -> Vec<u8> {
-    std::fs::read(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
 
 fn csv_rows(path: &Path) -> (Vec<String>, Vec<Vec<String>>) {
@@ -326,15 +322,6 @@ fn parquet_is_identical_on_one_and_three_threads_and_has_no_float_dictionaries()
         );
     }
 }
-
-const TABLES: [&str; 6] = [
-    "designs.arrow",
-    "designs.csv",
-    "designs.parquet",
-    "eigenvalues.arrow",
-    "eigenvalues.csv",
-    "eigenvalues.parquet",
-];
 
 /// The number of complete chunks recorded in the progress log of a run in `out`.
 fn logged_chunks(out: &Path) -> usize {

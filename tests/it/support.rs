@@ -1,6 +1,6 @@
 //! Shared helpers: the reference files and the bikes shipped with the project.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 /// The project root.
@@ -56,4 +56,24 @@ pub fn ok(out: Output) -> Output {
         String::from_utf8_lossy(&out.stderr)
     );
     out
+}
+
+/// The tables a run of a study with every format and an eigenvalue table writes.
+pub const TABLES: [&str; 6] = [
+    "designs.arrow",
+    "designs.csv",
+    "designs.parquet",
+    "eigenvalues.arrow",
+    "eigenvalues.csv",
+    "eigenvalues.parquet",
+];
+
+/// `tests/data/studies/grid.toml`: 36 designs in 8 chunks, every format.
+pub fn grid_study() -> PathBuf {
+    root().join("tests/data/studies/grid.toml")
+}
+
+/// A file's bytes, or a panic naming it.
+pub fn read(path: &Path) -> Vec<u8> {
+    std::fs::read(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
