@@ -21,5 +21,6 @@ pub mod output;
 pub mod plot;
 pub mod poly;
 pub mod run;
+pub mod sampling;
 pub mod stability;
 pub mod study;

@@ -356,12 +356,40 @@ fn describe(study: &Study) -> String {
             .collect();
         let _ = writeln!(s, "  set         {}", set.join(", "));
     }
+    let width = study.params().map(|p| p.name.len()).max().unwrap_or(0);
+    if let Some(sample) = &study.sample {
+        let _ = writeln!(
+            s,
+            "  sample      {} points, {}, seed {} (slower than the grid)",
+            sample.count(),
+            sample.sampler.method().name(),
+            sample.sampler.seed()
+        );
+        for a in &sample.axes {
+            for (j, p) in a.params.iter().enumerate() {
+                let unit = if p.unit.is_empty() {
+                    String::new()
+                } else {
+                    format!("[{}]", p.unit)
+                };
+                let (lo, hi) = a.dist.bounds(j);
+                let _ = writeln!(
+                    s,
+                    "    {:<width$} {:<9} {:<10} {} … {}",
+                    p.name,
+                    unit,
+                    a.dist.kind(),
+                    full(lo),
+                    full(hi),
+                );
+            }
+        }
+    }
     let _ = writeln!(
         s,
         "  axes        {} (the last varies fastest)",
         study.axes.len()
     );
-    let width = study.params().map(|p| p.name.len()).max().unwrap_or(0);
     for a in &study.axes {
         for (j, p) in a.params.iter().enumerate() {
             let unit = if p.unit.is_empty() {
@@ -382,8 +410,10 @@ fn describe(study: &Study) -> String {
         }
     }
     let n = study.designs();
-    let product = if study.axes.len() > 1 {
-        let f: Vec<String> = study.axes.iter().map(|a| a.len().to_string()).collect();
+    let counts = study.sample.iter().map(|s| s.count());
+    let counts: Vec<u64> = counts.chain(study.axes.iter().map(|a| a.len())).collect();
+    let product = if counts.len() > 1 {
+        let f: Vec<String> = counts.iter().map(u64::to_string).collect();
         format!("{} = {n}", f.join(" × "))
     } else {
         n.to_string()

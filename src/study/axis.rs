@@ -5,9 +5,38 @@ use crate::bike::Bike;
 use crate::doc::{DocError, Item, Table};
 
 use super::parse::{claim, keep, param_unit, resolve};
+use super::sample::{Dist, SampledAxis};
 use super::{Axis, Grid, Param, range_count};
 
-const AXIS_KEYS: [&str; 6] = ["param", "params", "values", "linspace", "logspace", "range"];
+const AXIS_KEYS: [&str; 8] = [
+    "param",
+    "params",
+    "values",
+    "linspace",
+    "logspace",
+    "range",
+    "uniform",
+    "loguniform",
+];
+
+/// The ways of giving an axis's values: a grid's four, then a sample's two.
+const KINDS: [&str; 6] = [
+    "values",
+    "linspace",
+    "logspace",
+    "range",
+    "uniform",
+    "loguniform",
+];
+
+/// A checked `[[axis]]` table: a grid, or a dimension of the sample.
+#[derive(Debug, Clone, PartialEq)]
+pub(super) enum AnyAxis {
+    /// `values`, `linspace`, `logspace` or `range`.
+    Grid(Axis),
+    /// `uniform` or `loguniform`.
+    Sampled(SampledAxis),
+}
 
 /// The parameter names of an `[[axis]]` table, and the item that names them.
 fn axis_names<'a, 'i>(t: &Table<'a, 'i>) -> Result<(Vec<String>, Item<'a, 'i>), DocError> {
@@ -38,15 +67,24 @@ fn axis_tables<'a, 'i>(root: &Table<'a, 'i>) -> Result<Vec<Table<'a, 'i>>, DocEr
 
 /// The `[[axis]]` tables, each checked on its own, their errors kept in `errs`; `None` when one has
 /// an error. Without a bike (`base` is `None`: it failed to load) only what needs no bike is checked
-/// (keys, `param` or `params`, the grid), and the axes have no `params`.
+/// (keys, `param` or `params`, the grid), and the axes have no `params`. The grid axes and the
+/// sampled axes, each in file order.
 pub(super) fn parse_axes(
     root: &Table<'_, '_>,
     base: Option<&Bike>,
     used: &mut Vec<(usize, String, String)>,
     errs: &mut Vec<DocError>,
-) -> Option<Vec<Axis>> {
+) -> Option<(Vec<Axis>, Vec<SampledAxis>)> {
     let axes = checked_axes(root, base, used, errs)?;
-    Some(axes.into_iter().map(|(_, a)| a).collect())
+    let mut grid = Vec::new();
+    let mut sampled = Vec::new();
+    for (_, a) in axes {
+        match a {
+            AnyAxis::Grid(a) => grid.push(a),
+            AnyAxis::Sampled(a) => sampled.push(a),
+        }
+    }
+    Some((grid, sampled))
 }
 
 /// The parameter names of each axis, checked without a bike, as [`parse_axes`] checks them.
@@ -63,7 +101,7 @@ fn checked_axes(
     base: Option<&Bike>,
     used: &mut Vec<(usize, String, String)>,
     errs: &mut Vec<DocError>,
-) -> Option<Vec<(Vec<String>, Axis)>> {
+) -> Option<Vec<(Vec<String>, AnyAxis)>> {
     let tables = keep(errs, axis_tables(root))?;
     let mut axes = Vec::with_capacity(tables.len());
     let mut ok = true;
@@ -84,7 +122,7 @@ fn check_axis(
     base: Option<&Bike>,
     used: &mut Vec<(usize, String, String)>,
     errs: &mut Vec<DocError>,
-) -> Option<(Vec<String>, Axis)> {
+) -> Option<(Vec<String>, AnyAxis)> {
     let unknown = t.unknown_keys(&AXIS_KEYS, &[]);
     if !unknown.is_empty() {
         errs.extend(unknown);
@@ -109,30 +147,51 @@ fn check_axis(
             }
         }
     }
-    let grid = keep(errs, parse_grid(t, names.len(), t.get("params").is_some()));
-    match grid {
-        Some(grid) if errs.len() == before => Some((names, Axis { params, grid, line })),
+    let sampled = t.contains("uniform") || t.contains("loguniform");
+    let any = if sampled && kinds_given(t).len() == 1 {
+        keep(errs, Dist::parse(t, names.len())).map(|dist| {
+            AnyAxis::Sampled(SampledAxis {
+                params: params.clone(),
+                dist,
+                line,
+            })
+        })
+    } else {
+        keep(errs, parse_grid(t, names.len(), t.get("params").is_some())).map(|grid| {
+            AnyAxis::Grid(Axis {
+                params: params.clone(),
+                grid,
+                line,
+            })
+        })
+    };
+    match any {
+        Some(any) if errs.len() == before => Some((names, any)),
         _ => None,
     }
 }
 
+/// The keys of [`KINDS`] that `t` has.
+fn kinds_given(t: &Table<'_, '_>) -> Vec<&'static str> {
+    KINDS.into_iter().filter(|key| t.contains(key)).collect()
+}
+
 /// The grid of an axis of `k` parameters (`multi`: given as `params`).
 fn parse_grid(t: &Table<'_, '_>, k: usize, multi: bool) -> Result<Grid, DocError> {
-    let kinds: Vec<&str> = ["values", "linspace", "logspace", "range"]
-        .into_iter()
-        .filter(|key| t.contains(key))
-        .collect();
+    let kinds = kinds_given(t);
     if kinds.len() > 1 {
         let second = t.get(kinds[1]).ok_or_else(|| t.missing(kinds[1], ""))?;
         return Err(second.error(format!(
-            "give one of `values`, `linspace`, `logspace` or `range`, not both `{}` and `{}`",
+            "give one of `values`, `linspace`, `logspace`, `range` (a grid), `uniform` or \
+             `loguniform` (sampled), not both `{}` and `{}`",
             kinds[0], kinds[1]
         )));
     }
     let Some(&kind) = kinds.first() else {
         return Err(t.missing(
             "values",
-            " (or `linspace`, `logspace` or `range`: the values of the axis)",
+            " (or `linspace`, `logspace`, `range`, or for a sampled axis `uniform` or \
+             `loguniform`: the values of the axis)",
         ));
     };
     let item = t.require(kind)?;
@@ -297,7 +356,7 @@ fn short(x: f64) -> String {
 }
 
 /// `key` of `t` as `k` numbers: one number (the same for every parameter) or an array of `k`.
-fn numbers(t: &Table<'_, '_>, key: &str, k: usize) -> Result<Vec<f64>, DocError> {
+pub(super) fn numbers(t: &Table<'_, '_>, key: &str, k: usize) -> Result<Vec<f64>, DocError> {
     let item = t.require(key)?;
     if let toml::de::DeValue::Array(_) = item.value() {
         let v = item.as_f64_array()?;

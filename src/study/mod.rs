@@ -48,6 +48,7 @@ mod axis;
 mod error;
 mod grid;
 mod parse;
+mod sample;
 
 use axis::parse_axes;
 use error::Errors;
@@ -59,6 +60,7 @@ pub mod plot;
 use std::path::{Path, PathBuf};
 
 pub use grid::{Grid, range_count};
+pub use sample::{Dist, Sample, SampledAxis};
 
 pub use crate::analysis::AnalysisSpec;
 use crate::bike::{Bike, ParamId, Rider};
@@ -90,13 +92,14 @@ pub const MAX_CHUNKS: u64 = 10_000_000;
 pub const MAX_EIGEN_SPEEDS: i64 = 100_000;
 
 /// The top-level keys of a study file.
-const TOP_KEYS: [&str; 10] = [
+const TOP_KEYS: [&str; 11] = [
     "name",
     "description",
     "bike",
     "rider",
     "set",
     "axis",
+    "sample",
     "analysis",
     "output",
     "run",
@@ -176,8 +179,10 @@ pub struct Study {
     pub base: Bike,
     /// The `[set]` overrides, by parameter name, in file order.
     pub set: Vec<(String, f64)>,
-    /// The axes, slowest first.
+    /// The grid axes, slowest first.
     pub axes: Vec<Axis>,
+    /// The sample (`[sample]` and the `uniform`/`loguniform` axes), if any: slower than the grid.
+    pub sample: Option<Sample>,
     /// The analysis of each design.
     pub analysis: AnalysisSpec,
     /// The table formats to write.
@@ -187,6 +192,8 @@ pub struct Study {
     /// The `[[plot]]` tables, checked ([`plot::parse_plots`]).
     pub plots: Vec<plot::PlotSpec>,
     designs: u64,
+    /// The designs of the grid alone (1 without grid axes).
+    grid_designs: u64,
 }
 
 /// The rider file of a study.
@@ -198,12 +205,18 @@ pub struct RiderFile {
     pub text: String,
 }
 
-/// The position of a design in the grid: one digit per axis.
-#[derive(Debug, Clone, PartialEq, Eq)]
+/// The position of a design: its sample point and one digit per grid axis.
+#[derive(Debug, Clone, PartialEq)]
 pub struct Cursor {
     /// The design index.
     pub index: u64,
     digits: Vec<u64>,
+    /// The sample point (`index / grid designs`; 0 without a sample).
+    point: u64,
+    /// Its coordinates, one per sampled axis.
+    coords: Vec<f64>,
+    /// The sampled parameters' values at it, in column order.
+    sampled: Vec<f64>,
 }
 
 impl Cursor {
@@ -261,7 +274,19 @@ impl Study {
             Some((_, _, bike)) => parse_set(&root, bike, &mut used, &mut errs),
             None => None,
         };
-        let axes = parse_axes(&root, base.as_ref().map(|b| &b.2), &mut used, &mut errs);
+        let parsed = parse_axes(&root, base.as_ref().map(|b| &b.2), &mut used, &mut errs);
+        let sample = sample::parse_sample(&root, parsed.as_ref().map(|p| &p.1[..]), &mut errs);
+        let (axes, sample) = match (parsed, sample) {
+            (Some((axes, sampled)), Some(sampler)) => (
+                Some(axes),
+                Some(sampler.map(|(sampler, line)| Sample {
+                    sampler,
+                    axes: sampled,
+                    line,
+                })),
+            ),
+            (axes, _) => (axes.map(|a| a.0), None),
+        };
         let analysis = parse_analysis(&root, &mut errs);
         let formats = parse_output(&root, &mut errs);
         let chunk = parse_run(&root, analysis.as_ref(), &mut errs);
@@ -275,9 +300,12 @@ impl Study {
             }
             _ => None,
         };
-        let designs = axes
-            .as_ref()
-            .and_then(|axes| others.ok(count_designs(&doc, axes, limits)));
+        let designs = match (&axes, &sample) {
+            (Some(axes), Some(sample)) => {
+                others.ok(count_designs(&doc, axes, sample.as_ref(), limits))
+            }
+            _ => None,
+        };
         if let (Some(d), Some(chunk), Some(_)) = (designs, chunk, &analysis)
             && d.div_ceil(chunk) > MAX_CHUNKS
         {
@@ -293,7 +321,7 @@ impl Study {
         }
         others.extend(errs);
         let parts = (
-            named, base, rider, set, axes, analysis, formats, chunk, plots, designs,
+            named, base, rider, set, axes, sample, analysis, formats, chunk, plots, designs,
         );
         let (
             Some((name, description)),
@@ -301,6 +329,7 @@ impl Study {
             Some(rider),
             Some(set),
             Some(axes),
+            Some(sample),
             Some(analysis),
             Some(formats),
             Some(chunk),
@@ -313,6 +342,7 @@ impl Study {
         if !others.is_empty() {
             return Err(others.into_error(doc.path()));
         }
+        let grid_designs = axes.iter().map(Axis::len).product();
         Ok(Study {
             name,
             description,
@@ -324,11 +354,13 @@ impl Study {
             base,
             set,
             axes,
+            sample,
             analysis,
             formats,
             chunk,
             plots,
             designs,
+            grid_designs,
         })
     }
 
@@ -348,33 +380,63 @@ impl Study {
         start..(start + self.chunk).min(self.designs)
     }
 
-    /// The varied parameters, in column order (axes in order, then each axis's parameters).
+    /// The varied parameters, in column order: the sampled axes' (in file order), then the grid
+    /// axes', each axis's parameters in order.
     pub fn params(&self) -> impl Iterator<Item = &Param> {
-        self.axes.iter().flat_map(|a| a.params.iter())
+        let sampled = self.sample.iter().flat_map(|s| &s.axes);
+        sampled
+            .flat_map(|a| a.params.iter())
+            .chain(self.axes.iter().flat_map(|a| a.params.iter()))
     }
 
     /// The number of varied parameters.
     pub fn param_count(&self) -> usize {
-        self.axes.iter().map(|a| a.params.len()).sum()
+        self.params().count()
     }
 
-    /// The cursor of design `index` (`index < designs`), decoded row-major, last axis fastest.
+    /// The number of designs of the grid alone (1 without grid axes).
+    pub fn grid_designs(&self) -> u64 {
+        self.grid_designs
+    }
+
+    /// The cursor of design `index` (`index < designs`): sample point `index / grid designs`, grid
+    /// design `index % grid designs` decoded row-major, last axis fastest.
     pub fn cursor(&self, index: u64) -> Cursor {
         let mut digits = vec![0; self.axes.len()];
-        let mut rest = index;
+        let mut rest = index % self.grid_designs;
         for (d, a) in digits.iter_mut().zip(&self.axes).rev() {
             *d = rest % a.len();
             rest /= a.len();
         }
-        Cursor { index, digits }
+        let mut cursor = Cursor {
+            index,
+            digits,
+            point: index / self.grid_designs,
+            coords: Vec::new(),
+            sampled: Vec::new(),
+        };
+        if let Some(s) = &self.sample {
+            cursor.coords = vec![0.0; s.axes.len()];
+            s.values_into(cursor.point, &mut cursor.coords, &mut cursor.sampled);
+        }
+        cursor
     }
 
     /// Set every varied parameter of `bike` (a clone of [`Study::base`]) to its value at `cursor`.
     pub fn apply(&self, cursor: &Cursor, bike: &mut Bike) {
+        self.apply_sampled(cursor, bike);
         for (a, &d) in self.axes.iter().zip(&cursor.digits) {
             for (j, p) in a.params.iter().enumerate() {
                 bike.set(p.id, a.grid.value(j, d));
             }
+        }
+    }
+
+    /// Set the sampled parameters of `bike` to their values at `cursor`.
+    fn apply_sampled(&self, cursor: &Cursor, bike: &mut Bike) {
+        let params = self.sample.iter().flat_map(|s| &s.axes);
+        for (p, &x) in params.flat_map(|a| &a.params).zip(&cursor.sampled) {
+            bike.set(p.id, x);
         }
     }
 
@@ -395,8 +457,16 @@ impl Study {
                 bike.set(p.id, a.grid.value(j, *d));
             }
             if !wrapped {
-                break;
+                return;
             }
+        }
+        // The grid wrapped (or there is none): the next sample point.
+        cursor.point += 1;
+        if let Some(s) = &self.sample
+            && cursor.point < s.count()
+        {
+            s.values_into(cursor.point, &mut cursor.coords, &mut cursor.sampled);
+            self.apply_sampled(cursor, bike);
         }
     }
 
@@ -404,6 +474,7 @@ impl Study {
     /// units: degrees for `_deg` names).
     #[inline]
     pub fn values_into(&self, cursor: &Cursor, out: &mut Vec<f64>) {
+        out.extend_from_slice(&cursor.sampled);
         for (a, &d) in self.axes.iter().zip(&cursor.digits) {
             for j in 0..a.params.len() {
                 out.push(a.grid.value(j, d));
@@ -476,16 +547,27 @@ fn load_rider(
     Some(Some((RiderFile { path, text }, rider)))
 }
 
-/// The number of designs, the product of the axis lengths, within `limits`.
-fn count_designs(doc: &Document<'_>, axes: &[Axis], limits: Limits) -> Result<u64, StudyError> {
+/// The number of designs, the product of the sample's count and the axis lengths, within `limits`.
+fn count_designs(
+    doc: &Document<'_>,
+    axes: &[Axis],
+    sample: Option<&Sample>,
+    limits: Limits,
+) -> Result<u64, StudyError> {
+    let lens: Vec<u64> = sample
+        .map(Sample::count)
+        .into_iter()
+        .chain(axes.iter().map(Axis::len))
+        .collect();
     let mut designs: Option<u64> = Some(1);
-    for a in axes {
-        designs = designs.and_then(|d| d.checked_mul(a.len()));
+    for &n in &lens {
+        designs = designs.and_then(|d| d.checked_mul(n));
     }
-    let location = doc.location(axes.first().map(|a| a.line));
+    let first_line = sample.map(|s| s.line).or(axes.first().map(|a| a.line));
+    let location = doc.location(first_line);
     let factors = || {
-        axes.iter()
-            .map(|a| a.len().to_string())
+        lens.iter()
+            .map(u64::to_string)
             .collect::<Vec<_>>()
             .join(" × ")
     };
@@ -493,7 +575,7 @@ fn count_designs(doc: &Document<'_>, axes: &[Axis], limits: Limits) -> Result<u6
         Some(d) if d <= limits.max_designs => Ok(d),
         Some(d) => Err(StudyError::TooManyDesigns {
             location,
-            designs: if axes.len() > 1 {
+            designs: if lens.len() > 1 {
                 format!("{} = {d}", factors())
             } else {
                 d.to_string()
