@@ -147,8 +147,40 @@ pub fn run(args: RunArgs) -> Result<()> {
             m.designs_per_second,
             m.threads
         );
+        eprint!("{}", best_designs(&study, &m));
     }
     Ok(())
+}
+
+/// The best few designs of each search, for the end of `whipple run`.
+fn best_designs(study: &Study, m: &whipple::output::manifest::Manifest) -> String {
+    let mut s = String::new();
+    for (spec, found) in study.searches.iter().zip(&m.searches) {
+        let _ = writeln!(
+            s,
+            "search: {} from {} starts: {} distinct optima (search.csv has every step)",
+            found.objective,
+            found.starts,
+            found.best.len()
+        );
+        for b in found.best.iter().take(3) {
+            let values: Vec<String> = study
+                .params()
+                .zip(&b.values)
+                .map(|(p, x)| format!("{} = {}", p.name, full(*x)))
+                .collect();
+            let _ = writeln!(
+                s,
+                "  {}. {} = {}  {}  ({})",
+                b.rank,
+                spec.objective,
+                full(b.objective),
+                values.join(", "),
+                b.file
+            );
+        }
+    }
+    s
 }
 
 /// `run --verify`: one line per table on standard output, an error if one is damaged.

@@ -461,6 +461,38 @@ impl Default for Float {
     }
 }
 
+/// One numeric column of a CSV table, by its header name: empty fields are `None`.
+///
+/// # Errors
+///
+/// An unreadable file, no column of that name, or a field that is not a number, with the path.
+pub fn read_f64_column(path: &std::path::Path, name: &str) -> Result<Vec<Option<f64>>, TableError> {
+    let e = |m: String| TableError::damaged(path, m);
+    let mut r = csv::Reader::from_path(path).map_err(|x| e(x.to_string()))?;
+    let at = r
+        .headers()
+        .map_err(|x| e(x.to_string()))?
+        .iter()
+        .position(|h| h == name)
+        .ok_or_else(|| e(format!("no column `{name}`")))?;
+    let mut out = Vec::new();
+    for (line, rec) in r.records().enumerate() {
+        let rec = rec.map_err(|x| e(x.to_string()))?;
+        let field = rec.get(at).unwrap_or("");
+        out.push(if field.is_empty() {
+            None
+        } else {
+            Some(field.parse().map_err(|_| {
+                e(format!(
+                    "row {}: `{field}` in `{name}` is not a number",
+                    line + 1
+                ))
+            })?)
+        });
+    }
+    Ok(out)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -622,6 +622,45 @@ pub fn read_file(path: &Path) -> Result<Vec<RecordBatch>, TableError> {
     r.collect::<Result<Vec<_>, _>>().map_err(|e| err(path, e))
 }
 
+/// One numeric column (`Float64` or an unsigned integer type) of a complete Arrow IPC file, by
+/// name, read batch by batch with only that column decoded; nulls are `None`.
+///
+/// # Errors
+///
+/// An unreadable or damaged file, or no numeric column of that name, with the path.
+pub fn read_f64_column(path: &Path, name: &str) -> Result<Vec<Option<f64>>, TableError> {
+    use arrow_array::cast::AsArray;
+    use arrow_array::types::{Float64Type, UInt32Type, UInt64Type};
+    use arrow_schema::DataType;
+    let open = || File::open(path).map_err(|e| err(path, e));
+    let r =
+        arrow_ipc::reader::FileReader::try_new_buffered(open()?, None).map_err(|e| err(path, e))?;
+    let missing = || err(path, format!("no numeric column `{name}`"));
+    let at = r.schema().index_of(name).map_err(|_| missing())?;
+    let r = arrow_ipc::reader::FileReader::try_new_buffered(open()?, Some(vec![at]))
+        .map_err(|e| err(path, e))?;
+    let mut out = Vec::new();
+    for batch in r {
+        let batch = batch.map_err(|e| err(path, e))?;
+        let col = batch.column(0);
+        match col.data_type() {
+            DataType::Float64 => out.extend(col.as_primitive::<Float64Type>().iter()),
+            DataType::UInt32 => out.extend(
+                col.as_primitive::<UInt32Type>()
+                    .iter()
+                    .map(|v| v.map(f64::from)),
+            ),
+            DataType::UInt64 => out.extend(
+                col.as_primitive::<UInt64Type>()
+                    .iter()
+                    .map(|v| v.map(|v| v as f64)),
+            ),
+            _ => return Err(missing()),
+        }
+    }
+    Ok(out)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -143,6 +143,37 @@ pub struct Manifest {
     /// earlier versions).
     #[serde(default)]
     pub table_files: Vec<TableFile>,
+    /// The `[search]`es of the study and what they found (none without one).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub searches: Vec<SearchSummary>,
+}
+
+/// A search as the manifest records it: its objective and its distinct optima.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SearchSummary {
+    /// `maximize stable_width`.
+    pub objective: String,
+    /// Starts refined.
+    pub starts: u64,
+    /// Rows of the search table that belong to it.
+    pub rows: u64,
+    /// The distinct optima, best first.
+    pub best: Vec<BestDesign>,
+}
+
+/// One distinct optimum of a search.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct BestDesign {
+    /// 1: the best.
+    pub rank: u32,
+    /// The objective's value.
+    pub objective: f64,
+    /// Its row in the search table (0-based, over every search).
+    pub search_row: u64,
+    /// The bike file, relative to the results folder.
+    pub file: String,
+    /// The varied parameters' values, in column order.
+    pub values: Vec<f64>,
 }
 
 /// A table file as the run left it: what a later run checks it against.

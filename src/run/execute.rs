@@ -14,7 +14,9 @@ use super::{
     BLOCKS_PER_CHUNK, Plan, RunError, Steps, evaluate, io_err, remove_partial, table_files,
     write_atomic,
 };
-use crate::output::manifest::{ColumnInfo, FileInfo, Manifest, StatusCounts, TableFile, rfc3339};
+use crate::output::manifest::{
+    ColumnInfo, FileInfo, Manifest, SearchSummary, StatusCounts, TableFile, rfc3339,
+};
 use crate::output::{ParquetEncoder, RowGroup, Rows, ipc};
 
 impl Plan<'_> {
@@ -156,6 +158,16 @@ impl Plan<'_> {
         if self.files.eigen {
             digests.extend(self.finish(eigen).map_err(unfinished)?);
         }
+        let searches = if study.searches.is_empty() {
+            Vec::new()
+        } else {
+            self.steps
+                .next("searching from the best designs")
+                .map_err(unfinished)?;
+            let (files, summaries) = self.search().map_err(unfinished)?;
+            digests.extend(files);
+            summaries
+        };
         // Each table's length and SHA-256, in the order of `tables` (not the Arrow copies that only
         // `partial/` holds, for Parquet).
         let tables = table_files(study);
@@ -199,6 +211,7 @@ impl Plan<'_> {
                 Vec::new()
             },
             table_files: table_checks,
+            searches,
         };
         let json = serde_json::to_string_pretty(&manifest).unwrap_or_default() + "\n";
         // The manifest goes in `partial/` first: once it is there, the run is complete and a rerun
@@ -209,6 +222,25 @@ impl Plan<'_> {
         write_atomic(&self.partial.join("manifest.json"), json.as_bytes()).map_err(unfinished)?;
         move_out(&self.out, &self.partial, &manifest.tables, &self.steps).map_err(unfinished)?;
         Ok(manifest)
+    }
+
+    /// The study's searches, from the finished designs table in `partial/` (Arrow when there is
+    /// one, else CSV), written there.
+    fn search(&self) -> Result<(Vec<TableFile>, Vec<SearchSummary>), RunError> {
+        let study = self.study;
+        let arrow = self.path("designs", "arrow");
+        let table = if arrow.exists() {
+            arrow
+        } else {
+            self.path("designs", "csv")
+        };
+        let mut outcomes = Vec::with_capacity(study.searches.len());
+        for (k, spec) in study.searches.iter().enumerate() {
+            let starts = super::search::best_designs(&table, spec, spec.starts)?;
+            let starts: Vec<u64> = starts.into_iter().map(|(i, _)| i).collect();
+            outcomes.push(super::search::search(study, k, &starts));
+        }
+        super::search_out::write(study, &outcomes, &self.partial)
     }
 
     /// Closes a table's files (their footers), in `partial/`; their lengths and SHA-256.
@@ -377,6 +409,12 @@ pub(super) fn move_out(
     tables: &[String],
     steps: &Steps,
 ) -> Result<(), RunError> {
+    let best = partial.join(super::search_out::BEST);
+    if best.exists() {
+        let to = out.join(super::search_out::BEST);
+        steps.next("moving the best designs out of partial/")?;
+        fs::rename(&best, &to).map_err(|e| io_err(&to, e))?;
+    }
     for t in tables.iter().map(String::as_str).chain(["manifest.json"]) {
         let from = partial.join(t);
         if t == "manifest.json" || from.exists() {

@@ -45,6 +45,8 @@ mod design;
 mod execute;
 mod log;
 mod prepare;
+pub mod search;
+mod search_out;
 mod sizes;
 mod tables;
 mod verify;
@@ -309,8 +311,14 @@ pub fn table_files(study: &Study) -> Vec<String> {
             }
         }
     }
+    if !study.searches.is_empty() {
+        out.extend(SEARCH_TABLES.map(String::from));
+    }
     out
 }
+
+/// The tables of a study's searches.
+const SEARCH_TABLES: [&str; 2] = ["search.arrow", "search.csv"];
 
 /// The table files of every format.
 fn all_tables() -> Vec<String> {
@@ -328,6 +336,8 @@ fn all_tables() -> Vec<String> {
 fn owned_files() -> Vec<String> {
     let mut v = vec!["manifest.json".to_string(), "manifest.json.tmp".to_string()];
     v.extend(all_tables());
+    v.extend(SEARCH_TABLES.map(String::from));
+    v.push("search.csv.tmp".to_string());
     v
 }
 
@@ -360,6 +370,7 @@ fn remove_partial(partial: &Path) -> Result<(), RunError> {
     for f in partial_files() {
         remove_file(&partial.join(f))?;
     }
+    remove_best(partial)?;
     match fs::remove_dir(partial) {
         Ok(()) => Ok(()),
         Err(e) if e.kind() == io::ErrorKind::NotFound => Ok(()),
@@ -373,7 +384,37 @@ fn remove_outputs(out: &Path) -> Result<(), RunError> {
     for f in owned_files() {
         remove_file(&out.join(f))?;
     }
+    remove_best(out)?;
     remove_partial(&out.join(PARTIAL))
+}
+
+/// Removes the best designs of a search (`best/`) from `dir`: whipple's `.toml` files in it and its
+/// folders of several searches, then the folder unless it holds other files.
+fn remove_best(dir: &Path) -> Result<(), RunError> {
+    let best = dir.join(search_out::BEST);
+    let Ok(entries) = fs::read_dir(&best) else {
+        return Ok(());
+    };
+    for e in entries.flatten() {
+        let p = e.path();
+        if p.is_dir() {
+            remove_best_files(&p)?;
+        } else if p.extension().is_some_and(|x| x == "toml") {
+            remove_file(&p)?;
+        }
+    }
+    let _ = fs::remove_dir(&best);
+    Ok(())
+}
+
+fn remove_best_files(dir: &Path) -> Result<(), RunError> {
+    for e in fs::read_dir(dir).map_err(|e| io_err(dir, e))?.flatten() {
+        if e.path().extension().is_some_and(|x| x == "toml") {
+            remove_file(&e.path())?;
+        }
+    }
+    let _ = fs::remove_dir(dir);
+    Ok(())
 }
 
 /// Write `bytes` to `path` through a temporary file and a rename.

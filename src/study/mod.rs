@@ -49,6 +49,7 @@ mod error;
 mod grid;
 mod parse;
 mod sample;
+mod search;
 
 use axis::parse_axes;
 use error::Errors;
@@ -61,6 +62,7 @@ use std::path::{Path, PathBuf};
 
 pub use grid::{Grid, range_count};
 pub use sample::{Dist, Sample, SampledAxis};
+pub use search::{Direction, SearchSpec};
 
 pub use crate::analysis::AnalysisSpec;
 use crate::bike::{Bike, ParamId, Rider};
@@ -92,7 +94,7 @@ pub const MAX_CHUNKS: u64 = 10_000_000;
 pub const MAX_EIGEN_SPEEDS: i64 = 100_000;
 
 /// The top-level keys of a study file.
-const TOP_KEYS: [&str; 11] = [
+const TOP_KEYS: [&str; 12] = [
     "name",
     "description",
     "bike",
@@ -100,6 +102,7 @@ const TOP_KEYS: [&str; 11] = [
     "set",
     "axis",
     "sample",
+    "search",
     "analysis",
     "output",
     "run",
@@ -191,6 +194,8 @@ pub struct Study {
     pub chunk: u64,
     /// The `[[plot]]` tables, checked ([`plot::parse_plots`]).
     pub plots: Vec<plot::PlotSpec>,
+    /// The `[search]` tables, in file order.
+    pub searches: Vec<SearchSpec>,
     designs: u64,
     /// The designs of the grid alone (1 without grid axes).
     grid_designs: u64,
@@ -300,6 +305,13 @@ impl Study {
             }
             _ => None,
         };
+        let searches = analysis.as_ref().and_then(|analysis| {
+            let names: Vec<&str> = crate::analysis::ResultColumn::of(analysis)
+                .into_iter()
+                .map(|c| c.name)
+                .collect();
+            search::parse_searches(&root, &names, &mut errs)
+        });
         let designs = match (&axes, &sample) {
             (Some(axes), Some(sample)) => {
                 others.ok(count_designs(&doc, axes, sample.as_ref(), limits))
@@ -321,7 +333,8 @@ impl Study {
         }
         others.extend(errs);
         let parts = (
-            named, base, rider, set, axes, sample, analysis, formats, chunk, plots, designs,
+            named, base, rider, set, axes, sample, analysis, formats, chunk, plots, searches,
+            designs,
         );
         let (
             Some((name, description)),
@@ -334,6 +347,7 @@ impl Study {
             Some(formats),
             Some(chunk),
             Some(plots),
+            Some(searches),
             Some(designs),
         ) = parts
         else {
@@ -359,6 +373,7 @@ impl Study {
             formats,
             chunk,
             plots,
+            searches,
             designs,
             grid_designs,
         })
