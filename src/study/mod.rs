@@ -198,6 +198,16 @@ pub struct RiderFile {
     pub text: String,
 }
 
+/// The bike and rider files' texts to use instead of reading them (a run's recorded texts), each with
+/// the path it was read from; `None` reads the file from disk.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Recorded<'a> {
+    /// The bike file's path and text.
+    pub bike: Option<(&'a Path, &'a str)>,
+    /// The rider file's path and text (used only when the study names a rider).
+    pub rider: Option<(&'a Path, &'a str)>,
+}
+
 /// The position of a design in the grid: one digit per axis.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Cursor {
@@ -235,6 +245,23 @@ impl Study {
     ///
     /// As [`Study::load`].
     pub fn from_toml_str(text: &str, path: &Path, limits: Limits) -> Result<Study, StudyError> {
+        Study::from_recorded(text, path, Recorded::default(), limits)
+    }
+
+    /// Check the text of a study file whose bike and rider texts are given where `recorded` has them
+    /// (what a run's `manifest.json` recorded), instead of reading the files named by `bike =` and
+    /// `rider =`; a file not given is read from disk, resolved relative to `path`. A recorded rider is
+    /// used only when the study names one.
+    ///
+    /// # Errors
+    ///
+    /// As [`Study::load`].
+    pub fn from_recorded(
+        text: &str,
+        path: &Path,
+        recorded: Recorded<'_>,
+        limits: Limits,
+    ) -> Result<Study, StudyError> {
         let doc = Document::parse(path, text)?;
         if doc.is_empty() {
             return Err(doc
@@ -247,8 +274,8 @@ impl Study {
         let mut errs = root.unknown_keys(&TOP_KEYS, &TOP_ALIASES);
         let mut others = Errors::default();
         let named = parse_name(&root, &mut errs);
-        let bike = load_bike(&doc, dir, &mut errs, &mut others);
-        let rider = load_rider(&doc, dir, &mut errs, &mut others);
+        let bike = load_bike(&doc, dir, recorded.bike, &mut errs, &mut others);
+        let rider = load_rider(&doc, dir, recorded.rider, &mut errs, &mut others);
         let mut base = match (bike, &rider) {
             (Some((path, text, bike)), Some(Some((_, r)))) => {
                 Some((path, text, bike.with_rider(r)))
@@ -431,14 +458,24 @@ impl Study {
 fn load_bike(
     doc: &Document<'_>,
     dir: &Path,
+    recorded: Option<(&Path, &str)>,
     errs: &mut Vec<DocError>,
     others: &mut Errors,
 ) -> Option<(PathBuf, String, Bike)> {
     let item = keep(errs, doc.root().require("bike"))?;
-    let path = dir.join(keep(errs, item.as_str())?);
-    let text = crate::doc::read_text(&path)
-        .map_err(|e| item.error(format!("cannot read the bike file {}: {e}", path.display())));
-    let text = keep(errs, text)?;
+    let named = dir.join(keep(errs, item.as_str())?);
+    let (path, text) = match recorded {
+        Some((path, text)) => (path.to_path_buf(), text.to_string()),
+        None => {
+            let text = crate::doc::read_text(&named).map_err(|e| {
+                item.error(format!(
+                    "cannot read the bike file {}: {e}",
+                    named.display()
+                ))
+            });
+            (named, keep(errs, text)?)
+        }
+    };
     let bike = Bike::parse(&text, &path).map_err(|source| StudyError::Bike {
         location: doc.location(Some(item.line())),
         bike: path.display().to_string(),
@@ -453,20 +490,26 @@ fn load_bike(
 fn load_rider(
     doc: &Document<'_>,
     dir: &Path,
+    recorded: Option<(&Path, &str)>,
     errs: &mut Vec<DocError>,
     others: &mut Errors,
 ) -> Option<Option<(RiderFile, Rider)>> {
     let Some(item) = doc.root().get("rider") else {
         return Some(None);
     };
-    let path = dir.join(keep(errs, item.as_str())?);
-    let text = crate::doc::read_text(&path).map_err(|e| {
-        item.error(format!(
-            "cannot read the rider file {}: {e}",
-            path.display()
-        ))
-    });
-    let text = keep(errs, text)?;
+    let named = dir.join(keep(errs, item.as_str())?);
+    let (path, text) = match recorded {
+        Some((path, text)) => (path.to_path_buf(), text.to_string()),
+        None => {
+            let text = crate::doc::read_text(&named).map_err(|e| {
+                item.error(format!(
+                    "cannot read the rider file {}: {e}",
+                    named.display()
+                ))
+            });
+            (named, keep(errs, text)?)
+        }
+    };
     let rider = Rider::parse(&text, &path).map_err(|source| StudyError::Rider {
         location: doc.location(Some(item.line())),
         rider: path.display().to_string(),
@@ -566,6 +609,26 @@ mod tests {
         assert_eq!(
             s.set,
             [("g".to_string(), 9.80665), ("lam_deg".to_string(), 20.0)]
+        );
+    }
+
+    #[test]
+    fn recorded_texts_are_used_instead_of_the_files() {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/unit.toml");
+        let text = "name = \"unit\"\nbike = \"no-such-bike.toml\"\n";
+        assert!(Study::from_toml_str(text, &path, Limits::default()).is_err());
+        let bike = Bike::meijaard2007()
+            .to_toml_string()
+            .replace("w = 1.02", "w = 1.1");
+        let recorded = Recorded {
+            bike: Some((Path::new("recorded.toml"), &bike)),
+            rider: None,
+        };
+        let s = Study::from_recorded(text, &path, recorded, Limits::default()).unwrap();
+        assert_eq!(s.base.benchmark().w, 1.1);
+        assert_eq!(
+            (s.bike_path.as_path(), s.bike_text.as_str()),
+            (Path::new("recorded.toml"), bike.as_str())
         );
     }
 
