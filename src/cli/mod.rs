@@ -3,6 +3,7 @@
 //! Only this module (compiled into the binary, never the library) prints or reads the terminal.
 
 mod analyze;
+mod design;
 mod eig;
 mod format;
 mod plot;
@@ -37,6 +38,8 @@ enum Command {
     Run(study::RunArgs),
     /// Check study files and print their design count, axes, first and last designs and output size
     Check(study::CheckArgs),
+    /// Write one design of a finished study run as a bike file (by default in the base bike's description)
+    Design(design::Args),
     /// Pictures (PNG or SVG): eigenvalue plots and the bike diagram of one bike, a study's plots
     #[command(subcommand)]
     Plot(plot::PlotCommand),
@@ -95,6 +98,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Analyze(args) => analyze::run(args),
         Command::Eig(args) => eig::run(args),
         Command::Convert(args) => convert(args),
+        Command::Design(args) => design::run(args),
         Command::Run(args) => study::run(args),
         Command::Check(args) => study::check(args),
         Command::Plot(cmd) => plot::run(cmd),
@@ -144,15 +148,21 @@ pub fn load_bike(path: &Path, rider: Option<&Path>) -> Result<Bike> {
 }
 
 fn convert(args: ConvertArgs) -> Result<()> {
-    use whipple::bike::{OutputFormat, Precision};
     let bike = load_bike(&args.bike, args.rider.as_deref())?;
-    let format = match args.to {
+    write_bike(&bike, args.to, args.precision, args.out.as_deref())
+}
+
+/// Writes `bike` as a file of `to` (with `precision` for JBini) to `out`, or to standard output
+/// without; a warning names the uncertainties the format cannot hold.
+fn write_bike(bike: &Bike, to: Target, precision: Digits, out: Option<&Path>) -> Result<()> {
+    use whipple::bike::{OutputFormat, Precision};
+    let format = match to {
         Target::Benchmark => OutputFormat::Benchmark,
         Target::Jbike6 => OutputFormat::Jbike6,
         Target::Jbini => OutputFormat::Jbini,
         Target::Bicycleparameters => OutputFormat::BicycleParameters,
     };
-    let precision = match (args.precision, format) {
+    let precision = match (precision, format) {
         (Digits::Full, _) => Precision::Full,
         (Digits::Jbike6, OutputFormat::Jbini) => Precision::Jbike6,
         (Digits::Jbike6, _) => anyhow::bail!("`--precision jbike6` applies only to `--to jbini`"),
@@ -174,11 +184,11 @@ fn convert(args: ConvertArgs) -> Result<()> {
         );
     }
     let text = exported.text;
-    match args.out {
+    match out {
         Some(path) => {
-            std::fs::write(&path, text).with_context(|| format!("writing {}", path.display()))
+            std::fs::write(path, text).with_context(|| format!("writing {}", path.display()))
         }
-        None => out(&text),
+        None => self::out(&text),
     }
 }
 

@@ -43,6 +43,7 @@
 
 mod design;
 mod execute;
+mod export;
 mod log;
 mod prepare;
 mod sizes;
@@ -50,6 +51,7 @@ mod tables;
 mod verify;
 
 pub use design::evaluate;
+pub use export::{DesignBike, ExportError, Which, design_bike};
 pub use prepare::prepare;
 pub use sizes::{check_space, expected_sizes, expected_table_sizes, free_space};
 pub use verify::{TableCheck, verify};
