@@ -137,7 +137,29 @@ pub fn design_bike(results: &Path, which: Which) -> Result<DesignBike, ExportErr
     }
     let index = match which {
         Which::Design(i) => i,
-        Which::Search(_) => return Err(ExportError::NoSearchTable { dir, which }),
+        Which::Search(row) => {
+            let path = results.join("search.arrow");
+            if !path.exists() {
+                return Err(ExportError::NoSearchTable { dir, which });
+            }
+            let values = search_row(&path, &study, row).map_err(|why| ExportError::Manifest {
+                path: path.display().to_string(),
+                why,
+            })?;
+            let mut bike = super::search::design_at(&study, &values);
+            bike.name = format!("{} search row {row}", study.name);
+            bike.about = Some(about(
+                &study,
+                &format!("Row {row} of search.arrow"),
+                &values,
+            ));
+            return Ok(DesignBike {
+                bike,
+                index: row,
+                study,
+                notes,
+            });
+        }
     };
     let count = study.designs();
     if index >= count {
@@ -145,7 +167,11 @@ pub fn design_bike(results: &Path, which: Which) -> Result<DesignBike, ExportErr
     }
     let mut bike = study.design(index);
     bike.name = format!("{} design {index}", study.name);
-    bike.about = Some(about(&study, index));
+    bike.about = Some(about(
+        &study,
+        &format!("Design {index}"),
+        &study.values(index),
+    ));
     Ok(DesignBike {
         bike,
         index,
@@ -235,14 +261,15 @@ fn rebuild(results: &Path, m: &Manifest) -> Result<Study, ExportError> {
     Ok(study)
 }
 
-/// The free text of a design's bike: where it comes from, its `[set]` and axis values.
-fn about(study: &Study, index: u64) -> String {
+/// The free text of a design's bike: where it comes from (`what`, e.g. `Design 12`), its `[set]` and
+/// varied values.
+pub(super) fn about(study: &Study, what: &str, values: &[f64]) -> String {
     let values: Vec<String> = study
         .params()
-        .zip(study.values(index))
+        .zip(values)
         .map(|(p, v)| format!("{} = {v:?}", p.name))
         .collect();
-    let mut s = format!("Design {index} of the study `{}`", study.name);
+    let mut s = format!("{what} of the study `{}`", study.name);
     if !values.is_empty() {
         s += &format!(": {}", values.join(", "));
     }
@@ -256,4 +283,37 @@ fn about(study: &Study, index: u64) -> String {
     }
     s += &format!("; base bike `{}`", study.base.name);
     s
+}
+
+/// The varied parameters' values at row `row` of a search table.
+fn search_row(path: &Path, study: &Study, row: u64) -> Result<Vec<f64>, String> {
+    use arrow_array::cast::AsArray;
+    use arrow_array::types::Float64Type;
+    let batches = crate::output::ipc::read_file(path).map_err(|e| e.to_string())?;
+    let rows: u64 = batches.iter().map(|b| b.num_rows() as u64).sum();
+    let mut at = row;
+    let Some(batch) = batches.iter().find(|b| {
+        let n = b.num_rows() as u64;
+        if at < n {
+            true
+        } else {
+            at -= n;
+            false
+        }
+    }) else {
+        return Err(format!(
+            "row {row} is out of range: the search table has {rows} rows (0 to {})",
+            rows.saturating_sub(1)
+        ));
+    };
+    study
+        .params()
+        .map(|p| {
+            let col = batch
+                .column_by_name(&p.name)
+                .and_then(|c| c.as_primitive_opt::<Float64Type>())
+                .ok_or_else(|| format!("no column `{}` of f64", p.name))?;
+            Ok(col.value(at as usize))
+        })
+        .collect()
 }

@@ -196,6 +196,13 @@ fn write_best(
         for opt in &o.optima {
             let mut bike = super::search::design_at(study, &opt.values);
             bike.name = format!("{} best {} ({})", study.name, opt.rank, spec.describe());
+            let what = format!(
+                "Optimum {} of `{}` (row {} of search.arrow)",
+                opt.rank,
+                spec.describe(),
+                offset + opt.row
+            );
+            bike.about = Some(super::export::about(study, &what, &opt.values));
             let file = format!("{folder}/{}.toml", opt.rank);
             let path = dir.join(&file);
             write_atomic(&path, bike.to_toml_string().as_bytes())?;
