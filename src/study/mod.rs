@@ -339,6 +339,23 @@ impl Study {
                 .collect();
             search::parse_searches(&root, &names, &mut errs)
         });
+        if let (Some(searches), Some(axes), Some(sample)) = (&searches, &axes, &sample)
+            && let Some(first) = searches.first()
+            && sample.is_none()
+            && !axes
+                .iter()
+                .any(|a| a.len() > 1 && !matches!(a.grid, Grid::Values { .. }))
+        {
+            errs.push(DocError::Invalid {
+                location: doc.location(Some(first.line)),
+                key: "search".to_string(),
+                value: "(a table)".to_string(),
+                rule: "nothing to search: a search moves along sampled axes (`uniform`, \
+                       `loguniform`) and grid axes given by `linspace`, `logspace` or `range`; \
+                       this study has none"
+                    .to_string(),
+            });
+        }
         let designs = match (&axes, &sample) {
             (Some(axes), Some(sample)) => {
                 others.ok(count_designs(&doc, axes, sample.as_ref(), limits))

@@ -18,5 +18,6 @@ mod plot;
 mod properties;
 mod readme;
 mod sampling;
+mod search;
 mod study;
 mod support;
