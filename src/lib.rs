@@ -15,6 +15,7 @@ pub mod bike;
 pub mod charpoly;
 pub mod doc;
 pub mod eigen;
+pub mod expr;
 pub mod grid;
 pub mod linear;
 pub mod output;
