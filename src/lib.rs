@@ -1,7 +1,8 @@
 //! whipple: a batch design-space explorer for the self-stability of bicycles.
 //!
 //! The engine: bicycle descriptions ([`bike`]), the linearized benchmark equations ([`linear`]),
-//! polynomials and their real roots ([`poly`]), exact stable speeds ([`stability`]) and eigenvalues
+//! polynomials and their real roots ([`poly`]), derived quantities of a design ([`derived`]) and
+//! the expressions of constraints and objectives ([`expr`]), exact stable speeds ([`stability`]) and eigenvalues
 //! ([`eigen`]); study files ([`study`]), the parallel, resumable runner ([`run`]) and its tables
 //! ([`output`]), and pictures ([`plot`]). It never prints and never reads the terminal or the
 //! environment.
@@ -13,6 +14,7 @@ pub mod analysis;
 pub mod benchmark;
 pub mod bike;
 pub mod charpoly;
+pub mod derived;
 pub mod doc;
 pub mod eigen;
 pub mod expr;

@@ -6,6 +6,7 @@ mod bicycleparameters;
 mod bike;
 mod bounds;
 mod cli;
+mod derived;
 mod finish;
 mod fuzz;
 mod hostile;
