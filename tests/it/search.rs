@@ -209,7 +209,7 @@ fn the_search_is_the_same_on_one_and_two_threads_and_after_a_kill_while_searchin
     );
     run(&s, &a, &["--quiet", "--threads", "1"]);
     run(&s, &b, &["--quiet", "--threads", "2"]);
-    // Steps: state, the one chunk, its log line, the footers, then the search (step 5).
+    // Killed (SIGABRT, as a kill) at each write step in turn, then run again.
     let mut stopped_at_search = false;
     for k in 1..12 {
         let _ = std::fs::remove_dir_all(&c);
@@ -225,7 +225,9 @@ fn the_search_is_the_same_on_one_and_two_threads_and_after_a_kill_while_searchin
         if killed.status.success() {
             break;
         }
-        stopped_at_search |= String::from_utf8_lossy(&killed.stderr).contains("searching");
+        // Every chunk done (the study has one), the search tables not yet written.
+        let log = std::fs::read_to_string(c.join("partial/progress.log")).unwrap_or_default();
+        stopped_at_search |= log.lines().count() == 1 && !c.join("partial/search.csv").exists();
         run(&s, &c, &["--quiet"]);
         for t in [
             "search.arrow",
@@ -240,7 +242,7 @@ fn the_search_is_the_same_on_one_and_two_threads_and_after_a_kill_while_searchin
         }
         assert!(!c.join("partial").exists());
     }
-    assert!(stopped_at_search, "no stop fell on the search step");
+    assert!(stopped_at_search, "no stop fell between the last chunk and the search");
     for t in [
         "search.arrow",
         "search.csv",
