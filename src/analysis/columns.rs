@@ -19,18 +19,27 @@ pub enum Status {
     Invalid,
     /// The analysis failed (non-finite coefficients, or an internal error): `reason` says why.
     Failed,
+    /// A constraint of the study (`[constraints] where`) does not hold: not analysed; `reason` says
+    /// which.
+    Excluded,
 }
 
 impl Status {
     /// Every status.
-    pub const ALL: [Status; 3] = [Status::Ok, Status::Invalid, Status::Failed];
+    pub const ALL: [Status; 4] = [
+        Status::Ok,
+        Status::Invalid,
+        Status::Failed,
+        Status::Excluded,
+    ];
 
-    /// The value of the `status` column: `ok`, `invalid`, `failed`.
+    /// The value of the `status` column: `ok`, `invalid`, `failed`, `excluded`.
     pub fn as_str(self) -> &'static str {
         match self {
             Status::Ok => "ok",
             Status::Invalid => "invalid",
             Status::Failed => "failed",
+            Status::Excluded => "excluded",
         }
     }
 
@@ -293,6 +302,11 @@ impl Record {
     /// A row for a design whose analysis failed.
     pub fn failed(reason: String) -> Record {
         Record::not_analysed(Status::Failed, reason)
+    }
+
+    /// A row for a design that breaks a constraint of the study.
+    pub fn excluded(reason: String) -> Record {
+        Record::not_analysed(Status::Excluded, reason)
     }
 
     fn not_analysed(status: Status, reason: String) -> Record {

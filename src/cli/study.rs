@@ -137,12 +137,16 @@ pub fn run(args: RunArgs) -> Result<()> {
     draw_plots(&study, &out, &args)?;
     if !args.quiet {
         eprintln!(
-            "{}: {} designs ({} ok, {} invalid, {} failed) in {:.3} s, {:.0} designs/s on {} threads",
+            "{}: {} designs ({} ok, {} invalid, {} failed{}) in {:.3} s, {:.0} designs/s on {} threads",
             out.display(),
             m.designs,
             m.status.ok,
             m.status.invalid,
             m.status.failed,
+            match m.status.excluded {
+                0 => String::new(),
+                n => format!(", {n} excluded by the constraints"),
+            },
             m.wall_seconds,
             m.designs_per_second,
             m.threads

@@ -1,10 +1,11 @@
-//! The designs table: `design`, the varied parameters, `status`, `reason`, then the result columns
-//! of [`RESULT_COLUMNS`] that the analysis fills, as Arrow batches and CSV text.
+//! The designs table: `design`, the varied parameters, `status`, `reason`, the result columns
+//! of [`RESULT_COLUMNS`] that the analysis fills, then the extra `f64` columns a study asks for
+//! (derived quantities, sensitivities), as Arrow batches and CSV text.
 
 use std::sync::Arc;
 
 use arrow_array::builder::{Float64Builder, StringBuilder, UInt32Builder, UInt64Builder};
-use arrow_array::{ArrayRef, RecordBatch};
+use arrow_array::{ArrayRef, Float64Array, RecordBatch};
 use arrow_schema::{ArrowError, DataType, SchemaRef};
 
 #[cfg(doc)]
@@ -32,14 +33,16 @@ pub struct DesignTable {
     pub schema: SchemaRef,
     results: Vec<&'static ResultColumn>,
     params: usize,
+    extra: usize,
 }
 
 impl DesignTable {
-    /// The designs table with these varied parameters and result columns, the study text in the
-    /// schema metadata.
+    /// The designs table with these varied parameters, result columns and extra `f64` columns (each
+    /// nullable), the study text in the schema metadata.
     pub fn new(
         params: &[ParamColumn],
         results: Vec<&'static ResultColumn>,
+        extra: &[Column],
         study_text: &str,
     ) -> DesignTable {
         let mut columns = vec![Column::new(
@@ -63,14 +66,15 @@ impl DesignTable {
             DataType::Utf8,
             false,
             "",
-            "ok, invalid (a validity rule is broken: not analysed) or failed (the analysis failed)",
+            "ok, invalid (a validity rule is broken: not analysed), failed (the analysis failed) or \
+             excluded (a constraint of the study does not hold: not analysed)",
         ));
         columns.push(Column::new(
             "reason",
             DataType::Utf8,
             true,
             "",
-            "why the design is invalid or failed; null when ok",
+            "why the design is invalid, failed or excluded; null when ok",
         ));
         for c in &results {
             let t = match c.value_type {
@@ -79,11 +83,13 @@ impl DesignTable {
             };
             columns.push(Column::new(c.name, t, true, c.unit, c.description));
         }
+        columns.extend(extra.iter().cloned());
         DesignTable {
             schema: schema(&columns, study_text),
             columns,
             results,
             params: params.len(),
+            extra: extra.len(),
         }
     }
 
@@ -124,6 +130,15 @@ impl DesignTable {
                 }
             }
         }
+        let e = self.extra;
+        let extra: Vec<ArrayRef> = (0..e)
+            .map(|j| {
+                let values = (0..n).map(|i| rows.extra[i * e + j]);
+                Arc::new(Float64Array::from_iter(
+                    values.map(|x| (!x.is_nan()).then_some(x)),
+                )) as ArrayRef
+            })
+            .collect();
         let mut cols: Vec<ArrayRef> = Vec::with_capacity(self.columns.len());
         cols.push(Arc::new(design.finish()));
         for mut c in params {
@@ -137,6 +152,7 @@ impl DesignTable {
                 ResultBuilder::F64(mut b) => Arc::new(b.finish()),
             });
         }
+        cols.extend(extra);
         RecordBatch::try_new(self.schema.clone(), cols)
     }
 
@@ -167,6 +183,13 @@ impl DesignTable {
                     (None, _) => w.empty(),
                     (Some(x), ValueType::U32) => w.uint(x as u64),
                     (Some(x), ValueType::F64) => w.float(x),
+                }
+            }
+            for &x in &rows.extra[i * self.extra..(i + 1) * self.extra] {
+                if x.is_nan() {
+                    w.empty();
+                } else {
+                    w.float(x);
                 }
             }
             w.end_row();

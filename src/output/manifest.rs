@@ -43,6 +43,13 @@ pub struct StatusCounts {
     pub invalid: u64,
     /// Designs whose analysis failed.
     pub failed: u64,
+    /// Designs left unanalysed by a constraint of the study (absent when none).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub excluded: u64,
+}
+
+fn is_zero(n: &u64) -> bool {
+    *n == 0
 }
 
 impl StatusCounts {
@@ -52,6 +59,7 @@ impl StatusCounts {
             Status::Ok => self.ok += n,
             Status::Invalid => self.invalid += n,
             Status::Failed => self.failed += n,
+            Status::Excluded => self.excluded += n,
         }
     }
 
@@ -60,11 +68,12 @@ impl StatusCounts {
         self.ok += other.ok;
         self.invalid += other.invalid;
         self.failed += other.failed;
+        self.excluded += other.excluded;
     }
 
     /// The total.
     pub fn total(&self) -> u64 {
-        self.ok + self.invalid + self.failed
+        self.ok + self.invalid + self.failed + self.excluded
     }
 }
 

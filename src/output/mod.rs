@@ -85,6 +85,9 @@ pub struct Rows {
     pub values: Vec<f64>,
     /// The results, one per row.
     pub records: Vec<Record>,
+    /// The values of the extra columns (derived quantities, sensitivities), the table's count per
+    /// row; NaN is written as null.
+    pub extra: Vec<f64>,
     /// The eigenvalue rows of these designs, in design order.
     pub eigen: Vec<EigenRow>,
 }
@@ -97,6 +100,7 @@ impl Rows {
             params,
             values: Vec::with_capacity(n * params),
             records: Vec::with_capacity(n),
+            extra: Vec::new(),
             eigen: Vec::new(),
         }
     }

@@ -14,6 +14,44 @@ use crate::bike::Bike;
 use crate::charpoly::CharPoly;
 use crate::eigen;
 use crate::linear::Matrices;
+use crate::study::{Study, slots_into};
+
+/// Evaluates design `design` of `study` (its bike `bike`, its varied parameters' `values`) with
+/// `analysis` (the study's, or one without eigenvalues for a search): a design
+/// that breaks a constraint is `excluded` and not analysed, any other as [`evaluate`]; its extra
+/// columns (the derived quantities of `[output] derived`) appended to `extra`.
+pub fn evaluate_design(
+    study: &Study,
+    analysis: &AnalysisSpec,
+    bike: &Bike,
+    values: &[f64],
+    design: u64,
+    eigen: &mut Vec<EigenRow>,
+    extra: &mut Vec<f64>,
+) -> Record {
+    let needs_benchmark = !study.constraints.is_empty() || !study.derived.is_empty();
+    let b = needs_benchmark.then(|| bike.benchmark());
+    if let Some(b) = &b {
+        let all = crate::derived::values(b);
+        extra.extend(study.derived.iter().map(|q| all[q.index()]));
+    }
+    if let Some(b) = &b
+        && !study.constraints.is_empty()
+    {
+        thread_local! {
+            static SLOTS: std::cell::RefCell<Vec<f64>> = const { std::cell::RefCell::new(Vec::new()) };
+        }
+        let broken = SLOTS.with(|s| {
+            let mut s = s.borrow_mut();
+            slots_into(values, b, &mut s);
+            study.constraints.iter().find(|c| !c.compiled.holds(&s))
+        });
+        if let Some(c) = broken {
+            return Record::excluded(format!("the constraint `{}` does not hold", c.text));
+        }
+    }
+    evaluate(bike, analysis, design, eigen)
+}
 
 /// Evaluates the design `bike` (index `design`), appending its eigenvalue rows (if the study asks for
 /// them) to `eigen`.

@@ -11,7 +11,7 @@ use rayon::prelude::*;
 use super::log::Entry;
 use super::tables::{BlockOut, ChunkOut, Sinks};
 use super::{
-    BLOCKS_PER_CHUNK, Plan, RunError, Steps, evaluate, io_err, remove_partial, table_files,
+    BLOCKS_PER_CHUNK, Plan, RunError, Steps, evaluate_design, io_err, remove_partial, table_files,
     write_atomic,
 };
 use crate::output::manifest::{
@@ -325,6 +325,7 @@ impl Plan<'_> {
         rows.params = self.study.param_count();
         rows.values.clear();
         rows.records.clear();
+        rows.extra.clear();
         rows.eigen.clear();
         let out = self.compute_rows(first, n, &mut rows);
         ROWS.with(|r| r.replace(rows));
@@ -343,8 +344,18 @@ impl Plan<'_> {
             if i > 0 {
                 study.step(&mut cursor, &mut bike);
             }
+            let at = rows.values.len();
             study.values_into(&cursor, &mut rows.values);
-            let r = evaluate(&bike, &study.analysis, cursor.index, &mut rows.eigen);
+            let values = &rows.values[at..];
+            let r = evaluate_design(
+                study,
+                &study.analysis,
+                &bike,
+                values,
+                cursor.index,
+                &mut rows.eigen,
+                &mut rows.extra,
+            );
             out.counts.add(r.status, 1);
             rows.records.push(r);
         }

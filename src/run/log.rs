@@ -31,9 +31,14 @@ pub(super) struct Entry {
 }
 
 impl Entry {
+    /// The line of the log: nine numbers, and a tenth (the excluded designs) when there are any.
     pub(super) fn line(&self) -> String {
+        let excluded = match self.counts.excluded {
+            0 => String::new(),
+            n => format!(" {n}"),
+        };
         format!(
-            "{} {} {} {} {} {} {} {} {}\n",
+            "{} {} {} {} {} {} {} {} {}{excluded}\n",
             self.chunk,
             self.design_arrow,
             self.design_csv,
@@ -51,6 +56,10 @@ impl Entry {
             .split(' ')
             .map(|x| x.parse().ok())
             .collect::<Option<_>>()?;
+        let (fields, excluded) = match v[..] {
+            [ref nine @ .., excluded] if v.len() == 10 => (nine, excluded),
+            _ => (&v[..], 0),
+        };
         let [
             chunk,
             design_arrow,
@@ -61,7 +70,7 @@ impl Entry {
             invalid,
             failed,
             eigen_rows,
-        ] = v[..]
+        ] = fields[..]
         else {
             return None;
         };
@@ -75,6 +84,7 @@ impl Entry {
                 ok,
                 invalid,
                 failed,
+                excluded,
             },
             eigen_rows,
         })

@@ -52,7 +52,7 @@ mod sizes;
 mod tables;
 mod verify;
 
-pub use design::evaluate;
+pub use design::{evaluate, evaluate_design};
 pub use export::{DesignBike, ExportError, Which, design_bike};
 pub use prepare::prepare;
 pub use sizes::{check_space, expected_sizes, expected_table_sizes, free_space};
@@ -473,6 +473,24 @@ fn design_table(study: &Study) -> DesignTable {
     DesignTable::new(
         &params,
         crate::analysis::ResultColumn::of(&study.analysis),
+        &extra_columns(study),
         &study.text,
     )
+}
+
+/// The extra columns of a study's designs table: its derived quantities (`[output] derived`).
+pub fn extra_columns(study: &Study) -> Vec<crate::output::Column> {
+    study
+        .derived
+        .iter()
+        .map(|q| {
+            crate::output::Column::new(
+                q.name,
+                arrow_schema::DataType::Float64,
+                true,
+                q.unit,
+                q.description,
+            )
+        })
+        .collect()
 }

@@ -24,7 +24,7 @@ use argmin::core::{CostFunction, Error as ArgminError, IterState, Problem, Solve
 use argmin::solver::neldermead::NelderMead;
 use rayon::prelude::*;
 
-use crate::analysis::{Record, ResultColumn, Status};
+use crate::analysis::{AnalysisSpec, Record, ResultColumn, Status};
 use crate::bike::Bike;
 use crate::output::TableError;
 use crate::study::{Direction, Grid, SearchSpec, Study};
@@ -161,18 +161,31 @@ pub struct Outcome {
 }
 
 /// The objective of the design with the varied parameters at `values`: NaN when it is invalid,
-/// failed, or has no value of the objective.
+/// failed, excluded by a constraint, or has no value of the objective (a result column or a derived
+/// quantity).
 pub fn objective(study: &Study, spec: &SearchSpec, values: &[f64]) -> f64 {
     let bike = design_at(study, values);
-    let mut analysis = study.analysis.clone();
-    analysis.eigen_speeds.clear();
-    let record: Record = super::design::evaluate(&bike, &analysis, 0, &mut Vec::new());
+    // The eigenvalue table is not needed.
+    let analysis = AnalysisSpec {
+        eigen_speeds: Vec::new(),
+        ..study.analysis.clone()
+    };
+    let record: Record = super::design::evaluate_design(
+        study,
+        &analysis,
+        &bike,
+        values,
+        0,
+        &mut Vec::new(),
+        &mut Vec::new(),
+    );
     if record.status != Status::Ok {
         return f64::NAN;
     }
-    ResultColumn::named(&spec.objective)
-        .and_then(|c| c.get(&record))
-        .unwrap_or(f64::NAN)
+    match ResultColumn::named(&spec.objective) {
+        Some(c) => c.get(&record).unwrap_or(f64::NAN),
+        None => crate::derived::value(&spec.objective, &bike.benchmark()).unwrap_or(f64::NAN),
+    }
 }
 
 /// The base bike with the varied parameters at `values` (column order), set in the order of

@@ -45,6 +45,7 @@
 //! in (u, v) move with the steer axis.
 
 mod axis;
+mod derive;
 mod error;
 mod grid;
 mod parse;
@@ -60,6 +61,7 @@ pub mod plot;
 
 use std::path::{Path, PathBuf};
 
+pub use derive::{StudyConstraint, slot_of, slots_into};
 pub use grid::{Grid, range_count};
 pub use sample::{Dist, Sample, SampledAxis};
 pub use search::{Direction, SearchSpec};
@@ -94,7 +96,7 @@ pub const MAX_CHUNKS: u64 = 10_000_000;
 pub const MAX_EIGEN_SPEEDS: i64 = 100_000;
 
 /// The top-level keys of a study file.
-const TOP_KEYS: [&str; 12] = [
+const TOP_KEYS: [&str; 13] = [
     "name",
     "description",
     "bike",
@@ -103,6 +105,7 @@ const TOP_KEYS: [&str; 12] = [
     "axis",
     "sample",
     "search",
+    "constraints",
     "analysis",
     "output",
     "run",
@@ -196,6 +199,10 @@ pub struct Study {
     pub plots: Vec<plot::PlotSpec>,
     /// The `[search]` tables, in file order.
     pub searches: Vec<SearchSpec>,
+    /// The derived quantities written as columns (`[output] derived`), after the results.
+    pub derived: Vec<&'static crate::derived::Quantity>,
+    /// The constraints (`[constraints] where`): a design that breaks one is `excluded`.
+    pub constraints: Vec<StudyConstraint>,
     designs: u64,
     /// The designs of the grid alone (1 without grid axes).
     grid_designs: u64,
@@ -336,9 +343,24 @@ impl Study {
             let names: Vec<&str> = crate::analysis::ResultColumn::of(analysis)
                 .into_iter()
                 .map(|c| c.name)
+                .chain(crate::derived::NAMES)
                 .collect();
             search::parse_searches(&root, &names, &mut errs)
         });
+        let derived = derive::parse_derived(&root, &mut errs);
+        let names: Option<Vec<&str>> = match (&base, &axes, &sample) {
+            (Some(_), Some(axes), Some(sample)) => Some(
+                sample
+                    .iter()
+                    .flat_map(|s| &s.axes)
+                    .flat_map(|a| &a.params)
+                    .chain(axes.iter().flat_map(|a| &a.params))
+                    .map(|p| p.name.as_str())
+                    .collect(),
+            ),
+            _ => None,
+        };
+        let constraints = derive::parse_constraints(&root, names.as_deref(), &mut errs);
         if let (Some(searches), Some(axes), Some(sample)) = (&searches, &axes, &sample)
             && let Some(first) = searches.first()
             && sample.is_none()
@@ -377,7 +399,19 @@ impl Study {
         }
         others.extend(errs);
         let parts = (
-            named, base, rider, set, axes, sample, analysis, formats, chunk, plots, searches,
+            named,
+            base,
+            rider,
+            set,
+            axes,
+            sample,
+            analysis,
+            formats,
+            chunk,
+            plots,
+            searches,
+            derived,
+            constraints,
             designs,
         );
         let (
@@ -392,6 +426,8 @@ impl Study {
             Some(chunk),
             Some(plots),
             Some(searches),
+            Some(derived),
+            Some(constraints),
             Some(designs),
         ) = parts
         else {
@@ -418,6 +454,8 @@ impl Study {
             chunk,
             plots,
             searches,
+            derived,
+            constraints,
             designs,
             grid_designs,
         })

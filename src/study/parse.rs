@@ -286,7 +286,7 @@ fn eigen_speeds(item: &Item<'_, '_>, spec: &AnalysisSpec) -> Result<Vec<f64>, Do
 pub(super) fn parse_output(root: &Table<'_, '_>, errs: &mut Vec<DocError>) -> Option<Vec<Format>> {
     let default = vec![Format::Arrow, Format::Csv];
     let before = errs.len();
-    let t = section(root, "output", &["formats"], errs)?;
+    let t = section(root, "output", &["formats", "derived"], errs)?;
     let formats = match t.as_ref().and_then(|t| t.get("formats")) {
         None => default,
         Some(item) => keep(errs, formats(&item))?,

@@ -242,7 +242,10 @@ fn the_search_is_the_same_on_one_and_two_threads_and_after_a_kill_while_searchin
         }
         assert!(!c.join("partial").exists());
     }
-    assert!(stopped_at_search, "no stop fell between the last chunk and the search");
+    assert!(
+        stopped_at_search,
+        "no stop fell between the last chunk and the search"
+    );
     for t in [
         "search.arrow",
         "search.csv",
