@@ -6,8 +6,10 @@
 //! Hurwitz determinant Δ3 = a3 a2 a1 − a4 a1² − a3² a0 = v² (h0 + h1 v² + h2 v⁴).
 //!
 //! Numbers only: it is built from the four 2×2 matrices and g (`CharPoly::new` in [`crate::linear`]
-//! takes them from a [`crate::linear::Matrices`]), and imports nothing but [`crate::poly`].
+//! takes them from a [`crate::linear::Matrices`]), and imports nothing but [`crate::poly`] and
+//! [`crate::dual`].
 
+use crate::dual::Real;
 use crate::poly::{C64, Poly, quartic_roots, sort_roots};
 
 /// The largest speed magnitude (m/s) any command or study accepts. Far beyond it the polynomials in
@@ -36,33 +38,44 @@ pub struct CharPoly {
     pub delta3: [f64; 3],
 }
 
-#[inline]
-fn det(m: &Mat2) -> f64 {
+#[inline(always)]
+fn det<T: Real>(m: &[[T; 2]; 2]) -> T {
     m[0][0] * m[1][1] - m[0][1] * m[1][0]
 }
 
 /// The mixed determinant det(X + Y) − det X − det Y of two 2×2 matrices.
-#[inline]
-fn mixed(x: &Mat2, y: &Mat2) -> f64 {
+#[inline(always)]
+fn mixed<T: Real>(x: &[[T; 2]; 2], y: &[[T; 2]; 2]) -> T {
     x[0][0] * y[1][1] + y[0][0] * x[1][1] - x[0][1] * y[1][0] - y[0][1] * x[1][0]
+}
+
+/// The coefficients of the characteristic polynomial of M0 s² + v C1 s + g K0 + v² K2 in any
+/// [`Real`] arithmetic (`f64`, or [`crate::dual::Dual`] for their partial derivatives), in the order
+/// `[a4, A, c0, c2, d0, d2, e0, e2, e4, h0, h1, h2]` of the fields of [`CharPoly`].
+#[inline(always)]
+pub fn coefficients_of<T: Real>(m: &[[[T; 2]; 2]; 4], g: T) -> [T; 12] {
+    let [m0, c1, k0, k2] = m;
+    let k0 = [[g * k0[0][0], g * k0[0][1]], [g * k0[1][0], g * k0[1][1]]];
+    let a4 = det(m0);
+    let a3 = mixed(m0, c1);
+    let c0 = mixed(m0, &k0);
+    let c2 = mixed(m0, k2) + det(c1);
+    let d0 = mixed(c1, &k0);
+    let d2 = mixed(c1, k2);
+    let e0 = det(&k0);
+    let e2 = mixed(&k0, k2);
+    let e4 = det(k2);
+    let h0 = a3 * c0 * d0 - a4 * d0 * d0 - a3 * a3 * e0;
+    let h1 = a3 * (c0 * d2 + c2 * d0) - a4 * 2.0 * d0 * d2 - a3 * a3 * e2;
+    let h2 = a3 * c2 * d2 - a4 * d2 * d2 - a3 * a3 * e4;
+    [a4, a3, c0, c2, d0, d2, e0, e2, e4, h0, h1, h2]
 }
 
 impl CharPoly {
     /// The characteristic polynomial of M0 s² + v C1 s + g K0 + v² K2.
     pub fn from_matrices(m0: &Mat2, c1: &Mat2, k0: &Mat2, k2: &Mat2, g: f64) -> Self {
-        let k0 = [[g * k0[0][0], g * k0[0][1]], [g * k0[1][0], g * k0[1][1]]];
-        let a4 = det(m0);
-        let a3 = mixed(m0, c1);
-        let c0 = mixed(m0, &k0);
-        let c2 = mixed(m0, k2) + det(c1);
-        let d0 = mixed(c1, &k0);
-        let d2 = mixed(c1, k2);
-        let e0 = det(&k0);
-        let e2 = mixed(&k0, k2);
-        let e4 = det(k2);
-        let h0 = a3 * c0 * d0 - a4 * d0 * d0 - a3 * a3 * e0;
-        let h1 = a3 * (c0 * d2 + c2 * d0) - 2.0 * a4 * d0 * d2 - a3 * a3 * e2;
-        let h2 = a3 * c2 * d2 - a4 * d2 * d2 - a3 * a3 * e4;
+        let [a4, a3, c0, c2, d0, d2, e0, e2, e4, h0, h1, h2] =
+            coefficients_of(&[*m0, *c1, *k0, *k2], g);
         CharPoly {
             a4,
             a3,

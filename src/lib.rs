@@ -14,6 +14,7 @@ pub mod benchmark;
 pub mod bike;
 pub mod charpoly;
 pub mod doc;
+pub mod dual;
 pub mod eigen;
 pub mod grid;
 pub mod linear;

@@ -7,6 +7,7 @@
 use crate::benchmark::Benchmark;
 use crate::charpoly::CharPoly;
 pub use crate::charpoly::Mat2;
+use crate::dual::Real;
 use serde::Serialize;
 
 /// The four matrices of the linearized bicycle, benchmark convention (steer right positive, K0 without g).
@@ -25,29 +26,6 @@ pub struct Matrices {
     pub g: f64,
 }
 
-/// The sum of `terms`, compensated (Neumaier): the rounding error of each addition is carried along.
-///
-/// The error of each addition is found by Knuth's branch-free TwoSum rather than Neumaier's
-/// branch on |s| ≥ |x| (Fast2Sum): both give the exact rounding error for finite sums, so the result
-/// is the same to the bit, without a data-dependent branch in the hot loop of a sweep.
-#[inline(always)]
-fn sum<const N: usize>(terms: &[f64; N]) -> f64 {
-    let mut s = 0.0;
-    let mut c = 0.0;
-    for &x in terms {
-        let t = s + x;
-        let z = t - s;
-        c += (s - (t - z)) + (x - z);
-        s = t;
-    }
-    s + c
-}
-
-/// The spin-momentum coefficient I/r of a wheel (kg m), zero by continuity when I = 0 (skates).
-fn spin_over_radius(i: f64, r: f64) -> f64 {
-    if i == 0.0 { 0.0 } else { i / r }
-}
-
 impl Matrices {
     /// The matrices of the benchmark equations for the parameters `p` (Meijaard et al. 2007, Appendix A).
     ///
@@ -55,108 +33,8 @@ impl Matrices {
     /// (ITxx ≈ 81 kg m² for the benchmark) come out correctly rounded rather than an ulp off.
     #[allow(non_snake_case)]
     pub fn from_benchmark(p: &Benchmark) -> Self {
-        let (sl, cl) = p.lam.sin_cos();
-        let w = p.w;
-
-        // (A1)-(A6): centre of mass (times the total mass) and inertia of the whole bicycle about the
-        // rear contact; the wheels are axisymmetric, IRzz = IRxx and IFzz = IFxx.
-        let xT_mT = sum(&[p.xB * p.mB, p.xH * p.mH, w * p.mF]);
-        let zT_mT = sum(&[-p.rR * p.mR, p.zB * p.mB, p.zH * p.mH, -p.rF * p.mF]);
-        let ITxx = sum(&[
-            p.IRxx,
-            p.IBxx,
-            p.IHxx,
-            p.IFxx,
-            p.mR * p.rR * p.rR,
-            p.mB * p.zB * p.zB,
-            p.mH * p.zH * p.zH,
-            p.mF * p.rF * p.rF,
-        ]);
-        let ITxz = sum(&[
-            p.IBxz,
-            p.IHxz,
-            -p.mB * p.xB * p.zB,
-            -p.mH * p.xH * p.zH,
-            p.mF * w * p.rF,
-        ]);
-        let ITzz = sum(&[
-            p.IRxx,
-            p.IBzz,
-            p.IHzz,
-            p.IFxx,
-            p.mB * p.xB * p.xB,
-            p.mH * p.xH * p.xH,
-            p.mF * w * w,
-        ]);
-
-        // (A9)-(A14): the front assembly A = H + F.
-        let mA = p.mH + p.mF;
-        let (xA, zA) = if mA > 0.0 {
-            (
-                sum(&[p.xH * p.mH, w * p.mF]) / mA,
-                sum(&[p.zH * p.mH, -p.rF * p.mF]) / mA,
-            )
-        } else {
-            (0.0, 0.0)
-        };
-        let IAxx = sum(&[
-            p.IHxx,
-            p.IFxx,
-            p.mH * (p.zH - zA).powi(2),
-            p.mF * (p.rF + zA).powi(2),
-        ]);
-        let IAxz = sum(&[
-            p.IHxz,
-            -p.mH * (p.xH - xA) * (p.zH - zA),
-            p.mF * (w - xA) * (p.rF + zA),
-        ]);
-        let IAzz = sum(&[
-            p.IHzz,
-            p.IFxx,
-            p.mH * (p.xH - xA).powi(2),
-            p.mF * (w - xA).powi(2),
-        ]);
-
-        // (A15)-(A19): the front assembly about the steer axis.
-        let uA = sum(&[(xA - w - p.c) * cl, -zA * sl]);
-        let IAll = sum(&[
-            mA * uA * uA,
-            IAxx * sl * sl,
-            2.0 * IAxz * sl * cl,
-            IAzz * cl * cl,
-        ]);
-        let IAlx = sum(&[-mA * uA * zA, IAxx * sl, IAxz * cl]);
-        let IAlz = sum(&[mA * uA * xA, IAxz * sl, IAzz * cl]);
-
-        // (A20)-(A23): trail ratio and gyrostatic coefficients.
-        let mu = p.c / w * cl;
-        let SR = spin_over_radius(p.IRyy, p.rR);
-        let SF = spin_over_radius(p.IFyy, p.rF);
-        let ST = SR + SF;
-        let SA = sum(&[mA * uA, mu * xT_mT]);
-
-        // (A24)-(A27).
-        let M0_12 = sum(&[IAlx, mu * ITxz]);
-        let M0 = [
-            [ITxx, M0_12],
-            [M0_12, sum(&[IAll, 2.0 * mu * IAlz, mu * mu * ITzz])],
-        ];
-        let K0 = [[zT_mT, -SA], [-SA, -SA * sl]];
-        let K2 = [[0.0, (ST - zT_mT) / w * cl], [0.0, (SA + SF * sl) / w * cl]];
-        let C1 = [
-            [0.0, sum(&[mu * ST, SF * cl, ITxz / w * cl, -mu * zT_mT])],
-            [
-                -(mu * ST + SF * cl),
-                sum(&[IAlz / w * cl, mu * SA, mu * ITzz / w * cl]),
-            ],
-        ];
-        Matrices {
-            M0,
-            C1,
-            K0,
-            K2,
-            g: p.g,
-        }
+        let ([M0, C1, K0, K2], g) = appendix_a(&p.to_array());
+        Matrices { M0, C1, K0, K2, g }
     }
 
     /// The matrices in JBike6's printed convention: steer left positive (off-diagonal entries negated)
@@ -181,4 +59,121 @@ impl CharPoly {
     pub fn new(m: &Matrices) -> Self {
         CharPoly::from_matrices(&m.M0, &m.C1, &m.K0, &m.K2, m.g)
     }
+}
+
+/// Appendix A of Meijaard et al. (2007): the matrices `[M0, C1, K0, K2]` and g from the parameters
+/// in [`Benchmark::NAMES`] order, in any [`Real`] arithmetic: `f64` for the numbers
+/// ([`Matrices::from_benchmark`]), [`crate::dual::Dual`] for their exact partial derivatives
+/// (`stability::sensitivity`). (IByy and IHyy do not enter the lateral equations.)
+#[allow(non_snake_case)]
+pub fn appendix_a<T: Real>(p: &[T; Benchmark::COUNT]) -> ([[[T; 2]; 2]; 4], T) {
+    let [
+        w,
+        c,
+        lam,
+        g,
+        rR,
+        mR,
+        IRxx,
+        IRyy,
+        xB,
+        zB,
+        mB,
+        IBxx,
+        _IByy,
+        IBzz,
+        IBxz,
+        xH,
+        zH,
+        mH,
+        IHxx,
+        _IHyy,
+        IHzz,
+        IHxz,
+        rF,
+        mF,
+        IFxx,
+        IFyy,
+    ] = *p;
+    let (sl, cl) = lam.sin_cos();
+
+    // (A1)-(A6): centre of mass (times the total mass) and inertia of the whole bicycle about the
+    // rear contact; the wheels are axisymmetric, IRzz = IRxx and IFzz = IFxx.
+    let xT_mT = T::sum(&[xB * mB, xH * mH, w * mF]);
+    let zT_mT = T::sum(&[-rR * mR, zB * mB, zH * mH, -rF * mF]);
+    let ITxx = T::sum(&[
+        IRxx,
+        IBxx,
+        IHxx,
+        IFxx,
+        mR * rR * rR,
+        mB * zB * zB,
+        mH * zH * zH,
+        mF * rF * rF,
+    ]);
+    let ITxz = T::sum(&[IBxz, IHxz, -mB * xB * zB, -mH * xH * zH, mF * w * rF]);
+    let ITzz = T::sum(&[
+        IRxx,
+        IBzz,
+        IHzz,
+        IFxx,
+        mB * xB * xB,
+        mH * xH * xH,
+        mF * w * w,
+    ]);
+
+    // (A9)-(A14): the front assembly A = H + F.
+    let mA = mH + mF;
+    let (xA, zA) = if mA.re() > 0.0 {
+        (
+            T::sum(&[xH * mH, w * mF]) / mA,
+            T::sum(&[zH * mH, -rF * mF]) / mA,
+        )
+    } else {
+        (T::cst(0.0), T::cst(0.0))
+    };
+    let IAxx = T::sum(&[IHxx, IFxx, mH * (zH - zA).sq(), mF * (rF + zA).sq()]);
+    let IAxz = T::sum(&[IHxz, -mH * (xH - xA) * (zH - zA), mF * (w - xA) * (rF + zA)]);
+    let IAzz = T::sum(&[IHzz, IFxx, mH * (xH - xA).sq(), mF * (w - xA).sq()]);
+
+    // (A15)-(A19): the front assembly about the steer axis.
+    let uA = T::sum(&[(xA - w - c) * cl, -zA * sl]);
+    let IAll = T::sum(&[
+        mA * uA * uA,
+        IAxx * sl * sl,
+        IAxz * 2.0 * sl * cl,
+        IAzz * cl * cl,
+    ]);
+    let IAlx = T::sum(&[-mA * uA * zA, IAxx * sl, IAxz * cl]);
+    let IAlz = T::sum(&[mA * uA * xA, IAxz * sl, IAzz * cl]);
+
+    // (A20)-(A23): trail ratio and gyrostatic coefficients.
+    let mu = c / w * cl;
+    let SR = T::spin_over_radius(IRyy, rR);
+    let SF = T::spin_over_radius(IFyy, rF);
+    let ST = SR + SF;
+    let SA = T::sum(&[mA * uA, mu * xT_mT]);
+
+    // (A24)-(A27).
+    let M0_12 = T::sum(&[IAlx, mu * ITxz]);
+    let M0 = [
+        [ITxx, M0_12],
+        [M0_12, T::sum(&[IAll, mu * 2.0 * IAlz, mu * mu * ITzz])],
+    ];
+    let K0 = [[zT_mT, -SA], [-SA, -SA * sl]];
+    let K2 = [
+        [T::cst(0.0), (ST - zT_mT) / w * cl],
+        [T::cst(0.0), (SA + SF * sl) / w * cl],
+    ];
+    let C1 = [
+        [
+            T::cst(0.0),
+            T::sum(&[mu * ST, SF * cl, ITxz / w * cl, -mu * zT_mT]),
+        ],
+        [
+            -(mu * ST + SF * cl),
+            T::sum(&[IAlz / w * cl, mu * SA, mu * ITzz / w * cl]),
+        ],
+    ];
+    ([M0, C1, K0, K2], g)
 }

@@ -21,6 +21,17 @@ pub enum BikeError {
         /// The closest valid name, when one is close enough.
         suggestion: Option<String>,
     },
+    /// A parameter of a JBike6 bike asked for as a sensitivity, which is taken with respect to the
+    /// benchmark parameters only.
+    #[error(
+        "parameter `{name}` of a jbike6 bike: sensitivities are derivatives with respect to the \
+         benchmark parameters (w, c, lam, lam_deg, g, rR, mR, …, IFyy); name those, or convert the \
+         bike with `whipple convert --to benchmark` first"
+    )]
+    NotBenchmarkParam {
+        /// The name asked for.
+        name: String,
+    },
     /// A parameter value that is NaN or infinite.
     #[error("parameter `{name}` = {value}: must be a finite number")]
     NotFinite {

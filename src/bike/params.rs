@@ -9,6 +9,7 @@
 use super::jbike6::{Body, FrontBody, FrontPosition, Jbike6, Wheel};
 use super::{Benchmark, Bike, BikeError, Description};
 use crate::doc::closest;
+use crate::stability::SensParam;
 
 /// Number of parameter slots of a JBike6 description.
 pub(crate) const JB_SLOTS: usize = 47;
@@ -354,6 +355,29 @@ impl Bike {
     /// Whether any parameter was set after loading.
     pub(crate) fn any_modified(&self) -> bool {
         self.modified != 0
+    }
+}
+
+impl Bike {
+    /// Resolve a parameter name for [`crate::stability::sensitivities`]: a benchmark symbol (`c`,
+    /// `mH`) or `lam_deg`, for a bike of either description (of a JBike6 bike: its benchmark
+    /// equivalent's parameters). A JBike6 path (`fork.u`) is refused with the rule, an unknown name
+    /// suggests the closest benchmark name.
+    pub fn sensitivity_param(&self, name: &str) -> Result<SensParam, BikeError> {
+        if let Some(p) = SensParam::by_name(name) {
+            return Ok(p);
+        }
+        if matches!(self.description, Description::Jbike6(_)) && self.param_id(name).is_ok() {
+            return Err(BikeError::NotBenchmarkParam {
+                name: name.to_string(),
+            });
+        }
+        let names = Benchmark::NAMES.iter().copied().chain(["lam_deg"]);
+        Err(BikeError::UnknownParam {
+            name: name.to_string(),
+            format: self.format(),
+            suggestion: closest(name, names).map(str::to_string),
+        })
     }
 }
 

@@ -8,8 +8,11 @@ use serde::Serialize;
 use std::fmt::Write;
 use std::path::PathBuf;
 use whipple::analysis::{self, Analysis};
+use whipple::bike::Bike;
 use whipple::linear::{Mat2, Matrices};
-use whipple::stability::{BoundedInterval, CharPoly, DoubleRoot, Interval, MarginOptions};
+use whipple::stability::{
+    self, BoundedInterval, CharPoly, DoubleRoot, Interval, MarginOptions, SensParam, Sensitivity,
+};
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
@@ -28,6 +31,11 @@ pub struct Args {
     /// Output format
     #[arg(long, value_enum, default_value_t = Format::Text)]
     format: Format,
+    /// Also print the exact derivatives of the weave speed, the capsize speed and the stable width
+    /// with respect to these benchmark parameters (a comma list such as c,lam_deg,mH; without one,
+    /// every benchmark parameter)
+    #[arg(long, value_name = "PARAMS", num_args = 0..=1, require_equals = false)]
+    sensitivities: Option<Option<String>>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -115,6 +123,82 @@ struct Report {
     double_roots: Vec<DoubleRoot>,
     margins: JsonMargins,
     bounded_intervals: Vec<BoundedInterval>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    sensitivities: Option<serde_json::Map<String, serde_json::Value>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    sensitivity_units: Option<serde_json::Map<String, serde_json::Value>>,
+}
+
+/// One parameter's row of the sensitivity table.
+#[derive(Debug)]
+struct SensRow {
+    name: String,
+    unit: String,
+    d: Sensitivity,
+}
+
+/// How the sensitivities are computed, for the output.
+const SENS_METHOD: &str = "exact: implicit differentiation of the condition that bounds each \
+     end, dv/dp = -(df/dp)/(df/dv), forward-mode derivatives of the matrices";
+
+/// The unit of a derivative of a speed by a parameter of unit `unit`.
+fn per(unit: &str) -> String {
+    if unit.contains(' ') || unit.contains('/') {
+        format!("(m/s)/({unit})")
+    } else {
+        format!("(m/s)/{unit}")
+    }
+}
+
+/// The rows of `--sensitivities`: the named parameters (every benchmark parameter without a list).
+fn sensitivity_rows(bike: &Bike, list: Option<&str>, lo: f64, hi: f64) -> Result<Vec<SensRow>> {
+    let params: Vec<(String, SensParam)> = match list {
+        None => SensParam::ALL
+            .iter()
+            .map(|p| (p.symbol().to_string(), *p))
+            .collect(),
+        Some(list) => list
+            .split(',')
+            .map(str::trim)
+            .filter(|n| !n.is_empty())
+            .map(|n| {
+                bike.sensitivity_param(n)
+                    .map(|p| (n.to_string(), p))
+                    .map_err(|e| anyhow::anyhow!("--sensitivities: {e}"))
+            })
+            .collect::<Result<_>>()?,
+    };
+    let s = stability::sensitivities(&bike.benchmark(), lo, hi);
+    Ok(params
+        .into_iter()
+        .map(|(name, p)| SensRow {
+            name,
+            unit: per(p.unit()),
+            d: s.get(p),
+        })
+        .collect())
+}
+
+/// The JSON of the sensitivity rows: the derivatives by key, and their units by parameter.
+fn sensitivity_json(
+    rows: &[SensRow],
+) -> (
+    serde_json::Map<String, serde_json::Value>,
+    serde_json::Map<String, serde_json::Value>,
+) {
+    let mut d = serde_json::Map::new();
+    let mut units = serde_json::Map::new();
+    let num = |x: Option<f64>| x.filter(|x| x.is_finite()).into();
+    for r in rows {
+        d.insert(format!("d_weave_speed_d_{}", r.name), num(r.d.weave));
+        d.insert(format!("d_capsize_speed_d_{}", r.name), num(r.d.capsize));
+        d.insert(
+            format!("d_stable_width_d_{}", r.name),
+            num(Some(r.d.stable_width)),
+        );
+        units.insert(r.name.clone(), r.unit.clone().into());
+    }
+    (d, units)
 }
 
 fn printed(m: &Matrices, convention: Convention) -> PrintedMatrices {
@@ -161,6 +245,19 @@ pub fn run(args: Args) -> Result<()> {
         );
     }
     let bike = super::load_bike(&args.bike, args.rider.as_deref())?;
+    let rows = match &args.sensitivities {
+        Some(list) => Some(sensitivity_rows(
+            &bike,
+            list.as_deref(),
+            args.speeds.min,
+            args.speeds.max,
+        )?),
+        None => None,
+    };
+    let (sensitivities, sensitivity_units) = match rows.as_deref().map(sensitivity_json) {
+        Some((d, u)) => (Some(d), Some(u)),
+        None => (None, None),
+    };
     let m = Matrices::from_benchmark(&bike.benchmark());
     let a = analysis::analyze(
         &m,
@@ -214,14 +311,50 @@ pub fn run(args: Args) -> Result<()> {
             max_stability_kind: a.margins.max_stability_kind.as_str(),
         },
         bounded_intervals: a.bounded_intervals.clone(),
+        sensitivities,
+        sensitivity_units,
     };
     match args.format {
         Format::Json => super::out(&format!(
             "{}\n",
             super::format::without_negative_zeros(&serde_json::to_string_pretty(&report)?)
         )),
-        Format::Text => super::out(&text(&report, &a, args.convention)),
+        Format::Text => {
+            let mut t = text(&report, &a, args.convention);
+            if let Some(rows) = &rows {
+                t += &sensitivity_text(rows);
+            }
+            super::out(&t)
+        }
     }
+}
+
+/// The sensitivity table: a value, `none` without that speed, `NaN` where undefined.
+fn sensitivity_text(rows: &[SensRow]) -> String {
+    let mut s = String::new();
+    let _ = writeln!(s);
+    let _ = writeln!(
+        s,
+        "sensitivities ({SENS_METHOD}; units: (m/s) per unit of the parameter; NaN: undefined, \
+         none: no such speed):"
+    );
+    let _ = writeln!(
+        s,
+        "    {:<10} {:<24} {:>24} {:>24} {:>24}",
+        "parameter", "unit", "d_weave_speed_d_<p>", "d_capsize_speed_d_<p>", "d_stable_width_d_<p>"
+    );
+    for r in rows {
+        let _ = writeln!(
+            s,
+            "    {:<10} {:<24} {:>24} {:>24} {:>24}",
+            r.name,
+            r.unit,
+            opt(r.d.weave),
+            opt(r.d.capsize),
+            full(r.d.stable_width)
+        );
+    }
+    s
 }
 
 fn text(r: &Report, a: &Analysis, convention: Convention) -> String {

@@ -15,6 +15,7 @@ mod conditions;
 mod double_roots;
 mod extremes;
 mod margins;
+mod sensitivity;
 
 pub use crate::charpoly::CharPoly;
 pub use bounded::{BoundedInterval, bounded_intervals};
@@ -23,6 +24,7 @@ pub use extremes::{Extreme, ExtremeKind, max_stability};
 pub use margins::{
     MarginOptions, Margins, largest_real_part, margins, margins_with_bounded, weave_frequency,
 };
+pub use sensitivity::{SensParam, Sensitivities, Sensitivity, sensitivities};
 
 use crate::poly::quadratic_roots;
 use serde::Serialize;

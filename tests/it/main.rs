@@ -16,5 +16,6 @@ mod margins;
 mod plot;
 mod properties;
 mod readme;
+mod sensitivity;
 mod study;
 mod support;
