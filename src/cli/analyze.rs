@@ -153,17 +153,14 @@ fn per(unit: &str) -> String {
 /// The rows of `--sensitivities`: the named parameters (every benchmark parameter without a list).
 fn sensitivity_rows(bike: &Bike, list: Option<&str>, lo: f64, hi: f64) -> Result<Vec<SensRow>> {
     let params: Vec<(String, SensParam)> = match list {
-        None => SensParam::ALL
-            .iter()
-            .map(|p| (p.symbol().to_string(), *p))
-            .collect(),
+        None => SensParam::ALL.iter().map(|p| (p.name(), *p)).collect(),
         Some(list) => list
             .split(',')
             .map(str::trim)
             .filter(|n| !n.is_empty())
             .map(|n| {
                 bike.sensitivity_param(n)
-                    .map(|p| (n.to_string(), p))
+                    .map(|p| (p.name(), p))
                     .map_err(|e| anyhow::anyhow!("--sensitivities: {e}"))
             })
             .collect::<Result<_>>()?,

@@ -24,7 +24,7 @@ pub use extremes::{Extreme, ExtremeKind, max_stability};
 pub use margins::{
     MarginOptions, Margins, largest_real_part, margins, margins_with_bounded, weave_frequency,
 };
-pub use sensitivity::{SensParam, Sensitivities, Sensitivity, sensitivities};
+pub use sensitivity::{COLUMN_PREFIXES, SensParam, Sensitivities, Sensitivity, sensitivities};
 
 use crate::poly::quadratic_roots;
 use serde::Serialize;

@@ -61,6 +61,21 @@ impl SensParam {
         (!degrees || base == "lam").then_some(SensParam { index, degrees })
     }
 
+    /// The name: the benchmark symbol, with `_deg` for a per-degree parameter (`lam_deg`).
+    pub fn name(&self) -> String {
+        if self.degrees {
+            format!("{}_deg", self.symbol())
+        } else {
+            self.symbol().to_string()
+        }
+    }
+
+    /// The result column names of this parameter, in [`Sensitivity::values`] order:
+    /// `d_weave_speed_d_<p>`, `d_capsize_speed_d_<p>`, `d_stable_width_d_<p>`.
+    pub fn columns(&self) -> [String; 3] {
+        COLUMN_PREFIXES.map(|c| format!("{c}{}", self.name()))
+    }
+
     /// The benchmark symbol (without `_deg`).
     pub fn symbol(&self) -> &'static str {
         Benchmark::NAMES[self.index]
@@ -76,6 +91,13 @@ impl SensParam {
     }
 }
 
+/// The prefixes of the result column names, followed by a parameter's [`SensParam::name`].
+pub const COLUMN_PREFIXES: [&str; 3] = [
+    "d_weave_speed_d_",
+    "d_capsize_speed_d_",
+    "d_stable_width_d_",
+];
+
 /// The derivatives of one design's critical speeds and stable width with respect to one parameter,
 /// in (m/s) per unit of the parameter ([`SensParam::unit`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -88,6 +110,17 @@ pub struct Sensitivity {
     /// interval from the weave to the capsize speed, `capsize − weave`); 0 without a stable interval,
     /// NaN where an end's derivative is undefined.
     pub stable_width: f64,
+}
+
+impl Sensitivity {
+    /// The three derivatives as table values, in [`SensParam::columns`] order: NaN for a missing speed.
+    pub fn values(&self) -> [f64; 3] {
+        [
+            self.weave.unwrap_or(f64::NAN),
+            self.capsize.unwrap_or(f64::NAN),
+            self.stable_width,
+        ]
+    }
 }
 
 /// The sensitivities of one design to every benchmark parameter (per SI unit); [`Sensitivities::get`]
@@ -188,7 +221,8 @@ fn end_rate(kind: EndKind, v: f64, lo: f64, hi: f64, c: &[Grad; 12]) -> [f64; N]
     let u = v * v;
     let dp_du = p1.v + 2.0 * p2.v * u;
     let size = p0.v.abs() + (p1.v * u).abs() + (p2.v * u * u).abs();
-    if !((dp_du * u).abs() > 64.0 * f64::EPSILON * size) {
+    let simple = (dp_du * u).abs() > 64.0 * f64::EPSILON * size;
+    if !simple {
         return [f64::NAN; N]; // a double root of the condition (or not finite)
     }
     let df_dv = dp_du * 2.0 * v;
@@ -224,6 +258,23 @@ mod tests {
         assert!((deg - rad.to_radians()).abs() <= 1e-15 * rad.abs());
         let c = s.get(SensParam::by_name("c").unwrap());
         assert_eq!(c.stable_width, c.capsize.unwrap() - c.weave.unwrap());
+    }
+
+    #[test]
+    fn the_dual_values_are_the_numbers_to_the_bit() {
+        let b = Benchmark::meijaard2007();
+        let m = Matrices::from_benchmark(&b);
+        let cp = CharPoly::new(&m);
+        let c = gradients(&b).map(|x| x.v);
+        let [c0, c2] = cp.a2;
+        let [d0, d2] = cp.a1;
+        let [e0, e2, e4] = cp.a0;
+        let [h0, h1, h2] = cp.delta3;
+        assert_eq!(c, [cp.a4, cp.a3, c0, c2, d0, d2, e0, e2, e4, h0, h1, h2]);
+        let p = SensParam::by_name("lam_deg").unwrap();
+        assert_eq!(p.columns()[2], "d_stable_width_d_lam_deg");
+        let none = sensitivities(&b, 0.0, 1.0).get(p).values();
+        assert!(none[0].is_nan() && none[1].is_nan() && none[2] == 0.0);
     }
 
     #[test]

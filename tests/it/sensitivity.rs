@@ -122,6 +122,13 @@ fn a_clipped_end_does_not_move_and_a_missing_speed_has_no_derivative() {
         let d = s.get(p);
         assert_eq!((d.weave, d.capsize, d.stable_width), (None, None, 0.0));
     }
+    // A capsize root exactly at the range's upper limit: the end is not differentiable.
+    let capsize = sensitivities(&b, 0.0, 10.0).critical.capsize.unwrap();
+    let s = sensitivities(&b, 0.0, capsize);
+    assert_eq!(s.critical.capsize, Some(capsize));
+    let d = s.get(SensParam::by_name("c").unwrap());
+    assert!(d.capsize.unwrap().is_nan() && d.stable_width.is_nan());
+    assert!(d.weave.unwrap().is_finite());
     // No stable interval at all below the weave speed.
     let d = sensitivities(&b, 0.0, 1.0).get(SensParam::by_name("mH").unwrap());
     assert_eq!((d.weave, d.capsize, d.stable_width), (None, None, 0.0));
