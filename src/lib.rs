@@ -16,6 +16,7 @@ pub mod bike;
 pub mod charpoly;
 pub mod derived;
 pub mod doc;
+pub mod dual;
 pub mod eigen;
 pub mod expr;
 pub mod grid;

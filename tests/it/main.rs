@@ -20,5 +20,6 @@ mod properties;
 mod readme;
 mod sampling;
 mod search;
+mod sensitivity;
 mod study;
 mod support;
