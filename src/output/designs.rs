@@ -38,11 +38,13 @@ pub struct DesignTable {
 
 impl DesignTable {
     /// The designs table with these varied parameters, result columns and extra `f64` columns (each
-    /// nullable), the study text in the schema metadata.
+    /// nullable), the study text in the schema metadata; `excluded`: the study has constraints (the
+    /// `status` column's description names `excluded` only then).
     pub fn new(
         params: &[ParamColumn],
         results: Vec<&'static ResultColumn>,
         extra: &[Column],
+        excluded: bool,
         study_text: &str,
     ) -> DesignTable {
         let mut columns = vec![Column::new(
@@ -66,15 +68,23 @@ impl DesignTable {
             DataType::Utf8,
             false,
             "",
-            "ok, invalid (a validity rule is broken: not analysed), failed (the analysis failed) or \
-             excluded (a constraint of the study does not hold: not analysed)",
+            if excluded {
+                "ok, invalid (a validity rule is broken: not analysed), failed (the analysis failed) \
+                 or excluded (a constraint of the study does not hold: not analysed)"
+            } else {
+                "ok, invalid (a validity rule is broken: not analysed) or failed (the analysis failed)"
+            },
         ));
         columns.push(Column::new(
             "reason",
             DataType::Utf8,
             true,
             "",
-            "why the design is invalid, failed or excluded; null when ok",
+            if excluded {
+                "why the design is invalid, failed or excluded; null when ok"
+            } else {
+                "why the design is invalid or failed; null when ok"
+            },
         ));
         for c in &results {
             let t = match c.value_type {

@@ -474,6 +474,7 @@ fn design_table(study: &Study) -> DesignTable {
         &params,
         crate::analysis::ResultColumn::of(&study.analysis),
         &extra_columns(study),
+        !study.constraints.is_empty(),
         &study.text,
     )
 }
