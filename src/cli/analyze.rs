@@ -141,15 +141,6 @@ struct SensRow {
 const SENS_METHOD: &str = "exact: implicit differentiation of the condition that bounds each \
      end, dv/dp = -(df/dp)/(df/dv), forward-mode derivatives of the matrices";
 
-/// The unit of a derivative of a speed by a parameter of unit `unit`.
-fn per(unit: &str) -> String {
-    if unit.contains(' ') || unit.contains('/') {
-        format!("(m/s)/({unit})")
-    } else {
-        format!("(m/s)/{unit}")
-    }
-}
-
 /// The rows of `--sensitivities`: the named parameters (every benchmark parameter without a list).
 fn sensitivity_rows(bike: &Bike, list: Option<&str>, lo: f64, hi: f64) -> Result<Vec<SensRow>> {
     let params: Vec<(String, SensParam)> = match list {
@@ -170,7 +161,7 @@ fn sensitivity_rows(bike: &Bike, list: Option<&str>, lo: f64, hi: f64) -> Result
         .into_iter()
         .map(|(name, p)| SensRow {
             name,
-            unit: per(p.unit()),
+            unit: p.derivative_unit(),
             d: s.get(p),
         })
         .collect())

@@ -29,7 +29,9 @@ pub fn evaluate_design(
     eigen: &mut Vec<EigenRow>,
     extra: &mut Vec<f64>,
 ) -> Record {
-    let needs_benchmark = !study.constraints.is_empty() || !study.derived.is_empty();
+    let needs_benchmark = !study.constraints.is_empty()
+        || !study.derived.is_empty()
+        || !study.sensitivities.is_empty();
     let b = needs_benchmark.then(|| bike.benchmark());
     if let Some(b) = &b {
         let all = crate::derived::values(b);
@@ -47,10 +49,24 @@ pub fn evaluate_design(
             study.constraints.iter().find(|c| !c.compiled.holds(&s))
         });
         if let Some(c) = broken {
+            let n = 3 * study.sensitivities.len();
+            extra.extend(std::iter::repeat_n(f64::NAN, n));
             return Record::excluded(format!("the constraint `{}` does not hold", c.text));
         }
     }
-    evaluate(bike, analysis, design, eigen)
+    let r = evaluate(bike, analysis, design, eigen);
+    if !study.sensitivities.is_empty() {
+        if r.status == crate::analysis::Status::Ok {
+            let b = b.unwrap_or_else(|| bike.benchmark());
+            let s = crate::stability::sensitivities(&b, analysis.speed_from, analysis.speed_to);
+            for &p in &study.sensitivities {
+                extra.extend(s.get(p).values());
+            }
+        } else {
+            extra.extend(std::iter::repeat_n(f64::NAN, 3 * study.sensitivities.len()));
+        }
+    }
+    r
 }
 
 /// Evaluates the design `bike` (index `design`), appending its eigenvalue rows (if the study asks for

@@ -479,19 +479,31 @@ fn design_table(study: &Study) -> DesignTable {
     )
 }
 
-/// The extra columns of a study's designs table: its derived quantities (`[output] derived`).
+/// The extra columns of a study's designs table: its derived quantities (`[output] derived`), then
+/// three columns per parameter of `[analysis] sensitivities`.
 pub fn extra_columns(study: &Study) -> Vec<crate::output::Column> {
-    study
+    use arrow_schema::DataType::Float64;
+    let mut out: Vec<crate::output::Column> = study
         .derived
         .iter()
-        .map(|q| {
-            crate::output::Column::new(
-                q.name,
-                arrow_schema::DataType::Float64,
+        .map(|q| crate::output::Column::new(q.name, Float64, true, q.unit, q.description))
+        .collect();
+    let what = ["the weave speed", "the capsize speed", "the stable width"];
+    for p in &study.sensitivities {
+        for (name, what) in p.columns().iter().zip(what) {
+            let description = format!(
+                "the derivative of {what} by `{}`, exact (implicit differentiation of the condition \
+                 at the interval's end); null without the speed, or where it is not differentiable",
+                p.name()
+            );
+            out.push(crate::output::Column::new(
+                name,
+                Float64,
                 true,
-                q.unit,
-                q.description,
-            )
-        })
-        .collect()
+                &p.derivative_unit(),
+                &description,
+            ));
+        }
+    }
+    out
 }

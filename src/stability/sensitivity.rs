@@ -89,6 +89,16 @@ impl SensParam {
             Benchmark::UNITS[self.index]
         }
     }
+
+    /// The unit of a speed's derivative by this parameter: `(m/s)/m`, `(m/s)/(kg m^2)`.
+    pub fn derivative_unit(&self) -> String {
+        let unit = self.unit();
+        if unit.contains(' ') || unit.contains('/') {
+            format!("(m/s)/({unit})")
+        } else {
+            format!("(m/s)/{unit}")
+        }
+    }
 }
 
 /// The prefixes of the result column names, followed by a parameter's [`SensParam::name`].

@@ -8,9 +8,11 @@
 //! still written), so design indices do not depend on the constraints.
 
 use crate::benchmark::Benchmark;
+use crate::bike::Bike;
 use crate::derived::{self, Quantity};
 use crate::doc::{DocError, Item, Table, closest};
 use crate::expr::{CompiledConstraint, Constraint};
+use crate::stability::SensParam;
 
 use super::parse::keep;
 
@@ -81,6 +83,37 @@ pub(super) fn parse_derived(
                     derived::NAMES.join(", ")
                 )));
             }
+        }
+    }
+    (errs.len() == before).then_some(out)
+}
+
+/// `[analysis] sensitivities`: the parameters whose derivatives of the weave and capsize speeds and
+/// the stable width are written as columns, each resolved on the base bike (benchmark symbols and
+/// `lam_deg`; `"all"` for the 26 benchmark parameters).
+pub(super) fn parse_sensitivities(
+    root: &Table<'_, '_>,
+    base: Option<&Bike>,
+    errs: &mut Vec<DocError>,
+) -> Option<Vec<SensParam>> {
+    let Ok(Some(t)) = root.opt_table("analysis") else {
+        return Some(Vec::new());
+    };
+    let Some(item) = t.get("sensitivities") else {
+        return Some(Vec::new());
+    };
+    if let Ok("all") = item.as_str() {
+        return Some(SensParam::ALL.to_vec());
+    }
+    let names = keep(errs, item.as_str_array())?;
+    let base = base?;
+    let mut out: Vec<SensParam> = Vec::new();
+    let before = errs.len();
+    for name in names {
+        match base.sensitivity_param(name) {
+            Ok(p) if out.contains(&p) => errs.push(item.error(format!("`{name}` is named twice"))),
+            Ok(p) => out.push(p),
+            Err(e) => errs.push(item.error(e.to_string())),
         }
     }
     (errs.len() == before).then_some(out)

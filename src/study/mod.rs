@@ -203,6 +203,8 @@ pub struct Study {
     pub derived: Vec<&'static crate::derived::Quantity>,
     /// The constraints (`[constraints] where`): a design that breaks one is `excluded`.
     pub constraints: Vec<StudyConstraint>,
+    /// The parameters of `[analysis] sensitivities`, whose derivatives are written as columns.
+    pub sensitivities: Vec<crate::stability::SensParam>,
     designs: u64,
     /// The designs of the grid alone (1 without grid axes).
     grid_designs: u64,
@@ -361,6 +363,8 @@ impl Study {
             _ => None,
         };
         let constraints = derive::parse_constraints(&root, names.as_deref(), &mut errs);
+        let sensitivities =
+            derive::parse_sensitivities(&root, base.as_ref().map(|b| &b.2), &mut errs);
         if let (Some(searches), Some(axes), Some(sample)) = (&searches, &axes, &sample)
             && let Some(first) = searches.first()
             && sample.is_none()
@@ -412,6 +416,7 @@ impl Study {
             searches,
             derived,
             constraints,
+            sensitivities,
             designs,
         );
         let (
@@ -428,6 +433,7 @@ impl Study {
             Some(searches),
             Some(derived),
             Some(constraints),
+            Some(sensitivities),
             Some(designs),
         ) = parts
         else {
@@ -456,6 +462,7 @@ impl Study {
             searches,
             derived,
             constraints,
+            sensitivities,
             designs,
             grid_designs,
         })

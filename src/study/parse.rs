@@ -169,7 +169,8 @@ pub(super) fn parse_set(
     (errs.len() == before).then_some(out)
 }
 
-const ANALYSIS_KEYS: [&str; 6] = [
+const ANALYSIS_KEYS: [&str; 7] = [
+    "sensitivities",
     "speeds",
     "margins",
     "double_roots",
