@@ -6,6 +6,7 @@ mod bicycleparameters;
 mod bike;
 mod bounds;
 mod cli;
+mod constraints;
 mod derived;
 mod design;
 mod finish;
