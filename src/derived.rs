@@ -99,6 +99,9 @@ derived_quantities! {
     B_height: "m", "the rear body's centre of mass height, −zB", |b| -b.zB;
     H_height: "m", "the front frame's centre of mass height, −zH", |b| -b.zH;
     F_height: "m", "the front wheel's centre of mass height, rF", |b| b.rF;
+    steer_gravity_stiffness: "kg m",
+        "K0δδ, the gravitational steer stiffness per g (Meijaard et al. 2007, Appendix A: −S_A sin lam, S_A = (mH + mF) front_assembly_offset + (c cos lam / w) total_mass total_com_x): negative when gravity turns the steer into a lean",
+        |b| crate::linear::Matrices::from_benchmark(b).K0[1][1];
 }
 
 /// mR + mB + mH + mF.

@@ -73,6 +73,13 @@ fn by_hand(b: &Benchmark) -> Vec<(&'static str, f64)> {
         ("B_height", -b.zB),
         ("H_height", -b.zH),
         ("F_height", b.rF),
+        // Meijaard et al. (2007), Appendix A: K0δδ = −S_A sin λ with S_A = m_A u_A + μ m_T x_T,
+        // μ = (c/w) cos λ.
+        (
+            "steer_gravity_stiffness",
+            -(mf * offset_by_projection(b, (fx, fh)) + b.c / b.w * b.lam.cos() * m * x)
+                * b.lam.sin(),
+        ),
     ]
 }
 
@@ -130,6 +137,8 @@ fn the_benchmark_bicycle_by_hand() {
         ("B_height", 0.9),
         ("H_height", 0.7),
         ("F_height", 0.35),
+        // tests/data/reference/benchmark.toml (Meijaard et al. 2007, eq. 17): K0δδ.
+        ("steer_gravity_stiffness", -0.8032948845861768808104790),
     ];
     check(&b, &exact, 1e-14, "benchmark, exact");
     check(&b, &by_hand(&b), 1e-14, "benchmark, independent formulas");
