@@ -22,5 +22,6 @@ mod readme;
 mod sampling;
 mod search;
 mod sensitivity;
+mod shipped;
 mod study;
 mod support;

@@ -1,0 +1,240 @@
+//! The README's findings from the shipped sampled studies, computed again from their tables:
+//! `studies/two-mass-skate.toml` and `studies/no-trail-no-gyro.toml`. Each number the README states
+//! is checked here and must appear in the README as written.
+
+use std::collections::HashMap;
+use std::path::Path;
+
+use crate::support::{ok, root, whipple};
+
+type Row = HashMap<String, String>;
+
+fn run(study: &str, out: &Path) -> Vec<Row> {
+    ok(whipple()
+        .arg("run")
+        .arg(root().join("studies").join(study))
+        .arg("--out")
+        .arg(out)
+        .arg("--quiet")
+        .output()
+        .unwrap());
+    let mut r = csv::Reader::from_path(out.join("designs.csv")).unwrap();
+    let header: Vec<String> = r.headers().unwrap().iter().map(str::to_string).collect();
+    r.records()
+        .map(|rec| {
+            header
+                .iter()
+                .cloned()
+                .zip(rec.unwrap().iter().map(str::to_string))
+                .collect()
+        })
+        .collect()
+}
+
+fn f(r: &Row, k: &str) -> f64 {
+    r[k].parse().unwrap_or(f64::NAN)
+}
+
+fn stable(r: &Row) -> bool {
+    r["status"] == "ok" && r["stable_intervals"] != "0"
+}
+
+/// The area under the ROC curve of `x` for telling stable from unstable designs: the chance that a
+/// random stable design has a larger value than a random unstable one (ties count half).
+fn auc(rows: &[&Row], k: &str) -> f64 {
+    let mut v: Vec<(f64, bool)> = rows.iter().map(|r| (f(r, k), stable(r))).collect();
+    v.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let pos = v.iter().filter(|x| x.1).count() as f64;
+    let neg = v.len() as f64 - pos;
+    let (mut rank_sum, mut i) = (0.0, 0);
+    while i < v.len() {
+        let j = i + v[i..].iter().take_while(|x| x.0 == v[i].0).count();
+        let mid = (i + j + 1) as f64 / 2.0;
+        rank_sum += mid * v[i..j].iter().filter(|x| x.1).count() as f64;
+        i = j;
+    }
+    (rank_sum - pos * (pos + 1.0) / 2.0) / (pos * neg)
+}
+
+fn readme() -> String {
+    std::fs::read_to_string(root().join("README.md")).unwrap()
+}
+
+#[track_caller]
+fn says(readme: &str, text: &str) {
+    assert!(readme.contains(text), "the README does not say {text:?}");
+}
+
+fn range(rows: &[&Row], k: &str) -> (f64, f64) {
+    rows.iter()
+        .map(|r| f(r, k))
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
+            (a.min(x), b.max(x))
+        })
+}
+
+#[test]
+fn the_two_mass_skate_findings_of_the_readme() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("tms");
+    let rows = run("two-mass-skate.toml", &out);
+    let text = readme();
+    assert_eq!(rows.len(), 131_072);
+    let excluded = rows.iter().filter(|r| r["status"] == "excluded").count();
+    let ok_rows: Vec<&Row> = rows.iter().filter(|r| r["status"] == "ok").collect();
+    let st: Vec<&Row> = ok_rows.iter().copied().filter(|r| stable(r)).collect();
+    assert_eq!((excluded, ok_rows.len(), st.len()), (8449, 122_623, 8576));
+    says(&text, "excludes 8 449 designs. Of the 122 623 analysed:");
+    says(&text, "8 576 (6.99 %) are self-stable");
+    assert_eq!(
+        format!("{:.2}", 100.0 * st.len() as f64 / ok_rows.len() as f64),
+        "6.99"
+    );
+    assert!(st.iter().all(|r| r["capsize_speed"].is_empty()));
+    // bikes/tms.toml: weave speed 2.841 m/s; the share of stable designs weaving stably lower.
+    let lower = st
+        .iter()
+        .filter(|r| f(r, "weave_speed") < 2.8410083233664265)
+        .count();
+    assert_eq!(
+        format!("{:.1}", 100.0 * lower as f64 / st.len() as f64),
+        "16.9"
+    );
+    says(&text, "16.9 % of the stable sampled designs");
+    assert_eq!(format!("{:.3}", range(&st, "weave_speed").0), "0.578");
+    // The searches, as the manifest and the best bikes give them.
+    let m: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("manifest.json")).unwrap()).unwrap();
+    // serde_json reads floats to within an ulp: the digits are those of search.csv.
+    let mut trace = csv::Reader::from_path(out.join("search.csv")).unwrap();
+    let objective_at = trace
+        .headers()
+        .unwrap()
+        .iter()
+        .position(|h| h == "objective")
+        .unwrap();
+    let trace: Vec<csv::StringRecord> = trace.records().map(Result::unwrap).collect();
+    let best = |k: usize| {
+        let row = m["searches"][k]["best"][0]["search_row"].as_u64().unwrap() as usize;
+        trace[row][objective_at].to_string()
+    };
+    assert_eq!(best(0), "29.71287959757195");
+    assert_eq!(best(1), "0.22756678998403498");
+    says(&text, "ends at 0.22756678998403498 m/s");
+    says(&text, "at 29.71287959757195 m/s");
+    // The separating quantity.
+    let scores: Vec<(String, f64)> = [
+        "steer_gravity_stiffness",
+        "xB",
+        "total_com_x",
+        "front_offset",
+        "lam_deg",
+    ]
+    .iter()
+    .map(|k| {
+        let a = auc(&ok_rows, k);
+        (k.to_string(), a.max(1.0 - a))
+    })
+    .collect();
+    let shown: Vec<String> = scores.iter().map(|(_, a)| format!("{a:.3}")).collect();
+    assert_eq!(
+        shown,
+        ["0.646", "0.637", "0.632", "0.564", "0.558"],
+        "{scores:?}"
+    );
+    let all = [
+        "steer_gravity_stiffness",
+        "front_assembly_offset",
+        "total_com_height",
+        "front_mass_fraction",
+        "front_load_fraction",
+        "head_angle_deg",
+        "xH",
+        "zH",
+        "zB",
+        "mH",
+    ];
+    for k in all.iter().skip(1) {
+        let a = auc(&ok_rows, k);
+        assert!(a.max(1.0 - a) < scores[0].1, "{k} separates better");
+    }
+    says(
+        &text,
+        "it scores 0.646, ahead of the rear mass's position xB (0.637",
+    );
+    says(
+        &text,
+        "`front_offset` alone scores 0.564 and the tilt 0.558",
+    );
+    // K0δδ < 0 is necessary, not sufficient; its sign is that of front_offset × tilt.
+    assert!(st.iter().all(|r| f(r, "steer_gravity_stiffness") < 0.0));
+    let negative = ok_rows
+        .iter()
+        .filter(|r| f(r, "steer_gravity_stiffness") < 0.0)
+        .count();
+    assert_eq!(negative, 85_067);
+    assert_eq!(
+        format!("{:.1}", 100.0 * st.len() as f64 / negative as f64),
+        "10.1"
+    );
+    says(&text, "10.1 % of the 85 067 analysed designs with K0δδ < 0");
+    let back: Vec<&Row> = st
+        .iter()
+        .copied()
+        .filter(|r| f(r, "lam_deg") > 0.0)
+        .collect();
+    let fwd: Vec<&Row> = st
+        .iter()
+        .copied()
+        .filter(|r| f(r, "lam_deg") < 0.0)
+        .collect();
+    assert_eq!((back.len(), fwd.len()), (3651, 4925));
+    let (a, b) = range(&back, "front_offset");
+    assert_eq!(format!("{a:.3}–{b:.3}"), "0.020–0.576");
+    let (a, b) = range(&fwd, "front_offset");
+    assert_eq!(format!("{a:.3} to {b:.3}"), "-0.658 to -0.020");
+    says(
+        &text,
+        "all 3 651 stable designs with a backward-tilted axis have the front mass ahead of it (0.020–0.576 m), and all 4 925",
+    );
+}
+
+#[test]
+fn the_no_trail_no_gyro_findings_of_the_readme() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("ntng");
+    let rows = run("no-trail-no-gyro.toml", &out);
+    let text = readme();
+    assert_eq!(rows.len(), 524_288);
+    let st: Vec<&Row> = rows.iter().filter(|r| stable(r)).collect();
+    assert_eq!(st.len(), 1185);
+    says(&text, "1 185 designs (0.23 %) are self-stable");
+    let (a, b) = range(&st, "weave_speed");
+    assert_eq!(format!("{a:.2} to {b:.3}"), "3.19 to 9.995");
+    assert!(st.iter().all(|r| r["capsize_speed"].is_empty()));
+    let (a, b) = range(&st, "lam_deg");
+    assert_eq!(format!("{a:.2}° to {b:.2}°"), "-6.56° to -0.21°");
+    let (a, b) = range(&st, "front_offset");
+    assert_eq!(format!("{a:.3} to {b:.4}"), "-0.499 to -0.0099");
+    let (a, b) = range(&st, "front_assembly_offset");
+    assert_eq!(format!("{a:.2} to {b:.3}"), "-0.18 to -0.010");
+    let (a, b) = range(&st, "zH");
+    assert_eq!(format!("{:.2}–{:.1}", -b, -a), "1.12–1.8");
+    assert!(st.iter().all(|r| f(r, "steer_gravity_stiffness") < 0.0));
+    let lowest = st
+        .iter()
+        .min_by(|a, b| f(a, "weave_speed").total_cmp(&f(b, "weave_speed")))
+        .unwrap();
+    assert_eq!(lowest["design"], "36446");
+    assert_eq!(lowest["weave_speed"], "3.1934844055477782");
+    says(&text, "design 36446");
+    says(&text, "3.1934844055477782 m/s");
+    let most = st
+        .iter()
+        .min_by(|a, b| f(a, "max_stability").total_cmp(&f(b, "max_stability")))
+        .unwrap();
+    assert_eq!(most["design"], "94549");
+    assert_eq!(format!("{:.3}", f(most, "max_stability")), "-0.334");
+    assert_eq!(format!("{:.3}", f(most, "weave_speed")), "3.671");
+    says(&text, "design 94549");
+}
