@@ -421,11 +421,15 @@ fn describe(study: &Study) -> String {
             }
         }
     }
-    let _ = writeln!(
-        s,
-        "  axes        {} (the last varies fastest)",
-        study.axes.len()
-    );
+    if study.axes.is_empty() && study.sample.is_some() {
+        let _ = writeln!(s, "  axes        none: the sample alone");
+    } else {
+        let _ = writeln!(
+            s,
+            "  axes        {} (the last varies fastest)",
+            study.axes.len()
+        );
+    }
     for a in &study.axes {
         for (j, p) in a.params.iter().enumerate() {
             let unit = if p.unit.is_empty() {
@@ -463,7 +467,12 @@ fn describe(study: &Study) -> String {
             .collect();
         let bike = study.design(i);
         let m = Matrices::from_benchmark(&bike.benchmark());
-        let validity = if bike.is_valid_with(&m) {
+        let mut slots = Vec::new();
+        whipple::study::slots_into(&study.values(i), &bike.benchmark(), &mut slots);
+        let broken = study.constraints.iter().find(|c| !c.compiled.holds(&slots));
+        let validity = if let Some(c) = broken {
+            format!("excluded: the constraint `{}` does not hold", c.text)
+        } else if bike.is_valid_with(&m) {
             "valid".to_string()
         } else {
             let reasons: Vec<String> = match bike.validate() {
@@ -507,7 +516,31 @@ fn describe(study: &Study) -> String {
             a.eigen_speeds.len()
         ));
     }
+    if !study.sensitivities.is_empty() {
+        let names: Vec<String> = study.sensitivities.iter().map(|p| p.name()).collect();
+        what.push(format!("sensitivities to {}", names.join(", ")));
+    }
     let _ = writeln!(s, "  analysis    {}", what.join("; "));
+    if !study.derived.is_empty() {
+        let names: Vec<&str> = study.derived.iter().map(|q| q.name).collect();
+        let _ = writeln!(s, "  derived     {}", names.join(", "));
+    }
+    for c in &study.constraints {
+        let _ = writeln!(
+            s,
+            "  constraint  {} (a design that breaks it is excluded)",
+            c.text
+        );
+    }
+    for q in &study.searches {
+        let _ = writeln!(
+            s,
+            "  search      {} from the {} best designs, Nelder–Mead, {} evaluations each",
+            q.describe(),
+            q.starts,
+            q.budget
+        );
+    }
     let _ = writeln!(
         s,
         "  chunks      {} of {} designs",

@@ -15,11 +15,13 @@ pub fn expected_sizes(study: &Study) -> Vec<(Format, u64)> {
     let n = study.designs();
     let p = study.param_count() as u64;
     let r = ResultColumn::of(&study.analysis).len() as u64;
+    // The derived and sensitivity columns: floats, nullable.
+    let e = super::extra_columns(study).len() as u64;
     // Arrow: u64 index, p floats, status (offset + 2 or 7 bytes), reason (offset), r - 1 floats and a
-    // u32, the validity bitmaps of r + 1 nullable columns, per-batch padding.
-    let arrow_row = 8 + 8 * p + 4 + 2 + 4 + (r - 1) * 8 + 4 + (r + 1).div_ceil(8);
+    // u32, e floats, the validity bitmaps of r + e + 1 nullable columns, per-batch padding.
+    let arrow_row = 8 + 8 * p + 4 + 2 + 4 + (r - 1) * 8 + 4 + 8 * e + (r + e + 1).div_ceil(8);
     // CSV: the digits of the index, ~18 characters per float, the status, commas.
-    let csv_row = n.max(1).ilog10() as u64 + 2 + 19 * p + 3 + 1 + r * 14 + 1;
+    let csv_row = n.max(1).ilog10() as u64 + 2 + 19 * p + 3 + 1 + r * 14 + 19 * e + 1;
     Format::ALL
         .into_iter()
         .map(|f| {
