@@ -160,9 +160,17 @@ fn constraint(
             .copied()
             .chain(Benchmark::NAMES)
             .chain(derived::NAMES);
-        let hint = closest(&e.name, all)
-            .map(|c| format!("; did you mean `{c}`?"))
-            .unwrap_or_default();
+        let hint = if crate::analysis::ResultColumn::named(&e.name).is_some() {
+            format!(
+                "; `{}` is a result, and constraints are checked before a design is analysed \
+                 (a search's objective or a plot can use it)",
+                e.name
+            )
+        } else {
+            closest(&e.name, all)
+                .map(|c| format!("; did you mean `{c}`?"))
+                .unwrap_or_default()
+        };
         at(format!(
             "{e}: a constraint names varied parameters, benchmark parameters or derived \
              quantities{hint}"

@@ -349,7 +349,17 @@ impl Study {
                 .collect();
             search::parse_searches(&root, &names, &mut errs)
         });
-        let derived = derive::parse_derived(&root, &mut errs);
+        // A search picks its starts from the designs table: a derived objective is a column too.
+        let derived = derive::parse_derived(&root, &mut errs).map(|mut d| {
+            for q in searches.iter().flatten() {
+                if let Some(q) = crate::derived::named(&q.objective)
+                    && !d.iter().any(|x| x.name == q.name)
+                {
+                    d.push(q);
+                }
+            }
+            d
+        });
         let names: Option<Vec<&str>> = match (&base, &axes, &sample) {
             (Some(_), Some(axes), Some(sample)) => Some(
                 sample

@@ -186,6 +186,11 @@ fn bad_constraints_derived_and_sensitivities_are_errors_naming_the_line() {
             "where",
         ),
         (
+            "[constraints]\nwhere = [\"stable_width > 1\"]\n",
+            "`stable_width` is a result",
+            "checked before a design is analysed",
+        ),
+        (
             "[output]\nderived = [\"front_ofset\"]\n",
             "not a derived quantity",
             "did you mean `front_offset`?",
