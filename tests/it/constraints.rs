@@ -1,19 +1,8 @@
 //! Constraints (`[constraints] where`), derived columns (`[output] derived`) and sensitivity
 //! columns (`[analysis] sensitivities`) of a study's designs table.
 
-use std::collections::HashMap;
-use std::path::{Path, PathBuf};
-
-use crate::support::{ok, read, root, whipple};
+use crate::support::{benchmark_study, csv_maps, ok, read, run_study, whipple};
 use whipple::study::{Limits, Study};
-
-fn study_file(dir: &Path, name: &str, body: &str) -> PathBuf {
-    let bike = root().join("bikes/benchmark.toml");
-    let path = dir.join(format!("{name}.toml"));
-    let text = format!("name = \"{name}\"\nbike = \"{}\"\n{body}", bike.display());
-    std::fs::write(&path, text).unwrap();
-    path
-}
 
 const AXES: &str = "[[axis]]\nparam = \"xH\"\nvalues = [0.8, 0.9, 1.0, 1.2]\n\
     [[axis]]\nparam = \"lam_deg\"\nvalues = [10.0, 18.0, 25.0]\n";
@@ -22,46 +11,24 @@ const EXTRAS: &str = "[output]\nderived = [\"front_offset\", \"head_angle_deg\",
     \"spin_momentum\"]\nformats = [\"arrow\", \"csv\", \"parquet\"]\n\
     [analysis]\nsensitivities = [\"c\", \"lam_deg\", \"mH\"]\n";
 
-fn run(study: &Path, out: &Path) {
-    ok(whipple()
-        .arg("run")
-        .arg(study)
-        .arg("--out")
-        .arg(out)
-        .arg("--quiet")
-        .output()
-        .unwrap());
-}
-
-fn rows(path: &Path) -> Vec<HashMap<String, String>> {
-    let mut r = csv::Reader::from_path(path).unwrap();
-    let header: Vec<String> = r.headers().unwrap().iter().map(str::to_string).collect();
-    r.records()
-        .map(|rec| {
-            header
-                .iter()
-                .cloned()
-                .zip(rec.unwrap().iter().map(str::to_string))
-                .collect()
-        })
-        .collect()
-}
-
 #[test]
 fn excluded_designs_keep_their_rows_and_are_counted() {
     let dir = tempfile::tempdir().unwrap();
-    let constrained = study_file(
+    let constrained = benchmark_study(
         dir.path(),
         "c",
         &format!(
             "{AXES}{EXTRAS}[constraints]\nwhere = [\"front_offset > 0\", \"lam_deg < 0.75 * 30\"]\n"
         ),
     );
-    let free = study_file(dir.path(), "f", &format!("{AXES}{EXTRAS}"));
+    let free = benchmark_study(dir.path(), "f", &format!("{AXES}{EXTRAS}"));
     let (a, b) = (dir.path().join("a"), dir.path().join("b"));
-    run(&constrained, &a);
-    run(&free, &b);
-    let (with, without) = (rows(&a.join("designs.csv")), rows(&b.join("designs.csv")));
+    run_study(&constrained, &a, &["--quiet"]);
+    run_study(&free, &b, &["--quiet"]);
+    let (with, without) = (
+        csv_maps(&a.join("designs.csv")),
+        csv_maps(&b.join("designs.csv")),
+    );
     assert_eq!(with.len(), 12);
     let study = Study::load(&constrained, Limits::default()).unwrap();
     let mut excluded = 0;
@@ -130,10 +97,10 @@ fn excluded_designs_keep_their_rows_and_are_counted() {
 #[test]
 fn sensitivity_columns_are_those_of_analyze() {
     let dir = tempfile::tempdir().unwrap();
-    let s = study_file(dir.path(), "s", &format!("{AXES}{EXTRAS}"));
+    let s = benchmark_study(dir.path(), "s", &format!("{AXES}{EXTRAS}"));
     let out = dir.path().join("out");
-    run(&s, &out);
-    let table = rows(&out.join("designs.csv"));
+    run_study(&s, &out, &["--quiet"]);
+    let table = csv_maps(&out.join("designs.csv"));
     let study = Study::load(&s, Limits::default()).unwrap();
     for i in [4usize, 7, 10] {
         let bike = dir.path().join(format!("{i}.toml"));
@@ -198,7 +165,7 @@ fn bad_constraints_derived_and_sensitivities_are_errors_naming_the_line() {
         ("[analysis]\nsensitivities = [\"lamm\"]\n", "lamm", "lam"),
     ];
     for (body, a, b) in cases {
-        let path = study_file(dir.path(), "bad", &format!("{AXES}{body}"));
+        let path = benchmark_study(dir.path(), "bad", &format!("{AXES}{body}"));
         let out = whipple().arg("check").arg(&path).output().unwrap();
         let err = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(2), "{body}\n{err}");

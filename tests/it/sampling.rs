@@ -2,19 +2,10 @@
 //! thread count, after a resume and in a larger sample; Latin hypercube strata; Sobol nets; the
 //! errors of a bad `[sample]`.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
-use crate::support::{ok, read, root, whipple};
+use crate::support::{benchmark_study, read, run_study, whipple};
 use whipple::study::{Limits, Study};
-
-/// A study file in `dir` over the benchmark bike with `body` after its name and bike.
-fn study_file(dir: &Path, name: &str, body: &str) -> PathBuf {
-    let bike = root().join("bikes/benchmark.toml");
-    let path = dir.join(format!("{name}.toml"));
-    let text = format!("name = \"{name}\"\nbike = \"{}\"\n{body}", bike.display());
-    std::fs::write(&path, text).unwrap();
-    path
-}
 
 fn sample_body(method: &str, count: u64, grid: bool) -> String {
     let mut b = format!(
@@ -34,29 +25,17 @@ fn load(path: &Path) -> Study {
     Study::load(path, Limits::default()).unwrap()
 }
 
-#[track_caller]
-fn run(study: &Path, out: &Path, args: &[&str]) {
-    ok(whipple()
-        .arg("run")
-        .arg(study)
-        .arg("--out")
-        .arg(out)
-        .args(args)
-        .output()
-        .unwrap());
-}
-
 #[test]
 fn sampled_tables_are_identical_on_one_and_two_threads_and_after_a_resume() {
     let dir = tempfile::tempdir().unwrap();
-    let s = study_file(dir.path(), "s", &sample_body("sobol", 20, true));
+    let s = benchmark_study(dir.path(), "s", &sample_body("sobol", 20, true));
     let (a, b, c) = (
         dir.path().join("a"),
         dir.path().join("b"),
         dir.path().join("c"),
     );
-    run(&s, &a, &["--quiet", "--threads", "1"]);
-    run(&s, &b, &["--quiet", "--threads", "2"]);
+    run_study(&s, &a, &["--quiet", "--threads", "1"]);
+    run_study(&s, &b, &["--quiet", "--threads", "2"]);
     // Killed after a few chunks (the fault hook stops at a write step), then resumed.
     let killed = whipple()
         .arg("run")
@@ -72,7 +51,7 @@ fn sampled_tables_are_identical_on_one_and_two_threads_and_after_a_resume() {
         "the fault hook did not stop the run"
     );
     assert!(c.join("partial").exists());
-    run(&s, &c, &["--quiet"]);
+    run_study(&s, &c, &["--quiet"]);
     for t in ["designs.arrow", "designs.csv", "designs.parquet"] {
         assert!(read(&a.join(t)) == read(&b.join(t)), "{t}: threads differ");
         assert!(
@@ -86,12 +65,12 @@ fn sampled_tables_are_identical_on_one_and_two_threads_and_after_a_resume() {
 fn a_larger_sample_begins_with_the_smaller_one_for_random_and_sobol() {
     let dir = tempfile::tempdir().unwrap();
     for method in ["random", "sobol"] {
-        let small = load(&study_file(
+        let small = load(&benchmark_study(
             dir.path(),
             "small",
             &sample_body(method, 40, true),
         ));
-        let large = load(&study_file(
+        let large = load(&benchmark_study(
             dir.path(),
             "large",
             &sample_body(method, 1000, true),
@@ -112,7 +91,7 @@ fn a_larger_sample_begins_with_the_smaller_one_for_random_and_sobol() {
 #[test]
 fn values_are_inside_the_bounds_and_follow_their_distribution() {
     let dir = tempfile::tempdir().unwrap();
-    let s = load(&study_file(
+    let s = load(&benchmark_study(
         dir.path(),
         "s",
         &sample_body("random", 4000, false),
@@ -140,7 +119,7 @@ fn values_are_inside_the_bounds_and_follow_their_distribution() {
 fn latin_hypercube_marginals_are_stratified() {
     let dir = tempfile::tempdir().unwrap();
     for n in [1u64, 7, 64, 1000] {
-        let s = load(&study_file(
+        let s = load(&benchmark_study(
             dir.path(),
             "l",
             &sample_body("latin", n, false),
@@ -163,7 +142,7 @@ fn sobol_prefixes_of_a_power_of_two_are_stratified() {
     // An Owen-scrambled Sobol net: the first 2^m points put one point in each of the 2^m strata
     // of every single dimension.
     let dir = tempfile::tempdir().unwrap();
-    let s = load(&study_file(
+    let s = load(&benchmark_study(
         dir.path(),
         "s",
         &sample_body("sobol", 1 << 10, false),
@@ -182,7 +161,7 @@ fn sobol_prefixes_of_a_power_of_two_are_stratified() {
         }
     }
     // A different seed is a different scramble.
-    let other = load(&study_file(
+    let other = load(&benchmark_study(
         dir.path(),
         "o",
         &sample_body("sobol", 1 << 10, false).replace("seed = 2011", "seed = 7"),
@@ -228,7 +207,7 @@ fn a_bad_sample_is_an_error_naming_the_line_and_rule() {
         ),
     ];
     for (body, rule) in cases {
-        let path = study_file(dir.path(), "bad", body);
+        let path = benchmark_study(dir.path(), "bad", body);
         let out = whipple().arg("check").arg(&path).output().unwrap();
         let err = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(2), "{body}\n{err}");

@@ -2,17 +2,9 @@
 //! monotonically, its rows and its `best/` bikes are designs that `analyze` reproduces to the last
 //! digit, it does not depend on the thread count, it survives a kill, and bad tables are errors.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
-use crate::support::{ok, read, root, whipple};
-
-fn study_file(dir: &Path, name: &str, body: &str) -> PathBuf {
-    let bike = root().join("bikes/benchmark.toml");
-    let path = dir.join(format!("{name}.toml"));
-    let text = format!("name = \"{name}\"\nbike = \"{}\"\n{body}", bike.display());
-    std::fs::write(&path, text).unwrap();
-    path
-}
+use crate::support::{benchmark_study, csv_maps, ok, read, run_study, whipple};
 
 /// The benchmark bike over trail and tilt: a Sobol sample with a search for the widest stable speed
 /// range and one for the lowest weave speed.
@@ -25,30 +17,7 @@ const BODY: &str = "[sample]\nmethod = \"sobol\"\ncount = 64\nseed = 3\n\
     [[search]]\nobjective = \"minimize weave_speed\"\nstarts = 2\nbudget = 100\n";
 
 fn run(study: &Path, out: &Path, args: &[&str]) -> String {
-    let o = ok(whipple()
-        .arg("run")
-        .arg(study)
-        .arg("--out")
-        .arg(out)
-        .args(args)
-        .output()
-        .unwrap());
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-/// The rows of a CSV file as maps from the header.
-fn rows(path: &Path) -> Vec<std::collections::HashMap<String, String>> {
-    let mut r = csv::Reader::from_path(path).unwrap();
-    let header: Vec<String> = r.headers().unwrap().iter().map(str::to_string).collect();
-    r.records()
-        .map(|rec| {
-            header
-                .iter()
-                .cloned()
-                .zip(rec.unwrap().iter().map(str::to_string))
-                .collect()
-        })
-        .collect()
+    String::from_utf8_lossy(&run_study(study, out, args).stderr).into_owned()
 }
 
 /// `analyze --format json` of a bike file: its margins (or speeds) by key.
@@ -71,7 +40,7 @@ fn analyzed(bike: &Path, key: &str) -> f64 {
 #[test]
 fn a_search_improves_monotonically_and_its_rows_are_designs_analyze_reproduces() {
     let dir = tempfile::tempdir().unwrap();
-    let s = study_file(dir.path(), "s", BODY);
+    let s = benchmark_study(dir.path(), "s", BODY);
     let out = dir.path().join("out");
     let printed = run(&s, &out, &[]);
     assert!(
@@ -79,8 +48,8 @@ fn a_search_improves_monotonically_and_its_rows_are_designs_analyze_reproduces()
             && printed.contains("1. stable_width = "),
         "{printed}"
     );
-    let trace = rows(&out.join("search.csv"));
-    let designs = rows(&out.join("designs.csv"));
+    let trace = csv_maps(&out.join("search.csv"));
+    let designs = csv_maps(&out.join("designs.csv"));
     let f = |r: &std::collections::HashMap<String, String>, k: &str| -> f64 {
         r[k].parse().unwrap_or(f64::NAN)
     };
@@ -147,11 +116,11 @@ fn a_search_improves_monotonically_and_its_rows_are_designs_analyze_reproduces()
 #[test]
 fn every_best_bike_reproduces_its_row_and_the_manifest() {
     let dir = tempfile::tempdir().unwrap();
-    let s = study_file(dir.path(), "s", BODY);
+    let s = benchmark_study(dir.path(), "s", BODY);
     let out = dir.path().join("out");
     run(&s, &out, &["--quiet"]);
     let m: serde_json::Value = serde_json::from_slice(&read(&out.join("manifest.json"))).unwrap();
-    let trace = rows(&out.join("search.csv"));
+    let trace = csv_maps(&out.join("search.csv"));
     let searches = m["searches"].as_array().unwrap();
     assert_eq!(searches.len(), 2);
     for (s, key) in searches.iter().zip(["stable_width", "weave_speed"]) {
@@ -201,7 +170,7 @@ fn every_best_bike_reproduces_its_row_and_the_manifest() {
 #[test]
 fn the_search_is_the_same_on_one_and_two_threads_and_after_a_kill_while_searching() {
     let dir = tempfile::tempdir().unwrap();
-    let s = study_file(dir.path(), "s", BODY);
+    let s = benchmark_study(dir.path(), "s", BODY);
     let (a, b, c) = (
         dir.path().join("a"),
         dir.path().join("b"),
@@ -294,7 +263,7 @@ fn a_bad_search_is_an_error_naming_the_line_and_rule() {
         ),
     ];
     for (search, rule) in cases {
-        let path = study_file(dir.path(), "bad", &format!("{sample}[search]\n{search}\n"));
+        let path = benchmark_study(dir.path(), "bad", &format!("{sample}[search]\n{search}\n"));
         let out = whipple().arg("check").arg(&path).output().unwrap();
         let err = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(2), "{search}\n{err}");
@@ -304,7 +273,7 @@ fn a_bad_search_is_an_error_naming_the_line_and_rule() {
     // Two searches of one objective.
     let twice = "[[search]]\nobjective = \"maximize stable_width\"\n\
         [[search]]\nobjective = \"maximize stable_width\"\n";
-    let path = study_file(dir.path(), "bad", &format!("{sample}{twice}"));
+    let path = benchmark_study(dir.path(), "bad", &format!("{sample}{twice}"));
     let out = whipple().arg("check").arg(&path).output().unwrap();
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(
@@ -313,7 +282,7 @@ fn a_bad_search_is_an_error_naming_the_line_and_rule() {
     );
     // Nothing continuous to search.
     let grid = "[[axis]]\nparam = \"c\"\nvalues = [0.0, 0.1]\n[search]\nobjective = \"maximize stable_width\"\n";
-    let path = study_file(dir.path(), "bad", grid);
+    let path = benchmark_study(dir.path(), "bad", grid);
     let out = whipple().arg("check").arg(&path).output().unwrap();
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{err}");

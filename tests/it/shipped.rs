@@ -5,30 +5,13 @@
 use std::collections::HashMap;
 use std::path::Path;
 
-use crate::support::{ok, root, whipple};
+use crate::support::{csv_maps, root, run_study};
 
 type Row = HashMap<String, String>;
 
 fn run(study: &str, out: &Path) -> Vec<Row> {
-    ok(whipple()
-        .arg("run")
-        .arg(root().join("studies").join(study))
-        .arg("--out")
-        .arg(out)
-        .arg("--quiet")
-        .output()
-        .unwrap());
-    let mut r = csv::Reader::from_path(out.join("designs.csv")).unwrap();
-    let header: Vec<String> = r.headers().unwrap().iter().map(str::to_string).collect();
-    r.records()
-        .map(|rec| {
-            header
-                .iter()
-                .cloned()
-                .zip(rec.unwrap().iter().map(str::to_string))
-                .collect()
-        })
-        .collect()
+    run_study(&root().join("studies").join(study), out, &["--quiet"]);
+    csv_maps(&out.join("designs.csv"))
 }
 
 fn f(r: &Row, k: &str) -> f64 {

@@ -77,3 +77,40 @@ pub fn grid_study() -> PathBuf {
 pub fn read(path: &Path) -> Vec<u8> {
     std::fs::read(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
+
+/// A study file `<name>.toml` in `dir` over `bikes/benchmark.toml`, `body` after its name and bike.
+pub fn benchmark_study(dir: &Path, name: &str, body: &str) -> PathBuf {
+    let bike = root().join("bikes/benchmark.toml");
+    let path = dir.join(format!("{name}.toml"));
+    let text = format!("name = \"{name}\"\nbike = \"{}\"\n{body}", bike.display());
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+/// `whipple run STUDY --out OUT ARGS…`, checked to succeed.
+#[track_caller]
+pub fn run_study(study: &Path, out: &Path, args: &[&str]) -> Output {
+    ok(whipple()
+        .arg("run")
+        .arg(study)
+        .arg("--out")
+        .arg(out)
+        .args(args)
+        .output()
+        .unwrap())
+}
+
+/// The rows of a CSV table, each a map from the header's names to the fields.
+pub fn csv_maps(path: &Path) -> Vec<std::collections::HashMap<String, String>> {
+    let mut r = csv::Reader::from_path(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let header: Vec<String> = r.headers().unwrap().iter().map(str::to_string).collect();
+    r.records()
+        .map(|rec| {
+            header
+                .iter()
+                .cloned()
+                .zip(rec.unwrap().iter().map(str::to_string))
+                .collect()
+        })
+        .collect()
+}
