@@ -26,14 +26,7 @@ fn run_study(dir: &Path, name: &str, bike: &Path, body: &str) -> PathBuf {
     let text = format!("name = \"{name}\"\nbike = {:?}\n{body}", bike.display());
     std::fs::write(&study, text).unwrap();
     let out = dir.join(name);
-    ok(whipple()
-        .arg("run")
-        .arg(&study)
-        .arg("--out")
-        .arg(&out)
-        .arg("--quiet")
-        .output()
-        .unwrap());
+    crate::support::run_study(&study, &out, &["--quiet"]);
     out
 }
 

@@ -2,10 +2,10 @@
 //! thread counts, and resuming a run killed with SIGKILL.
 
 use std::path::{Path, PathBuf};
-use std::process::{Output, Stdio};
+use std::process::Stdio;
 use std::time::{Duration, Instant};
 
-use crate::support::{TABLES, ok, read, root, whipple};
+use crate::support::{TABLES, ok, read, root, run_study as run, whipple};
 use arrow_array::{Array, Float64Array, RecordBatch, StringArray, UInt64Array};
 use whipple::bike::Bike;
 
@@ -16,19 +16,6 @@ fn data(name: &str) -> PathBuf {
 
 fn tmp() -> tempfile::TempDir {
     tempfile::tempdir().unwrap()
-}
-
-/// Runs `whipple run STUDY --out OUT ARGS…` and checks that it succeeded.
-#[track_caller]
-fn run(study: &Path, out: &Path, args: &[&str]) -> Output {
-    ok(whipple()
-        .arg("run")
-        .arg(study)
-        .arg("--out")
-        .arg(out)
-        .args(args)
-        .output()
-        .unwrap())
 }
 
 fn csv_rows(path: &Path) -> (Vec<String>, Vec<Vec<String>>) {
