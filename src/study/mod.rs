@@ -50,6 +50,7 @@ mod error;
 mod grid;
 mod parse;
 mod sample;
+mod scatter;
 mod search;
 
 use axis::parse_axes;
@@ -331,16 +332,6 @@ impl Study {
         let analysis = parse_analysis(&root, &mut errs);
         let formats = parse_output(&root, &mut errs);
         let chunk = parse_run(&root, analysis.as_ref(), &mut errs);
-        let plots = match (&base, &axes, &analysis) {
-            (Some(_), Some(axes), Some(analysis)) => {
-                let results: Vec<&str> = crate::analysis::ResultColumn::of(analysis)
-                    .into_iter()
-                    .map(|c| c.name)
-                    .collect();
-                plot::check_plots(&root, &plot::plot_params(axes), &results, &mut errs)
-            }
-            _ => None,
-        };
         let searches = analysis.as_ref().and_then(|analysis| {
             let names: Vec<&str> = crate::analysis::ResultColumn::of(analysis)
                 .into_iter()
@@ -365,6 +356,32 @@ impl Study {
         let constraints = derive::parse_constraints(&root, names.as_deref(), &mut errs);
         let sensitivities =
             derive::parse_sensitivities(&root, base.as_ref().map(|b| &b.2), &mut errs);
+        let plots = match (&base, &axes, &analysis) {
+            (Some(_), Some(axes), Some(analysis)) => {
+                let results: Vec<&str> = crate::analysis::ResultColumn::of(analysis)
+                    .into_iter()
+                    .map(|c| c.name)
+                    .collect();
+                // A scatter's other columns: the sampled parameters, derived and sensitivity ones.
+                let extra: Option<Vec<String>> = match (&sample, &derived, &sensitivities) {
+                    (Some(sample), Some(derived), Some(sens)) => Some(
+                        (sample.iter().flat_map(|s| &s.axes))
+                            .flat_map(|a| &a.params)
+                            .map(|p| p.name.clone())
+                            .chain(derived.iter().map(|q| q.name.to_string()))
+                            .chain(sens.iter().flat_map(|p| p.columns()))
+                            .collect(),
+                    ),
+                    _ => None,
+                };
+                let extra: Option<Vec<&str>> = extra
+                    .as_ref()
+                    .map(|e| e.iter().map(String::as_str).collect());
+                let params = plot::plot_params(axes);
+                plot::check_plots(&root, &params, &results, extra.as_deref(), &mut errs)
+            }
+            _ => None,
+        };
         if let (Some(searches), Some(axes), Some(sample)) = (&searches, &axes, &sample)
             && let Some(first) = searches.first()
             && sample.is_none()

@@ -45,6 +45,9 @@ pub enum PlotKind {
     /// A heat map of one result column over two varied parameters, with the stable region outlined
     /// and weave and capsize contours.
     Map,
+    /// Every design as a point: any two numeric columns of the designs table, coloured by stability
+    /// or by a third column (the picture of a sampled study, which has no grid).
+    Scatter,
 }
 
 impl PlotKind {
@@ -53,6 +56,7 @@ impl PlotKind {
         match self {
             PlotKind::Surface => "surface",
             PlotKind::Map => "map",
+            PlotKind::Scatter => "scatter",
         }
     }
 }
@@ -62,11 +66,12 @@ impl PlotKind {
 pub struct PlotSpec {
     /// What is drawn.
     pub kind: PlotKind,
-    /// The varied parameter along the horizontal axis (column name).
+    /// The varied parameter along the horizontal axis (column name; a scatter's: any numeric column).
     pub x: String,
     /// The varied parameter along the other axis (the depth axis of a surface).
     pub y: String,
-    /// The result columns drawn: a surface's solid one, then its mesh one (one or two); a map's one.
+    /// The result columns drawn: a surface's solid one, then its mesh one (one or two); a map's one;
+    /// a scatter's colour column, or none (coloured by stability).
     pub z: Vec<String>,
     /// The slice: a value (an axis value, see the module documentation) for one parameter of each axis
     /// other than x's and y's.
@@ -313,8 +318,23 @@ pub fn parse_plots(
     params: &[PlotParam],
     results: &[&str],
 ) -> Result<Vec<PlotSpec>, DocError> {
+    parse_plots_with(root, params, results, &[])
+}
+
+/// [`parse_plots`] for a designs table with the numeric columns `extra` besides `params` and
+/// `results` (the sampled parameters, derived and sensitivity columns), which a `scatter` may draw.
+///
+/// # Errors
+///
+/// As [`parse_plots`]; a scatter's `x`, `y` or `z` that is no numeric column of the table.
+pub fn parse_plots_with(
+    root: &Table<'_, '_>,
+    params: &[PlotParam],
+    results: &[&str],
+    extra: &[&str],
+) -> Result<Vec<PlotSpec>, DocError> {
     let mut errs = Vec::new();
-    let specs = check_plots(root, params, results, &mut errs);
+    let specs = check_plots(root, params, results, Some(extra), &mut errs);
     match (specs, first(errs)) {
         (_, Some(e)) => Err(e),
         (Some(specs), None) => Ok(specs),
@@ -324,11 +344,14 @@ pub fn parse_plots(
 
 /// The `[[plot]]` tables as [`parse_plots`] checks them, each on its own, every error kept in
 /// `errs`: an unknown key is a table's only error (what it misspells would be missing); else its
-/// first error. `None` when a table has an error.
+/// first error. `None` when a table has an error. `extra`: the table's other numeric columns (see
+/// [`parse_plots_with`]); `None` when a section they come from has failed, and then a scatter is not
+/// checked (and makes the result `None`: the error is that section's).
 pub(super) fn check_plots(
     root: &Table<'_, '_>,
     params: &[PlotParam],
     results: &[&str],
+    extra: Option<&[&str]>,
     errs: &mut Vec<DocError>,
 ) -> Option<Vec<PlotSpec>> {
     let Some(item) = root.get("plot") else {
@@ -348,7 +371,26 @@ pub(super) fn check_plots(
             ok = false;
             continue;
         }
-        match parse_plot(&t, params, results, &specs) {
+        let scatter = t
+            .get("kind")
+            .is_some_and(|k| k.as_str().is_ok_and(|k| k == "scatter"));
+        let parsed = match (scatter, extra) {
+            (false, _) => parse_plot(&t, params, results, &specs),
+            (true, Some(extra)) => {
+                let columns = params
+                    .iter()
+                    .map(|p| p.name.as_str())
+                    .chain(results.iter().copied())
+                    .chain(extra.iter().copied())
+                    .collect::<Vec<_>>();
+                super::scatter::parse_scatter(&t, &columns, &specs)
+            }
+            (true, None) => {
+                ok = false;
+                continue;
+            }
+        };
+        match parsed {
             Ok(spec) => specs.push(spec),
             Err(e) => {
                 errs.push(e);
@@ -374,10 +416,12 @@ fn parse_plot(
         "surface" => PlotKind::Surface,
         "map" => PlotKind::Map,
         other => {
-            let hint = closest(other, ["surface", "map"])
+            let hint = closest(other, ["surface", "map", "scatter"])
                 .map(|s| format!("; did you mean `{s}`?"))
                 .unwrap_or_default();
-            return Err(kind_item.error(format!("must be \"surface\" or \"map\"{hint}")));
+            return Err(
+                kind_item.error(format!("must be \"surface\", \"map\" or \"scatter\"{hint}"))
+            );
         }
     };
     // x and y: varied parameters of two different axes.
@@ -423,7 +467,7 @@ fn parse_plot(
     let z: Vec<String> = match t.get("z") {
         None => match kind {
             PlotKind::Surface => vec!["capsize_speed".into(), "weave_speed".into()],
-            PlotKind::Map => vec!["stable_width".into()],
+            PlotKind::Map | PlotKind::Scatter => vec!["stable_width".into()],
         },
         Some(it) => {
             let zs: Vec<&str> = match it.value() {
@@ -432,14 +476,14 @@ fn parse_plot(
             };
             let most = match kind {
                 PlotKind::Surface => 2,
-                PlotKind::Map => 1,
+                PlotKind::Map | PlotKind::Scatter => 1,
             };
             if zs.is_empty() || zs.len() > most {
                 return Err(it.error(match kind {
                     PlotKind::Surface => {
                         "a surface takes one or two result columns: the solid surface, then the mesh"
                     }
-                    PlotKind::Map => "a map takes one result column",
+                    PlotKind::Map | PlotKind::Scatter => "a map takes one result column",
                 }));
             }
             for n in &zs {
@@ -528,7 +572,28 @@ fn parse_plot(
             ),
         ));
     }
-    // Name, title, formats.
+    let default = default_name(kind, &px.name, &py.name, &z, &at);
+    let (name, title, formats) = parse_files(t, &kind_item, default, specs)?;
+    Ok(PlotSpec {
+        kind,
+        x: px.name.clone(),
+        y: py.name.clone(),
+        z,
+        at,
+        name,
+        title,
+        formats,
+    })
+}
+
+/// The `name` (default `default`), `title` and `formats` of the `[[plot]]` table `t`, whose `kind`
+/// is `kind_item`; `specs` are the plots before it (two plots of one name are an error).
+pub(super) fn parse_files(
+    t: &Table<'_, '_>,
+    kind_item: &crate::doc::Item<'_, '_>,
+    default: String,
+    specs: &[PlotSpec],
+) -> Result<(String, Option<String>, Vec<ImageFormat>), DocError> {
     let name = match t.get("name") {
         Some(it) => {
             let n = it.as_str()?;
@@ -544,7 +609,7 @@ fn parse_plot(
             }
             n.to_string()
         }
-        None => default_name(kind, &px.name, &py.name, &z, &at),
+        None => default,
     };
     let title = t.opt_str("title")?.map(str::to_string);
     let formats = match t.get("formats") {
@@ -576,23 +641,24 @@ fn parse_plot(
             None => kind_item.error(rule),
         });
     }
-    Ok(PlotSpec {
-        kind,
-        x: px.name.clone(),
-        y: py.name.clone(),
-        z,
-        at,
-        name,
-        title,
-        formats,
-    })
+    Ok((name, title, formats))
 }
 
-/// `surface-<x>-<y>` or `map-<z>-<x>-<y>`, then `-<param>-<value>` for each `at`.
-fn default_name(kind: PlotKind, x: &str, y: &str, z: &[String], at: &[(String, f64)]) -> String {
+/// `surface-<x>-<y>`, `map-<z>-<x>-<y>` or `scatter-[<z>-]<x>-<y>`, then `-<param>-<value>` for each `at`.
+pub(super) fn default_name(
+    kind: PlotKind,
+    x: &str,
+    y: &str,
+    z: &[String],
+    at: &[(String, f64)],
+) -> String {
     let mut n = match kind {
         PlotKind::Surface => format!("surface-{x}-{y}"),
         PlotKind::Map => format!("map-{}-{x}-{y}", z.first().map_or("", String::as_str)),
+        PlotKind::Scatter => match z.first() {
+            Some(z) => format!("scatter-{z}-{x}-{y}"),
+            None => format!("scatter-{x}-{y}"),
+        },
     };
     for (p, v) in at {
         // The axis value to 10 significant digits: `1.02`, not `1.0200000000000002`.

@@ -19,6 +19,7 @@ mod plot;
 mod properties;
 mod readme;
 mod sampling;
+mod scatter;
 mod search;
 mod sensitivity;
 mod study;

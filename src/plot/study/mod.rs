@@ -35,6 +35,7 @@
 //! name is `surface-<x>-<y>` or `map-<z>-<x>-<y>`, followed by `-<param>-<value>` for each `at`.
 
 mod map;
+mod scatter;
 mod surface;
 mod table;
 
@@ -44,9 +45,12 @@ use super::{Format, PlotError, render};
 use crate::analysis::{ResultColumn, Status};
 use crate::doc::Document;
 use crate::study::Outline;
-pub use crate::study::plot::{PlotKind, PlotParam, PlotSpec, parse_plots, plot_params};
+pub use crate::study::plot::{
+    PlotKind, PlotParam, PlotSpec, parse_plots, parse_plots_with, plot_params,
+};
 use crate::study::plot::{distinct, snap};
 use map::MapFigure;
+use scatter::ScatterFigure;
 use std::path::{Path, PathBuf};
 use surface::SurfaceFigure;
 use table::{distinct_values, read_table, study_text_of, table_error};
@@ -243,9 +247,13 @@ pub fn draw(
         return Ok(Vec::new());
     }
     let font = Font::load(font)?;
-    let slices: Vec<Slice> = specs
+    // A scatter draws every row: it has no grid to select.
+    let slices: Vec<Option<Slice>> = specs
         .iter()
-        .map(|s| select(table, s))
+        .map(|s| match s.kind {
+            PlotKind::Scatter => scatter::check_columns(table, s).map(|()| None),
+            _ => select(table, s).map(Some),
+        })
         .collect::<Result<_, _>>()?;
     std::fs::create_dir_all(out_dir).map_err(|e| PlotError::Draw {
         path: out_dir.to_path_buf(),
@@ -259,8 +267,17 @@ pub fn draw(
                 Format::Svg => "svg",
             };
             let path = out_dir.join(format!("{}.{ext}", spec.name));
-            match spec.kind {
-                PlotKind::Surface => render(
+            match (spec.kind, slice) {
+                (PlotKind::Scatter, _) | (_, None) => render(
+                    &ScatterFigure {
+                        table,
+                        spec,
+                        font: &font,
+                    },
+                    &path,
+                    (1200, 900),
+                )?,
+                (PlotKind::Surface, Some(slice)) => render(
                     &SurfaceFigure {
                         table,
                         spec,
@@ -270,7 +287,7 @@ pub fn draw(
                     &path,
                     (1200, 900),
                 )?,
-                PlotKind::Map => render(
+                (PlotKind::Map, Some(slice)) => render(
                     &MapFigure {
                         table,
                         spec,
@@ -377,7 +394,29 @@ fn plot_run(
         .map(|f| f.name().clone())
         .filter(|n| ResultColumn::named(n).is_some())
         .collect();
-    let values = distinct_values(&table_path, &param_names)?;
+    // A scatter draws any numeric column; the others (after the results: derived and sensitivity
+    // columns) are named to it too.
+    let extra_names: Vec<String> = schema.fields()[status_at..]
+        .iter()
+        .filter(|f| f.data_type().is_numeric() && ResultColumn::named(f.name()).is_none())
+        .map(|f| f.name().clone())
+        .collect();
+    // The distinct values of the parameters, which only a surface or a map needs (a scatter of 10⁶
+    // sampled designs should not sort them).
+    let only_scatter = root
+        .get("plot")
+        .and_then(|p| p.as_table_array().ok())
+        .is_some_and(|ts| {
+            ts.iter().all(|t| {
+                t.get("kind")
+                    .is_some_and(|k| k.as_str().is_ok_and(|k| k == "scatter"))
+            })
+        });
+    let values = if only_scatter {
+        vec![Vec::new(); param_names.len()]
+    } else {
+        distinct_values(&table_path, &param_names)?
+    };
     let params: Vec<PlotParam> = param_names
         .iter()
         .zip(values)
@@ -393,10 +432,32 @@ fn plot_run(
         })
         .collect();
     let results: Vec<&str> = result_names.iter().map(String::as_str).collect();
-    let specs = parse_plots(&root, &params, &results).map_err(PlotError::Spec)?;
+    let extra: Vec<&str> = extra_names.iter().map(String::as_str).collect();
+    let specs = parse_plots_with(&root, &params, &results, &extra).map_err(PlotError::Spec)?;
     let out_dir = results_dir.join("plots");
     let mut written = Vec::new();
     for spec in &specs {
+        if spec.kind == PlotKind::Scatter {
+            // Only the columns drawn, and the count of stable intervals for the colours.
+            let mut wanted: Vec<String> = Vec::new();
+            let has = |n: &str| schema.index_of(n).is_ok();
+            for n in [&spec.x, &spec.y]
+                .into_iter()
+                .chain(&spec.z)
+                .map(String::as_str)
+                .chain(["stable_intervals"])
+            {
+                if has(n) && !wanted.iter().any(|w| w == n) {
+                    wanted.push(n.to_string());
+                }
+            }
+            let mut table = read_table(&table_path, &wanted, &[])?;
+            table.name = st.name.clone();
+            table.description = st.description.clone();
+            table.speeds = st.speeds;
+            written.extend(draw(&table, std::slice::from_ref(spec), &out_dir, font)?);
+            continue;
+        }
         let mut wanted: Vec<String> = param_names.clone();
         for n in spec.z.iter().map(String::as_str).chain([
             "stable_width",
@@ -448,12 +509,26 @@ fn pretty_name(name: &str, font: &Font) -> String {
         "xH" => "front frame centre xH".into(),
         "zH" => "front frame centre zH".into(),
         "head_angle" => "head angle".into(),
-        other => match ResultColumn::named(other) {
-            Some(c) => c.label.replace('λ', l),
-            None => other.replace(['.', '_'], " "),
+        other => match (ResultColumn::named(other), sensitivity_parts(other)) {
+            (Some(c), _) => c.label.replace('λ', l),
+            // A sensitivity column: `d_weave_speed_d_c` is "d(weave speed)/dc".
+            (None, Some((of, by))) => {
+                let of = ResultColumn::named(of).map_or(of.replace('_', " "), |c| c.label.into());
+                format!("d({of})/d{}", by.replace("lam", l))
+            }
+            (None, None) => other.replace(['.', '_'], " "),
         },
     };
     pretty
+}
+
+/// The result and the parameter of a sensitivity column: `d_weave_speed_d_c` is (`weave_speed`, `c`).
+fn sensitivity_parts(name: &str) -> Option<(&str, &str)> {
+    crate::stability::COLUMN_PREFIXES.iter().find_map(|pre| {
+        let by = name.strip_prefix(pre)?;
+        let of = pre.strip_prefix("d_")?.strip_suffix("_d_")?;
+        (!by.is_empty()).then_some((of, by))
+    })
 }
 
 /// The unit of column `name` of `table` (empty when unknown).
