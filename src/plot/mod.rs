@@ -12,7 +12,8 @@
 //!   principal axes, the total centre of mass, wheelbase and trail.
 //! - [`study`]: a study's `[[plot]]`s, drawn from its results table (never recomputed): 3-D surfaces of
 //!   the weave and capsize speeds over two parameters (JBike6Batch) and maps of the stable speed width
-//!   with the stable region outlined and weave and capsize contours.
+//!   with the stable region outlined and weave and capsize contours; scatters of any two columns of
+//!   the results table (a sampled study's picture).
 //!
 //! The format follows the output file's extension (`.png` or `.svg`, see [`Format`]). Text needs a
 //! TrueType font, found at run time ([`Font`]): the caller's file if given, else the first usable

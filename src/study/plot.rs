@@ -3,7 +3,7 @@
 //!
 //! ```toml
 //! [[plot]]
-//! kind = "surface"              # or "map"
+//! kind = "surface"              # or "map"; "scatter" is `scatter.rs`'s
 //! x = "trail"                   # a varied parameter
 //! y = "head_angle_deg"          # another one, varied by another axis
 //! z = ["capsize_speed", "weave_speed"]   # result columns (defaults: see `crate::plot::study`)

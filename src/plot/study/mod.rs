@@ -23,6 +23,9 @@
 //! - `kind = "map"`: a heat map of `z` (one column, default `stable_width`) over x and y, the stable
 //!   region (`stable_width > 0`) outlined in black, and contour lines of the weave speed (blue, solid)
 //!   and the capsize speed (vermillion, dashed) labelled with their values (m/s).
+//! - `kind = "scatter"`: every design as a point over any two numeric columns of the table (a
+//!   parameter, a result, a derived or a sensitivity column), coloured by stability or by a third
+//!   column `z` (see `scatter.rs`); no `at`, no grid: the picture of a sampled study.
 //!
 //! A study with more axes than x's and y's picks its slice with `at`: every other axis (with more than
 //! one value) must be fixed by naming one of its parameters and one of its values. The value must be
