@@ -831,6 +831,35 @@ mod tests {
     }
 
     #[test]
+    fn a_scatter_names_any_column_and_waits_for_the_sections_it_needs() {
+        let text = "[[plot]]\nkind = \"scatter\"\nx = \"front_offset\"\ny = \"weave_speed\"\nz = \"trail\"\n\
+                    [[plot]]\nkind = \"scatter\"\nx = \"trail\"\ny = \"wheelbase\"\nformats = [\"svg\"]\n";
+        let doc = Document::parse("s.toml", text).unwrap();
+        let specs = parse_plots_with(&doc.root(), &params(), &RESULTS, &["front_offset"]).unwrap();
+        assert_eq!(specs[0].kind, PlotKind::Scatter);
+        assert_eq!(
+            (specs[0].x.as_str(), specs[0].y.as_str(), &specs[0].z[..]),
+            ("front_offset", "weave_speed", &["trail".to_string()][..])
+        );
+        assert_eq!(specs[0].name, "scatter-trail-front_offset-weave_speed");
+        assert!(specs[1].z.is_empty() && specs[1].at.is_empty());
+        assert_eq!(specs[1].name, "scatter-trail-wheelbase");
+        assert_eq!(specs[1].formats, [ImageFormat::Svg]);
+        // Without the extra columns a derived name is unknown.
+        let e = parse_plots(&doc.root(), &params(), &RESULTS)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("s.toml:3") && e.contains("`front_offset` is not a numeric column"),
+            "{e}"
+        );
+        // A section the columns come from has failed: no plots, and no error of their own.
+        let mut errs = Vec::new();
+        assert!(check_plots(&doc.root(), &params(), &RESULTS, None, &mut errs).is_none());
+        assert!(errs.is_empty());
+    }
+
+    #[test]
     fn a_long_axis_is_searched_by_index_as_its_list_would_be() {
         for grid in [
             Grid::Linspace {
