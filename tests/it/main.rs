@@ -20,6 +20,7 @@ mod plot;
 mod properties;
 mod readme;
 mod sampling;
+mod scatter;
 mod search;
 mod sensitivity;
 mod shipped;
