@@ -241,3 +241,50 @@ fn plot_study_checks_a_scatter_against_the_columns_of_the_table() {
         "the colour bar's label is missing"
     );
 }
+
+#[test]
+fn a_sample_over_the_point_cap_draws_every_stable_design() {
+    if !have_font() {
+        return;
+    }
+    // 210 000 designs, more than the 200 000 points drawn: evenly spaced rows alone would leave
+    // out some stable designs.
+    let dir = tempfile::tempdir().unwrap();
+    let s = crate::support::benchmark_study(
+        dir.path(),
+        "big",
+        "[sample]\nmethod = \"random\"\ncount = 210_000\nseed = 4\n\
+         [[axis]]\nparam = \"c\"\nuniform = { from = -0.02, to = 0.2 }\n\
+         [[axis]]\nparam = \"lam_deg\"\nuniform = { from = 0.0, to = 40.0 }\n\
+         [output]\nformats = [\"csv\", \"arrow\"]\n\
+         [[plot]]\nkind = \"scatter\"\nx = \"c\"\ny = \"lam_deg\"\nformats = [\"svg\"]\n",
+    );
+    let out = dir.path().join("out");
+    crate::support::run_study(&s, &out, &["--quiet"]);
+    let rows = crate::support::csv_maps(&out.join("designs.csv"));
+    let stable = rows
+        .iter()
+        .filter(|r| r["status"] == "ok" && r["stable_intervals"] != "0")
+        .count();
+    assert!(
+        stable > 10_000 && stable < 200_000,
+        "{stable} stable designs"
+    );
+    let svg = String::from_utf8(read(&out.join("plots/scatter-c-lam_deg.svg"))).unwrap();
+    let legend = format!("a stable speed interval ({})", thousands(stable));
+    assert!(svg.contains(&legend), "no {legend:?} in the SVG");
+    assert!(svg.contains("designs drawn (evenly spaced rows, and every stable design)"));
+}
+
+/// `1 185`, `12 034`: digits in groups of three, as the legends write counts.
+fn thousands(n: usize) -> String {
+    let s = n.to_string();
+    let mut out = String::new();
+    for (i, c) in s.chars().enumerate() {
+        if i > 0 && (s.len() - i) % 3 == 0 {
+            out.push(' ');
+        }
+        out.push(c);
+    }
+    out
+}

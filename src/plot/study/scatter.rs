@@ -4,7 +4,8 @@
 //! Designs not analysed (invalid, failed, excluded) are drawn in light grey under the others, when
 //! they have both values (a varied parameter or a derived column); a design without a value of x or
 //! y (a null: no weave speed in the range, not analysed) is left out, and the subtitle counts it. A
-//! table of more than [`MAX_POINTS`] rows is drawn on that many evenly spaced rows, as the subtitle
+//! table of more than [`MAX_POINTS`] rows is drawn on that many evenly spaced rows (and, coloured by
+//! stability, on every stable design besides), as the subtitle
 //! says. Points that would be drawn at one pixel in one colour are drawn once (the last, which is on
 //! top: the picture is the same), so that a dense sample makes a small SVG.
 
@@ -130,18 +131,28 @@ impl ScatterFigure<'_> {
     fn points(&self) -> Points {
         let (table, spec) = (self.table, self.spec);
         let n = table.len();
-        let looked: Vec<usize> = if n > MAX_POINTS {
-            (0..MAX_POINTS)
-                .map(|k| (k as u128 * n as u128 / MAX_POINTS as u128) as usize)
-                .collect()
-        } else {
-            (0..n).collect()
-        };
         let col = |name: &str| table.column(name).map(|c| c.values.as_slice());
         let (xs, ys) = (col(&spec.x).unwrap_or(&[]), col(&spec.y).unwrap_or(&[]));
         let zs = spec.z.first().and_then(|z| col(z));
         let intervals = col("stable_intervals");
         let get = |v: &[f64], r: usize| v.get(r).copied().unwrap_or(f64::NAN);
+        let stable =
+            |r: usize| table.status[r] == Status::Ok && intervals.is_some_and(|s| get(s, r) > 0.0);
+        let looked: Vec<usize> = if n > MAX_POINTS {
+            // Evenly spaced rows, and (coloured by stability) every stable design: they are often
+            // rare, and the point of the picture.
+            let mut rows: Vec<usize> = (0..MAX_POINTS)
+                .map(|k| (k as u128 * n as u128 / MAX_POINTS as u128) as usize)
+                .collect();
+            if zs.is_none() {
+                rows.extend((0..n).filter(|&r| stable(r)));
+                rows.sort_unstable();
+                rows.dedup();
+            }
+            rows
+        } else {
+            (0..n).collect()
+        };
         let with_xy: Vec<usize> = looked
             .iter()
             .copied()
@@ -183,7 +194,7 @@ impl ScatterFigure<'_> {
                 } else {
                     (2, NO_VALUE, 1)
                 }
-            } else if intervals.is_some_and(|s| get(s, r) > 0.0) {
+            } else if stable(r) {
                 (0, STABLE, 2)
             } else {
                 (1, UNSTABLE, 1)
@@ -224,8 +235,13 @@ impl ScatterFigure<'_> {
             .unwrap_or_else(|| format!("{name}: {what}"));
         let drawn = pts.looked - pts.missing;
         let mut sub = vec![if pts.looked < table.len() {
+            let every = if spec.z.is_empty() {
+                ", and every stable design"
+            } else {
+                ""
+            };
             format!(
-                "{} of {} designs drawn (evenly spaced rows)",
+                "{} of {} designs drawn (evenly spaced rows{every})",
                 count(drawn),
                 count(table.len())
             )
