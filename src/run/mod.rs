@@ -116,6 +116,19 @@ pub enum RunError {
         /// What is there.
         what: String,
     },
+    /// The results folder holds a `best/` folder that no completed run of this study wrote: the
+    /// run could not move its best designs there, so it does not start.
+    #[error(
+        "{dir}: it holds a best/ folder ({files}) that is not from a completed run of this study; \
+         whipple writes a search's best designs there: move the folder away (`--fresh` removes \
+         only whipple's own, `<rank>.toml`), or choose another folder with --out"
+    )]
+    StrayBest {
+        /// The results folder.
+        dir: String,
+        /// The first few names in `best/`.
+        files: String,
+    },
     /// Finishing a run whose every chunk is complete failed (a full disk): the chunks are kept.
     #[error(
         "finishing the run failed: {err}; every chunk is complete and kept in {partial}: run the same \
@@ -390,8 +403,9 @@ fn remove_outputs(out: &Path) -> Result<(), RunError> {
     remove_partial(&out.join(PARTIAL))
 }
 
-/// Removes the best designs of a search (`best/`) from `dir`: whipple's `.toml` files in it and its
-/// folders of several searches, then the folder unless it holds other files.
+/// Removes the best designs of a search (`best/`) from `dir`: whipple's files in it
+/// (`<rank>.toml`, in `best/` or in a folder `maximize-…` / `minimize-…` of several searches), then
+/// each folder unless it holds other files, which stay.
 fn remove_best(dir: &Path) -> Result<(), RunError> {
     let best = dir.join(search_out::BEST);
     let Ok(entries) = fs::read_dir(&best) else {
@@ -399,9 +413,11 @@ fn remove_best(dir: &Path) -> Result<(), RunError> {
     };
     for e in entries.flatten() {
         let p = e.path();
-        if p.is_dir() {
+        let name = e.file_name();
+        let name = name.to_string_lossy();
+        if p.is_dir() && (name.starts_with("maximize-") || name.starts_with("minimize-")) {
             remove_best_files(&p)?;
-        } else if p.extension().is_some_and(|x| x == "toml") {
+        } else if is_best_file(&name) {
             remove_file(&p)?;
         }
     }
@@ -411,12 +427,19 @@ fn remove_best(dir: &Path) -> Result<(), RunError> {
 
 fn remove_best_files(dir: &Path) -> Result<(), RunError> {
     for e in fs::read_dir(dir).map_err(|e| io_err(dir, e))?.flatten() {
-        if e.path().extension().is_some_and(|x| x == "toml") {
+        if is_best_file(&e.file_name().to_string_lossy()) {
             remove_file(&e.path())?;
         }
     }
     let _ = fs::remove_dir(dir);
     Ok(())
+}
+
+/// A file name that whipple writes in `best/`: `<rank>.toml`, or its temporary `<rank>.toml.tmp`.
+fn is_best_file(name: &str) -> bool {
+    let rank = name.strip_suffix(".tmp").unwrap_or(name);
+    rank.strip_suffix(".toml")
+        .is_some_and(|r| !r.is_empty() && r.bytes().all(|b| b.is_ascii_digit()))
 }
 
 /// Write `bytes` to `path` through a temporary file and a rename.

@@ -77,6 +77,7 @@ pub fn prepare<'s>(study: &'s Study, out: &Path, opts: Options) -> Result<Prepar
             super::execute::move_out(out, &partial, &m.tables, &steps)?;
             return Ok(Prepared::Completed(Box::new(m)));
         }
+        stray_best(out)?;
         let log = partial.join("progress.log");
         if let Ok(text) = fs::read_to_string(&log) {
             // Complete lines only, for consecutive chunks from 0.
@@ -119,6 +120,7 @@ pub fn prepare<'s>(study: &'s Study, out: &Path, opts: Options) -> Result<Prepar
             }
             super::remove_file(&partial.join("state.json.tmp"))?;
         }
+        stray_best(out)?;
         steps.next("creating partial/")?;
         fs::create_dir_all(&partial).map_err(|e| io_err(&partial, e))?;
         let json = serde_json::to_string_pretty(&state).unwrap_or_default();
@@ -241,4 +243,31 @@ fn finished(out: &Path, partial: &Path) -> Option<Manifest> {
         .iter()
         .all(|t| partial.join(t).exists() || out.join(t).exists())
         .then_some(m)
+}
+
+/// A `best/` folder in a results folder whose run is still to come is not whipple's (its own is
+/// moved there only at the end of a run): refused before anything is computed, since the run could
+/// not move its best designs there, and left as it is.
+fn stray_best(out: &Path) -> Result<(), RunError> {
+    let best = out.join(super::search_out::BEST);
+    let Ok(entries) = fs::read_dir(&best) else {
+        return Ok(());
+    };
+    let mut names: Vec<String> = entries
+        .flatten()
+        .map(|e| {
+            let slash = if e.path().is_dir() { "/" } else { "" };
+            format!("{}{slash}", e.file_name().to_string_lossy())
+        })
+        .collect();
+    if names.is_empty() && fs::remove_dir(&best).is_ok() {
+        return Ok(());
+    }
+    names.sort();
+    let shown = names.iter().take(5).cloned().collect::<Vec<_>>().join(", ");
+    let more = if names.len() > 5 { ", …" } else { "" };
+    Err(RunError::StrayBest {
+        dir: out.display().to_string(),
+        files: format!("{shown}{more}"),
+    })
 }

@@ -12,6 +12,7 @@ mod design;
 mod finish;
 mod fuzz;
 mod hostile;
+mod hostile_search;
 mod import;
 mod integrity;
 mod labels;
