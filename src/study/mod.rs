@@ -341,15 +341,17 @@ impl Study {
             }
             _ => None,
         };
+        let derived = derive::parse_derived(&root, &mut errs);
         let searches = analysis.as_ref().and_then(|analysis| {
             let names: Vec<&str> = crate::analysis::ResultColumn::of(analysis)
                 .into_iter()
                 .map(|c| c.name)
                 .chain(crate::derived::NAMES)
                 .collect();
-            search::parse_searches(&root, &names, &mut errs)
+            let written: Option<Vec<&str>> =
+                derived.as_ref().map(|d| d.iter().map(|q| q.name).collect());
+            search::parse_searches(&root, &names, written.as_deref(), &mut errs)
         });
-        let derived = derive::parse_derived(&root, &mut errs);
         let names: Option<Vec<&str>> = match (&base, &axes, &sample) {
             (Some(_), Some(axes), Some(sample)) => Some(
                 sample

@@ -91,6 +91,7 @@ impl SearchSpec {
 pub(super) fn parse_searches(
     root: &Table<'_, '_>,
     known: &[&str],
+    written: Option<&[&str]>,
     errs: &mut Vec<DocError>,
 ) -> Option<Vec<SearchSpec>> {
     let Some(item) = root.get("search") else {
@@ -103,7 +104,7 @@ pub(super) fn parse_searches(
     let mut out = Vec::with_capacity(tables.len());
     let mut ok = true;
     for t in &tables {
-        match parse_search(t, known, errs) {
+        match parse_search(t, known, written, errs) {
             Some(s) => {
                 if let Some(prev) = out.iter().find(|p: &&SearchSpec| p.slug() == s.slug()) {
                     let at = t.get("objective").map(|i| {
@@ -123,7 +124,15 @@ pub(super) fn parse_searches(
     ok.then_some(out)
 }
 
-fn parse_search(t: &Table<'_, '_>, known: &[&str], errs: &mut Vec<DocError>) -> Option<SearchSpec> {
+/// `written`: the derived quantities that the designs table holds (`[output] derived`), where they
+/// are known; an objective on another derived quantity is an error, since the starts are read from
+/// the table.
+fn parse_search(
+    t: &Table<'_, '_>,
+    known: &[&str],
+    written: Option<&[&str]>,
+    errs: &mut Vec<DocError>,
+) -> Option<SearchSpec> {
     let unknown = t.unknown_keys(
         &SEARCH_KEYS,
         &[("goal", "objective"), ("evaluations", "budget")],
@@ -156,6 +165,14 @@ fn parse_search(t: &Table<'_, '_>, known: &[&str], errs: &mut Vec<DocError>) -> 
             return Err(item.error(format!(
                 "`{name}` is not a numeric result column of this analysis nor a derived \
                  quantity{hint}; the margins' columns need `[analysis] margins = true`"
+            )));
+        }
+        if crate::analysis::ResultColumn::named(name).is_none()
+            && written.is_some_and(|w| !w.contains(&name))
+        {
+            return Err(item.error(format!(
+                "`{name}` is a derived quantity that the designs table does not hold: add it to \
+                 `[output] derived`, since the search starts from the table's best designs"
             )));
         }
         Ok((direction, name.to_string()))

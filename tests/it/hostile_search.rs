@@ -74,3 +74,40 @@ fn a_best_folder_that_whipple_did_not_write_is_refused_before_the_run_and_kept()
     assert!(!out.join("best/1.toml").exists());
     assert_eq!(std::fs::read(out.join("best/mine.toml")).unwrap(), b"x = 1");
 }
+
+/// An objective on a derived quantity that `[output] derived` does not write: before, `check`
+/// said ok and the run failed at its end ("no numeric column"), again on every rerun. Now it is an
+/// error of the study file, with the line and the remedy.
+#[test]
+fn a_derived_objective_not_in_the_table_is_an_error_of_the_study() {
+    let dir = scratch("derived-objective");
+    let body = "[[axis]]\nparam = \"c\"\nlinspace = { from = 0.02, to = 0.12, count = 5 }\n\
+        [search]\nobjective = \"maximize front_offset\"\nstarts = 2\nbudget = 20\n";
+    let study = study_file(&dir, "derived", body);
+    let o = whipple().arg("check").arg(&study).output().unwrap();
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    let e = stderr(&o);
+    assert!(e.contains("derived.toml:7:"), "{e}");
+    assert!(e.contains("front_offset") && e.contains("[output] derived"), "{e}");
+    let o = run(&study, &dir.join("out"), &[]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(!dir.join("out").exists(), "the run started");
+}
+
+/// Excluded designs have derived values, but they are never a search's start; with every design
+/// excluded the search has no start, and the run says so instead of "from 3 starts".
+#[test]
+fn excluded_designs_are_never_starts_and_no_start_is_said() {
+    let dir = scratch("excluded-starts");
+    let body = "[[axis]]\nparam = \"c\"\nlinspace = { from = -0.1, to = 0.1, count = 5 }\n\
+        [constraints]\nwhere = [\"c > 0.5\"]\n[output]\nderived = [\"front_offset\"]\n\
+        [search]\nobjective = \"maximize front_offset\"\nstarts = 3\nbudget = 30\n";
+    let study = study_file(&dir, "excluded", body);
+    let out = dir.join("out");
+    let o = ok(run(&study, &out, &[]));
+    let csv = std::fs::read_to_string(out.join("search.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 1, "rows from excluded starts:\n{csv}");
+    let e = stderr(&o);
+    assert!(e.contains("no design to start from"), "{e}");
+    assert!(!e.contains("from 3 starts"), "{e}");
+}
