@@ -160,9 +160,22 @@ pub fn run(args: RunArgs) -> Result<()> {
 fn best_designs(study: &Study, m: &whipple::output::manifest::Manifest) -> String {
     let mut s = String::new();
     for (spec, found) in study.searches.iter().zip(&m.searches) {
+        if found.starts == 0 {
+            let _ = writeln!(
+                s,
+                "search: {}: no design to start from (none is ok with a value of `{}`)",
+                found.objective, spec.objective
+            );
+            continue;
+        }
+        let fewer = if found.starts < spec.starts {
+            format!(" (of the {} asked: only so many designs have a value)", spec.starts)
+        } else {
+            String::new()
+        };
         let _ = writeln!(
             s,
-            "search: {} from {} starts: {} distinct optima (search.csv has every step)",
+            "search: {} from {} starts{fewer}: {} distinct optima (search.csv has every step)",
             found.objective,
             found.starts,
             found.best.len()

@@ -216,7 +216,7 @@ fn write_best(
         }
         summaries.push(SearchSummary {
             objective: spec.describe(),
-            starts: spec.starts,
+            starts: o.rows.iter().filter(|r| r.status == "start").count() as u64,
             rows: o.rows.len() as u64,
             best: list,
         });
