@@ -343,7 +343,10 @@ pub fn check(args: CheckArgs) -> Result<()> {
             Err(e) if args.studies.len() == 1 => return Err(last_line(e)),
             Err(e) => {
                 let last = last_line(e);
-                eprintln!("error: {last}");
+                eprintln!(
+                    "error: {}",
+                    whipple::doc::visible_controls(&last.to_string(), true)
+                );
                 failed += 1;
             }
         }
@@ -363,8 +366,12 @@ fn last_line(e: StudyError) -> anyhow::Error {
     match e.count_line() {
         None => anyhow::anyhow!("{e}"),
         Some(count) => {
+            // Control characters of the file (in a quoted expression) are shown, not sent raw.
             for e in e.errors() {
-                eprintln!("error: {e}");
+                eprintln!(
+                    "error: {}",
+                    whipple::doc::visible_controls(&e.to_string(), true)
+                );
             }
             anyhow::anyhow!(count)
         }

@@ -111,3 +111,22 @@ fn excluded_designs_are_never_starts_and_no_start_is_said() {
     assert!(e.contains("no design to start from"), "{e}");
     assert!(!e.contains("from 3 starts"), "{e}");
 }
+
+/// A control character in a constraint: each of several errors quotes the expression, and before
+/// only the last line of the output went through `visible_controls`, so an ESC reached the
+/// terminal raw from the others (one file and several alike).
+#[test]
+fn control_characters_in_several_errors_are_shown_not_sent() {
+    let dir = scratch("controls");
+    let body = "[[axis]]\nparam = \"c\"\nvalues = [0.0, 0.1]\n\
+        [constraints]\nwhere = [\"c > \\u001b[31m\", \"c >\"]\n";
+    let study = study_file(&dir, "controls", body);
+    let other = study_file(&dir, "other", body);
+    for args in [vec![&study], vec![&study, &other]] {
+        let o = whipple().arg("check").args(&args).output().unwrap();
+        assert_eq!(o.status.code(), Some(2));
+        let e = stderr(&o);
+        assert!(e.contains("\\x1b[31m"), "{e}");
+        assert!(!e.contains('\u{1b}'), "a raw ESC: {e:?}");
+    }
+}
