@@ -130,3 +130,90 @@ fn control_characters_in_several_errors_are_shown_not_sent() {
         assert!(!e.contains('\u{1b}'), "a raw ESC: {e:?}");
     }
 }
+
+/// Every value of a table as text: CSV's (empty for null, floats in their shortest round-trip
+/// form), Arrow's and Parquet's (formatted the same way).
+fn arrow_cells(batches: &[arrow_array::RecordBatch]) -> Vec<Vec<String>> {
+    use arrow_array::Array;
+    use arrow_array::cast::AsArray;
+    use arrow_array::types::{Float64Type, UInt32Type, UInt64Type};
+    use arrow_schema::DataType;
+    let mut rows = Vec::new();
+    for b in batches {
+        for i in 0..b.num_rows() {
+            let row = b
+                .columns()
+                .iter()
+                .map(|c| {
+                    if c.is_null(i) {
+                        return String::new();
+                    }
+                    match c.data_type() {
+                        DataType::Float64 => {
+                            let x = c.as_primitive::<Float64Type>().value(i);
+                            // The CSV writer's form: ryu's shortest round trip.
+                            ryu::Buffer::new().format(x).to_string()
+                        }
+                        DataType::UInt64 => c.as_primitive::<UInt64Type>().value(i).to_string(),
+                        DataType::UInt32 => c.as_primitive::<UInt32Type>().value(i).to_string(),
+                        _ => c.as_string::<i32>().value(i).to_string(),
+                    }
+                })
+                .collect();
+            rows.push(row);
+        }
+    }
+    rows
+}
+
+/// Derived and sensitivity columns, with excluded and invalid designs among the rows: the CSV, the
+/// Arrow and the Parquet tables hold the same values, nulls in the same places.
+#[test]
+fn csv_arrow_and_parquet_agree_on_derived_and_sensitivity_columns() {
+    let dir = scratch("formats");
+    let body = "[sample]\nmethod = \"random\"\ncount = 40\nseed = 5\n\
+        [[axis]]\nparam = \"c\"\nuniform = { from = -0.05, to = 0.15 }\n\
+        [[axis]]\nparam = \"mH\"\nloguniform = { from = 10.0, to = 0.5 }\n\
+        [[axis]]\nparam = \"rF\"\nvalues = [0.35, -0.1]\n\
+        [constraints]\nwhere = [\"trail > 0\"]\n\
+        [analysis]\nmargins = true\ndouble_roots = true\nsensitivities = \"all\"\n\
+        [output]\nformats = [\"arrow\", \"csv\", \"parquet\"]\nderived = \"all\"\n\
+        [run]\nchunk = 7\n";
+    let study = study_file(&dir, "formats", body);
+    let out = dir.join("out");
+    ok(run(&study, &out, &["--quiet"]));
+    let arrow = whipple::output::ipc::read_file(&out.join("designs.arrow")).unwrap();
+    let pq: Vec<arrow_array::RecordBatch> =
+        parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder::try_new(
+            std::fs::File::open(out.join("designs.parquet")).unwrap(),
+        )
+        .unwrap()
+        .build()
+        .unwrap()
+        .map(Result::unwrap)
+        .collect();
+    let mut r = csv::ReaderBuilder::new()
+        .has_headers(true)
+        .from_path(out.join("designs.csv"))
+        .unwrap();
+    let header: Vec<String> = r.headers().unwrap().iter().map(str::to_string).collect();
+    let names: Vec<String> = arrow[0]
+        .schema()
+        .fields()
+        .iter()
+        .map(|f| f.name().clone())
+        .collect();
+    assert_eq!(header, names);
+    assert!(names.iter().any(|n| n == "d_stable_width_d_lam"));
+    assert!(names.iter().any(|n| n == "steer_gravity_stiffness"));
+    let csv: Vec<Vec<String>> = r
+        .records()
+        .map(|rec| rec.unwrap().iter().map(str::to_string).collect())
+        .collect();
+    let a = arrow_cells(&arrow);
+    assert_eq!(a.len(), 80);
+    let statuses: Vec<&str> = a.iter().map(|r| r[4].as_str()).collect();
+    assert!(statuses.contains(&"excluded") && statuses.contains(&"invalid"));
+    assert!(a == csv, "CSV and Arrow differ");
+    assert!(a == arrow_cells(&pq), "Parquet and Arrow differ");
+}
