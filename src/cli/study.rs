@@ -169,7 +169,10 @@ fn best_designs(study: &Study, m: &whipple::output::manifest::Manifest) -> Strin
             continue;
         }
         let fewer = if found.starts < spec.starts {
-            format!(" (of the {} asked: only so many designs have a value)", spec.starts)
+            format!(
+                " (of the {} asked: only so many designs have a value)",
+                spec.starts
+            )
         } else {
             String::new()
         };

@@ -59,7 +59,10 @@ fn a_best_folder_that_whipple_did_not_write_is_refused_before_the_run_and_kept()
         assert!(e.contains("best/"), "{e}");
         assert!(e.contains("notes.txt") && e.contains("mine.toml"), "{e}");
         assert!(!e.contains("disk"), "{e}");
-        assert!(!out.join("partial").exists(), "{args:?}: computed before refusing");
+        assert!(
+            !out.join("partial").exists(),
+            "{args:?}: computed before refusing"
+        );
         assert_eq!(std::fs::read(out.join("best/notes.txt")).unwrap(), b"mine");
         assert_eq!(std::fs::read(out.join("best/mine.toml")).unwrap(), b"x = 1");
     }
@@ -88,7 +91,10 @@ fn a_derived_objective_not_in_the_table_is_an_error_of_the_study() {
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     let e = stderr(&o);
     assert!(e.contains("derived.toml:7:"), "{e}");
-    assert!(e.contains("front_offset") && e.contains("[output] derived"), "{e}");
+    assert!(
+        e.contains("front_offset") && e.contains("[output] derived"),
+        "{e}"
+    );
     let o = run(&study, &dir.join("out"), &[]);
     assert_eq!(o.status.code(), Some(2));
     assert!(!dir.join("out").exists(), "the run started");
