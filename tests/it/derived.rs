@@ -138,7 +138,7 @@ fn the_benchmark_bicycle_by_hand() {
         ("H_height", 0.7),
         ("F_height", 0.35),
         // tests/data/reference/benchmark.toml (Meijaard et al. 2007, eq. 17): K0δδ.
-        ("steer_gravity_stiffness", -0.8032948845861768808104790),
+        ("steer_gravity_stiffness", -0.803_294_884_586_176_9),
     ];
     check(&b, &exact, 1e-14, "benchmark, exact");
     check(&b, &by_hand(&b), 1e-14, "benchmark, independent formulas");
