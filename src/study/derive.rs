@@ -50,11 +50,14 @@ pub fn slots_into(values: &[f64], b: &Benchmark, out: &mut Vec<f64>) {
 }
 
 /// `[output] derived`: the derived quantities to write as columns, after the results; `"all"` for
-/// every one.
+/// every one but those that are a varied parameter's column already (`varied`, where known: a
+/// JBike6 bike's `trail`, `head_angle_deg`), which a list may not name.
 pub(super) fn parse_derived(
     root: &Table<'_, '_>,
+    varied: Option<&[&str]>,
     errs: &mut Vec<DocError>,
 ) -> Option<Vec<&'static Quantity>> {
+    let is_varied = |name: &str| varied.is_some_and(|v| v.contains(&name));
     let Ok(Some(t)) = root.opt_table("output") else {
         // No table, or not a table (parse_output says so).
         return Some(Vec::new());
@@ -63,7 +66,12 @@ pub(super) fn parse_derived(
         return Some(Vec::new());
     };
     if let Ok("all") = item.as_str() {
-        return Some(derived::QUANTITIES.iter().collect());
+        return Some(
+            derived::QUANTITIES
+                .iter()
+                .filter(|q| !is_varied(q.name))
+                .collect(),
+        );
     }
     let names = keep(errs, item.as_str_array())?;
     let mut out: Vec<&'static Quantity> = Vec::new();
@@ -73,7 +81,14 @@ pub(super) fn parse_derived(
             Some(q) if out.iter().any(|o| o.name == q.name) => {
                 errs.push(item.error(format!("`{name}` is named twice")));
             }
+            Some(q) if is_varied(q.name) => errs.push(item.error(format!(
+                "`{name}` is a varied parameter of this study: its column is in the table already, \
+                 with the same value; leave it out"
+            ))),
             Some(q) => out.push(q),
+            None if name == "all" => errs.push(item.error(
+                "for every derived quantity write `derived = \"all\"`, a string, not a list",
+            )),
             None => {
                 let hint = derived::closest(name)
                     .map(|c| format!("; did you mean `{c}`?"))

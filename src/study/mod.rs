@@ -341,17 +341,6 @@ impl Study {
             }
             _ => None,
         };
-        let derived = derive::parse_derived(&root, &mut errs);
-        let searches = analysis.as_ref().and_then(|analysis| {
-            let names: Vec<&str> = crate::analysis::ResultColumn::of(analysis)
-                .into_iter()
-                .map(|c| c.name)
-                .chain(crate::derived::NAMES)
-                .collect();
-            let written: Option<Vec<&str>> =
-                derived.as_ref().map(|d| d.iter().map(|q| q.name).collect());
-            search::parse_searches(&root, &names, written.as_deref(), &mut errs)
-        });
         let names: Option<Vec<&str>> = match (&base, &axes, &sample) {
             (Some(_), Some(axes), Some(sample)) => Some(
                 sample
@@ -364,6 +353,20 @@ impl Study {
             ),
             _ => None,
         };
+        let derived = derive::parse_derived(&root, names.as_deref(), &mut errs);
+        let searches = analysis.as_ref().and_then(|analysis| {
+            let known: Vec<&str> = crate::analysis::ResultColumn::of(analysis)
+                .into_iter()
+                .map(|c| c.name)
+                .chain(crate::derived::NAMES)
+                .collect();
+            // The derived columns and the varied parameters' (a JBike6 bike's `trail`).
+            let written: Option<Vec<&str>> = derived
+                .as_ref()
+                .zip(names.as_ref())
+                .map(|(d, n)| d.iter().map(|q| q.name).chain(n.iter().copied()).collect());
+            search::parse_searches(&root, &known, written.as_deref(), &mut errs)
+        });
         let constraints = derive::parse_constraints(&root, names.as_deref(), &mut errs);
         let sensitivities =
             derive::parse_sensitivities(&root, base.as_ref().map(|b| &b.2), &mut errs);

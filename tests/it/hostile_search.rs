@@ -223,3 +223,42 @@ fn csv_arrow_and_parquet_agree_on_derived_and_sensitivity_columns() {
     assert!(a == csv, "CSV and Arrow differ");
     assert!(a == arrow_cells(&pq), "Parquet and Arrow differ");
 }
+
+/// A JBike6 bike's `trail` and `head_angle_deg` are both study parameters and derived quantities:
+/// with `derived = "all"` the designs table had two columns named `trail` (which pandas, polars and
+/// `read_f64_column` cannot tell apart). Now `all` leaves out the quantities that are varied
+/// parameters' columns already, and naming one is an error with the line and the rule; an
+/// objective on one reads the varied parameter's column.
+#[test]
+fn a_derived_quantity_that_is_a_varied_parameter_is_not_a_second_column() {
+    let dir = scratch("duplicate-column");
+    let bike = root().join("bikes/schwinn-crown.toml");
+    let text = |derived: &str| {
+        format!(
+            "name = \"dup\"\nbike = \"{}\"\n[[axis]]\nparam = \"trail\"\nlinspace = {{ from = 0.05, to = 0.09, count = 2 }}\n\
+             [[axis]]\nparam = \"head_angle_deg\"\nvalues = [70.0]\n[output]\nderived = {derived}\n\
+             [search]\nobjective = \"minimize trail\"\nstarts = 1\nbudget = 10\n",
+            bike.display()
+        )
+    };
+    let study = dir.join("dup.toml");
+    std::fs::write(&study, text("\"all\"")).unwrap();
+    let out = dir.join("out");
+    ok(run(&study, &out, &["--quiet"]));
+    let csv = std::fs::read_to_string(out.join("designs.csv")).unwrap();
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    for name in ["trail", "head_angle_deg"] {
+        assert_eq!(
+            header.iter().filter(|h| **h == name).count(),
+            1,
+            "{header:?}"
+        );
+    }
+    assert!(header.contains(&"head_angle") && header.contains(&"front_offset"));
+    std::fs::write(&study, text("[\"front_offset\", \"trail\"]")).unwrap();
+    let o = whipple().arg("check").arg(&study).output().unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let e = stderr(&o);
+    assert!(e.contains("dup.toml:10:") && e.contains("`trail`"), "{e}");
+    assert!(e.contains("varied"), "{e}");
+}
