@@ -160,9 +160,25 @@ pub fn run(args: RunArgs) -> Result<()> {
 fn best_designs(study: &Study, m: &whipple::output::manifest::Manifest) -> String {
     let mut s = String::new();
     for (spec, found) in study.searches.iter().zip(&m.searches) {
+        if found.starts == 0 {
+            let _ = writeln!(
+                s,
+                "search: {}: no design to start from (none is ok with a value of `{}`)",
+                found.objective, spec.objective
+            );
+            continue;
+        }
+        let fewer = if found.starts < spec.starts {
+            format!(
+                " (of the {} asked: only so many designs have a value)",
+                spec.starts
+            )
+        } else {
+            String::new()
+        };
         let _ = writeln!(
             s,
-            "search: {} from {} starts: {} distinct optima (search.csv has every step)",
+            "search: {} from {} starts{fewer}: {} distinct optima (search.csv has every step)",
             found.objective,
             found.starts,
             found.best.len()
@@ -330,7 +346,10 @@ pub fn check(args: CheckArgs) -> Result<()> {
             Err(e) if args.studies.len() == 1 => return Err(last_line(e)),
             Err(e) => {
                 let last = last_line(e);
-                eprintln!("error: {last}");
+                eprintln!(
+                    "error: {}",
+                    whipple::doc::visible_controls(&last.to_string(), true)
+                );
                 failed += 1;
             }
         }
@@ -350,8 +369,12 @@ fn last_line(e: StudyError) -> anyhow::Error {
     match e.count_line() {
         None => anyhow::anyhow!("{e}"),
         Some(count) => {
+            // Control characters of the file (in a quoted expression) are shown, not sent raw.
             for e in e.errors() {
-                eprintln!("error: {e}");
+                eprintln!(
+                    "error: {}",
+                    whipple::doc::visible_controls(&e.to_string(), true)
+                );
             }
             anyhow::anyhow!(count)
         }

@@ -332,25 +332,6 @@ impl Study {
         let analysis = parse_analysis(&root, &mut errs);
         let formats = parse_output(&root, &mut errs);
         let chunk = parse_run(&root, analysis.as_ref(), &mut errs);
-        let searches = analysis.as_ref().and_then(|analysis| {
-            let names: Vec<&str> = crate::analysis::ResultColumn::of(analysis)
-                .into_iter()
-                .map(|c| c.name)
-                .chain(crate::derived::NAMES)
-                .collect();
-            search::parse_searches(&root, &names, &mut errs)
-        });
-        // A search picks its starts from the designs table: a derived objective is a column too.
-        let derived = derive::parse_derived(&root, &mut errs).map(|mut d| {
-            for q in searches.iter().flatten() {
-                if let Some(q) = crate::derived::named(&q.objective)
-                    && !d.iter().any(|x| x.name == q.name)
-                {
-                    d.push(q);
-                }
-            }
-            d
-        });
         let names: Option<Vec<&str>> = match (&base, &axes, &sample) {
             (Some(_), Some(axes), Some(sample)) => Some(
                 sample
@@ -363,6 +344,28 @@ impl Study {
             ),
             _ => None,
         };
+        let searches = analysis.as_ref().and_then(|analysis| {
+            let known: Vec<&str> = crate::analysis::ResultColumn::of(analysis)
+                .into_iter()
+                .map(|c| c.name)
+                .chain(crate::derived::NAMES)
+                .collect();
+            search::parse_searches(&root, &known, &mut errs)
+        });
+        // A search picks its starts from the designs table: a derived objective is a column too
+        // (unless it is a varied parameter's column already: a JBike6 bike's `trail`).
+        let derived = derive::parse_derived(&root, names.as_deref(), &mut errs).map(|mut d| {
+            let varied = |n: &str| names.as_ref().is_some_and(|v| v.contains(&n));
+            for q in searches.iter().flatten() {
+                if let Some(q) = crate::derived::named(&q.objective)
+                    && !varied(q.name)
+                    && !d.iter().any(|x| x.name == q.name)
+                {
+                    d.push(q);
+                }
+            }
+            d
+        });
         let constraints = derive::parse_constraints(&root, names.as_deref(), &mut errs);
         let sensitivities =
             derive::parse_sensitivities(&root, base.as_ref().map(|b| &b.2), &mut errs);
