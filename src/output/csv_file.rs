@@ -461,36 +461,41 @@ impl Default for Float {
     }
 }
 
-/// One numeric column of a CSV table, by its header name: empty fields are `None`.
+/// The rows of a CSV designs table whose `status` is `ok` and whose column `name` has a value:
+/// `f(row, value)` for each, in row order, read record by record.
 ///
 /// # Errors
 ///
-/// An unreadable file, no column of that name, or a field that is not a number, with the path.
-pub fn read_f64_column(path: &std::path::Path, name: &str) -> Result<Vec<Option<f64>>, TableError> {
+/// An unreadable file, no `status` column or none of that name, or a field that is not a number,
+/// with the path.
+pub fn for_each_ok_value(
+    path: &std::path::Path,
+    name: &str,
+    mut f: impl FnMut(u64, f64),
+) -> Result<(), TableError> {
     let e = |m: String| TableError::damaged(path, m);
     let mut r = csv::Reader::from_path(path).map_err(|x| e(x.to_string()))?;
-    let at = r
-        .headers()
-        .map_err(|x| e(x.to_string()))?
-        .iter()
-        .position(|h| h == name)
-        .ok_or_else(|| e(format!("no column `{name}`")))?;
-    let mut out = Vec::new();
-    for (line, rec) in r.records().enumerate() {
-        let rec = rec.map_err(|x| e(x.to_string()))?;
+    let header = r.headers().map_err(|x| e(x.to_string()))?;
+    let find = |n: &str| header.iter().position(|h| h == n);
+    let at = find(name).ok_or_else(|| e(format!("no column `{name}`")))?;
+    let status =
+        find("status").ok_or_else(|| e("no `status` column: not a designs table".into()))?;
+    let mut rec = csv::StringRecord::new();
+    let mut row = 0u64;
+    while r.read_record(&mut rec).map_err(|x| e(x.to_string()))? {
         let field = rec.get(at).unwrap_or("");
-        out.push(if field.is_empty() {
-            None
-        } else {
-            Some(field.parse().map_err(|_| {
+        if rec.get(status) == Some("ok") && !field.is_empty() {
+            let v = field.parse().map_err(|_| {
                 e(format!(
                     "row {}: `{field}` in `{name}` is not a number",
-                    line + 1
+                    row + 1
                 ))
-            })?)
-        });
+            })?;
+            f(row, v);
+        }
+        row += 1;
     }
-    Ok(out)
+    Ok(())
 }
 
 #[cfg(test)]

@@ -622,43 +622,72 @@ pub fn read_file(path: &Path) -> Result<Vec<RecordBatch>, TableError> {
     r.collect::<Result<Vec<_>, _>>().map_err(|e| err(path, e))
 }
 
-/// One numeric column (`Float64` or an unsigned integer type) of a complete Arrow IPC file, by
-/// name, read batch by batch with only that column decoded; nulls are `None`.
+/// The rows of a complete Arrow IPC designs table whose `status` is `ok` and whose numeric column
+/// `name` (`Float64` or an unsigned integer type) has a value: `f(row, value)` for each, in row
+/// order, read batch by batch with only those two columns decoded, so memory does not grow with the
+/// table.
 ///
 /// # Errors
 ///
-/// An unreadable or damaged file, or no numeric column of that name, with the path.
-pub fn read_f64_column(path: &Path, name: &str) -> Result<Vec<Option<f64>>, TableError> {
+/// An unreadable or damaged file, or no `status` or numeric column of that name, with the path.
+pub fn for_each_ok_value(
+    path: &Path,
+    name: &str,
+    mut f: impl FnMut(u64, f64),
+) -> Result<(), TableError> {
     use arrow_array::cast::AsArray;
     use arrow_array::types::{Float64Type, UInt32Type, UInt64Type};
     use arrow_schema::DataType;
     let open = || File::open(path).map_err(|e| err(path, e));
     let r =
         arrow_ipc::reader::FileReader::try_new_buffered(open()?, None).map_err(|e| err(path, e))?;
-    let missing = || err(path, format!("no numeric column `{name}`"));
-    let at = r.schema().index_of(name).map_err(|_| missing())?;
-    let r = arrow_ipc::reader::FileReader::try_new_buffered(open()?, Some(vec![at]))
+    let missing = |what: &str| err(path, format!("no {what} column `{name}`"));
+    let at = r.schema().index_of(name).map_err(|_| missing("numeric"))?;
+    let status_at = r
+        .schema()
+        .index_of("status")
+        .map_err(|_| err(path, "no `status` column: not a designs table"))?;
+    let mut columns = vec![at, status_at];
+    columns.sort_unstable();
+    columns.dedup();
+    let r = arrow_ipc::reader::FileReader::try_new_buffered(open()?, Some(columns.clone()))
         .map_err(|e| err(path, e))?;
-    let mut out = Vec::new();
+    let (value_col, status_col) = if at < status_at { (0, 1) } else { (1, 0) };
+    let mut row = 0u64;
     for batch in r {
         let batch = batch.map_err(|e| err(path, e))?;
-        let col = batch.column(0);
-        match col.data_type() {
-            DataType::Float64 => out.extend(col.as_primitive::<Float64Type>().iter()),
-            DataType::UInt32 => out.extend(
-                col.as_primitive::<UInt32Type>()
-                    .iter()
-                    .map(|v| v.map(f64::from)),
-            ),
-            DataType::UInt64 => out.extend(
-                col.as_primitive::<UInt64Type>()
-                    .iter()
-                    .map(|v| v.map(|v| v as f64)),
-            ),
-            _ => return Err(missing()),
+        let status = batch
+            .column(status_col)
+            .as_string_opt::<i32>()
+            .ok_or_else(|| err(path, "the `status` column is not text"))?;
+        let col = batch.column(value_col);
+        let value = |i: usize| -> Option<f64> {
+            if col.is_null(i) {
+                return None;
+            }
+            match col.data_type() {
+                DataType::Float64 => Some(col.as_primitive::<Float64Type>().value(i)),
+                DataType::UInt32 => Some(f64::from(col.as_primitive::<UInt32Type>().value(i))),
+                DataType::UInt64 => Some(col.as_primitive::<UInt64Type>().value(i) as f64),
+                _ => None,
+            }
+        };
+        if !matches!(
+            col.data_type(),
+            DataType::Float64 | DataType::UInt32 | DataType::UInt64
+        ) {
+            return Err(missing("numeric"));
         }
+        for i in 0..batch.num_rows() {
+            if status.value(i) == "ok"
+                && let Some(v) = value(i)
+            {
+                f(row + i as u64, v);
+            }
+        }
+        row += batch.num_rows() as u64;
     }
-    Ok(out)
+    Ok(())
 }
 
 #[cfg(test)]

@@ -23,7 +23,7 @@ pub mod ipc;
 pub mod manifest;
 mod parquet;
 
-pub use csv_file::{CsvFileWriter, CsvRows, Float, read_f64_column as read_csv_f64_column};
+pub use csv_file::{CsvFileWriter, CsvRows, Float, for_each_ok_value as for_each_ok_csv_value};
 pub use designs::{DesignTable, ParamColumn};
 pub use eigen::EigenTable;
 pub use error::TableError;

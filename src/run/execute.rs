@@ -236,15 +236,10 @@ impl Plan<'_> {
         };
         let mut outcomes = Vec::with_capacity(study.searches.len());
         for (k, spec) in study.searches.iter().enumerate() {
-            // Every design with a value, best first: an excluded or invalid design has derived
-            // values in the table but is never a start.
-            let starts = super::search::best_designs(&table, spec, u64::MAX)?;
-            let starts: Vec<u64> = starts
-                .into_iter()
-                .map(|(i, _)| i)
-                .filter(|&i| !super::search::objective(study, spec, &study.values(i)).is_nan())
-                .take(spec.starts as usize)
-                .collect();
+            // The best analysed designs: an excluded or invalid design has derived values in the
+            // table but is never a start.
+            let starts = super::search::best_designs(&table, spec, spec.starts)?;
+            let starts: Vec<u64> = starts.into_iter().map(|(i, _)| i).collect();
             outcomes.push(super::search::search(study, k, &starts));
         }
         super::search_out::write(study, &outcomes, &self.partial)

@@ -18,6 +18,7 @@
 //! are ranked, best first.
 
 use std::cell::Cell;
+use std::collections::BinaryHeap;
 use std::path::Path;
 
 use argmin::core::{CostFunction, Error as ArgminError, IterState, Problem, Solver, State};
@@ -199,7 +200,9 @@ pub fn design_at(study: &Study, values: &[f64]) -> Bike {
 }
 
 /// The `count` best designs of the finished designs table at `table` (an Arrow IPC file or, without
-/// one, CSV) by `spec`'s objective: (index, value), best first, ties by index.
+/// one, CSV) by `spec`'s objective, among those analysed (`status` ok) with a value of it: (index,
+/// value), best first, ties by index. The table is read as a stream and only `count` designs are
+/// kept, so memory does not grow with the table.
 ///
 /// # Errors
 ///
@@ -209,23 +212,59 @@ pub fn best_designs(
     spec: &SearchSpec,
     count: u64,
 ) -> Result<Vec<(u64, f64)>, TableError> {
-    let values = if table.extension().is_some_and(|e| e == "arrow") {
-        crate::output::ipc::read_f64_column(table, &spec.objective)?
+    // The kept designs, the worst on top: (key, index), smaller is better.
+    let mut kept: BinaryHeap<(Key, u64)> = BinaryHeap::new();
+    let direction = spec.direction;
+    let mut offer = |row: u64, v: f64| {
+        if v.is_nan() || count == 0 {
+            return;
+        }
+        let k = Key(match direction {
+            Direction::Maximize => -v,
+            Direction::Minimize => v,
+        });
+        if (kept.len() as u64) < count {
+            kept.push((k, row));
+        } else if kept.peek().is_some_and(|top| (k, row) < *top) {
+            kept.pop();
+            kept.push((k, row));
+        }
+    };
+    if table.extension().is_some_and(|e| e == "arrow") {
+        crate::output::ipc::for_each_ok_value(table, &spec.objective, &mut offer)?;
     } else {
-        crate::output::read_csv_f64_column(table, &spec.objective)?
-    };
-    let mut found: Vec<(u64, f64)> = values
+        crate::output::for_each_ok_csv_value(table, &spec.objective, &mut offer)?;
+    }
+    let mut found: Vec<(Key, u64)> = kept.into_vec();
+    found.sort();
+    Ok(found
         .into_iter()
-        .enumerate()
-        .filter_map(|(i, v)| v.filter(|v| !v.is_nan()).map(|v| (i as u64, v)))
-        .collect();
-    let key = |v: f64| match spec.direction {
-        Direction::Maximize => -v,
-        Direction::Minimize => v,
-    };
-    found.sort_by(|a, b| key(a.1).total_cmp(&key(b.1)).then(a.0.cmp(&b.0)));
-    found.truncate(count as usize);
-    Ok(found)
+        .map(|(k, i)| {
+            let v = match direction {
+                Direction::Maximize => -k.0,
+                Direction::Minimize => k.0,
+            };
+            (i, v)
+        })
+        .collect())
+}
+
+/// A float ordered by `total_cmp`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Key(f64);
+
+impl Eq for Key {}
+
+impl PartialOrd for Key {
+    fn partial_cmp(&self, other: &Self) -> Option<std::cmp::Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
+impl Ord for Key {
+    fn cmp(&self, other: &Self) -> std::cmp::Ordering {
+        self.0.total_cmp(&other.0)
+    }
 }
 
 /// Runs search number `k` of the study from the designs `starts` (indices, best first).

@@ -288,3 +288,19 @@ fn a_bad_search_is_an_error_naming_the_line_and_rule() {
     assert_eq!(out.status.code(), Some(2), "{err}");
     assert!(err.contains("nothing to search"), "{err}");
 }
+
+#[test]
+fn starts_read_from_a_csv_only_table_are_those_of_an_arrow_table() {
+    let dir = tempfile::tempdir().unwrap();
+    let arrow = benchmark_study(dir.path(), "a", BODY);
+    let csv = benchmark_study(
+        dir.path(),
+        "c",
+        &format!("{BODY}[output]\nformats = [\"csv\"]\n"),
+    );
+    let (a, c) = (dir.path().join("a"), dir.path().join("c"));
+    run(&arrow, &a, &["--quiet"]);
+    run(&csv, &c, &["--quiet"]);
+    assert!(a.join("designs.arrow").exists() && !c.join("designs.arrow").exists());
+    assert!(read(&a.join("search.csv")) == read(&c.join("search.csv")));
+}
