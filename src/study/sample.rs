@@ -171,8 +171,11 @@ pub(super) fn parse_sample(
     let method = t.require("method").and_then(|item| {
         let name = item.as_str()?;
         Method::from_name(name).ok_or_else(|| {
+            let hint = crate::doc::closest(name, Method::NAMES)
+                .map(|c| format!(" (did you mean \"{c}\"?)"))
+                .unwrap_or_default();
             item.error(format!(
-                "unknown sampling method; use one of {}",
+                "unknown sampling method{hint}; use one of {}",
                 Method::NAMES.map(|m| format!("\"{m}\"")).join(", ")
             ))
         })

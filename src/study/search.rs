@@ -150,12 +150,21 @@ fn parse_search(t: &Table<'_, '_>, known: &[&str], errs: &mut Vec<DocError>) -> 
             }
         };
         if !known.contains(&name) {
-            let hint = closest(name, known.iter().copied())
-                .map(|c| format!(" (did you mean `{c}`?)"))
-                .unwrap_or_default();
+            let column = crate::analysis::ResultColumn::named(name);
+            let hint = match column.map(|c| c.presence) {
+                Some(crate::analysis::Presence::Margins) => {
+                    "; it needs `[analysis] margins = true`".to_string()
+                }
+                Some(crate::analysis::Presence::DoubleRoots) => {
+                    "; it needs `[analysis] double_roots = true`".to_string()
+                }
+                _ => closest(name, known.iter().copied())
+                    .map(|c| format!(" (did you mean `{c}`?)"))
+                    .unwrap_or_default(),
+            };
             return Err(item.error(format!(
                 "`{name}` is not a numeric result column of this analysis nor a derived \
-                 quantity{hint}; the margins' columns need `[analysis] margins = true`"
+                 quantity{hint}"
             )));
         }
         Ok((direction, name.to_string()))

@@ -173,7 +173,11 @@ fn sobol_prefixes_of_a_power_of_two_are_stratified() {
 fn a_bad_sample_is_an_error_naming_the_line_and_rule() {
     let dir = tempfile::tempdir().unwrap();
     let axis = "[[axis]]\nparam = \"xH\"\nuniform = { from = 0.6, to = 1.4 }\n";
-    let cases: [(&str, &str); 8] = [
+    let cases: [(&str, &str); 9] = [
+        (
+            &format!("[sample]\nmethod = \"sobl\"\ncount = 10\n{axis}"),
+            "unknown sampling method (did you mean \"sobol\"?)",
+        ),
         (axis, "is sampled: add a [sample] table"),
         (
             "[sample]\nmethod = \"sobol\"\ncount = 10\n[[axis]]\nparam = \"c\"\nvalues = [0.0]\n",

@@ -239,7 +239,7 @@ fn a_bad_search_is_an_error_naming_the_line_and_rule() {
         ),
         (
             "objective = \"maximize max_stability\"",
-            "need `[analysis] margins = true`",
+            "it needs `[analysis] margins = true`",
         ),
         (
             "objective = \"largest stable_width\"",
