@@ -171,10 +171,18 @@ impl Plan<'_> {
         // Each table's length and SHA-256, in the order of `tables` (not the Arrow copies that only
         // `partial/` holds, for Parquet).
         let tables = table_files(study);
-        let table_checks = tables
+        let mut table_checks: Vec<TableFile> = tables
             .iter()
             .filter_map(|t| digests.iter().find(|d| &d.path == t).cloned())
             .collect();
+        // The searches' best designs too, so that a rerun and --verify check them.
+        let best = format!("{}/", super::search_out::BEST);
+        table_checks.extend(
+            digests
+                .iter()
+                .filter(|d| d.path.starts_with(&best))
+                .cloned(),
+        );
         let wall = clock.elapsed().as_secs_f64();
         let computed = study.designs() - self.resumed_designs;
         let manifest = Manifest {

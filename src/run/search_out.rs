@@ -91,8 +91,8 @@ pub fn columns(study: &Study) -> Vec<Column> {
     c
 }
 
-/// Writes the search tables and the best designs into `dir` (`partial/`): the tables' lengths and
-/// SHA-256, and the manifest's summaries.
+/// Writes the search tables and the best designs into `dir` (`partial/`): the lengths and SHA-256 of
+/// the tables and of the best designs' files, and the manifest's summaries.
 pub(super) fn write(
     study: &Study,
     outcomes: &[Outcome],
@@ -169,6 +169,16 @@ pub(super) fn write(
         });
     }
     let summaries = write_best(study, outcomes, dir)?;
+    for b in summaries.iter().flat_map(|s| &s.best) {
+        let path = dir.join(&b.file);
+        let f = fs::File::open(&path).map_err(|e| io_err(&path, e))?;
+        let (sha256, bytes) = sha256_reader(f).map_err(|e| io_err(&path, e))?;
+        files.push(TableFile {
+            path: b.file.clone(),
+            bytes,
+            sha256,
+        });
+    }
     Ok((files, summaries))
 }
 

@@ -84,7 +84,17 @@ impl Running {
 pub(super) fn check_lengths(out: &Path, m: &Manifest) -> Result<(), RunError> {
     for t in &m.table_files {
         let path = out.join(&t.path);
-        let len = fs::metadata(&path).map_err(|e| io_err(&path, e))?.len();
+        let len = match fs::metadata(&path) {
+            Ok(m) => m.len(),
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+                return Err(damaged(
+                    out,
+                    t,
+                    format!("missing, not the file of {} bytes", t.bytes),
+                ));
+            }
+            Err(e) => return Err(io_err(&path, e)),
+        };
         if len != t.bytes {
             return Err(damaged(
                 out,

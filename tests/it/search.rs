@@ -165,6 +165,35 @@ fn every_best_bike_reproduces_its_row_and_the_manifest() {
             .iter()
             .any(|t| t == "search.arrow")
     );
+    // The best designs are checked with the tables: by --verify, and by every rerun.
+    let verify = ok(whipple()
+        .arg("run")
+        .arg(&s)
+        .arg("--out")
+        .arg(&out)
+        .arg("--verify")
+        .output()
+        .unwrap());
+    let listed = String::from_utf8_lossy(&verify.stdout);
+    assert!(
+        listed.contains("best/maximize-stable_width/1.toml: ok"),
+        "{listed}"
+    );
+    std::fs::remove_file(out.join("best/minimize-weave_speed/1.toml")).unwrap();
+    let rerun = whipple()
+        .arg("run")
+        .arg(&s)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&rerun.stderr);
+    assert_eq!(rerun.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("best/minimize-weave_speed/1.toml is damaged (missing"),
+        "{err}"
+    );
+    assert!(out.join("search.csv").exists(), "nothing is removed");
 }
 
 #[test]
