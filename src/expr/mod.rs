@@ -1,4 +1,4 @@
-//! A small expression grammar for study constraints and search objectives.
+//! A small expression grammar for study constraints (a search objective is one column name).
 //!
 //! ```text
 //! constraint := expr cmp expr                      one comparison, no more

@@ -17,9 +17,10 @@ use crate::linear::Matrices;
 use crate::study::{Study, slots_into};
 
 /// Evaluates design `design` of `study` (its bike `bike`, its varied parameters' `values`) with
-/// `analysis` (the study's, or one without eigenvalues for a search): a design
-/// that breaks a constraint is `excluded` and not analysed, any other as [`evaluate`]; its extra
-/// columns (the derived quantities of `[output] derived`) appended to `extra`.
+/// `analysis` (the study's, or one without eigenvalues for a search): a design that breaks a
+/// constraint is `excluded` and not analysed, any other as [`evaluate`]; its extra columns (the
+/// derived quantities of `[output] derived`, then the sensitivities) appended to `extra` (`None`:
+/// not computed, as in a search). A panic anywhere becomes a `failed` row.
 pub fn evaluate_design(
     study: &Study,
     analysis: &AnalysisSpec,
@@ -27,16 +28,66 @@ pub fn evaluate_design(
     values: &[f64],
     design: u64,
     eigen: &mut Vec<EigenRow>,
-    extra: &mut Vec<f64>,
+    mut extra: Option<&mut Vec<f64>>,
 ) -> Record {
+    let (n0, e0) = (eigen.len(), extra.as_ref().map_or(0, |e| e.len()));
+    let run = || {
+        design_record(
+            study,
+            analysis,
+            bike,
+            values,
+            design,
+            eigen,
+            extra.as_deref_mut(),
+        )
+    };
+    match catch_unwind(AssertUnwindSafe(run)) {
+        Ok(r) => r,
+        Err(panic) => {
+            eigen.truncate(n0);
+            if let Some(e) = extra {
+                e.truncate(e0);
+                let n = study.derived.len() + 3 * study.sensitivities.len();
+                e.extend(std::iter::repeat_n(f64::NAN, n));
+            }
+            Record::failed(format!("internal error: {}", panic_message(panic.as_ref())))
+        }
+    }
+}
+
+fn design_record(
+    study: &Study,
+    analysis: &AnalysisSpec,
+    bike: &Bike,
+    values: &[f64],
+    design: u64,
+    eigen: &mut Vec<EigenRow>,
+    mut extra: Option<&mut Vec<f64>>,
+) -> Record {
+    let columns = extra.is_some();
     let needs_benchmark = !study.constraints.is_empty()
-        || !study.derived.is_empty()
-        || !study.sensitivities.is_empty();
+        || columns && (!study.derived.is_empty() || !study.sensitivities.is_empty());
     let b = needs_benchmark.then(|| bike.benchmark());
-    if let Some(b) = &b {
+    if let (Some(b), Some(extra)) = (&b, extra.as_deref_mut()) {
         let all = crate::derived::values(b);
         extra.extend(study.derived.iter().map(|q| all[q.index()]));
     }
+    let sensitivities = |extra: Option<&mut Vec<f64>>, r: &Record| {
+        let Some(extra) = extra else { return };
+        if study.sensitivities.is_empty() {
+            return;
+        }
+        if r.status == crate::analysis::Status::Ok {
+            let b = b.unwrap_or_else(|| bike.benchmark());
+            let s = crate::stability::sensitivities(&b, analysis.speed_from, analysis.speed_to);
+            for &p in &study.sensitivities {
+                extra.extend(s.get(p).values());
+            }
+        } else {
+            extra.extend(std::iter::repeat_n(f64::NAN, 3 * study.sensitivities.len()));
+        }
+    };
     if let Some(b) = &b
         && !study.constraints.is_empty()
     {
@@ -49,24 +100,23 @@ pub fn evaluate_design(
             study.constraints.iter().find(|c| !c.compiled.holds(&s))
         });
         if let Some(c) = broken {
-            let n = 3 * study.sensitivities.len();
-            extra.extend(std::iter::repeat_n(f64::NAN, n));
-            return Record::excluded(format!("the constraint `{}` does not hold", c.text));
+            let r = Record::excluded(format!("the constraint `{}` does not hold", c.text));
+            sensitivities(extra, &r);
+            return r;
         }
     }
     let r = evaluate(bike, analysis, design, eigen);
-    if !study.sensitivities.is_empty() {
-        if r.status == crate::analysis::Status::Ok {
-            let b = b.unwrap_or_else(|| bike.benchmark());
-            let s = crate::stability::sensitivities(&b, analysis.speed_from, analysis.speed_to);
-            for &p in &study.sensitivities {
-                extra.extend(s.get(p).values());
-            }
-        } else {
-            extra.extend(std::iter::repeat_n(f64::NAN, 3 * study.sensitivities.len()));
-        }
-    }
+    sensitivities(extra, &r);
     r
+}
+
+/// The message of a caught panic.
+fn panic_message(panic: &(dyn std::any::Any + Send)) -> String {
+    panic
+        .downcast_ref::<&str>()
+        .map(|s| s.to_string())
+        .or_else(|| panic.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "unknown panic".to_string())
 }
 
 /// Evaluates the design `bike` (index `design`), appending its eigenvalue rows (if the study asks for
@@ -84,12 +134,7 @@ pub fn evaluate(
         Ok(r) => r,
         Err(panic) => {
             eigen.truncate(n0);
-            let msg = panic
-                .downcast_ref::<&str>()
-                .map(|s| s.to_string())
-                .or_else(|| panic.downcast_ref::<String>().cloned())
-                .unwrap_or_else(|| "unknown panic".to_string());
-            Record::failed(format!("internal error: {msg}"))
+            Record::failed(format!("internal error: {}", panic_message(panic.as_ref())))
         }
     }
 }

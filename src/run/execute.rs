@@ -364,7 +364,7 @@ impl Plan<'_> {
                 values,
                 cursor.index,
                 &mut rows.eigen,
-                &mut rows.extra,
+                Some(&mut rows.extra),
             );
             out.counts.add(r.status, 1);
             rows.records.push(r);

@@ -4,7 +4,7 @@
 //! The bike is the study's base bike (with its rider combined into B, `rider =`), the `[set]` values
 //! and the axis values of the design, named `<study> design <index>`; written at full precision, it
 //! gives `whipple analyze` the design's row to the last digit. [`Which`] names the design: an index of
-//! the designs table, or a row of a search table (`search:ROW`, which no run writes yet).
+//! the designs table, or a row of a search table (`search:ROW`, a row of `search.arrow`).
 
 use std::path::{Path, PathBuf};
 

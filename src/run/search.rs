@@ -62,9 +62,30 @@ impl Variable {
         }
     }
 
-    /// The coordinate of the value `x` of its first parameter, in [0, 1].
-    fn coordinate(&self, x: f64) -> f64 {
-        let (a, b) = (self.from[0], self.to[0]);
+    /// The parameter that gives the coordinate: the one whose ends are farthest apart (another
+    /// may not move at all: `from = [0.9, 0.0]`, `to = [0.9, 0.16]`).
+    fn lead(&self) -> usize {
+        let span = |j: usize| {
+            if self.log {
+                (self.to[j] / self.from[j]).ln().abs()
+            } else {
+                (self.to[j] - self.from[j]).abs()
+            }
+        };
+        (0..self.columns.len())
+            .max_by(|&i, &j| span(i).total_cmp(&span(j)).then(j.cmp(&i)))
+            .unwrap_or(0)
+    }
+
+    /// The coordinate, in [0, 1], of the design whose varied values are `values` (column order).
+    fn coordinate_of(&self, values: &[f64]) -> f64 {
+        let j = self.lead();
+        self.coordinate(j, values[self.columns[j]])
+    }
+
+    /// The coordinate of the value `x` of its parameter `j`, in [0, 1].
+    fn coordinate(&self, j: usize, x: f64) -> f64 {
+        let (a, b) = (self.from[j], self.to[j]);
         let y = if self.log {
             (x / a).ln() / (b / a).ln()
         } else {
@@ -171,15 +192,8 @@ pub fn objective(study: &Study, spec: &SearchSpec, values: &[f64]) -> f64 {
         eigen_speeds: Vec::new(),
         ..study.analysis.clone()
     };
-    let record: Record = super::design::evaluate_design(
-        study,
-        &analysis,
-        &bike,
-        values,
-        0,
-        &mut Vec::new(),
-        &mut Vec::new(),
-    );
+    let record: Record =
+        super::design::evaluate_design(study, &analysis, &bike, values, 0, &mut Vec::new(), None);
     if record.status != Status::Ok {
         return f64::NAN;
     }
@@ -219,10 +233,11 @@ pub fn best_designs(
         if v.is_nan() || count == 0 {
             return;
         }
+        // + 0.0: −0 and +0 are one value (ties by index).
         let k = Key(match direction {
             Direction::Maximize => -v,
             Direction::Minimize => v,
-        });
+        } + 0.0);
         if (kept.len() as u64) < count {
             kept.push((k, row));
         } else if kept.peek().is_some_and(|top| (k, row) < *top) {
@@ -338,10 +353,7 @@ fn refine(
     design: u64,
 ) -> Vec<SearchRow> {
     let base = study.values(design);
-    let y0: Vec<f64> = vars
-        .iter()
-        .map(|v| v.coordinate(base[v.columns[0]]))
-        .collect();
+    let y0: Vec<f64> = vars.iter().map(|v| v.coordinate_of(&base)).collect();
     let cost = Cost {
         study,
         spec,
@@ -467,17 +479,19 @@ fn distinct_optima(rows: &[SearchRow], vars: &[Variable], direction: Direction) 
         };
         order.then(a.0.cmp(&b.0))
     });
-    let coords = |r: &SearchRow| -> Vec<f64> {
-        vars.iter()
-            .map(|v| v.coordinate(r.values[v.columns[0]]))
-            .collect()
-    };
+    let coords =
+        |r: &SearchRow| -> Vec<f64> { vars.iter().map(|v| v.coordinate_of(&r.values)).collect() };
+    // The columns no coordinate moves (`values` axes): optima on two of their values differ.
+    let fixed: Vec<usize> = (0..rows.first().map_or(0, |r| r.values.len()))
+        .filter(|c| !vars.iter().any(|v| v.columns.contains(c)))
+        .collect();
     let mut out: Vec<(Vec<f64>, Optimum)> = Vec::new();
     for (i, r) in ends {
         let c = coords(r);
-        let near = out
-            .iter()
-            .any(|(o, _)| o.iter().zip(&c).all(|(a, b)| (a - b).abs() < DISTINCT));
+        let near = out.iter().any(|(o, opt)| {
+            o.iter().zip(&c).all(|(a, b)| (a - b).abs() < DISTINCT)
+                && fixed.iter().all(|&k| opt.values[k] == r.values[k])
+        });
         if !near {
             let rank = out.len() as u32 + 1;
             out.push((

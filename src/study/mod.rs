@@ -395,6 +395,37 @@ impl Study {
             }
             _ => None,
         };
+        // A surface or map is a slice of the grid: the sampled parameters have no values to slice
+        // at. Said now, not after the run.
+        if let (Some(plots), Some(Some(sample))) = (&plots, &sample) {
+            let tables = root.get("plot").and_then(|p| p.as_table_array().ok());
+            let sampled: Vec<&str> = sample
+                .axes
+                .iter()
+                .flat_map(|a| &a.params)
+                .map(|p| p.name.as_str())
+                .collect();
+            for (k, spec) in plots.iter().enumerate() {
+                if spec.kind == plot::PlotKind::Scatter {
+                    continue;
+                }
+                let line = tables
+                    .as_ref()
+                    .and_then(|t| t.get(k))
+                    .and_then(|t| t.line());
+                errs.push(DocError::Invalid {
+                    location: doc.location(line),
+                    key: format!("plot[{k}].kind"),
+                    value: format!("\"{}\"", spec.kind.as_str()),
+                    rule: format!(
+                        "a {} is drawn over a grid, and this study samples {}: use \
+                         kind = \"scatter\", which draws every design",
+                        spec.kind.as_str(),
+                        sampled.join(", ")
+                    ),
+                });
+            }
+        }
         if let (Some(searches), Some(axes), Some(sample)) = (&searches, &axes, &sample)
             && let Some(first) = searches.first()
             && sample.is_none()

@@ -173,7 +173,16 @@ fn sobol_prefixes_of_a_power_of_two_are_stratified() {
 fn a_bad_sample_is_an_error_naming_the_line_and_rule() {
     let dir = tempfile::tempdir().unwrap();
     let axis = "[[axis]]\nparam = \"xH\"\nuniform = { from = 0.6, to = 1.4 }\n";
-    let cases: [(&str, &str); 9] = [
+    let cases: [(&str, &str); 10] = [
+        (
+            &format!(
+                "[sample]\nmethod = \"sobol\"\ncount = 10\n{axis}[[axis]]\nparam = \"c\"\n\
+                 linspace = {{ from = 0.0, to = 0.1, count = 3 }}\n[[axis]]\nparam = \"w\"\n\
+                 linspace = {{ from = 0.9, to = 1.1, count = 3 }}\n\
+                 [[plot]]\nkind = \"map\"\nx = \"c\"\ny = \"w\"\n"
+            ),
+            "a map is drawn over a grid, and this study samples xH: use kind = \"scatter\"",
+        ),
         (
             &format!("[sample]\nmethod = \"sobl\"\ncount = 10\n{axis}"),
             "unknown sampling method (did you mean \"sobol\"?)",

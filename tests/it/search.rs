@@ -333,3 +333,57 @@ fn starts_read_from_a_csv_only_table_are_those_of_an_arrow_table() {
     assert!(a.join("designs.arrow").exists() && !c.join("designs.arrow").exists());
     assert!(read(&a.join("search.csv")) == read(&c.join("search.csv")));
 }
+
+#[test]
+fn an_axis_whose_first_parameter_is_fixed_starts_each_search_at_its_design() {
+    // `xH` does not move on this axis, `c` does: the coordinate is c's. Before, every start began at
+    // the axis's `from` end (0/0 read as 0) and the starts' traces were one.
+    let dir = tempfile::tempdir().unwrap();
+    let body = "[[axis]]\nparams = [\"xH\", \"c\"]\n\
+        linspace = { from = [0.9, 0.0], to = [0.9, 0.16], count = 9 }\n\
+        [search]\nobjective = \"maximize stable_width\"\nstarts = 3\nbudget = 200\n";
+    let s = benchmark_study(dir.path(), "s", body);
+    let out = dir.path().join("out");
+    run(&s, &out, &["--quiet"]);
+    let trace = csv_maps(&out.join("search.csv"));
+    let of = |start: &str| -> Vec<String> {
+        trace
+            .iter()
+            .filter(|r| r["start"] == start && r["status"] != "start")
+            .map(|r| r["c"].clone())
+            .collect()
+    };
+    assert_ne!(of("1"), of("2"), "two starts took the same steps");
+    // Each start's first step is within a simplex step (0.05 of the axis: 0.008 m) of its design.
+    for start in ["0", "1", "2"] {
+        let first = trace.iter().find(|r| r["start"] == start).unwrap();
+        let c0: f64 = first["c"].parse().unwrap();
+        if let Some(next) = trace
+            .iter()
+            .find(|r| r["start"] == start && r["status"] == "improved")
+        {
+            let c1: f64 = next["c"].parse().unwrap();
+            assert!((c1 - c0).abs() <= 0.016, "start {start}: {c0} then {c1}");
+        }
+    }
+}
+
+#[test]
+fn optima_on_two_values_of_a_values_axis_are_two() {
+    let dir = tempfile::tempdir().unwrap();
+    let body = "[sample]\nmethod = \"random\"\ncount = 40\nseed = 1\n\
+        [[axis]]\nparam = \"c\"\nuniform = { from = 0.02, to = 0.16 }\n\
+        [[axis]]\nparam = \"lam_deg\"\nvalues = [10.0, 18.0]\n\
+        [search]\nobjective = \"maximize stable_width\"\nstarts = 80\nbudget = 60\n";
+    let s = benchmark_study(dir.path(), "s", body);
+    let out = dir.path().join("out");
+    run(&s, &out, &["--quiet"]);
+    let m: serde_json::Value = serde_json::from_slice(&read(&out.join("manifest.json"))).unwrap();
+    let tilts: Vec<f64> = m["searches"][0]["best"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|b| b["values"][1].as_f64().unwrap())
+        .collect();
+    assert!(tilts.contains(&10.0) && tilts.contains(&18.0), "{tilts:?}");
+}

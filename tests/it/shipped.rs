@@ -104,6 +104,21 @@ fn the_two_mass_skate_findings_of_the_readme() {
     assert_eq!(best(0), "29.71287959757195");
     assert_eq!(best(1), "0.22756678998403498");
     says(&text, "ends at 0.22756678998403498 m/s");
+    // Where it is: xB, zB, xH, zH, mH, lam_deg.
+    let v: Vec<f64> = m["searches"][1]["best"][0]["values"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    let place = format!(
+        "both masses near x = {:.3} m, the rear one {:.3} m up, the front one {:.3} m up and {:.2} kg, \
+         tilt −{:.2}°",
+        v[0], -v[1], -v[3], v[4], -v[5]
+    );
+    assert_eq!(format!("{:.3}", v[2]), format!("{:.3}", v[0]));
+    assert!(v[5] < 0.0);
+    says(&text, &place);
     says(&text, "at 29.71287959757195 m/s");
     // The separating quantity.
     let scores: Vec<(String, f64)> = [
@@ -119,6 +134,19 @@ fn the_two_mass_skate_findings_of_the_readme() {
         (k.to_string(), a.max(1.0 - a))
     })
     .collect();
+    // The directions the README gives: stable designs have lower K0δδ, higher xB and total_com_x,
+    // lower front_offset and tilt (an AUC below 1/2 is "lower is stable").
+    let raw: Vec<bool> = [
+        "steer_gravity_stiffness",
+        "xB",
+        "total_com_x",
+        "front_offset",
+        "lam_deg",
+    ]
+    .iter()
+    .map(|k| auc(&ok_rows, k) > 0.5)
+    .collect();
+    assert_eq!(raw, [false, true, true, false, false]);
     let shown: Vec<String> = scores.iter().map(|(_, a)| format!("{a:.3}")).collect();
     assert_eq!(
         shown,
