@@ -407,31 +407,24 @@ fn remove_outputs(out: &Path) -> Result<(), RunError> {
 /// (`<rank>.toml`, in `best/` or in a folder `maximize-…` / `minimize-…` of several searches), then
 /// each folder unless it holds other files, which stay.
 fn remove_best(dir: &Path) -> Result<(), RunError> {
-    let best = dir.join(search_out::BEST);
-    let Ok(entries) = fs::read_dir(&best) else {
+    remove_best_folder(&dir.join(search_out::BEST), true)
+}
+
+/// Whipple's files in a `best/` folder (at the top, in its `maximize-…`/`minimize-…` folders too),
+/// then the folder unless other files remain.
+fn remove_best_folder(folder: &Path, top: bool) -> Result<(), RunError> {
+    let Ok(entries) = fs::read_dir(folder) else {
         return Ok(());
     };
     for e in entries.flatten() {
-        let p = e.path();
-        let name = e.file_name();
-        let name = name.to_string_lossy();
-        if p.is_dir() && (name.starts_with("maximize-") || name.starts_with("minimize-")) {
-            remove_best_files(&p)?;
+        let (p, name) = (e.path(), e.file_name().to_string_lossy().into_owned());
+        if top && p.is_dir() && (name.starts_with("maximize-") || name.starts_with("minimize-")) {
+            remove_best_folder(&p, false)?;
         } else if is_best_file(&name) {
             remove_file(&p)?;
         }
     }
-    let _ = fs::remove_dir(&best);
-    Ok(())
-}
-
-fn remove_best_files(dir: &Path) -> Result<(), RunError> {
-    for e in fs::read_dir(dir).map_err(|e| io_err(dir, e))?.flatten() {
-        if is_best_file(&e.file_name().to_string_lossy()) {
-            remove_file(&e.path())?;
-        }
-    }
-    let _ = fs::remove_dir(dir);
+    let _ = fs::remove_dir(folder);
     Ok(())
 }
 
