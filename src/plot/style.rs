@@ -44,6 +44,22 @@ pub fn mode_color(m: Mode) -> RGBColor {
     }
 }
 
+/// The colour at `t` in [0, 1] (NaN: 0) of a sequential scale through `stops`, evenly spaced,
+/// interpolated linearly in RGB.
+pub fn ramp(stops: &[(u8, u8, u8)], t: f64) -> RGBColor {
+    let t = if t.is_finite() {
+        t.clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    let x = t * (stops.len() - 1) as f64;
+    let k = (x.floor() as usize).min(stops.len() - 2);
+    let f = x - k as f64;
+    let mix = |a: u8, b: u8| (f64::from(a) + (f64::from(b) - f64::from(a)) * f).round() as u8;
+    let (a, b) = (stops[k], stops[k + 1]);
+    RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
+}
+
 /// `c` mixed with white: `t` = 0 is `c`, 1 is white.
 pub fn lighten(c: RGBColor, t: f64) -> RGBColor {
     let f = |x: u8| (f64::from(x) + (255.0 - f64::from(x)) * t).round() as u8;

@@ -26,17 +26,7 @@ fn green(t: f64) -> RGBColor {
         (0, 104, 55),
         (0, 69, 41),
     ];
-    let t = if t.is_finite() {
-        t.clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    let x = t * (STOPS.len() - 1) as f64;
-    let k = (x.floor() as usize).min(STOPS.len() - 2);
-    let f = x - k as f64;
-    let mix = |a: u8, b: u8| (f64::from(a) + (f64::from(b) - f64::from(a)) * f).round() as u8;
-    let (a, b) = (STOPS[k], STOPS[k + 1]);
-    RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
+    crate::plot::style::ramp(&STOPS, t)
 }
 
 /// Cells with no value (an ok design without the quantity: no stable speed, no crossing).
