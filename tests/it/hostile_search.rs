@@ -2,39 +2,15 @@
 //! that whipple did not write, an objective on a derived quantity that the table does not hold or
 //! that excluded designs have, and a search with no design to start from.
 
-use std::path::{Path, PathBuf};
-use std::process::Output;
+use std::path::PathBuf;
 
-use crate::support::{ok, root, whipple};
+use crate::support::{benchmark_study, ok, root, run_unchecked, stderr, whipple};
 
 fn scratch(test: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("whipple-hsearch-{}-{test}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     dir
-}
-
-fn study_file(dir: &Path, name: &str, body: &str) -> PathBuf {
-    let bike = root().join("bikes/benchmark.toml");
-    let path = dir.join(format!("{name}.toml"));
-    let text = format!("name = \"{name}\"\nbike = \"{}\"\n{body}", bike.display());
-    std::fs::write(&path, text).unwrap();
-    path
-}
-
-fn run(study: &Path, out: &Path, args: &[&str]) -> Output {
-    whipple()
-        .arg("run")
-        .arg(study)
-        .arg("--out")
-        .arg(out)
-        .args(args)
-        .output()
-        .unwrap()
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
 const SEARCH: &str = "[[axis]]\nparam = \"c\"\nlinspace = { from = 0.02, to = 0.12, count = 5 }\n\
@@ -47,13 +23,13 @@ const SEARCH: &str = "[[axis]]\nparam = \"c\"\nlinspace = { from = 0.02, to = 0.
 #[test]
 fn a_best_folder_that_whipple_did_not_write_is_refused_before_the_run_and_kept() {
     let dir = scratch("stray-best");
-    let study = study_file(&dir, "stray", SEARCH);
+    let study = benchmark_study(&dir, "stray", SEARCH);
     let out = dir.join("out");
     std::fs::create_dir_all(out.join("best")).unwrap();
     std::fs::write(out.join("best/notes.txt"), "mine").unwrap();
     std::fs::write(out.join("best/mine.toml"), "x = 1").unwrap();
     for args in [&[][..], &["--fresh"][..]] {
-        let o = run(&study, &out, args);
+        let o = run_unchecked(&study, &out, args);
         assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
         let e = stderr(&o);
         assert!(e.contains("best/"), "{e}");
@@ -68,10 +44,10 @@ fn a_best_folder_that_whipple_did_not_write_is_refused_before_the_run_and_kept()
     }
     // Moved away, the run completes; `--fresh` then removes whipple's best designs only.
     std::fs::remove_dir_all(out.join("best")).unwrap();
-    ok(run(&study, &out, &[]));
+    ok(run_unchecked(&study, &out, &[]));
     assert!(out.join("best/1.toml").exists());
     std::fs::write(out.join("best/mine.toml"), "x = 1").unwrap();
-    let o = run(&study, &out, &["--fresh"]);
+    let o = run_unchecked(&study, &out, &["--fresh"]);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(stderr(&o).contains("mine.toml"), "{}", stderr(&o));
     assert!(!out.join("best/1.toml").exists());
@@ -85,9 +61,9 @@ fn a_derived_objective_not_in_the_table_becomes_a_column() {
     let dir = scratch("derived-objective");
     let body = "[[axis]]\nparam = \"c\"\nlinspace = { from = 0.02, to = 0.12, count = 5 }\n\
         [search]\nobjective = \"maximize front_offset\"\nstarts = 2\nbudget = 20\n";
-    let study = study_file(&dir, "derived", body);
+    let study = benchmark_study(&dir, "derived", body);
     let out = dir.join("out");
-    ok(run(&study, &out, &[]));
+    ok(run_unchecked(&study, &out, &[]));
     let header = std::fs::read_to_string(out.join("designs.csv")).unwrap();
     let header = header.lines().next().unwrap_or("");
     assert!(header.ends_with(",front_offset"), "{header}");
@@ -103,9 +79,9 @@ fn excluded_designs_are_never_starts_and_no_start_is_said() {
     let body = "[[axis]]\nparam = \"c\"\nlinspace = { from = -0.1, to = 0.1, count = 5 }\n\
         [constraints]\nwhere = [\"c > 0.5\"]\n[output]\nderived = [\"front_offset\"]\n\
         [search]\nobjective = \"maximize front_offset\"\nstarts = 3\nbudget = 30\n";
-    let study = study_file(&dir, "excluded", body);
+    let study = benchmark_study(&dir, "excluded", body);
     let out = dir.join("out");
-    let o = ok(run(&study, &out, &[]));
+    let o = ok(run_unchecked(&study, &out, &[]));
     let csv = std::fs::read_to_string(out.join("search.csv")).unwrap();
     assert_eq!(csv.lines().count(), 1, "rows from excluded starts:\n{csv}");
     let e = stderr(&o);
@@ -121,8 +97,8 @@ fn control_characters_in_several_errors_are_shown_not_sent() {
     let dir = scratch("controls");
     let body = "[[axis]]\nparam = \"c\"\nvalues = [0.0, 0.1]\n\
         [constraints]\nwhere = [\"c > \\u001b[31m\", \"c >\"]\n";
-    let study = study_file(&dir, "controls", body);
-    let other = study_file(&dir, "other", body);
+    let study = benchmark_study(&dir, "controls", body);
+    let other = benchmark_study(&dir, "other", body);
     for args in [vec![&study], vec![&study, &other]] {
         let o = whipple().arg("check").args(&args).output().unwrap();
         assert_eq!(o.status.code(), Some(2));
@@ -180,9 +156,9 @@ fn csv_arrow_and_parquet_agree_on_derived_and_sensitivity_columns() {
         [analysis]\nmargins = true\ndouble_roots = true\nsensitivities = \"all\"\n\
         [output]\nformats = [\"arrow\", \"csv\", \"parquet\"]\nderived = \"all\"\n\
         [run]\nchunk = 7\n";
-    let study = study_file(&dir, "formats", body);
+    let study = benchmark_study(&dir, "formats", body);
     let out = dir.join("out");
-    ok(run(&study, &out, &["--quiet"]));
+    ok(run_unchecked(&study, &out, &["--quiet"]));
     let arrow = whipple::output::ipc::read_file(&out.join("designs.arrow")).unwrap();
     let pq: Vec<arrow_array::RecordBatch> =
         parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder::try_new(
@@ -239,7 +215,7 @@ fn a_derived_quantity_that_is_a_varied_parameter_is_not_a_second_column() {
     let study = dir.join("dup.toml");
     std::fs::write(&study, text("\"all\"")).unwrap();
     let out = dir.join("out");
-    ok(run(&study, &out, &["--quiet"]));
+    ok(run_unchecked(&study, &out, &["--quiet"]));
     let csv = std::fs::read_to_string(out.join("designs.csv")).unwrap();
     let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
     for name in ["trail", "head_angle_deg"] {

@@ -7,22 +7,7 @@ use std::process::Output;
 
 use sha2::{Digest, Sha256};
 
-use crate::support::{TABLES, grid_study, ok, root, whipple};
-
-fn run(study: &Path, out: &Path, args: &[&str]) -> Output {
-    whipple()
-        .arg("run")
-        .arg(study)
-        .arg("--out")
-        .arg(out)
-        .args(args)
-        .output()
-        .unwrap()
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
+use crate::support::{TABLES, grid_study, ok, root, run_unchecked as run, stderr};
 
 fn stdout(o: &Output) -> String {
     String::from_utf8_lossy(&o.stdout).into_owned()

@@ -7,18 +7,7 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::support::{ok, root, whipple};
-
-/// Whether a system font is installed; the drawing tests are skipped (with a note) without one.
-fn have_font() -> bool {
-    let any = whipple::plot::FONT_SEARCH_PATHS
-        .iter()
-        .any(|p| Path::new(p).is_file());
-    if !any {
-        eprintln!("no system font (apt-get install fonts-dejavu-core): picture test skipped");
-    }
-    any
-}
+use crate::support::{have_font, ok, root, whipple};
 
 fn bike(name: &str) -> PathBuf {
     root().join("bikes").join(name)

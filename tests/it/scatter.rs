@@ -6,18 +6,7 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::support::{ok, read, root, whipple};
-
-/// Whether a system font is installed; the drawing tests are skipped (with a note) without one.
-fn have_font() -> bool {
-    let any = whipple::plot::FONT_SEARCH_PATHS
-        .iter()
-        .any(|p| Path::new(p).is_file());
-    if !any {
-        eprintln!("no system font (apt-get install fonts-dejavu-core): picture test skipped");
-    }
-    any
-}
+use crate::support::{have_font, ok, read, root, whipple};
 
 /// 256 Sobol designs over the trail and the steer-axis tilt of the benchmark bike, with the front
 /// offset and the sensitivities to `c` as columns, and `plots` after them.

@@ -114,3 +114,31 @@ pub fn csv_maps(path: &Path) -> Vec<std::collections::HashMap<String, String>> {
         })
         .collect()
 }
+
+/// `whipple run STUDY --out OUT ARGS…`, whatever its exit status.
+pub fn run_unchecked(study: &Path, out: &Path, args: &[&str]) -> Output {
+    whipple()
+        .arg("run")
+        .arg(study)
+        .arg("--out")
+        .arg(out)
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+/// A command's standard error, as text.
+pub fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// Whether a system font is installed; the drawing tests are skipped (with a note) without one.
+pub fn have_font() -> bool {
+    let any = whipple::plot::FONT_SEARCH_PATHS
+        .iter()
+        .any(|p| Path::new(p).is_file());
+    if !any {
+        eprintln!("no system font (apt-get install fonts-dejavu-core): picture test skipped");
+    }
+    any
+}

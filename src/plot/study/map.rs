@@ -441,20 +441,7 @@ fn draw_colour_bar<DB: DrawingBackend>(
     let (_, rows) = chart.plotting_area().get_pixel_range();
     let (top, bottom) = (rows.start, rows.end);
     let (x0, x1) = (bx + 12, bx + 12 + (sz.tick * 1.4).round() as i32);
-    let n = (bottom - top).max(1);
-    for k in 0..n {
-        let t = 1.0 - f64::from(k) / f64::from(n - 1).max(1.0);
-        root.draw(&Rectangle::new(
-            [(x0, top + k), (x1, top + k + 1)],
-            green(t).filled(),
-        ))
-        .map_err(de)?;
-    }
-    root.draw(&Rectangle::new(
-        [(x0, top), (x1, bottom)],
-        style::line(INK, 1),
-    ))
-    .map_err(de)?;
+    colour_strip(root, (x0, x1), (top, bottom), green)?;
     let tick_st = font
         .text(sz.tick, INK)
         .pos(Pos::new(HPos::Left, VPos::Center));
@@ -528,4 +515,29 @@ fn point_along(p: &[(i32, i32)], d: f64) -> (i32, i32) {
         left -= l;
     }
     p.last().copied().unwrap_or((0, 0))
+}
+
+/// A colour bar's strip from `top` (t = 1) to `bottom` (t = 0), one pixel row a colour of `colour`,
+/// outlined.
+pub(super) fn colour_strip<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    (x0, x1): (i32, i32),
+    (top, bottom): (i32, i32),
+    colour: impl Fn(f64) -> RGBColor,
+) -> DrawResult {
+    let n = (bottom - top).max(1);
+    for k in 0..n {
+        let t = 1.0 - f64::from(k) / f64::from(n - 1).max(1.0);
+        root.draw(&Rectangle::new(
+            [(x0, top + k), (x1, top + k + 1)],
+            colour(t).filled(),
+        ))
+        .map_err(de)?;
+    }
+    root.draw(&Rectangle::new(
+        [(x0, top), (x1, bottom)],
+        style::line(INK, 1),
+    ))
+    .map_err(de)?;
+    Ok(())
 }

@@ -379,20 +379,7 @@ fn draw_colour_bar<DB: DrawingBackend>(
     let (_, rows) = chart.plotting_area().get_pixel_range();
     let (top, bottom) = (rows.start, rows.end);
     let (x0, x1) = (bx + 12, bx + 12 + (sz.tick * 1.4).round() as i32);
-    let n = (bottom - top).max(1);
-    for k in 0..n {
-        let t = 1.0 - f64::from(k) / f64::from(n - 1).max(1.0);
-        root.draw(&Rectangle::new(
-            [(x0, top + k), (x1, top + k + 1)],
-            viridis(t).filled(),
-        ))
-        .map_err(de)?;
-    }
-    root.draw(&Rectangle::new(
-        [(x0, top), (x1, bottom)],
-        style::line(INK, 1),
-    ))
-    .map_err(de)?;
+    super::map::colour_strip(root, (x0, x1), (top, bottom), viridis)?;
     let tick_st = font
         .text(sz.tick, INK)
         .pos(Pos::new(HPos::Left, VPos::Center));
