@@ -8,6 +8,7 @@ mod eig;
 mod format;
 mod plot;
 mod progress;
+mod shard;
 mod study;
 
 pub use study::Interrupted;
@@ -38,6 +39,8 @@ enum Command {
     Run(study::RunArgs),
     /// Check study files and print their design count, axes, first and last designs and output size
     Check(study::CheckArgs),
+    /// Put the shards of a study (`whipple run --shard K/N`) together into one results folder
+    Merge(shard::MergeArgs),
     /// Write one design of a finished study run as a bike file (by default in the base bike's description)
     Design(design::Args),
     /// Pictures (PNG or SVG): eigenvalue plots and the bike diagram of one bike, a study's plots
@@ -101,6 +104,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Design(args) => design::run(args),
         Command::Run(args) => study::run(args),
         Command::Check(args) => study::check(args),
+        Command::Merge(args) => shard::merge(args),
         Command::Plot(cmd) => plot::run(cmd),
     }
 }

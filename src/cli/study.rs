@@ -41,6 +41,18 @@ pub struct RunArgs {
     /// Start even when the estimated size of the tables exceeds the free space of the disk
     #[arg(long)]
     no_space_check: bool,
+    /// Compute one shard of the study, in the dataset layout: K/N (shard K of N, 0 ≤ K < N), or
+    /// `auto` (from SLURM_ARRAY_TASK_ID, or JOB_COMPLETION_INDEX with --shard-count); put the
+    /// shards together with `whipple merge`
+    #[arg(long, value_name = "K/N|auto", conflicts_with = "verify")]
+    shard: Option<String>,
+    /// The number of shards for `--shard auto` (then the array index is the shard itself)
+    #[arg(long, value_name = "N", requires = "shard", value_parser = clap::value_parser!(u64).range(1..))]
+    shard_count: Option<u64>,
+    /// A pilot: compute only N designs evenly spread over the study (design j is the study's
+    /// ⌊j·D/N⌋), into results/<name>-pilot-<N> unless --out
+    #[arg(long, value_name = "N", conflicts_with = "shard", value_parser = clap::value_parser!(u64).range(1..))]
+    limit: Option<u64>,
 }
 
 #[derive(Debug, clap::Args)]
@@ -63,12 +75,30 @@ pub fn run(args: RunArgs) -> Result<()> {
     )
     .map_err(last_line)?;
     print_notes(&study);
-    let out = args
-        .out
-        .clone()
-        .unwrap_or_else(|| PathBuf::from("results").join(&study.name));
+    let shard = match &args.shard {
+        Some(text) => Some(super::shard::shard(
+            text,
+            args.shard_count,
+            &super::shard::env_var,
+        )?),
+        None => None,
+    };
+    let study = match args.limit {
+        Some(n) => study.pilot(n),
+        None => study,
+    };
+    let out = args.out.clone().unwrap_or_else(|| {
+        PathBuf::from("results").join(match args.limit {
+            Some(n) => format!("{}-pilot-{n}", study.name),
+            None => study.name.clone(),
+        })
+    });
+    let threads = match args.threads {
+        Some(n) => n as usize,
+        None => super::shard::default_threads(&super::shard::env_var),
+    };
     let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(args.threads.unwrap_or(0) as usize)
+        .num_threads(threads)
         .build()
         .context("starting the worker threads")?;
     results_folder(&out)?;
@@ -81,8 +111,9 @@ pub fn run(args: RunArgs) -> Result<()> {
     let opts = Options {
         fresh: args.fresh,
         fault: test_fault(),
+        shard,
     };
-    let plan = match run::prepare(&study, &out, opts)? {
+    let mut plan = match run::prepare(&study, &out, opts)? {
         Prepared::UpToDate(m) => {
             if !args.quiet {
                 eprintln!(
@@ -118,13 +149,14 @@ pub fn run(args: RunArgs) -> Result<()> {
             "{}: resuming: {} of {} chunks ({} of {} designs) already complete",
             out.display(),
             plan.resumed_chunks,
-            study.chunks(),
+            plan.chunks_in_all(),
             plan.resumed_designs,
-            study.designs()
+            plan.designs_in_all()
         );
     }
+    plan.invoked(super::shard::invocation());
     quiet_panics();
-    let bar = progress::bar(study.designs(), plan.resumed_designs, args.quiet);
+    let bar = progress::bar(plan.designs_in_all(), plan.resumed_designs, args.quiet);
     let result =
         pool.install(|| plan.execute_until(&|n| bar.inc(n), &|| STOP.load(Ordering::Relaxed)));
     bar.finish_and_clear();
@@ -134,10 +166,22 @@ pub fn run(args: RunArgs) -> Result<()> {
         }
         r => r?,
     };
-    draw_plots(&study, &out, &args)?;
+    if shard.is_none() && args.limit.is_none() {
+        draw_plots(&study, &out, &args)?;
+    }
     if !args.quiet {
+        let what = match (&m.shard, &m.pilot) {
+            (Some(s), _) => format!(
+                "shard {}/{} ({} parts; put the shards together with `whipple merge`)",
+                s.index,
+                s.count,
+                s.parts.len()
+            ),
+            (None, Some(p)) => format!("pilot of {} of the study's {} designs", p.designs, p.of),
+            (None, None) => "complete".to_string(),
+        };
         eprintln!(
-            "{}: {} designs ({} ok, {} invalid, {} failed{}) in {:.3} s, {:.0} designs/s on {} threads",
+            "{}: {what}: {} designs ({} ok, {} invalid, {} failed{}) in {:.3} s, {:.0} designs/s on {} threads",
             out.display(),
             m.designs,
             m.status.ok,
@@ -273,27 +317,32 @@ fn test_fault() -> Option<run::Fault> {
 
 /// Draws the study's `[[plot]]` pictures from its complete tables.
 fn draw_plots(study: &Study, out: &std::path::Path, args: &RunArgs) -> Result<()> {
+    if !study.plots.is_empty() {
+        draw_plots_of(out, args.font.as_deref(), args.quiet);
+    }
+    Ok(())
+}
+
+/// Draws the `[[plot]]` pictures of the complete results in `out`, if its study has any.
+pub fn draw_plots_of(out: &std::path::Path, font: Option<&std::path::Path>, quiet: bool) {
     // The tables are complete and on disk, so the run has completed whatever happens to the pictures
     // (drawn from the tables, never recomputed): a picture that cannot be drawn is a warning that
     // says how to draw it later, not a failed run.
-    if !study.plots.is_empty() {
-        match whipple::plot::study::plot_study_dir(out, args.font.as_deref()) {
-            Ok(written) => {
-                if !args.quiet {
-                    for path in written {
-                        eprintln!("wrote {}", path.display());
-                    }
+    match whipple::plot::study::plot_study_dir(out, font) {
+        Ok(written) => {
+            if !quiet {
+                for path in written {
+                    eprintln!("wrote {}", path.display());
                 }
             }
-            Err(e) => eprintln!(
-                "warning: {}: the tables are complete, but the study's plots were not drawn: {e}; \
-                 draw them with `whipple plot study {}`",
-                out.display(),
-                out.display()
-            ),
         }
+        Err(e) => eprintln!(
+            "warning: {}: the tables are complete, but the study's plots were not drawn: {e}; \
+             draw them with `whipple plot study {}`",
+            out.display(),
+            out.display()
+        ),
     }
-    Ok(())
 }
 
 /// Refuses a results folder `out` that is a file, or lies under one (rather than "File exists").

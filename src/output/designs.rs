@@ -126,7 +126,7 @@ impl DesignTable {
             .collect();
         // One pass over the rows, appending to every column.
         for (i, r) in rows.records.iter().enumerate() {
-            design.append_value(rows.first + i as u64);
+            design.append_value(rows.index(i));
             for (j, col) in params.iter_mut().enumerate() {
                 col.append_value(rows.values[i * p + j]);
             }
@@ -178,7 +178,7 @@ impl DesignTable {
             .collect();
         let mut w = CsvRows::new(out);
         for (i, r) in rows.records.iter().enumerate() {
-            w.index(rows.first + i as u64);
+            w.index(rows.index(i));
             for &x in &rows.values[i * p..(i + 1) * p] {
                 w.float_in(x);
             }

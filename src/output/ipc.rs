@@ -147,26 +147,9 @@ impl IpcFileWriter {
         let mut blocks = Vec::new();
         let mut offset = head.len() as u64;
         while offset < len {
-            let mut prefix = [0u8; 8];
-            r.read_exact(&mut prefix).map_err(|e| err(path, e))?;
-            if prefix[..4] != [0xff; 4] {
-                return Err(err(path, format!("no message at byte {offset}")));
-            }
-            let meta_len = i32::from_le_bytes([prefix[4], prefix[5], prefix[6], prefix[7]]);
-            if meta_len <= 0 {
+            let Some((meta_len, body)) = next_message(&mut r, path, offset, None)? else {
                 return Err(err(path, format!("end of stream at byte {offset}")));
-            }
-            let mut meta = vec![0u8; meta_len as usize];
-            r.read_exact(&mut meta).map_err(|e| err(path, e))?;
-            let message = arrow_ipc::root_as_message(&meta)
-                .map_err(|e| err(path, format!("bad message at byte {offset}: {e}")))?;
-            if message.header_type() != arrow_ipc::MessageHeader::RecordBatch {
-                return Err(err(path, format!("not a record batch at byte {offset}")));
-            }
-            let body = message.bodyLength();
-            if body < 0 {
-                return Err(err(path, format!("bad body length at byte {offset}")));
-            }
+            };
             blocks.push(arrow_ipc::Block::new(offset as i64, 8 + meta_len, body));
             r.seek_relative(body).map_err(|e| err(path, e))?;
             offset += 8 + meta_len as u64 + body as u64;
@@ -192,6 +175,42 @@ impl IpcFileWriter {
             len,
             blocks,
         })
+    }
+
+    /// Appends the record batches of the complete file at `from`, written by an [`IpcFileWriter`]
+    /// for the same schema, byte for byte (a part of a dataset into one file).
+    ///
+    /// # Errors
+    ///
+    /// I/O errors; a file of another schema, or damaged, with its path.
+    pub fn append_file(&mut self, from: &Path) -> Result<(), TableError> {
+        let head = header(&self.schema).map_err(|e| err(from, e))?;
+        let f = File::open(from).map_err(|e| err(from, e))?;
+        let mut r = BufReader::new(f);
+        let mut start = vec![0u8; head.len()];
+        r.read_exact(&mut start).map_err(|e| err(from, e))?;
+        if start != head {
+            return Err(err(from, "not the header of this table's schema"));
+        }
+        let mut offset = head.len() as u64;
+        let mut meta = Vec::new();
+        while let Some((meta_len, body)) = next_message(&mut r, from, offset, Some(&mut meta))? {
+            self.file.write_all(&meta).map_err(|e| err(&self.path, e))?;
+            let copied = std::io::copy(&mut (&mut r).take(body as u64), &mut self.file)
+                .map_err(|e| err(from, e))?;
+            if copied != body as u64 {
+                return Err(err(
+                    from,
+                    format!("the message at byte {offset} is cut short"),
+                ));
+            }
+            self.blocks
+                .push(arrow_ipc::Block::new(self.len as i64, 8 + meta_len, body));
+            let n = 8 + meta_len as u64 + body as u64;
+            self.len += n;
+            offset += n;
+        }
+        Ok(())
     }
 
     /// Appends an encoded record batch (from [`encode`]).
@@ -572,6 +591,46 @@ fn stream_start(schema: &SchemaRef) -> Result<u64, ArrowError> {
         .unwrap_or(head.len()) as u64)
 }
 
+/// Reads the prefix and metadata of the message at `offset` (a record batch) from `r`, leaving `r` at
+/// its body: its metadata length (with padding) and body length, or `None` at the end-of-stream
+/// marker. With `keep`, the prefix and metadata bytes are put there.
+fn next_message(
+    r: &mut impl Read,
+    path: &Path,
+    offset: u64,
+    keep: Option<&mut Vec<u8>>,
+) -> Result<Option<(i32, i64)>, TableError> {
+    let mut prefix = [0u8; 8];
+    r.read_exact(&mut prefix).map_err(|e| err(path, e))?;
+    if prefix[..4] != [0xff; 4] {
+        return Err(err(path, format!("no message at byte {offset}")));
+    }
+    let meta_len = i32::from_le_bytes([prefix[4], prefix[5], prefix[6], prefix[7]]);
+    if meta_len == 0 {
+        return Ok(None);
+    }
+    if meta_len < 0 {
+        return Err(err(path, format!("bad message length at byte {offset}")));
+    }
+    let mut meta = vec![0u8; meta_len as usize];
+    r.read_exact(&mut meta).map_err(|e| err(path, e))?;
+    let message = arrow_ipc::root_as_message(&meta)
+        .map_err(|e| err(path, format!("bad message at byte {offset}: {e}")))?;
+    if message.header_type() != arrow_ipc::MessageHeader::RecordBatch {
+        return Err(err(path, format!("not a record batch at byte {offset}")));
+    }
+    let body = message.bodyLength();
+    if body < 0 {
+        return Err(err(path, format!("bad body length at byte {offset}")));
+    }
+    if let Some(k) = keep {
+        k.clear();
+        k.extend_from_slice(&prefix);
+        k.extend_from_slice(&meta);
+    }
+    Ok(Some((meta_len, body)))
+}
+
 /// The record batches in the first `len` bytes of an IPC file of `schema` being written (no footer
 /// needed), in order, as an iterator.
 ///
@@ -582,7 +641,7 @@ pub fn read_prefix(
     path: &Path,
     schema: &SchemaRef,
     len: u64,
-) -> Result<impl Iterator<Item = Result<RecordBatch, TableError>>, TableError> {
+) -> Result<impl Iterator<Item = Result<RecordBatch, TableError>> + use<>, TableError> {
     let start = stream_start(schema).map_err(|e| err(path, e))?;
     let mut f = File::open(path).map_err(|e| err(path, e))?;
     f.seek(SeekFrom::Start(start)).map_err(|e| err(path, e))?;

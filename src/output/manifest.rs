@@ -155,6 +155,101 @@ pub struct Manifest {
     /// The `[search]`es of the study and what they found (none without one).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub searches: Vec<SearchSummary>,
+    /// `files` (one file per table and format) or `dataset` (folders of parts).
+    #[serde(default = "files_layout")]
+    pub layout: String,
+    /// The dataset layout's chunks per part (absent in the `files` layout).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub part_chunks: Option<u64>,
+    /// In a shard's manifest (`shards/shard-K-of-N.json`): which shard it is and its parts.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shard: Option<ShardInfo>,
+    /// A pilot's (`whipple run --limit N`): its designs and those of the whole study.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pilot: Option<PilotInfo>,
+    /// The command line of the run (of its last session), or of `whipple merge`.
+    #[serde(default)]
+    pub command: Vec<String>,
+    /// The git commit whipple was built from (`-dirty` with uncommitted changes), when it was.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub git_commit: Option<String>,
+    /// The machine of the last session.
+    #[serde(default)]
+    pub host: Host,
+    /// The sessions of the run: 1, plus one per resume (summed over the shards when merged).
+    #[serde(default)]
+    pub sessions: u64,
+    /// Wall time summed over every session (and every shard), in s.
+    #[serde(default)]
+    pub total_wall_seconds: f64,
+    /// CPU time (user and system) summed over every session (and every shard), in s.
+    #[serde(default)]
+    pub cpu_seconds: f64,
+    /// In a merged manifest: each shard's manifest, less its columns and texts.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub shards: Vec<ShardSummary>,
+}
+
+fn files_layout() -> String {
+    "files".to_string()
+}
+
+/// Which shard a shard's manifest is.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct ShardInfo {
+    /// K of `--shard K/N`, from 0.
+    pub index: u64,
+    /// N.
+    pub count: u64,
+    /// The parts it computed (part p covers chunks p·part_chunks …).
+    pub parts: Vec<u64>,
+}
+
+/// What a pilot is of.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct PilotInfo {
+    /// Designs computed (`--limit`).
+    pub designs: u64,
+    /// Designs of the whole study; the pilot's design j is the study's ⌊j·of/designs⌋.
+    pub of: u64,
+}
+
+/// The machine a run ran on.
+#[derive(Debug, Clone, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub struct Host {
+    /// Its name (empty when unknown).
+    #[serde(default)]
+    pub name: String,
+    /// Its logical cores.
+    #[serde(default)]
+    pub cores: usize,
+}
+
+/// A shard as a merged manifest records it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ShardSummary {
+    /// K.
+    pub index: u64,
+    /// N.
+    pub count: u64,
+    /// The folder its manifest was read from, as given to `whipple merge`.
+    pub folder: String,
+    /// Its designs.
+    pub designs: u64,
+    /// Its machine.
+    pub host: Host,
+    /// Its worker threads.
+    pub threads: usize,
+    /// Its sessions.
+    pub sessions: u64,
+    /// When its last session started and finished.
+    pub started: String,
+    /// When it finished.
+    pub finished: String,
+    /// Its wall time over every session (s).
+    pub total_wall_seconds: f64,
+    /// Its CPU time over every session (s).
+    pub cpu_seconds: f64,
 }
 
 /// A search as the manifest records it: its objective and its distinct optima.

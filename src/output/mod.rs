@@ -28,7 +28,8 @@ pub use designs::{DesignTable, ParamColumn};
 pub use eigen::EigenTable;
 pub use error::TableError;
 pub use parquet::{
-    PARQUET_ROW_GROUP, ParquetEncoder, ParquetFile, RowGroup, parquet_file, parquet_properties,
+    PARQUET_ROW_GROUP, ParquetCompression, ParquetEncoder, ParquetFile, RowGroup, parquet_file,
+    parquet_file_with, parquet_properties, read_parquet,
 };
 
 use std::sync::Arc;
@@ -74,6 +75,47 @@ impl Format {
     }
 }
 
+/// How a run lays its tables out in the results folder.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum Layout {
+    /// One file per table and format: `designs.arrow`, `designs.csv`, `designs.parquet`.
+    #[default]
+    Files,
+    /// A folder of parts per table, `designs/part-<first chunk>.parquet` (and `.arrow`, `.csv`),
+    /// each a fixed run of chunks, written once and never touched again: what a dataset reader
+    /// (`pyarrow.dataset`, `polars.scan_parquet`, DuckDB's `read_parquet`) reads as one table.
+    Dataset,
+}
+
+impl Layout {
+    /// The name used in study files and the manifest: `files`, `dataset`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Layout::Files => "files",
+            Layout::Dataset => "dataset",
+        }
+    }
+
+    /// The layout of a name.
+    pub fn from_name(name: &str) -> Option<Layout> {
+        [Layout::Files, Layout::Dataset]
+            .into_iter()
+            .find(|l| l.name() == name)
+    }
+}
+
+/// The file of part `first` (its first chunk) of a dataset-layout table, relative to the results
+/// folder: `designs/part-00000128.parquet`. The number has at least 8 digits, and as many as the
+/// study's last chunk needs (`width`), so that the names sort in index order.
+pub fn part_file(table: &str, first: u64, width: usize, format: Format) -> String {
+    format!("{table}/part-{first:0width$}.{}", format.extension())
+}
+
+/// The digits of the part numbers of a study of `chunks` chunks: at least 8.
+pub fn part_width(chunks: u64) -> usize {
+    chunks.saturating_sub(1).to_string().len().max(8)
+}
+
 /// Consecutive rows of the designs table (and their eigenvalue rows), as computed by one worker.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Rows {
@@ -90,6 +132,9 @@ pub struct Rows {
     pub extra: Vec<f64>,
     /// The eigenvalue rows of these designs, in design order.
     pub eigen: Vec<EigenRow>,
+    /// The design indices of the rows when they are not `first, first + 1, …` (a pilot's spread
+    /// designs); empty otherwise.
+    pub indices: Vec<u64>,
 }
 
 impl Rows {
@@ -102,7 +147,16 @@ impl Rows {
             records: Vec::with_capacity(n),
             extra: Vec::new(),
             eigen: Vec::new(),
+            indices: Vec::new(),
         }
+    }
+
+    /// The design index of row `i`.
+    pub fn index(&self, i: usize) -> u64 {
+        self.indices
+            .get(i)
+            .copied()
+            .unwrap_or(self.first + i as u64)
     }
 
     /// The number of design rows.

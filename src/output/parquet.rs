@@ -36,8 +36,26 @@ pub const PARQUET_ROW_GROUP: usize = 65_536;
 /// The writer settings of a table of `schema`: Snappy, row groups of [`PARQUET_ROW_GROUP`] rows, no
 /// dictionary for `Float64` and `UInt64` columns (the strings and counts keep theirs).
 pub fn parquet_properties(schema: &SchemaRef) -> WriterProperties {
+    properties(schema, ParquetCompression::Snappy)
+}
+
+/// The compression of a Parquet file: Snappy for the single files of the `files` layout, zstd for
+/// the parts of the dataset layout.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ParquetCompression {
+    /// Snappy: fast, about half the size of the Arrow file.
+    Snappy,
+    /// Zstandard at the parquet crate's default level: smaller, a little slower to write.
+    Zstd,
+}
+
+fn properties(schema: &SchemaRef, compression: ParquetCompression) -> WriterProperties {
+    let compression = match compression {
+        ParquetCompression::Snappy => Compression::SNAPPY,
+        ParquetCompression::Zstd => Compression::ZSTD(Default::default()),
+    };
     let mut b = WriterProperties::builder()
-        .set_compression(Compression::SNAPPY)
+        .set_compression(compression)
         .set_max_row_group_row_count(Some(PARQUET_ROW_GROUP));
     for f in schema.fields() {
         if matches!(f.data_type(), DataType::Float64 | DataType::UInt64) {
@@ -45,6 +63,27 @@ pub fn parquet_properties(schema: &SchemaRef) -> WriterProperties {
         }
     }
     b.build()
+}
+
+/// The record batches of the Parquet file at `path`, in row order, a row group's worth at a time
+/// (what `whipple merge` re-encodes into one file).
+///
+/// # Errors
+///
+/// An unreadable or damaged file, with the path.
+pub fn read_parquet(
+    path: &Path,
+) -> Result<impl Iterator<Item = Result<RecordBatch, TableError>> + use<>, TableError> {
+    let at = |err| TableError::Parquet {
+        path: path.to_path_buf(),
+        err,
+    };
+    let file = File::open(path).map_err(|e| TableError::io(path, e))?;
+    let reader = ::parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder::try_new(file)
+        .and_then(|b| b.with_batch_size(PARQUET_ROW_GROUP).build())
+        .map_err(at)?;
+    let p = path.to_path_buf();
+    Ok(reader.map(move |b| b.map_err(|e| TableError::arrow(&p, e))))
 }
 
 /// A finished row group: its column chunks, in column order.
@@ -74,6 +113,19 @@ pub fn parquet_file(
     path: &Path,
     schema: &SchemaRef,
 ) -> Result<(ParquetFile, ParquetEncoder), TableError> {
+    parquet_file_with(path, schema, ParquetCompression::Snappy)
+}
+
+/// [`parquet_file`] with the compression given.
+///
+/// # Errors
+///
+/// I/O errors, with the path.
+pub fn parquet_file_with(
+    path: &Path,
+    schema: &SchemaRef,
+    compression: ParquetCompression,
+) -> Result<(ParquetFile, ParquetEncoder), TableError> {
     let at = |err| TableError::Parquet {
         path: path.to_path_buf(),
         err,
@@ -81,7 +133,7 @@ pub fn parquet_file(
     let file = File::create(path).map_err(|e| TableError::io(path, e))?;
     // The high-level writer sets up the Parquet schema and embeds the Arrow schema; its parts do the
     // rest.
-    let props = parquet_properties(schema);
+    let props = properties(schema, compression);
     let (writer, factory) = ArrowWriter::try_new(BufWriter::new(file), schema.clone(), Some(props))
         .and_then(ArrowWriter::into_serialized_writer)
         .map_err(at)?;

@@ -6,18 +6,49 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::time::{Instant, SystemTime};
 
+/// The clock of a session (this `whipple run` process): when it started, its wall and CPU time.
+pub(super) struct Session {
+    pub(super) started: SystemTime,
+    clock: Instant,
+    cpu: f64,
+}
+
+impl Session {
+    pub(super) fn start() -> Session {
+        Session {
+            started: SystemTime::now(),
+            clock: Instant::now(),
+            cpu: cpu_seconds(),
+        }
+    }
+
+    /// Wall seconds since the start.
+    pub(super) fn wall(&self) -> f64 {
+        self.clock.elapsed().as_secs_f64()
+    }
+
+    /// This session's time so far, as session number `session` of its run.
+    pub(super) fn time(&self, session: u64) -> SessionTime {
+        SessionTime {
+            session,
+            wall_seconds: self.wall(),
+            cpu_seconds: (cpu_seconds() - self.cpu).max(0.0),
+        }
+    }
+}
+
 use rayon::prelude::*;
 
-use super::log::Entry;
+use super::log::{Entry, SessionTime, cpu_seconds};
 use super::tables::{BlockOut, ChunkOut, Sinks};
 use super::{
     BLOCKS_PER_CHUNK, Plan, RunError, Steps, evaluate_design, io_err, remove_partial, table_files,
     write_atomic,
 };
 use crate::output::manifest::{
-    ColumnInfo, FileInfo, Manifest, SearchSummary, StatusCounts, TableFile, rfc3339,
+    ColumnInfo, FileInfo, Manifest, PilotInfo, SearchSummary, StatusCounts, TableFile, rfc3339,
 };
-use crate::output::{ParquetEncoder, RowGroup, Rows, ipc};
+use crate::output::{Layout, ParquetEncoder, RowGroup, Rows, ipc};
 
 impl Plan<'_> {
     /// The number of chunks left to compute.
@@ -55,9 +86,10 @@ impl Plan<'_> {
         progress: &(dyn Fn(u64) + Sync),
         stop: &(dyn Fn() -> bool + Sync),
     ) -> Result<Manifest, RunError> {
-        let started = SystemTime::now();
-        let clock = Instant::now();
-        let threads = rayon::current_num_threads();
+        if self.parts.is_some() {
+            return self.execute_parts(progress, stop);
+        }
+        let clock = Session::start();
         let study = self.study;
 
         let (mut designs, mut eigen) = match self.sinks.lock().ok().and_then(|mut s| s.take()) {
@@ -90,18 +122,16 @@ impl Plan<'_> {
                 ..Entry::default()
             };
             self.steps.next("writing a chunk's tables")?;
-            for mut b in chunk.blocks {
-                designs.write(&mut b.designs)?;
-                eigen.write(&mut b.eigen)?;
-                self.recycle(std::mem::take(&mut b.designs.csv));
-                self.recycle(std::mem::take(&mut b.eigen.csv));
-                entry.counts.add_all(&b.counts);
-                entry.eigen_rows += b.eigen_rows;
-            }
-            designs.write_parquet(chunk.design_groups)?;
-            eigen.write_parquet(chunk.eigen_groups)?;
+            self.write_chunk(
+                chunk,
+                &mut designs,
+                &mut eigen,
+                &mut entry.counts,
+                &mut entry.eigen_rows,
+            )?;
             (entry.design_arrow, entry.design_csv) = designs.flush()?;
             (entry.eigen_arrow, entry.eigen_csv) = eigen.flush()?;
+            entry.time = clock.time(self.sessions.count);
             self.steps.next("writing a line of partial/progress.log")?;
             log.write_all(entry.line().as_bytes())
                 .map_err(|e| io_err(&log_path, e))?;
@@ -110,42 +140,14 @@ impl Plan<'_> {
             Ok(())
         };
         let first = self.resumed_chunks;
-        let stopped = |c: u64| RunError::Stopped {
-            chunks: c,
-            of: study.chunks(),
-            designs: (c * study.chunk).min(study.designs()),
-            of_designs: study.designs(),
-            partial: self.partial.display().to_string(),
-        };
-        if threads <= 1 {
-            for c in first..study.chunks() {
-                if stop() {
-                    return Err(stopped(c));
-                }
-                let chunk = self.compute_chunk(c, progress, &mut encoders)?;
-                write(c, chunk)?;
-            }
-        } else {
-            // Write chunk k while computing chunk k + 1.
-            let mut pending: Option<(u64, ChunkOut)> = None;
-            for c in first..study.chunks() {
-                if stop() {
-                    if let Some((pc, b)) = pending.take() {
-                        write(pc, b)?;
-                    }
-                    return Err(stopped(c));
-                }
-                let prev = pending.take();
-                let (written, chunk) = rayon::join(
-                    || prev.map_or(Ok(()), |(pc, b)| write(pc, b)),
-                    || self.compute_chunk(c, progress, &mut encoders),
-                );
-                written?;
-                pending = Some((c, chunk?));
-            }
-            if let Some((pc, b)) = pending {
-                write(pc, b)?;
-            }
+        if let Some(c) = self.pipeline(
+            first..study.chunks(),
+            progress,
+            stop,
+            &mut encoders,
+            &mut write,
+        )? {
+            return Err(self.stopped(c, study.chunks(), c * study.chunk));
         }
         designs.encoder = encoders.0;
         eigen.encoder = encoders.1;
@@ -183,9 +185,112 @@ impl Plan<'_> {
                 .filter(|d| d.path.starts_with(&best))
                 .cloned(),
         );
-        let wall = clock.elapsed().as_secs_f64();
+        let mut manifest = self.manifest(&clock, counts, eigen_rows, tables, table_checks);
+        manifest.searches = searches;
+        let json = serde_json::to_string_pretty(&manifest).unwrap_or_default() + "\n";
+        // The manifest goes in `partial/` first: once it is there, the run is complete and a rerun
+        // only moves the files.
+        self.steps
+            .next("writing partial/manifest.json")
+            .map_err(unfinished)?;
+        write_atomic(&self.partial.join("manifest.json"), json.as_bytes()).map_err(unfinished)?;
+        move_out(&self.out, &self.partial, &manifest.tables, &self.steps).map_err(unfinished)?;
+        Ok(manifest)
+    }
+
+    /// The error of a run stopped (by a signal) before chunk `c` of `of`, with `designs` complete.
+    pub(super) fn stopped(&self, c: u64, of: u64, designs: u64) -> RunError {
+        let study = self.study;
+        RunError::Stopped {
+            chunks: c,
+            of,
+            designs: designs.min(study.designs()),
+            of_designs: study.designs(),
+            partial: self.partial.display().to_string(),
+        }
+    }
+
+    /// Appends a computed chunk's blocks and row groups to the tables' files, counting its designs
+    /// by status and its eigenvalue rows.
+    pub(super) fn write_chunk(
+        &self,
+        chunk: ChunkOut,
+        designs: &mut Sinks,
+        eigen: &mut Sinks,
+        counts: &mut StatusCounts,
+        eigen_rows: &mut u64,
+    ) -> Result<(), RunError> {
+        for mut b in chunk.blocks {
+            designs.write(&mut b.designs)?;
+            eigen.write(&mut b.eigen)?;
+            self.recycle(std::mem::take(&mut b.designs.csv));
+            self.recycle(std::mem::take(&mut b.eigen.csv));
+            counts.add_all(&b.counts);
+            *eigen_rows += b.eigen_rows;
+        }
+        designs.write_parquet(chunk.design_groups)?;
+        eigen.write_parquet(chunk.eigen_groups)
+    }
+
+    /// Computes the chunks of `range` on the current rayon pool and gives each to `write`, in
+    /// order (chunk k written while chunk k + 1 is computed); `Some(c)` when `stop` asked to stop
+    /// before chunk `c` (the chunks before it are written).
+    pub(super) fn pipeline(
+        &self,
+        range: std::ops::Range<u64>,
+        progress: &(dyn Fn(u64) + Sync),
+        stop: &(dyn Fn() -> bool + Sync),
+        encoders: &mut (Option<ParquetEncoder>, Option<ParquetEncoder>),
+        write: &mut (dyn FnMut(u64, ChunkOut) -> Result<(), RunError> + Send),
+    ) -> Result<Option<u64>, RunError> {
+        if rayon::current_num_threads() <= 1 {
+            for c in range {
+                if stop() {
+                    return Ok(Some(c));
+                }
+                let chunk = self.compute_chunk(c, progress, encoders)?;
+                write(c, chunk)?;
+            }
+            return Ok(None);
+        }
+        // Write chunk k while computing chunk k + 1.
+        let mut pending: Option<(u64, ChunkOut)> = None;
+        for c in range {
+            if stop() {
+                if let Some((pc, b)) = pending.take() {
+                    write(pc, b)?;
+                }
+                return Ok(Some(c));
+            }
+            let prev = pending.take();
+            let (written, chunk) = rayon::join(
+                || prev.map_or(Ok(()), |(pc, b)| write(pc, b)),
+                || self.compute_chunk(c, progress, encoders),
+            );
+            written?;
+            pending = Some((c, chunk?));
+        }
+        if let Some((pc, b)) = pending {
+            write(pc, b)?;
+        }
+        Ok(None)
+    }
+
+    /// The manifest of this run (or shard), as far as the run knows it: everything but the
+    /// searches.
+    pub(super) fn manifest(
+        &self,
+        clock: &Session,
+        counts: StatusCounts,
+        eigen_rows: u64,
+        tables: Vec<String>,
+        table_files: Vec<TableFile>,
+    ) -> Manifest {
+        let study = self.study;
+        let wall = clock.wall();
+        let now = clock.time(self.sessions.count);
         let computed = study.designs() - self.resumed_designs;
-        let manifest = Manifest {
+        Manifest {
             tool: "whipple".to_string(),
             version: env!("CARGO_PKG_VERSION").to_string(),
             name: study.name.clone(),
@@ -196,14 +301,14 @@ impl Plan<'_> {
                 .rider
                 .as_ref()
                 .map(|r| FileInfo::new(r.path.display().to_string(), &r.text)),
-            designs: study.designs(),
+            designs: counts.total(),
             status: counts,
             eigenvalue_rows: eigen_rows,
             chunk: study.chunk,
             chunks: study.chunks(),
             resumed_chunks: self.resumed_chunks,
-            threads,
-            started: rfc3339(started),
+            threads: rayon::current_num_threads(),
+            started: rfc3339(clock.started),
             finished: rfc3339(SystemTime::now()),
             wall_seconds: wall,
             designs_per_second: if wall > 0.0 {
@@ -218,43 +323,34 @@ impl Plan<'_> {
             } else {
                 Vec::new()
             },
-            table_files: table_checks,
-            searches,
-        };
-        let json = serde_json::to_string_pretty(&manifest).unwrap_or_default() + "\n";
-        // The manifest goes in `partial/` first: once it is there, the run is complete and a rerun
-        // only moves the files.
-        self.steps
-            .next("writing partial/manifest.json")
-            .map_err(unfinished)?;
-        write_atomic(&self.partial.join("manifest.json"), json.as_bytes()).map_err(unfinished)?;
-        move_out(&self.out, &self.partial, &manifest.tables, &self.steps).map_err(unfinished)?;
-        Ok(manifest)
+            table_files,
+            searches: Vec::new(),
+            layout: study.layout.name().to_string(),
+            part_chunks: (study.layout == Layout::Dataset || self.parts.is_some())
+                .then_some(study.part_chunks),
+            shard: None,
+            pilot: study.pilot_of().map(|of| PilotInfo {
+                designs: study.designs(),
+                of,
+            }),
+            command: self.invocation.command.clone(),
+            git_commit: option_env!("WHIPPLE_GIT_COMMIT").map(String::from),
+            host: self.invocation.host.clone(),
+            sessions: self.sessions.count + 1,
+            total_wall_seconds: self.sessions.wall_seconds + now.wall_seconds,
+            cpu_seconds: self.sessions.cpu_seconds + now.cpu_seconds,
+            shards: Vec::new(),
+        }
     }
 
     /// The study's searches, from the finished designs table in `partial/` (Arrow when there is
     /// one, else CSV), written there.
     fn search(&self) -> Result<(Vec<TableFile>, Vec<SearchSummary>), RunError> {
-        let study = self.study;
-        let arrow = self.path("designs", "arrow");
-        let table = if arrow.exists() {
-            arrow
-        } else {
-            self.path("designs", "csv")
-        };
-        let mut outcomes = Vec::with_capacity(study.searches.len());
-        for (k, spec) in study.searches.iter().enumerate() {
-            // The best analysed designs: an excluded or invalid design has derived values in the
-            // table but is never a start.
-            let starts = super::search::best_designs(&table, spec, spec.starts)?;
-            let starts: Vec<u64> = starts.into_iter().map(|(i, _)| i).collect();
-            outcomes.push(super::search::search(study, k, &starts));
-        }
-        super::search_out::write(study, &outcomes, &self.partial)
+        run_searches(self.study, &self.partial)
     }
 
     /// Closes a table's files (their footers), in `partial/`; their lengths and SHA-256.
-    fn finish(&self, sinks: Sinks) -> Result<Vec<TableFile>, RunError> {
+    pub(super) fn finish(&self, sinks: Sinks) -> Result<Vec<TableFile>, RunError> {
         self.steps.next("writing the footers of a table")?;
         if let Some(w) = sinks.arrow {
             w.finish()?;
@@ -337,6 +433,7 @@ impl Plan<'_> {
         rows.records.clear();
         rows.extra.clear();
         rows.eigen.clear();
+        rows.indices.clear();
         let out = self.compute_rows(first, n, &mut rows);
         ROWS.with(|r| r.replace(rows));
         out
@@ -345,14 +442,23 @@ impl Plan<'_> {
     fn compute_rows(&self, first: u64, n: u64, rows: &mut Rows) -> Result<BlockOut, RunError> {
         let study = self.study;
         let mut bike = study.base.clone();
-        let mut cursor = study.cursor(first);
+        let pilot = study.pilot_of().is_some();
+        let mut cursor = study.cursor(study.index_of(first));
         study.apply(&cursor, &mut bike);
         rows.values.reserve(n as usize * rows.params);
         rows.records.reserve(n as usize);
         let mut out = BlockOut::default();
         for i in 0..n {
-            if i > 0 {
+            if i > 0 && pilot {
+                // A pilot's designs are spread out: each decoded from its index.
+                bike.clone_from(&study.base);
+                cursor = study.cursor(study.index_of(first + i));
+                study.apply(&cursor, &mut bike);
+            } else if i > 0 {
                 study.step(&mut cursor, &mut bike);
+            }
+            if pilot {
+                rows.indices.push(cursor.index);
             }
             let at = rows.values.len();
             study.values_into(&cursor, &mut rows.values);
@@ -372,15 +478,19 @@ impl Plan<'_> {
         out.eigen_rows = rows.eigen.len() as u64;
         let f = self.files;
         let bad = |err| RunError::Encode { first, err };
-        if f.arrow {
+        if f.arrow || f.parquet {
             let batch = self.designs.batch(rows).map_err(bad)?;
-            out.designs.encoded = Some(ipc::encode(&batch).map_err(bad)?);
+            if f.arrow {
+                out.designs.encoded = Some(ipc::encode(&batch).map_err(bad)?);
+            }
             if f.parquet {
                 out.designs.batch = Some(batch);
             }
             if f.eigen {
                 let batch = self.eigen.batch(rows).map_err(bad)?;
-                out.eigen.encoded = Some(ipc::encode(&batch).map_err(bad)?);
+                if f.arrow {
+                    out.eigen.encoded = Some(ipc::encode(&batch).map_err(bad)?);
+                }
                 if f.parquet {
                     out.eigen.batch = Some(batch);
                 }
@@ -419,6 +529,29 @@ impl Plan<'_> {
             b.push(buffer);
         }
     }
+}
+
+/// The searches of `study` from its finished designs table in `partial` (Arrow when there is one,
+/// else CSV), written there: the files written and the manifest's summaries.
+pub(super) fn run_searches(
+    study: &crate::study::Study,
+    partial: &Path,
+) -> Result<(Vec<TableFile>, Vec<SearchSummary>), RunError> {
+    let arrow = partial.join("designs.arrow");
+    let table = if arrow.exists() {
+        arrow
+    } else {
+        partial.join("designs.csv")
+    };
+    let mut outcomes = Vec::with_capacity(study.searches.len());
+    for (k, spec) in study.searches.iter().enumerate() {
+        // The best analysed designs: an excluded or invalid design has derived values in the
+        // table but is never a start.
+        let starts = super::search::best_designs(&table, spec, spec.starts)?;
+        let starts: Vec<u64> = starts.into_iter().map(|(i, _)| i).collect();
+        outcomes.push(super::search::search(study, k, &starts));
+    }
+    super::search_out::write(study, &outcomes, partial)
 }
 
 /// The last steps of a run whose tables and manifest are complete in `partial/`: each table that is

@@ -232,6 +232,28 @@ fn read_manifest(results: &Path) -> Result<(Manifest, Vec<String>), ExportError>
 /// The study of a run, from the study, bike and rider texts its manifest recorded.
 fn rebuild(results: &Path, m: &Manifest) -> Result<Study, ExportError> {
     let dir = results.display().to_string();
+    let study = recorded_study(m).map_err(|e| ExportError::Study {
+        dir: dir.clone(),
+        source: Box::new(e),
+    })?;
+    // A pilot's design count is its own; its designs are the study's, by their index.
+    let designs = m.pilot.map_or(m.designs, |p| p.of);
+    if study.designs() != designs {
+        return Err(ExportError::Count {
+            dir,
+            study: study.designs(),
+            run: designs,
+        });
+    }
+    Ok(study)
+}
+
+/// The study a manifest recorded, rebuilt from its study, bike and rider texts.
+///
+/// # Errors
+///
+/// The study's errors (a key a later whipple refuses).
+pub(super) fn recorded_study(m: &Manifest) -> Result<Study, crate::study::StudyError> {
     let study_path = PathBuf::from(&m.study.path);
     let bike_path = PathBuf::from(&m.bike.path);
     let rider_path = m.rider.as_ref().map(|r| PathBuf::from(&r.path));
@@ -244,21 +266,7 @@ fn rebuild(results: &Path, m: &Manifest) -> Result<Study, ExportError> {
     let limits = Limits {
         max_designs: u64::MAX,
     };
-    let study =
-        Study::from_recorded(&m.study.text, &study_path, recorded, limits).map_err(|e| {
-            ExportError::Study {
-                dir: dir.clone(),
-                source: Box::new(e),
-            }
-        })?;
-    if study.designs() != m.designs {
-        return Err(ExportError::Count {
-            dir,
-            study: study.designs(),
-            run: m.designs,
-        });
-    }
-    Ok(study)
+    Study::from_recorded(&m.study.text, &study_path, recorded, limits)
 }
 
 /// The free text of a design's bike: where it comes from (`what`, e.g. `Design 12`), its `[set]` and

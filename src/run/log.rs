@@ -1,9 +1,11 @@
-//! The bookkeeping of an unfinished run in `partial/`: `state.json` (what is being run) and the lines
-//! of `progress.log` (each complete chunk and the table lengths after it).
+//! The bookkeeping of an unfinished run in `partial/`: `state.json` (what is being run) and
+//! `progress.log`, one JSON object per line: each complete chunk (the `files` layout) or part (the
+//! dataset layout, a shard) with the table lengths after it, and the time the session that wrote it
+//! had spent so far.
 
 use serde::{Deserialize, Serialize};
 
-use crate::output::manifest::StatusCounts;
+use crate::output::manifest::{StatusCounts, TableFile};
 
 /// What `partial/state.json` records, to refuse resuming a different study.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -16,42 +18,89 @@ pub(super) struct State {
     pub(super) rider_sha256: Option<String>,
     pub(super) designs: u64,
     pub(super) chunk: u64,
+    /// The dataset layout's chunks per part (absent in the `files` layout).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub(super) part_chunks: Option<u64>,
+    /// A pilot's: the design count of the whole study (absent otherwise).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub(super) pilot_of: Option<u64>,
 }
 
-/// One line of `partial/progress.log`: a complete chunk and the file lengths after it.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+/// The time a session (one `whipple run` process) had spent when it wrote a line: its number (from
+/// 0, in the order of the sessions of one run) and its wall and CPU seconds so far.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub(super) struct SessionTime {
+    pub(super) session: u64,
+    pub(super) wall_seconds: f64,
+    pub(super) cpu_seconds: f64,
+}
+
+/// The sessions of a run before this one, from every line of its log.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub(super) struct Sessions {
+    /// How many sessions wrote a line.
+    pub(super) count: u64,
+    /// Their wall seconds, summed.
+    pub(super) wall_seconds: f64,
+    /// Their CPU seconds, summed.
+    pub(super) cpu_seconds: f64,
+}
+
+impl Sessions {
+    /// The sessions of the log `text`: the last time of each session, summed (a line cut by a kill
+    /// is skipped).
+    pub(super) fn of_log(text: &str) -> Sessions {
+        let mut last: Vec<SessionTime> = Vec::new();
+        for line in text.lines() {
+            let Ok(t) = serde_json::from_str::<SessionTime>(line) else {
+                continue;
+            };
+            match last.iter_mut().find(|l| l.session == t.session) {
+                Some(l) => *l = t,
+                None => last.push(t),
+            }
+        }
+        Sessions {
+            count: last.iter().map(|t| t.session + 1).max().unwrap_or(0),
+            wall_seconds: last.iter().map(|t| t.wall_seconds).sum(),
+            cpu_seconds: last.iter().map(|t| t.cpu_seconds).sum(),
+        }
+    }
+}
+
+/// One line of `partial/progress.log` in the `files` layout: a complete chunk and the file lengths
+/// after it.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub(super) struct Entry {
     pub(super) chunk: u64,
+    #[serde(rename = "designs_arrow_bytes")]
     pub(super) design_arrow: u64,
+    #[serde(rename = "designs_csv_bytes")]
     pub(super) design_csv: u64,
+    #[serde(rename = "eigenvalues_arrow_bytes")]
     pub(super) eigen_arrow: u64,
+    #[serde(rename = "eigenvalues_csv_bytes")]
     pub(super) eigen_csv: u64,
+    #[serde(rename = "status")]
     pub(super) counts: StatusCounts,
+    #[serde(rename = "eigenvalue_rows")]
     pub(super) eigen_rows: u64,
+    #[serde(flatten)]
+    pub(super) time: SessionTime,
 }
 
 impl Entry {
-    /// The line of the log: nine numbers, and a tenth (the excluded designs) when there are any.
+    /// The line of the log: one JSON object and a newline.
     pub(super) fn line(&self) -> String {
-        let excluded = match self.counts.excluded {
-            0 => String::new(),
-            n => format!(" {n}"),
-        };
-        format!(
-            "{} {} {} {} {} {} {} {} {}{excluded}\n",
-            self.chunk,
-            self.design_arrow,
-            self.design_csv,
-            self.eigen_arrow,
-            self.eigen_csv,
-            self.counts.ok,
-            self.counts.invalid,
-            self.counts.failed,
-            self.eigen_rows
-        )
+        serde_json::to_string(self).unwrap_or_default() + "\n"
     }
 
+    /// A line of the log: a JSON object, or the nine (or ten, with excluded designs) numbers of
+    /// the logs of earlier versions.
     pub(super) fn parse(line: &str) -> Option<Entry> {
+        if line.starts_with('{') {
+            return serde_json::from_str(line).ok();
+        }
         let v: Vec<u64> = line
             .split(' ')
             .map(|x| x.parse().ok())
@@ -87,6 +136,110 @@ impl Entry {
                 excluded,
             },
             eigen_rows,
+            time: SessionTime::default(),
         })
+    }
+}
+
+/// One line of the progress log of a dataset-layout run or a shard: a part written and renamed
+/// into place, with its files.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub(super) struct PartEntry {
+    /// The part's number (its first chunk is `part × part_chunks`).
+    pub(super) part: u64,
+    /// Its first chunk.
+    pub(super) first_chunk: u64,
+    /// Its chunks.
+    pub(super) chunks: u64,
+    /// Its designs.
+    pub(super) designs: u64,
+    /// Its files, relative to the results folder, with their lengths and SHA-256.
+    pub(super) files: Vec<TableFile>,
+    pub(super) status: StatusCounts,
+    pub(super) eigenvalue_rows: u64,
+    #[serde(flatten)]
+    pub(super) time: SessionTime,
+}
+
+impl PartEntry {
+    /// The line of the log.
+    pub(super) fn line(&self) -> String {
+        serde_json::to_string(self).unwrap_or_default() + "\n"
+    }
+}
+
+/// The CPU seconds this process has used (user and system), for the manifest.
+pub(super) fn cpu_seconds() -> f64 {
+    // SAFETY: `getrusage` only writes the struct it is given.
+    let mut u: libc::rusage = unsafe { std::mem::zeroed() };
+    if unsafe { libc::getrusage(libc::RUSAGE_SELF, &mut u) } != 0 {
+        return 0.0;
+    }
+    let s = |t: libc::timeval| t.tv_sec as f64 + t.tv_usec as f64 * 1e-6;
+    s(u.ru_utime) + s(u.ru_stime)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_line_reads_back_and_old_lines_still_parse() {
+        let e = Entry {
+            chunk: 3,
+            design_arrow: 100,
+            design_csv: 200,
+            eigen_arrow: 0,
+            eigen_csv: 0,
+            counts: StatusCounts {
+                ok: 5,
+                invalid: 1,
+                failed: 0,
+                excluded: 2,
+            },
+            eigen_rows: 0,
+            time: SessionTime {
+                session: 1,
+                wall_seconds: 2.5,
+                cpu_seconds: 4.75,
+            },
+        };
+        let line = e.line();
+        assert!(line.ends_with("}\n"), "{line}");
+        assert_eq!(Entry::parse(line.trim_end()), Some(e));
+        let old = Entry::parse("3 100 200 0 0 5 1 0 0 2").unwrap();
+        assert_eq!(
+            (old.chunk, old.design_csv, old.counts.excluded),
+            (3, 200, 2)
+        );
+        assert_eq!(Entry::parse("3 100"), None);
+        assert_eq!(Entry::parse("{\"chunk\":"), None);
+    }
+
+    #[test]
+    fn sessions_sum_the_last_time_of_each() {
+        let line = |session, wall_seconds, cpu_seconds| {
+            Entry {
+                time: SessionTime {
+                    session,
+                    wall_seconds,
+                    cpu_seconds,
+                },
+                ..Entry::default()
+            }
+            .line()
+        };
+        let log = [
+            line(0, 1.0, 2.0),
+            line(0, 3.0, 5.0),
+            line(1, 0.5, 1.0),
+            "{\"chunk\":9,".to_string(),
+        ]
+        .concat();
+        let s = Sessions::of_log(&log);
+        assert_eq!(s.count, 2);
+        assert_eq!(s.wall_seconds, 3.5);
+        assert_eq!(s.cpu_seconds, 6.0);
+        assert_eq!(Sessions::of_log("").count, 0);
     }
 }

@@ -45,6 +45,8 @@ mod design;
 mod execute;
 mod export;
 mod log;
+mod merge;
+mod parts;
 mod prepare;
 pub mod search;
 mod search_out;
@@ -54,6 +56,8 @@ mod verify;
 
 pub use design::{evaluate, evaluate_design};
 pub use export::{DesignBike, ExportError, Which, design_bike};
+pub use merge::{MergeError, Merged, merge};
+pub use parts::{SHARDS, Shard, part_count};
 pub use prepare::prepare;
 pub use sizes::{check_space, expected_sizes, expected_table_sizes, free_space};
 pub use verify::{TableCheck, verify};
@@ -219,10 +223,22 @@ fn io_err(path: &Path, err: io::Error) -> RunError {
 /// Options of a run.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct Options {
-    /// Remove earlier outputs (complete or partial, of any study) in the results folder first.
+    /// Remove earlier outputs (complete or partial, of any study) in the results folder first; for
+    /// a shard, only that shard's.
     pub fresh: bool,
     /// For tests: stop at one write step of the run (see [`Fault`]).
     pub fault: Option<Fault>,
+    /// Compute only this shard of the study's parts, in the dataset layout (`--shard K/N`).
+    pub shard: Option<Shard>,
+}
+
+/// How a run was started, for its manifest: what the CLI knows of the process and the machine.
+#[derive(Debug, Clone, PartialEq, Eq, Default)]
+pub struct Invocation {
+    /// The command line.
+    pub command: Vec<String>,
+    /// The machine.
+    pub host: crate::output::manifest::Host,
 }
 
 /// A fault injected at a write step, to test that a run survives an interruption at every step.
@@ -280,7 +296,8 @@ pub enum Prepared<'s> {
 /// Which files a study writes.
 #[derive(Debug, Clone, Copy)]
 struct Files {
-    /// Arrow IPC for the tables (also as the source to rebuild Parquet on resume).
+    /// Arrow IPC for the tables (in the `files` layout also as the source to rebuild Parquet on
+    /// resume).
     arrow: bool,
     csv: bool,
     parquet: bool,
@@ -295,7 +312,7 @@ pub struct Plan<'s> {
     partial: PathBuf,
     /// Complete chunks found in `partial/` (from an interrupted run).
     entries: Vec<Entry>,
-    /// Chunks taken over from an interrupted run.
+    /// Chunks taken over from an interrupted run (or, for a dataset run, in parts already done).
     pub resumed_chunks: u64,
     /// Designs in those chunks.
     pub resumed_designs: u64,
@@ -309,7 +326,36 @@ pub struct Plan<'s> {
     /// CSV buffers already written out, for the workers to fill again: their pages stay mapped.
     buffers: Mutex<Vec<Vec<u8>>>,
     steps: Steps,
+    /// The sessions of an interrupted run before this one.
+    sessions: log::Sessions,
+    /// The command line and machine, for the manifest ([`Plan::invoked`]).
+    invocation: Invocation,
+    /// The dataset layout's parts (a shard's, or every part), when the run writes parts.
+    parts: Option<parts::Parts>,
     _lock: File,
+}
+
+impl Plan<'_> {
+    /// Records how the run was started (the command line, the machine), for its manifest.
+    pub fn invoked(&mut self, invocation: Invocation) {
+        self.invocation = invocation;
+    }
+
+    /// The chunks this run computes in all (a shard's, or the study's).
+    pub fn chunks_in_all(&self) -> u64 {
+        match &self.parts {
+            Some(_) => self.chunks_of_parts(),
+            None => self.study.chunks(),
+        }
+    }
+
+    /// The designs this run computes in all (a shard's, or the study's).
+    pub fn designs_in_all(&self) -> u64 {
+        match &self.parts {
+            Some(_) => self.designs_of_parts(),
+            None => self.study.designs(),
+        }
+    }
 }
 
 /// The table files a study writes, relative to the results folder.

@@ -5,13 +5,13 @@ use std::fs::{self, File};
 use std::path::Path;
 use std::sync::Mutex;
 
-use super::log::{Entry, State};
+use super::log::{Entry, Sessions, State};
 use super::{
     Files, Options, PARTIAL, Plan, Prepared, RunError, Steps, design_table, io_err, owned_files,
     remove_outputs, remove_partial, short, write_atomic,
 };
 use crate::output::manifest::{Manifest, sha256_hex};
-use crate::output::{EigenTable, Format};
+use crate::output::{EigenTable, Format, Layout};
 use crate::study::Study;
 
 /// Checks the results folder `out` for `study`, takes its lock, and finds where to start.
@@ -22,6 +22,9 @@ use crate::study::Study;
 /// version (or tables without a manifest) and `opts.fresh` is not set; [`RunError::Busy`] when
 /// another run holds the lock.
 pub fn prepare<'s>(study: &'s Study, out: &Path, opts: Options) -> Result<Prepared<'s>, RunError> {
+    if opts.shard.is_some() || study.layout == Layout::Dataset {
+        return super::parts::prepare_parts(study, out, opts);
+    }
     fs::create_dir_all(out).map_err(|e| io_err(out, e))?;
     let dir = out.display().to_string();
     let lock = File::open(out).map_err(|e| io_err(out, e))?;
@@ -54,6 +57,7 @@ pub fn prepare<'s>(study: &'s Study, out: &Path, opts: Options) -> Result<Prepar
 
     let state_path = partial.join("state.json");
     let mut entries = Vec::new();
+    let mut sessions = Sessions::default();
     if state_path.exists() {
         let text = fs::read_to_string(&state_path).map_err(|e| io_err(&state_path, e))?;
         let old: Option<State> = serde_json::from_str(&text).ok();
@@ -80,6 +84,7 @@ pub fn prepare<'s>(study: &'s Study, out: &Path, opts: Options) -> Result<Prepar
         stray_best(out)?;
         let log = partial.join("progress.log");
         if let Ok(text) = fs::read_to_string(&log) {
+            sessions = Sessions::of_log(&text);
             // Complete lines only, for consecutive chunks from 0.
             for line in text.split_inclusive('\n') {
                 let Some(e) = line.strip_suffix('\n').and_then(Entry::parse) else {
@@ -128,13 +133,7 @@ pub fn prepare<'s>(study: &'s Study, out: &Path, opts: Options) -> Result<Prepar
         write_atomic(&state_path, json.as_bytes())?;
     }
 
-    let eigen = !study.analysis.eigen_speeds.is_empty();
-    let files = Files {
-        arrow: study.formats.contains(&Format::Arrow) || study.formats.contains(&Format::Parquet),
-        csv: study.formats.contains(&Format::Csv),
-        parquet: study.formats.contains(&Format::Parquet),
-        eigen,
-    };
+    let files = files_of(study, Layout::Files);
     let mut plan = Plan {
         study,
         out: out.to_path_buf(),
@@ -149,6 +148,9 @@ pub fn prepare<'s>(study: &'s Study, out: &Path, opts: Options) -> Result<Prepar
         sinks: Mutex::new(None),
         buffers: Mutex::new(Vec::new()),
         steps,
+        sessions,
+        invocation: Default::default(),
+        parts: None,
         _lock: lock,
     };
     // Keep the longest prefix of chunks whose bytes are all in the files.
@@ -186,9 +188,23 @@ pub fn prepare<'s>(study: &'s Study, out: &Path, opts: Options) -> Result<Prepar
     Ok(Prepared::Ready(Box::new(plan)))
 }
 
+/// The files a study writes in `layout`: in the `files` layout, an Arrow file also when only
+/// Parquet is asked (the source to rebuild it from on resume).
+pub(super) fn files_of(study: &Study, layout: Layout) -> Files {
+    let parquet = study.formats.contains(&Format::Parquet);
+    Files {
+        arrow: study.formats.contains(&Format::Arrow) || (parquet && layout == Layout::Files),
+        csv: study.formats.contains(&Format::Csv),
+        parquet,
+        eigen: !study.analysis.eigen_speeds.is_empty(),
+    }
+}
+
 /// What `partial/state.json` records of `study`.
 pub(super) fn state_of(study: &Study) -> State {
     State {
+        part_chunks: None,
+        pilot_of: study.pilot_of(),
         version: env!("CARGO_PKG_VERSION").to_string(),
         study_sha256: sha256_hex(study.text.as_bytes()),
         bike_sha256: sha256_hex(study.bike_text.as_bytes()),

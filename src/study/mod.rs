@@ -57,7 +57,7 @@ use axis::parse_axes;
 use error::Errors;
 pub use error::{MAX_ERRORS, StudyError};
 pub use parse::Outline;
-use parse::{keep, parse_analysis, parse_name, parse_output, parse_run, parse_set};
+use parse::{keep, parse_analysis, parse_name, parse_output, parse_run, parse_set, resolve_layout};
 pub mod plot;
 
 use std::path::{Path, PathBuf};
@@ -70,7 +70,7 @@ pub use search::{Direction, SearchSpec};
 pub use crate::analysis::AnalysisSpec;
 use crate::bike::{Bike, ParamId, Rider};
 use crate::doc::{DocError, Document, Location};
-use crate::output::Format;
+use crate::output::{Format, Layout};
 
 /// The default limit on the number of designs of a study (`--max-designs`).
 pub const DEFAULT_MAX_DESIGNS: u64 = 1_000_000_000;
@@ -92,6 +92,14 @@ pub const MAX_EIGEN_ROWS: u64 = 1 << 22;
 
 /// The most chunks a study may have (one line of the progress log each).
 pub const MAX_CHUNKS: u64 = 10_000_000;
+
+/// Above this many designs a study is written in the dataset layout unless `[output] layout` says
+/// otherwise: single files of more rows are unwieldy, and resuming one keeps a second copy.
+pub const DATASET_ABOVE: u64 = 100_000_000;
+
+/// Chunks per part of the dataset layout by default (`[output] part_designs` sets it): 2^23
+/// designs with the default chunk, a few hundred MB of Parquet.
+pub const DEFAULT_PART_CHUNKS: u64 = 128;
 
 /// The largest number of eigenvalue speeds per design.
 pub const MAX_EIGEN_SPEEDS: i64 = 100_000;
@@ -196,6 +204,11 @@ pub struct Study {
     pub formats: Vec<Format>,
     /// Designs per chunk (`[run] chunk`).
     pub chunk: u64,
+    /// How the tables are laid out (`[output] layout`; by default [`Layout::Dataset`] above
+    /// [`DATASET_ABOVE`] designs).
+    pub layout: Layout,
+    /// Chunks per part of the dataset layout (`[output] part_designs`, rounded up to whole chunks).
+    pub part_chunks: u64,
     /// The `[[plot]]` tables, checked ([`plot::parse_plots`]).
     pub plots: Vec<plot::PlotSpec>,
     /// The `[search]` tables, in file order.
@@ -209,6 +222,9 @@ pub struct Study {
     designs: u64,
     /// The designs of the grid alone (1 without grid axes).
     grid_designs: u64,
+    /// A pilot's study: the design count of the whole study, whose designs `⌊j·D/n⌋` are the
+    /// pilot's (`Study::pilot`).
+    pilot_of: Option<u64>,
 }
 
 /// The rider file of a study.
@@ -330,7 +346,7 @@ impl Study {
             (axes, _) => (axes.map(|a| a.0), None),
         };
         let analysis = parse_analysis(&root, &mut errs);
-        let formats = parse_output(&root, &mut errs);
+        let output = parse_output(&root, &mut errs);
         let chunk = parse_run(&root, analysis.as_ref(), &mut errs);
         let names: Option<Vec<&str>> = match (&base, &axes, &sample) {
             (Some(_), Some(axes), Some(sample)) => Some(
@@ -462,6 +478,18 @@ impl Study {
                 ),
             });
         }
+        let layout = match (&output, designs) {
+            (Some(o), Some(d)) => Some(resolve_layout(
+                &doc,
+                o,
+                d,
+                searches.as_ref().and_then(|s| s.first().map(|s| s.line)),
+                plots.as_ref().is_some_and(|p| !p.is_empty()),
+                &mut errs,
+            )),
+            _ => None,
+        };
+        let formats = output.map(|o| o.formats);
         others.extend(errs);
         let parts = (
             named,
@@ -479,6 +507,7 @@ impl Study {
             constraints,
             sensitivities,
             designs,
+            layout,
         );
         let (
             Some((name, description)),
@@ -496,6 +525,7 @@ impl Study {
             Some(constraints),
             Some(sensitivities),
             Some(designs),
+            Some(Some((layout, part_designs))),
         ) = parts
         else {
             return Err(others.into_error(doc.path()));
@@ -526,7 +556,34 @@ impl Study {
             sensitivities,
             designs,
             grid_designs,
+            layout,
+            part_chunks: part_designs.map_or(DEFAULT_PART_CHUNKS, |n| n.div_ceil(chunk)),
+            pilot_of: None,
         })
+    }
+
+    /// The pilot of this study: `n` designs (at most all) evenly spread over it, design `j` of the
+    /// pilot being design `⌊j·D/n⌋` of the study (`D` its design count), so every axis is visited.
+    /// Its `design` column holds the study's indices.
+    pub fn pilot(&self, n: u64) -> Study {
+        let mut p = self.clone();
+        let of = self.pilot_of.unwrap_or(self.designs);
+        p.designs = n.min(self.designs);
+        p.pilot_of = Some(of);
+        p
+    }
+
+    /// The design count of the whole study, when this is a pilot of it ([`Study::pilot`]).
+    pub fn pilot_of(&self) -> Option<u64> {
+        self.pilot_of
+    }
+
+    /// The index in the whole study of design `j` of this one (`j` itself unless a pilot).
+    pub fn index_of(&self, j: u64) -> u64 {
+        match self.pilot_of {
+            Some(of) => (u128::from(j) * u128::from(of) / u128::from(self.designs.max(1))) as u64,
+            None => j,
+        }
     }
 
     /// The number of designs: the product of the axis lengths (1 without axes).

@@ -10,7 +10,7 @@ use std::fmt::Write as _;
 use crate::analysis::{AnalysisSpec, MAX_SPEED};
 use crate::bike::{Bike, BikeError, Description, ParamId};
 use crate::doc::{DocError, Document, Item, Table, closest};
-use crate::output::Format;
+use crate::output::{Format, Layout};
 use crate::stability::MarginOptions;
 
 use super::axis::axis_names_of;
@@ -283,16 +283,112 @@ fn eigen_speeds(item: &Item<'_, '_>, spec: &AnalysisSpec) -> Result<Vec<f64>, Do
     Ok(crate::grid::linspace(from, to, count as usize))
 }
 
+/// What `[output]` asks for: the formats, the layout (unless left to the design count) and the
+/// designs per part of the dataset layout (unless left to the default).
+#[derive(Debug, Clone, PartialEq)]
+pub(super) struct OutputSpec {
+    pub(super) formats: Vec<Format>,
+    pub(super) layout: Option<(Layout, usize)>,
+    pub(super) part_designs: Option<u64>,
+}
+
 /// `[output]`.
-pub(super) fn parse_output(root: &Table<'_, '_>, errs: &mut Vec<DocError>) -> Option<Vec<Format>> {
+pub(super) fn parse_output(root: &Table<'_, '_>, errs: &mut Vec<DocError>) -> Option<OutputSpec> {
     let default = vec![Format::Arrow, Format::Csv];
     let before = errs.len();
-    let t = section(root, "output", &["formats", "derived"], errs)?;
+    let t = section(
+        root,
+        "output",
+        &["formats", "derived", "layout", "part_designs"],
+        errs,
+    )?;
     let formats = match t.as_ref().and_then(|t| t.get("formats")) {
-        None => default,
-        Some(item) => keep(errs, formats(&item))?,
+        None => Some(default),
+        Some(item) => keep(errs, formats(&item)),
     };
-    (errs.len() == before).then_some(formats)
+    let layout = match t.as_ref().and_then(|t| t.get("layout")) {
+        None => Some(None),
+        Some(item) => keep(
+            errs,
+            item.as_str().and_then(|n| {
+                Layout::from_name(n)
+                    .map(|l| Some((l, item.line())))
+                    .ok_or_else(|| item.error("must be \"files\" (one file per table and format) or \"dataset\" (a folder of parts per table)"))
+            }),
+        ),
+    };
+    let part_designs = match t.as_ref().and_then(|t| t.get("part_designs")) {
+        None => Some(None),
+        Some(item) => keep(
+            errs,
+            item.as_i64().and_then(|n| {
+                if n < 1 {
+                    Err(item.error("must be at least 1 (designs per part of the dataset layout, rounded up to whole chunks)"))
+                } else {
+                    Ok(Some(n as u64))
+                }
+            }),
+        ),
+    };
+    let (Some(formats), Some(layout), Some(part_designs)) = (formats, layout, part_designs) else {
+        return None;
+    };
+    (errs.len() == before).then_some(OutputSpec {
+        formats,
+        layout,
+        part_designs,
+    })
+}
+
+/// The layout of a study of `designs` designs: as `[output] layout` says, or by the design count;
+/// a dataset holds no single designs table for a search or the plots to read, so those are errors
+/// there. `None` after an error (pushed to `errs`).
+pub(super) fn resolve_layout(
+    doc: &Document,
+    output: &OutputSpec,
+    designs: u64,
+    search_line: Option<usize>,
+    has_plots: bool,
+    errs: &mut Vec<DocError>,
+) -> Option<(Layout, Option<u64>)> {
+    let layout = output.layout.map_or(
+        if designs > super::DATASET_ABOVE {
+            Layout::Dataset
+        } else {
+            Layout::Files
+        },
+        |(l, _)| l,
+    );
+    if layout == Layout::Dataset {
+        let (value, line, why) = match output.layout {
+            Some((_, line)) => ("\"dataset\"".to_string(), Some(line), String::new()),
+            None => (
+                "(by default)".to_string(),
+                None,
+                format!(
+                    " (the default above {} designs; this study has {designs}: set `layout = \"files\"` in [output] to keep one file per table)",
+                    super::DATASET_ABOVE
+                ),
+            ),
+        };
+        let what = match (search_line, has_plots) {
+            (Some(_), _) => Some("a search, which reads its starts from the single designs table"),
+            (None, true) => {
+                Some("[[plot]] pictures, which are drawn from the single designs table")
+            }
+            _ => None,
+        };
+        if let Some(what) = what {
+            errs.push(DocError::Invalid {
+                location: doc.location(line.or(search_line)),
+                key: "output.layout".to_string(),
+                value,
+                rule: format!("the dataset layout{why} has no room for {what}"),
+            });
+            return None;
+        }
+    }
+    Some((layout, output.part_designs))
 }
 
 fn formats(item: &Item<'_, '_>) -> Result<Vec<Format>, DocError> {

@@ -1,0 +1,655 @@
+//! `whipple merge OUT DIR...`: the shards of a study (`whipple run --shard K/N`) put together.
+//!
+//! Every shard manifest (`shards/shard-K-of-N.json`) found in the folders given is read; they must
+//! be of one study, bike and rider text (SHA-256), version, chunk and part size, and cover every
+//! part of the study exactly once (what is missing or given twice is named). Each part's files must
+//! be there with their recorded lengths. Then, in the dataset layout, the parts that are not in
+//! `OUT` already are copied there (a hard link where the disk allows) and `manifest.json` is
+//! written; in the `files` layout the single tables are written in `OUT/partial/` from the parts —
+//! the Arrow messages and CSV rows byte for byte, Parquet re-encoded from the rows (its row groups
+//! are a function of the row sequence) — so they are byte-identical to a one-machine run's, the
+//! study's searches run on them, and they move into place as a run's do (the manifest last); the
+//! parts and shard manifests inside `OUT` are removed after.
+
+use std::collections::BTreeMap;
+use std::fs::{self, File};
+use std::path::{Path, PathBuf};
+
+use super::execute::{Session, move_out, run_searches};
+use super::parts::{SHARDS, part_count, part_designs, same_run, shard_manifests};
+use super::verify::Running;
+use super::{
+    Invocation, PARTIAL, RunError, Steps, design_table, io_err, remove_file, table_files,
+    write_atomic,
+};
+use crate::output::ipc::IpcFileWriter;
+use crate::output::manifest::{Manifest, ShardSummary, StatusCounts, TableFile, rfc3339};
+use crate::output::{
+    CsvFileWriter, EigenTable, Format, Layout, ParquetEncoder, ParquetFile, TableError,
+    parquet_file, part_file, part_width, read_parquet,
+};
+use crate::study::Study;
+
+/// Why shards cannot be merged (exit status 2).
+#[derive(Debug, thiserror::Error)]
+pub enum MergeError {
+    /// A folder holds no finished shard.
+    #[error("{dir}: no finished shard there (no shards/shard-K-of-N.json){unfinished}")]
+    NoShards {
+        /// The folder.
+        dir: String,
+        /// The unfinished shards found, as a sentence, or empty.
+        unfinished: String,
+    },
+    /// Two shard manifests of different runs.
+    #[error(
+        "{this} is a shard of another run than {first}: {what}; merge only the shards of one \
+         study file, bike file and whipple version"
+    )]
+    Mismatch {
+        /// The first manifest.
+        first: String,
+        /// The one that differs.
+        this: String,
+        /// What differs.
+        what: String,
+    },
+    /// Parts of the study are in no shard given.
+    #[error("{count} of {parts} parts are missing: {what}")]
+    Missing {
+        /// Missing parts.
+        count: u64,
+        /// All parts.
+        parts: u64,
+        /// Which, and where to look.
+        what: String,
+    },
+    /// Parts of the study are in more than one shard given.
+    #[error("{count} parts are given more than once: {what}; remove the extra shard manifest")]
+    Duplicated {
+        /// Duplicated parts.
+        count: u64,
+        /// Which, and where.
+        what: String,
+    },
+    /// The recorded study does not load.
+    #[error("{manifest}: the study it records does not load: {why}")]
+    Study {
+        /// The manifest.
+        manifest: String,
+        /// The study's error.
+        why: String,
+    },
+    /// Reading or writing failed, or the results folder holds something in the way.
+    #[error(transparent)]
+    Run(#[from] RunError),
+}
+
+impl From<TableError> for MergeError {
+    fn from(e: TableError) -> Self {
+        MergeError::Run(RunError::Table(e))
+    }
+}
+
+/// What [`merge`] did.
+#[derive(Debug)]
+pub enum Merged {
+    /// `OUT` held the merged results of this run already.
+    UpToDate(Box<Manifest>),
+    /// The shards were merged: the manifest written.
+    Merged(Box<Manifest>),
+}
+
+/// A shard manifest and where it was read.
+struct Found {
+    dir: PathBuf,
+    path: PathBuf,
+    m: Manifest,
+}
+
+/// Merges the shards in `dirs` (`out` itself when empty) into `out`; see the module documentation.
+///
+/// # Errors
+///
+/// [`MergeError`]: no shards, shards of different runs, parts missing or duplicated, a part file
+/// missing or of another length, a results folder holding other results, I/O.
+pub fn merge(out: &Path, dirs: &[PathBuf], invocation: &Invocation) -> Result<Merged, MergeError> {
+    let clock = Session::start();
+    fs::create_dir_all(out).map_err(|e| io_err(out, e))?;
+    let lock = File::open(out).map_err(|e| io_err(out, e))?;
+    match lock.try_lock() {
+        Ok(()) => {}
+        Err(fs::TryLockError::WouldBlock) => {
+            return Err(RunError::Busy {
+                dir: format!("{} (a shard is still running there)", out.display()),
+            }
+            .into());
+        }
+        Err(fs::TryLockError::Error(e)) => return Err(io_err(out, e).into()),
+    }
+    let dirs: Vec<PathBuf> = if dirs.is_empty() {
+        vec![out.to_path_buf()]
+    } else {
+        dirs.to_vec()
+    };
+    let found = read_shards(&dirs)?;
+    let first = &found[0];
+    let study = super::export::recorded_study(&first.m).map_err(|e| MergeError::Study {
+        manifest: first.path.display().to_string(),
+        why: e.to_string(),
+    })?;
+    let state = super::parts::parts_state(&study);
+    for f in &found {
+        if !same_run(&f.m, &state) || f.m.part_chunks != Some(study.part_chunks) {
+            return Err(MergeError::Mismatch {
+                first: first.path.display().to_string(),
+                this: f.path.display().to_string(),
+                what: format!(
+                    "study sha256 {} and {}, bike sha256 {} and {}, whipple {} and {}, parts of \
+                     {:?} and {:?} chunks",
+                    super::short(&first.m.study.sha256),
+                    super::short(&f.m.study.sha256),
+                    super::short(&first.m.bike.sha256),
+                    super::short(&f.m.bike.sha256),
+                    first.m.version,
+                    f.m.version,
+                    first.m.part_chunks,
+                    f.m.part_chunks
+                ),
+            });
+        }
+    }
+    // Merged already?
+    if let Some(m) = super::prepare::complete_results(out, &super::prepare::state_of(&study))? {
+        super::verify::check_lengths(out, &m)?;
+        return Ok(Merged::UpToDate(Box::new(m)));
+    }
+    let owners = owners(&study, &found)?;
+    let width = part_width(study.chunks());
+    // Every part's files, where its shard left them.
+    let mut parts: Vec<(usize, Vec<TableFile>)> = Vec::new();
+    for (p, &k) in owners.iter().enumerate() {
+        let first = p as u64 * study.part_chunks;
+        let names: Vec<String> = Format::ALL
+            .iter()
+            .flat_map(|&f| ["designs", "eigenvalues"].map(|t| part_file(t, first, width, f)))
+            .collect();
+        let files: Vec<TableFile> = found[k]
+            .m
+            .table_files
+            .iter()
+            .filter(|t| names.contains(&t.path))
+            .cloned()
+            .collect();
+        for t in &files {
+            let path = found[k].dir.join(&t.path);
+            let len = fs::metadata(&path).map(|m| m.len()).ok();
+            if len != Some(t.bytes) {
+                return Err(RunError::Damaged {
+                    dir: found[k].dir.display().to_string(),
+                    table: t.path.clone(),
+                    what: match len {
+                        Some(n) => format!("{n} bytes, not the {} bytes", t.bytes),
+                        None => format!("missing, not the file of {} bytes", t.bytes),
+                    },
+                }
+                .into());
+            }
+        }
+        parts.push((k, files));
+    }
+    let mut m = merged_manifest(&study, &found, &owners, invocation, &clock);
+    let same = |d: &Path| same_folder(d, out);
+    if study.layout == Layout::Dataset {
+        let mut files = Vec::new();
+        for (k, part) in &parts {
+            for t in part {
+                if !same(&found[*k].dir) {
+                    bring(&found[*k].dir.join(&t.path), &out.join(&t.path))?;
+                }
+            }
+            files.extend(part.iter().cloned());
+        }
+        let files = ordered(files);
+        m.tables = files.iter().map(|t| t.path.clone()).collect();
+        m.table_files = files;
+        m.part_chunks = Some(study.part_chunks);
+        let json = serde_json::to_string_pretty(&m).unwrap_or_default() + "\n";
+        write_atomic(&out.join("manifest.json"), json.as_bytes())?;
+        return Ok(Merged::Merged(Box::new(m)));
+    }
+
+    // The `files` layout: the single tables, in `partial/`, then moved as a run's are.
+    let partial = out.join(PARTIAL);
+    if partial.join("state.json").exists() {
+        return Err(RunError::Conflict {
+            dir: out.display().to_string(),
+            what: "it holds an unfinished `whipple run` in partial/ (state.json)".to_string(),
+        }
+        .into());
+    }
+    fs::create_dir_all(&partial).map_err(|e| io_err(&partial, e))?;
+    let sources: Vec<(PathBuf, &[TableFile])> = parts
+        .iter()
+        .map(|(k, files)| (found[*k].dir.clone(), files.as_slice()))
+        .collect();
+    let designs = design_table(&study);
+    let eigen = EigenTable::new(&study.text);
+    let mut digests = join_table(
+        &study,
+        &partial,
+        "designs",
+        &designs.schema,
+        &designs.csv_header(),
+        &sources,
+    )?;
+    if !study.analysis.eigen_speeds.is_empty() {
+        digests.extend(join_table(
+            &study,
+            &partial,
+            "eigenvalues",
+            &eigen.schema,
+            &eigen.csv_header(),
+            &sources,
+        )?);
+    }
+    if !study.searches.is_empty() {
+        let (files, summaries) = run_searches(&study, &partial)?;
+        digests.extend(files);
+        m.searches = summaries;
+    }
+    let tables = table_files(&study);
+    let mut checks: Vec<TableFile> = tables
+        .iter()
+        .filter_map(|t| digests.iter().find(|d| &d.path == t).cloned())
+        .collect();
+    let best = format!("{}/", super::search_out::BEST);
+    checks.extend(
+        digests
+            .iter()
+            .filter(|d| d.path.starts_with(&best))
+            .cloned(),
+    );
+    m.tables = tables;
+    m.table_files = checks;
+    m.layout = Layout::Files.name().to_string();
+    m.part_chunks = None;
+    let json = serde_json::to_string_pretty(&m).unwrap_or_default() + "\n";
+    write_atomic(&partial.join("manifest.json"), json.as_bytes())?;
+    move_out(out, &partial, &m.tables, &Steps::default())?;
+    // The parts and shard manifests inside OUT are now in its single tables.
+    if dirs.iter().any(|d| same(d)) {
+        for (k, files) in &parts {
+            if same(&found[*k].dir) {
+                for t in files {
+                    remove_file(&out.join(&t.path))?;
+                }
+            }
+        }
+        for f in found.iter().filter(|f| same(&f.dir)) {
+            remove_file(&f.path)?;
+        }
+        for d in ["designs", "eigenvalues", SHARDS] {
+            let _ = fs::remove_dir(out.join(d));
+        }
+    }
+    Ok(Merged::Merged(Box::new(m)))
+}
+
+/// Whether `a` and `b` are one folder.
+fn same_folder(a: &Path, b: &Path) -> bool {
+    match (fs::canonicalize(a), fs::canonicalize(b)) {
+        (Ok(x), Ok(y)) => x == y,
+        _ => a == b,
+    }
+}
+
+/// The shard manifests of every folder (a folder given twice read once), in folder order.
+fn read_shards(dirs: &[PathBuf]) -> Result<Vec<Found>, MergeError> {
+    let mut seen: Vec<PathBuf> = Vec::new();
+    let mut found = Vec::new();
+    for d in dirs {
+        let canon = fs::canonicalize(d).map_err(|e| io_err(d, e))?;
+        if seen.contains(&canon) {
+            continue;
+        }
+        seen.push(canon);
+        let shards = shard_manifests(d)?;
+        if shards.is_empty() {
+            let mut unfinished: Vec<String> = fs::read_dir(d.join(PARTIAL))
+                .into_iter()
+                .flatten()
+                .flatten()
+                .map(|e| e.file_name().to_string_lossy().into_owned())
+                .filter(|n| n.starts_with("shard-"))
+                .collect();
+            unfinished.sort();
+            let unfinished = if unfinished.is_empty() {
+                String::new()
+            } else {
+                format!(
+                    "; unfinished there: partial/{} (run the same `whipple run --shard` again to \
+                     finish it)",
+                    unfinished.join(", partial/")
+                )
+            };
+            return Err(MergeError::NoShards {
+                dir: d.display().to_string(),
+                unfinished,
+            });
+        }
+        for (path, m) in shards {
+            if m.shard.is_some() {
+                found.push(Found {
+                    dir: d.clone(),
+                    path,
+                    m,
+                });
+            }
+        }
+    }
+    if found.is_empty() {
+        return Err(MergeError::NoShards {
+            dir: dirs
+                .iter()
+                .map(|d| d.display().to_string())
+                .collect::<Vec<_>>()
+                .join(", "),
+            unfinished: String::new(),
+        });
+    }
+    Ok(found)
+}
+
+/// For each part of `study`, the shard manifest (its index in `found`) that holds it: exactly one.
+fn owners(study: &Study, found: &[Found]) -> Result<Vec<usize>, MergeError> {
+    let parts = part_count(study);
+    let mut by_part: Vec<Vec<usize>> = vec![Vec::new(); parts as usize];
+    for (k, f) in found.iter().enumerate() {
+        for &p in f.m.shard.iter().flat_map(|s| &s.parts) {
+            if let Some(o) = by_part.get_mut(p as usize) {
+                o.push(k);
+            }
+        }
+    }
+    let chunks = |p: u64| {
+        let c = super::parts::part_chunks(study, p);
+        let d = part_designs(study, p);
+        format!(
+            "part {p} (chunks {}..{}, designs {}..{})",
+            c.start,
+            c.end - 1,
+            d.start,
+            d.end - 1
+        )
+    };
+    let duplicated: Vec<String> = by_part
+        .iter()
+        .enumerate()
+        .filter(|(_, o)| o.len() > 1)
+        .map(|(p, o)| {
+            let where_: Vec<String> = o
+                .iter()
+                .map(|&k| found[k].path.display().to_string())
+                .collect();
+            format!("{} in {}", chunks(p as u64), where_.join(" and "))
+        })
+        .collect();
+    if !duplicated.is_empty() {
+        return Err(MergeError::Duplicated {
+            count: duplicated.len() as u64,
+            what: shorten(&duplicated),
+        });
+    }
+    let missing: Vec<u64> = (0..parts)
+        .filter(|&p| by_part[p as usize].is_empty())
+        .collect();
+    if !missing.is_empty() {
+        // Whole shards missing, by the shard count the others were run with.
+        let mut counts: BTreeMap<u64, usize> = BTreeMap::new();
+        for f in found {
+            if let Some(s) = &f.m.shard {
+                *counts.entry(s.count).or_default() += 1;
+            }
+        }
+        let n = counts
+            .iter()
+            .max_by_key(|(_, c)| **c)
+            .map_or(1, |(n, _)| *n);
+        let mut shards: Vec<u64> = missing.iter().map(|p| p % n).collect();
+        shards.dedup();
+        shards.sort_unstable();
+        shards.dedup();
+        let whole = shards.iter().all(|k| {
+            missing.iter().filter(|p| *p % n == *k).count() as u64
+                == (*k..parts).step_by(n as usize).count() as u64
+        });
+        let what = if whole {
+            let names: Vec<String> = shards
+                .iter()
+                .map(|k| format!("shard {k}/{n} (shards/shard-{k}-of-{n}.json)"))
+                .collect();
+            format!(
+                "{} not found in the folders given; run `whipple run STUDY --shard K/{n}` for \
+                 each, then merge again",
+                names.join(", ")
+            )
+        } else {
+            shorten(&missing.iter().map(|&p| chunks(p)).collect::<Vec<_>>())
+        };
+        return Err(MergeError::Missing {
+            count: missing.len() as u64,
+            parts,
+            what,
+        });
+    }
+    Ok(by_part.into_iter().map(|o| o[0]).collect())
+}
+
+/// The first few of a list, then how many more.
+fn shorten(items: &[String]) -> String {
+    let shown = items.iter().take(5).cloned().collect::<Vec<_>>().join("; ");
+    match items.len() {
+        n if n > 5 => format!("{shown}; and {} more", n - 5),
+        _ => shown,
+    }
+}
+
+/// `files` in a manifest's order: the designs parts, then the eigenvalue parts, each in part order
+/// and formats in the order of [`Format::ALL`].
+fn ordered(mut files: Vec<TableFile>) -> Vec<TableFile> {
+    let key = |t: &TableFile| {
+        let eigen = t.path.starts_with("eigenvalues/");
+        let (stem, ext) = t.path.rsplit_once('.').unwrap_or((&t.path, ""));
+        let f = Format::ALL.iter().position(|f| f.extension() == ext);
+        (eigen, stem.to_string(), f)
+    };
+    files.sort_by_key(key);
+    files
+}
+
+/// Copies (or hard-links) the part file `from` to `to`, through a temporary file and a rename.
+fn bring(from: &Path, to: &Path) -> Result<(), RunError> {
+    if let Some(dir) = to.parent() {
+        fs::create_dir_all(dir).map_err(|e| io_err(dir, e))?;
+    }
+    let mut t = to.as_os_str().to_owned();
+    t.push(".merge.tmp");
+    let t = PathBuf::from(t);
+    let _ = fs::remove_file(&t);
+    if fs::hard_link(from, &t).is_err() {
+        fs::copy(from, &t).map_err(|e| io_err(&t, e))?;
+    }
+    fs::rename(&t, to).map_err(|e| io_err(to, e))
+}
+
+/// The single files of `table` in `partial`, from the parts in `sources` (each part's folder and
+/// files), in the study's formats: Arrow messages and CSV rows copied, Parquet re-encoded from the
+/// rows (of the Arrow parts when there are, else of the Parquet parts). Their lengths and SHA-256.
+fn join_table(
+    study: &Study,
+    partial: &Path,
+    table: &str,
+    schema: &arrow_schema::SchemaRef,
+    header: &[u8],
+    sources: &[(PathBuf, &[TableFile])],
+) -> Result<Vec<TableFile>, RunError> {
+    let part = |dir: &Path, files: &[TableFile], f: Format| -> Option<PathBuf> {
+        let ext = format!(".{}", f.extension());
+        files
+            .iter()
+            .find(|t| t.path.starts_with(&format!("{table}/")) && t.path.ends_with(&ext))
+            .map(|t| dir.join(&t.path))
+    };
+    let mut written = Vec::new();
+    let asked = |f| study.formats.contains(&f);
+    // Searches read the Arrow table in partial/ (a Parquet-only study's copy, as a run's).
+    let arrow = asked(Format::Arrow) || (asked(Format::Parquet) && !study.searches.is_empty());
+    if arrow {
+        let path = partial.join(format!("{table}.arrow"));
+        let mut w = IpcFileWriter::create(&path, schema)?;
+        for (dir, files) in sources {
+            match part(dir, files, Format::Arrow) {
+                Some(p) => w.append_file(&p)?,
+                None => {
+                    let p = part(dir, files, Format::Parquet).ok_or_else(|| no_part(dir, table))?;
+                    for b in read_parquet(&p)? {
+                        w.write(&b?)?;
+                    }
+                }
+            }
+        }
+        w.finish()?;
+        written.push(path);
+    }
+    if asked(Format::Csv) {
+        let path = partial.join(format!("{table}.csv"));
+        let mut w = CsvFileWriter::create(path.clone(), header)?;
+        for (dir, files) in sources {
+            let p = part(dir, files, Format::Csv).ok_or_else(|| no_part(dir, table))?;
+            let bytes = fs::read(&p).map_err(|e| io_err(&p, e))?;
+            let rows = bytes.strip_prefix(header).ok_or_else(|| {
+                RunError::Table(TableError::damaged(&p, "not the header of this table"))
+            })?;
+            w.write(rows)?;
+        }
+        w.flush()?;
+        written.push(path);
+    }
+    if asked(Format::Parquet) {
+        let path = partial.join(format!("{table}.parquet"));
+        let (mut w, mut encoder): (ParquetFile, ParquetEncoder) = parquet_file(&path, schema)?;
+        let at = |err| {
+            RunError::Table(TableError::Parquet {
+                path: path.clone(),
+                err,
+            })
+        };
+        for (dir, files) in sources {
+            let batches: Box<dyn Iterator<Item = Result<arrow_array::RecordBatch, TableError>>> =
+                match part(dir, files, Format::Arrow) {
+                    Some(p) => {
+                        let len = fs::metadata(&p).map_err(|e| io_err(&p, e))?.len();
+                        Box::new(crate::output::ipc::read_prefix(&p, schema, len)?)
+                    }
+                    None => {
+                        let p =
+                            part(dir, files, Format::Parquet).ok_or_else(|| no_part(dir, table))?;
+                        Box::new(read_parquet(&p)?)
+                    }
+                };
+            for b in batches {
+                let groups = encoder.encode(&[&b?]).map_err(at)?;
+                w.append(groups)?;
+            }
+        }
+        w.finish(encoder)?;
+        written.push(path);
+    }
+    written
+        .into_iter()
+        .map(|p| {
+            let name = p
+                .file_name()
+                .map(|n| n.to_string_lossy().into_owned())
+                .unwrap_or_default();
+            Running::open(p, 0)?.finish(name)
+        })
+        .collect()
+}
+
+fn no_part(dir: &Path, table: &str) -> RunError {
+    RunError::Table(TableError::damaged(
+        dir.join(table),
+        "a part of this table is in none of the formats the study writes",
+    ))
+}
+
+/// The manifest of the merged run: the study's, the shards' counts and times summed.
+fn merged_manifest(
+    study: &Study,
+    found: &[Found],
+    owners: &[usize],
+    invocation: &Invocation,
+    clock: &Session,
+) -> Manifest {
+    let used: Vec<&Found> = found
+        .iter()
+        .enumerate()
+        .filter(|(k, _)| owners.contains(k))
+        .map(|(_, f)| f)
+        .collect();
+    let mut m = used[0].m.clone();
+    let mut status = StatusCounts::default();
+    let (mut eigen_rows, mut resumed, mut sessions) = (0, 0, 0);
+    let (mut total_wall, mut cpu, mut wall) = (0.0, 0.0, 0.0_f64);
+    let mut started = m.started.clone();
+    let mut shards = Vec::new();
+    for f in &used {
+        status.add_all(&f.m.status);
+        eigen_rows += f.m.eigenvalue_rows;
+        resumed += f.m.resumed_chunks;
+        sessions += f.m.sessions;
+        total_wall += f.m.total_wall_seconds;
+        cpu += f.m.cpu_seconds;
+        wall = wall.max(f.m.total_wall_seconds);
+        started = started.min(f.m.started.clone());
+        let s = f.m.shard.as_ref();
+        shards.push(ShardSummary {
+            index: s.map_or(0, |s| s.index),
+            count: s.map_or(1, |s| s.count),
+            folder: f.dir.display().to_string(),
+            designs: f.m.designs,
+            host: f.m.host.clone(),
+            threads: f.m.threads,
+            sessions: f.m.sessions,
+            started: f.m.started.clone(),
+            finished: f.m.finished.clone(),
+            total_wall_seconds: f.m.total_wall_seconds,
+            cpu_seconds: f.m.cpu_seconds,
+        });
+    }
+    m.designs = status.total();
+    m.status = status;
+    m.eigenvalue_rows = eigen_rows;
+    m.chunks = study.chunks();
+    m.resumed_chunks = resumed;
+    m.threads = used.iter().map(|f| f.m.threads).max().unwrap_or(1);
+    m.started = started;
+    m.finished = rfc3339(std::time::SystemTime::now());
+    m.wall_seconds = wall;
+    m.designs_per_second = if wall > 0.0 {
+        m.designs as f64 / wall
+    } else {
+        0.0
+    };
+    m.shard = None;
+    m.command = invocation.command.clone();
+    m.host = invocation.host.clone();
+    m.sessions = sessions;
+    m.total_wall_seconds = total_wall + clock.wall();
+    m.cpu_seconds = cpu + clock.time(0).cpu_seconds;
+    m.shards = shards;
+    m.layout = study.layout.name().to_string();
+    m
+}
