@@ -114,6 +114,18 @@ pub fn run(args: RunArgs) -> Result<()> {
         shard,
     };
     let mut plan = match run::prepare(&study, &out, opts)? {
+        Prepared::UpToDate(m) if m.shard.is_some() => {
+            if !args.quiet {
+                eprintln!(
+                    "{}: up to date: this shard is finished ({} designs, {}); use --fresh to \
+                     compute it again",
+                    out.display(),
+                    m.designs,
+                    shard.map(|s| s.manifest_file()).unwrap_or_default()
+                );
+            }
+            return Ok(());
+        }
         Prepared::UpToDate(m) => {
             if !args.quiet {
                 eprintln!(

@@ -65,7 +65,10 @@ pub enum MergeError {
         what: String,
     },
     /// Parts of the study are in more than one shard given.
-    #[error("{count} parts are given more than once: {what}; remove the extra shard manifest")]
+    #[error(
+        "{count} parts are given more than once: {what}; leave out the folder or shard manifest \
+         of the extra copy"
+    )]
     Duplicated {
         /// Duplicated parts.
         count: u64,
@@ -140,22 +143,36 @@ pub fn merge(out: &Path, dirs: &[PathBuf], invocation: &Invocation) -> Result<Me
     })?;
     let state = super::parts::parts_state(&study);
     for f in &found {
-        if !same_run(&f.m, &state) || f.m.part_chunks != Some(study.part_chunks) {
+        let mut differs = Vec::new();
+        let pairs = [
+            ("study sha256", &first.m.study.sha256, &f.m.study.sha256),
+            ("bike sha256", &first.m.bike.sha256, &f.m.bike.sha256),
+            ("whipple", &first.m.version, &f.m.version),
+        ];
+        for (what, a, b) in pairs {
+            if a != b {
+                differs.push(format!(
+                    "{what} {} and {}",
+                    super::short(a),
+                    super::short(b)
+                ));
+            }
+        }
+        if !same_run(&f.m, &state) && differs.is_empty() {
+            differs.push("the rider files differ".to_string());
+        }
+        if f.m.part_chunks != first.m.part_chunks || f.m.part_chunks != Some(study.part_chunks) {
+            differs.push(format!(
+                "parts of {} and {} chunks",
+                first.m.part_chunks.unwrap_or(0),
+                f.m.part_chunks.unwrap_or(0)
+            ));
+        }
+        if !differs.is_empty() {
             return Err(MergeError::Mismatch {
                 first: first.path.display().to_string(),
                 this: f.path.display().to_string(),
-                what: format!(
-                    "study sha256 {} and {}, bike sha256 {} and {}, whipple {} and {}, parts of \
-                     {:?} and {:?} chunks",
-                    super::short(&first.m.study.sha256),
-                    super::short(&f.m.study.sha256),
-                    super::short(&first.m.bike.sha256),
-                    super::short(&f.m.bike.sha256),
-                    first.m.version,
-                    f.m.version,
-                    first.m.part_chunks,
-                    f.m.part_chunks
-                ),
+                what: differs.join(", "),
             });
         }
     }
@@ -198,7 +215,7 @@ pub fn merge(out: &Path, dirs: &[PathBuf], invocation: &Invocation) -> Result<Me
         }
         parts.push((k, files));
     }
-    let mut m = merged_manifest(&study, &found, &owners, invocation, &clock);
+    let mut m = merged_manifest(&study, &found, invocation, &clock);
     let same = |d: &Path| same_folder(d, out);
     if study.layout == Layout::Dataset {
         let mut files = Vec::new();
@@ -383,22 +400,34 @@ fn owners(study: &Study, found: &[Found]) -> Result<Vec<usize>, MergeError> {
             d.end - 1
         )
     };
-    let duplicated: Vec<String> = by_part
-        .iter()
-        .enumerate()
-        .filter(|(_, o)| o.len() > 1)
-        .map(|(p, o)| {
-            let where_: Vec<String> = o
-                .iter()
-                .map(|&k| found[k].path.display().to_string())
-                .collect();
-            format!("{} in {}", chunks(p as u64), where_.join(" and "))
-        })
-        .collect();
-    if !duplicated.is_empty() {
+    // Duplicates, by the pair of manifests that share parts.
+    let mut pairs: BTreeMap<Vec<usize>, Vec<u64>> = BTreeMap::new();
+    for (p, o) in by_part.iter().enumerate() {
+        if o.len() > 1 {
+            pairs.entry(o.clone()).or_default().push(p as u64);
+        }
+    }
+    if !pairs.is_empty() {
+        let count = pairs.values().map(Vec::len).sum::<usize>() as u64;
+        let what: Vec<String> = pairs
+            .iter()
+            .map(|(o, ps)| {
+                let where_: Vec<String> = o
+                    .iter()
+                    .map(|&k| found[k].path.display().to_string())
+                    .collect();
+                let list: Vec<String> = ps.iter().map(|p| p.to_string()).collect();
+                format!(
+                    "{} all hold part{} {}",
+                    where_.join(" and "),
+                    if ps.len() > 1 { "s" } else { "" },
+                    shorten(&list)
+                )
+            })
+            .collect();
         return Err(MergeError::Duplicated {
-            count: duplicated.len() as u64,
-            what: shorten(&duplicated),
+            count,
+            what: what.join("; "),
         });
     }
     let missing: Vec<u64> = (0..parts)
@@ -429,10 +458,14 @@ fn owners(study: &Study, found: &[Found]) -> Result<Vec<usize>, MergeError> {
                 .iter()
                 .map(|k| format!("shard {k}/{n} (shards/shard-{k}-of-{n}.json)"))
                 .collect();
+            let runs: Vec<String> = shards
+                .iter()
+                .map(|k| format!("`whipple run STUDY --shard {k}/{n}`"))
+                .collect();
             format!(
-                "{} not found in the folders given; run `whipple run STUDY --shard K/{n}` for \
-                 each, then merge again",
-                names.join(", ")
+                "{} not in the folders given; run {} (or wait for it to finish), then merge again",
+                names.join(", "),
+                shorten(&runs)
             )
         } else {
             shorten(&missing.iter().map(|&p| chunks(p)).collect::<Vec<_>>())
@@ -589,16 +622,11 @@ fn no_part(dir: &Path, table: &str) -> RunError {
 fn merged_manifest(
     study: &Study,
     found: &[Found],
-    owners: &[usize],
     invocation: &Invocation,
     clock: &Session,
 ) -> Manifest {
-    let used: Vec<&Found> = found
-        .iter()
-        .enumerate()
-        .filter(|(k, _)| owners.contains(k))
-        .map(|(_, f)| f)
-        .collect();
+    // Every shard of the run, those without a part (more shards than parts) too.
+    let used: Vec<&Found> = found.iter().collect();
     let mut m = used[0].m.clone();
     let mut status = StatusCounts::default();
     let (mut eigen_rows, mut resumed, mut sessions) = (0, 0, 0);

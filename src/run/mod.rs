@@ -120,6 +120,17 @@ pub enum RunError {
         /// What is there.
         what: String,
     },
+    /// The results folder holds files of another study that a shard must not touch.
+    #[error(
+        "{dir}: {what}; choose another folder with --out (a shard's --fresh removes only that \
+         shard's own files)"
+    )]
+    Foreign {
+        /// The results folder.
+        dir: String,
+        /// What is there.
+        what: String,
+    },
     /// The results folder holds a `best/` folder that no completed run of this study wrote: the
     /// run could not move its best designs there, so it does not start.
     #[error(

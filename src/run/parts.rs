@@ -251,6 +251,8 @@ pub(super) fn prepare_parts<'s>(
     // Complete results of this study (a finished run, or the shards merged)?
     if let Some(m) = complete_results(out, &state)? {
         super::verify::check_lengths(out, &m)?;
+        // A run killed after its manifest, before its bookkeeping was removed.
+        remove_partial(&book)?;
         return Ok(Prepared::UpToDate(Box::new(m)));
     }
     // Shards of another study, or this shard finished already.
@@ -273,6 +275,8 @@ pub(super) fn prepare_parts<'s>(
             && (info.index, info.count) == (s.index, s.count)
         {
             super::verify::check_lengths(out, &m)?;
+            remove_partial(&book)?;
+            let _ = fs::remove_dir(out.join(PARTIAL));
             return Ok(Prepared::UpToDate(Box::new(m)));
         }
     }

@@ -24,6 +24,7 @@ mod sampling;
 mod scatter;
 mod search;
 mod sensitivity;
+mod shards;
 mod shipped;
 mod study;
 mod support;
