@@ -237,3 +237,25 @@ fn study(args: StudyArgs) -> Result<()> {
     let list: String = files.iter().map(|f| format!("{}\n", f.display())).collect();
     super::out(&list)
 }
+
+/// Draws the `[[plot]]` pictures of the complete results in `out`, if its study has any.
+pub fn draw_plots_of(out: &std::path::Path, font: Option<&std::path::Path>, quiet: bool) {
+    // The tables are complete and on disk, so the run has completed whatever happens to the pictures
+    // (drawn from the tables, never recomputed): a picture that cannot be drawn is a warning that
+    // says how to draw it later, not a failed run.
+    match whipple::plot::study::plot_study_dir(out, font) {
+        Ok(written) => {
+            if !quiet {
+                for path in written {
+                    eprintln!("wrote {}", path.display());
+                }
+            }
+        }
+        Err(e) => eprintln!(
+            "warning: {}: the tables are complete, but the study's plots were not drawn: {e}; \
+             draw them with `whipple plot study {}`",
+            out.display(),
+            out.display()
+        ),
+    }
+}

@@ -180,7 +180,7 @@ pub fn merge(args: MergeArgs) -> Result<()> {
         }
         Merged::Merged(m) => {
             if m.layout == "files" && !m.design_columns.is_empty() {
-                super::study::draw_plots_of(&args.out, args.font.as_deref(), args.quiet);
+                super::plot::draw_plots_of(&args.out, args.font.as_deref(), args.quiet);
             }
             if !args.quiet {
                 eprintln!(

@@ -330,31 +330,9 @@ fn test_fault() -> Option<run::Fault> {
 /// Draws the study's `[[plot]]` pictures from its complete tables.
 fn draw_plots(study: &Study, out: &std::path::Path, args: &RunArgs) -> Result<()> {
     if !study.plots.is_empty() {
-        draw_plots_of(out, args.font.as_deref(), args.quiet);
+        super::plot::draw_plots_of(out, args.font.as_deref(), args.quiet);
     }
     Ok(())
-}
-
-/// Draws the `[[plot]]` pictures of the complete results in `out`, if its study has any.
-pub fn draw_plots_of(out: &std::path::Path, font: Option<&std::path::Path>, quiet: bool) {
-    // The tables are complete and on disk, so the run has completed whatever happens to the pictures
-    // (drawn from the tables, never recomputed): a picture that cannot be drawn is a warning that
-    // says how to draw it later, not a failed run.
-    match whipple::plot::study::plot_study_dir(out, font) {
-        Ok(written) => {
-            if !quiet {
-                for path in written {
-                    eprintln!("wrote {}", path.display());
-                }
-            }
-        }
-        Err(e) => eprintln!(
-            "warning: {}: the tables are complete, but the study's plots were not drawn: {e}; \
-             draw them with `whipple plot study {}`",
-            out.display(),
-            out.display()
-        ),
-    }
 }
 
 /// Refuses a results folder `out` that is a file, or lies under one (rather than "File exists").

@@ -44,6 +44,7 @@
 mod design;
 mod execute;
 mod export;
+mod join;
 mod log;
 mod merge;
 mod parts;

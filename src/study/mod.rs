@@ -49,6 +49,7 @@ mod derive;
 mod error;
 mod grid;
 mod parse;
+mod pilot;
 mod sample;
 mod scatter;
 mod search;
@@ -560,30 +561,6 @@ impl Study {
             part_chunks: part_designs.map_or(DEFAULT_PART_CHUNKS, |n| n.div_ceil(chunk)),
             pilot_of: None,
         })
-    }
-
-    /// The pilot of this study: `n` designs (at most all) evenly spread over it, design `j` of the
-    /// pilot being design `⌊j·D/n⌋` of the study (`D` its design count), so every axis is visited.
-    /// Its `design` column holds the study's indices.
-    pub fn pilot(&self, n: u64) -> Study {
-        let mut p = self.clone();
-        let of = self.pilot_of.unwrap_or(self.designs);
-        p.designs = n.min(self.designs);
-        p.pilot_of = Some(of);
-        p
-    }
-
-    /// The design count of the whole study, when this is a pilot of it ([`Study::pilot`]).
-    pub fn pilot_of(&self) -> Option<u64> {
-        self.pilot_of
-    }
-
-    /// The index in the whole study of design `j` of this one (`j` itself unless a pilot).
-    pub fn index_of(&self, j: u64) -> u64 {
-        match self.pilot_of {
-            Some(of) => (u128::from(j) * u128::from(of) / u128::from(self.designs.max(1))) as u64,
-            None => j,
-        }
     }
 
     /// The number of designs: the product of the axis lengths (1 without axes).

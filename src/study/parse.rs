@@ -351,8 +351,11 @@ pub(super) fn resolve_layout(
     has_plots: bool,
     errs: &mut Vec<DocError>,
 ) -> Option<(Layout, Option<u64>)> {
+    // By default, the dataset layout above DATASET_ABOVE designs, unless a search or the plots
+    // need the single designs table.
+    let needs_files = search_line.is_some() || has_plots;
     let layout = output.layout.map_or(
-        if designs > super::DATASET_ABOVE {
+        if designs > super::DATASET_ABOVE && !needs_files {
             Layout::Dataset
         } else {
             Layout::Files
@@ -360,17 +363,7 @@ pub(super) fn resolve_layout(
         |(l, _)| l,
     );
     if layout == Layout::Dataset {
-        let (value, line, why) = match output.layout {
-            Some((_, line)) => ("\"dataset\"".to_string(), Some(line), String::new()),
-            None => (
-                "(by default)".to_string(),
-                None,
-                format!(
-                    " (the default above {} designs; this study has {designs}: set `layout = \"files\"` in [output] to keep one file per table)",
-                    super::DATASET_ABOVE
-                ),
-            ),
-        };
+        let line = output.layout.map(|(_, line)| line);
         let what = match (search_line, has_plots) {
             (Some(_), _) => Some("a search, which reads its starts from the single designs table"),
             (None, true) => {
@@ -382,8 +375,11 @@ pub(super) fn resolve_layout(
             errs.push(DocError::Invalid {
                 location: doc.location(line.or(search_line)),
                 key: "output.layout".to_string(),
-                value,
-                rule: format!("the dataset layout{why} has no room for {what}"),
+                value: "\"dataset\"".to_string(),
+                rule: format!(
+                    "the dataset layout has no room for {what}: use `layout = \"files\"` (the \
+                     default when a study has either)"
+                ),
             });
             return None;
         }

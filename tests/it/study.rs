@@ -392,7 +392,16 @@ fn a_run_cut_mid_write_resumes_after_the_last_complete_chunk() {
     let log = std::fs::read_to_string(partial.join("progress.log")).unwrap();
     let lines: Vec<&str> = log.lines().collect();
     let keep = &lines[..2];
-    let next: Vec<u64> = lines[2].split(' ').map(|x| x.parse().unwrap()).collect();
+    let line: serde_json::Value = serde_json::from_str(lines[2]).unwrap();
+    let next: Vec<u64> = [
+        "chunk",
+        "designs_arrow_bytes",
+        "designs_csv_bytes",
+        "eigenvalues_arrow_bytes",
+        "eigenvalues_csv_bytes",
+    ]
+    .map(|k| line[k].as_u64().unwrap())
+    .to_vec();
     std::fs::write(
         partial.join("progress.log"),
         format!("{}\n{}", keep.join("\n"), &lines[2][..3]),

@@ -1,0 +1,144 @@
+//! The single tables of a merged `files`-layout run, put together from its parts (for
+//! `whipple merge`), and the parts of a dataset brought into the results folder.
+
+use std::fs;
+use std::path::{Path, PathBuf};
+
+use super::verify::Running;
+use super::{RunError, io_err};
+use crate::output::ipc::IpcFileWriter;
+use crate::output::manifest::TableFile;
+use crate::output::{
+    CsvFileWriter, Format, ParquetEncoder, ParquetFile, TableError, parquet_file, read_parquet,
+};
+use crate::study::Study;
+
+/// `files` in a manifest's order: the designs parts, then the eigenvalue parts, each in part order
+/// and formats in the order of [`Format::ALL`].
+pub(super) fn ordered(mut files: Vec<TableFile>) -> Vec<TableFile> {
+    let key = |t: &TableFile| {
+        let eigen = t.path.starts_with("eigenvalues/");
+        let (stem, ext) = t.path.rsplit_once('.').unwrap_or((&t.path, ""));
+        let f = Format::ALL.iter().position(|f| f.extension() == ext);
+        (eigen, stem.to_string(), f)
+    };
+    files.sort_by_key(key);
+    files
+}
+
+/// Copies (or hard-links) the part file `from` to `to`, through a temporary file and a rename.
+pub(super) fn bring(from: &Path, to: &Path) -> Result<(), RunError> {
+    if let Some(dir) = to.parent() {
+        fs::create_dir_all(dir).map_err(|e| io_err(dir, e))?;
+    }
+    let mut t = to.as_os_str().to_owned();
+    t.push(".merge.tmp");
+    let t = PathBuf::from(t);
+    let _ = fs::remove_file(&t);
+    if fs::hard_link(from, &t).is_err() {
+        fs::copy(from, &t).map_err(|e| io_err(&t, e))?;
+    }
+    fs::rename(&t, to).map_err(|e| io_err(to, e))
+}
+
+/// The single files of `table` in `partial`, from the parts in `sources` (each part's folder and
+/// files), in the study's formats: Arrow messages and CSV rows copied, Parquet re-encoded from the
+/// rows (of the Arrow parts when there are, else of the Parquet parts). Their lengths and SHA-256.
+pub(super) fn join_table(
+    study: &Study,
+    partial: &Path,
+    table: &str,
+    schema: &arrow_schema::SchemaRef,
+    header: &[u8],
+    sources: &[(PathBuf, &[TableFile])],
+) -> Result<Vec<TableFile>, RunError> {
+    let part = |dir: &Path, files: &[TableFile], f: Format| -> Option<PathBuf> {
+        let ext = format!(".{}", f.extension());
+        files
+            .iter()
+            .find(|t| t.path.starts_with(&format!("{table}/")) && t.path.ends_with(&ext))
+            .map(|t| dir.join(&t.path))
+    };
+    let mut written = Vec::new();
+    let asked = |f| study.formats.contains(&f);
+    // Searches read the Arrow table in partial/ (a Parquet-only study's copy, as a run's).
+    let arrow = asked(Format::Arrow) || (asked(Format::Parquet) && !study.searches.is_empty());
+    if arrow {
+        let path = partial.join(format!("{table}.arrow"));
+        let mut w = IpcFileWriter::create(&path, schema)?;
+        for (dir, files) in sources {
+            match part(dir, files, Format::Arrow) {
+                Some(p) => w.append_file(&p)?,
+                None => {
+                    let p = part(dir, files, Format::Parquet).ok_or_else(|| no_part(dir, table))?;
+                    for b in read_parquet(&p)? {
+                        w.write(&b?)?;
+                    }
+                }
+            }
+        }
+        w.finish()?;
+        written.push(path);
+    }
+    if asked(Format::Csv) {
+        let path = partial.join(format!("{table}.csv"));
+        let mut w = CsvFileWriter::create(path.clone(), header)?;
+        for (dir, files) in sources {
+            let p = part(dir, files, Format::Csv).ok_or_else(|| no_part(dir, table))?;
+            let bytes = fs::read(&p).map_err(|e| io_err(&p, e))?;
+            let rows = bytes.strip_prefix(header).ok_or_else(|| {
+                RunError::Table(TableError::damaged(&p, "not the header of this table"))
+            })?;
+            w.write(rows)?;
+        }
+        w.flush()?;
+        written.push(path);
+    }
+    if asked(Format::Parquet) {
+        let path = partial.join(format!("{table}.parquet"));
+        let (mut w, mut encoder): (ParquetFile, ParquetEncoder) = parquet_file(&path, schema)?;
+        let at = |err| {
+            RunError::Table(TableError::Parquet {
+                path: path.clone(),
+                err,
+            })
+        };
+        for (dir, files) in sources {
+            let batches: Box<dyn Iterator<Item = Result<arrow_array::RecordBatch, TableError>>> =
+                match part(dir, files, Format::Arrow) {
+                    Some(p) => {
+                        let len = fs::metadata(&p).map_err(|e| io_err(&p, e))?.len();
+                        Box::new(crate::output::ipc::read_prefix(&p, schema, len)?)
+                    }
+                    None => {
+                        let p =
+                            part(dir, files, Format::Parquet).ok_or_else(|| no_part(dir, table))?;
+                        Box::new(read_parquet(&p)?)
+                    }
+                };
+            for b in batches {
+                let groups = encoder.encode(&[&b?]).map_err(at)?;
+                w.append(groups)?;
+            }
+        }
+        w.finish(encoder)?;
+        written.push(path);
+    }
+    written
+        .into_iter()
+        .map(|p| {
+            let name = p
+                .file_name()
+                .map(|n| n.to_string_lossy().into_owned())
+                .unwrap_or_default();
+            Running::open(p, 0)?.finish(name)
+        })
+        .collect()
+}
+
+fn no_part(dir: &Path, table: &str) -> RunError {
+    RunError::Table(TableError::damaged(
+        dir.join(table),
+        "a part of this table is in none of the formats the study writes",
+    ))
+}
