@@ -55,6 +55,20 @@ pub fn prepare<'s>(study: &'s Study, out: &Path, opts: Options) -> Result<Prepar
         remove_outputs(out)?;
     }
 
+    // Shards waiting to be merged are not this run's to replace.
+    let shards = super::parts::shard_manifests(out)?;
+    if !shards.is_empty() && !opts.fresh {
+        return Err(RunError::Conflict {
+            dir,
+            what: format!(
+                "it holds {} shards ({}, …) not yet merged: put them together with `whipple merge \
+                 {}`",
+                shards.len(),
+                shards[0].0.display(),
+                out.display()
+            ),
+        });
+    }
     let state_path = partial.join("state.json");
     let mut entries = Vec::new();
     let mut sessions = Sessions::default();
