@@ -100,6 +100,20 @@ def main(out: Path) -> None:
     ).fetchone()[0]
     assert nulls == 60, nulls
 
+    # The Parquet file's own key-value metadata (what readers that do not decode ARROW:schema see).
+    kv = {
+        (k.decode() if isinstance(k, bytes) else k): (v.decode() if isinstance(v, bytes) else v)
+        for k, v in con.execute(
+            f"select key, value from parquet_kv_metadata('{pq}')"
+        ).fetchall()
+    }
+    assert kv["whipple.study"] == manifest["study"]["text"], sorted(kv)
+    assert kv["whipple.version"] == manifest["version"], sorted(kv)
+    assert kv["whipple.unit.weave_speed"] == "m/s", sorted(kv)
+    assert kv["whipple.unit.lam_deg"] == "deg", sorted(kv)
+    assert kv["whipple.description.weave_speed"], sorted(kv)
+    assert "ARROW:schema" in kv, sorted(kv)
+
     # The eigenvalue table: 4 eigenvalues at 3 speeds per valid design.
     eig = ipc.open_file(out / "eigenvalues.arrow").read_all()
     assert [f.name for f in eig.schema] == ["design", "speed", "mode", "re", "im"]

@@ -28,7 +28,9 @@ pub use designs::{DesignTable, ParamColumn};
 pub use eigen::EigenTable;
 pub use error::TableError;
 pub use parquet::{
-    PARQUET_ROW_GROUP, ParquetEncoder, ParquetFile, RowGroup, parquet_file, parquet_properties,
+    META_DESCRIPTION_PREFIX, META_UNIT_PREFIX, PARQUET_ROW_GROUP, ParquetCompression,
+    ParquetEncoder, ParquetFile, RowGroup, parquet_file, parquet_file_with, parquet_key_values,
+    parquet_properties, parquet_properties_with,
 };
 
 use std::sync::Arc;
@@ -46,7 +48,9 @@ pub enum Format {
     Arrow,
     /// Comma-separated values with a header row (`.csv`).
     Csv,
-    /// Apache Parquet, Snappy-compressed (`.parquet`): DuckDB, Spark, pandas, polars.
+    /// Apache Parquet, Snappy-compressed (`.parquet`; zstd for the parts of a dataset): DuckDB,
+    /// Spark, pandas, polars. The units, meanings, version and study text are also the file's own
+    /// key-value metadata.
     Parquet,
 }
 

@@ -1,6 +1,12 @@
-//! The Parquet tables: Snappy, row groups of [`PARQUET_ROW_GROUP`] rows, the Arrow schema embedded,
-//! no dictionary for the `Float64` and `UInt64` columns (their values are all or nearly all distinct,
-//! and a dictionary that fills up and falls back to plain encoding only costs time).
+//! The Parquet tables: Snappy (or zstd: [`ParquetCompression`]), row groups of [`PARQUET_ROW_GROUP`]
+//! rows, the Arrow schema embedded, no dictionary for the `Float64` and `UInt64` columns (their values
+//! are all or nearly all distinct, and a dictionary that fills up and falls back to plain encoding
+//! only costs time).
+//!
+//! Every file also carries, as its own key-value metadata (what readers that do not decode the
+//! `ARROW:schema` blob see: DuckDB's `parquet_kv_metadata`), the schema's `whipple.version` and
+//! `whipple.study`, then per column in schema order `whipple.unit.<column>` (columns with a unit) and
+//! `whipple.description.<column>`, then `ARROW:schema`: a function of the schema alone.
 //!
 //! Writing is split in two so that the workers do the encoding: a [`ParquetEncoder`] turns record
 //! batches into the column chunks of finished row groups (the columns encoded in parallel on the
@@ -18,8 +24,9 @@ use ::parquet::arrow::ArrowWriter;
 use ::parquet::arrow::arrow_writer::{
     ArrowColumnChunk, ArrowColumnWriter, ArrowRowGroupWriterFactory, compute_leaves,
 };
-use ::parquet::basic::Compression;
+use ::parquet::basic::{Compression, ZstdLevel};
 use ::parquet::errors::ParquetError;
+use ::parquet::file::metadata::KeyValue;
 use ::parquet::file::properties::WriterProperties;
 use ::parquet::file::writer::SerializedFileWriter;
 use ::parquet::schema::types::ColumnPath;
@@ -33,12 +40,71 @@ use super::TableError;
 /// depend on how the rows were batched.
 pub const PARQUET_ROW_GROUP: usize = 65_536;
 
+/// The prefix of the key-value metadata keys that hold a column's unit.
+pub const META_UNIT_PREFIX: &str = "whipple.unit.";
+/// The prefix of the key-value metadata keys that hold a column's meaning.
+pub const META_DESCRIPTION_PREFIX: &str = "whipple.description.";
+
+/// The compression of a Parquet file's pages.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ParquetCompression {
+    /// Snappy: the single-file tables (`designs.parquet`), as always.
+    #[default]
+    Snappy,
+    /// zstd at its default level (3): smaller files, a little slower to write.
+    Zstd,
+}
+
+impl ParquetCompression {
+    fn codec(self) -> Compression {
+        match self {
+            ParquetCompression::Snappy => Compression::SNAPPY,
+            ParquetCompression::Zstd => Compression::ZSTD(ZstdLevel::default()),
+        }
+    }
+}
+
+/// The file's own key-value metadata of a table of `schema` (before `ARROW:schema`, which the writer
+/// appends): `whipple.version` and `whipple.study` from the schema's metadata, then per column, in
+/// schema order, `whipple.unit.<column>` (when it has a unit) and `whipple.description.<column>`
+/// (when it has one) from the fields' `unit` and `description` metadata.
+pub fn parquet_key_values(schema: &SchemaRef) -> Vec<KeyValue> {
+    let mut kv = Vec::new();
+    for key in [super::META_VERSION, super::META_STUDY] {
+        if let Some(v) = schema.metadata().get(key) {
+            kv.push(KeyValue::new(key.to_string(), v.clone()));
+        }
+    }
+    for f in schema.fields() {
+        let md = f.metadata();
+        for (prefix, key) in [
+            (META_UNIT_PREFIX, "unit"),
+            (META_DESCRIPTION_PREFIX, "description"),
+        ] {
+            if let Some(v) = md.get(key) {
+                kv.push(KeyValue::new(format!("{prefix}{}", f.name()), v.clone()));
+            }
+        }
+    }
+    kv
+}
+
 /// The writer settings of a table of `schema`: Snappy, row groups of [`PARQUET_ROW_GROUP`] rows, no
-/// dictionary for `Float64` and `UInt64` columns (the strings and counts keep theirs).
+/// dictionary for `Float64` and `UInt64` columns (the strings and counts keep theirs), the
+/// key-value metadata of [`parquet_key_values`].
 pub fn parquet_properties(schema: &SchemaRef) -> WriterProperties {
+    parquet_properties_with(schema, ParquetCompression::Snappy)
+}
+
+/// [`parquet_properties`] with the given compression.
+pub fn parquet_properties_with(
+    schema: &SchemaRef,
+    compression: ParquetCompression,
+) -> WriterProperties {
     let mut b = WriterProperties::builder()
-        .set_compression(Compression::SNAPPY)
-        .set_max_row_group_row_count(Some(PARQUET_ROW_GROUP));
+        .set_compression(compression.codec())
+        .set_max_row_group_row_count(Some(PARQUET_ROW_GROUP))
+        .set_key_value_metadata(Some(parquet_key_values(schema)));
     for f in schema.fields() {
         if matches!(f.data_type(), DataType::Float64 | DataType::UInt64) {
             b = b.set_column_dictionary_enabled(ColumnPath::from(f.name().as_str()), false);
@@ -65,7 +131,8 @@ impl std::fmt::Debug for ParquetFile {
     }
 }
 
-/// Creates (or truncates) the Parquet file at `path` for `schema`, and the encoder of its row groups.
+/// Creates (or truncates) the Parquet file at `path` for `schema`, Snappy-compressed, and the encoder
+/// of its row groups.
 ///
 /// # Errors
 ///
@@ -74,6 +141,19 @@ pub fn parquet_file(
     path: &Path,
     schema: &SchemaRef,
 ) -> Result<(ParquetFile, ParquetEncoder), TableError> {
+    parquet_file_with(path, schema, ParquetCompression::Snappy)
+}
+
+/// [`parquet_file`] with the given compression (zstd for the parts of a dataset-layout run).
+///
+/// # Errors
+///
+/// I/O errors, with the path.
+pub fn parquet_file_with(
+    path: &Path,
+    schema: &SchemaRef,
+    compression: ParquetCompression,
+) -> Result<(ParquetFile, ParquetEncoder), TableError> {
     let at = |err| TableError::Parquet {
         path: path.to_path_buf(),
         err,
@@ -81,7 +161,7 @@ pub fn parquet_file(
     let file = File::create(path).map_err(|e| TableError::io(path, e))?;
     // The high-level writer sets up the Parquet schema and embeds the Arrow schema; its parts do the
     // rest.
-    let props = parquet_properties(schema);
+    let props = parquet_properties_with(schema, compression);
     let (writer, factory) = ArrowWriter::try_new(BufWriter::new(file), schema.clone(), Some(props))
         .and_then(ArrowWriter::into_serialized_writer)
         .map_err(at)?;
@@ -378,6 +458,78 @@ mod tests {
                 .collect();
         let back = columns_of(&back);
         assert_eq!(back, columns_of(&batches));
+    }
+
+    /// A table of `super::schema` (units, meanings, version, study text) in either compression.
+    fn described(path: &Path, compression: ParquetCompression) {
+        let columns = [
+            super::super::Column::new("design", DataType::UInt64, false, "", "design index"),
+            super::super::Column::new("weave_speed", DataType::Float64, true, "m/s", "weave speed"),
+        ];
+        let schema = super::super::schema(&columns, "name = \"t\"\n");
+        let batch = RecordBatch::try_new(
+            schema.clone(),
+            vec![
+                Arc::new(UInt64Array::from_iter_values(0..10)),
+                Arc::new(Float64Array::from_iter_values((0..10).map(f64::from))),
+            ],
+        )
+        .unwrap();
+        let (mut file, mut encoder) = parquet_file_with(path, &schema, compression).unwrap();
+        file.append(encoder.encode(&[&batch]).unwrap()).unwrap();
+        file.finish(encoder).unwrap();
+    }
+
+    #[test]
+    fn the_file_carries_units_meanings_version_and_study_as_key_values() {
+        let dir = tempfile::tempdir().unwrap();
+        for (compression, codec) in [
+            (ParquetCompression::Snappy, Compression::SNAPPY),
+            (
+                ParquetCompression::Zstd,
+                Compression::ZSTD(ZstdLevel::default()),
+            ),
+        ] {
+            let path = dir.path().join("t.parquet");
+            described(&path, compression);
+            let bytes = std::fs::read(&path).unwrap();
+            described(&path, compression);
+            assert!(bytes == std::fs::read(&path).unwrap(), "deterministic");
+            let reader = SerializedFileReader::new(File::open(&path).unwrap()).unwrap();
+            let meta = reader.metadata();
+            let kv = meta.file_metadata().key_value_metadata().unwrap();
+            let pairs: Vec<(&str, &str)> = kv
+                .iter()
+                .map(|k| (k.key.as_str(), k.value.as_deref().unwrap()))
+                .collect();
+            let keys: Vec<&str> = pairs.iter().map(|p| p.0).collect();
+            assert_eq!(
+                keys,
+                [
+                    "whipple.version",
+                    "whipple.study",
+                    "whipple.description.design",
+                    "whipple.unit.weave_speed",
+                    "whipple.description.weave_speed",
+                    "ARROW:schema",
+                ]
+            );
+            assert_eq!(pairs[0].1, env!("CARGO_PKG_VERSION"));
+            assert_eq!(pairs[1].1, "name = \"t\"\n");
+            assert_eq!(pairs[2].1, "design index");
+            assert_eq!(pairs[3].1, "m/s");
+            assert_eq!(pairs[4].1, "weave speed");
+            for c in meta.row_group(0).columns() {
+                assert_eq!(c.compression(), codec);
+            }
+            // Arrow readers still get the schema with its metadata.
+            let back = ParquetRecordBatchReaderBuilder::try_new(File::open(&path).unwrap())
+                .unwrap()
+                .schema()
+                .clone();
+            assert_eq!(back.field(1).metadata()["unit"], "m/s");
+            assert_eq!(back.metadata()["whipple.study"], "name = \"t\"\n");
+        }
     }
 
     /// The rows of `batches` as one list per column, to compare across batch boundaries.
