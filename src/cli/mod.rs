@@ -19,10 +19,27 @@ use whipple::bike::{Bike, Rider, Warning};
 
 /// whipple: exact self-stability of bicycles, one bike or a whole design space.
 #[derive(Debug, Parser)]
-#[command(name = "whipple", version, about, long_about = None, propagate_version = true)]
+#[command(name = "whipple", version = version_text(), about, long_about = None, propagate_version = true)]
 pub struct Cli {
     #[command(subcommand)]
     command: Command,
+}
+
+/// The text of `--version` after the name: `0.x.y`, and `(commit <12 digits>[-dirty])` when built
+/// from a git checkout.
+fn version_text() -> &'static str {
+    static TEXT: std::sync::OnceLock<String> = std::sync::OnceLock::new();
+    TEXT.get_or_init(|| match whipple::output::manifest::GIT_COMMIT {
+        Some(commit) => {
+            let (hash, dirty) = commit.split_at(commit.len().min(40));
+            format!(
+                "{} (commit {}{dirty})",
+                env!("CARGO_PKG_VERSION"),
+                &hash[..hash.len().min(12)]
+            )
+        }
+        None => env!("CARGO_PKG_VERSION").to_string(),
+    })
 }
 
 #[derive(Debug, Subcommand)]

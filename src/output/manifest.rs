@@ -12,6 +12,10 @@ use sha2::{Digest, Sha256};
 use super::Column;
 use crate::analysis::Status;
 
+/// The git commit whipple was built from (`git rev-parse HEAD`, `-dirty` appended when the work tree
+/// had changes), when it was built inside a git checkout with git available (`build.rs`).
+pub const GIT_COMMIT: Option<&str> = option_env!("WHIPPLE_GIT_COMMIT");
+
 /// A file the run depends on.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct FileInfo {

@@ -17,6 +17,7 @@ mod import;
 mod integrity;
 mod labels;
 mod margins;
+mod observe;
 mod plot;
 mod properties;
 mod readme;
