@@ -28,6 +28,10 @@ pub struct RunArgs {
     /// No progress bar and no summary (errors are still printed)
     #[arg(long)]
     quiet: bool,
+    /// When stderr is not a terminal: a progress line every this many seconds (fractions allowed)
+    #[arg(long, value_name = "SECONDS", default_value = "60", allow_negative_numbers = true,
+          value_parser = progress::parse_period)]
+    progress_every: std::time::Duration,
     /// Remove earlier results in the folder (of this or any study, complete or interrupted) first
     #[arg(long)]
     fresh: bool,
@@ -124,10 +128,15 @@ pub fn run(args: RunArgs) -> Result<()> {
         );
     }
     quiet_panics();
-    let bar = progress::bar(study.designs(), plan.resumed_designs, args.quiet);
+    let bar = progress::Progress::start(
+        study.designs(),
+        plan.resumed_designs,
+        args.quiet,
+        args.progress_every,
+    );
     let result =
         pool.install(|| plan.execute_until(&|n| bar.inc(n), &|| STOP.load(Ordering::Relaxed)));
-    bar.finish_and_clear();
+    bar.finish();
     let m = match result {
         Err(e @ run::RunError::Stopped { .. }) => {
             return Err(Interrupted(format!("{}: interrupted: {e}", out.display())).into());

@@ -1,7 +1,7 @@
 //! What a user sees of a run while it goes and before it starts: `--version` with the git commit,
 //! `--progress-every` lines on a piped standard error, and `whipple check`'s estimates.
 
-use crate::support::{ok, whipple};
+use crate::support::{benchmark_study, ok, run_study, run_unchecked, stderr, whipple};
 
 /// `whipple --version`: the version, and the commit (12 digits, `-dirty` when the work tree had
 /// changes) when built inside a git checkout, as `build.rs` found it.
@@ -33,4 +33,108 @@ fn version_names_the_git_commit_it_was_built_from() {
         let head = String::from_utf8(git.stdout).unwrap();
         assert!(line.contains(&head.trim()[..12]), "{line} vs HEAD {head}");
     }
+}
+
+/// `h:mm:ss` as seconds.
+fn clock(text: &str) -> u64 {
+    let parts: Vec<&str> = text.split(':').collect();
+    assert_eq!(parts.len(), 3, "{text}");
+    assert!(parts[1].len() == 2 && parts[2].len() == 2, "{text}");
+    let n: Vec<u64> = parts.iter().map(|p| p.parse().unwrap()).collect();
+    assert!(n[1] < 60 && n[2] < 60, "{text}");
+    n[0] * 3600 + n[1] * 60 + n[2]
+}
+
+/// One `progress:` line, parsed: (done, total, percent, rate, elapsed, ETA or None for `unknown`).
+fn progress_line(line: &str) -> (u64, u64, f64, f64, u64, Option<u64>) {
+    let rest = line.strip_prefix("progress: ").unwrap();
+    let (done, rest) = rest.split_once(" of ").unwrap();
+    let (total, rest) = rest.split_once(" designs (").unwrap();
+    let (percent, rest) = rest.split_once("%), ").unwrap();
+    let (rate, rest) = rest.split_once(" designs/s, elapsed ").unwrap();
+    let (elapsed, eta) = rest.split_once(", ETA ").unwrap();
+    (
+        done.parse().unwrap(),
+        total.parse().unwrap(),
+        percent.parse().unwrap(),
+        rate.parse().unwrap(),
+        clock(elapsed),
+        (eta != "unknown").then(|| clock(eta)),
+    )
+}
+
+/// A study of 40 000 designs with margins, one thread: about a second in the tests' build (opt-level 2).
+const SLOW: &str = r#"
+[[axis]]
+param = "c"
+linspace = { from = 0.0, to = 0.2, count = 400 }
+[[axis]]
+param = "mH"
+linspace = { from = 1.0, to = 7.0, count = 100 }
+[analysis]
+speeds = { from = 0.0, to = 10.0 }
+margins = true
+double_roots = true
+[output]
+formats = ["arrow"]
+[run]
+chunk = 1024
+"#;
+
+#[test]
+fn a_piped_stderr_gets_a_progress_line_every_period_and_then_the_summary() {
+    let dir = tempfile::tempdir().unwrap();
+    let study = benchmark_study(dir.path(), "slow", SLOW);
+    let out = dir.path().join("out");
+    let o = run_study(
+        &study,
+        &out,
+        &["--threads", "1", "--progress-every", "0.02"],
+    );
+    let err = stderr(&o);
+    let lines: Vec<&str> = err
+        .lines()
+        .filter(|l| l.starts_with("progress: "))
+        .collect();
+    assert!(!lines.is_empty(), "no progress line:\n{err}");
+    let mut last = 0;
+    for l in &lines {
+        let (done, total, percent, rate, _elapsed, _eta) = progress_line(l);
+        assert_eq!(total, 40_000, "{l}");
+        assert!(last <= done && done <= total, "{l}");
+        last = done;
+        let expect = done as f64 / total as f64 * 100.0;
+        assert!((percent - expect).abs() <= 0.05 + 1e-9, "{l}");
+        assert!(rate >= 0.0, "{l}");
+    }
+    // The summary line comes after the last progress line, and nothing follows it from the thread.
+    let summary = err
+        .lines()
+        .position(|l| l.contains(": 40000 designs ("))
+        .unwrap_or_else(|| panic!("no summary:\n{err}"));
+    assert!(
+        err.lines()
+            .skip(summary)
+            .all(|l| !l.starts_with("progress: ")),
+        "{err}"
+    );
+    // --quiet: no line.
+    let o = run_study(
+        &study,
+        &dir.path().join("quiet"),
+        &["--threads", "1", "--progress-every", "0.02", "--quiet"],
+    );
+    assert!(!stderr(&o).contains("progress:"), "{}", stderr(&o));
+}
+
+#[test]
+fn the_progress_period_must_be_a_positive_number_of_seconds() {
+    let dir = tempfile::tempdir().unwrap();
+    let study = benchmark_study(dir.path(), "slow", SLOW);
+    for bad in ["0", "-2", "soon", "nan"] {
+        let o = run_unchecked(&study, &dir.path().join("out"), &["--progress-every", bad]);
+        assert_eq!(o.status.code(), Some(2), "{bad}: {}", stderr(&o));
+        assert!(stderr(&o).contains("--progress-every"), "{}", stderr(&o));
+    }
+    assert!(!dir.path().join("out").exists());
 }
