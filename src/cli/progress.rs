@@ -145,7 +145,7 @@ pub fn parse_period(text: &str) -> Result<Duration, String> {
         .trim()
         .parse()
         .map_err(|_| format!("`{text}` is not a number of seconds"))?;
-    if !(secs > 0.0) {
+    if secs.is_nan() || secs <= 0.0 {
         return Err(format!("`{text}`: the period must be above 0 seconds"));
     }
     Duration::try_from_secs_f64(secs)

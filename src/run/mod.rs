@@ -42,6 +42,7 @@
 //! the number of designs just finished.
 
 mod design;
+mod estimate;
 mod execute;
 mod export;
 mod log;
@@ -53,6 +54,9 @@ mod tables;
 mod verify;
 
 pub use design::{evaluate, evaluate_design};
+pub use estimate::{
+    ESTIMATE_FIRST_DESIGNS, ESTIMATE_MIN_SECONDS, Estimate, estimate, spread_index,
+};
 pub use export::{DesignBike, ExportError, Which, design_bike};
 pub use prepare::prepare;
 pub use sizes::{check_space, expected_sizes, expected_table_sizes, free_space};

@@ -138,3 +138,61 @@ fn the_progress_period_must_be_a_positive_number_of_seconds() {
     }
     assert!(!dir.path().join("out").exists());
 }
+
+/// A number of `check`'s estimate lines: digits with spaces between thousands.
+fn grouped_number(text: &str) -> u64 {
+    text.replace(' ', "")
+        .parse()
+        .unwrap_or_else(|_| panic!("{text}"))
+}
+
+#[test]
+fn check_estimates_time_sizes_and_free_space_for_each_study() {
+    let dir = tempfile::tempdir().unwrap();
+    let a = benchmark_study(dir.path(), "a", SLOW);
+    let b = crate::support::grid_study();
+    let o = ok(whipple()
+        .arg("check")
+        .arg(&a)
+        .arg(&b)
+        .arg("--out")
+        .arg(dir.path().join("not/yet"))
+        .output()
+        .unwrap());
+    let text = String::from_utf8(o.stdout).unwrap();
+    let times: Vec<&str> = text
+        .lines()
+        .filter_map(|l| l.strip_prefix("  estimated time on this machine: "))
+        .collect();
+    assert_eq!(times.len(), 2, "{text}");
+    for t in times {
+        let (wall, rest) = t.split_once(" (").unwrap();
+        assert!(
+            wall == "under 1 s"
+                || wall.ends_with(" s") && (wall.contains("min") || !wall.contains('h'))
+                || wall.ends_with(" min"),
+            "{t}"
+        );
+        let (rate, rest) = rest.split_once(" designs/s on ").unwrap();
+        assert!(grouped_number(rate) > 0, "{t}");
+        let (threads, rest) = rest.split_once(" threads, timed on ").unwrap();
+        assert!(threads.parse::<u64>().unwrap() >= 1, "{t}");
+        let timed = grouped_number(rest.strip_suffix(" designs)").unwrap());
+        assert!((1..=40_000).contains(&timed), "{t}");
+    }
+    assert!(
+        text.contains("  estimated size of designs.arrow: ≈ "),
+        "{text}"
+    );
+    let free: Vec<&str> = text
+        .lines()
+        .filter_map(|l| l.strip_prefix("  free space on "))
+        .collect();
+    assert_eq!(free.len(), 2, "{text}");
+    for f in free {
+        let (disk, size) = f.split_once(": ").unwrap();
+        assert_eq!(std::path::Path::new(disk), dir.path(), "{f}");
+        let number: f64 = size.split(' ').next().unwrap().parse().unwrap();
+        assert!(number >= 0.0, "{f}");
+    }
+}
