@@ -5,6 +5,7 @@
 mod analyze;
 mod design;
 mod eig;
+mod estimate;
 mod format;
 mod plot;
 mod progress;
