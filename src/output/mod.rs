@@ -29,8 +29,8 @@ pub use eigen::EigenTable;
 pub use error::TableError;
 pub use parquet::{
     META_DESCRIPTION_PREFIX, META_UNIT_PREFIX, PARQUET_ROW_GROUP, ParquetCompression,
-    ParquetEncoder, ParquetFile, RowGroup, parquet_file, parquet_file_with, parquet_key_values,
-    parquet_properties, parquet_properties_with,
+    ParquetEncoder, ParquetFile, RowGroup, parquet_encoder, parquet_file, parquet_file_with,
+    parquet_key_values, parquet_properties, parquet_properties_with,
 };
 
 use std::sync::Arc;

@@ -179,6 +179,28 @@ pub fn parquet_file_with(
     Ok((file, encoder))
 }
 
+/// An encoder of row groups for `schema` that belong to no file: what encoding them costs, without
+/// writing (`whipple check`'s time estimate).
+///
+/// # Errors
+///
+/// Parquet's errors (a schema it cannot write: a bug).
+pub fn parquet_encoder(
+    schema: &SchemaRef,
+    compression: ParquetCompression,
+) -> Result<ParquetEncoder, ParquetError> {
+    let props = parquet_properties_with(schema, compression);
+    let (_, factory) = ArrowWriter::try_new(std::io::sink(), schema.clone(), Some(props))?
+        .into_serialized_writer()?;
+    Ok(ParquetEncoder {
+        factory,
+        schema: schema.clone(),
+        open: None,
+        rows: 0,
+        groups: 0,
+    })
+}
+
 impl ParquetFile {
     /// Appends finished row groups, in order.
     ///

@@ -1,6 +1,7 @@
 //! `whipple check`'s estimate of a run's wall time on this machine: designs spread evenly over the
 //! study (design `j` of `n` is index ⌊j·D/n⌋) computed as a run computes them (the current rayon
-//! pool, each design's row, then the blocks' Arrow batches and CSV text as the study's formats ask),
+//! pool, each design's row, then the blocks' Arrow batches, Parquet row groups (encoded, not written)
+//! and CSV text as the study's formats ask),
 //! timed; 1024 designs first, twice as many until the timing takes at least
 //! [`ESTIMATE_MIN_SECONDS`] or every design has been computed.
 
@@ -9,7 +10,9 @@ use std::time::Instant;
 use rayon::prelude::*;
 
 use super::{RunError, design_table, evaluate_design};
-use crate::output::{EigenTable, Format, Rows, ipc};
+use arrow_array::RecordBatch;
+
+use crate::output::{EigenTable, Format, ParquetCompression, Rows, ipc, parquet_encoder};
 use crate::study::Study;
 
 /// The designs timed first.
@@ -73,45 +76,74 @@ fn time_designs(study: &Study, n: u64) -> Result<(), RunError> {
     let eigen = EigenTable::new(&study.text);
     let arrow = study.formats.contains(&Format::Arrow) || study.formats.contains(&Format::Parquet);
     let csv = study.formats.contains(&Format::Csv);
+    let parquet = study.formats.contains(&Format::Parquet);
     let with_eigen = !study.analysis.eigen_speeds.is_empty();
-    (0..n.div_ceil(BLOCK)).into_par_iter().try_for_each(|b| {
-        let (lo, hi) = (b * BLOCK, ((b + 1) * BLOCK).min(n));
-        let first = spread_index(lo, n, total);
-        let mut rows = Rows::with_capacity(first, study.param_count(), (hi - lo) as usize);
-        let mut bike = study.base.clone();
-        for j in lo..hi {
-            let cursor = study.cursor(spread_index(j, n, total));
-            study.apply(&cursor, &mut bike);
-            let at = rows.values.len();
-            study.values_into(&cursor, &mut rows.values);
-            let r = evaluate_design(
-                study,
-                &study.analysis,
-                &bike,
-                &rows.values[at..],
-                cursor.index,
-                &mut rows.eigen,
-                Some(&mut rows.extra),
-            );
-            rows.records.push(r);
-        }
-        let bad = |err| RunError::Encode { first, err };
-        if arrow {
-            std::hint::black_box(ipc::encode(&designs.batch(&rows).map_err(bad)?).map_err(bad)?);
-            if with_eigen {
-                std::hint::black_box(ipc::encode(&eigen.batch(&rows).map_err(bad)?).map_err(bad)?);
+    // Each block's batches (designs, eigenvalues) where Parquet is written, encoded together after.
+    type Batches = Vec<(RecordBatch, Option<RecordBatch>)>;
+    let blocks: Vec<Batches> = (0..n.div_ceil(BLOCK))
+        .into_par_iter()
+        .map(|b| -> Result<Batches, RunError> {
+            let (lo, hi) = (b * BLOCK, ((b + 1) * BLOCK).min(n));
+            let first = spread_index(lo, n, total);
+            let mut rows = Rows::with_capacity(first, study.param_count(), (hi - lo) as usize);
+            let mut bike = study.base.clone();
+            for j in lo..hi {
+                let cursor = study.cursor(spread_index(j, n, total));
+                study.apply(&cursor, &mut bike);
+                let at = rows.values.len();
+                study.values_into(&cursor, &mut rows.values);
+                let r = evaluate_design(
+                    study,
+                    &study.analysis,
+                    &bike,
+                    &rows.values[at..],
+                    cursor.index,
+                    &mut rows.eigen,
+                    Some(&mut rows.extra),
+                );
+                rows.records.push(r);
             }
-        }
-        if csv {
-            let mut text = Vec::new();
-            designs.csv(&rows, &mut text);
-            if with_eigen {
-                eigen.csv(&rows, &mut text);
+            let bad = |err| RunError::Encode { first, err };
+            let mut kept = Vec::new();
+            if arrow {
+                let batch = designs.batch(&rows).map_err(bad)?;
+                std::hint::black_box(ipc::encode(&batch).map_err(bad)?);
+                let eigen_batch = if with_eigen {
+                    let batch = eigen.batch(&rows).map_err(bad)?;
+                    std::hint::black_box(ipc::encode(&batch).map_err(bad)?);
+                    Some(batch)
+                } else {
+                    None
+                };
+                if parquet {
+                    kept.push((batch, eigen_batch));
+                }
             }
-            std::hint::black_box(text);
+            if csv {
+                let mut text = Vec::new();
+                designs.csv(&rows, &mut text);
+                if with_eigen {
+                    eigen.csv(&rows, &mut text);
+                }
+                std::hint::black_box(text);
+            }
+            Ok(kept)
+        })
+        .collect::<Result<_, _>>()?;
+    // Parquet: the row groups of all of them, the columns in parallel, as a run encodes a chunk's.
+    let batches: Batches = blocks.into_iter().flatten().collect();
+    let designs_batches: Vec<&RecordBatch> = batches.iter().map(|b| &b.0).collect();
+    let eigen_batches: Vec<&RecordBatch> = batches.iter().filter_map(|b| b.1.as_ref()).collect();
+    for group in [designs_batches, eigen_batches] {
+        if let Some(first) = group.first() {
+            let at = |err| RunError::Parquet { err };
+            let mut encoder =
+                parquet_encoder(&first.schema(), ParquetCompression::Snappy).map_err(at)?;
+            std::hint::black_box(encoder.encode(&group).map_err(at)?);
+            std::hint::black_box(encoder.finish().map_err(at)?);
         }
-        Ok(())
-    })
+    }
+    Ok(())
 }
 
 #[cfg(test)]
