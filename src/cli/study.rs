@@ -28,6 +28,10 @@ pub struct RunArgs {
     /// No progress bar and no summary (errors are still printed)
     #[arg(long)]
     quiet: bool,
+    /// When stderr is not a terminal: a progress line every this many seconds (fractions allowed)
+    #[arg(long, value_name = "SECONDS", default_value = "60", allow_negative_numbers = true,
+          value_parser = progress::parse_period)]
+    progress_every: std::time::Duration,
     /// Remove earlier results in the folder (of this or any study, complete or interrupted) first
     #[arg(long)]
     fresh: bool,
@@ -63,6 +67,9 @@ pub struct CheckArgs {
     /// Refuse studies with more designs than this
     #[arg(long, default_value_t = DEFAULT_MAX_DESIGNS)]
     max_designs: u64,
+    /// The results folder whose disk's free space is shown [default: results/<study name>]
+    #[arg(long)]
+    out: Option<PathBuf>,
 }
 
 pub fn run(args: RunArgs) -> Result<()> {
@@ -168,10 +175,15 @@ pub fn run(args: RunArgs) -> Result<()> {
     }
     plan.invoked(super::shard::invocation());
     quiet_panics();
-    let bar = progress::bar(plan.designs_in_all(), plan.resumed_designs, args.quiet);
+    let bar = progress::Progress::start(
+        plan.designs_in_all(),
+        plan.resumed_designs,
+        args.quiet,
+        args.progress_every,
+    );
     let result =
         pool.install(|| plan.execute_until(&|n| bar.inc(n), &|| STOP.load(Ordering::Relaxed)));
-    bar.finish_and_clear();
+    bar.finish();
     let m = match result {
         Err(e @ run::RunError::Stopped { .. }) => {
             return Err(Interrupted(format!("{}: interrupted: {e}", out.display())).into());
@@ -380,6 +392,7 @@ pub fn check(args: CheckArgs) -> Result<()> {
             Ok(study) => {
                 print_notes(&study);
                 super::out(&describe(&study))?;
+                super::out(&super::estimate::estimates(&study, args.out.as_deref())?)?;
             }
             // One study: its last line is the command's error.
             Err(e) if args.studies.len() == 1 => return Err(last_line(e)),

@@ -334,7 +334,7 @@ impl Plan<'_> {
                 of,
             }),
             command: self.invocation.command.clone(),
-            git_commit: option_env!("WHIPPLE_GIT_COMMIT").map(String::from),
+            git_commit: crate::output::manifest::GIT_COMMIT.map(String::from),
             host: self.invocation.host.clone(),
             sessions: self.sessions.count + 1,
             total_wall_seconds: self.sessions.wall_seconds + now.wall_seconds,

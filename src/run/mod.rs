@@ -42,6 +42,7 @@
 //! the number of designs just finished.
 
 mod design;
+mod estimate;
 mod execute;
 mod export;
 mod join;
@@ -56,6 +57,9 @@ mod tables;
 mod verify;
 
 pub use design::{evaluate, evaluate_design};
+pub use estimate::{
+    ESTIMATE_FIRST_DESIGNS, ESTIMATE_MIN_SECONDS, Estimate, estimate, spread_index,
+};
 pub use export::{DesignBike, ExportError, Which, design_bike};
 pub use merge::{MergeError, Merged, merge};
 pub use parts::{SHARDS, Shard, part_count};
