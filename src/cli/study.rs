@@ -622,12 +622,17 @@ fn describe(study: &Study) -> String {
         study.chunks(),
         study.chunk
     );
+    let dataset = study.layout == whipple::output::Layout::Dataset;
     let sizes: Vec<String> = whipple::run::expected_sizes(study)
         .into_iter()
         .filter(|(f, _)| study.formats.contains(f))
         .map(|(f, b)| {
             let approx = if f == Format::Arrow { "≈ " } else { "≤ " };
-            format!("designs.{} {approx}{}", f.extension(), bytes(b))
+            let file = match dataset {
+                true => format!("designs/*.{}", f.extension()),
+                false => format!("designs.{}", f.extension()),
+            };
+            format!("{file} {approx}{}", bytes(b))
         })
         .collect();
     let mut tables = sizes.join(", ");
@@ -636,10 +641,22 @@ fn describe(study: &Study) -> String {
         let _ = write!(tables, ", eigenvalues.* ({rows} rows)");
     }
     let _ = writeln!(s, "  output      results/{}/: {tables}", study.name);
+    if dataset {
+        let _ = writeln!(
+            s,
+            "  layout      dataset: {} parts of {} chunks ({} designs), Parquet parts zstd",
+            whipple::run::part_count(study),
+            study.part_chunks,
+            study.part_chunks * study.chunk
+        );
+    }
     if !study.plots.is_empty() {
         let _ = writeln!(s, "  plots       {}", study.plots.len());
     }
-    if study.formats.contains(&Format::Parquet) && !study.formats.contains(&Format::Arrow) {
+    if study.formats.contains(&Format::Parquet)
+        && !study.formats.contains(&Format::Arrow)
+        && !dataset
+    {
         let arrow = whipple::run::expected_sizes(study)
             .into_iter()
             .find(|(f, _)| *f == Format::Arrow)

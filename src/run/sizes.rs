@@ -5,7 +5,7 @@ use std::path::Path;
 
 use super::RunError;
 use crate::analysis::ResultColumn;
-use crate::output::Format;
+use crate::output::{Format, Layout};
 use crate::study::Study;
 
 /// The expected size of the designs table in each format (bytes), for `check`: Arrow closely (up to
@@ -41,13 +41,19 @@ pub fn expected_sizes(study: &Study) -> Vec<(Format, u64)> {
 /// without Arrow. Like [`expected_sizes`]: Arrow closely, CSV roughly, Parquet as an upper bound.
 pub fn expected_table_sizes(study: &Study) -> Vec<(String, u64)> {
     let mut formats = study.formats.clone();
-    if formats.contains(&Format::Parquet) && !formats.contains(&Format::Arrow) {
+    let dataset = study.layout == Layout::Dataset;
+    if formats.contains(&Format::Parquet) && !formats.contains(&Format::Arrow) && !dataset {
         formats.push(Format::Arrow);
     }
+    // The files of a table: `designs.arrow`, or the parts `designs/*.arrow` of the dataset layout.
+    let name = |table: &str, f: Format| match dataset {
+        true => format!("{table}/*.{}", f.extension()),
+        false => format!("{table}.{}", f.extension()),
+    };
     let mut out = Vec::new();
     for (f, b) in expected_sizes(study) {
         if formats.contains(&f) {
-            out.push((format!("designs.{}", f.extension()), b));
+            out.push((name("designs", f), b));
         }
     }
     let speeds = study.analysis.eigen_speeds.len() as u64;
@@ -62,14 +68,23 @@ pub fn expected_table_sizes(study: &Study) -> Vec<(String, u64)> {
                     Format::Arrow | Format::Parquet => 43,
                     Format::Csv => digits + 3 * 19 + 8 + 1,
                 };
-                out.push((
-                    format!("eigenvalues.{}", f.extension()),
-                    rows.saturating_mul(row),
-                ));
+                out.push((name("eigenvalues", f), rows.saturating_mul(row)));
             }
         }
     }
     out
+}
+
+/// The bytes of the dataset-layout parts already in `out` (a resumed run's, or other shards').
+fn parts_held(out: &Path) -> u64 {
+    ["designs", "eigenvalues"]
+        .iter()
+        .filter_map(|t| std::fs::read_dir(out.join(t)).ok())
+        .flat_map(|d| d.flatten())
+        .filter(|e| e.file_name().to_string_lossy().starts_with("part-"))
+        .filter_map(|e| e.metadata().ok())
+        .map(|m| m.len())
+        .sum()
 }
 
 /// The bytes available to an unprivileged writer on the file system of `path`, or of the nearest
@@ -103,7 +118,8 @@ pub fn check_space(study: &Study, out: &Path, fresh: bool) -> Result<(), RunErro
         .filter(|_| !fresh)
         .filter_map(|p| std::fs::metadata(p).ok())
         .map(|m| m.len())
-        .sum();
+        .sum::<u64>()
+        + if fresh { 0 } else { parts_held(out) };
     let needed = total.saturating_sub(held);
     let free = free_space(out).map_err(|e| super::io_err(out, e))?;
     if needed > free {
