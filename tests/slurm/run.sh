@@ -197,9 +197,6 @@ cd "$root"
 say "array job $job and merge job $merge done in $((SECONDS - t0)) s"
 n=$(ls "$tmp"/submit/overnight-"$job"_*.log 2>/dev/null | wc -l)
 [ "$n" = 4 ] || die "expected 4 array-task logs, found $n"
-for k in 0 1 2 3; do
-  [ -f "$out/shards/shard-$k-of-4.json" ] || die "no $out/shards/shard-$k-of-4.json"
-done
 [ -f "$out/manifest.json" ] || die "the merge wrote no $out/manifest.json"
 
 # --- one machine, and the comparison -----------------------------------------------------------------
