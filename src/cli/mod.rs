@@ -3,6 +3,7 @@
 //! Only this module (compiled into the binary, never the library) prints or reads the terminal.
 
 mod analyze;
+mod check;
 mod design;
 mod eig;
 mod estimate;
@@ -56,7 +57,7 @@ enum Command {
     /// Run a study: every design of its design space, in parallel, into results/<name>/ (resumable)
     Run(study::RunArgs),
     /// Check study files and print their design count, axes, first and last designs and output size
-    Check(study::CheckArgs),
+    Check(check::CheckArgs),
     /// Put the shards of a study (`whipple run --shard K/N`) together into one results folder
     Merge(shard::MergeArgs),
     /// Write one design of a finished study run as a bike file (by default in the base bike's description)
@@ -121,7 +122,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Convert(args) => convert(args),
         Command::Design(args) => design::run(args),
         Command::Run(args) => study::run(args),
-        Command::Check(args) => study::check(args),
+        Command::Check(args) => check::check(args),
         Command::Merge(args) => shard::merge(args),
         Command::Plot(cmd) => plot::run(cmd),
     }
