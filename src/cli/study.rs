@@ -178,6 +178,23 @@ pub fn run(args: RunArgs) -> Result<()> {
     if shard.is_none() && args.limit.is_none() {
         draw_plots(&study, &out, &args)?;
     }
+    if let Some(s) = shard {
+        let parts = run::part_count(&study);
+        if s.count > parts {
+            eprintln!(
+                "note: the study has {parts} parts, fewer than the {} shards: shards {parts} to {} \
+                 have none; use at most {parts} shards, or a smaller `[output] part_designs`",
+                s.count,
+                s.count - 1
+            );
+        } else if !parts.is_multiple_of(s.count) && s.index == 0 && !args.quiet {
+            eprintln!(
+                "note: {parts} parts over {} shards: some shards have one part more than others; a \
+                 shard count that divides {parts} evens them",
+                s.count
+            );
+        }
+    }
     if !args.quiet {
         let what = match (&m.shard, &m.pilot) {
             (Some(s), _) => format!(

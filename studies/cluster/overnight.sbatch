@@ -13,7 +13,9 @@
 #   WHIPPLE  the binary                      (default ./whipple)
 #   STUDY    the study file                  (default studies/overnight.toml)
 #   OUT      the shared output folder        (default results/overnight)
-#   SHARDS   the number of shards N          (default 64: keep it equal to the --array size)
+#   SHARDS   the number of shards N          (default 60: keep it equal to the --array size; a
+#            divisor of the study's part count, which `whipple check` prints (120 for
+#            overnight.toml), gives every shard as many parts)
 # Options on the sbatch command line override the #SBATCH lines below, e.g. 16 shards of 8 CPUs:
 #   SHARDS=16 sbatch --parsable --array=0-15 --cpus-per-task=8 studies/cluster/overnight.sbatch
 # whipple takes its thread count from SLURM_CPUS_PER_TASK. Add --mem, --partition or --account as
@@ -29,7 +31,7 @@
 #   sbatch --dependency=afterok:$J studies/cluster/merge.sbatch
 #
 #SBATCH --job-name=overnight
-#SBATCH --array=0-63
+#SBATCH --array=0-59
 #SBATCH --cpus-per-task=16
 #SBATCH --time=02:00:00
 #SBATCH --output=overnight-%A_%a.log
@@ -38,7 +40,7 @@ set -euo pipefail
 WHIPPLE=${WHIPPLE:-./whipple}
 STUDY=${STUDY:-studies/overnight.toml}
 OUT=${OUT:-results/overnight}
-SHARDS=${SHARDS:-64}
+SHARDS=${SHARDS:-60}
 
 echo "overnight.sbatch: task ${SLURM_ARRAY_TASK_ID:-?} of array job ${SLURM_ARRAY_JOB_ID:-?} on $(hostname -s): $WHIPPLE run $STUDY --shard auto --shard-count $SHARDS --out $OUT" >&2
 exec "$WHIPPLE" run "$STUDY" --shard auto --shard-count "$SHARDS" --out "$OUT"
