@@ -181,11 +181,15 @@ pub fn run(args: RunArgs) -> Result<()> {
     if let Some(s) = shard {
         let parts = run::part_count(&study);
         if s.count > parts {
+            let none = match s.count - parts {
+                1 => format!("shard {parts} has"),
+                _ => format!("shards {parts} to {} have", s.count - 1),
+            };
             eprintln!(
-                "note: the study has {parts} parts, fewer than the {} shards: shards {parts} to {} \
-                 have none; use at most {parts} shards, or a smaller `[output] part_designs`",
-                s.count,
-                s.count - 1
+                "note: the study has {parts} part{}, fewer than the {} shards: {none} none; use at \
+                 most {parts}, or a smaller `[output] part_designs`",
+                if parts == 1 { "" } else { "s" },
+                s.count
             );
         } else if !parts.is_multiple_of(s.count) && s.index == 0 && !args.quiet {
             eprintln!(
