@@ -64,9 +64,10 @@ pub fn estimate(study: &Study) -> Result<Estimate, RunError> {
     }
 }
 
-/// The index of design `j` of `n` spread over `total` designs: ⌊j·total/n⌋.
+/// The index of design `j` of `n` spread over `total` designs: ⌊j·total/n⌋ (what a pilot's
+/// [`Study::index_of`] gives).
 pub fn spread_index(j: u64, n: u64, total: u64) -> u64 {
-    (u128::from(j) * u128::from(total) / u128::from(n.max(1))) as u64
+    crate::study::spread(j, n, total)
 }
 
 /// Computes `n` designs spread over the study, with their tables' bytes, and drops them.

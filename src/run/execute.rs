@@ -170,21 +170,7 @@ impl Plan<'_> {
             digests.extend(files);
             summaries
         };
-        // Each table's length and SHA-256, in the order of `tables` (not the Arrow copies that only
-        // `partial/` holds, for Parquet).
-        let tables = table_files(study);
-        let mut table_checks: Vec<TableFile> = tables
-            .iter()
-            .filter_map(|t| digests.iter().find(|d| &d.path == t).cloned())
-            .collect();
-        // The searches' best designs too, so that a rerun and --verify check them.
-        let best = format!("{}/", super::search_out::BEST);
-        table_checks.extend(
-            digests
-                .iter()
-                .filter(|d| d.path.starts_with(&best))
-                .cloned(),
-        );
+        let (tables, table_checks) = checked_tables(study, &digests);
         let mut manifest = self.manifest(&clock, counts, eigen_rows, tables, table_checks);
         manifest.searches = searches;
         let json = serde_json::to_string_pretty(&manifest).unwrap_or_default() + "\n";
@@ -529,6 +515,29 @@ impl Plan<'_> {
             b.push(buffer);
         }
     }
+}
+
+/// The tables of a finished `files`-layout run of `study` and, from the `digests` of the files it
+/// wrote, each one's length and SHA-256 in the order of the tables (not the Arrow copies that only
+/// `partial/` holds, for Parquet), then the searches' best designs (so that a rerun and --verify
+/// check them too).
+pub(super) fn checked_tables(
+    study: &crate::study::Study,
+    digests: &[TableFile],
+) -> (Vec<String>, Vec<TableFile>) {
+    let tables = table_files(study);
+    let mut checks: Vec<TableFile> = tables
+        .iter()
+        .filter_map(|t| digests.iter().find(|d| &d.path == t).cloned())
+        .collect();
+    let best = format!("{}/", super::search_out::BEST);
+    checks.extend(
+        digests
+            .iter()
+            .filter(|d| d.path.starts_with(&best))
+            .cloned(),
+    );
+    (tables, checks)
 }
 
 /// The searches of `study` from its finished designs table in `partial` (Arrow when there is one,

@@ -15,16 +15,18 @@ use std::collections::BTreeMap;
 use std::fs::{self, File};
 use std::path::{Path, PathBuf};
 
-use super::execute::{Session, move_out, run_searches};
+use super::execute::{Session, checked_tables, move_out, run_searches};
 use super::join::{bring, join_table, ordered};
 use super::parts::{SHARDS, part_count, part_designs, same_run, shard_manifests};
 use super::{
-    Invocation, PARTIAL, RunError, Steps, design_table, io_err, remove_file, table_files,
-    write_atomic,
+    Invocation, PARTIAL, RunError, Steps, design_table, io_err, remove_file, write_atomic,
 };
-use crate::output::manifest::{Manifest, ShardSummary, StatusCounts, TableFile, rfc3339};
+use crate::output::manifest::{
+    Manifest, ShardSummary, StatusCounts, TableFile, rfc3339, sha256_reader,
+};
 use crate::output::{EigenTable, Format, Layout, TableError, part_file, part_width};
 use crate::study::Study;
+use rayon::prelude::*;
 
 /// Why shards cannot be merged (exit status 2).
 #[derive(Debug, thiserror::Error)]
@@ -211,6 +213,28 @@ pub fn merge(out: &Path, dirs: &[PathBuf], invocation: &Invocation) -> Result<Me
         }
         parts.push((k, files));
     }
+    // Every part's bytes are those its shard wrote (one read of each, in parallel).
+    let all: Vec<(&PathBuf, &TableFile)> = parts
+        .iter()
+        .flat_map(|(k, files)| files.iter().map(|t| (&found[*k].dir, t)))
+        .collect();
+    all.par_iter().try_for_each(|&(dir, t)| {
+        let path = dir.join(&t.path);
+        let f = File::open(&path).map_err(|e| io_err(&path, e))?;
+        let (sha, _) = sha256_reader(f).map_err(|e| io_err(&path, e))?;
+        if sha == t.sha256 {
+            return Ok(());
+        }
+        Err(RunError::Damaged {
+            dir: dir.display().to_string(),
+            table: t.path.clone(),
+            what: format!(
+                "its SHA-256 is {}, not the {}",
+                super::short(&sha),
+                super::short(&t.sha256)
+            ),
+        })
+    })?;
     let mut m = merged_manifest(&study, &found, invocation, &clock);
     let same = |d: &Path| same_folder(d, out);
     if study.layout == Layout::Dataset {
@@ -271,18 +295,7 @@ pub fn merge(out: &Path, dirs: &[PathBuf], invocation: &Invocation) -> Result<Me
         digests.extend(files);
         m.searches = summaries;
     }
-    let tables = table_files(&study);
-    let mut checks: Vec<TableFile> = tables
-        .iter()
-        .filter_map(|t| digests.iter().find(|d| &d.path == t).cloned())
-        .collect();
-    let best = format!("{}/", super::search_out::BEST);
-    checks.extend(
-        digests
-            .iter()
-            .filter(|d| d.path.starts_with(&best))
-            .cloned(),
-    );
+    let (tables, checks) = checked_tables(&study, &digests);
     m.tables = tables;
     m.table_files = checks;
     m.layout = Layout::Files.name().to_string();

@@ -65,6 +65,7 @@ use std::path::{Path, PathBuf};
 
 pub use derive::{StudyConstraint, slot_of, slots_into};
 pub use grid::{Grid, range_count};
+pub use pilot::spread;
 pub use sample::{Dist, Sample, SampledAxis};
 pub use search::{Direction, SearchSpec};
 

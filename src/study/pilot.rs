@@ -23,8 +23,13 @@ impl Study {
     /// The index in the whole study of design `j` of this one (`j` itself unless a pilot).
     pub fn index_of(&self, j: u64) -> u64 {
         match self.pilot_of {
-            Some(of) => (u128::from(j) * u128::from(of) / u128::from(self.designs.max(1))) as u64,
+            Some(of) => spread(j, self.designs, of),
             None => j,
         }
     }
+}
+
+/// Design `j` of `n` spread evenly over `total`: ⌊j·total/n⌋, exact for any counts.
+pub fn spread(j: u64, n: u64, total: u64) -> u64 {
+    (u128::from(j) * u128::from(total) / u128::from(n.max(1))) as u64
 }

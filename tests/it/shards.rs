@@ -269,6 +269,17 @@ fn merge_names_missing_duplicated_and_foreign_shards() {
     for m in ["m1", "m2", "m3", "m4"] {
         assert!(!dir.path().join(m).join("manifest.json").exists(), "{m}");
     }
+    // A part changed in place (same length): named by its SHA-256, nothing written.
+    let part = copy.join("designs/part-00000002.csv");
+    let mut bytes = read(&part);
+    let last = bytes.len() - 2;
+    bytes[last] = if bytes[last] == b'1' { b'2' } else { b'1' };
+    std::fs::write(&part, bytes).unwrap();
+    let changed = merge(&dir.path().join("m6"), &[&a, &copy, &c]);
+    assert_eq!(changed.status.code(), Some(2));
+    let e = stderr(&changed);
+    assert!(e.contains("part-00000002.csv") && e.contains("SHA-256"), "{e}");
+    assert!(!dir.path().join("m6/manifest.json").exists());
     // With every shard, the merge goes through.
     ok(merge(&dir.path().join("m5"), &[&a, &b, &c]));
 }
