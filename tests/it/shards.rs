@@ -188,6 +188,18 @@ fn the_dataset_layout_writes_parts_that_shards_write_byte_for_byte() {
     assert_eq!(manifest(&merged)["table_files"], m["table_files"]);
     // Merging again is up to date.
     assert!(stderr(&ok(merge(&merged, &refs))).contains("up to date"));
+    // A dataset has no single table to draw from: said so, exit status 2.
+    let plot = whipple()
+        .args(["plot", "study"])
+        .arg(&one)
+        .output()
+        .unwrap();
+    assert_eq!(plot.status.code(), Some(2));
+    assert!(
+        stderr(&plot).contains("dataset layout"),
+        "{}",
+        stderr(&plot)
+    );
 }
 
 #[test]
@@ -278,7 +290,10 @@ fn merge_names_missing_duplicated_and_foreign_shards() {
     let changed = merge(&dir.path().join("m6"), &[&a, &copy, &c]);
     assert_eq!(changed.status.code(), Some(2));
     let e = stderr(&changed);
-    assert!(e.contains("part-00000002.csv") && e.contains("SHA-256"), "{e}");
+    assert!(
+        e.contains("part-00000002.csv") && e.contains("SHA-256"),
+        "{e}"
+    );
     assert!(!dir.path().join("m6/manifest.json").exists());
     // With every shard, the merge goes through.
     ok(merge(&dir.path().join("m5"), &[&a, &b, &c]));

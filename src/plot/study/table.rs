@@ -172,6 +172,17 @@ pub(super) fn distinct_values(path: &Path, names: &[String]) -> Result<Vec<Vec<f
 /// The study text of the run in `results_dir`: the designs table's metadata, else the manifest's.
 pub(super) fn study_text_of(results_dir: &Path) -> Result<String, PlotError> {
     let table = results_dir.join("designs.arrow");
+    if !table.exists() && results_dir.join("designs").is_dir() {
+        return Err(table_error(
+            &table,
+            format!(
+                "{} holds a run in the dataset layout (designs/part-*.parquet), which has no single \
+                 designs table to draw from; plot the parts with pyarrow, polars or DuckDB, or run \
+                 the study with `[output] layout = \"files\"`",
+                results_dir.display()
+            ),
+        ));
+    }
     let file = std::fs::File::open(&table).map_err(|e| {
         table_error(
             &table,
