@@ -2,6 +2,7 @@
 //! `whipple merge`), and the parts of a dataset brought into the results folder.
 
 use std::fs;
+use std::io::Read;
 use std::path::{Path, PathBuf};
 
 use super::verify::Running;
@@ -85,11 +86,23 @@ pub(super) fn join_table(
         let mut w = CsvFileWriter::create(path.clone(), header)?;
         for (dir, files) in sources {
             let p = part(dir, files, Format::Csv).ok_or_else(|| no_part(dir, table))?;
-            let bytes = fs::read(&p).map_err(|e| io_err(&p, e))?;
-            let rows = bytes.strip_prefix(header).ok_or_else(|| {
-                RunError::Table(TableError::damaged(&p, "not the header of this table"))
-            })?;
-            w.write(rows)?;
+            // The rows after the part's header, a block at a time.
+            let mut r = std::io::BufReader::new(fs::File::open(&p).map_err(|e| io_err(&p, e))?);
+            let mut head = vec![0u8; header.len()];
+            if r.read_exact(&mut head).is_err() || head != header {
+                return Err(RunError::Table(TableError::damaged(
+                    &p,
+                    "not the header of this table",
+                )));
+            }
+            let mut block = vec![0u8; 1 << 20];
+            loop {
+                let n = r.read(&mut block).map_err(|e| io_err(&p, e))?;
+                if n == 0 {
+                    break;
+                }
+                w.write(&block[..n])?;
+            }
         }
         w.flush()?;
         written.push(path);
