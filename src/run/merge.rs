@@ -133,6 +133,38 @@ pub fn merge(out: &Path, dirs: &[PathBuf], invocation: &Invocation) -> Result<Me
     } else {
         dirs.to_vec()
     };
+    // Merged already (the shards inside OUT may be gone: a `files`-layout merge removes them)?
+    let done = out.join("manifest.json");
+    if done.exists() {
+        let text = fs::read_to_string(&done).map_err(|e| io_err(&done, e))?;
+        let m: Manifest = serde_json::from_str(&text).map_err(|_| RunError::Conflict {
+            dir: out.display().to_string(),
+            what: "its manifest.json is not a whipple manifest".to_string(),
+        })?;
+        let found = read_shards(&dirs).ok();
+        if let Some(f) = found
+            .as_ref()
+            .and_then(|f| f.iter().find(|f| !same_texts(&f.m, &m)))
+        {
+            return Err(RunError::Conflict {
+                dir: out.display().to_string(),
+                what: format!(
+                    "it holds the complete results of study `{}` (study sha256 {}), not of the \
+                     shards' (study sha256 {}, {})",
+                    m.name,
+                    super::short(&m.study.sha256),
+                    super::short(&f.m.study.sha256),
+                    f.path.display()
+                ),
+            }
+            .into());
+        }
+        super::verify::check_lengths(out, &m)?;
+        if m.layout == Layout::Files.name() {
+            remove_merged(out, found.as_deref().unwrap_or_default())?;
+        }
+        return Ok(Merged::UpToDate(Box::new(m)));
+    }
     let found = read_shards(&dirs)?;
     let first = &found[0];
     let study = super::export::recorded_study(&first.m).map_err(|e| MergeError::Study {
@@ -173,11 +205,6 @@ pub fn merge(out: &Path, dirs: &[PathBuf], invocation: &Invocation) -> Result<Me
                 what: differs.join(", "),
             });
         }
-    }
-    // Merged already?
-    if let Some(m) = super::prepare::complete_results(out, &super::prepare::state_of(&study))? {
-        super::verify::check_lengths(out, &m)?;
-        return Ok(Merged::UpToDate(Box::new(m)));
     }
     let owners = owners(&study, &found)?;
     let width = part_width(study.chunks());
@@ -303,23 +330,31 @@ pub fn merge(out: &Path, dirs: &[PathBuf], invocation: &Invocation) -> Result<Me
     let json = serde_json::to_string_pretty(&m).unwrap_or_default() + "\n";
     write_atomic(&partial.join("manifest.json"), json.as_bytes())?;
     move_out(out, &partial, &m.tables, &Steps::default())?;
-    // The parts and shard manifests inside OUT are now in its single tables.
-    if dirs.iter().any(|d| same(d)) {
-        for (k, files) in &parts {
-            if same(&found[*k].dir) {
-                for t in files {
-                    remove_file(&out.join(&t.path))?;
-                }
-            }
-        }
-        for f in found.iter().filter(|f| same(&f.dir)) {
-            remove_file(&f.path)?;
-        }
-        for d in ["designs", "eigenvalues", SHARDS] {
-            let _ = fs::remove_dir(out.join(d));
-        }
-    }
+    remove_merged(out, &found)?;
     Ok(Merged::Merged(Box::new(m)))
+}
+
+/// Removes the shard manifests inside `out` among `found` and the part files they list: in the
+/// `files` layout they are in `out`'s single tables once its manifest is written.
+fn remove_merged(out: &Path, found: &[Found]) -> Result<(), RunError> {
+    for f in found.iter().filter(|f| same_folder(&f.dir, out)) {
+        for t in &f.m.table_files {
+            remove_file(&out.join(&t.path))?;
+        }
+        remove_file(&f.path)?;
+    }
+    for d in ["designs", "eigenvalues", SHARDS] {
+        let _ = fs::remove_dir(out.join(d));
+    }
+    Ok(())
+}
+
+/// Whether two manifests are of the same study, bike and rider texts and version.
+fn same_texts(a: &Manifest, b: &Manifest) -> bool {
+    a.version == b.version
+        && a.study.sha256 == b.study.sha256
+        && a.bike.sha256 == b.bike.sha256
+        && a.rider.as_ref().map(|r| &r.sha256) == b.rider.as_ref().map(|r| &r.sha256)
 }
 
 /// Whether `a` and `b` are one folder.

@@ -93,6 +93,8 @@ fn shards_in_one_folder_or_many_merge_to_the_tables_of_one_machine() {
             );
         }
         ok(merge(&shared, &[&shared]));
+        // Again: up to date, though the shards inside are gone into the single tables.
+        assert!(stderr(&ok(merge(&shared, &[]))).contains("up to date"));
         // Separate folders, merged into a new one.
         let folders: Vec<PathBuf> = (0..n)
             .map(|k| {
