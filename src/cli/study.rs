@@ -98,7 +98,7 @@ pub fn run(args: RunArgs) -> Result<()> {
         return verify(&study, &out);
     }
     if !args.no_space_check {
-        run::check_space(&study, &out, args.fresh)?;
+        run::check_space(&study, &out, args.fresh, shard)?;
     }
     let opts = Options {
         fresh: args.fresh,

@@ -102,16 +102,32 @@ pub fn free_space(path: &Path) -> std::io::Result<u64> {
     Ok(s.f_bavail.saturating_mul(s.f_frsize))
 }
 
-/// [`RunError::NoSpace`] when the tables a run of `study` in `out` would write (less what its
+/// [`RunError::NoSpace`] when the tables a run of `study` in `out` (or of its `shard`) would write (less what its
 /// files there already hold, an interrupted run's tables, unless they are to be removed: `fresh`) cannot fit the free space of its disk.
 ///
 /// # Errors
 ///
 /// [`RunError::NoSpace`]; the error of `statvfs`.
-pub fn check_space(study: &Study, out: &Path, fresh: bool) -> Result<(), RunError> {
-    let total = expected_table_sizes(study)
+pub fn check_space(
+    study: &Study,
+    out: &Path,
+    fresh: bool,
+    shard: Option<super::Shard>,
+) -> Result<(), RunError> {
+    let mut total = expected_table_sizes(study)
         .iter()
         .fold(0u64, |a, (_, b)| a.saturating_add(*b));
+    // A shard writes its parts' share.
+    if let Some(s) = shard {
+        let mine: u64 = s
+            .parts(super::part_count(study))
+            .map(|p| {
+                let d = super::parts::part_designs(study, p);
+                d.end - d.start
+            })
+            .sum();
+        total = (total as f64 * mine as f64 / study.designs().max(1) as f64).ceil() as u64;
+    }
     let held: u64 = super::owned_files()
         .iter()
         .flat_map(|f| [out.join(f), out.join(super::PARTIAL).join(f)])

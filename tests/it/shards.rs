@@ -582,3 +582,32 @@ fn the_layout_follows_the_design_count_and_refuses_what_it_cannot_hold() {
         assert!(e.contains("output."), "{bad}: {e}");
     }
 }
+
+#[test]
+fn the_space_check_of_a_shard_counts_only_its_parts() {
+    let dir = tempfile::tempdir().unwrap();
+    // 10^8 designs with an eigenvalue table of 1 000 speeds: petabytes in all, more than any disk.
+    let study = benchmark_study(
+        dir.path(),
+        "huge",
+        "[[axis]]\nparam = \"c\"\nlinspace = { from = 0.0, to = 0.1, count = 10000 }\n\n\
+         [[axis]]\nparam = \"w\"\nlinspace = { from = 0.9, to = 1.1, count = 10000 }\n\n\
+         [analysis]\nspeeds = { from = 0.0, to = 10.0 }\neigenvalues = { count = 1000 }\n\n\
+         [output]\nformats = [\"parquet\"]\nlayout = \"dataset\"\n",
+    );
+    let whole = run_unchecked(&study, &dir.path().join("whole"), &["--quiet"]);
+    assert_eq!(whole.status.code(), Some(2));
+    assert!(
+        stderr(&whole).contains("the run needs about"),
+        "{}",
+        stderr(&whole)
+    );
+    // A shard beyond the parts has none: nothing to write, so it runs (and says why it is empty).
+    let out = dir.path().join("shard");
+    let empty = run_study(&study, &out, &["--shard", "99999999/100000000"]);
+    assert!(stderr(&empty).contains("have none"), "{}", stderr(&empty));
+    let m: serde_json::Value =
+        serde_json::from_slice(&read(&out.join("shards/shard-99999999-of-100000000.json")))
+            .unwrap();
+    assert_eq!(m["designs"], 0);
+}
