@@ -17,7 +17,7 @@ pub struct RunArgs {
     /// The results folder [default: results/<study name>]
     #[arg(long)]
     out: Option<PathBuf>,
-    /// Worker threads [default: all cores]
+    /// Worker threads [default: SLURM_CPUS_PER_TASK when set, else all cores]
     #[arg(long, value_parser = clap::value_parser!(u64).range(1..=4096))]
     threads: Option<u64>,
     /// Refuse studies with more designs than this
@@ -30,7 +30,8 @@ pub struct RunArgs {
     #[arg(long, value_name = "SECONDS", default_value = "60", allow_negative_numbers = true,
           value_parser = progress::parse_period)]
     progress_every: std::time::Duration,
-    /// Remove earlier results in the folder (of this or any study, complete or interrupted) first
+    /// Remove earlier results in the folder (of this or any study, complete or interrupted) first;
+    /// with --shard, only that shard's own files
     #[arg(long)]
     fresh: bool,
     /// The TTF font for the study's [[plot]] pictures [default: a system font such as DejaVu Sans]
