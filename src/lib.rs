@@ -3,7 +3,8 @@
 //! The engine: bicycle descriptions ([`bike`]), the linearized benchmark equations ([`linear`]),
 //! polynomials and their real roots ([`poly`]), derived quantities of a design ([`derived`]) and
 //! the expressions of constraints and objectives ([`expr`]), exact stable speeds ([`stability`]) and eigenvalues
-//! ([`eigen`]); study files ([`study`]), the parallel, resumable runner ([`run`]) and its tables
+//! ([`eigen`]), the control view: state space, transfer functions, the weave's period and phase
+//! lag ([`control`]); study files ([`study`]), the parallel, resumable runner ([`run`]) and its tables
 //! ([`output`]), and pictures ([`plot`]). It never prints and never reads the terminal or the
 //! environment.
 
@@ -14,6 +15,7 @@ pub mod analysis;
 pub mod benchmark;
 pub mod bike;
 pub mod charpoly;
+pub mod control;
 pub mod derived;
 pub mod doc;
 pub mod dual;
