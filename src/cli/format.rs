@@ -110,6 +110,11 @@ fn number(s: &str, what: &str) -> Result<f64, String> {
     Ok(x)
 }
 
+/// Parses one speed (m/s): a finite number within ±`MAX_SPEED`.
+pub fn parse_speed(s: &str) -> Result<f64, String> {
+    number(s, "speed")
+}
+
 /// Parses `MIN:MAX` with MIN < MAX, or `MIN:MAX:COUNT` (the form of a speed list) with its COUNT
 /// kept aside.
 pub fn parse_range(s: &str) -> Result<SpeedRange, String> {

@@ -4,6 +4,7 @@
 
 mod analyze;
 mod check;
+mod control;
 mod design;
 mod eig;
 mod estimate;
@@ -52,6 +53,8 @@ enum Command {
     Analyze(analyze::Args),
     /// The eigenvalue table of one bike over a range of speeds
     Eig(eig::Args),
+    /// The control view of one bike at a speed: state space, transfer function, poles, zeros, weave
+    Control(control::Args),
     /// Write a bike file in another description or format: TOML, JBike6's JBini .m, BicycleParameters .txt
     Convert(ConvertArgs),
     /// Run a study: every design of its design space, in parallel, into results/<name>/ (resumable)
@@ -119,6 +122,7 @@ pub fn run(cli: Cli) -> Result<()> {
     match cli.command {
         Command::Analyze(args) => analyze::run(args),
         Command::Eig(args) => eig::run(args),
+        Command::Control(args) => control::run(args),
         Command::Convert(args) => convert(args),
         Command::Design(args) => design::run(args),
         Command::Run(args) => study::run(args),
