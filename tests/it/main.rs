@@ -7,6 +7,7 @@ mod bike;
 mod bounds;
 mod cli;
 mod constraints;
+mod control;
 mod derived;
 mod design;
 mod finish;
