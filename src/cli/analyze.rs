@@ -36,6 +36,18 @@ pub struct Args {
     /// every benchmark parameter)
     #[arg(long, value_name = "PARAMS", num_args = 0..=1, require_equals = false)]
     sensitivities: Option<Option<String>>,
+    /// Also print the weave period and the lean-steer phase lag (degrees, positive: the steer lags
+    /// the lean) at this speed (m/s), as `whipple control` does
+    #[arg(long, value_name = "V", value_parser = super::format::parse_speed, allow_hyphen_values = true)]
+    weave_at: Option<f64>,
+}
+
+/// The weave at the speed of `--weave-at`: null period and lag where the weave is not a complex pair.
+#[derive(Debug, Serialize)]
+struct JsonWeaveAt {
+    speed: f64,
+    weave_period: Option<f64>,
+    weave_phase_lag_deg: Option<f64>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -127,6 +139,8 @@ struct Report {
     sensitivities: Option<serde_json::Map<String, serde_json::Value>>,
     #[serde(skip_serializing_if = "Option::is_none")]
     sensitivity_units: Option<serde_json::Map<String, serde_json::Value>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    weave_at: Option<JsonWeaveAt>,
 }
 
 /// One parameter's row of the sensitivity table.
@@ -301,6 +315,14 @@ pub fn run(args: Args) -> Result<()> {
         bounded_intervals: a.bounded_intervals.clone(),
         sensitivities,
         sensitivity_units,
+        weave_at: args.weave_at.map(|v| {
+            let w = whipple::control::weave(&m, v);
+            JsonWeaveAt {
+                speed: v + 0.0,
+                weave_period: w.map(|w| w.period),
+                weave_phase_lag_deg: w.map(|w| w.phase_lag.to_degrees() + 0.0),
+            }
+        }),
     };
     match args.format {
         Format::Json => super::out(&format!(
@@ -309,12 +331,40 @@ pub fn run(args: Args) -> Result<()> {
         )),
         Format::Text => {
             let mut t = text(&report, &a, args.convention);
+            if let Some(w) = &report.weave_at {
+                t += &weave_text(w);
+            }
             if let Some(rows) = &rows {
                 t += &sensitivity_text(rows);
             }
             super::out(&t)
         }
     }
+}
+
+/// The `--weave-at` lines.
+fn weave_text(w: &JsonWeaveAt) -> String {
+    let mut s = String::new();
+    let _ = writeln!(s);
+    match (w.weave_period, w.weave_phase_lag_deg) {
+        (Some(t), Some(lag)) => {
+            let _ = writeln!(s, "weave at {} m/s:", full(w.speed));
+            let _ = writeln!(s, "    weave period    = {} s", full(t));
+            let _ = writeln!(
+                s,
+                "    weave phase lag = {} deg (the steer behind the lean; positive: the steer lags)",
+                full(lag)
+            );
+        }
+        _ => {
+            let _ = writeln!(
+                s,
+                "weave at {} m/s: none (no oscillatory weave at this speed)",
+                full(w.speed)
+            );
+        }
+    }
+    s
 }
 
 /// The sensitivity table: a value, `none` without that speed, `NaN` where undefined.

@@ -307,8 +307,9 @@ fn the_json_has_exactly_its_keys() {
     assert_eq!(j["B"][0].as_array().unwrap().len(), 2);
     assert_eq!(j["denominator"].as_array().unwrap().len(), 5);
     let pole = &j["poles"][0];
-    assert_eq!(pole["re"].as_f64().unwrap(), -0.377966226277663);
-    assert_eq!(pole["im"].as_f64().unwrap(), 3.8728419156297424);
+    // (serde_json reads floats to within an ulp, not exactly.)
+    assert!((pole["re"].as_f64().unwrap() + 0.377966226277663).abs() < 1e-15);
+    assert!((pole["im"].as_f64().unwrap() - 3.8728419156297424).abs() < 1e-14);
     assert!((j["weave_phase_lag_deg"].as_f64().unwrap() - 14.9).abs() < 0.05);
     assert!(j["dc_gain"].is_number());
     // Below the weave's bifurcation: no weave keys; the RHP zero listed.
@@ -366,4 +367,51 @@ fn bad_input_is_exit_status_2() {
     );
     let out = run(&["--speed", "1e5"]);
     assert!(String::from_utf8_lossy(&out.stderr).contains("beyond the speed limit"));
+}
+
+#[test]
+fn analyze_weave_at_prints_the_weave_of_control() {
+    let bike = root().join("bikes/benchmark.toml");
+    let out = whipple()
+        .arg("analyze")
+        .arg(&bike)
+        .args(["--weave-at", "4.6", "--format", "json"])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let j: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let w = control::weave(&bench(), 4.6).unwrap();
+    // (serde_json reads floats to within an ulp, not exactly.)
+    let period = j["weave_at"]["weave_period"].as_f64().unwrap();
+    let lag = j["weave_at"]["weave_phase_lag_deg"].as_f64().unwrap();
+    assert!((period - w.period).abs() <= 1e-15 * w.period, "{period}");
+    assert!((lag - w.phase_lag.to_degrees()).abs() <= 1e-13, "{lag}");
+    // Without the flag, no such key (the output is as before); a bad speed is exit status 2.
+    let plain = whipple()
+        .arg("analyze")
+        .arg(&bike)
+        .args(["--format", "json"])
+        .output()
+        .unwrap();
+    let j: serde_json::Value = serde_json::from_slice(&plain.stdout).unwrap();
+    assert!(j.get("weave_at").is_none());
+    let bad = whipple()
+        .arg("analyze")
+        .arg(&bike)
+        .args(["--weave-at", "inf"])
+        .output()
+        .unwrap();
+    assert_eq!(bad.status.code(), Some(2));
+    let slow = whipple()
+        .arg("analyze")
+        .arg(&bike)
+        .args(["--weave-at", "0.2"])
+        .output()
+        .unwrap();
+    let text = String::from_utf8(slow.stdout).unwrap();
+    assert!(text.contains("weave at 0.2 m/s: none"), "{text}");
 }
