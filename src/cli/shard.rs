@@ -85,7 +85,13 @@ fn auto(count: Option<u64>, var: &dyn Fn(&str) -> Option<String>) -> Result<Shar
                     }
                     c
                 }
-                (None, Some(max)) => max.saturating_sub(min) + 1,
+                (None, Some(max)) => match max.checked_sub(min).and_then(|d| d.checked_add(1)) {
+                    Some(n) => n,
+                    None => bail!(
+                        "--shard auto: SLURM_ARRAY_TASK_MAX {max} with SLURM_ARRAY_TASK_MIN {min} \
+                         gives no shard count: add --shard-count N"
+                    ),
+                },
                 (None, None) => bail!(
                     "--shard auto: SLURM_ARRAY_TASK_ID is set but neither SLURM_ARRAY_TASK_COUNT \
                      nor SLURM_ARRAY_TASK_MAX: add --shard-count N"
@@ -118,7 +124,7 @@ fn auto(count: Option<u64>, var: &dyn Fn(&str) -> Option<String>) -> Result<Shar
 pub fn default_threads(var: &dyn Fn(&str) -> Option<String>) -> usize {
     var("SLURM_CPUS_PER_TASK")
         .and_then(|v| v.trim().parse::<usize>().ok())
-        .filter(|&n| n > 0)
+        .filter(|&n| (1..=4096).contains(&n))
         .unwrap_or(0)
 }
 
@@ -259,6 +265,12 @@ mod tests {
         assert!(s(&k8s, None).is_err());
         assert!(s(&[], None).is_err());
         assert!(s(&[("SLURM_ARRAY_TASK_ID", "x")], Some(2)).is_err());
+        // MAX = 2^64 - 1 overflowed the count (a panic in debug builds).
+        let huge = [
+            ("SLURM_ARRAY_TASK_ID", "1"),
+            ("SLURM_ARRAY_TASK_MAX", "18446744073709551615"),
+        ];
+        assert!(s(&huge, None).is_err());
     }
 
     #[test]
@@ -266,5 +278,10 @@ mod tests {
         assert_eq!(default_threads(&vars(&[("SLURM_CPUS_PER_TASK", "3")])), 3);
         assert_eq!(default_threads(&vars(&[("SLURM_CPUS_PER_TASK", "")])), 0);
         assert_eq!(default_threads(&vars(&[])), 0);
+        // Beyond --threads' limit of 4096 (100000 threads never got going): every core.
+        assert_eq!(
+            default_threads(&vars(&[("SLURM_CPUS_PER_TASK", "100000")])),
+            0
+        );
     }
 }
