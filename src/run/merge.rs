@@ -73,6 +73,21 @@ pub enum MergeError {
         /// Which, and where.
         what: String,
     },
+    /// A part is not what its shard's manifest records.
+    #[error(
+        "{part} is damaged ({what} that {manifest} records); nothing was written: compute that shard \
+         again (`whipple run STUDY {shard} --fresh` in its folder), then merge again"
+    )]
+    Part {
+        /// The part file.
+        part: String,
+        /// What differs.
+        what: String,
+        /// The shard manifest.
+        manifest: String,
+        /// `--shard K/N`.
+        shard: String,
+    },
     /// The recorded study does not load.
     #[error("{manifest}: the study it records does not load: {why}")]
     Study {
@@ -116,6 +131,19 @@ struct Found {
 /// missing or of another length, a results folder holding other results, I/O.
 pub fn merge(out: &Path, dirs: &[PathBuf], invocation: &Invocation) -> Result<Merged, MergeError> {
     let clock = Session::start();
+    if out.exists() && !out.is_dir() {
+        return Err(RunError::Conflict {
+            dir: out.display().to_string(),
+            what: "it is a file; the output of `merge` must be a folder".to_string(),
+        }
+        .into());
+    }
+    if let Some(d) = dirs.iter().find(|d| !d.is_dir()) {
+        return Err(MergeError::NoShards {
+            dir: d.display().to_string(),
+            unfinished: " (it is not a folder)".to_string(),
+        });
+    }
     fs::create_dir_all(out).map_err(|e| io_err(out, e))?;
     let lock = File::open(out).map_err(|e| io_err(out, e))?;
     match lock.try_lock() {
@@ -227,39 +255,40 @@ pub fn merge(out: &Path, dirs: &[PathBuf], invocation: &Invocation) -> Result<Me
             let path = found[k].dir.join(&t.path);
             let len = fs::metadata(&path).map(|m| m.len()).ok();
             if len != Some(t.bytes) {
-                return Err(RunError::Damaged {
-                    dir: found[k].dir.display().to_string(),
-                    table: t.path.clone(),
+                return Err(MergeError::Part {
+                    part: path.display().to_string(),
                     what: match len {
                         Some(n) => format!("{n} bytes, not the {} bytes", t.bytes),
                         None => format!("missing, not the file of {} bytes", t.bytes),
                     },
-                }
-                .into());
+                    manifest: found[k].path.display().to_string(),
+                    shard: shard_flag(&found[k].m),
+                });
             }
         }
         parts.push((k, files));
     }
     // Every part's bytes are those its shard wrote (one read of each, in parallel).
-    let all: Vec<(&PathBuf, &TableFile)> = parts
+    let all: Vec<(usize, &TableFile)> = parts
         .iter()
-        .flat_map(|(k, files)| files.iter().map(|t| (&found[*k].dir, t)))
+        .flat_map(|(k, files)| files.iter().map(|t| (*k, t)))
         .collect();
-    all.par_iter().try_for_each(|&(dir, t)| {
-        let path = dir.join(&t.path);
+    all.par_iter().try_for_each(|&(k, t)| {
+        let path = found[k].dir.join(&t.path);
         let f = File::open(&path).map_err(|e| io_err(&path, e))?;
         let (sha, _) = sha256_reader(f).map_err(|e| io_err(&path, e))?;
         if sha == t.sha256 {
             return Ok(());
         }
-        Err(RunError::Damaged {
-            dir: dir.display().to_string(),
-            table: t.path.clone(),
+        Err(MergeError::Part {
+            part: path.display().to_string(),
             what: format!(
                 "its SHA-256 is {}, not the {}",
                 super::short(&sha),
                 super::short(&t.sha256)
             ),
+            manifest: found[k].path.display().to_string(),
+            shard: shard_flag(&found[k].m),
         })
     })?;
     let mut m = merged_manifest(&study, &found, invocation, &clock);
@@ -355,6 +384,14 @@ fn same_texts(a: &Manifest, b: &Manifest) -> bool {
         && a.study.sha256 == b.study.sha256
         && a.bike.sha256 == b.bike.sha256
         && a.rider.as_ref().map(|r| &r.sha256) == b.rider.as_ref().map(|r| &r.sha256)
+}
+
+/// `--shard K/N` of a shard's manifest.
+fn shard_flag(m: &Manifest) -> String {
+    m.shard
+        .as_ref()
+        .map(|s| format!("--shard {}/{}", s.index, s.count))
+        .unwrap_or_default()
 }
 
 /// Whether `a` and `b` are one folder.
@@ -513,6 +550,26 @@ fn owners(study: &Study, found: &[Found]) -> Result<Vec<usize>, MergeError> {
             )
         } else {
             shorten(&missing.iter().map(|&p| chunks(p)).collect::<Vec<_>>())
+        };
+        let dirs: std::collections::BTreeSet<&PathBuf> = found.iter().map(|f| &f.dir).collect();
+        let unfinished: Vec<String> = dirs
+            .into_iter()
+            .flat_map(|d| {
+                fs::read_dir(d.join(PARTIAL))
+                    .into_iter()
+                    .flatten()
+                    .flatten()
+                    .filter(|e| e.file_name().to_string_lossy().starts_with("shard-"))
+                    .map(|e| e.path().display().to_string())
+                    .collect::<Vec<_>>()
+            })
+            .collect();
+        let what = match unfinished.len() {
+            0 => what,
+            _ => format!(
+                "{what}; unfinished: {} (run the same `whipple run --shard` again to finish)",
+                shorten(&unfinished)
+            ),
         };
         return Err(MergeError::Missing {
             count: missing.len() as u64,

@@ -297,6 +297,34 @@ fn merge_names_missing_duplicated_and_foreign_shards() {
         "{e}"
     );
     assert!(!dir.path().join("m6/manifest.json").exists());
+    // OUT a file; a folder that is not there (and OUT is not made).
+    let file = dir.path().join("file");
+    std::fs::write(&file, "x").unwrap();
+    let o = merge(&file, &[&a, &b, &c]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("must be a folder"), "{}", stderr(&o));
+    let o = merge(&dir.path().join("m7"), &[&a, &dir.path().join("nosuch")]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("nosuch") && !dir.path().join("m7").exists());
+    // A shard killed in its run: named as unfinished where it is.
+    let killed = dir.path().join("killed");
+    let k = whipple()
+        .args(["run", "--quiet", "--shard", "1/3", "--out"])
+        .arg(&killed)
+        .arg(&study)
+        .env("WHIPPLE_TEST_ABORT_AT_STEP", "5")
+        .output()
+        .unwrap();
+    assert_eq!(k.status.code(), None);
+    let run_a = |d: &Path| run_study(&study, d, &["--quiet", "--shard", "0/3"]);
+    run_a(&killed);
+    let o = merge(&dir.path().join("m8"), &[&killed, &c]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("unfinished") && stderr(&o).contains("shard-1-of-3"),
+        "{}",
+        stderr(&o)
+    );
     // With every shard, the merge goes through.
     ok(merge(&dir.path().join("m5"), &[&a, &b, &c]));
 }
