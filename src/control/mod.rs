@@ -21,6 +21,7 @@ pub use crate::poly::C64;
 use crate::poly::quadratic_roots;
 use serde::Serialize;
 
+pub mod simulate;
 mod weave;
 
 pub use weave::{Weave, weave};
@@ -264,7 +265,7 @@ pub fn state_space(m: &Matrices, v: f64, output: Output) -> StateSpace {
 
 /// Case A's state space: x = [φ, φ̇], u = [δ, δ̇, δ̈] (the steer angle and its derivatives, given),
 /// the lean equation divided by M0₁₁.
-fn case_a_state_space(m: &Matrices, v: f64, output: Output) -> StateSpace {
+pub(crate) fn case_a_state_space(m: &Matrices, v: f64, output: Output) -> StateSpace {
     let [k11, c11, m11] = p_entry(m, v, 0, 0);
     let [k12, c12, m12] = p_entry(m, v, 0, 1);
     let row = if output == Output::Lean {
