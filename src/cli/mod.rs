@@ -12,6 +12,7 @@ mod format;
 mod plot;
 mod progress;
 mod shard;
+mod simulate;
 mod study;
 
 pub use study::Interrupted;
@@ -55,6 +56,8 @@ enum Command {
     Eig(eig::Args),
     /// The control view of one bike at a speed: state space, transfer function, poles, zeros, weave
     Control(control::Args),
+    /// The time response of the linear model at a speed (cases A, B, C), exact, as a table
+    Simulate(simulate::Args),
     /// Write a bike file in another description or format: TOML, JBike6's JBini .m, BicycleParameters .txt
     Convert(ConvertArgs),
     /// Run a study: every design of its design space, in parallel, into results/<name>/ (resumable)
@@ -123,6 +126,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Analyze(args) => analyze::run(args),
         Command::Eig(args) => eig::run(args),
         Command::Control(args) => control::run(args),
+        Command::Simulate(args) => simulate::run(args),
         Command::Convert(args) => convert(args),
         Command::Design(args) => design::run(args),
         Command::Run(args) => study::run(args),
