@@ -94,9 +94,12 @@ const INITIAL_KEYS: [&str; 4] = ["lean", "steer", "lean-rate", "steer-rate"];
 fn parse_initial(s: &str) -> Result<[f64; 4], String> {
     let mut x = [0.0; 4];
     for pair in s.split(',') {
-        let (key, value) = pair
-            .split_once('=')
-            .ok_or_else(|| format!("`{pair}` is not KEY=VALUE (keys: {})", INITIAL_KEYS.join(", ")))?;
+        let (key, value) = pair.split_once('=').ok_or_else(|| {
+            format!(
+                "`{pair}` is not KEY=VALUE (keys: {})",
+                INITIAL_KEYS.join(", ")
+            )
+        })?;
         let i = INITIAL_KEYS
             .iter()
             .position(|k| *k == key.trim())
@@ -119,7 +122,9 @@ fn parse_input(s: &str, what: &str) -> Result<Torque, String> {
     match kind.trim() {
         "step" => Ok(Torque::Step(size)),
         "impulse" => Ok(Torque::Impulse(size)),
-        k => Err(format!("unknown input `{k}`: use step:SIZE or impulse:SIZE")),
+        k => Err(format!(
+            "unknown input `{k}`: use step:SIZE or impulse:SIZE"
+        )),
     }
 }
 
@@ -133,7 +138,11 @@ fn parse_torque(s: &str) -> Result<Vec<(bool, Torque)>, String> {
             let steer = match kind.trim() {
                 "steer" => true,
                 "lean" => false,
-                k => return Err(format!("unknown torque `{k}`: the torques are steer and lean")),
+                k => {
+                    return Err(format!(
+                        "unknown torque `{k}`: the torques are steer and lean"
+                    ));
+                }
             };
             Ok((steer, parse_input(input, "the torque")?))
         })

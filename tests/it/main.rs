@@ -28,5 +28,6 @@ mod search;
 mod sensitivity;
 mod shards;
 mod shipped;
+mod simulate;
 mod study;
 mod support;
