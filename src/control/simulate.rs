@@ -171,7 +171,7 @@ fn sample_count(duration: f64, step: f64) -> Result<u64, SimulateError> {
     }
     let ratio = duration / step;
     let n = (ratio * (1.0 + 4.0 * f64::EPSILON)).floor() + 1.0;
-    if !(n <= MAX_SAMPLES as f64) {
+    if n > MAX_SAMPLES as f64 {
         return Err(SimulateError::TooManySamples {
             duration,
             step,

@@ -3,6 +3,8 @@
 //! lean–steer phase lag measured from the simulated φ(t), δ(t), a step's final value against the DC
 //! gain, case A's jumps against its transfer function, a feedback gain's closed loop, bad input.
 
+#![allow(clippy::needless_range_loop)]
+
 use crate::support::{ok, root, whipple};
 use nalgebra::{Complex, DMatrix, DVector};
 use whipple::bike::Benchmark;
