@@ -27,6 +27,9 @@ pub enum PlotCommand {
     /// The bike diagram: wheels, steer axis, each body's mass and inertia as a dumbbell
     /// [default out: <bike>-bike.png]
     Bike(BikeArgs),
+    /// A time response: lean and steer against time (`whipple simulate`'s flags) [default out:
+    /// <bike>-simulate.png]
+    Simulate(SimulateArgs),
     /// Redraw the [[plot]]s of a finished study run into DIR/plots/
     Study(StudyArgs),
 }
@@ -161,6 +164,7 @@ fn load_for_diagram(path: &Path, rider: Option<&Path>) -> Result<Bike> {
 pub fn run(cmd: PlotCommand) -> Result<()> {
     match cmd {
         PlotCommand::Eig(args) => eig(args, false),
+        PlotCommand::Simulate(args) => simulate(args),
         PlotCommand::Eig4(args) => eig(args, true),
         PlotCommand::Bike(args) => bike(args),
         PlotCommand::Study(args) => study(args),
@@ -196,6 +200,54 @@ fn eig(args: EigArgs, four: bool) -> Result<()> {
             info.hidden
         );
     }
+    super::out(&format!("{}\n", out.display()))
+}
+
+#[derive(Debug, clap::Args)]
+pub struct SimulateArgs {
+    /// The bike file (TOML, JBini .m or BicycleParameters .txt)
+    bike: PathBuf,
+    /// A rider file (BicycleParameters' <Rider><Bike>Benchmark.txt), added to the rear frame B
+    #[arg(long, value_name = "FILE")]
+    rider: Option<PathBuf>,
+    #[command(flatten)]
+    sim: super::simulate::SimArgs,
+    /// Also draw the lean and steer rates (dashed)
+    #[arg(long)]
+    rates: bool,
+    #[command(flatten)]
+    common: Common,
+}
+
+fn simulate(args: SimulateArgs) -> Result<()> {
+    let bike = super::load_bike(&args.bike, args.rider.as_deref())?;
+    let m = Matrices::from_benchmark(&bike.benchmark());
+    let (sim, response) = args.sim.prepare(&m)?;
+    let samples = response.samples()?;
+    let out = args
+        .common
+        .out
+        .clone()
+        .unwrap_or_else(|| default_out(&args.bike, "simulate"));
+    let mut sub = super::simulate::describe(&sim);
+    // The weave of the open loop at this speed, to read the picture against.
+    if sim.case() != whipple::control::simulate::Case::A
+        && sim.gain.is_none()
+        && let Some(w) = whipple::control::weave(&m, sim.speed)
+    {
+        sub.push_str(&format!(
+            ",  weave: period {:.4} s, steer lags lean {:.1}°",
+            w.period,
+            w.phase_lag.to_degrees()
+        ));
+    }
+    let opts = plot::SimulateOptions {
+        rates: args.rates,
+        size: args.common.size,
+        font: args.common.font.clone(),
+    };
+    plot::simulate(&samples, &bike.name, &sub, &opts, &out)
+        .with_context(|| format!("drawing {}", out.display()))?;
     super::out(&format!("{}\n", out.display()))
 }
 

@@ -209,6 +209,44 @@ impl SimArgs {
     }
 }
 
+/// The subtitle of `plot simulate`: the speed, the case and its input, the initial state.
+pub fn describe(sim: &Simulation) -> String {
+    let mut parts = vec![format!("v = {} m/s", sim.speed)];
+    let init: Vec<String> = [
+        ("lean", "rad"),
+        ("steer", "rad"),
+        ("lean rate", "rad/s"),
+        ("steer rate", "rad/s"),
+    ]
+    .iter()
+    .zip(sim.initial)
+    .filter(|(_, x)| *x != 0.0)
+    .map(|((k, unit), x)| format!("{k} {x} {unit}"))
+    .collect();
+    if !init.is_empty() {
+        parts.push(format!("initial {}", init.join(", ")));
+    }
+    let torque = |name: &str, t: Option<Torque>| match t {
+        Some(Torque::Step(x)) => Some(format!("{name} torque step {x} N m")),
+        Some(Torque::Impulse(x)) => Some(format!("{name} torque impulse {x} N m s")),
+        None => None,
+    };
+    parts.extend(torque("steer", sim.steer_torque));
+    parts.extend(torque("lean", sim.lean_torque));
+    if let Some(k) = sim.gain {
+        parts.push(format!(
+            "T_δ = −K x, K = [{}, {}, {}, {}]",
+            k[0], k[1], k[2], k[3]
+        ));
+    }
+    if let Some(d) = sim.steer_angle {
+        parts.push(format!("case A: steer angle step {d} rad"));
+    } else if sim.case() == Case::C {
+        parts.push("case C: no input".to_string());
+    }
+    parts.join(",  ")
+}
+
 /// The table's columns: name, unit, description.
 pub fn columns(sim: &Simulation) -> Vec<(&'static str, &'static str, &'static str)> {
     let case_a = sim.case() == Case::A;

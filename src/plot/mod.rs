@@ -40,6 +40,7 @@ mod font;
 mod frame;
 mod legend;
 mod marks;
+mod simulate;
 mod style;
 #[cfg(test)]
 mod tests;
@@ -52,6 +53,7 @@ pub use diagram::{
 };
 pub use eig::{EigOptions, PlotInfo, SpeedRange, eig, eig4};
 pub use font::{FONT_SEARCH_PATHS, Font, FontProblem};
+pub use simulate::{SimulateOptions, simulate};
 
 use plotters::coord::Shift;
 use plotters::prelude::*;

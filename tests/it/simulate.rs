@@ -331,3 +331,49 @@ fn the_command_writes_the_table_and_refuses_bad_input() {
         assert!(err.contains(word), "{args:?}: {err}");
     }
 }
+
+#[test]
+fn plot_simulate_draws_the_response() {
+    if !crate::support::have_font() {
+        return;
+    }
+    let bike = root().join("bikes/benchmark.toml");
+    let dir = tempfile::tempdir().unwrap();
+    let args = [
+        "--speed",
+        "4.6",
+        "--initial",
+        "lean-rate=0.5",
+        "--duration",
+        "10",
+        "--step",
+        "0.01",
+        "--rates",
+    ];
+    for ext in ["png", "svg"] {
+        let p = dir.path().join(format!("s.{ext}"));
+        let o = ok(whipple()
+            .args(["plot", "simulate"])
+            .arg(&bike)
+            .args(args)
+            .arg("--out")
+            .arg(&p)
+            .output()
+            .unwrap());
+        assert!(String::from_utf8_lossy(&o.stdout).contains(&format!("s.{ext}")));
+        assert!(std::fs::metadata(&p).unwrap().len() > 1000);
+    }
+    let svg = std::fs::read_to_string(dir.path().join("s.svg")).unwrap();
+    assert!(svg.contains("weave: period 1.6224 s, steer lags lean 14.9°"));
+    let bad = dir.path().join("s.gif");
+    let o = whipple()
+        .args(["plot", "simulate"])
+        .arg(&bike)
+        .args(args)
+        .arg("--out")
+        .arg(&bad)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(!bad.exists());
+}

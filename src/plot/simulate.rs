@@ -1,0 +1,135 @@
+//! `plot simulate`: a time response of the linear model ([`crate::control::simulate`]): the lean and
+//! steer angles against time (solid), optionally their rates (dashed, in the same colours), the
+//! legend in a column beside the chart.
+
+use super::font::Font;
+use super::frame::{Frame, Margins, Mesh};
+use super::legend::{Entry, Symbol};
+use super::marks;
+use super::style::{self, GRID_BOLD, GRID_LIGHT, ZERO};
+use super::{DrawResult, Figure, Format, PlotError, check_size, de, render};
+use crate::control::simulate::Sample;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use std::path::{Path, PathBuf};
+
+/// The most points drawn of one curve (a longer response is drawn at every k-th sample).
+pub const MAX_POINTS: usize = 20_000;
+
+/// Options of [`simulate`].
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct SimulateOptions {
+    /// Also draw the lean and steer rates (rad/s, dashed).
+    pub rates: bool,
+    /// Picture size in pixels; `None`: 1200 × 800.
+    pub size: Option<(u32, u32)>,
+    /// The TrueType font file; `None` searches [`super::FONT_SEARCH_PATHS`].
+    pub font: Option<PathBuf>,
+}
+
+struct SimFigure<'a> {
+    font: Font,
+    title: &'a str,
+    sub: &'a str,
+    pts: Vec<Sample>,
+    rates: bool,
+    xr: (f64, f64),
+    yr: (f64, f64),
+}
+
+/// Draws the response `samples` (in time order) to `out` (`.png` or `.svg`), titled `title` with
+/// the subtitle `sub` (the speed, the initial state and the input); returns the format written.
+pub fn simulate(
+    samples: &[Sample],
+    title: &str,
+    sub: &str,
+    opts: &SimulateOptions,
+    out: &Path,
+) -> Result<Format, PlotError> {
+    let size = opts.size.unwrap_or((1200, 800));
+    check_size(size, (640, 420))?;
+    Format::from_path(out)?;
+    let font = Font::load(opts.font.as_deref())?;
+    let stride = samples.len().div_ceil(MAX_POINTS).max(1);
+    let mut pts: Vec<Sample> = samples.iter().step_by(stride).copied().collect();
+    if let (Some(last), Some(p)) = (samples.last(), pts.last())
+        && p.t != last.t
+    {
+        pts.push(*last);
+    }
+    let cols: &[usize] = if opts.rates { &[0, 1, 2, 3] } else { &[0, 1] };
+    let (lo, hi) = pts
+        .iter()
+        .flat_map(|p| cols.iter().map(move |&i| p.x[i]))
+        .filter(|x| x.is_finite())
+        .fold((0.0f64, 0.0f64), |(lo, hi), x| (lo.min(x), hi.max(x)));
+    let pad = if hi > lo { 0.06 * (hi - lo) } else { 1.0 };
+    let t_end = pts.last().map_or(1.0, |p| p.t);
+    let fig = SimFigure {
+        font,
+        title,
+        sub,
+        pts,
+        rates: opts.rates,
+        xr: (0.0, if t_end > 0.0 { t_end } else { 1.0 }),
+        yr: (lo - pad, hi + pad),
+    };
+    render(&fig, out, size)
+}
+
+impl Figure for SimFigure<'_> {
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
+        let frame = Frame::open(root, &self.font, (1200.0, 800.0), self.title, self.sub, &[])?;
+        let sz = frame.sz;
+        let legend_w = (260.0 * frame.s).max(220.0).round() as i32;
+        let (main, side) = frame.with_column(legend_w);
+        let margins = Margins::new([8, 28, 14, 10], sz, (4.6, 3.8));
+        let mut chart = margins.build(&main, self.xr, self.yr)?;
+        let y_desc = if self.rates {
+            "angle (rad),  rate (rad/s)"
+        } else {
+            "angle (rad)"
+        };
+        frame.draw_mesh(
+            &mut chart,
+            &Mesh {
+                x_desc: "time t (s)",
+                y_desc,
+                labels: (10, 8),
+                grid: Some((style::line(GRID_LIGHT, 1), style::line(GRID_BOLD, 1))),
+            },
+        )?;
+        let width = (sz.marker - 2).max(2) as u32;
+        chart
+            .draw_series(LineSeries::new(
+                [(self.xr.0, 0.0), (self.xr.1, 0.0)],
+                style::line(ZERO, 1),
+            ))
+            .map_err(de)?;
+        let curves = [
+            (0, style::WEAVE, "lean φ (rad)", false),
+            (1, style::CAPSIZE, "steer δ (rad)", false),
+            (2, style::WEAVE, "lean rate dφ/dt (rad/s)", true),
+            (3, style::CAPSIZE, "steer rate dδ/dt (rad/s)", true),
+        ];
+        let mut entries = Vec::new();
+        for (i, c, label, dashed) in curves {
+            if dashed && !self.rates {
+                continue;
+            }
+            let line = self.pts.iter().map(|p| (p.t, p.x[i]));
+            if dashed {
+                let px: Vec<(i32, i32)> = line.map(|p| chart.backend_coord(&p)).collect();
+                marks::dashed(root, &px, 9.0, 6.0, style::line(c, width))?;
+                entries.push(Entry::new(Symbol::Dashed(c), label));
+            } else {
+                chart
+                    .draw_series(LineSeries::new(line, style::line(c, width)))
+                    .map_err(de)?;
+                entries.push(Entry::new(Symbol::Line(c, width), label));
+            }
+        }
+        let (_, rows) = chart.plotting_area().get_pixel_range();
+        frame.draw_column_legend(&side, &entries, rows.start)
+    }
+}
