@@ -309,6 +309,8 @@ pub fn merge(out: &Path, dirs: &[PathBuf], invocation: &Invocation) -> Result<Me
         m.part_chunks = Some(study.part_chunks);
         let json = serde_json::to_string_pretty(&m).unwrap_or_default() + "\n";
         write_atomic(&out.join("manifest.json"), json.as_bytes())?;
+        // The shards' shared `partial/`, once they have all removed their own folders from it.
+        let _ = fs::remove_dir(out.join(PARTIAL));
         return Ok(Merged::Merged(Box::new(m)));
     }
 
@@ -372,7 +374,7 @@ fn remove_merged(out: &Path, found: &[Found]) -> Result<(), RunError> {
         }
         remove_file(&f.path)?;
     }
-    for d in ["designs", "eigenvalues", SHARDS] {
+    for d in ["designs", "eigenvalues", SHARDS, PARTIAL] {
         let _ = fs::remove_dir(out.join(d));
     }
     Ok(())

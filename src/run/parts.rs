@@ -135,8 +135,10 @@ fn is_part_file(name: &str) -> bool {
 }
 
 /// Removes whipple's part files in `out` for which `keep` is false (all of them, the temporary ones
-/// too, with `|_| false`), then each part folder left empty.
-fn remove_parts(out: &Path, keep: &dyn Fn(&str) -> bool) -> Result<(), RunError> {
+/// too, with `|_| false`), then, with `prune`, each part folder left empty. Only a run that holds
+/// the folder's lock alone prunes: a shard must never remove a folder that another shard sharing
+/// it may be about to write into.
+fn remove_parts(out: &Path, keep: &dyn Fn(&str) -> bool, prune: bool) -> Result<(), RunError> {
     for table in TABLES {
         let dir = out.join(table);
         let Ok(entries) = fs::read_dir(&dir) else {
@@ -148,7 +150,9 @@ fn remove_parts(out: &Path, keep: &dyn Fn(&str) -> bool) -> Result<(), RunError>
                 remove_file(&e.path())?;
             }
         }
-        let _ = fs::remove_dir(&dir);
+        if prune {
+            let _ = fs::remove_dir(&dir);
+        }
     }
     Ok(())
 }
@@ -225,25 +229,29 @@ pub(super) fn prepare_parts<'s>(
         match opts.shard {
             None => {
                 remove_outputs(out)?;
-                remove_parts(out, &|_| false)?;
+                remove_parts(out, &|_| false, true)?;
                 for (p, _) in shard_manifests(out)? {
                     remove_file(&p)?;
                 }
                 let _ = fs::remove_dir(out.join(SHARDS));
             }
             Some(s) => {
+                // Its own files only, never a shared folder (another shard may write there now).
                 remove_file(&out.join(s.manifest_file()))?;
-                let _ = fs::remove_dir(out.join(SHARDS));
                 remove_partial(&book)?;
                 let names: Vec<String> = mine
                     .iter()
                     .map(|&p| format!("part-{:0width$}.", p * study.part_chunks))
                     .collect();
-                remove_parts(out, &|n| {
-                    !names
-                        .iter()
-                        .any(|p| n.starts_with(p.as_str()) || n.starts_with(&format!(".{p}")))
-                })?;
+                remove_parts(
+                    out,
+                    &|n| {
+                        !names
+                            .iter()
+                            .any(|p| n.starts_with(p.as_str()) || n.starts_with(&format!(".{p}")))
+                    },
+                    false,
+                )?;
             }
         }
     }
@@ -276,7 +284,6 @@ pub(super) fn prepare_parts<'s>(
         {
             super::verify::check_lengths(out, &m)?;
             remove_partial(&book)?;
-            let _ = fs::remove_dir(out.join(PARTIAL));
             return Ok(Prepared::UpToDate(Box::new(m)));
         }
     }
@@ -360,7 +367,11 @@ pub(super) fn prepare_parts<'s>(
     done.sort_by_key(|e| e.part);
     let tag = opts.shard.map_or("run".to_string(), Shard::name);
     // A part this run had begun is begun again.
-    remove_parts(out, &|n| !n.ends_with(&format!(".{tag}.tmp")))?;
+    remove_parts(
+        out,
+        &|n| !n.ends_with(&format!(".{tag}.tmp")),
+        opts.shard.is_none(),
+    )?;
     let todo: Vec<u64> = mine
         .iter()
         .copied()
@@ -554,8 +565,8 @@ impl Plan<'_> {
                 self.steps.next("writing the shard's manifest")?;
                 write_atomic(&self.out.join(s.manifest_file()), json(&m).as_bytes())?;
                 self.steps.next("removing the shard's partial/ folder")?;
+                // Its own folder; `partial/` itself is shared (`whipple merge` removes it).
                 remove_partial(&self.partial)?;
-                let _ = fs::remove_dir(self.out.join(PARTIAL));
             }
             None => {
                 self.steps.next("writing manifest.json")?;

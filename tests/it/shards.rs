@@ -357,7 +357,15 @@ fn a_shard_killed_at_any_write_step_reruns_to_the_same_parts() {
             && !out.join("shards/shard-1-of-2.json").exists();
         run_study(&study, &out, &["--quiet", "--shard", "1/2"]);
         assert_eq!(parts(&out), want, "step {k}");
-        assert!(!out.join("partial").exists(), "step {k}: partial/ left");
+        // Its own bookkeeping is gone; `partial/` itself, shared by shards, may stay (empty).
+        assert!(
+            !out.join("partial/shard-1-of-2").exists(),
+            "step {k}: partial/ left"
+        );
+        assert!(
+            std::fs::read_dir(out.join("partial")).map_or(true, |mut d| d.next().is_none()),
+            "step {k}"
+        );
         let m: serde_json::Value =
             serde_json::from_slice(&read(&out.join("shards/shard-1-of-2.json"))).unwrap();
         assert_eq!(
@@ -638,4 +646,31 @@ fn the_space_check_of_a_shard_counts_only_its_parts() {
         serde_json::from_slice(&read(&out.join("shards/shard-99999999-of-100000000.json")))
             .unwrap();
     assert_eq!(m["designs"], 0);
+}
+
+#[test]
+fn a_shard_never_removes_a_folder_another_shard_may_be_writing_into() {
+    // Shard 0 has made `designs/` and is about to open its first part there when shard 1 starts in
+    // the same folder: shard 1's start (here stopped right after it, at its first write step past
+    // preparing) must leave the empty folder alone, or shard 0's part cannot be created.
+    let dir = tempfile::tempdir().unwrap();
+    let study = grid(dir.path(), "g", "");
+    let out = dir.path().join("shared");
+    for d in ["designs", "eigenvalues", "shards", "partial/shard-0-of-2"] {
+        std::fs::create_dir_all(out.join(d)).unwrap();
+    }
+    let o = whipple()
+        .args(["run", "--quiet", "--shard", "1/2", "--out"])
+        .arg(&out)
+        .arg(&study)
+        .env("WHIPPLE_TEST_ABORT_AT_STEP", "3")
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), None);
+    for d in ["designs", "eigenvalues", "shards", "partial/shard-0-of-2"] {
+        assert!(out.join(d).is_dir(), "{d} was removed");
+    }
+    // And a fresh shard 1 does not remove them either.
+    run_study(&study, &out, &["--quiet", "--shard", "1/2", "--fresh"]);
+    assert!(out.join("partial/shard-0-of-2").is_dir());
 }
