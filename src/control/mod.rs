@@ -21,8 +21,12 @@ pub use crate::poly::C64;
 use crate::poly::quadratic_roots;
 use serde::Serialize;
 
+pub mod frequency;
+pub mod locus;
 mod weave;
 
+pub use frequency::{FrequencyError, FrequencyPoint, frequency_response, log_frequencies};
+pub use locus::{Branch, closed_loop_poles, gains, root_locus};
 pub use weave::{Weave, weave};
 
 /// An input of the control view.
