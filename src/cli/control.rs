@@ -28,9 +28,17 @@ pub struct Args {
     /// The output
     #[arg(long, value_enum, default_value_t = OutputArg::Lean)]
     output: OutputArg,
-    /// Output format
+    /// Output format (csv and arrow only with --bode; arrow needs --out)
     #[arg(long, value_enum, default_value_t = Format::Text)]
     format: Format,
+    /// The frequency response instead: FROM:TO:COUNT frequencies in rad/s (not Hz), log-spaced,
+    /// FROM > 0; a table omega (rad/s), magnitude_db (dB), phase_deg (deg, continuous along
+    /// frequency)
+    #[arg(long, value_name = "FROM:TO:COUNT", value_parser = super::bode::parse_bode, allow_hyphen_values = true)]
+    bode: Option<super::bode::BodeList>,
+    /// With --bode: write the table to this file instead of standard output
+    #[arg(long, value_name = "FILE", requires = "bode")]
+    out: Option<PathBuf>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -59,8 +67,12 @@ enum OutputArg {
 enum Format {
     /// Aligned text, full precision
     Text,
-    /// One JSON object, full precision
+    /// One JSON object, full precision (with --bode: an array of rows)
     Json,
+    /// With --bode: comma-separated values with a header row, full precision
+    Csv,
+    /// With --bode: an Arrow IPC file (needs --out), units in the field metadata
+    Arrow,
 }
 
 #[derive(Debug, Serialize)]
@@ -109,6 +121,16 @@ struct Report {
 }
 
 pub fn run(args: Args) -> Result<()> {
+    if args.bode.is_none() && matches!(args.format, Format::Csv | Format::Arrow) {
+        anyhow::bail!(
+            "`--format {}` is a table format: give it with `--bode FROM:TO:COUNT` (the control view itself is text or json)",
+            if args.format == Format::Csv {
+                "csv"
+            } else {
+                "arrow"
+            }
+        );
+    }
     let bike = super::load_bike(&args.bike, args.rider.as_deref())?;
     let m = Matrices::from_benchmark(&bike.benchmark());
     let input = match args.input {
@@ -123,6 +145,16 @@ pub fn run(args: Args) -> Result<()> {
         OutputArg::SteerRate => Output::SteerRate,
     };
     let tf = control::transfer_function(&m, args.speed, input, output)?;
+    if let Some(list) = args.bode {
+        use super::bode::BodeFormat;
+        let format = match args.format {
+            Format::Text => BodeFormat::Text,
+            Format::Json => BodeFormat::Json,
+            Format::Csv => BodeFormat::Csv,
+            Format::Arrow => BodeFormat::Arrow,
+        };
+        return super::bode::write(&tf, &bike.name, list, format, args.out.as_deref());
+    }
     let weave = control::weave(&m, args.speed);
     let case_a = input == Input::SteerAngle;
     let ss = tf.state_space.clone();
@@ -164,6 +196,7 @@ pub fn run(args: Args) -> Result<()> {
             super::format::without_negative_zeros(&serde_json::to_string_pretty(&report)?)
         )),
         Format::Text => super::out(&text(&report, &tf)),
+        Format::Csv | Format::Arrow => unreachable!("refused above without --bode"),
     }
 }
 

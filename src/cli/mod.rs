@@ -3,6 +3,7 @@
 //! Only this module (compiled into the binary, never the library) prints or reads the terminal.
 
 mod analyze;
+mod bode;
 mod check;
 mod control;
 mod design;

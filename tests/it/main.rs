@@ -11,6 +11,7 @@ mod control;
 mod derived;
 mod design;
 mod finish;
+mod frequency;
 mod fuzz;
 mod hostile;
 mod hostile_search;
