@@ -42,7 +42,7 @@ pub struct Args {
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-enum InputArg {
+pub enum InputArg {
     /// The steer torque T_delta (N m)
     SteerTorque,
     /// The lean torque T_phi (N m)
@@ -52,7 +52,7 @@ enum InputArg {
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-enum OutputArg {
+pub enum OutputArg {
     /// The lean angle phi (rad)
     Lean,
     /// The steer angle delta (rad)
@@ -61,6 +61,29 @@ enum OutputArg {
     LeanRate,
     /// The steer rate deltadot (rad/s)
     SteerRate,
+}
+
+impl InputArg {
+    /// The engine's input.
+    pub fn input(self) -> Input {
+        match self {
+            InputArg::SteerTorque => Input::SteerTorque,
+            InputArg::LeanTorque => Input::LeanTorque,
+            InputArg::SteerAngle => Input::SteerAngle,
+        }
+    }
+}
+
+impl OutputArg {
+    /// The engine's output.
+    pub fn output(self) -> Output {
+        match self {
+            OutputArg::Lean => Output::Lean,
+            OutputArg::Steer => Output::Steer,
+            OutputArg::LeanRate => Output::LeanRate,
+            OutputArg::SteerRate => Output::SteerRate,
+        }
+    }
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -133,17 +156,7 @@ pub fn run(args: Args) -> Result<()> {
     }
     let bike = super::load_bike(&args.bike, args.rider.as_deref())?;
     let m = Matrices::from_benchmark(&bike.benchmark());
-    let input = match args.input {
-        InputArg::SteerTorque => Input::SteerTorque,
-        InputArg::LeanTorque => Input::LeanTorque,
-        InputArg::SteerAngle => Input::SteerAngle,
-    };
-    let output = match args.output {
-        OutputArg::Lean => Output::Lean,
-        OutputArg::Steer => Output::Steer,
-        OutputArg::LeanRate => Output::LeanRate,
-        OutputArg::SteerRate => Output::SteerRate,
-    };
+    let (input, output) = (args.input.input(), args.output.output());
     let tf = control::transfer_function(&m, args.speed, input, output)?;
     if let Some(list) = args.bode {
         use super::bode::BodeFormat;

@@ -4,12 +4,16 @@
 //! - `plot eig BIKE`: the eigenvalue plot (Re λ against speed) of JBike6;
 //! - `plot eig4 BIKE`: the four eigenvalue views in one figure;
 //! - `plot bike BIKE`: the bike diagram;
+//! - `plot bode BIKE`, `plot root-locus BIKE`, `plot poles BIKE`: the control pictures (frequency
+//!   response, root locus of u = −k·y, the poles and zeros over speed);
 //! - `plot study DIR`: the `[[plot]]`s of a finished run, redrawn into `DIR/plots/`.
 //!
 //! The files written are printed on stdout, one per line; notes (values outside the window, warnings
 //! about the bike) go to stderr.
 
-use super::format::{SpeedList, parse_plot_list};
+use super::bode::{BodeList, parse_bode};
+use super::control::{InputArg, OutputArg};
+use super::format::{SpeedList, parse_plot_list, parse_speed};
 use anyhow::{Context, Result};
 use clap::Subcommand;
 use std::path::{Path, PathBuf};
@@ -29,6 +33,67 @@ pub enum PlotCommand {
     Bike(BikeArgs),
     /// Redraw the [[plot]]s of a finished study run into DIR/plots/
     Study(StudyArgs),
+    /// Bode plot: magnitude (dB) and phase (deg) against frequency (rad/s, log), one line per
+    /// --speed [default out: <bike>-bode.png]
+    Bode(BodeArgs),
+    /// Root locus of u = -k*y (the output fed back to the input), one panel per --speed
+    /// [default out: <bike>-root-locus.png]
+    RootLocus(LocusArgs),
+    /// The eigenvalues' real parts against speed with the transfer function's poles and zeros
+    /// [default out: <bike>-poles.png]
+    Poles(PolesArgs),
+}
+
+/// The bike and the transfer function of a control picture.
+#[derive(Debug, clap::Args)]
+pub struct ControlPick {
+    /// The bike file (TOML, JBini .m or BicycleParameters .txt)
+    bike: PathBuf,
+    /// A rider file (BicycleParameters' <Rider><Bike>Benchmark.txt), added to the rear frame B
+    #[arg(long, value_name = "FILE")]
+    rider: Option<PathBuf>,
+    /// The input of the transfer function
+    #[arg(long, value_enum, default_value_t = InputArg::SteerTorque)]
+    input: InputArg,
+    /// The output of the transfer function (for root-locus: the quantity fed back)
+    #[arg(long, value_enum, default_value_t = OutputArg::Lean)]
+    output: OutputArg,
+}
+
+#[derive(Debug, clap::Args)]
+pub struct BodeArgs {
+    #[command(flatten)]
+    pick: ControlPick,
+    /// A speed v (m/s), one line each; repeat the flag for several (at most 8)
+    #[arg(long, value_name = "V", required = true, value_parser = parse_speed, allow_hyphen_values = true)]
+    speed: Vec<f64>,
+    /// Frequencies FROM:TO:COUNT in rad/s (not Hz), log-spaced, FROM > 0
+    #[arg(long, value_name = "FROM:TO:COUNT", default_value = "0.1:100:400", value_parser = parse_bode, allow_hyphen_values = true)]
+    frequencies: BodeList,
+    #[command(flatten)]
+    common: Common,
+}
+
+#[derive(Debug, clap::Args)]
+pub struct LocusArgs {
+    #[command(flatten)]
+    pick: ControlPick,
+    /// A speed v (m/s), one panel each; repeat the flag for several (at most 8)
+    #[arg(long, value_name = "V", required = true, value_parser = parse_speed, allow_hyphen_values = true)]
+    speed: Vec<f64>,
+    #[command(flatten)]
+    common: Common,
+}
+
+#[derive(Debug, clap::Args)]
+pub struct PolesArgs {
+    #[command(flatten)]
+    pick: ControlPick,
+    /// Speeds MIN:MAX:COUNT (m/s), evenly spaced (MIN:MAX: 201 speeds)
+    #[arg(long, default_value = "0:10:101", value_parser = parse_plot_list, allow_hyphen_values = true)]
+    speeds: SpeedList,
+    #[command(flatten)]
+    common: Common,
 }
 
 /// Options shared by every picture of one bike.
@@ -164,7 +229,52 @@ pub fn run(cmd: PlotCommand) -> Result<()> {
         PlotCommand::Eig4(args) => eig(args, true),
         PlotCommand::Bike(args) => bike(args),
         PlotCommand::Study(args) => study(args),
+        PlotCommand::Bode(args) => {
+            control_plot(&args.pick, &args.common, "bode", |m, name, o, out| {
+                let f = args.frequencies;
+                plot::control::bode(m, name, &args.speed, (f.from, f.to, f.count), o, out)
+            })
+        }
+        PlotCommand::RootLocus(args) => {
+            control_plot(&args.pick, &args.common, "root-locus", |m, name, o, out| {
+                plot::control::root_locus(m, name, &args.speed, o, out)
+            })
+        }
+        PlotCommand::Poles(args) => {
+            control_plot(&args.pick, &args.common, "poles", |m, name, o, out| {
+                let s = args.speeds;
+                plot::control::poles(m, name, (s.min, s.max, s.count), o, out).map(|(info, _)| info)
+            })
+        }
     }
+}
+
+/// Loads the bike of a control picture, draws it with `draw`, prints the file.
+fn control_plot(
+    pick: &ControlPick,
+    common: &Common,
+    what: &str,
+    draw: impl FnOnce(
+        &Matrices,
+        &str,
+        &plot::control::ControlOptions,
+        &Path,
+    ) -> Result<plot::control::ControlInfo, plot::PlotError>,
+) -> Result<()> {
+    let bike = super::load_bike(&pick.bike, pick.rider.as_deref())?;
+    let m = Matrices::from_benchmark(&bike.benchmark());
+    let opts = plot::control::ControlOptions {
+        input: pick.input.input(),
+        output: pick.output.output(),
+        size: common.size,
+        font: common.font.clone(),
+    };
+    let out = common
+        .out
+        .clone()
+        .unwrap_or_else(|| default_out(&pick.bike, what));
+    draw(&m, &bike.name, &opts, &out).with_context(|| format!("drawing {}", out.display()))?;
+    super::out(&format!("{}\n", out.display()))
 }
 
 fn eig(args: EigArgs, four: bool) -> Result<()> {

@@ -40,6 +40,8 @@ pub enum Symbol {
     CentreOfMass,
     /// A wheel: a ring with a hub cross.
     Wheel(RGBColor),
+    /// A diagonal cross (an open-loop pole).
+    Cross(RGBColor),
 }
 
 /// One legend entry.
@@ -137,6 +139,23 @@ pub fn draw<DB: DrawingBackend>(
     Ok(())
 }
 
+/// A diagonal cross of half-size `r` pixels centred on `c` (absolute pixels).
+pub(crate) fn cross<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    (x, y): (i32, i32),
+    r: i32,
+    style: ShapeStyle,
+) -> DrawResult {
+    for (dx, dy) in [(r, r), (r, -r)] {
+        area.draw(&PathElement::new(
+            vec![(x - dx, y - dy), (x + dx, y + dy)],
+            style,
+        ))
+        .map_err(de)?;
+    }
+    Ok(())
+}
+
 /// Draws the symbol `s` of an entry whose symbol column starts at `x`, centred on the row `cy`, for
 /// text of `px` pixels.
 fn draw_symbol<DB: DrawingBackend>(
@@ -174,6 +193,7 @@ fn draw_symbol<DB: DrawingBackend>(
             )
         }
         Symbol::Dashed(c) => k.dashes(area, 8.0, style::line(c, w1)),
+        Symbol::Cross(c) => cross(area, (mid, cy), r + 2, style::line(c, w1 + 1)),
         Symbol::Vertical(c) => area
             .draw(&PathElement::new(
                 vec![(mid, cy - k.half()), (mid, cy + k.half())],

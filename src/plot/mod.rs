@@ -34,6 +34,7 @@
 //! steps on its frame.
 
 mod contour;
+pub mod control;
 mod diagram;
 mod eig;
 mod font;
@@ -145,6 +146,9 @@ pub enum PlotError {
         /// What is wrong.
         reason: String,
     },
+    /// A control picture's transfer functions or frequencies cannot be made.
+    #[error(transparent)]
+    Control(#[from] control::ControlPlotError),
     /// The drawing backend failed (typically: the file cannot be written).
     #[error("drawing {}: {reason}", .path.display())]
     Draw {

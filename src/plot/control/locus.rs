@@ -1,0 +1,238 @@
+//! The root-locus figure of [`super::root_locus`]: one complex-plane panel per speed, the branches
+//! of the closed-loop poles for k > 0 (solid) and k < 0 (light), the open-loop poles as crosses and
+//! the zeros as rings, the legend in a column beside the panels.
+
+use super::super::font::Font;
+use super::super::frame::{Chart2d, Frame, Margins};
+use super::super::legend::{Entry, Symbol, cross};
+use super::super::style::{self, GRID_BOLD, GRID_LIGHT, INK, NOTE, ZERO};
+use super::super::{DrawResult, Figure, de};
+use super::speed_color;
+use crate::control::{Branch, C64};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+
+/// One speed's locus.
+pub(super) struct Panel {
+    pub(super) speed: f64,
+    pub(super) poles: Vec<C64>,
+    pub(super) zeros: Vec<C64>,
+    pub(super) pos: Vec<Branch>,
+    pub(super) neg: Vec<Branch>,
+}
+
+pub(super) struct LocusFigure<'a> {
+    pub(super) font: &'a Font,
+    pub(super) name: &'a str,
+    pub(super) what: String,
+    pub(super) panels: Vec<Panel>,
+}
+
+impl Panel {
+    /// The window: the open-loop poles and zeros with room around them for the branches between;
+    /// the branches that leave for infinity leave it.
+    fn window(&self) -> ((f64, f64), (f64, f64)) {
+        let pts = || self.poles.iter().chain(&self.zeros);
+        let lo = pts().map(|z| z.re).fold(f64::INFINITY, f64::min);
+        let hi = pts().map(|z| z.re).fold(f64::NEG_INFINITY, f64::max);
+        let (lo, hi) = if lo.is_finite() {
+            (lo, hi)
+        } else {
+            (-1.0, 1.0)
+        };
+        let pad = (0.25 * (hi - lo)).max(2.0);
+        let re = (lo - pad, hi + pad);
+        let im_max = pts().map(|z| z.im.abs()).fold(0.0, f64::max);
+        let half = (1.5 * im_max).max(0.35 * (re.1 - re.0));
+        (re, (-half, half))
+    }
+}
+
+impl Figure for LocusFigure<'_> {
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
+        let sub = format!(
+            "root locus of u = −k·y, {}: closed-loop poles for |k| from 1e-3 to 1e5",
+            self.what
+        );
+        let frame = Frame::open(root, self.font, (1200.0, 800.0), self.name, &sub, &[])?;
+        let legend_w = (230.0 * frame.s).max(210.0).round() as i32;
+        let (main, side) = frame.with_column(legend_w);
+        let areas = main.split_evenly((1, self.panels.len().max(1)));
+        let head = (frame.sz.sub * 1.9).round() as i32;
+        let margins = Margins::new([8, 20, 8, 6], frame.sz, (4.0, 3.6));
+        let mut top = None;
+        for (panel, area) in self.panels.iter().zip(&areas) {
+            let (w, _) = area.dim_in_pixel();
+            area.draw_text(
+                &format!("v = {} m/s", style::sig4(panel.speed)),
+                &frame
+                    .font
+                    .text(frame.sz.desc, INK)
+                    .pos(Pos::new(HPos::Center, VPos::Center)),
+                (w as i32 / 2, head / 2),
+            )
+            .map_err(de)?;
+            let (_, body) = area.split_vertically(head);
+            let (re, im) = panel.window();
+            let mut chart = margins.build(&body, re, im)?;
+            mesh(&frame, &mut chart)?;
+            draw_panel(&frame, &chart, panel, re, im)?;
+            let (_, rows) = chart.plotting_area().get_pixel_range();
+            top.get_or_insert(rows.start);
+        }
+        let light = style::lighten(INK, 0.55);
+        let entries = vec![
+            Entry::new(Symbol::Line(INK, 3), "k > 0"),
+            Entry::new(Symbol::Line(light, 2), "k < 0"),
+            Entry::new(Symbol::Cross(INK), "open-loop poles"),
+            Entry::new(Symbol::Ring(INK), "zeros"),
+        ];
+        frame.draw_column_legend(&side, &entries, top.unwrap_or(frame.top))?;
+        let note_y = top.unwrap_or(frame.top)
+            + frame.legend_height(&entries, 0)?
+            + (frame.sz.legend * 1.2).round() as i32;
+        let (sx, _) = side.get_base_pixel();
+        for (i, line) in [
+            "one colour per branch;",
+            "branches that leave",
+            "the window go to ∞",
+        ]
+        .iter()
+        .enumerate()
+        {
+            root.draw_text(
+                line,
+                &frame.font.text(frame.sz.legend * 0.9, NOTE),
+                (
+                    sx + 4,
+                    note_y + i as i32 * (frame.sz.legend * 1.3).round() as i32,
+                ),
+            )
+            .map_err(de)?;
+        }
+        Ok(())
+    }
+}
+
+fn mesh<DB: DrawingBackend>(frame: &Frame<'_, DB>, chart: &mut Chart2d<'_, DB>) -> DrawResult {
+    let fmt = |x: &f64| style::tick(*x);
+    chart
+        .configure_mesh()
+        .x_desc("Re (1/s)")
+        .y_desc("Im (rad/s)")
+        .x_labels(6)
+        .y_labels(7)
+        .x_label_formatter(&fmt)
+        .y_label_formatter(&fmt)
+        .label_style(frame.font.text(frame.sz.tick, INK))
+        .axis_desc_style(frame.font.text(frame.sz.desc, INK))
+        .axis_style(style::line(INK, 1))
+        .max_light_lines(1)
+        .light_line_style(GRID_LIGHT)
+        .bold_line_style(GRID_BOLD)
+        .draw()
+        .map_err(de)
+}
+
+fn draw_panel<DB: DrawingBackend>(
+    frame: &Frame<'_, DB>,
+    chart: &Chart2d<'_, DB>,
+    panel: &Panel,
+    re: (f64, f64),
+    im: (f64, f64),
+) -> DrawResult {
+    let area = chart.plotting_area();
+    // The axes through 0.
+    area.draw(&PathElement::new(
+        vec![(re.0, 0.0), (re.1, 0.0)],
+        style::line(ZERO, 1),
+    ))
+    .map_err(de)?;
+    if re.0 < 0.0 && re.1 > 0.0 {
+        area.draw(&PathElement::new(
+            vec![(0.0, im.0), (0.0, im.1)],
+            style::line(ZERO, 1),
+        ))
+        .map_err(de)?;
+    }
+    let w = (frame.sz.marker - 1).max(2) as u32;
+    for (light, branches) in [(true, &panel.neg), (false, &panel.pos)] {
+        for (i, b) in branches.iter().enumerate() {
+            let c = speed_color(i);
+            let (c, width) = if light {
+                (style::lighten(c, 0.55), w)
+            } else {
+                (c, w + 1)
+            };
+            for run in clipped(&b.poles, re, im) {
+                area.draw(&PathElement::new(run, style::line(c, width)))
+                    .map_err(de)?;
+            }
+        }
+    }
+    let r = frame.sz.marker + 3;
+    for p in &panel.poles {
+        let px = chart.backend_coord(&(p.re, p.im));
+        cross(frame.root, px, r, style::line(INK, 2))?;
+    }
+    for z in &panel.zeros {
+        area.draw(&Circle::new((z.re, z.im), r, style::line(INK, 2)))
+            .map_err(de)?;
+    }
+    Ok(())
+}
+
+/// The polyline through `pts` cut to the window `re` × `im`: the runs inside it, each segment that
+/// crosses the border cut where it crosses (Liang–Barsky), so no line is drawn along the border.
+fn clipped(pts: &[C64], re: (f64, f64), im: (f64, f64)) -> Vec<Vec<(f64, f64)>> {
+    let mut runs: Vec<Vec<(f64, f64)>> = Vec::new();
+    let mut open = false;
+    for seg in pts.windows(2) {
+        let (a, b) = ((seg[0].re, seg[0].im), (seg[1].re, seg[1].im));
+        let Some((t0, t1)) = clip_segment(a, b, re, im) else {
+            open = false;
+            continue;
+        };
+        let at = |t: f64| (a.0 + (b.0 - a.0) * t, a.1 + (b.1 - a.1) * t);
+        if !open || t0 > 0.0 {
+            runs.push(vec![at(t0)]);
+        }
+        if let Some(run) = runs.last_mut() {
+            run.push(at(t1));
+        }
+        open = t1 >= 1.0;
+    }
+    runs
+}
+
+/// The parameters (t0, t1) within [0, 1] of the part of the segment a → b inside the box.
+fn clip_segment(
+    a: (f64, f64),
+    b: (f64, f64),
+    re: (f64, f64),
+    im: (f64, f64),
+) -> Option<(f64, f64)> {
+    let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+    let (mut t0, mut t1) = (0.0f64, 1.0f64);
+    for (p, q) in [
+        (-dx, a.0 - re.0),
+        (dx, re.1 - a.0),
+        (-dy, a.1 - im.0),
+        (dy, im.1 - a.1),
+    ] {
+        if p == 0.0 {
+            if q < 0.0 {
+                return None;
+            }
+        } else {
+            let t = q / p;
+            if p < 0.0 {
+                t0 = t0.max(t);
+            } else {
+                t1 = t1.min(t);
+            }
+        }
+    }
+    (t0 <= t1 && t0.is_finite() && t1.is_finite()).then_some((t0, t1))
+}
