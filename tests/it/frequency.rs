@@ -251,5 +251,129 @@ fn bad_frequency_lists_exit_2_with_the_rule() {
         assert_eq!(out.status.code(), Some(2), "{args:?}");
         assert!(!stderr(&out).is_empty());
     }
-    let _ = have_font;
+}
+
+#[test]
+fn plot_poles_zeros_are_the_control_views() {
+    if !have_font() {
+        eprintln!("skipped: no font");
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("poles.svg");
+    let (info, data) = whipple::plot::control::poles(
+        &bench(),
+        "benchmark",
+        (0.0, 10.0, 11),
+        &whipple::plot::control::ControlOptions::default(),
+        &out,
+    )
+    .unwrap();
+    assert_eq!(info.format, whipple::plot::Format::Svg);
+    assert_eq!(data.speeds.len(), 11);
+    let bike = root().join("bikes/benchmark.toml");
+    for (k, &v) in data.speeds.iter().enumerate() {
+        let json = whipple()
+            .arg("control")
+            .arg(&bike)
+            .args(["--speed", &v.to_string(), "--format", "json"])
+            .output()
+            .unwrap();
+        assert!(json.status.success(), "{}", stderr(&json));
+        let r: serde_json::Value = serde_json::from_slice(&json.stdout).unwrap();
+        let zeros: Vec<C64> = r["zeros"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|z| C64::new(z["re"].as_f64().unwrap(), z["im"].as_f64().unwrap()))
+            .collect();
+        // Equal to the printed digits (serde_json's reader may round the last bit differently).
+        assert_eq!(data.zeros[k].len(), zeros.len(), "v = {v}");
+        for (a, b) in data.zeros[k].iter().zip(&zeros) {
+            assert!(
+                (a - b).norm() <= 1e-15 * a.norm(),
+                "v = {v}: {a} against {b}"
+            );
+        }
+        // The poles drawn are the eigenvalues drawn.
+        for p in &data.poles[k] {
+            assert!(nearest(*p, &data.eigenvalues[k].0) < 1e-12, "v = {v}: {p}");
+        }
+    }
+}
+
+#[test]
+fn control_pictures_are_drawn_and_bad_input_exits_2() {
+    let bike = root().join("bikes/benchmark.toml");
+    let dir = tempfile::tempdir().unwrap();
+    if have_font() {
+        for (what, args) in [
+            (
+                "bode",
+                &["--speed", "1", "--speed", "4.6", "--speed", "6"][..],
+            ),
+            ("root-locus", &["--speed", "1", "--speed", "6"][..]),
+            ("poles", &["--speeds", "0:10:21"][..]),
+        ] {
+            let out = dir.path().join(format!("{what}.png"));
+            let o = whipple()
+                .args(["plot", what])
+                .arg(&bike)
+                .args(args)
+                .arg("--out")
+                .arg(&out)
+                .output()
+                .unwrap();
+            assert!(o.status.success(), "{what}: {}", stderr(&o));
+            assert!(
+                std::fs::read(&out).unwrap().starts_with(b"\x89PNG"),
+                "{what}"
+            );
+        }
+    }
+    for (args, rule) in [
+        (
+            &["bode", "--speed", "1", "--frequencies", "0:10:5"][..],
+            "above 0",
+        ),
+        (
+            &["bode", "--speed", "1", "--frequencies", "5:1:5"][..],
+            "need FROM < TO",
+        ),
+        (&["bode"][..], "--speed"),
+        (
+            &["root-locus", "--speed", "1", "--output", "yaw"][..],
+            "yaw",
+        ),
+        (
+            &["root-locus", "--speed", "1", "--input", "pedal"][..],
+            "pedal",
+        ),
+        (&["poles", "--speeds", "5:5:1"][..], "speed range"),
+        (
+            &[
+                "root-locus",
+                "--speed",
+                "1",
+                "--input",
+                "steer-angle",
+                "--output",
+                "steer",
+            ][..],
+            "case A",
+        ),
+    ] {
+        let out = dir.path().join("bad.png");
+        let o = whipple()
+            .args(["plot", args[0]])
+            .arg(&bike)
+            .args(&args[1..])
+            .arg("--out")
+            .arg(&out)
+            .output()
+            .unwrap();
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        assert!(stderr(&o).contains(rule), "{args:?}: {}", stderr(&o));
+        assert!(!out.exists(), "{args:?}");
+    }
 }
