@@ -69,7 +69,7 @@ impl Figure for BodeFigure<'_> {
             .enumerate()
             .map(|(i, (v, _))| {
                 Entry::new(
-                    Symbol::Line(speed_color(i), 3),
+                    Symbol::Line(speed_color(i), 2),
                     format!("v = {} m/s", style::sig4(*v)),
                 )
             })
@@ -121,7 +121,7 @@ impl BodeFigure<'_> {
                 .filter(|r| y(r).is_finite())
                 .map(|r| (r.omega.log10(), y(r)))
                 .collect();
-            area.draw(&PathElement::new(pts, style::line(speed_color(i), 3)))
+            area.draw(&PathElement::new(pts, style::line(speed_color(i), 2)))
                 .map_err(de)?;
         }
         Ok(())
