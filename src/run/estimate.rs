@@ -13,7 +13,7 @@ use super::{RunError, design_table, evaluate_design};
 use arrow_array::RecordBatch;
 
 use crate::output::{EigenTable, Format, ParquetCompression, Rows, ipc, parquet_encoder};
-use crate::study::Study;
+use crate::study::{Study, spread};
 
 /// The designs timed first.
 pub const ESTIMATE_FIRST_DESIGNS: u64 = 1024;
@@ -64,12 +64,6 @@ pub fn estimate(study: &Study) -> Result<Estimate, RunError> {
     }
 }
 
-/// The index of design `j` of `n` spread over `total` designs: ⌊j·total/n⌋ (what a pilot's
-/// [`Study::index_of`] gives).
-pub fn spread_index(j: u64, n: u64, total: u64) -> u64 {
-    crate::study::spread(j, n, total)
-}
-
 /// Computes `n` designs spread over the study, with their tables' bytes, and drops them.
 fn time_designs(study: &Study, n: u64) -> Result<(), RunError> {
     let total = study.designs();
@@ -85,11 +79,11 @@ fn time_designs(study: &Study, n: u64) -> Result<(), RunError> {
         .into_par_iter()
         .map(|b| -> Result<Batches, RunError> {
             let (lo, hi) = (b * BLOCK, ((b + 1) * BLOCK).min(n));
-            let first = spread_index(lo, n, total);
+            let first = spread(lo, n, total);
             let mut rows = Rows::with_capacity(first, study.param_count(), (hi - lo) as usize);
             let mut bike = study.base.clone();
             for j in lo..hi {
-                let cursor = study.cursor(spread_index(j, n, total));
+                let cursor = study.cursor(spread(j, n, total));
                 study.apply(&cursor, &mut bike);
                 let at = rows.values.len();
                 study.values_into(&cursor, &mut rows.values);
@@ -153,10 +147,10 @@ mod tests {
 
     #[test]
     fn spread_indices_start_at_zero_and_stay_below_the_total() {
-        assert_eq!(spread_index(0, 4, 10), 0);
-        assert_eq!(spread_index(3, 4, 10), 7);
-        assert_eq!(spread_index(5, 10, 10), 5);
+        assert_eq!(spread(0, 4, 10), 0);
+        assert_eq!(spread(3, 4, 10), 7);
+        assert_eq!(spread(5, 10, 10), 5);
         let big = 1_000_000_000_000_000_000;
-        assert!(spread_index(1023, 1024, big) < big);
+        assert!(spread(1023, 1024, big) < big);
     }
 }

@@ -51,11 +51,6 @@ use crate::output::manifest::{
 use crate::output::{Layout, ParquetEncoder, RowGroup, Rows, ipc};
 
 impl Plan<'_> {
-    /// The number of chunks left to compute.
-    pub fn chunks_to_compute(&self) -> u64 {
-        self.study.chunks() - self.resumed_chunks
-    }
-
     /// The results folder.
     pub fn out(&self) -> &Path {
         &self.out

@@ -57,9 +57,7 @@ mod tables;
 mod verify;
 
 pub use design::{evaluate, evaluate_design};
-pub use estimate::{
-    ESTIMATE_FIRST_DESIGNS, ESTIMATE_MIN_SECONDS, Estimate, estimate, spread_index,
-};
+pub use estimate::{ESTIMATE_FIRST_DESIGNS, ESTIMATE_MIN_SECONDS, Estimate, estimate};
 pub use export::{DesignBike, ExportError, Which, design_bike};
 pub use merge::{MergeError, Merged, merge};
 pub use parts::{SHARDS, Shard, part_count};

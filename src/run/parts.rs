@@ -30,7 +30,7 @@ use super::{
     remove_outputs, remove_partial, short, write_atomic,
 };
 use crate::output::ipc::IpcFileWriter;
-use crate::output::manifest::{Manifest, ShardInfo, StatusCounts, TableFile};
+use crate::output::manifest::{Manifest, ShardInfo, StatusCounts};
 use crate::output::{
     CsvFileWriter, EigenTable, Format, Layout, ParquetCompression, parquet_file_with, part_file,
     part_width,
@@ -548,7 +548,7 @@ impl Plan<'_> {
             counts.add_all(&e.status);
             eigen_rows += e.eigenvalue_rows;
         }
-        let files = ordered_files(&done);
+        let files = super::join::ordered(done.iter().flat_map(|e| e.files.clone()).collect());
         let tables = files.iter().map(|f| f.path.clone()).collect();
         let mut m = self.manifest(&clock, counts, eigen_rows, tables, files);
         m.layout = Layout::Dataset.name().to_string();
@@ -632,22 +632,4 @@ impl Plan<'_> {
         let designs = tables.pop().unwrap_or_default();
         Ok((designs, eigen))
     }
-}
-
-/// The files of `done` (in part order) as a manifest lists them: the designs table's parts, then
-/// the eigenvalue table's, each part's formats in the order of [`Format::ALL`].
-pub(super) fn ordered_files(done: &[PartEntry]) -> Vec<TableFile> {
-    let mut out = Vec::new();
-    for table in TABLES {
-        let prefix = format!("{table}/");
-        for e in done {
-            out.extend(
-                e.files
-                    .iter()
-                    .filter(|f| f.path.starts_with(&prefix))
-                    .cloned(),
-            );
-        }
-    }
-    out
 }

@@ -3,7 +3,7 @@
 //! the zeros as rings, the legend in a column beside the panels.
 
 use super::super::font::Font;
-use super::super::frame::{Chart2d, Frame, Margins};
+use super::super::frame::{Chart2d, Frame, Margins, Mesh};
 use super::super::legend::{Entry, Symbol, cross};
 use super::super::style::{self, GRID_BOLD, GRID_LIGHT, INK, NOTE, ZERO};
 use super::super::{DrawResult, Figure, de};
@@ -76,7 +76,15 @@ impl Figure for LocusFigure<'_> {
             let (_, body) = area.split_vertically(head);
             let (re, im) = panel.window();
             let mut chart = margins.build(&body, re, im)?;
-            mesh(&frame, &mut chart)?;
+            frame.draw_mesh(
+                &mut chart,
+                &Mesh {
+                    x_desc: "Re (1/s)",
+                    y_desc: "Im (rad/s)",
+                    labels: (6, 7),
+                    grid: Some((GRID_LIGHT.into(), GRID_BOLD.into())),
+                },
+            )?;
             draw_panel(&frame, &chart, panel, re, im)?;
             let (_, rows) = chart.plotting_area().get_pixel_range();
             top.get_or_insert(rows.start);
@@ -113,26 +121,6 @@ impl Figure for LocusFigure<'_> {
         }
         Ok(())
     }
-}
-
-fn mesh<DB: DrawingBackend>(frame: &Frame<'_, DB>, chart: &mut Chart2d<'_, DB>) -> DrawResult {
-    let fmt = |x: &f64| style::tick(*x);
-    chart
-        .configure_mesh()
-        .x_desc("Re (1/s)")
-        .y_desc("Im (rad/s)")
-        .x_labels(6)
-        .y_labels(7)
-        .x_label_formatter(&fmt)
-        .y_label_formatter(&fmt)
-        .label_style(frame.font.text(frame.sz.tick, INK))
-        .axis_desc_style(frame.font.text(frame.sz.desc, INK))
-        .axis_style(style::line(INK, 1))
-        .max_light_lines(1)
-        .light_line_style(GRID_LIGHT)
-        .bold_line_style(GRID_BOLD)
-        .draw()
-        .map_err(de)
 }
 
 fn draw_panel<DB: DrawingBackend>(
