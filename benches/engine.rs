@@ -49,6 +49,8 @@ fn engine(c: &mut Criterion) {
         double_roots: true,
         eigen_speeds: Vec::new(),
         margin_options: MarginOptions::default(),
+        control: None,
+        simulate: None,
     };
     c.bench_function(
         "margins and double roots for one design (study path)",
@@ -56,7 +58,7 @@ fn engine(c: &mut Criterion) {
             b.iter(|| {
                 let m = Matrices::from_benchmark(black_box(&bike));
                 let cp = CharPoly::new(&m);
-                whipple::analysis::Summary::of(&cp, black_box(&spec))
+                whipple::analysis::Summary::of(&m, &cp, black_box(&spec))
             })
         },
     );

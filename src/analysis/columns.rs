@@ -77,6 +77,12 @@ pub enum Presence {
     Margins,
     /// With `double_roots = true`.
     DoubleRoots,
+    /// With `control = { … }`.
+    Control,
+    /// With `control = { …, lean_acceleration_torque = true }`.
+    ControlTorque,
+    /// With `simulate = { … }`.
+    Simulate,
 }
 
 /// A result column of the designs table (after `design`, the parameters, `status` and `reason`).
@@ -126,11 +132,24 @@ impl ResultColumn {
             Presence::Always => true,
             Presence::Margins => spec.margins,
             Presence::DoubleRoots => spec.double_roots,
+            Presence::Control => spec.control.is_some(),
+            Presence::ControlTorque => spec.control.is_some_and(|c| c.lean_acceleration_torque),
+            Presence::Simulate => spec.simulate.is_some(),
+        }
+    }
+
+    /// The column's unit in a study with this analysis: [`ResultColumn::unit`], except `dc_gain`'s,
+    /// which is the `control` output's unit over its input's (`rad/(N m)`, `rad/rad`, …).
+    pub fn unit_in(&self, spec: &AnalysisSpec) -> &'static str {
+        match (self.name, spec.control) {
+            ("dc_gain", Some(c)) => c.dc_gain_unit(),
+            _ => self.unit,
         }
     }
 
     /// The columns a study with this analysis writes, in table order: all but the margin columns
-    /// without `margins = true` and `double_root_speed` without `double_roots = true`.
+    /// without `margins = true`, `double_root_speed` without `double_roots = true`, the control
+    /// columns without `control` and the kick columns without `simulate`.
     pub fn of(spec: &AnalysisSpec) -> Vec<&'static ResultColumn> {
         RESULT_COLUMNS.iter().filter(|c| c.is_in(spec)).collect()
     }
@@ -291,6 +310,66 @@ result_columns! {
     label "bounded width",
     from |s| s.margins.map(|m| m.bounded_width),
     "total length of the speeds in the range where every eigenvalue in the right half plane has |λ| <= bounded_radius";
+
+    /// The number of right-half-plane zeros of the `control` transfer function.
+    rhp_zeros: u32, unit "", Control,
+    label "right-half-plane zeros",
+    from |s| s.control.flatten().map(|c| c.rhp_zeros),
+    "number of zeros of the control transfer function with a positive real part (non-minimum phase), with multiplicity";
+
+    /// The largest real zero of the `control` transfer function (1/s).
+    largest_real_zero: f64, unit "1/s", Control,
+    label "largest real zero",
+    from |s| s.control.flatten().and_then(|c| c.largest_real_zero),
+    "largest real zero of the control transfer function; null if it has none";
+
+    /// The DC gain of the `control` transfer function (output unit per input unit).
+    dc_gain: f64, unit "output/input", Control,
+    label "DC gain",
+    from |s| s.control.flatten().and_then(|c| c.dc_gain),
+    "num(0)/den(0) of the control transfer function (rad/(N m) for a torque to an angle); null where den(0) = 0";
+
+    /// The steer torque of a 1 rad/s² lean acceleration (N m).
+    lean_acceleration_torque: f64, unit "N m", ControlTorque,
+    label "steer torque per lean acceleration",
+    from |s| s.control.flatten().and_then(|c| c.lean_acceleration_torque),
+    "steer torque whose step from upright straight running gives an initial lean acceleration of 1 rad/s^2 (-det M0 / M0[1][2]); null where M0[1][2] = 0";
+
+    /// The weave period at the `control` speed (s).
+    weave_period: f64, unit "s", Control,
+    label "weave period",
+    from |s| s.control.flatten().and_then(|c| c.weave_period),
+    "2 pi / Im of the weave eigenvalue at the control speed; null without a weave pair there";
+
+    /// The steer's phase lag behind the lean in the weave at the `control` speed (rad).
+    weave_phase_lag: f64, unit "rad", Control,
+    label "weave steer phase lag",
+    from |s| s.control.flatten().and_then(|c| c.weave_phase_lag),
+    "phase lag of the steer behind the lean in the weave eigenvector at the control speed, in (-pi, pi], positive when the steer lags; null without a weave pair";
+
+    /// The largest |lean| of the kick response (rad).
+    lean_peak: f64, unit "rad", Simulate,
+    label "peak lean",
+    from |s| s.kick.flatten().map(|k| k.peak),
+    "largest |lean angle| of the simulate response over its duration; null where it overflows";
+
+    /// The time after which |lean| stays at or below half its peak (s).
+    lean_halving_time: f64, unit "s", Simulate,
+    label "lean halving time",
+    from |s| s.kick.flatten().and_then(|k| k.halving_time),
+    "time after which |lean angle| stays at or below half of lean_peak up to the end; null where the final |lean| is above half the peak";
+
+    /// The lean angle at the end of the kick response (rad).
+    final_lean: f64, unit "rad", Simulate,
+    label "final lean",
+    from |s| s.kick.flatten().map(|k| k.final_lean),
+    "lean angle at the end of the simulate response; null where it overflows";
+
+    /// 1 where the lean recovers from the kick, else 0.
+    lean_decays: u32, unit "", Simulate,
+    label "lean decays",
+    from |s| s.kick.map(|k| k.is_some_and(|k| k.decays) as u32),
+    "1 where the lean halves within the duration and every eigenvalue at the simulate speed has a negative real part, else 0";
 }
 
 impl Record {

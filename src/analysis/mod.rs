@@ -16,6 +16,7 @@ pub use columns::{Presence, RESULT_COLUMNS, Record, ResultColumn, Status, ValueT
 use serde::Serialize;
 
 use crate::charpoly::CharPoly;
+use crate::control::{self, ControlSpec, ControlSummary, Kick, KickSpec};
 use crate::eigen::Mode;
 use crate::linear::Matrices;
 use crate::stability::{
@@ -40,6 +41,10 @@ pub struct AnalysisSpec {
     pub eigen_speeds: Vec<f64>,
     /// Options of the margins.
     pub margin_options: MarginOptions,
+    /// `[analysis] control`: the transfer function and weave columns at one speed.
+    pub control: Option<ControlSpec>,
+    /// `[analysis] simulate`: the kick-response columns.
+    pub simulate: Option<KickSpec>,
 }
 
 /// What the engine found for one design over the speed range of an [`AnalysisSpec`]: the source of
@@ -60,11 +65,16 @@ pub struct Summary {
     pub margins: Option<Margins>,
     /// The lowest double root in the range, when double roots are asked for and there is one.
     pub double_root: Option<DoubleRoot>,
+    /// The control columns, when asked for (`None` inside where the transfer function has none).
+    pub control: Option<Option<ControlSummary>>,
+    /// The kick response, when asked for (`None` inside where it overflows).
+    pub kick: Option<Option<Kick>>,
 }
 
 impl Summary {
-    /// The analysis of the bicycle with characteristic polynomial `cp` as `spec` asks for it.
-    pub fn of(cp: &CharPoly, spec: &AnalysisSpec) -> Summary {
+    /// The analysis of the bicycle with matrices `m` and characteristic polynomial `cp` (of `m`) as
+    /// `spec` asks for it.
+    pub fn of(m: &Matrices, cp: &CharPoly, spec: &AnalysisSpec) -> Summary {
         let (lo, hi) = (spec.speed_from, spec.speed_to);
         let doubles =
             (spec.double_roots || spec.margins).then(|| stability::double_roots(cp, lo, hi));
@@ -89,6 +99,8 @@ impl Summary {
             weave_frequency: critical.weave.map(|v| stability::weave_frequency(cp, v)),
             margins,
             double_root: None,
+            control: spec.control.map(|c| control::control_summary(m, &c).ok()),
+            kick: spec.simulate.map(|k| control::kick(m, &k).ok()),
         };
         if spec.double_roots {
             s.double_root = doubles.and_then(|d| d.first().copied());

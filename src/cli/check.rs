@@ -210,6 +210,21 @@ fn describe(study: &Study) -> String {
             a.eigen_speeds.len()
         ));
     }
+    if let Some(c) = &a.control {
+        what.push(format!(
+            "control {} → {} at {} m/s",
+            c.input.name(),
+            c.output.name(),
+            full(c.speed)
+        ));
+    }
+    if let Some(k) = &a.simulate {
+        what.push(format!(
+            "kick response at {} m/s over {} s",
+            full(k.speed),
+            full(k.duration)
+        ));
+    }
     if !study.sensitivities.is_empty() {
         let names: Vec<String> = study.sensitivities.iter().map(|p| p.name()).collect();
         what.push(format!("sensitivities to {}", names.join(", ")));

@@ -22,12 +22,16 @@ use crate::poly::quadratic_roots;
 use serde::Serialize;
 
 pub mod frequency;
+pub mod kick;
 pub mod locus;
 pub mod simulate;
+mod summary;
 mod weave;
 
 pub use frequency::{FrequencyError, FrequencyPoint, frequency_response, log_frequencies};
+pub use kick::{Kick, KickError, KickSpec, kick};
 pub use locus::{Branch, closed_loop_poles, gains, root_locus};
+pub use summary::{ControlSpec, ControlSummary, control_summary};
 pub use weave::{Weave, weave};
 
 /// An input of the control view.
@@ -62,7 +66,40 @@ pub enum Output {
     SteerRate,
 }
 
+impl Input {
+    /// Every input with its name in files and on the command line.
+    pub const NAMED: [(&'static str, Input); 3] = [
+        ("steer-torque", Input::SteerTorque),
+        ("lean-torque", Input::LeanTorque),
+        ("steer-angle", Input::SteerAngle),
+    ];
+
+    /// The name in files and on the command line (`steer-torque`).
+    pub fn name(self) -> &'static str {
+        Input::NAMED
+            .iter()
+            .find(|(_, x)| *x == self)
+            .map_or("", |(n, _)| n)
+    }
+}
+
 impl Output {
+    /// Every output with its name in files and on the command line.
+    pub const NAMED: [(&'static str, Output); 4] = [
+        ("lean", Output::Lean),
+        ("steer", Output::Steer),
+        ("lean-rate", Output::LeanRate),
+        ("steer-rate", Output::SteerRate),
+    ];
+
+    /// The name in files and on the command line (`lean-rate`).
+    pub fn name(self) -> &'static str {
+        Output::NAMED
+            .iter()
+            .find(|(_, x)| *x == self)
+            .map_or("", |(n, _)| n)
+    }
+
     /// Whether the output is a rate (the numerator gains a factor s).
     pub fn is_rate(self) -> bool {
         matches!(self, Output::LeanRate | Output::SteerRate)

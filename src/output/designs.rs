@@ -10,7 +10,7 @@ use arrow_schema::{ArrowError, DataType, SchemaRef};
 
 #[cfg(doc)]
 use crate::analysis::RESULT_COLUMNS;
-use crate::analysis::{ResultColumn, ValueType};
+use crate::analysis::{AnalysisSpec, ResultColumn, ValueType};
 
 use super::{Column, CsvRows, Rows, csv_header, schema};
 
@@ -37,12 +37,12 @@ pub struct DesignTable {
 }
 
 impl DesignTable {
-    /// The designs table with these varied parameters, result columns and extra `f64` columns (each
+    /// The designs table with these varied parameters, the result columns `analysis` fills and extra `f64` columns (each
     /// nullable), the study text in the schema metadata; `excluded`: the study has constraints (the
     /// `status` column's description names `excluded` only then).
     pub fn new(
         params: &[ParamColumn],
-        results: Vec<&'static ResultColumn>,
+        analysis: &AnalysisSpec,
         extra: &[Column],
         excluded: bool,
         study_text: &str,
@@ -86,12 +86,19 @@ impl DesignTable {
                 "why the design is invalid or failed; null when ok"
             },
         ));
+        let results = ResultColumn::of(analysis);
         for c in &results {
             let t = match c.value_type {
                 ValueType::U32 => DataType::UInt32,
                 ValueType::F64 => DataType::Float64,
             };
-            columns.push(Column::new(c.name, t, true, c.unit, c.description));
+            columns.push(Column::new(
+                c.name,
+                t,
+                true,
+                c.unit_in(analysis),
+                c.description,
+            ));
         }
         columns.extend(extra.iter().cloned());
         DesignTable {

@@ -548,7 +548,7 @@ fn design_table(study: &Study) -> DesignTable {
         .collect();
     DesignTable::new(
         &params,
-        crate::analysis::ResultColumn::of(&study.analysis),
+        &study.analysis,
         &extra_columns(study),
         !study.constraints.is_empty(),
         &study.text,

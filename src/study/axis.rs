@@ -2,11 +2,12 @@
 //! base bike and claimed once, its grid), so that every bad axis gives its error.
 
 use crate::bike::Bike;
-use crate::doc::{DocError, Item, Table};
+use crate::doc::{DocError, Document, Item, Table};
 
+use super::error::StudyError;
 use super::parse::{claim, keep, param_unit, resolve};
-use super::sample::{Dist, SampledAxis};
-use super::{Axis, Grid, Param, range_count};
+use super::sample::{Dist, Sample, SampledAxis};
+use super::{Axis, Grid, Limits, Param, range_count};
 
 const AXIS_KEYS: [&str; 8] = [
     "param",
@@ -368,5 +369,48 @@ pub(super) fn numbers(t: &Table<'_, '_>, key: &str, k: usize) -> Result<Vec<f64>
         Ok(v)
     } else {
         Ok(vec![item.as_f64()?; k])
+    }
+}
+
+/// The number of designs, the product of the sample's count and the axis lengths, within `limits`.
+pub(super) fn count_designs(
+    doc: &Document<'_>,
+    axes: &[Axis],
+    sample: Option<&Sample>,
+    limits: Limits,
+) -> Result<u64, StudyError> {
+    let lens: Vec<u64> = sample
+        .map(Sample::count)
+        .into_iter()
+        .chain(axes.iter().map(Axis::len))
+        .collect();
+    let mut designs: Option<u64> = Some(1);
+    for &n in &lens {
+        designs = designs.and_then(|d| d.checked_mul(n));
+    }
+    let first_line = sample.map(|s| s.line).or(axes.first().map(|a| a.line));
+    let location = doc.location(first_line);
+    let factors = || {
+        lens.iter()
+            .map(u64::to_string)
+            .collect::<Vec<_>>()
+            .join(" × ")
+    };
+    match designs {
+        Some(d) if d <= limits.max_designs => Ok(d),
+        Some(d) => Err(StudyError::TooManyDesigns {
+            location,
+            designs: if lens.len() > 1 {
+                format!("{} = {d}", factors())
+            } else {
+                d.to_string()
+            },
+            limit: limits.max_designs,
+        }),
+        None => Err(StudyError::TooManyDesigns {
+            location,
+            designs: format!("{} > 2^64", factors()),
+            limit: limits.max_designs,
+        }),
     }
 }

@@ -23,6 +23,8 @@
 //! | `[analysis] eigenvalues` | `{ count, from, to }`: the eigenvalue table at `count` speeds per design (0: none; `from`, `to` default to the speed range) |
 //! | `[analysis] margin_scan` | speeds scanned by the margins (default 200) |
 //! | `[analysis] bounded_radius` | the rideability radius of the bounded-growth speeds (1/s, default 4) |
+//! | `[analysis] control` | `{ speed, input, output, lean_acceleration_torque }`: the transfer function's zeros and DC gain, the weave period and phase lag at `speed` |
+//! | `[analysis] simulate` | `{ speed, initial, duration }`: the lean's recovery from a kick (no input) at `speed` |
 //! | `[output] formats` | any of `"arrow"`, `"csv"`, `"parquet"`; default `["arrow", "csv"]` |
 //! | `[run] chunk` | designs per chunk, the unit of resuming (default 65536; 2^18 / (4 count) with eigenvalues) |
 //! | `[[plot]]` | pictures of the finished run, see [`plot`] |
@@ -50,6 +52,7 @@ mod error;
 mod grid;
 mod parse;
 mod pilot;
+mod response;
 mod sample;
 mod scatter;
 mod search;
@@ -463,7 +466,7 @@ impl Study {
         }
         let designs = match (&axes, &sample) {
             (Some(axes), Some(sample)) => {
-                others.ok(count_designs(&doc, axes, sample.as_ref(), limits))
+                others.ok(axis::count_designs(&doc, axes, sample.as_ref(), limits))
             }
             _ => None,
         };
@@ -761,49 +764,6 @@ fn load_rider(
     });
     let rider = others.ok(rider)?;
     Some(Some((RiderFile { path, text }, rider)))
-}
-
-/// The number of designs, the product of the sample's count and the axis lengths, within `limits`.
-fn count_designs(
-    doc: &Document<'_>,
-    axes: &[Axis],
-    sample: Option<&Sample>,
-    limits: Limits,
-) -> Result<u64, StudyError> {
-    let lens: Vec<u64> = sample
-        .map(Sample::count)
-        .into_iter()
-        .chain(axes.iter().map(Axis::len))
-        .collect();
-    let mut designs: Option<u64> = Some(1);
-    for &n in &lens {
-        designs = designs.and_then(|d| d.checked_mul(n));
-    }
-    let first_line = sample.map(|s| s.line).or(axes.first().map(|a| a.line));
-    let location = doc.location(first_line);
-    let factors = || {
-        lens.iter()
-            .map(u64::to_string)
-            .collect::<Vec<_>>()
-            .join(" × ")
-    };
-    match designs {
-        Some(d) if d <= limits.max_designs => Ok(d),
-        Some(d) => Err(StudyError::TooManyDesigns {
-            location,
-            designs: if lens.len() > 1 {
-                format!("{} = {d}", factors())
-            } else {
-                d.to_string()
-            },
-            limit: limits.max_designs,
-        }),
-        None => Err(StudyError::TooManyDesigns {
-            location,
-            designs: format!("{} > 2^64", factors()),
-            limit: limits.max_designs,
-        }),
-    }
 }
 
 #[cfg(test)]

@@ -169,8 +169,10 @@ pub(super) fn parse_set(
     (errs.len() == before).then_some(out)
 }
 
-const ANALYSIS_KEYS: [&str; 7] = [
+const ANALYSIS_KEYS: [&str; 9] = [
     "sensitivities",
+    "control",
+    "simulate",
     "speeds",
     "margins",
     "double_roots",
@@ -203,6 +205,8 @@ pub(super) fn parse_analysis(
         double_roots: false,
         eigen_speeds: Vec::new(),
         margin_options: MarginOptions::default(),
+        control: None,
+        simulate: None,
     };
     let before = errs.len();
     let Some(t) = section(root, "analysis", &ANALYSIS_KEYS, errs)? else {
@@ -251,6 +255,12 @@ pub(super) fn parse_analysis(
         if let Some(r) = keep(errs, r) {
             spec.margin_options.bounded_radius = r;
         }
+    }
+    if let Some(item) = t.get("control") {
+        spec.control = keep(errs, super::response::parse_control(&item));
+    }
+    if let Some(item) = t.get("simulate") {
+        spec.simulate = keep(errs, super::response::parse_simulate(&item));
     }
     if let Some(item) = t.get("eigenvalues") {
         let speeds = eigen_speeds(&item, &spec);

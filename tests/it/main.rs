@@ -31,4 +31,5 @@ mod shards;
 mod shipped;
 mod simulate;
 mod study;
+mod study_control;
 mod support;

@@ -60,8 +60,17 @@ fn the_readme_column_table_matches_the_declared_columns() {
                 Presence::Always => None,
                 Presence::Margins => Some("with `margins = true`"),
                 Presence::DoubleRoots => Some("with `double_roots = true`"),
+                Presence::Control => Some("with `control`"),
+                Presence::ControlTorque => Some("with `control.lean_acceleration_torque = true`"),
+                Presence::Simulate => Some("with `simulate`"),
             };
-            for other in ["with `margins = true`", "with `double_roots = true`"] {
+            for other in [
+                "with `margins = true`",
+                "with `double_roots = true`",
+                "with `control`",
+                "with `control.lean_acceleration_torque = true`",
+                "with `simulate`",
+            ] {
                 assert_eq!(
                     meaning.contains(other),
                     note == Some(other),
