@@ -353,11 +353,11 @@ result_columns! {
     from |s| s.kick.flatten().map(|k| k.peak),
     "largest |lean angle| of the simulate response over its duration; null where it overflows";
 
-    /// The time after which |lean| stays at or below half its peak (s).
+    /// The time after which |lean| stays at or below half its peak for ever (s).
     lean_halving_time: f64, unit "s", Simulate,
     label "lean halving time",
     from |s| s.kick.flatten().and_then(|k| k.halving_time),
-    "time after which |lean angle| stays at or below half of lean_peak up to the end; null where the final |lean| is above half the peak";
+    "time after which |lean angle| stays at or below half of lean_peak for ever (proved by a Lyapunov bound), where that is within the duration; null otherwise (unstable at the speed, or not yet halved)";
 
     /// The lean angle at the end of the kick response (rad).
     final_lean: f64, unit "rad", Simulate,
@@ -369,7 +369,7 @@ result_columns! {
     lean_decays: u32, unit "", Simulate,
     label "lean decays",
     from |s| s.kick.map(|k| k.is_some_and(|k| k.decays) as u32),
-    "1 where the lean halves within the duration and every eigenvalue at the simulate speed has a negative real part, else 0";
+    "1 where lean_halving_time is not null (the lean has halved for good within the duration), else 0";
 }
 
 impl Record {

@@ -1,19 +1,24 @@
 //! What a study's `[analysis] simulate` computes per design: the uncontrolled bicycle's recovery
-//! from a kick (the seed's case C, no input), x(t) = exp(A t) x₀ at one speed over a duration T.
+//! from a kick (the seed's case C, no input), x(t) = exp(A t) x₀ at one speed, over a duration T.
 //!
 //! - `peak`: the largest |φ(t)| on [0, T];
-//! - `halving_time`: the time after which |φ| stays at or below half the peak up to T (the lean's
-//!   envelope has halved); `None` where |φ(T)| is above half the peak;
+//! - `halving_time`: the time after which |φ| stays at or below half the peak **for ever**, where
+//!   that time is within T; `None` otherwise: an unstable bicycle's lean never stays halved (its
+//!   growing weave may pass near zero at T, which says nothing), nor does one whose lean is still
+//!   above half the peak after T;
 //! - `final_lean`: φ(T);
-//! - `decays`: the lean has halved within T and every eigenvalue at the speed has a negative real
-//!   part, so the lean goes on to 0 (a design that halves its weave and then slowly capsizes does not
-//!   recover).
+//! - `decays`: `halving_time` is there: the lean recovers within T.
 //!
-//! Each is exact to rounding, not read off samples: the samples t_k = k·T/n (one step exp(A dt),
-//! anchored to exp(A t_k) x₀ every [`ANCHOR`] steps, dt ≤ 1/(2‖A‖∞)) only bracket the extrema of φ
-//! (sign changes of φ̇) and the last crossing of half the peak; each is then solved on its step from
-//! the Taylor series x(t_k + τ) = Σ Aʲ x_k τʲ/j!, which converges fast there (‖A τ‖ ≤ 1/2), by
-//! safeguarded Newton steps.
+//! "For ever" is proved, not guessed: for a stable A, V = xᵀ Q x with Aᵀ Q + Q A = −I never grows,
+//! and |φ| ≤ √(V (Q⁻¹)₁₁); the response is simulated on, one duration at a time (at most
+//! [`MAX_WINDOWS`]), until that bound is at most half the peak, and the last crossing of half the
+//! peak before it is the halving time.
+//!
+//! Each value is exact to rounding, not read off samples: the samples t_k = k·T/n (one step
+//! exp(A dt), anchored to exp(A t_k) x₀ every [`ANCHOR`] steps, dt ≤ 1/(2‖A‖∞)) only bracket the
+//! extrema of φ (sign changes of φ̇) and the last crossing of half the peak; each is then solved on
+//! its step from the Taylor series x(t_k + τ) = Σ Aʲ x_k τʲ/j!, which converges fast there
+//! (‖A τ‖ ≤ 1/2), by safeguarded Newton steps.
 
 use super::{Output, state_space};
 use crate::charpoly::CharPoly;
@@ -52,11 +57,11 @@ pub struct Kick {
     pub peak: f64,
     /// Where the peak is reached (s).
     pub peak_time: f64,
-    /// The time after which |φ| ≤ peak/2 up to T (s); `None` where |φ(T)| > peak/2.
+    /// The time after which |φ| ≤ peak/2 for ever (s), where it is within T.
     pub halving_time: Option<f64>,
     /// φ(T) (rad).
     pub final_lean: f64,
-    /// Whether the lean has halved within T and every eigenvalue has a negative real part.
+    /// Whether the lean has halved for ever within T.
     pub decays: bool,
 }
 
@@ -135,6 +140,134 @@ fn solve(f: impl Fn(f64) -> (f64, f64), h: f64) -> f64 {
     t
 }
 
+/// max |φ(t)| over t ≥ the state's time, for a stable A: with Aᵀ Q + Q A = −I (Q positive definite),
+/// V = xᵀ Q x never grows along the motion, and |φ|² ≤ V (Q⁻¹)₁₁ wherever xᵀ Q x = V.
+struct Lyapunov {
+    q: Matrix4<f64>,
+    q_inv_11: f64,
+}
+
+impl Lyapunov {
+    /// `None` where A is not stable enough for a positive definite Q in floating point.
+    fn new(a: &Matrix4<f64>) -> Option<Lyapunov> {
+        // (I ⊗ Aᵀ + Aᵀ ⊗ I) vec Q = −vec I, column-major vec.
+        let at = a.transpose();
+        let mut k = nalgebra::SMatrix::<f64, 16, 16>::zeros();
+        for i in 0..4 {
+            for j in 0..4 {
+                for l in 0..4 {
+                    // (Aᵀ Q)[i][j] = Σ_l Aᵀ[i][l] Q[l][j]; (Q A)[i][j] = Σ_l Q[i][l] A[l][j].
+                    k[(i + 4 * j, l + 4 * j)] += at[(i, l)];
+                    k[(i + 4 * j, i + 4 * l)] += a[(l, j)];
+                }
+            }
+        }
+        let rhs = nalgebra::SVector::<f64, 16>::from_fn(|r, _| if r % 5 == 0 { -1.0 } else { 0.0 });
+        let v = k.lu().solve(&rhs)?;
+        let q = Matrix4::from_fn(|i, j| 0.5 * (v[i + 4 * j] + v[j + 4 * i]));
+        q.cholesky()?;
+        let q_inv_11 = q.try_inverse()?[(0, 0)];
+        (q_inv_11 > 0.0 && q_inv_11.is_finite()).then_some(Lyapunov { q, q_inv_11 })
+    }
+
+    fn bound(&self, x: &Vector4<f64>) -> f64 {
+        (x.dot(&(self.q * x)).max(0.0) * self.q_inv_11).sqrt()
+    }
+}
+
+/// Windows of one duration simulated past T to find where |φ| stays below half the peak.
+const MAX_WINDOWS: usize = 20;
+
+/// An extremum of φ: on step `k`, at `tau` into it, of value `phi`.
+#[derive(Debug, Clone, Copy)]
+struct Extremum {
+    k: usize,
+    tau: f64,
+    phi: f64,
+}
+
+/// The sampled response: the states at t_k = k·dt and the extrema of φ, in time order.
+struct Sampled {
+    a: Matrix4<f64>,
+    one: Matrix4<f64>,
+    x0: Vector4<f64>,
+    dt: f64,
+    xs: Vec<Vector4<f64>>,
+    extrema: Vec<Extremum>,
+}
+
+impl Sampled {
+    /// Extends the samples by `n` steps, with the extrema of φ on them (φ̇ changes sign on a step).
+    fn extend(&mut self, n: usize) -> Result<(), KickError> {
+        let start = self.xs.len();
+        for k in start..start + n {
+            let t = k as f64 * self.dt;
+            let x = if k == 0 {
+                self.x0
+            } else if k % ANCHOR == 0 || k == start + n - 1 {
+                (self.a * t).exp() * self.x0
+            } else {
+                self.one * self.xs[k - 1]
+            };
+            if !x.iter().all(|c| c.is_finite()) {
+                return Err(KickError::Overflow(t));
+            }
+            self.xs.push(x);
+        }
+        for k in start.saturating_sub(1)..self.xs.len() - 1 {
+            let (d0, d1) = (self.xs[k][2], self.xs[k + 1][2]);
+            if d0 != 0.0 && d1 != 0.0 && (d0 > 0.0) == (d1 > 0.0) {
+                continue;
+            }
+            if d1 == 0.0 && k + 2 < self.xs.len() {
+                continue; // found as the start of the next step
+            }
+            let s = self.series(k);
+            let tau = solve(|t| s.at(2, t), self.dt);
+            let phi = s.at(0, tau).0;
+            self.extrema.push(Extremum { k, tau, phi });
+        }
+        Ok(())
+    }
+
+    fn series(&self, k: usize) -> Series {
+        Series::new(&self.a, self.xs[k], self.dt)
+    }
+
+    /// The last time |φ| = `half` after the last sample or extremum where |φ| > `half` (0 if none).
+    fn last_crossing(&self, half: f64) -> f64 {
+        let dt = self.dt;
+        let sample = (0..self.xs.len())
+            .rev()
+            .find(|&k| self.xs[k][0].abs() > half);
+        let extremum = self.extrema.iter().rev().find(|e| e.phi.abs() > half);
+        // The last point above `half`, as (step, time into it).
+        let (k, start) = match (sample, extremum) {
+            (Some(ks), Some(e)) if e.k >= ks => (e.k, e.tau),
+            (Some(ks), _) => (ks, 0.0),
+            (None, Some(e)) => (e.k, e.tau),
+            (None, None) => return 0.0,
+        };
+        if k + 1 >= self.xs.len() {
+            return k as f64 * dt + start;
+        }
+        let s = self.series(k);
+        let sign = s.at(0, start).0.signum();
+        // Up to the step's next extremum or its end, |φ| falls monotonically through `half`.
+        let end = self
+            .extrema
+            .iter()
+            .filter(|e| e.k == k && e.tau > start)
+            .map(|e| e.tau)
+            .fold(dt, f64::min);
+        let g = |t: f64| {
+            let (v, d) = s.at(0, start + t);
+            (sign * v - half, sign * d)
+        };
+        k as f64 * dt + start + solve(g, end - start)
+    }
+}
+
 /// The kick response of the bicycle with matrices `m` as `spec` asks for it; `spec` is checked by
 /// the study parser (speed within ±[`MAX_SPEED`], duration in (0, [`MAX_DURATION`]], an initial
 /// state not all zero).
@@ -148,82 +281,49 @@ pub fn kick(m: &Matrices, spec: &KickSpec) -> Result<Kick, KickError> {
     let big_t = spec.duration;
     let n = ((2.0 * norm * big_t).ceil() as usize).clamp(MIN_STEPS, MAX_STEPS);
     let dt = big_t / n as f64;
-    let x0 = Vector4::from(spec.initial);
-    let one = (a * dt).exp();
-    let mut xs: Vec<Vector4<f64>> = Vec::with_capacity(n + 1);
-    let mut x = x0;
-    for k in 0..=n {
-        if k > 0 {
-            x = if k % ANCHOR == 0 || k == n {
-                (a * (k as f64 * dt)).exp() * x0
-            } else {
-                one * x
-            };
-        }
-        if !x.iter().all(|c| c.is_finite()) {
-            return Err(KickError::Overflow(k as f64 * dt));
-        }
-        xs.push(x);
-    }
-    let series = |k: usize| Series::new(&a, xs[k], dt);
-    // The extrema of φ: φ̇ changes sign on a step (one end may be zero).
-    let mut extrema: Vec<(f64, f64)> = Vec::new(); // (t, φ)
-    let (mut peak, mut peak_time) = (xs[0][0].abs(), 0.0);
-    for k in 0..n {
-        let (d0, d1) = (xs[k][2], xs[k + 1][2]);
-        if d0 != 0.0 && d1 != 0.0 && (d0 > 0.0) == (d1 > 0.0) {
-            continue;
-        }
-        if d1 == 0.0 && k + 1 < n {
-            continue; // found as the start of the next step
-        }
-        let s = series(k);
-        let tau = solve(|t| s.at(2, t), dt);
-        let phi = s.at(0, tau).0;
-        extrema.push((k as f64 * dt + tau, phi));
-    }
-    let last = xs[n][0];
-    for &(t, phi) in extrema.iter().chain([(big_t, last)].iter()) {
+    let mut r = Sampled {
+        a,
+        one: (a * dt).exp(),
+        x0: Vector4::from(spec.initial),
+        dt,
+        xs: Vec::with_capacity(n + 1),
+        extrema: Vec::new(),
+    };
+    r.extend(n + 1)?;
+    let last = r.xs[n][0];
+    let (mut peak, mut peak_time) = (r.xs[0][0].abs(), 0.0);
+    let times = r.extrema.iter().map(|e| (e.k as f64 * dt + e.tau, e.phi));
+    for (t, phi) in times.chain([(big_t, last)]) {
         if phi.abs() > peak {
             (peak, peak_time) = (phi.abs(), t);
         }
     }
+    let stable = CharPoly::new(m)
+        .eigenvalues(spec.speed)
+        .iter()
+        .all(|z| z.re < 0.0);
     let half = 0.5 * peak;
-    let halving_time = if last.abs() > half {
-        None
-    } else {
-        // The last point above half the peak, a sample or an extremum; the crossing follows it.
-        let k_sample = (0..=n).rev().find(|&k| xs[k][0].abs() > half);
-        let t_extremum = extrema.iter().rev().find(|e| e.1.abs() > half).map(|e| e.0);
-        let t_sample = k_sample.map(|k| k as f64 * dt);
-        let from = match (t_sample, t_extremum) {
-            (Some(s), Some(e)) => s.max(e),
-            (s, e) => s.or(e).unwrap_or(0.0),
-        };
-        let k = ((from / dt).floor() as usize).min(n - 1);
-        let s = series(k);
-        let start = from - k as f64 * dt;
-        let sign = s.at(0, start).0.signum();
-        // Up to the next extremum or the step's end, |φ| falls monotonically through half the peak.
-        let end = extrema
-            .iter()
-            .map(|e| e.0 - k as f64 * dt)
-            .find(|&t| t > start && t <= dt)
-            .unwrap_or(dt);
-        let g = |t: f64| {
-            let (v, d) = s.at(0, start + t);
-            (sign * v - half, sign * d)
-        };
-        Some(k as f64 * dt + start + solve(g, end - start))
-    };
-    let cp = CharPoly::new(m);
-    let stable = cp.eigenvalues(spec.speed).iter().all(|z| z.re < 0.0);
+    // Only a stable bicycle's lean stays halved; simulate on until a Lyapunov bound says |φ| never
+    // again exceeds half the peak, then take the last crossing.
+    let mut halving_time = None;
+    if let Some(lyap) = stable.then(|| Lyapunov::new(&a)).flatten() {
+        for w in 0..MAX_WINDOWS {
+            if lyap.bound(r.xs.last().expect("samples")) <= half {
+                let t = r.last_crossing(half);
+                halving_time = (t <= big_t).then_some(t);
+                break;
+            }
+            if w + 1 < MAX_WINDOWS {
+                r.extend(n)?;
+            }
+        }
+    }
     Ok(Kick {
         peak,
         peak_time,
         halving_time,
         final_lean: last,
-        decays: halving_time.is_some() && stable,
+        decays: halving_time.is_some(),
     })
 }
 
@@ -259,20 +359,30 @@ mod tests {
             "{top} {k:?}"
         );
         assert!((phi(spec.duration) - k.final_lean).abs() <= 1e-12 * k.peak);
+        let stable = CharPoly::new(m)
+            .eigenvalues(spec.speed)
+            .iter()
+            .all(|z| z.re < 0.0);
+        // On to 20 durations: where the lean has halved, it stays halved.
+        let later: Vec<f64> = (0..=20 * n)
+            .map(|i| spec.duration * i as f64 / n as f64)
+            .collect();
         if let Some(th) = k.halving_time {
-            assert!(
-                (phi(th).abs() - 0.5 * k.peak).abs() <= 1e-11 * k.peak,
-                "{k:?}"
-            );
+            assert!(stable && k.decays);
+            let off = (phi(th).abs() - 0.5 * k.peak).abs();
+            assert!(off <= 1e-11 * k.peak, "{k:?}");
             assert!(phi(th - 1e-7).abs() > 0.5 * k.peak, "{k:?}");
-            for &t in grid.iter().filter(|&&t| t > th) {
-                assert!(
-                    phi(t).abs() <= 0.5 * k.peak * (1.0 + 1e-12),
-                    "t = {t}: {k:?}"
-                );
+            for &t in later.iter().filter(|&&t| t > th) {
+                let x = phi(t).abs();
+                assert!(x <= 0.5 * k.peak * (1.0 + 1e-12), "t = {t}: {k:?}");
             }
         } else {
-            assert!(phi(spec.duration).abs() > 0.5 * k.peak);
+            assert!(!k.decays);
+            // Unstable, or above half the peak somewhere after the duration.
+            let above = later
+                .iter()
+                .any(|&t| t >= spec.duration && phi(t).abs() > 0.5 * k.peak);
+            assert!(!stable || above, "{k:?}");
         }
         k
     }
@@ -321,8 +431,28 @@ mod tests {
                 duration: 10.0,
             };
             let k = check(&m, &spec);
-            assert!(!k.decays, "{v}: {k:?}");
+            assert!(!k.decays && k.halving_time.is_none(), "{v}: {k:?}");
         }
+        // A growing weave that passes near zero at T: |φ(T)| is below half the peak, but the lean
+        // has not halved.
+        let spec = KickSpec {
+            speed: 3.0,
+            initial: [0.0, 0.0, 0.5, 0.0],
+            duration: 10.0,
+        };
+        let t0 = (0..1000)
+            .map(|i| 9.0 + i as f64 * 1e-3)
+            .find(|&t| direct(&m, &spec, t)[0] * direct(&m, &spec, t + 1e-3)[0] <= 0.0)
+            .unwrap();
+        let near_zero = KickSpec {
+            duration: t0,
+            ..spec
+        };
+        let k = check(&m, &near_zero);
+        assert!(
+            k.final_lean.abs() < 0.5 * k.peak && k.halving_time.is_none(),
+            "{k:?}"
+        );
         // A short duration, one step per sample count floor.
         let short = KickSpec {
             speed: 5.0,
@@ -330,5 +460,24 @@ mod tests {
             duration: 0.05,
         };
         check(&m, &short);
+    }
+
+    #[test]
+    fn a_last_point_above_half_the_peak_on_a_sample_is_solved_on_its_own_step() {
+        // Design 2118 of studies/kick-recovery.toml: the last sample above half the peak is at
+        // t = 978·dt, which t/dt once rounded down into the step before (the halving time came out
+        // as the sample's time, 9.78 s, not 9.7871 s).
+        let mut b = Benchmark::meijaard2007();
+        b.c = 0.09491525423728814;
+        b.lam = 10.983050847457626_f64.to_radians();
+        let m = Matrices::from_benchmark(&b);
+        let spec = KickSpec {
+            speed: 4.6,
+            initial: [0.0, 0.0, 0.5, 0.0],
+            duration: 10.0,
+        };
+        let k = check(&m, &spec);
+        let th = k.halving_time.unwrap();
+        assert!((th - 9.7871).abs() < 1e-3, "{k:?}");
     }
 }

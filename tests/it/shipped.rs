@@ -249,3 +249,44 @@ fn the_no_trail_no_gyro_findings_of_the_readme() {
     assert_eq!(format!("{:.3}", f(most, "weave_speed")), "3.671");
     says(&text, "design 94549");
 }
+
+#[test]
+fn the_kick_recovery_findings_of_the_readme() {
+    let dir = tempfile::tempdir().unwrap();
+    let rows = run("kick-recovery.toml", &dir.path().join("kick"));
+    let text = readme();
+    assert_eq!(rows.len(), 3600);
+    let at =
+        |r: &Row| r["stable_from"].parse::<f64>().is_ok_and(|a| a < 4.6) && f(r, "stable_to") > 4.6;
+    let stable_at: Vec<&Row> = rows.iter().filter(|r| at(r)).collect();
+    let rec: Vec<&Row> = rows.iter().filter(|r| r["lean_decays"] == "1").collect();
+    assert_eq!((rec.len(), stable_at.len()), (637, 719));
+    says(&text, "637 of the 3 600 designs recover");
+    says(
+        &text,
+        "all among the 719 that are stable at 4.6 m/s; the other 82 stable ones",
+    );
+    for r in &rec {
+        assert!(
+            at(r),
+            "design {} recovers but is not stable at 4.6 m/s",
+            r["design"]
+        );
+        assert!(f(r, "weave_speed") < 4.6 && f(r, "capsize_speed") > 4.6);
+    }
+    let fastest = rec
+        .iter()
+        .min_by(|a, b| f(a, "lean_halving_time").total_cmp(&f(b, "lean_halving_time")))
+        .unwrap();
+    let said = format!(
+        "`lean_halving_time` {:.3} s, is at trail {:.4} m and tilt {:.1}°",
+        f(fastest, "lean_halving_time"),
+        f(fastest, "c"),
+        f(fastest, "lam_deg")
+    );
+    says(&text, &said);
+    let mut h: Vec<f64> = rec.iter().map(|r| f(r, "lean_halving_time")).collect();
+    h.sort_by(f64::total_cmp);
+    let median = (h[h.len() / 2] + h[(h.len() - 1) / 2]) / 2.0;
+    says(&text, &format!("the median of the 637 is {median:.2} s"));
+}

@@ -109,13 +109,6 @@ fn the_columns_are_those_of_control_and_simulate_for_each_design() {
             .rev()
             .find(|r| r[1].abs() > 0.5 * want_peak)
             .unwrap()[0];
-        match f(row, "lean_halving_time") {
-            Some(th) => assert!(
-                th >= above && th <= above + 0.0005,
-                "design {i}: {th} {above}"
-            ),
-            None => assert_eq!(above, 10.0, "design {i}"),
-        }
         let d = f(row, "lean_decays").unwrap();
         let analyze = json(&["analyze", b, "--format", "json"]);
         let stable_at = analyze["stable_intervals"]
@@ -123,8 +116,34 @@ fn the_columns_are_those_of_control_and_simulate_for_each_design() {
             .unwrap()
             .iter()
             .any(|iv| iv["from"].as_f64().unwrap() < 4.6 && iv["to"].as_f64().unwrap() > 4.6);
-        let halved = f(row, "lean_halving_time").is_some();
-        assert_eq!(d == 1.0, stable_at && halved, "design {i}");
+        match f(row, "lean_halving_time") {
+            Some(th) => {
+                assert!(stable_at && d == 1.0, "design {i}");
+                assert!(
+                    th >= above && th <= above + 0.0005,
+                    "design {i}: {th} {above}"
+                );
+            }
+            None => {
+                assert_eq!(d, 0.0, "design {i}");
+                // Unstable at 4.6 m/s, or above half the peak after 10 s.
+                let on = simulate(
+                    b,
+                    &[
+                        "--initial",
+                        "lean-rate=0.5",
+                        "--duration",
+                        "200",
+                        "--step",
+                        "0.01",
+                    ],
+                );
+                let after = on
+                    .iter()
+                    .any(|r| r[0] >= 10.0 && r[1].abs() > 0.5 * want_peak);
+                assert!(!stable_at || after, "design {i}");
+            }
+        }
         decays += d as u32;
     }
     // The benchmark bike's neighbours recover; a vertical steer axis with trail 0 does not.
