@@ -116,8 +116,10 @@ pub struct Common {
 
 #[derive(Debug, clap::Args)]
 pub struct EigArgs {
-    /// The bike file (TOML, JBini .m or BicycleParameters .txt)
-    bike: PathBuf,
+    /// The bike file (TOML, JBini .m or BicycleParameters .txt); eig: several bikes are drawn in one
+    /// plot, one line style each
+    #[arg(required = true, num_args = 1..)]
+    bikes: Vec<PathBuf>,
     /// A rider file (BicycleParameters' <Rider><Bike>Benchmark.txt), added to the rear frame B
     #[arg(long, value_name = "FILE")]
     rider: Option<PathBuf>,
@@ -130,6 +132,15 @@ pub struct EigArgs {
     /// Clip the eigenvalue axes to LO:HI (1/s, rad/s), or `none` to show every eigenvalue
     #[arg(long, default_value = "-10:10", value_parser = parse_window, allow_hyphen_values = true)]
     window: Window,
+    /// A marker at every sample (without it, only where the samples are sparse)
+    #[arg(long)]
+    markers: bool,
+    /// eig: a legend of the symbols below the plot (the curves carry their modes' names)
+    #[arg(long)]
+    legend: bool,
+    /// A subtitle under the title line
+    #[arg(long, value_name = "TEXT")]
+    subtitle: Option<String>,
     #[command(flatten)]
     common: Common,
 }
@@ -282,31 +293,48 @@ fn control_plot(
 }
 
 fn eig(args: EigArgs, four: bool) -> Result<()> {
-    let bike = super::load_bike(&args.bike, args.rider.as_deref())?;
-    let m = Matrices::from_benchmark(&bike.benchmark());
+    if four && args.bikes.len() > 1 {
+        anyhow::bail!(
+            "plot eig4 draws one bike, {} were given (plot eig overlays several)",
+            args.bikes.len()
+        );
+    }
+    let mut bikes = Vec::with_capacity(args.bikes.len());
+    for path in &args.bikes {
+        let bike = super::load_bike(path, args.rider.as_deref())
+            .with_context(|| format!("bike file {}", path.display()))?;
+        bikes.push((Matrices::from_benchmark(&bike.benchmark()), bike.name));
+    }
     let speeds = SpeedRange::new(args.speeds.min, args.speeds.max, args.speeds.count)?;
     let opts = EigOptions {
         imag: args.imag,
         window: args.window.0,
         size: args.common.size,
         font: args.common.font.clone(),
+        markers: args.markers,
+        legend: args.legend,
+        subtitle: args.subtitle.clone(),
     };
     let what = if four { "eig4" } else { "eig" };
     let out = args
         .common
         .out
         .clone()
-        .unwrap_or_else(|| default_out(&args.bike, what));
+        .unwrap_or_else(|| default_out(&args.bikes[0], what));
+    let refs: Vec<(&Matrices, &str)> = bikes.iter().map(|(m, n)| (m, n.as_str())).collect();
     let info = if four {
-        plot::eig4(&m, &bike.name, &speeds, &opts, &out)
+        plot::eig4(refs[0].0, refs[0].1, &speeds, &opts, &out)
+    } else if refs.len() == 1 {
+        plot::eig(refs[0].0, refs[0].1, &speeds, &opts, &out)
     } else {
-        plot::eig(&m, &bike.name, &speeds, &opts, &out)
+        let names: Vec<&str> = refs.iter().map(|r| r.1).collect();
+        plot::eig_overlay(&refs, &names.join(" and "), &speeds, &opts, &out)
     }
     .with_context(|| format!("drawing {}", out.display()))?;
     if info.hidden > 0 {
         eprintln!(
-            "note: {} eigenvalue values lie outside the window and are not drawn (the subtitle says \
-             which; --window none shows them all)",
+            "note: {} eigenvalue values lie outside the window and are not drawn (the note under the \
+             plot says which; --window none shows them all)",
             info.hidden
         );
     }

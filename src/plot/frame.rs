@@ -98,6 +98,39 @@ impl<'a, DB: DrawingBackend> Frame<'a, DB> {
         Ok(frame)
     }
 
+    /// As [`Frame::open`], with one title line and the subtitle `sub` only if there is one.
+    pub(crate) fn open_lines(
+        root: &'a DrawingArea<DB, Shift>,
+        font: &'a Font,
+        reference: (f64, f64),
+        title: &str,
+        sub: Option<&str>,
+    ) -> Result<Self, DrawError> {
+        let (w, h) = root.dim_in_pixel();
+        let s = (f64::from(w) / reference.0).min(f64::from(h) / reference.1);
+        let sz = Sizes::new(s);
+        let top = Pos::new(HPos::Center, VPos::Top);
+        let cx = w as i32 / 2;
+        let mut y = (sz.title * 0.4).round() as i32;
+        root.draw_text(title, &font.text(sz.title, INK).pos(top), (cx, y))
+            .map_err(de)?;
+        y += (sz.title * 1.3).round() as i32;
+        if let Some(sub) = sub {
+            root.draw_text(sub, &font.text(sz.sub, NOTE).pos(top), (cx, y))
+                .map_err(de)?;
+            y += (sz.sub * 1.45).round() as i32;
+        }
+        Ok(Frame {
+            root,
+            font,
+            s,
+            sz,
+            w: w as i32,
+            h: h as i32,
+            top: y,
+        })
+    }
+
     /// Draws the title, subtitle and warning lines; returns the height they take.
     fn draw_title_lines(
         &self,

@@ -15,8 +15,6 @@ pub enum Symbol {
     Dot(RGBColor),
     /// A hollow marker (a member of a complex pair).
     Ring(RGBColor),
-    /// A filled and a hollow marker side by side (a mode, real and complex).
-    DotRing(RGBColor),
     /// A dashed line (|Im λ|, double roots).
     Dashed(RGBColor),
     /// A solid vertical line (a critical speed).
@@ -179,19 +177,6 @@ fn draw_symbol<DB: DrawingBackend>(
             c,
             w1,
         ),
-        Symbol::DotRing(c) => {
-            area.draw(&Circle::new((x + k.u(7.0), cy), r, style::marker(c, true)))
-                .map_err(de)?;
-            ring(
-                area,
-                (x + k.u(16.0), x + k.sw()),
-                x + k.u(28.0),
-                cy,
-                r,
-                c,
-                w1,
-            )
-        }
         Symbol::Dashed(c) => k.dashes(area, 8.0, style::line(c, w1)),
         Symbol::Cross(c) => cross(area, (mid, cy), r + 2, style::line(c, w1 + 1)),
         Symbol::Vertical(c) => area

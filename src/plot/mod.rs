@@ -52,7 +52,7 @@ pub mod study;
 pub use diagram::{
     DiagramInfo, DiagramOptions, diagram, disk_radius, dumbbell_arms, rim_inner_radius,
 };
-pub use eig::{EigOptions, PlotInfo, SpeedRange, eig, eig4};
+pub use eig::{EigOptions, PlotInfo, SpeedRange, eig, eig_overlay, eig4};
 pub use font::{FONT_SEARCH_PATHS, Font, FontProblem};
 pub use simulate::{SimulateOptions, simulate};
 

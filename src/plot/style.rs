@@ -31,6 +31,9 @@ pub const GRID_LIGHT: RGBColor = RGBColor(236, 236, 236);
 pub const GRID_BOLD: RGBColor = RGBColor(205, 205, 205);
 /// The zero lines (Re λ = 0 is the stability boundary).
 pub const ZERO: RGBColor = RGBColor(60, 60, 60);
+/// The zero line of the eigenvalue plots, lighter than [`ZERO`]: it lies under the data, so a
+/// real part on it stays visible.
+pub const ZERO_UNDER: RGBColor = RGBColor(140, 140, 140);
 
 /// The colour of a mode's branch.
 pub fn mode_color(m: Mode) -> RGBColor {

@@ -264,7 +264,6 @@ fn eig_svg_has_axis_labels_and_critical_speeds_with_values() {
         "weave 4.2924 m/s",
         "capsize 6.0243 m/s",
         "double root 0.6843 m/s",
-        "stable 4.2924 to 6.0243 m/s",
         "4.29",
         "6.02",
         "clipped (window -10 to 10)",

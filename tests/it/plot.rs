@@ -537,3 +537,93 @@ fn plot_study_takes_a_file_of_plot_tables_alone() {
         "{err}"
     );
 }
+
+/// `plot eig BIKE BIKE` overlays the bikes: both names in the legend, the second bike's curves
+/// dashed (many short strokes in the weave colour) beside the first's solid ones; `--subtitle`,
+/// `--legend` and `--markers` parse and change the picture; a bad second bike file is an error that
+/// names it (exit status 2) and writes nothing.
+#[test]
+fn plot_eig_overlays_bikes_and_its_new_flags_change_the_picture() {
+    if !have_font() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let (a, b) = (bike("benchmark.toml"), bike("schwinn-crown.toml"));
+    let (a, b) = (a.to_str().unwrap(), b.to_str().unwrap());
+    let one = dir.path().join("one.svg");
+    draw(&["plot", "eig", a], &one);
+    let two = dir.path().join("two.svg");
+    draw(&["plot", "eig", a, b], &two);
+    let svg = std::fs::read_to_string(&two).unwrap();
+    has_texts(
+        &two,
+        &[
+            "Benchmark bicycle (Meijaard et al. 2007)",
+            "weave",
+            "capsize",
+        ],
+    );
+    assert!(
+        svg.contains("Schwinn"),
+        "the second bike is not in the legend"
+    );
+    // The weave colour #0072B2: a long solid polyline (bike 1) and many two-point dashes (bike 2).
+    let weave: Vec<&str> = svg
+        .lines()
+        .filter(|l| l.contains("<polyline") && l.contains("#0072B2"))
+        .collect();
+    let points = |l: &str| {
+        l.split("points=\"")
+            .nth(1)
+            .map_or(0, |p| p.split(' ').count())
+    };
+    assert!(weave.iter().any(|l| points(l) > 50), "no solid weave line");
+    let dashes = weave.iter().filter(|l| points(l) <= 3).count();
+    let dashes_one = std::fs::read_to_string(&one)
+        .unwrap()
+        .lines()
+        .filter(|l| l.contains("<polyline") && l.contains("#0072B2") && points(l) <= 3)
+        .count();
+    assert!(
+        dashes > dashes_one + 50,
+        "{dashes} vs {dashes_one}: no dashed bike"
+    );
+    // The new flags.
+    let base = std::fs::read(&one).unwrap();
+    for flags in [
+        &["--subtitle", "Fig. 3 redrawn"][..],
+        &["--legend"][..],
+        &["--markers"][..],
+    ] {
+        let p = dir.path().join("flag.svg");
+        let mut args = vec!["plot", "eig", a];
+        args.extend_from_slice(flags);
+        draw(&args, &p);
+        assert_ne!(
+            std::fs::read(&p).unwrap(),
+            base,
+            "{flags:?} changed nothing"
+        );
+    }
+    let p = dir.path().join("sub.svg");
+    draw(&["plot", "eig", a, "--subtitle", "Fig. 3 redrawn"], &p);
+    has_texts(&p, &["Fig. 3 redrawn"]);
+    // A bad second file.
+    let bad = dir.path().join("bad.toml");
+    std::fs::write(&bad, "this is not a bike\n").unwrap();
+    let out = dir.path().join("bad.png");
+    let o = whipple()
+        .args(["plot", "eig", a])
+        .arg(&bad)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(stderr.contains("bad.toml"), "{stderr}");
+    assert!(!out.exists());
+    // eig4 draws one bike.
+    let o = whipple().args(["plot", "eig4", a, b]).output().unwrap();
+    assert_eq!(o.status.code(), Some(2));
+}

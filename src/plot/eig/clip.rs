@@ -120,21 +120,21 @@ impl Clip {
     }
 }
 
-/// The value axis of [`super::eig`] (Re λ and, with `imag`, |Im λ|; zero is always in range, the
-/// stability boundary) and what it leaves out.
-pub(super) fn eig_axis(data: &Data, window: Option<(f64, f64)>, imag: bool) -> ((f64, f64), Clip) {
-    let mut vals: Vec<f64> = data.pts.iter().filter(|p| p.rep).map(|p| p.z.re).collect();
+/// The value axis of [`super::eig`] (Re λ and, with `imag`, |Im λ|, of every bike of `data`; zero is
+/// always in range, the stability boundary) and what it leaves out.
+pub(super) fn eig_axis(
+    data: &[&Data],
+    window: Option<(f64, f64)>,
+    imag: bool,
+) -> ((f64, f64), Clip) {
+    let reps = || data.iter().flat_map(|d| d.pts.iter()).filter(|p| p.rep);
+    let mut vals: Vec<f64> = reps().map(|p| p.z.re).collect();
     if imag {
-        vals.extend(
-            data.pts
-                .iter()
-                .filter(|p| p.rep && !p.real)
-                .map(|p| p.z.im.abs()),
-        );
+        vals.extend(reps().filter(|p| !p.real).map(|p| p.z.im.abs()));
     }
     let yr = value_axis(&vals, window, false);
     let mut clip = Clip::new(yr);
-    for p in data.pts.iter().filter(|p| p.rep) {
+    for p in reps() {
         clip.check(p.mode, Quantity::Re, p.z.re);
         if imag && !p.real {
             clip.check(p.mode, Quantity::AbsIm, p.z.im.abs());
@@ -143,15 +143,21 @@ pub(super) fn eig_axis(data: &Data, window: Option<(f64, f64)>, imag: bool) -> (
     (yr, clip)
 }
 
-/// The Re λ and Im λ (symmetric) axes of [`super::eig4`] and what they leave out: the notes of both,
+/// The Re λ and Im λ axes of [`super::eig4`] (one range, spanning both) and what they leave out: the notes of both,
 /// and as the count the eigenvalues with Re λ or Im λ outside.
 pub(super) fn eig4_axes(data: &Data, window: Option<(f64, f64)>) -> ((f64, f64), (f64, f64), Clip) {
     let re: Vec<f64> = data.pts.iter().map(|p| p.z.re).collect();
     let im: Vec<f64> = data.pts.iter().map(|p| p.z.im).collect();
-    let rer = value_axis(&re, window, false);
-    let imr = value_axis(&im, window, true);
+    // One range for both, so the Re and Im panels compare at a glance (and the complex plane is
+    // drawn to scale).
+    let (a, b) = (
+        value_axis(&re, window, false),
+        value_axis(&im, window, true),
+    );
+    let rer = (a.0.min(b.0), a.1.max(b.1));
+    let imr = rer;
     let mut clip = Clip::new(rer);
-    let mut clip_im = Clip::new((f64::NEG_INFINITY, imr.1));
+    let mut clip_im = Clip::new((f64::NEG_INFINITY, imr.1.min(-imr.0)));
     for p in &data.pts {
         clip.check(p.mode, Quantity::Re, p.z.re);
         clip_im.check(p.mode, Quantity::AbsIm, p.z.im.abs());

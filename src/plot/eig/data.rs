@@ -133,31 +133,15 @@ impl Data {
         })
     }
 
+    /// The step between consecutive speeds (m/s).
+    pub(super) fn step(&self) -> f64 {
+        (self.speeds.max - self.speeds.min) / (self.speeds.count.max(2) - 1) as f64
+    }
+
     /// The speed axis: the range with a 1 % margin so edge markers are not cut.
     pub(super) fn speed_axis(&self) -> (f64, f64) {
         let pad = 0.01 * (self.speeds.max - self.speeds.min);
         (self.speeds.min - pad, self.speeds.max + pad)
-    }
-
-    /// "v from 0 to 10 m/s, 201 speeds; stable 4.2924 to 6.0243 m/s".
-    pub(super) fn subtitle(&self) -> String {
-        let s = &self.speeds;
-        let stable = if self.stable.is_empty() {
-            "no stable speed in this range".to_string()
-        } else {
-            let parts: Vec<String> = self
-                .stable
-                .iter()
-                .map(|i| format!("{} to {}", style::speed4(i.from), style::speed4(i.to)))
-                .collect();
-            format!("stable {} m/s", parts.join(" and "))
-        };
-        format!(
-            "v from {} to {} m/s, {} speeds; {stable}",
-            style::tick(s.min),
-            style::tick(s.max),
-            s.count
-        )
     }
 
     /// The critical speeds with their labels and line colours, ascending.
@@ -192,23 +176,19 @@ impl Data {
     pub(super) fn legend(&self, font: &Font, imag: bool, with_values: bool) -> Vec<Entry> {
         let l = font.lambda();
         let mut e = vec![
-            Entry::new(Symbol::DotRing(WEAVE), "weave"),
-            Entry::new(Symbol::DotRing(CAPSIZE), "capsize"),
-            Entry::new(Symbol::DotRing(style::CASTOR), "castor"),
+            Entry::new(Symbol::Line(WEAVE, 2), "weave"),
+            Entry::new(Symbol::Line(CAPSIZE, 2), "capsize"),
+            Entry::new(Symbol::Line(style::CASTOR, 2), "castor"),
         ];
         // The pair names beyond the three, where a pair of this design has one.
         for mode in &Mode::ALL[3..] {
             if self.pts.iter().any(|p| p.mode == *mode) {
                 e.push(Entry::new(
-                    Symbol::DotRing(style::mode_color(*mode)),
+                    Symbol::Line(style::mode_color(*mode), 2),
                     mode.as_str(),
                 ));
             }
         }
-        e.extend([
-            Entry::new(Symbol::Dot(INK), "real eigenvalue"),
-            Entry::new(Symbol::Ring(INK), format!("complex pair (Re {l})")),
-        ]);
         if imag {
             e.push(Entry::new(
                 Symbol::Dashed(INK),

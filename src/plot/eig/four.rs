@@ -3,13 +3,14 @@
 //! values in a band below.
 
 use super::super::frame::{Box3d, Frame, Margins, set_view};
-use super::super::marks;
-use super::super::style::{self, INK, NOTE, ZERO};
+use super::super::legend;
+use super::super::style::{self, INK, NOTE, ZERO, ZERO_UNDER};
 use super::super::{DrawResult, Figure, de};
 use super::Plot;
 use super::clip::inside;
 use super::data::{Data, Pt};
-use super::layers::{draw_eigenvalues, draw_hzero, draw_speed_view, marks_of, mesh};
+use super::layers::{Look, draw_eigenvalues, draw_hzero, draw_speed_view, mesh};
+use super::lines::{Branch, Dash, branches, draw_branches, sparse};
 use crate::eigen::Mode;
 use crate::plot::DrawError;
 use plotters::coord::Shift;
@@ -23,6 +24,8 @@ pub(super) struct Eig4Figure<'a> {
     pub(super) rer: (f64, f64),
     /// The Im λ axis.
     pub(super) imr: (f64, f64),
+    /// A marker at every sample.
+    pub(super) markers: bool,
 }
 
 impl Figure for Eig4Figure<'_> {
@@ -31,7 +34,8 @@ impl Figure for Eig4Figure<'_> {
         let frame = self.plot.open(root, (1600.0, 1200.0))?;
         let sz = frame.sz;
         let entries = data.legend(frame.font, false, true);
-        let band_h = frame.band_legend_height(&entries)? + 16;
+        let legend_w = balanced_width(&frame, &entries)?;
+        let band_h = frame.legend_height(&entries, legend_w)? + 16;
         let panels = frame.above_band(band_h).split_evenly((2, 2));
         let views = Views {
             frame: &frame,
@@ -40,14 +44,35 @@ impl Figure for Eig4Figure<'_> {
             xr: data.speed_axis(),
             rer: self.rer,
             imr: self.imr,
-            r: (sz.marker - 1).max(2),
+            look: Look {
+                width: (2.0 * frame.s).round().max(2.0) as u32,
+                dash: Dash::Solid,
+                markers: self.markers || sparse(data.speeds.count, frame.w / 3, 12.0),
+                r: (sz.marker - 1).max(2),
+            },
         };
         views.draw_v_re(&panels[0])?;
         views.draw_v_im(&panels[1])?;
         views.draw_complex_plane(&panels[2])?;
         views.draw_3d(&panels[3])?;
-        frame.draw_band_legend(&entries, band_h, 8)
+        let at = ((frame.w - legend_w) / 2, frame.h - band_h + 8);
+        legend::draw(root, frame.font, &entries, sz.legend, at, legend_w)
     }
+}
+
+/// The narrowest width (px, at most the band's) that wraps `entries` into as few rows as the band's
+/// width does, so no row holds a lone entry the others could share.
+fn balanced_width<DB: DrawingBackend>(
+    frame: &Frame<'_, DB>,
+    entries: &[super::super::legend::Entry],
+) -> Result<i32, DrawError> {
+    let full = frame.band_width();
+    let h = frame.legend_height(entries, full)?;
+    let mut w = full;
+    while w > full / 3 && frame.legend_height(entries, w - 10)? == h {
+        w -= 10;
+    }
+    Ok(w)
 }
 
 /// What the four views share: the frame, the data, the chart margins, the axes and the marker size.
@@ -61,8 +86,8 @@ struct Views<'f, 'a, DB: DrawingBackend> {
     rer: (f64, f64),
     /// The Im λ axis.
     imr: (f64, f64),
-    /// Marker radius (px).
-    r: i32,
+    /// How the lines look.
+    look: Look,
 }
 
 impl<DB: DrawingBackend> Views<'_, '_, DB> {
@@ -110,8 +135,9 @@ impl<DB: DrawingBackend> Views<'_, '_, DB> {
             |p| (p.v, p.z.re),
             |d| (d.speed, d.eigenvalue),
             (xr, rer),
-            self.r,
+            self.look,
         )
+        .map(|_| ())
     }
 
     /// View 2: Im λ of the complex pairs against speed.
@@ -136,8 +162,9 @@ impl<DB: DrawingBackend> Views<'_, '_, DB> {
             |p| (p.v, p.z.im),
             |d| (d.speed, 0.0),
             (xr, imr),
-            self.r,
+            self.look,
         )
+        .map(|_| ())
     }
 
     /// View 3: the eigenvalues in the complex plane, with where the speed range starts and ends.
@@ -153,11 +180,11 @@ impl<DB: DrawingBackend> Views<'_, '_, DB> {
             chart
                 .draw_series(std::iter::once(PathElement::new(
                     vec![(0.0, imr.0), (0.0, imr.1)],
-                    style::line(ZERO, 2),
+                    style::line(ZERO_UNDER, 1),
                 )))
                 .map_err(de)?;
         }
-        draw_eigenvalues(
+        let drawn = draw_eigenvalues(
             frame.root,
             &mut chart,
             data,
@@ -165,8 +192,9 @@ impl<DB: DrawingBackend> Views<'_, '_, DB> {
             |p| (p.z.re, p.z.im),
             |d| (d.eigenvalue, 0.0),
             (rer, imr),
-            self.r,
+            self.look,
         )?;
+        self.draw_speed_arrows(&drawn)?;
         // Where the speed range starts and ends, next to the weave branch.
         let end_style = frame.font.text(frame.sz.tick, NOTE);
         for (v, at_start) in [(data.speeds.min, true), (data.speeds.max, false)] {
@@ -195,6 +223,58 @@ impl<DB: DrawingBackend> Views<'_, '_, DB> {
         Ok(())
     }
 
+    /// Arrowheads along the branches `drawn` (pixels) of the complex plane pointing the way the
+    /// speed increases, at every 2 m/s (or a fifth of the range), where the branch moves.
+    fn draw_speed_arrows(&self, drawn: &[Branch<(f64, f64)>]) -> DrawResult {
+        let s = self.data.speeds;
+        let step = self.data.step();
+        let every = if s.max - s.min >= 4.0 {
+            2.0
+        } else {
+            (s.max - s.min) / 5.0
+        };
+        let size = f64::from(self.look.r) * 2.5 + 4.0;
+        for b in drawn {
+            if b.pts.len() < 3 {
+                continue;
+            }
+            let n = b.pts.len();
+            let mut target = (b.ends.0 / every).floor() * every + every;
+            while target < b.ends.1 {
+                // The sample nearest the target speed along this branch (its speeds are evenly
+                // spaced from the first), and its neighbours for the direction.
+                let i = (((target - b.ends.0) / step).round() as usize).clamp(1, n - 2);
+                let (p, q) = (b.pts[i - 1], b.pts[i + 1]);
+                let (dx, dy) = (q.0 - p.0, q.1 - p.1);
+                let len = dx.hypot(dy);
+                if len > 1.5 {
+                    let (ux, uy) = (dx / len, dy / len);
+                    let tip = b.pts[i];
+                    let c = style::darken(style::mode_color(b.mode), 0.1);
+                    let base = (tip.0 - ux * size, tip.1 - uy * size);
+                    let half = size * 0.45;
+                    let tri = vec![
+                        (tip.0.round() as i32, tip.1.round() as i32),
+                        (
+                            (base.0 - uy * half).round() as i32,
+                            (base.1 + ux * half).round() as i32,
+                        ),
+                        (
+                            (base.0 + uy * half).round() as i32,
+                            (base.1 - ux * half).round() as i32,
+                        ),
+                    ];
+                    self.frame
+                        .root
+                        .draw(&Polygon::new(tri, c.filled()))
+                        .map_err(de)?;
+                }
+                target += every;
+            }
+        }
+        Ok(())
+    }
+
     /// View 4: the 3-D curve (v, Re λ up, Im λ in depth), with the plane Re λ = 0.
     fn draw_3d(&self, panel: &DrawingArea<DB, Shift>) -> DrawResult {
         let (frame, data, xr, rer, imr) = (self.frame, self.data, self.xr, self.rer, self.imr);
@@ -205,8 +285,8 @@ impl<DB: DrawingBackend> Views<'_, '_, DB> {
             y: rer,
             z: imr,
         };
-        let mut chart = b.build(&area, 10)?;
-        set_view(&mut chart, 0.55, 0.3, 0.84);
+        let mut chart = b.build(&area, 4)?;
+        set_view(&mut chart, 0.55, 0.3, 0.9);
         let edges = b.edges(&chart);
         // No Im tick label at the corner shared with the speed axis (the labels would overlap).
         let corner = edges.x.2;
@@ -229,8 +309,23 @@ impl<DB: DrawingBackend> Views<'_, '_, DB> {
         }
         let at =
             |p: &Pt| (inside(p.z.re, rer) && inside(p.z.im, imr)).then_some((p.v, p.z.re, p.z.im));
-        marks::draw(&mut chart, &marks_of(&data.pts, |_| true, at), self.r)?;
-        let gap = (frame.sz.tick * 2.4).round() as i32;
+        let to_px = |c: &(f64, f64, f64)| chart.as_coord_spec().translate(c);
+        let fpx = |c: &(f64, f64, f64)| {
+            let (a, b) = to_px(c);
+            (f64::from(a), f64::from(b))
+        };
+        let (w, h) = area.dim_in_pixel();
+        let bs = branches(&data.pts, |_| true, at, fpx, 0.25 * f64::from(w.min(h)));
+        let look = self.look;
+        draw_branches(
+            frame.root,
+            &bs,
+            to_px,
+            (look.width, look.dash),
+            look.markers,
+            look.r,
+        )?;
+        let gap = (frame.sz.tick * 1.5).round() as i32;
         let (im_desc, re_desc) = (format!("Im {l} (rad/s)"), format!("Re {l} (1/s)"));
         frame.name_axes_3d(
             edges.pixels(&chart),

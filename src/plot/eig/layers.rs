@@ -3,11 +3,14 @@
 
 use super::super::frame::{Chart2d, Frame, Mesh, Sizes};
 use super::super::legend;
-use super::super::marks::{self, Mark};
-use super::super::style::{self, CAPSIZE, DOUBLE, GRID_BOLD, GRID_LIGHT, STABLE, WEAVE, ZERO};
+use super::super::style::{
+    self, CAPSIZE, DOUBLE, GRID_BOLD, GRID_LIGHT, STABLE, WEAVE, ZERO_UNDER,
+};
 use super::super::{DrawResult, de};
 use super::clip::inside;
 use super::data::{Data, Pt};
+use super::lines::{Branch, Dash, branches, draw_branches, join_double_roots};
+use crate::plot::DrawError;
 use crate::stability::DoubleRoot;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -34,11 +37,22 @@ pub(super) fn draw_speed_view<DB: DrawingBackend>(
     draw_stable(chart, data, x, y)?;
     frame.draw_mesh(chart, &mesh("speed v (m/s)", y_desc))?;
     draw_hzero(chart, x, y)?;
-    draw_speed_lines(chart, data, y, frame.sz)
+    draw_speed_lines(frame.root, chart, data, y, frame.sz, Dash::Solid)
 }
 
-/// The markers of the eigenvalues for which `keep` holds, at `at(p)`, and the diamonds of the double
-/// roots at `double_at(d)`, those inside the ranges `x`, `y` of the chart; markers of radius `r`.
+/// How the eigenvalue lines of a chart look: their width (px), a bike's line style, markers at every
+/// sample, the markers' radius (px).
+#[derive(Clone, Copy)]
+pub(super) struct Look {
+    pub(super) width: u32,
+    pub(super) dash: Dash,
+    pub(super) markers: bool,
+    pub(super) r: i32,
+}
+
+/// The lines of the eigenvalues for which `keep` holds, at `at(p)`, joined to the double roots at
+/// `double_at(d)`, and the diamonds of the double roots, those inside the ranges `x`, `y` of the
+/// chart. Returns the branches drawn (pixels), for the curve labels.
 #[allow(clippy::too_many_arguments)]
 pub(super) fn draw_eigenvalues<'c, DB: DrawingBackend + 'c>(
     root: &DrawingArea<DB, Shift>,
@@ -48,14 +62,52 @@ pub(super) fn draw_eigenvalues<'c, DB: DrawingBackend + 'c>(
     at: impl Fn(&Pt) -> (f64, f64),
     double_at: impl Fn(&DoubleRoot) -> (f64, f64),
     (x, y): ((f64, f64), (f64, f64)),
-    r: i32,
-) -> DrawResult {
+    look: Look,
+) -> Result<Vec<Branch<(f64, f64)>>, DrawError> {
     let shown = |p: &Pt| {
         let (a, b) = at(p);
         (inside(a, x) && inside(b, y)).then_some((a, b))
     };
-    marks::draw(chart, &marks_of(&data.pts, keep, shown), r)?;
-    draw_double_markers(root, chart, data.doubles.iter().map(double_at), x, y, r + 4)
+    let (_, rows) = chart.plotting_area().get_pixel_range();
+    let plot_h = f64::from(rows.end - rows.start);
+    let px = |c: &(f64, f64)| {
+        let (a, b) = chart.backend_coord(c);
+        (f64::from(a), f64::from(b))
+    };
+    let mut bs = branches(&data.pts, keep, shown, px, 0.25 * plot_h);
+    let doubles: Vec<(f64, (f64, f64))> = data
+        .doubles
+        .iter()
+        .map(|d| (d.speed, double_at(d)))
+        .filter(|(_, c)| inside(c.0, x) && inside(c.1, y))
+        .collect();
+    join_double_roots(&mut bs, &doubles, data.step(), 0.12 * plot_h, px);
+    let to_px = |c: &(f64, f64)| chart.backend_coord(c);
+    draw_branches(
+        root,
+        &bs,
+        to_px,
+        (look.width, look.dash),
+        look.markers,
+        look.r,
+    )?;
+    draw_double_markers(
+        root,
+        chart,
+        data.doubles.iter().map(double_at),
+        x,
+        y,
+        look.r + 3,
+    )?;
+    Ok(bs
+        .into_iter()
+        .map(|b| Branch {
+            pts: b.pts.iter().map(&px).collect(),
+            mode: b.mode,
+            real: b.real,
+            ends: b.ends,
+        })
+        .collect())
 }
 
 /// Shading of the stable speeds, clipped to the chart.
@@ -83,19 +135,22 @@ pub(super) fn draw_hzero<DB: DrawingBackend>(
         chart
             .draw_series(std::iter::once(PathElement::new(
                 vec![(x.0, 0.0), (x.1, 0.0)],
-                style::line(ZERO, 1),
+                style::line(ZERO_UNDER, 1),
             )))
             .map_err(de)?;
     }
     Ok(())
 }
 
-/// The weave, capsize and double-root speeds as vertical lines over the chart's height.
-fn draw_speed_lines<DB: DrawingBackend>(
+/// The weave, capsize and double-root speeds of `data` as vertical lines over the chart's height,
+/// the weave and capsize lines in the line style `dash`.
+pub(super) fn draw_speed_lines<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
     chart: &mut Chart2d<'_, DB>,
     data: &Data,
     y: (f64, f64),
     sz: Sizes,
+    dash: Dash,
 ) -> DrawResult {
     let w = (sz.marker - 1).max(2) as u32;
     for d in &data.doubles {
@@ -113,42 +168,14 @@ fn draw_speed_lines<DB: DrawingBackend>(
         (data.critical.capsize, CAPSIZE),
     ] {
         if let Some(v) = v {
-            chart
-                .draw_series(std::iter::once(PathElement::new(
-                    vec![(v, y.0), (v, y.1)],
-                    style::line(c, w),
-                )))
-                .map_err(de)?;
+            let pts = [
+                chart.backend_coord(&(v, y.0)),
+                chart.backend_coord(&(v, y.1)),
+            ];
+            dash.draw(root, &pts, style::line(c, w))?;
         }
     }
     Ok(())
-}
-
-/// The markers of the points `pts` (those for which `keep` holds) at `at(p)`, where inside the chart.
-pub(super) fn marks_of<C>(
-    pts: &[Pt],
-    keep: impl Fn(&Pt) -> bool,
-    at: impl Fn(&Pt) -> Option<C>,
-) -> Vec<Mark<C>> {
-    pts.iter()
-        .filter(|p| keep(p))
-        .filter_map(|p| {
-            let sign = if p.real {
-                0
-            } else if p.z.im > 0.0 {
-                1
-            } else {
-                -1
-            };
-            at(p).map(|c| Mark {
-                at: c,
-                mode: p.mode,
-                real: p.real,
-                sign,
-                k: p.k,
-            })
-        })
-        .collect()
 }
 
 /// Diamonds at the double roots (v, s) shown in the chart.

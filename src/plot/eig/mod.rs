@@ -9,6 +9,8 @@ mod clip;
 mod data;
 mod four;
 mod layers;
+mod lines;
+mod tags;
 mod v_re;
 
 pub use data::SpeedRange;
@@ -43,6 +45,13 @@ pub struct EigOptions {
     pub size: Option<(u32, u32)>,
     /// The TrueType font file; `None` searches [`super::FONT_SEARCH_PATHS`].
     pub font: Option<PathBuf>,
+    /// A marker at every sample too (without it, only where the samples are sparse).
+    pub markers: bool,
+    /// [`eig`]: a legend of the symbols below the plot (the curves carry their modes' names; an
+    /// overlay always has its legend of bikes).
+    pub legend: bool,
+    /// A subtitle under the title line.
+    pub subtitle: Option<String>,
 }
 
 impl Default for EigOptions {
@@ -52,6 +61,9 @@ impl Default for EigOptions {
             window: Some((-10.0, 10.0)),
             size: None,
             font: None,
+            markers: false,
+            legend: false,
+            subtitle: None,
         }
     }
 }
@@ -76,14 +88,15 @@ pub struct PlotInfo {
 /// (`.png` or `.svg`), titled `name`.
 ///
 /// Each mode (weave, capsize, castor and the pair names, labelled along its branch by
-/// [`crate::eigen::labelled_table`]) has a colour; a real eigenvalue
-/// is a filled dot at every speed (dense enough to read as a dark curve), the real part of a
-/// complex pair a light line with hollow rings spaced along it. With `opts.imag`, |Im λ| of each
-/// pair is a dashed curve in the mode's colour. The stable speeds are shaded light green; the
-/// weave, capsize and double-root speeds are vertical lines labelled with their values ("weave
-/// 4.2924 m/s") in a strip above the plot area, and the double eigenvalues are diamonds. The legend
-/// is a column to the right of the plot area, the subtitle gives the speed range, the stable speeds
-/// and what the window clipped.
+/// [`crate::eigen::labelled_table`]) is a thin line in its colour, joined along speed where the
+/// branch continues (never across a gap, the window's edge or a jump), and its name is written on
+/// the curve where the curve is clear of the others; markers only where the samples are sparse or
+/// with `opts.markers`. With `opts.imag`, |Im λ| of each pair is a dashed curve in the mode's colour.
+/// The stable speeds are shaded light green; the weave, capsize and double-root speeds are vertical
+/// lines labelled with their values ("weave 4.2924 m/s") in a strip above the plot area, and the
+/// double eigenvalues are diamonds. The zero line lies under the data. One title line, the
+/// subtitle `opts.subtitle` if any, a small grey note on what the window clipped, a legend below
+/// with `opts.legend`.
 pub fn eig(
     m: &Matrices,
     name: &str,
@@ -91,16 +104,42 @@ pub fn eig(
     opts: &EigOptions,
     out: &Path,
 ) -> Result<PlotInfo, PlotError> {
+    eig_overlay(&[(m, name)], name, speeds, opts, out)
+}
+
+/// [`eig`] of several bikes in one plot, titled `title`: one line style per bike (solid, dashed,
+/// dotted, in turn), one colour per mode, a legend of the bikes below; the stable speeds of the
+/// first bike alone are shaded, every bike's critical speeds are lines in its style.
+pub fn eig_overlay(
+    bikes: &[(&Matrices, &str)],
+    title: &str,
+    speeds: &SpeedRange,
+    opts: &EigOptions,
+    out: &Path,
+) -> Result<PlotInfo, PlotError> {
     let size = opts.size.unwrap_or((1200, 800));
+    let Some(((m, _), rest)) = bikes.split_first() else {
+        return Err(PlotError::NoData);
+    };
     let p = prepare(m, speeds, opts, out, size, (640, 420))?;
-    let (yr, clip) = clip::eig_axis(&p.data, p.window, opts.imag);
+    let mut others = Vec::with_capacity(rest.len());
+    for (m, _) in rest {
+        others.push(Data::new(m, speeds)?);
+    }
+    let all: Vec<&Data> = std::iter::once(&p.data).chain(others.iter()).collect();
+    let (yr, clip) = clip::eig_axis(&all, p.window, opts.imag);
     let fig = EigFigure {
         plot: Plot {
             p: &p,
-            name,
+            name: title,
             clip: &clip,
+            subtitle: opts.subtitle.as_deref(),
         },
+        bikes: all.iter().zip(bikes).map(|(d, (_, n))| (*d, *n)).collect(),
         imag: opts.imag,
+        markers: opts.markers,
+        legend: opts.legend || bikes.len() > 1,
+        symbols: opts.legend,
         yr,
     };
     render(&fig, out, size)?;
@@ -132,7 +171,9 @@ pub fn eig4(
             p: &p,
             name,
             clip: &clip,
+            subtitle: opts.subtitle.as_deref(),
         },
+        markers: opts.markers,
         rer,
         imr,
     };
@@ -200,25 +241,22 @@ struct Plot<'a> {
     p: &'a Prepared,
     name: &'a str,
     clip: &'a Clip,
+    subtitle: Option<&'a str>,
 }
 
 impl Plot<'_> {
-    /// Opens the frame of a figure whose text is sized for `reference` (px): the title, the subtitle
-    /// (the speeds and the stable ones) and the note on what the window clipped.
+    /// Opens the frame of a figure whose text is sized for `reference` (px): the title line and
+    /// the subtitle, if any.
     fn open<'r, DB: DrawingBackend>(
         &'r self,
         root: &'r DrawingArea<DB, Shift>,
         reference: (f64, f64),
     ) -> Result<Frame<'r, DB>, DrawError> {
-        let note = self.clip.note(&self.p.font, self.p.window);
-        let sub = self.p.data.subtitle();
-        Frame::open(
-            root,
-            &self.p.font,
-            reference,
-            self.name,
-            &sub,
-            note.as_slice(),
-        )
+        Frame::open_lines(root, &self.p.font, reference, self.name, self.subtitle)
+    }
+
+    /// The note on what the window clipped, if anything.
+    fn note(&self) -> Option<String> {
+        self.clip.note(&self.p.font, self.p.window)
     }
 }

@@ -1,16 +1,18 @@
-//! The v–Re λ plot of [`super::eig`]: one chart against speed with the critical speeds labelled in a
-//! strip above it (their labels placed in rows so they never overlap, leader lines down to the
-//! lines), optionally |Im λ| as dashed curves, the legend in a column beside it.
+//! The v–Re λ plot of [`super::eig`] (one bike, or several overlaid): one chart against speed with
+//! the critical speeds labelled in a strip above it (their labels placed in rows so they never
+//! overlap, leader lines down to the lines), the modes' names on their curves, optionally |Im λ| as
+//! dashed curves, the legend (if any) and the note on what the window clipped below.
 
 use super::super::frame::{Chart2d, Frame, Margins, Sizes};
-use super::super::legend::Symbol;
-use super::super::marks;
-use super::super::style::{self, INK};
+use super::super::legend::{self, Entry, Symbol};
+use super::super::style::{self, CAPSIZE, DOUBLE, INK, NOTE, STABLE, WEAVE};
 use super::super::{DrawResult, Figure, de};
 use super::Plot;
 use super::clip::inside;
 use super::data::Data;
-use super::layers::{draw_eigenvalues, draw_speed_view};
+use super::layers::{Look, draw_eigenvalues, draw_hzero, draw_speed_lines, draw_stable, mesh};
+use super::lines::{Branch, Dash, sparse};
+use super::tags::{self, Obstacles, Wanted};
 use crate::eigen::Mode;
 use crate::plot::DrawError;
 use plotters::coord::Shift;
@@ -20,78 +22,278 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 /// The eigenvalue plot.
 pub(super) struct EigFigure<'a> {
     pub(super) plot: Plot<'a>,
+    /// Each bike's data and name, the first the one shaded.
+    pub(super) bikes: Vec<(&'a Data, &'a str)>,
     /// Also |Im λ|.
     pub(super) imag: bool,
+    /// A marker at every sample.
+    pub(super) markers: bool,
+    /// A legend below the plot.
+    pub(super) legend: bool,
+    /// The legend says what the symbols mean (`--legend`), not only which bike is which.
+    pub(super) symbols: bool,
     /// The value axis.
     pub(super) yr: (f64, f64),
 }
 
 impl Figure for EigFigure<'_> {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
-        let data = &self.plot.p.data;
         let frame = self.plot.open(root, (1200.0, 800.0))?;
         let sz = frame.sz;
-        let legend_w = (300.0 * frame.s).max(260.0).round() as i32;
-        let margins = Margins::new([8, 28, 6, 10], sz, (4.6, 3.8));
-        let (main, side) = frame.with_column(legend_w);
-        let xr = data.speed_axis();
-        let strip = LabelStrip::place(&frame, data, margins.plot_columns(&main), xr)?;
+        let note = self.plot.note();
+        let entries = if self.legend {
+            self.legend_entries(&frame)
+        } else {
+            Vec::new()
+        };
+        let note_h = if note.is_some() {
+            (sz.tick * 1.4).round() as i32
+        } else {
+            0
+        };
+        let legend_h = if entries.is_empty() {
+            0
+        } else {
+            frame.legend_height(&entries, frame.band_width())? + 6
+        };
+        let main = frame.above_band(note_h + legend_h);
+        let margins = Margins::new([8, 28, 6, 6], sz, (4.6, 3.6));
+        let xr = self.bikes[0].0.speed_axis();
+        let marked = self.marked_speeds();
+        let strip = LabelStrip::place(&frame, &marked, margins.plot_columns(&main), xr)?;
         let (_, chart_area) = main.split_vertically(strip.height);
         let mut chart = margins.build(&chart_area, xr, self.yr)?;
-        self.draw_chart(&frame, &mut chart, xr)?;
+        let drawn = self.draw_chart(&frame, &mut chart, xr)?;
         let (_, plot_rows) = chart.plotting_area().get_pixel_range();
         let plot_top = plot_rows.start;
         strip.draw(&frame, &chart, self.yr.1, plot_top - margins.top)?;
-        let entries = data.legend(frame.font, self.imag, false);
-        frame.draw_column_legend(&side, &entries, plot_top)
+        self.draw_tags(&frame, &chart, &drawn, xr)?;
+        if !entries.is_empty() {
+            let at = (20, frame.h - note_h - legend_h + 4);
+            legend::draw(
+                root,
+                frame.font,
+                &entries,
+                sz.legend,
+                at,
+                frame.band_width(),
+            )?;
+        }
+        if let Some(n) = note {
+            let st = frame
+                .font
+                .text(sz.tick, NOTE)
+                .pos(Pos::new(HPos::Right, VPos::Bottom));
+            root.draw_text(&n, &st, (frame.w - 10, frame.h - 4))
+                .map_err(de)?;
+        }
+        Ok(())
     }
 }
 
 impl EigFigure<'_> {
-    /// The chart: the speed view, |Im λ| with `imag`, the eigenvalues and the double roots.
+    /// The look of the lines of the `i`-th bike on a chart `plot_w` px wide.
+    fn look(&self, sz: Sizes, s: f64, i: usize, plot_w: i32) -> Look {
+        let count = self.bikes[0].0.speeds.count;
+        Look {
+            width: (2.0 * s).round().max(2.0) as u32,
+            dash: Dash::nth(i),
+            markers: self.markers || sparse(count, plot_w, 12.0),
+            r: (sz.marker - 1).max(2),
+        }
+    }
+
+    /// The critical speeds of every bike, with their labels, colours and bikes' line styles.
+    fn marked_speeds(&self) -> Vec<(f64, String, Symbol)> {
+        let mut all: Vec<(f64, String, Symbol)> = Vec::new();
+        for (d, _) in &self.bikes {
+            all.extend(d.marked_speeds());
+        }
+        all.sort_by(|a, b| a.0.total_cmp(&b.0));
+        all
+    }
+
+    /// The chart: the speed view, |Im λ| with `imag`, the eigenvalues and the double roots, of every
+    /// bike; returns the branches drawn (pixels) with their bikes' indices.
     fn draw_chart<'c, DB: DrawingBackend + 'c>(
         &self,
         frame: &Frame<'_, DB>,
         chart: &mut Chart2d<'c, DB>,
         xr: (f64, f64),
-    ) -> DrawResult {
-        let (data, yr) = (&self.plot.p.data, self.yr);
+    ) -> Result<Vec<(usize, Branch<(f64, f64)>)>, DrawError> {
+        let yr = self.yr;
         let l = frame.font.lambda();
         let y_desc = if self.imag {
             format!("Re {l} (1/s),  |Im {l}| (rad/s)")
         } else {
             format!("Re {l} (1/s)")
         };
-        draw_speed_view(frame, chart, data, (xr, yr), &y_desc)?;
-        if self.imag {
-            draw_abs_im(frame.root, chart, data, yr, frame.sz)?;
+        draw_stable(chart, self.bikes[0].0, xr, yr)?;
+        frame.draw_mesh(chart, &mesh("speed v (m/s)", &y_desc))?;
+        draw_hzero(chart, xr, yr)?;
+        let (cols, _) = chart.plotting_area().get_pixel_range();
+        let plot_w = cols.end - cols.start;
+        for (i, (data, _)) in self.bikes.iter().enumerate() {
+            draw_speed_lines(frame.root, chart, data, yr, frame.sz, Dash::nth(i))?;
         }
-        draw_eigenvalues(
-            frame.root,
-            chart,
-            data,
-            |p| p.rep,
-            |p| (p.v, p.z.re),
-            |d| (d.speed, d.eigenvalue),
-            (xr, yr),
-            frame.sz.marker,
-        )
+        let mut drawn = Vec::new();
+        for (i, (data, _)) in self.bikes.iter().enumerate() {
+            let look = self.look(frame.sz, frame.s, i, plot_w);
+            if self.imag {
+                draw_abs_im(frame.root, chart, data, yr, look, self.bikes.len() > 1)?;
+            }
+            let bs = draw_eigenvalues(
+                frame.root,
+                chart,
+                data,
+                |p| p.rep,
+                |p| (p.v, p.z.re),
+                |d| (d.speed, d.eigenvalue),
+                (xr, yr),
+                look,
+            )?;
+            drawn.extend(bs.into_iter().map(|b| (i, b)));
+        }
+        Ok(drawn)
+    }
+
+    /// The modes' names on the first bike's curves, clear of every curve and line.
+    fn draw_tags<DB: DrawingBackend>(
+        &self,
+        frame: &Frame<'_, DB>,
+        chart: &Chart2d<'_, DB>,
+        drawn: &[(usize, Branch<(f64, f64)>)],
+        xr: (f64, f64),
+    ) -> DrawResult {
+        let (cols, rows) = chart.plotting_area().get_pixel_range();
+        let area = (
+            f64::from(cols.start),
+            f64::from(rows.start),
+            f64::from(cols.end - cols.start),
+            f64::from(rows.end - rows.start),
+        );
+        let mut obs = Obstacles::new();
+        for (_, b) in drawn {
+            obs.add_line(&b.pts);
+        }
+        let px = |v: f64, y: f64| {
+            let (a, b) = chart.backend_coord(&(v, y));
+            (f64::from(a), f64::from(b))
+        };
+        for (v, _, _) in self.marked_speeds() {
+            if inside(v, xr) {
+                obs.add_line(&[px(v, self.yr.0), px(v, self.yr.1)]);
+            }
+        }
+        if self.yr.0 < 0.0 && self.yr.1 > 0.0 {
+            obs.add_line(&[px(xr.0, 0.0), px(xr.1, 0.0)]);
+        }
+        let tag_px = frame.sz.label;
+        let mut wanted = Vec::new();
+        for mode in Mode::ALL {
+            let lines: Vec<Vec<(f64, f64)>> = drawn
+                .iter()
+                .filter(|(i, b)| *i == 0 && b.mode == mode)
+                .map(|(_, b)| b.pts.clone())
+                .collect();
+            if lines.is_empty() {
+                continue;
+            }
+            let (w, h) = frame
+                .root
+                .estimate_text_size(mode.as_str(), &frame.font.text(tag_px, INK))
+                .map_err(de)?;
+            wanted.push(Wanted {
+                mode,
+                lines,
+                size: (f64::from(w), f64::from(h)),
+            });
+        }
+        let offset = (tag_px * 0.3).round().max(4.0);
+        for (mode, r) in tags::place(&wanted, &obs, area, offset) {
+            let c = style::darken(style::mode_color(mode), 0.15);
+            frame
+                .root
+                .draw_text(
+                    mode.as_str(),
+                    &frame
+                        .font
+                        .text(tag_px, c)
+                        .pos(Pos::new(HPos::Left, VPos::Top)),
+                    (r.0.round() as i32, r.1.round() as i32),
+                )
+                .map_err(de)?;
+        }
+        Ok(())
+    }
+
+    /// The legend below the plot: the bikes of an overlay with their line styles, and with
+    /// `--legend` what the symbols mean.
+    fn legend_entries<DB: DrawingBackend>(&self, frame: &Frame<'_, DB>) -> Vec<Entry> {
+        let l = frame.font.lambda();
+        let mut e = Vec::new();
+        if self.bikes.len() > 1 {
+            for (i, (_, name)) in self.bikes.iter().enumerate() {
+                let sym = match Dash::nth(i) {
+                    Dash::Solid => Symbol::Line(INK, 2),
+                    Dash::Dashed => Symbol::DashedLine(INK),
+                    Dash::Dotted => Symbol::Dotted(INK),
+                };
+                e.push(Entry::new(sym, *name));
+            }
+        }
+        if !self.symbols {
+            return e;
+        }
+        for mode in Mode::ALL {
+            if self
+                .bikes
+                .iter()
+                .any(|(d, _)| d.pts.iter().any(|p| p.mode == mode))
+            {
+                e.push(Entry::new(
+                    Symbol::Line(style::mode_color(mode), 2),
+                    mode.as_str(),
+                ));
+            }
+        }
+        if self.imag {
+            e.push(Entry::new(
+                Symbol::Dashed(INK),
+                format!("|Im {l}| of a pair"),
+            ));
+        }
+        let first = self.bikes[0].0;
+        if !first.stable.is_empty() {
+            e.push(Entry::new(Symbol::Swatch(STABLE), "stable speeds"));
+        }
+        if first.critical.weave.is_some() {
+            e.push(Entry::new(Symbol::Vertical(WEAVE), "weave speed"));
+        }
+        if first.critical.capsize.is_some() {
+            e.push(Entry::new(Symbol::Vertical(CAPSIZE), "capsize speed"));
+        }
+        if self.bikes.iter().any(|(d, _)| !d.doubles.is_empty()) {
+            e.push(Entry::new(Symbol::DoubleRoot(DOUBLE), "double root"));
+        }
+        e
     }
 }
 
-/// |Im λ| of each mode's complex pairs as dashed curves, broken where the pair is real or clipped.
+/// |Im λ| of each mode's complex pairs as dashed curves (in an overlay, in the bike's line style and
+/// a lighter colour), broken where the pair is real or clipped.
 fn draw_abs_im<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     chart: &Chart2d<'_, DB>,
     data: &Data,
     y: (f64, f64),
-    sz: Sizes,
+    look: Look,
+    overlay: bool,
 ) -> DrawResult {
-    let width = (sz.marker - 1).max(2) as u32;
     for mode in Mode::ALL.into_iter().rev() {
         let mut runs: Vec<Vec<(f64, f64)>> = vec![Vec::new()];
         // The points come grouped by speed, ascending.
-        for at_speed in data.pts.chunk_by(|a, b| a.v == b.v) {
+        for at_speed in data.pts.chunk_by(|a, b| a.k == b.k) {
             let pair = at_speed.iter().find(|p| p.mode == mode && p.rep && !p.real);
             match pair {
                 Some(p) if inside(p.z.im.abs(), y) => runs
@@ -105,10 +307,15 @@ fn draw_abs_im<DB: DrawingBackend>(
                 }
             }
         }
-        let style = style::line(style::mode_color(mode), width);
+        let c = style::mode_color(mode);
         for r in runs.into_iter().filter(|r| r.len() > 1) {
             let px: Vec<(i32, i32)> = r.iter().map(|p| chart.backend_coord(p)).collect();
-            marks::dashed(root, &px, 9.0, 6.0, style)?;
+            if overlay {
+                let st = style::line(style::lighten(c, 0.45), look.width);
+                look.dash.draw(root, &px, st)?;
+            } else {
+                super::super::marks::dashed(root, &px, 9.0, 6.0, style::line(c, look.width))?;
+            }
         }
     }
     Ok(())
@@ -127,19 +334,18 @@ struct LabelStrip {
 }
 
 impl LabelStrip {
-    /// Measures and places the labels of `data`'s critical speeds over the plot columns `cols` of a
+    /// Measures and places the labels of the critical speeds `marked` over the plot columns `cols` of a
     /// chart of speeds `xr`.
     fn place<DB: DrawingBackend>(
         frame: &Frame<'_, DB>,
-        data: &Data,
+        marked: &[(f64, String, Symbol)],
         (px0, px1): (i32, i32),
         xr: (f64, f64),
     ) -> Result<LabelStrip, DrawError> {
         let (font, sz) = (frame.font, frame.sz);
         let to_px = |v: f64| px0 as f64 + (v - xr.0) / (xr.1 - xr.0) * f64::from(px1 - px0);
-        let marked = data.marked_speeds();
         let mut labels = Vec::with_capacity(marked.len());
-        for (v, text, sym) in &marked {
+        for (v, text, sym) in marked {
             let c = match sym {
                 Symbol::Vertical(c) | Symbol::DoubleRoot(c) => *c,
                 _ => INK,
