@@ -26,6 +26,9 @@ pub(super) struct Branch<C> {
 /// among the points of that mode and sign (two real eigenvalues of one mode are two branches).
 type Key = (Mode, i8, usize);
 
+/// A branch still open: its key, the index of its last speed, its last pixel.
+type Open<C> = (Key, usize, (f64, f64), Branch<C>);
+
 /// The branches of `pts` (those for which `keep` holds), at `at(p)` (None: outside the view).
 ///
 /// A branch goes on from one speed to the next (index `k` one more) while the point of the same key
@@ -40,12 +43,12 @@ pub(super) fn branches<C: Clone>(
 ) -> Vec<Branch<C>> {
     let mut done: Vec<Branch<C>> = Vec::new();
     // The open branches: key, index of the last speed, last pixel.
-    let mut open: Vec<(Key, usize, (f64, f64), Branch<C>)> = Vec::new();
+    let mut open: Vec<Open<C>> = Vec::new();
     for at_speed in pts.chunk_by(|a, b| a.k == b.k) {
         let k = at_speed[0].k;
         let mut here: Vec<&Pt> = at_speed.iter().filter(|p| keep(p)).collect();
         here.sort_by(|a, b| b.z.re.total_cmp(&a.z.re));
-        let mut next: Vec<(Key, usize, (f64, f64), Branch<C>)> = Vec::new();
+        let mut next: Vec<Open<C>> = Vec::new();
         let mut rank: Vec<(Mode, i8, usize)> = Vec::new();
         for p in here {
             let sign = sign_of(p);

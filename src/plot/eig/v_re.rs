@@ -19,6 +19,9 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
+/// A branch drawn (pixels) and the index of its bike.
+type Drawn = (usize, Branch<(f64, f64)>);
+
 /// The eigenvalue plot.
 pub(super) struct EigFigure<'a> {
     pub(super) plot: Plot<'a>,
@@ -120,7 +123,7 @@ impl EigFigure<'_> {
         frame: &Frame<'_, DB>,
         chart: &mut Chart2d<'c, DB>,
         xr: (f64, f64),
-    ) -> Result<Vec<(usize, Branch<(f64, f64)>)>, DrawError> {
+    ) -> Result<Vec<Drawn>, DrawError> {
         let yr = self.yr;
         let l = frame.font.lambda();
         let y_desc = if self.imag {
