@@ -13,6 +13,7 @@ mod design;
 mod finish;
 mod frequency;
 mod fuzz;
+mod gallery;
 mod hostile;
 mod hostile_search;
 mod import;

@@ -61,6 +61,7 @@ fn the_two_mass_skate_findings_of_the_readme() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("tms");
     let rows = run("two-mass-skate.toml", &out);
+    crate::gallery::check_study_pictures("two-mass-skate", &out);
     let text = readme();
     assert_eq!(rows.len(), 131_072);
     let excluded = rows.iter().filter(|r| r["status"] == "excluded").count();
@@ -215,6 +216,7 @@ fn the_no_trail_no_gyro_findings_of_the_readme() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("ntng");
     let rows = run("no-trail-no-gyro.toml", &out);
+    crate::gallery::check_study_pictures("no-trail-no-gyro", &out);
     let text = readme();
     assert_eq!(rows.len(), 524_288);
     let st: Vec<&Row> = rows.iter().filter(|r| stable(r)).collect();
@@ -253,7 +255,9 @@ fn the_no_trail_no_gyro_findings_of_the_readme() {
 #[test]
 fn the_kick_recovery_findings_of_the_readme() {
     let dir = tempfile::tempdir().unwrap();
-    let rows = run("kick-recovery.toml", &dir.path().join("kick"));
+    let out = dir.path().join("kick");
+    let rows = run("kick-recovery.toml", &out);
+    crate::gallery::check_study_pictures("kick-recovery", &out);
     let text = readme();
     assert_eq!(rows.len(), 3600);
     let at =
