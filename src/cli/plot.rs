@@ -102,11 +102,10 @@ pub struct PolesArgs {
 /// Options shared by every picture of one bike.
 #[derive(Debug, clap::Args)]
 pub struct Common {
-    /// The picture file: .png or .svg [default: <bike file stem>-<command>.png in the current folder]
+    /// The picture file: .png, .svg or .pdf [default: <bike file stem>-<command>.png in the current folder]
     #[arg(long)]
     out: Option<PathBuf>,
-    /// A TrueType font file for the text [default: the first of the system fonts searched, e.g.
-    /// /usr/share/fonts/truetype/dejavu/DejaVuSans.ttf]
+    /// A TrueType font file for the text [default: the embedded DejaVu Sans]
     #[arg(long)]
     font: Option<PathBuf>,
     /// Picture size WIDTHxHEIGHT in pixels (text scales with it) [default: 1200x800; eig4 1600x1200]
@@ -156,7 +155,7 @@ pub struct StudyArgs {
     /// must be the run's)
     #[arg(long)]
     study: Option<PathBuf>,
-    /// A TrueType font file for the text [default: the first of the system fonts searched]
+    /// A TrueType font file for the text [default: the embedded DejaVu Sans]
     #[arg(long)]
     font: Option<PathBuf>,
 }

@@ -163,7 +163,7 @@ pub struct MergeArgs {
     out: PathBuf,
     /// The shards' results folders [default: OUT, where shards that shared one folder wrote]
     dirs: Vec<PathBuf>,
-    /// The TTF font for the study's [[plot]] pictures [default: a system font such as DejaVu Sans]
+    /// The TTF font for the study's [[plot]] pictures [default: the embedded DejaVu Sans]
     #[arg(long)]
     font: Option<PathBuf>,
     /// No summary (errors are still printed)

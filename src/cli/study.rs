@@ -34,7 +34,7 @@ pub struct RunArgs {
     /// with --shard, only that shard's own files
     #[arg(long)]
     fresh: bool,
-    /// The TTF font for the study's [[plot]] pictures [default: a system font such as DejaVu Sans]
+    /// The TTF font for the study's [[plot]] pictures [default: the embedded DejaVu Sans]
     #[arg(long)]
     font: Option<PathBuf>,
     /// Compute nothing: read every table of the complete results and check its length and SHA-256

@@ -1,9 +1,11 @@
-//! Finding and registering the TrueType font the pictures' text is drawn with.
+//! The TrueType font the pictures' text is drawn with: the embedded DejaVu Sans, or a file the caller
+//! names (`--font`).
 //!
 //! plotters (with its `ab_glyph` feature) draws text only with fonts registered at run time, under a
 //! family name, from bytes that live for the rest of the process. A font file is therefore read once
 //! per process and path, leaked, and registered under a family name of its own (the file stem, then
-//! `sans-serif`, which is also what an SVG viewer falls back to).
+//! `sans-serif`, which is also what an SVG viewer falls back to); the embedded font is registered as
+//! `DejaVuSans, sans-serif`.
 
 use super::PlotError;
 use plotters::style::text_anchor::Pos;
@@ -11,39 +13,31 @@ use plotters::style::{Color, FontFamily, FontStyle, IntoFont, RGBColor, TextStyl
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
-/// Where [`Font::load`] looks for a font when the caller names none, in this order: DejaVu Sans
-/// (Debian and Ubuntu `fonts-dejavu-core`, Fedora, Arch, Alpine, FreeBSD), Liberation Sans, Noto
-/// Sans, FreeSans, then the usual macOS and Windows Arial.
-pub const FONT_SEARCH_PATHS: &[&str] = &[
-    "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf",
-    "/usr/share/fonts/dejavu-sans-fonts/DejaVuSans.ttf",
-    "/usr/share/fonts/dejavu/DejaVuSans.ttf",
-    "/usr/share/fonts/TTF/DejaVuSans.ttf",
-    "/usr/share/fonts/ttf-dejavu/DejaVuSans.ttf",
-    "/usr/local/share/fonts/dejavu/DejaVuSans.ttf",
-    "/usr/share/fonts/truetype/liberation/LiberationSans-Regular.ttf",
-    "/usr/share/fonts/truetype/liberation2/LiberationSans-Regular.ttf",
-    "/usr/share/fonts/liberation-sans/LiberationSans-Regular.ttf",
-    "/usr/share/fonts/liberation/LiberationSans-Regular.ttf",
-    "/usr/share/fonts/truetype/noto/NotoSans-Regular.ttf",
-    "/usr/share/fonts/noto/NotoSans-Regular.ttf",
-    "/usr/share/fonts/google-noto/NotoSans-Regular.ttf",
-    "/usr/share/fonts/truetype/freefont/FreeSans.ttf",
-    "/System/Library/Fonts/Supplemental/Arial.ttf",
-    "/Library/Fonts/Arial.ttf",
-    "C:\\Windows\\Fonts\\arial.ttf",
-];
+/// The font every picture is drawn with unless the caller names another: DejaVu Sans 2.37
+/// (Debian's `fonts-dejavu-core`, byte for byte its `DejaVuSans.ttf`), embedded in the binary so
+/// that every machine draws the same pixels. Its licence is `src/plot/fonts/DejaVuSans-LICENSE.txt`.
+pub const EMBEDDED_FONT: &[u8] = include_bytes!("fonts/DejaVuSans.ttf");
+
+/// The name the embedded font is reported under.
+pub const EMBEDDED_FONT_NAME: &str = "DejaVu Sans 2.37 (embedded)";
 
 /// A TrueType font registered with plotters, ready to draw text.
 #[derive(Debug, Clone)]
 pub struct Font {
-    path: PathBuf,
+    /// The file, or `None` for [`EMBEDDED_FONT`].
+    path: Option<PathBuf>,
+    bytes: &'static [u8],
     family: &'static str,
     greek: bool,
 }
 
 /// The fonts registered so far in this process, by path.
 static REGISTERED: Mutex<Vec<Font>> = Mutex::new(Vec::new());
+
+/// The fonts registered so far, in order.
+pub(crate) fn registered() -> Vec<Font> {
+    REGISTERED.lock().unwrap_or_else(|e| e.into_inner()).clone()
+}
 
 /// The parsed fonts by family name, for [`super::text::CrispText`].
 static GLYPHS: Mutex<Vec<(&'static str, ab_glyph::FontRef<'static>)>> = Mutex::new(Vec::new());
@@ -59,45 +53,47 @@ const NEEDED: &str = "0123456789.-+()/|: abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLM
 
 impl Font {
     /// The font to draw with: the file `explicit` if given (an error if it is missing or not a usable
-    /// TrueType/OpenType font), otherwise the first usable file of [`FONT_SEARCH_PATHS`], preferring
-    /// one with Greek letters. Reads no environment variables.
+    /// TrueType/OpenType font), otherwise the embedded DejaVu Sans ([`EMBEDDED_FONT`]). Reads no
+    /// environment variables and no system font.
     ///
-    /// Errors: [`PlotError::NoFont`] listing the paths tried, or [`PlotError::BadFont`] for an
-    /// explicit file that exists but cannot be used.
+    /// Errors: [`PlotError::NoFont`] for an explicit file that does not exist, or
+    /// [`PlotError::BadFont`] for one that exists but cannot be used.
     pub fn load(explicit: Option<&Path>) -> Result<Font, PlotError> {
-        if let Some(path) = explicit {
-            if !path.is_file() {
-                return Err(PlotError::NoFont {
-                    tried: vec![path.to_path_buf()],
-                });
-            }
-            return register(path).map_err(|reason| PlotError::BadFont {
-                path: path.to_path_buf(),
-                reason,
+        let Some(path) = explicit else {
+            return Ok(Font::embedded());
+        };
+        if !path.is_file() {
+            return Err(PlotError::NoFont {
+                tried: vec![path.to_path_buf()],
             });
         }
-        let mut tried = Vec::new();
-        let mut without_greek = None;
-        for p in FONT_SEARCH_PATHS {
-            let path = Path::new(p);
-            tried.push(path.to_path_buf());
-            if !path.is_file() {
-                continue;
-            }
-            match register(path) {
-                Ok(f) if f.greek => return Ok(f),
-                Ok(f) => {
-                    without_greek.get_or_insert(f);
-                }
-                Err(_) => {}
-            }
-        }
-        without_greek.ok_or(PlotError::NoFont { tried })
+        register(Some(path)).map_err(|reason| PlotError::BadFont {
+            path: path.to_path_buf(),
+            reason,
+        })
     }
 
-    /// The font file.
-    pub fn path(&self) -> &Path {
-        &self.path
+    /// The embedded DejaVu Sans ([`EMBEDDED_FONT`]), registered once per process.
+    pub fn embedded() -> Font {
+        register(None).expect("the embedded DejaVu Sans is a usable font")
+    }
+
+    /// The font file; `None` for the embedded font.
+    pub fn path(&self) -> Option<&Path> {
+        self.path.as_deref()
+    }
+
+    /// What the font is: its file, or [`EMBEDDED_FONT_NAME`].
+    pub fn describe(&self) -> String {
+        match &self.path {
+            Some(p) => p.display().to_string(),
+            None => EMBEDDED_FONT_NAME.to_string(),
+        }
+    }
+
+    /// The font's bytes (a TrueType/OpenType file), for a PDF's font database.
+    pub fn bytes(&self) -> &'static [u8] {
+        self.bytes
     }
 
     /// The family name it is registered under with plotters (also the SVG `font-family`).
@@ -143,17 +139,25 @@ pub enum FontProblem {
     Refused,
 }
 
-/// Reads, checks and registers the font at `path` (once per process and path).
-fn register(path: &Path) -> Result<Font, FontProblem> {
-    let key = path.canonicalize().unwrap_or_else(|_| path.to_path_buf());
+/// Reads, checks and registers the font at `path`, or the embedded font for `None` (once per
+/// process and path).
+fn register(path: Option<&Path>) -> Result<Font, FontProblem> {
+    let key = path.map(|p| p.canonicalize().unwrap_or_else(|_| p.to_path_buf()));
     let mut reg = REGISTERED.lock().unwrap_or_else(|e| e.into_inner());
     if let Some(f) = reg.iter().find(|f| f.path == key) {
         return Ok(f.clone());
     }
-    let bytes = std::fs::read(path).map_err(FontProblem::Unreadable)?;
+    let read;
+    let bytes: &[u8] = match path {
+        Some(p) => {
+            read = std::fs::read(p).map_err(FontProblem::Unreadable)?;
+            &read
+        }
+        None => EMBEDDED_FONT,
+    };
     let (greek, missing) = {
         use ab_glyph::Font as _;
-        let font = ab_glyph::FontRef::try_from_slice(&bytes).map_err(|_| FontProblem::NotAFont)?;
+        let font = ab_glyph::FontRef::try_from_slice(bytes).map_err(|_| FontProblem::NotAFont)?;
         let has = |c: char| font.glyph_id(c).0 != 0;
         (
             has('λ'),
@@ -166,10 +170,13 @@ fn register(path: &Path) -> Result<Font, FontProblem> {
     if !missing.is_empty() {
         return Err(FontProblem::Lacks(missing));
     }
+    // The embedded font takes the family name the system's DejaVuSans.ttf had, so SVG files name
+    // the same family as before.
     let stem = key
-        .file_stem()
+        .as_deref()
+        .and_then(|k| k.file_stem())
         .and_then(|s| s.to_str())
-        .unwrap_or("font")
+        .unwrap_or(if key.is_none() { "DejaVuSans" } else { "font" })
         .replace([',', '"', '\''], "");
     let mut family = format!("{stem}, sans-serif");
     let mut n = 2;
@@ -177,7 +184,10 @@ fn register(path: &Path) -> Result<Font, FontProblem> {
         family = format!("{stem}-{n}, sans-serif");
         n += 1;
     }
-    let bytes: &'static [u8] = Box::leak(bytes.into_boxed_slice());
+    let bytes: &'static [u8] = match path {
+        Some(_) => Box::leak(bytes.to_vec().into_boxed_slice()),
+        None => EMBEDDED_FONT,
+    };
     let family: &'static str = Box::leak(family.into_boxed_str());
     plotters::style::register_font(family, FontStyle::Normal, bytes)
         .map_err(|_| FontProblem::Refused)?;
@@ -188,6 +198,7 @@ fn register(path: &Path) -> Result<Font, FontProblem> {
         .push((family, parsed));
     let font = Font {
         path: key,
+        bytes,
         family,
         greek,
     };

@@ -15,10 +15,10 @@
 //!   with the stable region outlined and weave and capsize contours; scatters of any two columns of
 //!   the results table (a sampled study's picture).
 //!
-//! The format follows the output file's extension (`.png` or `.svg`, see [`Format`]). Text needs a
-//! TrueType font, found at run time ([`Font`]): the caller's file if given, else the first usable
-//! one of [`FONT_SEARCH_PATHS`]; without one, plotting fails with [`PlotError::NoFont`] rather than
-//! drawing a picture without text. The module never reads environment variables and never prints.
+//! The format follows the output file's extension (`.png`, `.svg` or `.pdf`, see [`Format`]). Text is
+//! drawn with a TrueType font ([`Font`]): the caller's file if given, else DejaVu Sans, embedded in
+//! the binary ([`EMBEDDED_FONT`]), so no picture depends on the system's fonts. The module never
+//! reads environment variables and never prints.
 //!
 //! Pictures are deterministic: the same inputs, options and font give byte-identical files.
 //!
@@ -41,6 +41,7 @@ mod font;
 mod frame;
 mod legend;
 mod marks;
+mod pdf;
 mod simulate;
 mod style;
 #[cfg(test)]
@@ -53,8 +54,9 @@ pub use diagram::{
     DiagramInfo, DiagramOptions, diagram, disk_radius, dumbbell_arms, rim_inner_radius,
 };
 pub use eig::{EigOptions, PlotInfo, SpeedRange, eig, eig4};
-pub use font::{FONT_SEARCH_PATHS, Font, FontProblem};
+pub use font::{EMBEDDED_FONT, EMBEDDED_FONT_NAME, Font, FontProblem};
 pub use simulate::{SimulateOptions, simulate};
+pub use text::{TextBox, text_box};
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -63,11 +65,10 @@ use std::path::{Path, PathBuf};
 /// What can go wrong while making a picture.
 #[derive(Debug, thiserror::Error)]
 pub enum PlotError {
-    /// No usable TrueType font: the caller's font file is missing, or none of the well-known
-    /// locations holds one.
+    /// The caller's font file does not exist.
     #[error(
-        "no usable font found (tried: {}); install one (Debian/Ubuntu: `apt-get install fonts-dejavu-core`) \
-         or pass a TrueType font file with --font FILE",
+        "font {}: no such file (--font FILE takes a TrueType font file; without --font the \
+         embedded DejaVu Sans is used)",
         display_paths(.tried)
     )]
     NoFont {
@@ -83,7 +84,7 @@ pub enum PlotError {
         reason: FontProblem,
     },
     /// The output file's extension names no supported format.
-    #[error("{}: unsupported picture format; the file name must end in .png or .svg", .path.display())]
+    #[error("{}: unsupported picture format; the file name must end in .png, .svg or .pdf", .path.display())]
     Format {
         /// The output path.
         path: PathBuf,
@@ -176,7 +177,7 @@ fn display_paths(paths: &[PathBuf]) -> String {
 pub use crate::study::plot::ImageFormat as Format;
 
 impl Format {
-    /// The format for the output path `path`: `.png` or `.svg`, anything else is [`PlotError::Format`].
+    /// The format for the output path `path`: `.png`, `.svg` or `.pdf`, anything else is [`PlotError::Format`].
     pub fn from_path(path: &Path) -> Result<Format, PlotError> {
         let ext = path
             .extension()
@@ -185,6 +186,7 @@ impl Format {
         match ext.as_deref() {
             Some("png") => Ok(Format::Png),
             Some("svg") => Ok(Format::Svg),
+            Some("pdf") => Ok(Format::Pdf),
             _ => Err(PlotError::Format {
                 path: path.to_path_buf(),
             }),
@@ -231,6 +233,18 @@ pub(crate) fn render(fig: &impl Figure, out: &Path, size: (u32, u32)) -> Result<
             root.fill(&WHITE).map_err(de).map_err(wrap)?;
             fig.draw(&root).map_err(wrap)?;
             root.present().map_err(de).map_err(wrap)?;
+        }
+        Format::Pdf => {
+            let mut svg = String::new();
+            {
+                let root =
+                    text::XmlText::new(SVGBackend::with_string(&mut svg, size)).into_drawing_area();
+                root.fill(&WHITE).map_err(de).map_err(wrap)?;
+                fig.draw(&root).map_err(wrap)?;
+                root.present().map_err(de).map_err(wrap)?;
+            }
+            let bytes = pdf::from_svg(&svg).map_err(wrap)?;
+            std::fs::write(out, bytes).map_err(de).map_err(wrap)?;
         }
     }
     Ok(format)

@@ -23,7 +23,7 @@ pub struct SimulateOptions {
     pub rates: bool,
     /// Picture size in pixels; `None`: 1200 × 800.
     pub size: Option<(u32, u32)>,
-    /// The TrueType font file; `None` searches [`super::FONT_SEARCH_PATHS`].
+    /// The TrueType font file; `None` draws with the embedded DejaVu Sans.
     pub font: Option<PathBuf>,
 }
 

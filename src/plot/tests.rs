@@ -35,20 +35,6 @@ fn scratch(test: &str) -> Scratch {
     Scratch(d)
 }
 
-/// Whether a font is installed where [`Font::load`] looks. The drawing tests need one; without any
-/// (`apt-get install fonts-dejavu-core`) they are skipped, but a font that is present and fails to
-/// load still fails them.
-#[allow(clippy::print_stderr)]
-fn have_font() -> bool {
-    let any = FONT_SEARCH_PATHS.iter().any(|p| Path::new(p).is_file());
-    if !any {
-        eprintln!(
-            "no font in FONT_SEARCH_PATHS (apt-get install fonts-dejavu-core): drawing test skipped"
-        );
-    }
-    any
-}
-
 fn svg_text(path: &Path) -> String {
     std::fs::read_to_string(path).unwrap()
 }
@@ -106,10 +92,7 @@ fn bad_speed_ranges_are_errors() {
         count: 10,
     };
     let err = eig(&benchmark(), NAME, &bad, &EigOptions::default(), &out);
-    if have_font() {
-        assert!(matches!(err, Err(PlotError::Speeds { .. })), "{err:?}");
-    }
-    assert!(err.is_err());
+    assert!(matches!(err, Err(PlotError::Speeds { .. })), "{err:?}");
     assert!(!out.exists());
 }
 
@@ -120,6 +103,7 @@ fn format_follows_the_extension() {
         Format::Png
     );
     assert_eq!(Format::from_path(Path::new("b.SVG")).unwrap(), Format::Svg);
+    assert_eq!(Format::from_path(Path::new("b.pdf")).unwrap(), Format::Pdf);
     for p in ["b.jpg", "b", "b.png.txt", ".png"] {
         assert!(
             matches!(
@@ -140,7 +124,7 @@ fn format_follows_the_extension() {
     )
     .unwrap_err();
     assert!(matches!(err, PlotError::Format { .. }), "{err:?}");
-    assert!(err.to_string().contains(".png or .svg"), "{err}");
+    assert!(err.to_string().contains(".png, .svg or .pdf"), "{err}");
     assert!(!out.exists());
 }
 
@@ -155,7 +139,7 @@ fn a_missing_font_file_is_a_clear_error_and_nothing_is_drawn() {
     }
     let msg = err.to_string();
     assert!(msg.contains("no-such-font.ttf"), "{msg}");
-    assert!(msg.contains("apt-get install fonts-dejavu-core"), "{msg}");
+    assert!(msg.contains("no such file"), "{msg}");
     assert!(msg.contains("--font"), "{msg}");
 
     let opts = EigOptions {
@@ -185,24 +169,46 @@ fn a_file_that_is_no_font_is_a_bad_font() {
 }
 
 #[test]
-fn the_system_font_has_greek_letters() {
-    if !have_font() {
-        return;
-    }
+fn without_a_font_file_the_embedded_dejavu_sans_is_used() {
+    // No system font is looked for: the default is the font compiled into the binary.
     let f = Font::load(None).unwrap();
-    assert!(f.path().is_file());
-    // DejaVu, Liberation, Noto, FreeSans and Arial all have λ.
-    assert!(f.has_greek(), "{} has no λ", f.path().display());
+    assert_eq!(f.path(), None);
+    assert_eq!(f.bytes(), EMBEDDED_FONT);
+    assert_eq!(f.describe(), EMBEDDED_FONT_NAME);
+    assert_eq!(f.family(), "DejaVuSans, sans-serif");
+    assert!(f.has_greek());
     assert_eq!(f.lambda(), "λ");
     // Loading again gives the same registration.
-    assert_eq!(Font::load(Some(f.path())).unwrap().family(), f.family());
+    assert_eq!(Font::load(None).unwrap().family(), f.family());
+    // The embedded file is DejaVu Sans 2.37 as Debian ships it (fonts-dejavu-core 2.37-6).
+    assert_eq!(EMBEDDED_FONT.len(), 759_720);
+    // Its copy in the source tree, passed as --font, is a font of its own family and path.
+    let copy = Path::new(env!("CARGO_MANIFEST_DIR")).join("src/plot/fonts/DejaVuSans.ttf");
+    let explicit = Font::load(Some(&copy)).unwrap();
+    assert!(explicit.path().is_some());
+    assert_eq!(explicit.bytes(), EMBEDDED_FONT);
+}
+
+#[test]
+fn the_embedded_font_draws_the_same_pixels_as_its_file() {
+    // A picture with no font named is the picture drawn with the embedded font's file: what a
+    // machine has installed plays no part.
+    let d = scratch("embedded_pixels");
+    let copy = Path::new(env!("CARGO_MANIFEST_DIR")).join("src/plot/fonts/DejaVuSans.ttf");
+    let (a, b) = (d.join("a.png"), d.join("b.png"));
+    let range = SpeedRange::default();
+    let info = eig(&benchmark(), NAME, &range, &EigOptions::default(), &a).unwrap();
+    assert_eq!(info.font, None);
+    let opts = EigOptions {
+        font: Some(copy),
+        ..EigOptions::default()
+    };
+    eig(&benchmark(), NAME, &range, &opts, &b).unwrap();
+    assert_eq!(std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap());
 }
 
 #[test]
 fn eig_png_decodes_and_has_data_in_the_plot_area() {
-    if !have_font() {
-        return;
-    }
     let d = scratch("eig_png");
     let out = d.join("eig.png");
     let info = eig(
@@ -244,9 +250,6 @@ fn eig_png_decodes_and_has_data_in_the_plot_area() {
 
 #[test]
 fn eig_svg_has_axis_labels_and_critical_speeds_with_values() {
-    if !have_font() {
-        return;
-    }
     let d = scratch("eig_svg");
     let out = d.join("eig.svg");
     let opts = EigOptions {
@@ -277,9 +280,6 @@ fn eig_svg_has_axis_labels_and_critical_speeds_with_values() {
 
 #[test]
 fn without_a_window_nothing_is_clipped() {
-    if !have_font() {
-        return;
-    }
     let d = scratch("no_window");
     let out = d.join("eig.svg");
     let opts = EigOptions {
@@ -302,9 +302,6 @@ fn without_a_window_nothing_is_clipped() {
 
 #[test]
 fn eig4_png_and_svg() {
-    if !have_font() {
-        return;
-    }
     let d = scratch("eig4");
     let png = d.join("eig4.png");
     let info = eig4(
@@ -363,9 +360,6 @@ fn eig4_png_and_svg() {
 
 #[test]
 fn pictures_are_deterministic() {
-    if !have_font() {
-        return;
-    }
     let d = scratch("determinism");
     let m = benchmark();
     let opts = EigOptions {
@@ -390,9 +384,6 @@ fn pictures_are_deterministic() {
 
 #[test]
 fn speed_ranges_through_zero_and_other_sizes_draw() {
-    if !have_font() {
-        return;
-    }
     let d = scratch("ranges");
     let m = benchmark();
     let sp = SpeedRange::new(-10.0, 10.0, 101).unwrap();
@@ -436,9 +427,6 @@ fn speed_ranges_through_zero_and_other_sizes_draw() {
 
 #[test]
 fn a_singular_mass_matrix_is_an_error() {
-    if !have_font() {
-        return;
-    }
     let z = [[0.0; 2]; 2];
     let m = Matrices {
         M0: z,

@@ -232,3 +232,86 @@ impl<B: DrawingBackend> DrawingBackend for XmlText<B> {
         self.inner.draw_text(&xml_text(text), style, pos)
     }
 }
+
+/// The box a text occupies in a picture, in pixels (x right, y down): `x0 <= x1`, `y0 <= y1`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TextBox {
+    /// Left edge.
+    pub x0: f64,
+    /// Top edge.
+    pub y0: f64,
+    /// Right edge.
+    pub x1: f64,
+    /// Bottom edge.
+    pub y1: f64,
+}
+
+impl TextBox {
+    /// The area the two boxes share, 0 if they do not overlap.
+    pub fn overlap(&self, other: &TextBox) -> f64 {
+        let w = self.x1.min(other.x1) - self.x0.max(other.x0);
+        let h = self.y1.min(other.y1) - self.y0.max(other.y0);
+        if w > 0.0 && h > 0.0 { w * h } else { 0.0 }
+    }
+}
+
+/// The box of `text` drawn as [`CrispText`] draws it: at `pos`, `px` pixels (plotters' font size,
+/// as the SVG's `font-size` × 1.24), anchored at `anchor`, turned clockwise by `quarter_turns` × 90°
+/// about `pos`, with `font`'s metrics. Horizontally the box is the text's advance (with kerning);
+/// vertically it runs from the top of the capitals to the bottom of the descenders, whatever the
+/// letters, so that two lines of text closer than a line height collide.
+pub fn text_box(
+    font: &super::Font,
+    text: &str,
+    px: f64,
+    anchor: (HPos, VPos),
+    quarter_turns: u8,
+    pos: (f64, f64),
+) -> TextBox {
+    let f = ab_glyph::FontRef::try_from_slice(font.bytes()).expect("a registered font parses");
+    let sf = f.as_scaled(px as f32);
+    // The layout box, as plotters measures it (`estimate_text_size`, whole pixels).
+    let mut width = 0.0f32;
+    let mut prev = None;
+    for c in text.chars() {
+        let id = sf.glyph_id(c);
+        width += sf.h_advance(id);
+        if let Some(p) = prev {
+            width += sf.kern(p, id);
+        }
+        prev = Some(id);
+    }
+    let (w, h) = (width as i32, (px / 1.24) as i32);
+    let dx = match anchor.0 {
+        HPos::Left => 0,
+        HPos::Center => -w / 2,
+        HPos::Right => -w,
+    };
+    let dy = match anchor.1 {
+        VPos::Top => 0,
+        VPos::Center => -h / 2,
+        VPos::Bottom => -h,
+    };
+    let cap = f
+        .outline_glyph(sf.scaled_glyph('H'))
+        .map(|o| o.px_bounds().height())
+        .unwrap_or(0.7 * sf.ascent());
+    let baseline = 0.5 * (h as f32 + cap);
+    let (x0, x1) = (f64::from(dx), f64::from(dx + w));
+    let y0 = f64::from(dy) + f64::from(baseline - cap);
+    let y1 = f64::from(dy) + f64::from(baseline - sf.descent());
+    // plotters' FontTransform: 90° maps (x, y) to (−y, x), 180° to (−x, −y), 270° to (y, −x).
+    let corners = [(x0, y0), (x1, y1)].map(|(x, y)| match quarter_turns % 4 {
+        1 => (-y, x),
+        2 => (-x, -y),
+        3 => (y, -x),
+        _ => (x, y),
+    });
+    let [(ax, ay), (bx, by)] = corners;
+    TextBox {
+        x0: pos.0 + ax.min(bx),
+        y0: pos.1 + ay.min(by),
+        x1: pos.0 + ax.max(bx),
+        y1: pos.1 + ay.max(by),
+    }
+}

@@ -10,7 +10,7 @@
 //! at = { wheelbase = 1.016 }    # fixes the other axes: a value of each axis
 //! name = "surface-trail-head"   # file name, without extension (default below)
 //! title = "free text"           # default: the study name and what is drawn
-//! formats = ["png", "svg"]      # the default
+//! formats = ["png", "svg"]      # the default; also "pdf"
 //! ```
 //!
 //! A study with more axes than x's and y's picks its slice with `at`: every other axis (with more than
@@ -26,7 +26,7 @@ use super::error::first;
 use super::parse::keep;
 use super::{Axis, Grid};
 
-/// A picture file format: `png` or `svg` (in `[[plot]] formats`, and chosen by the extension of
+/// A picture file format: `png`, `svg` or `pdf` (in `[[plot]] formats`, and chosen by the extension of
 /// `whipple plot --out`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ImageFormat {
@@ -35,6 +35,9 @@ pub enum ImageFormat {
     /// Scalable Vector Graphics (`.svg`); its text stays text (font family: the font file's name,
     /// then `sans-serif`).
     Svg,
+    /// Portable Document Format (`.pdf`), vector: the SVG converted, its text set in the same font
+    /// (embedded, subset).
+    Pdf,
 }
 
 /// What a study plot draws.
@@ -617,14 +620,17 @@ pub(super) fn parse_files(
         Some(it) => {
             let fs = it.as_str_array()?;
             if fs.is_empty() {
-                return Err(it.error("must name at least one format (\"png\", \"svg\")"));
+                return Err(it.error("must name at least one format (\"png\", \"svg\", \"pdf\")"));
             }
             let mut out = Vec::new();
             for f in fs {
                 let fmt = match f {
                     "png" => ImageFormat::Png,
                     "svg" => ImageFormat::Svg,
-                    _ => return Err(it.error(format!("`{f}` is not \"png\" or \"svg\""))),
+                    "pdf" => ImageFormat::Pdf,
+                    _ => {
+                        return Err(it.error(format!("`{f}` is not \"png\", \"svg\" or \"pdf\"")));
+                    }
                 };
                 if out.contains(&fmt) {
                     return Err(it.error(format!("`{f}` is named twice")));

@@ -95,13 +95,6 @@ fn an_axis_of_a_billion_values_is_checked_without_listing_them() {
 
 #[test]
 fn a_bike_of_absurd_sizes_is_drawn_out_of_scale_and_said_so() {
-    if !whipple::plot::FONT_SEARCH_PATHS
-        .iter()
-        .any(|p| Path::new(p).is_file())
-    {
-        eprintln!("no system font (apt-get install fonts-dejavu-core): picture test skipped");
-        return;
-    }
     let dir = tempfile::tempdir().unwrap();
     let text = std::fs::read_to_string(root().join("bikes/benchmark.toml")).unwrap();
     let mut huge = String::new();

@@ -2,7 +2,7 @@
 //! C (iωI − A)⁻¹ B + D computed by nalgebra; the root locus (`whipple::control::locus`) against the
 //! eigenvalues of A − B k C; `plot bode`, `plot root-locus`, `plot poles` and their refusals.
 
-use crate::support::{have_font, root, stderr, whipple};
+use crate::support::{root, stderr, whipple};
 use nalgebra::{Complex, DMatrix};
 use whipple::bike::Benchmark;
 use whipple::control::{self, C64, Input, Output};
@@ -255,10 +255,6 @@ fn bad_frequency_lists_exit_2_with_the_rule() {
 
 #[test]
 fn plot_poles_zeros_are_the_control_views() {
-    if !have_font() {
-        eprintln!("skipped: no font");
-        return;
-    }
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("poles.svg");
     let (info, data) = whipple::plot::control::poles(
@@ -306,7 +302,7 @@ fn plot_poles_zeros_are_the_control_views() {
 fn control_pictures_are_drawn_and_bad_input_exits_2() {
     let bike = root().join("bikes/benchmark.toml");
     let dir = tempfile::tempdir().unwrap();
-    if have_font() {
+    {
         for (what, args) in [
             (
                 "bode",

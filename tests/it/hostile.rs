@@ -3,7 +3,7 @@
 //! (`/dev/zero`) or never arrive (a FIFO), and names with control characters.
 
 use crate::support::{ok, root, whipple};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::Output;
 use std::sync::mpsc;
 use std::time::Duration;
@@ -287,9 +287,6 @@ fn control_characters_in_names_are_shown_not_sent() {
     assert_eq!(out.status.code(), Some(2));
     assert!(!has_raw_control(&out.stderr), "{}", stderr(&out));
 
-    if whipple::plot::FONT_SEARCH_PATHS
-        .iter()
-        .any(|p| Path::new(p).is_file())
     {
         let svg = dir.join("x.svg");
         ok(run(&[
@@ -307,8 +304,6 @@ fn control_characters_in_names_are_shown_not_sent() {
             "{text}"
         );
         assert_well_formed_text(&text);
-    } else {
-        eprintln!("no system font: the SVG case is skipped");
     }
     let _ = std::fs::remove_dir_all(dir);
 }

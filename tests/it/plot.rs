@@ -1,13 +1,11 @@
 //! Pictures through the binary: `whipple plot eig`, `eig4`, `bike` and `study`. Each file must exist
 //! and decode, a PNG must have plotted pixels in its plot area, an SVG the axis labels and the weave and
 //! capsize labels with their values; a missing font is a clear error that writes nothing.
-//!
-//! The drawing tests need a TrueType font where `whipple::plot::FONT_SEARCH_PATHS` look (`.ci/run`
-//! installs `fonts-dejavu-core`); without one they say so on stderr and check only the error path.
+//! The text is drawn with the embedded DejaVu Sans: no test needs a system font.
 
 use std::path::{Path, PathBuf};
 
-use crate::support::{have_font, ok, root, whipple};
+use crate::support::{ok, root, whipple};
 
 fn bike(name: &str) -> PathBuf {
     root().join("bikes").join(name)
@@ -93,9 +91,6 @@ fn has_texts(svg: &Path, want: &[&str]) {
 
 #[test]
 fn plot_eig_png_and_svg_of_the_benchmark_bike() {
-    if !have_font() {
-        return;
-    }
     let dir = tempfile::tempdir().unwrap();
     let b = bike("benchmark.toml");
     let b = b.to_str().unwrap();
@@ -123,9 +118,6 @@ fn plot_eig_png_and_svg_of_the_benchmark_bike() {
 
 #[test]
 fn plot_eig4_of_the_schwinn_crown() {
-    if !have_font() {
-        return;
-    }
     let dir = tempfile::tempdir().unwrap();
     let b = bike("schwinn-crown.toml");
     let b = b.to_str().unwrap();
@@ -158,9 +150,6 @@ fn plot_eig4_of_the_schwinn_crown() {
 
 #[test]
 fn plot_bike_draws_the_diagram_of_both_descriptions() {
-    if !have_font() {
-        return;
-    }
     let dir = tempfile::tempdir().unwrap();
     // A jbike6 bike: every body, with the coordinate frames.
     let b = bike("schwinn-crown.toml");
@@ -211,9 +200,6 @@ fn plot_bike_draws_the_diagram_of_both_descriptions() {
 
 #[test]
 fn plot_bike_makes_a_wrong_input_visible() {
-    if !have_font() {
-        return;
-    }
     let dir = tempfile::tempdir().unwrap();
     // The Schwinn Crown with its rider under the ground and its basket far ahead of the front wheel.
     let text = std::fs::read_to_string(bike("schwinn-crown.toml")).unwrap();
@@ -261,11 +247,7 @@ fn plot_errors_exit_2_and_write_nothing() {
         .unwrap();
     assert_eq!(o.status.code(), Some(2));
     let stderr = String::from_utf8_lossy(&o.stderr);
-    assert!(stderr.contains("no usable font"), "{stderr}");
-    assert!(
-        stderr.contains("apt-get install fonts-dejavu-core"),
-        "{stderr}"
-    );
+    assert!(stderr.contains("none.ttf: no such file"), "{stderr}");
     assert!(!p.exists());
     // An extension that names no picture format.
     let p = dir.path().join("x.jpg");
@@ -277,7 +259,7 @@ fn plot_errors_exit_2_and_write_nothing() {
         .output()
         .unwrap();
     assert_eq!(o.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&o.stderr).contains(".png or .svg"));
+    assert!(String::from_utf8_lossy(&o.stderr).contains(".png, .svg or .pdf"));
     assert!(!p.exists());
     // A bad speed range.
     let o = whipple()
@@ -333,9 +315,6 @@ const PLOTS: &str = "\n[[plot]]\nkind = \"surface\"\nx = \"c\"\ny = \"lam_deg\"\
 
 #[test]
 fn plot_study_redraws_surfaces_and_maps_from_the_table() {
-    if !have_font() {
-        return;
-    }
     let dir = tempfile::tempdir().unwrap();
     // Run the study without [[plot]] tables, so the pictures below come from `plot study` alone.
     let res = run_plain_study(dir.path());
@@ -436,9 +415,6 @@ fn plot_study_redraws_surfaces_and_maps_from_the_table() {
 
 #[test]
 fn plot_study_checks_the_plot_tables() {
-    if !have_font() {
-        return;
-    }
     let dir = tempfile::tempdir().unwrap();
     let res = run_plain_study(dir.path());
     // The slice left open: the third axis is not fixed.
@@ -490,9 +466,6 @@ fn plot_study_checks_the_plot_tables() {
 
 #[test]
 fn plot_study_takes_a_file_of_plot_tables_alone() {
-    if !have_font() {
-        return;
-    }
     let dir = tempfile::tempdir().unwrap();
     let res = run_plain_study(dir.path());
     // Only [[plot]] tables: the axes, speeds and name are the run's own.
@@ -536,4 +509,120 @@ fn plot_study_takes_a_file_of_plot_tables_alone() {
         err.contains("only-plots.toml:8") && err.contains("colour"),
         "{err}"
     );
+}
+
+/// Every picture command, with its arguments, on the benchmark bike.
+fn every_picture_command() -> Vec<(&'static str, Vec<&'static str>)> {
+    vec![
+        ("eig", vec!["--speeds", "0:10:21"]),
+        ("eig4", vec!["--speeds", "0:10:21"]),
+        ("bike", vec![]),
+        ("bode", vec!["--speed", "5", "--frequencies", "0.1:100:20"]),
+        ("root-locus", vec!["--speed", "5"]),
+        ("poles", vec!["--speeds", "0:10:11"]),
+        (
+            "simulate",
+            vec![
+                "--speed",
+                "5",
+                "--initial",
+                "lean-rate=0.5",
+                "--duration",
+                "2",
+                "--step",
+                "0.01",
+            ],
+        ),
+    ]
+}
+
+#[test]
+fn every_picture_command_writes_a_deterministic_vector_pdf() {
+    let dir = tempfile::tempdir().unwrap();
+    let b = bike("benchmark.toml");
+    for (cmd, args) in every_picture_command() {
+        let draw = |name: &str| {
+            let p = dir.path().join(format!("{cmd}-{name}.pdf"));
+            ok(whipple()
+                .args(["plot", cmd])
+                .arg(&b)
+                .args(&args)
+                .arg("--out")
+                .arg(&p)
+                .output()
+                .unwrap());
+            std::fs::read(&p).unwrap()
+        };
+        let (a, again) = (draw("a"), draw("b"));
+        assert!(a.starts_with(b"%PDF-"), "{cmd}");
+        assert!(a == again, "{cmd}: two runs gave different PDF bytes");
+        // The text is text, in the embedded DejaVu Sans (a subset of it, in the file).
+        let has = |s: &[u8]| a.windows(s.len()).any(|w| w == s);
+        assert!(
+            has(b"DejaVuSans") && has(b"/FontFile2"),
+            "{cmd}: no embedded font"
+        );
+        assert!(
+            !has(b"/CreationDate") && !has(b"/ID ["),
+            "{cmd}: a date or an id"
+        );
+    }
+    // A study's [[plot]] formats may name "pdf".
+    let res = run_plain_study(dir.path());
+    let only = dir.path().join("pdf-plots.toml");
+    std::fs::write(
+        &only,
+        small_study(
+            "\n[[plot]]\nkind = \"map\"\nx = \"c\"\ny = \"lam_deg\"\nat = { mH = 4.0 }\nformats = [\"pdf\"]\n",
+        ),
+    )
+    .unwrap();
+    ok(whipple()
+        .args(["plot", "study"])
+        .arg(&res)
+        .arg("--study")
+        .arg(&only)
+        .output()
+        .unwrap());
+    let pdf = std::fs::read(res.join("plots/map-stable_width-c-lam_deg-mH-4.pdf")).unwrap();
+    assert!(pdf.starts_with(b"%PDF-"));
+}
+
+#[test]
+fn pictures_need_no_system_font() {
+    // Without --font the embedded DejaVu Sans draws the text: the same bytes as the font's file in
+    // the source tree passed explicitly, whatever the machine has installed, and no warning.
+    let dir = tempfile::tempdir().unwrap();
+    let b = bike("benchmark.toml");
+    let copy = root().join("src/plot/fonts/DejaVuSans.ttf");
+    for (cmd, args) in every_picture_command() {
+        let (a, e) = (dir.path().join("a.png"), dir.path().join("e.png"));
+        let o = ok(whipple()
+            .args(["plot", cmd])
+            .arg(&b)
+            .args(&args)
+            .arg("--out")
+            .arg(&a)
+            .output()
+            .unwrap());
+        assert!(
+            !String::from_utf8_lossy(&o.stderr).contains("font"),
+            "{cmd}"
+        );
+        ok(whipple()
+            .args(["plot", cmd])
+            .arg(&b)
+            .args(&args)
+            .arg("--out")
+            .arg(&e)
+            .arg("--font")
+            .arg(&copy)
+            .output()
+            .unwrap());
+        assert_eq!(
+            std::fs::read(&a).unwrap(),
+            std::fs::read(&e).unwrap(),
+            "{cmd}"
+        );
+    }
 }

@@ -6,7 +6,7 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::support::{have_font, ok, read, root, whipple};
+use crate::support::{ok, read, root, whipple};
 
 /// 256 Sobol designs over the trail and the steer-axis tilt of the benchmark bike, with the front
 /// offset and the sensitivities to `c` as columns, and `plots` after them.
@@ -40,9 +40,6 @@ fn png_size(path: &Path) -> (u32, u32) {
 
 #[test]
 fn a_sampled_study_draws_its_scatters_and_plot_study_redraws_them_byte_for_byte() {
-    if !have_font() {
-        return;
-    }
     let dir = tempfile::tempdir().unwrap();
     let s = study_file(dir.path(), PLOTS);
     let out = dir.path().join("out");
@@ -207,9 +204,6 @@ fn plot_study_checks_a_scatter_against_the_columns_of_the_table() {
     ] {
         assert!(stderr.contains(w), "{stderr}\n lacks {w:?}");
     }
-    if !have_font() {
-        return;
-    }
     // The same names that the run's table has are drawn.
     std::fs::write(
         &other,
@@ -233,9 +227,6 @@ fn plot_study_checks_a_scatter_against_the_columns_of_the_table() {
 
 #[test]
 fn a_sample_over_the_point_cap_draws_every_stable_design() {
-    if !have_font() {
-        return;
-    }
     // 210 000 designs, more than the 200 000 points drawn: evenly spaced rows alone would leave
     // out some stable designs.
     let dir = tempfile::tempdir().unwrap();

@@ -334,9 +334,6 @@ fn the_command_writes_the_table_and_refuses_bad_input() {
 
 #[test]
 fn plot_simulate_draws_the_response() {
-    if !crate::support::have_font() {
-        return;
-    }
     let bike = root().join("bikes/benchmark.toml");
     let dir = tempfile::tempdir().unwrap();
     let args = [

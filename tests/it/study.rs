@@ -911,9 +911,6 @@ fn a_run_draws_the_studys_plots_from_its_table() {
     let study = dir.path().join("grid-plot.toml");
     std::fs::write(&study, text).unwrap();
     let out = dir.path().join("out");
-    let has_font = whipple::plot::FONT_SEARCH_PATHS
-        .iter()
-        .any(|p| Path::new(p).exists());
     let result = whipple()
         .arg("run")
         .arg(&study)
@@ -924,14 +921,7 @@ fn a_run_draws_the_studys_plots_from_its_table() {
         .unwrap();
     // The tables are written before the pictures, whatever happens to the pictures.
     assert!(out.join("designs.arrow").exists() && out.join("manifest.json").exists());
-    // The run completed even where the pictures cannot be drawn: a warning says so.
-    let result = ok(result);
-    if !has_font {
-        let err = String::from_utf8_lossy(&result.stderr);
-        assert!(err.contains("plots were not drawn"), "{err}");
-        eprintln!("no system font (apt-get install fonts-dejavu-core): picture part skipped");
-        return;
-    }
+    ok(result);
     let svg =
         std::fs::read_to_string(out.join("plots/map-stable_width-c-lam_deg-mH-5.svg")).unwrap();
     assert!(

@@ -131,14 +131,3 @@ pub fn run_unchecked(study: &Path, out: &Path, args: &[&str]) -> Output {
 pub fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
-
-/// Whether a system font is installed; the drawing tests are skipped (with a note) without one.
-pub fn have_font() -> bool {
-    let any = whipple::plot::FONT_SEARCH_PATHS
-        .iter()
-        .any(|p| Path::new(p).is_file());
-    if !any {
-        eprintln!("no system font (apt-get install fonts-dejavu-core): picture test skipped");
-    }
-    any
-}

@@ -29,7 +29,7 @@ pub struct ControlOptions {
     pub output: Output,
     /// Picture size in pixels (width, height); `None`: 1200 × 800. Text scales with it.
     pub size: Option<(u32, u32)>,
-    /// The TrueType font file; `None` searches [`super::FONT_SEARCH_PATHS`].
+    /// The TrueType font file; `None` draws with the embedded DejaVu Sans.
     pub font: Option<PathBuf>,
 }
 
@@ -51,8 +51,8 @@ pub struct ControlInfo {
     pub format: Format,
     /// Picture size in pixels.
     pub size: (u32, u32),
-    /// The font file the text was drawn with.
-    pub font: PathBuf,
+    /// The font file the text was drawn with; `None` for the embedded DejaVu Sans.
+    pub font: Option<PathBuf>,
 }
 
 /// What the control pictures refuse before drawing.
@@ -168,7 +168,7 @@ pub fn bode(
     Ok(ControlInfo {
         format,
         size,
-        font: font.path().to_path_buf(),
+        font: font.path().map(Path::to_path_buf),
     })
 }
 
@@ -208,7 +208,7 @@ pub fn root_locus(
     Ok(ControlInfo {
         format,
         size,
-        font: font.path().to_path_buf(),
+        font: font.path().map(Path::to_path_buf),
     })
 }
 
@@ -244,7 +244,7 @@ pub fn poles(
         ControlInfo {
             format,
             size,
-            font: font.path().to_path_buf(),
+            font: font.path().map(Path::to_path_buf),
         },
         data,
     ))

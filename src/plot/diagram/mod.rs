@@ -50,7 +50,7 @@ pub struct DiagramOptions {
     pub axes: bool,
     /// Picture size in pixels (width, height); `None`: 1200 × 800. Text scales with the size.
     pub size: Option<(u32, u32)>,
-    /// The TrueType font file; `None` searches [`super::FONT_SEARCH_PATHS`].
+    /// The TrueType font file; `None` draws with the embedded DejaVu Sans.
     pub font: Option<PathBuf>,
 }
 
@@ -61,8 +61,8 @@ pub struct DiagramInfo {
     pub format: Format,
     /// Picture size in pixels (width, height).
     pub size: (u32, u32),
-    /// The font file the text was drawn with.
-    pub font: PathBuf,
+    /// The font file the text was drawn with; `None` for the embedded DejaVu Sans.
+    pub font: Option<PathBuf>,
     /// The implausible inputs named on the picture (empty for an ordinary bike).
     pub warnings: Vec<String>,
 }
@@ -125,7 +125,7 @@ pub fn diagram(bike: &Bike, opts: &DiagramOptions, out: &Path) -> Result<Diagram
     Ok(DiagramInfo {
         format,
         size,
-        font: font.path().to_path_buf(),
+        font: font.path().map(Path::to_path_buf),
         warnings: scene.warnings.clone(),
     })
 }

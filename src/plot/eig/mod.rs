@@ -41,7 +41,7 @@ pub struct EigOptions {
     /// Picture size in pixels (width, height); `None`: 1200 × 800 for [`eig`], 1600 × 1200 for
     /// [`eig4`]. Text scales with the size.
     pub size: Option<(u32, u32)>,
-    /// The TrueType font file; `None` searches [`super::FONT_SEARCH_PATHS`].
+    /// The TrueType font file; `None` draws with the embedded DejaVu Sans.
     pub font: Option<PathBuf>,
 }
 
@@ -63,8 +63,8 @@ pub struct PlotInfo {
     pub format: Format,
     /// Picture size in pixels (width, height).
     pub size: (u32, u32),
-    /// The font file the text was drawn with.
-    pub font: PathBuf,
+    /// The font file the text was drawn with; `None` for the embedded DejaVu Sans.
+    pub font: Option<PathBuf>,
     /// The range of the Re λ axis (for [`eig`] with `imag`, the axis shared with |Im λ|).
     pub value_range: (f64, f64),
     /// How many eigenvalue values fell outside the axes (the window) and were not drawn: for [`eig`]
@@ -188,7 +188,7 @@ impl Prepared {
         PlotInfo {
             format: self.format,
             size,
-            font: self.font.path().to_path_buf(),
+            font: self.font.path().map(Path::to_path_buf),
             value_range,
             hidden,
         }

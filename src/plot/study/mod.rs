@@ -234,7 +234,7 @@ pub fn select(table: &ResultTable, spec: &PlotSpec) -> Result<Slice, PlotError> 
 }
 
 /// Draws every plot of `specs` from `table` into `out_dir` (created if needed) with the font file
-/// `font` (or one of [`super::FONT_SEARCH_PATHS`]); returns the files written, in order.
+/// `font` (or the embedded DejaVu Sans); returns the files written, in order.
 ///
 /// # Errors
 ///
@@ -268,6 +268,7 @@ pub fn draw(
             let ext = match f {
                 Format::Png => "png",
                 Format::Svg => "svg",
+                Format::Pdf => "pdf",
             };
             let path = out_dir.join(format!("{}.{ext}", spec.name));
             match (spec.kind, slice) {
@@ -309,7 +310,7 @@ pub fn draw(
 
 /// Redraws every `[[plot]]` of a finished run in `results_dir` (the folder `whipple run` wrote: its
 /// `designs.arrow`, whose schema metadata holds the study text) into `results_dir/plots/`, with the
-/// font file `font` (or one of [`super::FONT_SEARCH_PATHS`]). Returns the files written; none when the
+/// font file `font` (or the embedded DejaVu Sans). Returns the files written; none when the
 /// study has no `[[plot]]`.
 ///
 /// The study text is taken from the table's metadata (`whipple.study`), else from `manifest.json`.
@@ -687,9 +688,6 @@ mod tests {
 
     #[test]
     fn labels_have_units() {
-        if !FONT_OK.with(|f| *f) {
-            return;
-        }
         let font = Font::load(None).unwrap();
         assert_eq!(
             column_label("head_angle_deg", "deg", &font),
@@ -701,12 +699,6 @@ mod tests {
         );
         assert_eq!(column_label("rider.mass", "kg", &font), "rider mass (kg)");
         assert_eq!(column_label("IBxx", "kg m^2", &font), "IBxx (kg m²)");
-    }
-
-    thread_local! {
-        static FONT_OK: bool = super::super::FONT_SEARCH_PATHS
-            .iter()
-            .any(|p| Path::new(p).is_file());
     }
 
     #[test]
