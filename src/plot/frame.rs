@@ -255,9 +255,22 @@ impl<'a, DB: DrawingBackend> Frame<'a, DB> {
     pub(crate) fn name_axes_3d(
         &self,
         at: [(i32, i32); 3],
+        names: [&str; 3],
+        gap: i32,
+        x_back: i32,
+    ) -> DrawResult {
+        self.name_axes_3d_anchored(at, names, gap, x_back, HPos::Center)
+    }
+
+    /// [`Frame::name_axes_3d`], the depth name anchored at `depth`: `HPos::Left` starts it at its
+    /// place and runs it away from the chart on the right, clear of the depth axis's tick labels.
+    pub(crate) fn name_axes_3d_anchored(
+        &self,
+        at: [(i32, i32); 3],
         [x, z, up]: [&str; 3],
         gap: i32,
         x_back: i32,
+        depth: HPos,
     ) -> DrawResult {
         let root = self.root;
         let ax = self
@@ -267,7 +280,12 @@ impl<'a, DB: DrawingBackend> Frame<'a, DB> {
         let [(vx, vy), (zx, zy), (rx, ry)] = at;
         root.draw_text(x, &ax, (vx - x_back, vy + gap))
             .map_err(de)?;
-        root.draw_text(z, &ax, (zx + gap, zy + gap)).map_err(de)?;
+        let (dx, ax_z) = match depth {
+            HPos::Center => (gap, ax.pos(Pos::new(HPos::Center, VPos::Top))),
+            HPos::Left => (gap, ax.pos(Pos::new(HPos::Left, VPos::Top))),
+            HPos::Right => (-gap, ax.pos(Pos::new(HPos::Right, VPos::Top))),
+        };
+        root.draw_text(z, &ax_z, (zx + dx, zy + gap)).map_err(de)?;
         root.draw_text(
             up,
             &ax.pos(Pos::new(HPos::Center, VPos::Bottom)),

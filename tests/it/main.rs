@@ -32,3 +32,4 @@ mod shipped;
 mod simulate;
 mod study;
 mod support;
+mod textboxes;

@@ -71,12 +71,15 @@ impl Figure for SurfaceFigure<'_> {
             column_label(&spec.y, unit_of(table, &spec.y), font),
             vlabel,
         ];
-        frame.name_axes_3d(
-            edges.pixels(&chart),
-            names.each_ref().map(String::as_str),
-            gap,
-            gap,
-        )?;
+        // The depth name runs outward from its edge's middle, so that it clears the depth tick
+        // labels (centred, it reached back over the tick label at the near end).
+        let at = edges.pixels(&chart);
+        let depth = if at[1].0 >= at[0].0 {
+            HPos::Left
+        } else {
+            HPos::Right
+        };
+        frame.name_axes_3d_anchored(at, names.each_ref().map(String::as_str), gap, gap, depth)?;
         frame.draw_band_legend(&entries, band_h, 4)?;
         if !notes.is_empty() {
             root.draw_text(
