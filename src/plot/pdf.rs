@@ -120,6 +120,13 @@ fn sort_runs(text: &mut [u8]) {
     }
 }
 
+/// `s` escaped for an XML attribute in double quotes.
+fn xml_attr(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('"', "&quot;")
+        .replace('<', "&lt;")
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -135,11 +142,4 @@ mod tests {
         // A stream's bytes are left alone.
         assert!(find(&a, 0, b"/b 2 0 R\n/a 1 0 R").is_some());
     }
-}
-
-/// `s` escaped for an XML attribute in double quotes.
-fn xml_attr(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('"', "&quot;")
-        .replace('<', "&lt;")
 }
