@@ -1,5 +1,6 @@
 //! Every picture of `results/gallery/` is made again, byte for byte, by what `results/gallery/README.md`
-//! says makes it: a `whipple plot …` command, or a shipped study's run. The studies that
+//! says makes it: a `whipple plot …` command, or a shipped study's run; and drawn as SVG, its text is
+//! checked for collisions (`textboxes.rs`). The studies that
 //! `tests/it/shipped.rs` runs for their findings check their pictures there
 //! ([`check_study_pictures`]), so no study is run twice.
 
@@ -70,8 +71,19 @@ fn same(made: &Path, file: &str) {
     );
 }
 
-/// Checks the gallery pictures of the study `name` against its run in `out`.
+/// Checks the gallery pictures of the study `name` against its run in `out`, and the text of every
+/// SVG picture of the run for collisions.
 pub fn check_study_pictures(name: &str, out: &Path) {
+    let mut svgs: Vec<std::path::PathBuf> = std::fs::read_dir(out.join("plots"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "svg"))
+        .collect();
+    svgs.sort();
+    assert!(!svgs.is_empty(), "{name} drew no SVG");
+    for svg in svgs {
+        crate::textboxes::check_svg(&format!("{name}/{}", svg.display()), &svg);
+    }
     let mut any = false;
     for (file, how) in rows() {
         if let How::Study { study, picture } = how
@@ -123,6 +135,20 @@ fn the_command_pictures_are_made_again_byte_for_byte() {
         );
         ok(whipple().current_dir(root()).args(&args).output().unwrap());
         same(&made, &file);
+        // The same picture as SVG, its text checked for collisions.
+        let svg = made.with_extension("svg");
+        let args: Vec<String> = args
+            .into_iter()
+            .map(|a| {
+                if Path::new(&a) == made {
+                    svg.to_string_lossy().into_owned()
+                } else {
+                    a
+                }
+            })
+            .collect();
+        ok(whipple().current_dir(root()).args(&args).output().unwrap());
+        crate::textboxes::check_svg(&file, &svg);
     }
 }
 

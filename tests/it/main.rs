@@ -34,3 +34,4 @@ mod simulate;
 mod study;
 mod study_control;
 mod support;
+mod textboxes;

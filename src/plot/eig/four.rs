@@ -331,7 +331,8 @@ impl<DB: DrawingBackend> Views<'_, '_, DB> {
             edges.pixels(&chart),
             ["speed v (m/s)", &im_desc, &re_desc],
             gap,
-            gap / 2,
+            // Back along the speed axis, which falls to the right, clear of its tick labels.
+            3 * gap,
         )
     }
 }
