@@ -294,3 +294,37 @@ fn the_kick_recovery_findings_of_the_readme() {
     let median = (h[h.len() / 2] + h[(h.len() - 1) / 2]) / 2.0;
     says(&text, &format!("the median of the 637 is {median:.2} s"));
 }
+
+#[test]
+fn the_two_mass_skate_map_findings_of_the_readme() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("tmsmap");
+    let rows = run("two-mass-skate-map.toml", &out);
+    let text = readme();
+    assert_eq!(rows.len(), 6400);
+    let ok_rows: Vec<&Row> = rows.iter().filter(|r| r["status"] == "ok").collect();
+    let st: Vec<&Row> = ok_rows.iter().copied().filter(|r| stable(r)).collect();
+    assert_eq!((st.len(), ok_rows.len()), (1720, 5766));
+    says(&text, "1 720 of the 5 766 analysed designs are self-stable");
+    let (a, b) = range(&st, "front_offset");
+    says(&text, &format!("`front_offset` {a:.3} to {b:.3} m"));
+    let (_, fwd) = range(&st, "xH");
+    let (lo, _) = range(&st, "zH");
+    says(
+        &text,
+        &format!("at most {:.3} m up and at most {fwd:.3} m forward", -lo),
+    );
+    let lowest = st
+        .iter()
+        .min_by(|a, b| f(a, "weave_speed").total_cmp(&f(b, "weave_speed")))
+        .unwrap();
+    says(
+        &text,
+        &format!(
+            "The lowest weave speed, {:.2} m/s, is at xH = {:.3} m, {:.3} m up",
+            f(lowest, "weave_speed"),
+            f(lowest, "xH"),
+            -f(lowest, "zH")
+        ),
+    );
+}
