@@ -50,6 +50,8 @@ mod axis;
 mod derive;
 mod error;
 mod grid;
+mod line;
+mod map_options;
 mod parse;
 mod pilot;
 mod response;

@@ -23,6 +23,8 @@
 use crate::doc::{DocError, Table, closest};
 
 use super::error::first;
+pub use super::map_options::Colormap;
+use super::map_options::map_options;
 use super::parse::keep;
 use super::{Axis, Grid};
 
@@ -48,6 +50,9 @@ pub enum PlotKind {
     /// Every design as a point: any two numeric columns of the designs table, coloured by stability
     /// or by a third column (the picture of a sampled study, which has no grid).
     Scatter,
+    /// Result or derived columns against one varied parameter, the other axes fixed (one line per
+    /// value of a `group` axis), gaps where a value is missing (`line.rs`).
+    Line,
 }
 
 impl PlotKind {
@@ -57,6 +62,7 @@ impl PlotKind {
             PlotKind::Surface => "surface",
             PlotKind::Map => "map",
             PlotKind::Scatter => "scatter",
+            PlotKind::Line => "line",
         }
     }
 }
@@ -68,11 +74,17 @@ pub struct PlotSpec {
     pub kind: PlotKind,
     /// The varied parameter along the horizontal axis (column name; a scatter's: any numeric column).
     pub x: String,
-    /// The varied parameter along the other axis (the depth axis of a surface).
+    /// The varied parameter along the other axis (the depth axis of a surface); a line's: empty.
     pub y: String,
     /// The result columns drawn: a surface's solid one, then its mesh one (one or two); a map's one;
-    /// a scatter's colour column, or none (coloured by stability).
+    /// a scatter's colour column, or none (coloured by stability); a line's `y` columns.
     pub z: Vec<String>,
+    /// A line's `group`: the varied parameter with one line per value (`None`: one line per column).
+    pub group: Option<String>,
+    /// A map's contour levels of its weave and capsize contours (`None`: round levels chosen).
+    pub levels: Option<Vec<f64>>,
+    /// A map's colour scale (`None`: by the column: green for unsigned, diverging for signed).
+    pub colormap: Option<Colormap>,
     /// The slice: a value (an axis value, see the module documentation) for one parameter of each axis
     /// other than x's and y's.
     pub at: Vec<(String, f64)>,
@@ -158,6 +170,16 @@ impl AxisValues {
         }
     }
 
+    /// The axis value nearest `v`, when `v` lies within the axis's values (up to rounding); else the
+    /// nearest value below and above (one of them `None`).
+    pub(super) fn nearest(&self, v: f64) -> Result<f64, (Option<f64>, Option<f64>)> {
+        match self.snap(v) {
+            Ok(x) => Ok(x),
+            Err((Some(a), Some(b))) => Ok(if (v - a).abs() <= (b - v).abs() { a } else { b }),
+            Err(e) => Err(e),
+        }
+    }
+
     /// The value matching `v` (see [`snap`]).
     fn snap(&self, v: f64) -> Result<f64, (Option<f64>, Option<f64>)> {
         match self {
@@ -186,7 +208,7 @@ impl AxisValues {
     }
 
     /// A short list for messages (see [`value_list`]).
-    fn list(&self) -> String {
+    pub(super) fn list(&self) -> String {
         match self {
             AxisValues::List(values) => value_list(values),
             AxisValues::Grid { .. } => {
@@ -244,7 +266,9 @@ pub fn distinct(mut v: Vec<f64>) -> Vec<f64> {
 }
 
 /// The keys of a `[[plot]]` table.
-const PLOT_KEYS: [&str; 8] = ["kind", "x", "y", "z", "at", "name", "title", "formats"];
+const PLOT_KEYS: [&str; 11] = [
+    "kind", "x", "y", "z", "at", "name", "title", "formats", "group", "levels", "colormap",
+];
 
 /// The tolerance for matching an `at` value to an axis value: 1e-9 of the axis span (`first` to
 /// `last`, ascending), or of the value, for a one-value axis.
@@ -371,11 +395,18 @@ pub(super) fn check_plots(
             ok = false;
             continue;
         }
-        let scatter = t
-            .get("kind")
-            .is_some_and(|k| k.as_str().is_ok_and(|k| k == "scatter"));
-        let parsed = match (scatter, extra) {
+        let kind = t.get("kind").and_then(|k| k.as_str().ok());
+        let (scatter, line) = (kind == Some("scatter"), kind == Some("line"));
+        let parsed = match (scatter || line, extra) {
             (false, _) => parse_plot(&t, params, results, &specs),
+            (true, Some(extra)) if line => {
+                let columns = results
+                    .iter()
+                    .copied()
+                    .chain(extra.iter().copied())
+                    .collect::<Vec<_>>();
+                super::line::parse_line(&t, params, &columns, &specs)
+            }
             (true, Some(extra)) => {
                 let columns = params
                     .iter()
@@ -416,14 +447,18 @@ fn parse_plot(
         "surface" => PlotKind::Surface,
         "map" => PlotKind::Map,
         other => {
-            let hint = closest(other, ["surface", "map", "scatter"])
+            let hint = closest(other, ["surface", "map", "scatter", "line"])
                 .map(|s| format!("; did you mean `{s}`?"))
                 .unwrap_or_default();
-            return Err(
-                kind_item.error(format!("must be \"surface\", \"map\" or \"scatter\"{hint}"))
-            );
+            return Err(kind_item.error(format!(
+                "must be \"surface\", \"map\", \"scatter\" or \"line\"{hint}"
+            )));
         }
     };
+    if let Some(g) = t.get("group") {
+        return Err(g.error("`group` is for kind = \"line\" (one line per value of an axis)"));
+    }
+    let (levels, colormap) = map_options(t, kind)?;
     // x and y: varied parameters of two different axes.
     let mut xy: Vec<&PlotParam> = Vec::with_capacity(2);
     for key in ["x", "y"] {
@@ -467,7 +502,7 @@ fn parse_plot(
     let z: Vec<String> = match t.get("z") {
         None => match kind {
             PlotKind::Surface => vec!["capsize_speed".into(), "weave_speed".into()],
-            PlotKind::Map | PlotKind::Scatter => vec!["stable_width".into()],
+            PlotKind::Map | PlotKind::Scatter | PlotKind::Line => vec!["stable_width".into()],
         },
         Some(it) => {
             let zs: Vec<&str> = match it.value() {
@@ -476,14 +511,14 @@ fn parse_plot(
             };
             let most = match kind {
                 PlotKind::Surface => 2,
-                PlotKind::Map | PlotKind::Scatter => 1,
+                PlotKind::Map | PlotKind::Scatter | PlotKind::Line => 1,
             };
             if zs.is_empty() || zs.len() > most {
                 return Err(it.error(match kind {
                     PlotKind::Surface => {
                         "a surface takes one or two result columns: the solid surface, then the mesh"
                     }
-                    PlotKind::Map | PlotKind::Scatter => "a map takes one result column",
+                    PlotKind::Map | PlotKind::Scatter | PlotKind::Line => "a map takes one result column",
                 }));
             }
             for n in &zs {
@@ -579,6 +614,9 @@ fn parse_plot(
         x: px.name.clone(),
         y: py.name.clone(),
         z,
+        group: None,
+        levels,
+        colormap,
         at,
         name,
         title,
@@ -659,6 +697,9 @@ pub(super) fn default_name(
             Some(z) => format!("scatter-{z}-{x}-{y}"),
             None => format!("scatter-{x}-{y}"),
         },
+        // A line's `y` is its group (or empty).
+        PlotKind::Line if y.is_empty() => format!("line-{}-{x}", z.join("-")),
+        PlotKind::Line => format!("line-{}-{x}-by-{y}", z.join("-")),
     };
     for (p, v) in at {
         // The axis value to 10 significant digits: `1.02`, not `1.0200000000000002`.

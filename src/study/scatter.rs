@@ -48,6 +48,13 @@ pub(super) fn parse_scatter(
             at.error("a scatter draws every design of the table: `at` is for `surface` and `map`")
         );
     }
+    for key in ["group", "levels", "colormap"] {
+        if let Some(it) = t.get(key) {
+            return Err(it.error(format!(
+                "a scatter has no `{key}` (it is for `line` or `map`)"
+            )));
+        }
+    }
     let mut names: Vec<String> = Vec::with_capacity(3);
     for key in ["x", "y", "z"] {
         let it = match t.get(key) {
@@ -78,6 +85,9 @@ pub(super) fn parse_scatter(
         x: names[0].clone(),
         y: names[1].clone(),
         z,
+        group: None,
+        levels: None,
+        colormap: None,
         at: Vec::new(),
         name,
         title,

@@ -32,4 +32,5 @@ mod shipped;
 mod simulate;
 mod study;
 mod study_control;
+mod study_plots;
 mod support;

@@ -29,6 +29,23 @@ fn green(t: f64) -> RGBColor {
     crate::plot::style::ramp(&STOPS, t)
 }
 
+/// Viridis (matplotlib's, by van der Walt and Smith), dark blue (t = 0) to yellow (t = 1), from 9
+/// of its stops.
+pub(super) fn viridis(t: f64) -> RGBColor {
+    const STOPS: [(u8, u8, u8); 9] = [
+        (68, 1, 84),
+        (71, 44, 122),
+        (59, 81, 139),
+        (44, 113, 142),
+        (33, 144, 141),
+        (39, 173, 129),
+        (92, 200, 99),
+        (170, 220, 50),
+        (253, 231, 37),
+    ];
+    crate::plot::style::ramp(&STOPS, t)
+}
+
 /// Cells with no value (an ok design without the quantity: no stable speed, no crossing).
 const NONE: RGBColor = RGBColor(222, 222, 222);
 /// Hatching of invalid and failed designs.

@@ -23,6 +23,9 @@
 //! - `kind = "map"`: a heat map of `z` (one column, default `stable_width`) over x and y, the stable
 //!   region (`stable_width > 0`) outlined in black, and contour lines of the weave speed (blue, solid)
 //!   and the capsize speed (vermillion, dashed) labelled with their values (m/s).
+//! - `kind = "line"`: result or derived columns against one varied parameter, the other axes fixed
+//!   at their nearest values, one line per column (and per value of `group`), broken at every
+//!   missing value (`line.rs`).
 //! - `kind = "scatter"`: every design as a point over any two numeric columns of the table (a
 //!   parameter, a result, a derived or a sensitivity column), coloured by stability or by a third
 //!   column `z` (see `scatter.rs`); no `at`, no grid: the picture of a sampled study.
@@ -37,6 +40,7 @@
 //! Files: `<name>.png` and `<name>.svg` in the run's `plots/` folder ([`plot_study_dir`]); the default
 //! name is `surface-<x>-<y>` or `map-<z>-<x>-<y>`, followed by `-<param>-<value>` for each `at`.
 
+mod line;
 mod map;
 mod scatter;
 mod surface;
@@ -52,6 +56,8 @@ pub use crate::study::plot::{
     PlotKind, PlotParam, PlotSpec, parse_plots, parse_plots_with, plot_params,
 };
 use crate::study::plot::{distinct, snap};
+use line::LineFigure;
+pub use line::{Series, pieces, series};
 use map::MapFigure;
 use scatter::ScatterFigure;
 use std::path::{Path, PathBuf};
@@ -129,7 +135,7 @@ impl Slice {
     }
 }
 
-fn slice_error(spec: &PlotSpec, reason: String) -> PlotError {
+pub(super) fn slice_error(spec: &PlotSpec, reason: String) -> PlotError {
     PlotError::Slice {
         plot: spec.name.clone(),
         reason,
@@ -255,7 +261,15 @@ pub fn draw(
         .iter()
         .map(|s| match s.kind {
             PlotKind::Scatter => scatter::check_columns(table, s).map(|()| None),
+            PlotKind::Line => Ok(None),
             _ => select(table, s).map(Some),
+        })
+        .collect::<Result<_, _>>()?;
+    let lines: Vec<Option<Vec<Series>>> = specs
+        .iter()
+        .map(|s| match s.kind {
+            PlotKind::Line => series(table, s).map(Some),
+            _ => Ok(None),
         })
         .collect::<Result<_, _>>()?;
     std::fs::create_dir_all(out_dir).map_err(|e| PlotError::Draw {
@@ -263,7 +277,7 @@ pub fn draw(
         reason: super::de(e),
     })?;
     let mut written = Vec::new();
-    for (spec, slice) in specs.iter().zip(&slices) {
+    for ((spec, slice), lines) in specs.iter().zip(&slices).zip(&lines) {
         for f in &spec.formats {
             let ext = match f {
                 Format::Png => "png",
@@ -271,6 +285,16 @@ pub fn draw(
             };
             let path = out_dir.join(format!("{}.{ext}", spec.name));
             match (spec.kind, slice) {
+                (PlotKind::Line, _) => render(
+                    &LineFigure {
+                        table,
+                        spec,
+                        series: lines.as_deref().unwrap_or(&[]),
+                        font: &font,
+                    },
+                    &path,
+                    (1200, 800),
+                )?,
                 (PlotKind::Scatter, _) | (_, None) => render(
                     &ScatterFigure {
                         table,
@@ -467,7 +491,8 @@ fn plot_run(
             "weave_speed",
             "capsize_speed",
         ]) {
-            if result_names.iter().any(|r| r == n) && !wanted.iter().any(|w| w == n) {
+            let known = result_names.iter().chain(&extra_names).any(|r| r == n);
+            if known && !wanted.iter().any(|w| w == n) {
                 wanted.push(n.to_string());
             }
         }
@@ -491,9 +516,27 @@ pub fn column_label(name: &str, unit: &str, font: &Font) -> String {
     }
 }
 
+/// The `at` values of a plot as text: "steer axis tilt λ = 18 deg, …".
+pub(super) fn at_text(table: &ResultTable, spec: &PlotSpec, font: &Font) -> String {
+    let parts: Vec<String> = spec
+        .at
+        .iter()
+        .map(|(p, v)| {
+            let u = unit_of(table, p).replace("^2", "²");
+            let name = pretty_name(p, font);
+            if u.is_empty() {
+                format!("{name} = {}", style::sig4(*v))
+            } else {
+                format!("{name} = {} {u}", style::sig4(*v))
+            }
+        })
+        .collect();
+    parts.join(", ")
+}
+
 /// A readable name for a column: `c` is "trail c", `head_angle_deg` "head angle", `rider.mass` "rider
 /// mass", `stable_width` "stable speed width".
-fn pretty_name(name: &str, font: &Font) -> String {
+pub(super) fn pretty_name(name: &str, font: &Font) -> String {
     let l = font.lambda();
     let base = name.strip_suffix("_deg").unwrap_or(name);
     let pretty: String = match base {
@@ -558,20 +601,7 @@ pub(super) fn titles(
         .unwrap_or_else(|| format!("{name}: {what}"));
     let mut sub = vec![format!("{} × {} designs", slice.xs.len(), slice.ys.len())];
     if !spec.at.is_empty() {
-        let parts: Vec<String> = spec
-            .at
-            .iter()
-            .map(|(p, v)| {
-                let u = unit_of(table, p).replace("^2", "²");
-                let name = pretty_name(p, font);
-                if u.is_empty() {
-                    format!("{name} = {}", style::sig4(*v))
-                } else {
-                    format!("{name} = {} {u}", style::sig4(*v))
-                }
-            })
-            .collect();
-        sub.push(format!("at {}", parts.join(", ")));
+        sub.push(format!("at {}", at_text(table, spec, font)));
     }
     if let Some((a, b)) = table.speeds {
         sub.push(format!(
@@ -636,6 +666,9 @@ mod tests {
             x: x.into(),
             y: y.into(),
             z: vec!["r".into()],
+            group: None,
+            levels: None,
+            colormap: None,
             at: at.iter().map(|(p, v)| (p.to_string(), *v)).collect(),
             name: "t".into(),
             title: None,
