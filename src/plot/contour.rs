@@ -165,6 +165,53 @@ pub fn levels(lo: f64, hi: f64, target: usize) -> Vec<f64> {
     out
 }
 
+/// A signed field whose 0-contour is the edge of a region given by a positive quantity (the stable
+/// width), for [`contour`]: `w(i, j)` is `Some(v)` at a node with a design (`v > 0` inside the
+/// region, anything else outside) and `None` without one (NaN, the contour stops there). Inside, the
+/// field is `v`; at an outside node beside the region it is chosen so that along each edge to an
+/// inside neighbour the linear interpolation crosses 0 where `v`, extrapolated from that neighbour and
+/// the next node inwards, reaches 0 (clamped to the edge's middle 80 %; the middle when there is no
+/// next node inside), averaged over its inside neighbours; farther outside it is −1 (no crossing).
+/// So the outline follows the field the other contours are drawn from, not the cells' staircase, and
+/// stays within half a cell of the cell edges between inside and outside.
+pub fn edge_field(nx: usize, ny: usize, w: &dyn Fn(usize, usize) -> Option<f64>) -> Vec<f64> {
+    let inside = |i: i64, j: i64| -> Option<f64> {
+        if i < 0 || j < 0 || i >= nx as i64 || j >= ny as i64 {
+            return None;
+        }
+        w(i as usize, j as usize).filter(|v| v.is_finite() && *v > 0.0)
+    };
+    let mut out = vec![f64::NAN; nx * ny];
+    for j in 0..ny {
+        for i in 0..nx {
+            if w(i, j).is_none() {
+                continue;
+            }
+            let (ii, jj) = (i as i64, j as i64);
+            if let Some(v) = inside(ii, jj) {
+                out[j * nx + i] = v;
+                continue;
+            }
+            let mut sum = 0.0;
+            let mut n = 0.0;
+            for (di, dj) in [(1, 0), (-1, 0), (0, 1), (0, -1)] {
+                let Some(wa) = inside(ii + di, jj + dj) else {
+                    continue;
+                };
+                // The crossing at t (0: the inside node, 1: this one) along the edge.
+                let t = match inside(ii + 2 * di, jj + 2 * dj) {
+                    Some(wa2) if wa2 > wa => (wa / (wa2 - wa)).clamp(0.1, 0.9),
+                    _ => 0.5,
+                };
+                sum += wa * (1.0 - 1.0 / t);
+                n += 1.0;
+            }
+            out[j * nx + i] = if n > 0.0 { sum / n } else { -1.0 };
+        }
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -206,5 +253,38 @@ mod tests {
         assert!(l.iter().all(|&v| v > 0.013 && v < 0.087), "{l:?}");
         assert!(levels(1.0, 1.0, 5).is_empty());
         assert!(levels(f64::NAN, 1.0, 5).is_empty());
+    }
+
+    #[test]
+    fn the_edge_of_a_region_is_smooth_and_within_half_a_cell_of_the_cell_edges() {
+        // A disc of radius 0.63 on a grid of step 0.1: the width 0.63 − r inside, 0 outside.
+        let xs: Vec<f64> = (0..21).map(|i| -1.0 + 0.1 * f64::from(i)).collect();
+        let ys = xs.clone();
+        let w = |i: usize, j: usize| Some((0.63 - xs[i].hypot(ys[j])).max(0.0));
+        let f = edge_field(21, 21, &w);
+        let lines = contour(&xs, &ys, &|i, j| f[j * 21 + i], 0.0);
+        assert_eq!(lines.len(), 1);
+        // The inside/outside cell edges: midpoints of the edges between an inside and an outside node.
+        let inside = |i: usize, j: usize| w(i, j).unwrap() > 0.0;
+        let mut mids = Vec::new();
+        for j in 0..21 {
+            for i in 0..21 {
+                if i + 1 < 21 && inside(i, j) != inside(i + 1, j) {
+                    mids.push((0.5 * (xs[i] + xs[i + 1]), ys[j]));
+                }
+                if j + 1 < 21 && inside(i, j) != inside(i, j + 1) {
+                    mids.push((xs[i], 0.5 * (ys[j] + ys[j + 1])));
+                }
+            }
+        }
+        for &(x, y) in &lines[0] {
+            let d = mids
+                .iter()
+                .map(|m| (m.0 - x).hypot(m.1 - y))
+                .fold(f64::INFINITY, f64::min);
+            assert!(d <= 0.05 + 1e-12, "({x}, {y}) is {d} from the cell edges");
+            // And close to the true circle: the extrapolation follows the field.
+            assert!((x.hypot(y) - 0.63).abs() < 0.03, "({x}, {y})");
+        }
     }
 }

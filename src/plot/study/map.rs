@@ -9,41 +9,14 @@ use crate::plot::frame::{Chart2d, Frame, Margins, Mesh};
 use crate::plot::legend::{self, Entry, Symbol};
 use crate::plot::style::{self, CAPSIZE, INK, WEAVE};
 use crate::plot::{DrawResult, Figure, de};
+use crate::study::plot::Colormap;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-/// A value on the sequential colour scale from pale yellow (t = 0) to dark green (t = 1) (ColorBrewer
-/// YlGn).
-fn green(t: f64) -> RGBColor {
-    const STOPS: [(u8, u8, u8); 8] = [
-        (247, 252, 185),
-        (217, 240, 163),
-        (173, 221, 142),
-        (120, 198, 121),
-        (65, 171, 93),
-        (35, 132, 67),
-        (0, 104, 55),
-        (0, 69, 41),
-    ];
-    crate::plot::style::ramp(&STOPS, t)
-}
-
-/// Viridis (matplotlib's, by van der Walt and Smith), dark blue (t = 0) to yellow (t = 1), from 9
-/// of its stops.
+/// Viridis, dark blue (t = 0) to yellow (t = 1).
 pub(super) fn viridis(t: f64) -> RGBColor {
-    const STOPS: [(u8, u8, u8); 9] = [
-        (68, 1, 84),
-        (71, 44, 122),
-        (59, 81, 139),
-        (44, 113, 142),
-        (33, 144, 141),
-        (39, 173, 129),
-        (92, 200, 99),
-        (170, 220, 50),
-        (253, 231, 37),
-    ];
-    crate::plot::style::ramp(&STOPS, t)
+    super::colours::colour(Colormap::Viridis, t)
 }
 
 /// Cells with no value (an ok design without the quantity: no stable speed, no crossing).
@@ -115,6 +88,8 @@ struct ColourScale<'a> {
     zname: &'a str,
     lo: f64,
     hi: f64,
+    /// The colour scale.
+    map: Colormap,
     /// The column is the stable width, whose 0 is "none".
     is_width: bool,
     /// Some design is invalid or failed (hatched).
@@ -137,7 +112,8 @@ impl ColourScale<'_> {
     /// The colour of the value `v` (the scale quantised to 1/128 of its range: no visible step, and a
     /// smaller SVG).
     fn color(&self, v: f64) -> RGBColor {
-        green(((v - self.lo) / (self.hi - self.lo) * 128.0).round() / 128.0)
+        let t = ((v - self.lo) / (self.hi - self.lo) * 128.0).round() / 128.0;
+        super::colours::colour(self.map, t)
     }
 }
 
@@ -184,6 +160,13 @@ impl MapFigure<'_> {
         } else if hi <= lo {
             hi = lo + 1.0;
         }
+        let map = self
+            .spec
+            .colormap
+            .unwrap_or_else(|| super::colours::default_for(zname, lo, hi));
+        if map == Colormap::Diverging {
+            (lo, hi) = super::colours::centred(lo, hi);
+        }
         let any_bad = self
             .nodes()
             .any(|(i, j)| self.slice.row(i, j).is_some() && !self.ok(i, j));
@@ -194,6 +177,7 @@ impl MapFigure<'_> {
             zname,
             lo,
             hi,
+            map,
             is_width,
             any_bad,
             any_none,
@@ -321,7 +305,11 @@ impl MapFigure<'_> {
                 .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
                     (a.min(v), b.max(v))
                 });
-            for level in contour::levels(lo, hi, 6) {
+            let levels = match &self.spec.levels {
+                Some(l) => l.clone(),
+                None => contour::levels(lo, hi, 6),
+            };
+            for level in levels {
                 let id = lines.pending.len();
                 let mut best: Option<(f64, Vec<(i32, i32)>)> = None;
                 for line in contour::contour(&sl.xs, &sl.ys, &z, level) {
@@ -366,15 +354,17 @@ impl MapFigure<'_> {
         if self.table.column("stable_width").is_none() {
             return Ok(());
         }
-        let z = |i: usize, j: usize| {
-            if self.ok(i, j) {
+        // The 0-contour of the stable width, extrapolated beyond the region (not the cells' edges).
+        let (nx, ny) = (self.slice.xs.len(), self.slice.ys.len());
+        let w = |i: usize, j: usize| {
+            self.ok(i, j).then(|| {
                 let v = self.at("stable_width", i, j);
-                if v.is_finite() && v > 0.0 { 1.0 } else { 0.0 }
-            } else {
-                f64::NAN
-            }
+                if v.is_finite() { v } else { 0.0 }
+            })
         };
-        for line in contour::contour(&self.slice.xs, &self.slice.ys, &z, 0.5) {
+        let field = contour::edge_field(nx, ny, &w);
+        let z = |i: usize, j: usize| field[j * nx + i];
+        for line in contour::contour(&self.slice.xs, &self.slice.ys, &z, 0.0) {
             let px: Vec<(i32, i32)> = line.iter().map(|p| chart.backend_coord(p)).collect();
             frame
                 .root
@@ -458,7 +448,9 @@ fn draw_colour_bar<DB: DrawingBackend>(
     let (_, rows) = chart.plotting_area().get_pixel_range();
     let (top, bottom) = (rows.start, rows.end);
     let (x0, x1) = (bx + 12, bx + 12 + (sz.tick * 1.4).round() as i32);
-    colour_strip(root, (x0, x1), (top, bottom), green)?;
+    colour_strip(root, (x0, x1), (top, bottom), |t| {
+        super::colours::colour(scale.map, t)
+    })?;
     let tick_st = font
         .text(sz.tick, INK)
         .pos(Pos::new(HPos::Left, VPos::Center));

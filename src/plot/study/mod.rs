@@ -40,6 +40,7 @@
 //! Files: `<name>.png` and `<name>.svg` in the run's `plots/` folder ([`plot_study_dir`]); the default
 //! name is `surface-<x>-<y>` or `map-<z>-<x>-<y>`, followed by `-<param>-<value>` for each `at`.
 
+mod colours;
 mod line;
 mod map;
 mod scatter;
