@@ -33,5 +33,6 @@ mod shipped;
 mod simulate;
 mod study;
 mod study_control;
+mod study_plots;
 mod support;
 mod textboxes;
