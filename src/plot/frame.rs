@@ -283,20 +283,9 @@ impl<'a, DB: DrawingBackend> Frame<'a, DB> {
     }
 
     /// Draws the names of a 3-D chart's axes beside the edges `at` (pixels, see [`Edges3d::pixels`]):
-    /// x below its edge, `x_back` px back to the left, and depth below its edge, `gap` px out; the
-    /// vertical axis above its top.
-    pub(crate) fn name_axes_3d(
-        &self,
-        at: [(i32, i32); 3],
-        names: [&str; 3],
-        gap: i32,
-        x_back: i32,
-    ) -> DrawResult {
-        self.name_axes_3d_anchored(at, names, gap, x_back, HPos::Center)
-    }
-
-    /// [`Frame::name_axes_3d`], the depth name anchored at `depth`: `HPos::Left` starts it at its
-    /// place and runs it away from the chart on the right, clear of the depth axis's tick labels.
+    /// x below its edge, `x_back` px back to the left, and depth below its edge, `gap` px out (from
+    /// its middle, or with `HPos::Left` starting there and running away from the chart on the right,
+    /// clear of the depth axis's tick labels); the vertical axis above its top.
     pub(crate) fn name_axes_3d_anchored(
         &self,
         at: [(i32, i32); 3],

@@ -1,7 +1,7 @@
 //! The study plots' keys (`kind = "line"`, `group`, `levels`, `colormap`): parsed, checked with
 //! errors naming file, line, key and rule (exit 2), and drawn.
 
-use crate::support::{benchmark_study, have_font, run_study, stderr, whipple};
+use crate::support::{benchmark_study, run_study, stderr, whipple};
 
 /// A 5 × 5 × 2 study over trail, tilt and the front frame mass; `plots` appended.
 fn study(plots: &str) -> String {
@@ -99,9 +99,6 @@ fn new_plot_keys_parse_and_bad_values_name_file_line_key_and_rule() {
 
 #[test]
 fn a_line_plot_draws_one_line_per_column_and_group_value() {
-    if !have_font() {
-        return;
-    }
     let dir = tempfile::tempdir().unwrap();
     let plots = "[[plot]]\nkind = \"line\"\nx = \"lam_deg\"\ny = [\"weave_speed\", \"capsize_speed\"]\n\
                  group = \"mH\"\nat = { c = 0.08 }\nname = \"l\"\nformats = [\"svg\"]\n";

@@ -327,12 +327,14 @@ impl<DB: DrawingBackend> Views<'_, '_, DB> {
         )?;
         let gap = (frame.sz.tick * 1.5).round() as i32;
         let (im_desc, re_desc) = (format!("Im {l} (rad/s)"), format!("Re {l} (1/s)"));
-        frame.name_axes_3d(
+        // The speed name back along its axis, which falls to the right, and the depth name running
+        // out to the right: both clear of their axes' tick labels.
+        frame.name_axes_3d_anchored(
             edges.pixels(&chart),
             ["speed v (m/s)", &im_desc, &re_desc],
             gap,
-            // Back along the speed axis, which falls to the right, clear of its tick labels.
             3 * gap,
+            HPos::Left,
         )
     }
 }
