@@ -17,7 +17,12 @@ enum How {
 }
 
 /// The studies `tests/it/shipped.rs` runs; their pictures are checked there.
-const RUN_BY_SHIPPED: [&str; 3] = ["two-mass-skate", "no-trail-no-gyro", "kick-recovery"];
+const RUN_BY_SHIPPED: [&str; 4] = [
+    "two-mass-skate",
+    "no-trail-no-gyro",
+    "kick-recovery",
+    "two-mass-skate-map",
+];
 
 /// The gallery README's rows: (file, how it is made).
 fn rows() -> Vec<(String, How)> {

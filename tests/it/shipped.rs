@@ -300,6 +300,7 @@ fn the_two_mass_skate_map_findings_of_the_readme() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("tmsmap");
     let rows = run("two-mass-skate-map.toml", &out);
+    crate::gallery::check_study_pictures("two-mass-skate-map", &out);
     let text = readme();
     assert_eq!(rows.len(), 6400);
     let ok_rows: Vec<&Row> = rows.iter().filter(|r| r["status"] == "ok").collect();
