@@ -301,6 +301,9 @@ fn the_two_mass_skate_map_findings_of_the_readme() {
     let out = dir.path().join("tmsmap");
     let rows = run("two-mass-skate-map.toml", &out);
     crate::gallery::check_study_pictures("two-mass-skate-map", &out);
+    // The hatched cells are excluded designs, and the legend says so.
+    let svg = std::fs::read_to_string(out.join("plots/map-stable_width-xH-zH.svg")).unwrap();
+    assert!(svg.contains("excluded, invalid or failed design"));
     let text = readme();
     assert_eq!(rows.len(), 6400);
     let ok_rows: Vec<&Row> = rows.iter().filter(|r| r["status"] == "ok").collect();

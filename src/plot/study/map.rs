@@ -92,8 +92,10 @@ struct ColourScale<'a> {
     map: Colormap,
     /// The column is the stable width, whose 0 is "none".
     is_width: bool,
-    /// Some design is invalid or failed (hatched).
+    /// Some design is invalid, failed or excluded (hatched).
     any_bad: bool,
+    /// Some hatched design is excluded by a constraint.
+    any_excluded: bool,
     /// Some ok design has no value (grey).
     any_none: bool,
 }
@@ -170,6 +172,11 @@ impl MapFigure<'_> {
         let any_bad = self
             .nodes()
             .any(|(i, j)| self.slice.row(i, j).is_some() && !self.ok(i, j));
+        let any_excluded = self.nodes().any(|(i, j)| {
+            self.slice
+                .row(i, j)
+                .is_some_and(|r| self.table.status[r] == Status::Excluded)
+        });
         let any_none = self
             .nodes()
             .any(|(i, j)| self.ok(i, j) && no_value(is_width, self.at(zname, i, j)));
@@ -180,6 +187,7 @@ impl MapFigure<'_> {
             map,
             is_width,
             any_bad,
+            any_excluded,
             any_none,
         }
     }
@@ -214,7 +222,12 @@ impl MapFigure<'_> {
             entries.push(Entry::new(Symbol::Swatch(NONE), what));
         }
         if scale.any_bad {
-            entries.push(Entry::new(Symbol::Hatched(BAD), "invalid or failed design"));
+            let what = if scale.any_excluded {
+                "excluded, invalid or failed design"
+            } else {
+                "invalid or failed design"
+            };
+            entries.push(Entry::new(Symbol::Hatched(BAD), what));
         }
         entries
     }
