@@ -155,8 +155,19 @@ pub struct BikeArgs {
     /// Also draw the xy frame (at the rear contact) and the steer-axis frame uv
     #[arg(long)]
     axes: bool,
+    /// How each body's inertia is drawn: JBike6's six-disk dumbbells, or BicycleParameters' inertia
+    /// ellipses (semi-axes the radii of gyration of the in-plane principal moments)
+    #[arg(long, value_enum, default_value_t = InertiaStyle::Disks)]
+    inertia: InertiaStyle,
     #[command(flatten)]
     common: Common,
+}
+
+/// `--inertia` of `plot bike`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum InertiaStyle {
+    Disks,
+    Ellipse,
 }
 
 #[derive(Debug, clap::Args)]
@@ -392,6 +403,10 @@ fn simulate(args: SimulateArgs) -> Result<()> {
 fn bike(args: BikeArgs) -> Result<()> {
     let bike = load_for_diagram(&args.bike, args.rider.as_deref())?;
     let opts = DiagramOptions {
+        inertia: match args.inertia {
+            InertiaStyle::Disks => plot::Inertia::Disks,
+            InertiaStyle::Ellipse => plot::Inertia::Ellipse,
+        },
         axes: args.axes,
         size: args.common.size,
         font: args.common.font.clone(),

@@ -50,7 +50,7 @@ mod text;
 pub mod study;
 
 pub use diagram::{
-    DiagramInfo, DiagramOptions, diagram, disk_radius, dumbbell_arms, rim_inner_radius,
+    DiagramInfo, DiagramOptions, Inertia, diagram, disk_radius, dumbbell_arms, rim_inner_radius,
 };
 pub use eig::{EigOptions, PlotInfo, SpeedRange, eig, eig_overlay, eig4};
 pub use font::{FONT_SEARCH_PATHS, Font, FontProblem};

@@ -169,7 +169,8 @@ fn plot_bike_draws_the_diagram_of_both_descriptions() {
     let img = png(&p);
     assert!(inked(&img, (0.1, 0.7, 0.15, 0.85)) > 0.05);
     // The rider's disks (its colour, translucent on white) and the ground below y = 0.
-    assert!(count_color(&img, [229, 188, 211], 12) > 2000);
+    // (Scaled down together so that the largest is 4.5% of the wheelbase: 2002 pixels.)
+    assert!(count_color(&img, [235, 201, 220], 12) > 1500);
     assert!(count_color(&img, [238, 232, 220], 3) > 10_000);
     let s = dir.path().join("crown.svg");
     draw(&["plot", "bike", b.to_str().unwrap(), "--axes"], &s);
@@ -207,6 +208,45 @@ fn plot_bike_draws_the_diagram_of_both_descriptions() {
             "head angle 72°",
         ],
     );
+}
+
+#[test]
+fn plot_bike_inertia_ellipse_parses_and_changes_the_picture() {
+    let dir = tempfile::tempdir().unwrap();
+    let b = bike("benchmark.toml");
+    // A bad style: a usage error, exit status 2, nothing written.
+    let bad = dir.path().join("bad.svg");
+    let o = whipple()
+        .args(["plot", "bike"])
+        .arg(&b)
+        .args(["--inertia", "circles", "--out"])
+        .arg(&bad)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        stderr.contains("disks") && stderr.contains("ellipse"),
+        "{stderr}"
+    );
+    assert!(!bad.exists());
+    if !have_font() {
+        return;
+    }
+    let mut svgs = Vec::new();
+    for style in [None, Some("disks"), Some("ellipse")] {
+        let s = dir.path().join(format!("{style:?}.svg"));
+        let mut args = vec!["plot", "bike", b.to_str().unwrap()];
+        if let Some(st) = style {
+            args.extend(["--inertia", st]);
+        }
+        draw(&args, &s);
+        svgs.push(std::fs::read_to_string(&s).unwrap());
+    }
+    // The default is the disks; the ellipses differ, and say what they are.
+    assert_eq!(svgs[0], svgs[1]);
+    assert_ne!(svgs[1], svgs[2]);
+    assert!(svgs[2].contains("inertia ellipse"));
 }
 
 #[test]

@@ -1,29 +1,41 @@
 //! The drawing of the bike diagram, in named steps: the frame (title, warnings, legend column), the
-//! view (equal scales fitted to the scene), the ground and grid, the wheels, the steer axis and fork
-//! offset, the bodies, the total centre of mass, the body names, the dimension lines, the head angle,
-//! the coordinate frames, the legend and the note on reading the dumbbells.
+//! view (equal scales fitted to the scene), the ground and grid, the bodies' fills (under the rest),
+//! the wheels, the steer axis, the bodies' lines, the fork offset, the total centre of mass, the
+//! coordinate frames, then the labels (`annotate`, placed clear of each other and of these marks),
+//! the legend and the note on reading the bodies. Every mark is registered with the label
+//! [`Placer`] as it is drawn.
 
 use super::super::font::Font;
 use super::super::frame::{Chart2d, Frame, Margins, Mesh, Sizes};
 use super::super::legend::{self, Entry, Symbol};
-use super::super::style::{self, GRID_LIGHT, INK, NOTE, WARN};
+use super::super::style::{self, GRID_LIGHT, NOTE};
 use super::super::{DrawResult, Figure, de};
+use super::Inertia;
+use super::annotate::deg;
+use super::labels::{Placed, Placer};
 use super::scene::{FORK, Scene};
-use super::shapes::{Boxed, WHEEL, coordinate_frame, dimension, dotted, ring};
+use super::shapes::{Boxed, WHEEL, coordinate_frame, dotted, ring};
 use crate::plot::DrawError;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
+use std::cell::RefCell;
 use std::f64::consts::PI;
 
 /// The ground below y = 0.
 const EARTH: RGBColor = RGBColor(238, 232, 220);
 /// The steer axis.
-const AXIS: RGBColor = RGBColor(40, 40, 40);
+pub(super) const AXIS: RGBColor = RGBColor(95, 95, 95);
 /// The xy frame.
 const XY_FRAME: RGBColor = RGBColor(150, 40, 40);
 /// The steer-axis frame uv.
 const UV_FRAME: RGBColor = RGBColor(40, 90, 150);
+
+/// A pixel point.
+pub(super) type Px = (i32, i32);
+
+/// A coordinate frame's arrow: its tip (px), unit direction (y up), name and colour.
+pub(super) type Arrow = (Px, (f64, f64), &'static str, RGBColor);
 
 /// The bike diagram of one scene.
 pub(super) struct DiagramFigure<'a> {
@@ -31,6 +43,9 @@ pub(super) struct DiagramFigure<'a> {
     pub(super) font: &'a Font,
     pub(super) name: &'a str,
     pub(super) axes: bool,
+    pub(super) inertia: Inertia,
+    /// The labels as placed by the last drawing, and the plotting area (pixels), for the tests.
+    pub(super) labels: RefCell<(Vec<Placed>, Option<Boxed>)>,
 }
 
 impl Figure for DiagramFigure<'_> {
@@ -53,7 +68,8 @@ impl Figure for DiagramFigure<'_> {
         let legend_w = (330.0 * frame.s).max(280.0).round() as i32;
         let (main, side) = frame.with_column(legend_w);
         let margins = Margins::new([8, 24, 8, 8], sz, (4.0, 3.8));
-        let view = View::fit(sc, sz, margins.plot_size(&main));
+        let ellipses = self.inertia == Inertia::Ellipse;
+        let view = View::fit(sc, sz, margins.plot_size(&main), ellipses);
         let mut chart = margins.build(&main, view.xr, view.yr)?;
         draw_ground_and_grid(&frame, &mut chart, &view)?;
         let sheet = Sheet {
@@ -61,28 +77,43 @@ impl Figure for DiagramFigure<'_> {
             scene: sc,
             chart: &chart,
             view,
+            ellipses,
         };
-        sheet.draw_wheels()?;
-        sheet.draw_steer_axis()?;
-        sheet.draw_bodies()?;
-        let mut placed = sheet.draw_total_com()?;
-        sheet.draw_body_names(&mut placed)?;
-        sheet.draw_dimensions()?;
-        sheet.draw_head_angle(&placed)?;
-        if self.axes {
-            sheet.draw_coordinate_frames()?;
+        let (cols, rows) = chart.plotting_area().get_pixel_range();
+        let area = Boxed {
+            x0: cols.start,
+            y0: rows.start,
+            x1: cols.end,
+            y1: rows.end,
+        };
+        let mut placer = Placer::new(area);
+        let ground = sheet.px((0.0, 0.0)).1;
+        placer.mark_line((cols.start, ground), (cols.end, ground), 2);
+        sheet.draw_body_fills(&mut placer)?;
+        sheet.draw_wheels(&mut placer)?;
+        sheet.draw_steer_axis(&mut placer)?;
+        sheet.draw_body_lines(&mut placer)?;
+        let fork = sheet.draw_fork_offset(&mut placer)?;
+        sheet.draw_total_com(&mut placer)?;
+        let frames = if self.axes {
+            Some(sheet.draw_coordinate_frames(&mut placer)?)
+        } else {
+            None
+        };
+        sheet.draw_dimensions(&mut placer)?;
+        if let Some(seg) = fork {
+            sheet.draw_fork_label(&mut placer, seg)?;
         }
-        let (_, plot_rows) = chart.plotting_area().get_pixel_range();
-        let entries = legend_entries(sc, self.axes);
-        frame.draw_column_legend(&side, &entries, plot_rows.start)?;
-        draw_dumbbell_note(&frame, &side, &entries, plot_rows.start)
+        sheet.draw_body_names(&mut placer)?;
+        sheet.draw_head_angle(&mut placer)?;
+        if let Some(tips) = frames {
+            sheet.draw_frame_names(&mut placer, &tips)?;
+        }
+        *self.labels.borrow_mut() = (placer.placed, Some(area));
+        let entries = legend_entries(sc, self.axes, ellipses);
+        frame.draw_column_legend(&side, &entries, rows.start)?;
+        draw_note(&frame, &side, &entries, rows.start, sc, ellipses)
     }
-}
-
-/// An angle in degrees, two decimals at most ("72.5°").
-fn deg(a: f64) -> String {
-    let t = format!("{:.2}", a.to_degrees());
-    format!("{}°", t.trim_end_matches('0').trim_end_matches('.'))
 }
 
 /// "wheelbase 1.02 m, trail 0.08 m, head angle 72° (steer axis tilt 18°), total mass 94 kg".
@@ -106,18 +137,16 @@ struct View {
     xr: (f64, f64),
     yr: (f64, f64),
     scale: f64,
-    /// The room below the ground for the dimension lines (px).
-    below_px: f64,
 }
 
 impl View {
     /// Equal scales that fit the scene into a plotting area of `plot` px (width, height), with room
     /// below the ground for the dimension lines, centred across; vertically, the room below the ground
     /// is kept and the rest put on top.
-    fn fit(sc: &Scene, sz: Sizes, plot: (i32, i32)) -> View {
+    fn fit(sc: &Scene, sz: Sizes, plot: (i32, i32), ellipses: bool) -> View {
         let pw = f64::from(plot.0).max(50.0);
         let ph = f64::from(plot.1).max(50.0);
-        let (bx0, bx1, by0, by1) = sc.extent();
+        let (bx0, bx1, by0, by1) = sc.extent(ellipses);
         let below_px = (sz.label * 5.6).round();
         let above_px = sz.label * 2.2;
         let side_px = sz.label * 1.5;
@@ -134,7 +163,6 @@ impl View {
             xr: (cx - hw, cx + hw),
             yr: (y0, y0 + ph / scale),
             scale,
-            below_px,
         }
     }
 
@@ -192,57 +220,102 @@ fn draw_ground_and_grid<DB: DrawingBackend>(
 }
 
 /// The scene on its chart: what the drawing steps after the grid share.
-struct Sheet<'f, 'a, 'c, DB: DrawingBackend> {
-    frame: &'f Frame<'a, DB>,
-    scene: &'f Scene,
-    chart: &'f Chart2d<'c, DB>,
+pub(super) struct Sheet<'f, 'a, 'c, DB: DrawingBackend> {
+    pub(super) frame: &'f Frame<'a, DB>,
+    pub(super) scene: &'f Scene,
+    pub(super) chart: &'f Chart2d<'c, DB>,
     view: View,
+    ellipses: bool,
 }
 
 impl<DB: DrawingBackend> Sheet<'_, '_, '_, DB> {
     /// A point of the scene (m) in pixels.
-    fn px(&self, p: (f64, f64)) -> (i32, i32) {
+    pub(super) fn px(&self, p: (f64, f64)) -> (i32, i32) {
         self.chart.backend_coord(&p)
     }
 
     /// A length of the scene (m) in pixels.
-    fn len_px(&self, m: f64) -> i32 {
+    pub(super) fn len_px(&self, m: f64) -> i32 {
         (m * self.view.scale).round() as i32
     }
 
-    /// The steer axis as drawn: its foot, its direction, and the ends of its dotted line (distances
-    /// along it, m) from below the ground to the top of the picture.
-    fn steer_axis_span(&self) -> ((f64, f64), (f64, f64), f64, f64) {
-        let (p0, d) = self.scene.steer_axis();
-        let (xr, yr) = (self.view.xr, self.view.yr);
-        let t_lo = -0.6 * self.view.below_px / self.view.scale;
-        let t_hi = if d.1 > 1e-9 {
-            (yr.1 - p0.1) / d.1
-        } else {
-            (xr.1 - xr.0).max(yr.1 - yr.0)
-        };
-        (p0, d, t_lo, t_hi)
+    /// The top of the drawn steer axis (m): the top of the view.
+    pub(super) fn axis_top(&self) -> f64 {
+        self.view.yr.1.max(0.0)
     }
 
-    /// The wheels: the rim as a ring (outer radius r, inner from the mass), a cross at the hub; a
-    /// wheel of no radius (a skate) as a small wedge at its contact point.
-    fn draw_wheels(&self) -> DrawResult {
+    /// The smallest rim depth drawn (px): a rim of a few grams per centimetre is thinner than a pixel.
+    fn min_rim_px(&self) -> f64 {
+        (4.0 * self.frame.s).max(3.0).round()
+    }
+
+    /// The points of a body's disks (its arms' ends and its centre) in pixels, with their radius.
+    fn disks(&self, body: &super::scene::BodyShape) -> (Vec<(i32, i32)>, i32) {
+        let pts = body.ends().into_iter().chain([body.at]);
+        (
+            pts.map(|p| self.px(p)).collect(),
+            self.len_px(body.disk).max(3),
+        )
+    }
+
+    /// The outline of a body's inertia ellipse (pixels).
+    fn ellipse(&self, body: &super::scene::BodyShape) -> Vec<(i32, i32)> {
+        let (s, c) = body.alpha.sin_cos();
+        let [a, b] = body.gyration;
+        (0..=96)
+            .map(|k| {
+                let t = 2.0 * PI * f64::from(k) / 96.0;
+                let (u, v) = (a * t.cos(), b * t.sin());
+                self.px((body.at.0 + u * c - v * s, body.at.1 + u * s + v * c))
+            })
+            .collect()
+    }
+
+    /// The bodies' fills, under everything else: the disks (translucent) or the ellipses.
+    fn draw_body_fills(&self, placer: &mut Placer) -> DrawResult {
+        let root = self.frame.root;
+        for body in &self.scene.bodies {
+            if self.ellipses {
+                let pts = self.ellipse(body);
+                root.draw(&Polygon::new(pts.clone(), body.color.mix(0.25).filled()))
+                    .map_err(de)?;
+                for w in pts.windows(2) {
+                    placer.mark_line(w[0], w[1], 2);
+                }
+                continue;
+            }
+            let (pts, r) = self.disks(body);
+            for p in pts {
+                root.draw(&Circle::new(p, r, body.color.mix(0.4).filled()))
+                    .map_err(de)?;
+                placer.mark(Boxed::around(p, r));
+            }
+        }
+        Ok(())
+    }
+
+    /// The wheels: the rim as a ring (outer radius r, inner from the mass, at least
+    /// [`Self::min_rim_px`] deep), a cross at the hub; a wheel of no radius (a skate) as a dot at its
+    /// contact point.
+    fn draw_wheels(&self, placer: &mut Placer) -> DrawResult {
         let (root, sz) = (self.frame.root, self.frame.sz);
         for wh in &self.scene.wheels {
             let hub = self.px((wh.x, wh.r));
             if wh.r <= 0.0 {
                 let c = self.px((wh.x, 0.0));
-                let k = (sz.marker * 3).max(6);
-                root.draw(&Polygon::new(
-                    vec![(c.0 - k, c.1), (c.0 + k, c.1), (c.0, c.1 - k)],
-                    WHEEL.filled(),
-                ))
-                .map_err(de)?;
+                let k = (sz.marker * 2).max(5);
+                root.draw(&Circle::new(c, k, WHEEL.filled())).map_err(de)?;
+                placer.mark(Boxed::around(c, k));
                 continue;
             }
             let (ro, ri) = (wh.r * self.view.scale, wh.inner * self.view.scale);
-            let ri = ri.min(ro - 2.0).max(0.0);
+            let ri = ri.min(ro - self.min_rim_px()).max(0.0);
             ring(root, hub, ro, ri, style::lighten(WHEEL, 0.15))?;
+            placer.mark_circle(
+                hub,
+                ro - 0.5 * (ro - ri),
+                (0.5 * (ro - ri)).ceil() as i32 + 1,
+            );
             let k = self.len_px(0.04).max(5);
             for (a, b) in [((-k, 0), (k, 0)), ((0, -k), (0, k))] {
                 root.draw(&PathElement::new(
@@ -251,215 +324,151 @@ impl<DB: DrawingBackend> Sheet<'_, '_, '_, DB> {
                 ))
                 .map_err(de)?;
             }
+            placer.mark(Boxed::around(hub, k + 1));
         }
         Ok(())
     }
 
-    /// The steer axis, dotted, from below the ground to the top of the picture; the fork offset.
-    fn draw_steer_axis(&self) -> DrawResult {
-        let (root, sz, sc) = (self.frame.root, self.frame.sz, self.scene);
-        let (p0, d, t_lo, t_hi) = self.steer_axis_span();
-        let a = self.px((p0.0 + t_lo * d.0, p0.1 + t_lo * d.1));
-        let b = self.px((p0.0 + t_hi * d.0, p0.1 + t_hi * d.1));
-        dotted(root, a, b, (sz.marker as f64 * 2.2).max(5.0), AXIS)?;
-        if sc.wheels[1].r > 0.0 {
-            let hub = self.px((sc.wheels[1].x, sc.wheels[1].r));
-            root.draw(&PathElement::new(
-                vec![hub, self.px(sc.fork_foot())],
-                style::line(style::lighten(FORK, 0.2), 3),
-            ))
-            .map_err(de)?;
-        }
+    /// The steer axis, dotted, from the ground (never below it) to the top of the picture.
+    fn draw_steer_axis(&self, placer: &mut Placer) -> DrawResult {
+        let (lo, hi) = self.scene.steer_axis_line(self.axis_top());
+        let (a, b) = (self.px(lo), self.px(hi));
+        let gap = (self.frame.sz.marker as f64 * 2.8).max(6.0);
+        dotted(self.frame.root, a, b, gap, AXIS)?;
+        placer.mark_line(a, b, 3);
         Ok(())
     }
 
-    /// The bodies: arms, then disks (translucent, so overlapping bodies stay visible), a small dark
-    /// dot at each centre.
-    fn draw_bodies(&self) -> DrawResult {
+    /// The bodies' lines over the wheels and the axis: arms and disk outlines (or the ellipse's
+    /// outline and principal axes), a dark dot at each centre.
+    fn draw_body_lines(&self, placer: &mut Placer) -> DrawResult {
         let root = self.frame.root;
         let arm_w = (self.frame.sz.marker - 1).max(2) as u32;
         for body in &self.scene.bodies {
-            let e = body.ends();
             let dark = style::darken(body.color, 0.3);
-            for (p, q) in [(e[0], e[1]), (e[2], e[3])] {
-                root.draw(&PathElement::new(
-                    vec![self.px(p), self.px(q)],
-                    style::line(dark, arm_w),
-                ))
-                .map_err(de)?;
-            }
-            let r = self.len_px(body.disk).max(3);
-            for p in e.into_iter().chain([body.at]) {
-                root.draw(&Circle::new(self.px(p), r, body.color.mix(0.5).filled()))
+            let centre = self.px(body.at);
+            if self.ellipses {
+                let pts = self.ellipse(body);
+                root.draw(&PathElement::new(pts.clone(), style::line(dark, 2)))
                     .map_err(de)?;
-                root.draw(&Circle::new(self.px(p), r, style::line(dark, 1)))
+                for k in [0, 24] {
+                    let (p, q) = (pts[k], pts[k + 48]);
+                    root.draw(&PathElement::new(
+                        vec![p, q],
+                        style::line(style::lighten(dark, 0.3), 1),
+                    ))
                     .map_err(de)?;
+                    placer.mark_line(p, q, 1);
+                }
+            } else {
+                let e = body.ends();
+                for (p, q) in [(e[0], e[1]), (e[2], e[3])] {
+                    let (p, q) = (self.px(p), self.px(q));
+                    root.draw(&PathElement::new(vec![p, q], style::line(dark, arm_w)))
+                        .map_err(de)?;
+                    placer.mark_line(p, q, 2);
+                }
+                let (pts, r) = self.disks(body);
+                for p in pts {
+                    root.draw(&Circle::new(p, r, style::line(dark, 1)))
+                        .map_err(de)?;
+                }
             }
-            root.draw(&Circle::new(self.px(body.at), 2, dark.filled()))
+            root.draw(&Circle::new(centre, 3, dark.filled()))
                 .map_err(de)?;
+            placer.mark(Boxed::around(centre, 4));
         }
         Ok(())
     }
 
-    /// The total centre of mass; returns the boxes taken so far: its symbol's and every body's disks.
-    fn draw_total_com(&self) -> Result<Vec<Boxed>, DrawError> {
+    /// The fork offset, a thick line from the front hub to the steer axis, where the front wheel has a
+    /// radius and the offset is not zero; returns its ends (pixels) for its label.
+    fn draw_fork_offset(&self, placer: &mut Placer) -> Result<Option<(Px, Px)>, DrawError> {
+        let sc = self.scene;
+        if !sc.fork_offset_drawn() {
+            return Ok(None);
+        }
+        let hub = self.px((sc.wheels[1].x, sc.wheels[1].r));
+        let foot = self.px(sc.fork_foot());
+        let w = ((4.0 * self.frame.s).round() as u32).max(3);
+        self.frame
+            .root
+            .draw(&PathElement::new(vec![hub, foot], style::line(FORK, w)))
+            .map_err(de)?;
+        placer.mark_line(hub, foot, 3);
+        Ok(Some((hub, foot)))
+    }
+
+    /// The total centre of mass.
+    fn draw_total_com(&self, placer: &mut Placer) -> DrawResult {
         let com_r = (self.frame.sz.marker * 3).max(7);
-        let mut placed: Vec<Boxed> = Vec::new();
         if let Some((c, _)) = self.scene.com {
             let p = self.px(c);
             legend::centre_of_mass(self.frame.root, p, com_r)?;
-            placed.push(Boxed::around(p, com_r));
-        }
-        for body in &self.scene.bodies {
-            let r = self.len_px(body.disk).max(3);
-            for q in body.ends().into_iter().chain([body.at]) {
-                placed.push(Boxed::around(self.px(q), r));
-            }
-        }
-        Ok(placed)
-    }
-
-    /// Body names beside their centres (red for an implausible body), on a white box, where they do
-    /// not cover another label or centre; their boxes join `placed`.
-    fn draw_body_names(&self, placed: &mut Vec<Boxed>) -> DrawResult {
-        let (root, font, sz) = (self.frame.root, self.frame.font, self.frame.sz);
-        for body in &self.scene.bodies {
-            let color = if body.odd {
-                WARN
-            } else {
-                style::darken(body.color, 0.45)
-            };
-            let st = font.text(sz.label, color);
-            let (tw, th) = root.estimate_text_size(&body.name, &st).map_err(de)?;
-            let (tw, th) = (tw as i32, th as i32);
-            let p = self.px(body.at);
-            let off = self.len_px(body.disk).max(3) + 4;
-            let candidates = [
-                (p.0 + off, p.1 - off - th),
-                (p.0 + off, p.1 + off),
-                (p.0 - off - tw, p.1 - off - th),
-                (p.0 - off - tw, p.1 + off),
-                (p.0 - tw / 2, p.1 - off - th - 2),
-                (p.0 - tw / 2, p.1 + off + 2),
-            ];
-            let boxed = |(x, y): (i32, i32)| Boxed {
-                x0: x - 2,
-                y0: y - 1,
-                x1: x + tw + 2,
-                y1: y + th + 1,
-            };
-            let at = candidates
-                .iter()
-                .copied()
-                .find(|&c| placed.iter().all(|b| !b.overlaps(&boxed(c))))
-                .unwrap_or(candidates[0]);
-            let bx = boxed(at);
-            root.draw(&Rectangle::new(
-                [(bx.x0, bx.y0), (bx.x1, bx.y1)],
-                WHITE.mix(0.8).filled(),
-            ))
-            .map_err(de)?;
-            root.draw_text(&body.name, &st.pos(Pos::new(HPos::Left, VPos::Top)), at)
-                .map_err(de)?;
-            placed.push(bx);
+            placer.mark(Boxed::around(p, com_r));
         }
         Ok(())
     }
 
-    /// Dimension lines below the ground: the wheelbase, then the trail.
-    fn draw_dimensions(&self) -> DrawResult {
-        let (root, font, sz, sc) = (self.frame.root, self.frame.font, self.frame.sz, self.scene);
-        let ground = self.px((0.0, 0.0)).1;
-        let dim_style = font.text(sz.label, INK);
-        let row1 = ground + (sz.label * 1.4).round() as i32;
-        let x_rear = self.px((0.0, 0.0)).0;
-        let x_front = self.px((sc.wheelbase, 0.0)).0;
-        dimension(root, (x_rear, x_front), row1, ground, INK)?;
-        root.draw_text(
-            &format!("wheelbase {} m", style::sig4(sc.wheelbase)),
-            &dim_style.clone().pos(Pos::new(HPos::Center, VPos::Top)),
-            ((x_rear + x_front) / 2, row1 + 5),
-        )
-        .map_err(de)?;
-        let row2 = ground + (sz.label * 3.9).round() as i32;
-        let x_axis = self.px((sc.wheelbase + sc.trail, 0.0)).0;
-        dimension(root, (x_front, x_axis), row2, ground, INK)?;
-        root.draw_text(
-            &format!("trail {} m", style::sig4(sc.trail)),
-            &dim_style.clone().pos(Pos::new(HPos::Left, VPos::Center)),
-            (x_front.max(x_axis) + 10, row2),
-        )
-        .map_err(de)
-    }
-
-    /// The head angle, beside the upper steer axis, where it covers no body or label and stays in the
-    /// plot area.
-    fn draw_head_angle(&self, placed: &[Boxed]) -> DrawResult {
-        let (root, font, sz) = (self.frame.root, self.frame.font, self.frame.sz);
-        let (p0, d, _, t_hi) = self.steer_axis_span();
-        let (cols, rows) = self.chart.plotting_area().get_pixel_range();
-        let text = format!("steer axis, head angle {}", deg(PI / 2.0 - self.scene.lam));
-        let st = font.text(sz.label, AXIS);
-        let (tw, th) = root.estimate_text_size(&text, &st).map_err(de)?;
-        let (tw, th) = (tw as i32, th as i32);
-        let mut spots = Vec::new();
-        for f in [0.92, 0.82, 0.72, 0.62, 0.52, 0.42] {
-            let q = self.px((p0.0 + f * t_hi * d.0, p0.1 + f * t_hi * d.1));
-            spots.push((q.0 + 12, q.1 - th / 2));
-            spots.push((q.0 - 12 - tw, q.1 - th / 2));
-        }
-        let fits = |&(x, y): &(i32, i32)| {
-            let b = Boxed {
-                x0: x - 2,
-                y0: y,
-                x1: x + tw + 2,
-                y1: y + th,
-            };
-            x >= cols.start
-                && x + tw < cols.end
-                && y >= rows.start
-                && y + th < rows.end
-                && placed.iter().all(|o| !o.overlaps(&b))
+    /// The xy frame at the rear contact and the steer-axis frame uv where the axis meets the ground,
+    /// each arrow shorter than the wheel's radius so its tip stays off the hub; returns each arrow's
+    /// tip, direction and name, for [`Self::draw_frame_names`].
+    fn draw_coordinate_frames(&self, placer: &mut Placer) -> Result<Vec<Arrow>, DrawError> {
+        let root = self.frame.root;
+        let sc = self.scene;
+        let full = 100.0 * self.frame.s;
+        let short = |r: f64| {
+            let r_px = r * self.view.scale;
+            if r_px > 40.0 {
+                full.min(0.7 * r_px)
+            } else {
+                full
+            }
         };
-        let spot = spots.iter().copied().find(fits).unwrap_or_else(|| spots[1]);
-        root.draw_text(&text, &st.pos(Pos::new(HPos::Left, VPos::Top)), spot)
-            .map_err(de)
-    }
-
-    /// The xy frame at the rear contact and the steer-axis frame uv where the axis meets the ground.
-    fn draw_coordinate_frames(&self) -> DrawResult {
-        let (root, font, sz) = (self.frame.root, self.frame.font, self.frame.sz);
-        let len = (100.0 * self.frame.s).round() as i32;
-        let (sl, cl) = self.scene.lam.sin_cos();
-        let (p0, _) = self.scene.steer_axis();
-        coordinate_frame(
-            root,
-            font,
-            sz,
-            self.px((0.0, 0.0)),
-            [((1.0, 0.0), "x"), ((0.0, 1.0), "y")],
-            len,
-            XY_FRAME,
-        )?;
-        coordinate_frame(
-            root,
-            font,
-            sz,
-            self.px(p0),
-            [((cl, sl), "u"), ((-sl, cl), "v")],
-            len,
-            UV_FRAME,
-        )
+        let (sl, cl) = sc.lam.sin_cos();
+        let (p0, _) = sc.steer_axis();
+        let mut tips = Vec::new();
+        for (o, axes, len, c) in [
+            (
+                self.px((0.0, 0.0)),
+                [((1.0, 0.0), "x"), ((0.0, 1.0), "y")],
+                short(sc.wheels[0].r),
+                XY_FRAME,
+            ),
+            (
+                self.px(p0),
+                [((cl, sl), "u"), ((-sl, cl), "v")],
+                short(sc.wheels[1].r),
+                UV_FRAME,
+            ),
+        ] {
+            let len = len.round() as i32;
+            for (tip, (dir, name)) in coordinate_frame(root, o, axes, len, c)?
+                .into_iter()
+                .zip(axes)
+            {
+                placer.mark_line(o, tip, 4);
+                tips.push((tip, dir, name, c));
+            }
+        }
+        Ok(tips)
     }
 }
 
-/// The legend: the bodies, the total centre of mass, the wheels, the steer axis, the fork offset and
-/// with `axes` the two frames.
-fn legend_entries(sc: &Scene, axes: bool) -> Vec<Entry> {
+/// The legend: the bodies, the total centre of mass, the wheels or skates that are drawn, the steer
+/// axis, the fork offset where it is drawn and with `axes` the two frames.
+pub(super) fn legend_entries(sc: &Scene, axes: bool, ellipses: bool) -> Vec<Entry> {
     let mut entries: Vec<Entry> = sc
         .bodies
         .iter()
-        .map(|b| Entry::new(Symbol::Dumbbell(b.color), b.label.clone()))
+        .map(|b| {
+            let sym = if ellipses {
+                Symbol::Ring(b.color)
+            } else {
+                Symbol::Dumbbell(b.color)
+            };
+            Entry::new(sym, b.label.clone())
+        })
         .collect();
     if let Some((c, m)) = sc.com {
         entries.push(Entry::new(
@@ -472,15 +481,21 @@ fn legend_entries(sc: &Scene, axes: bool) -> Vec<Entry> {
             ),
         ));
     }
-    entries.push(Entry::new(
-        Symbol::Wheel(WHEEL),
-        "wheels (rim depth from mass)",
-    ));
+    let wheels = sc.wheels.iter().filter(|w| w.r > 0.0).count();
+    if wheels > 0 {
+        let what = if wheels == 2 { "wheels" } else { "wheel" };
+        entries.push(Entry::new(
+            Symbol::Wheel(WHEEL),
+            format!("{what} (rim depth from mass)"),
+        ));
+    }
+    if wheels < 2 {
+        entries.push(Entry::new(Symbol::Dot(WHEEL), "skate (radius 0)"));
+    }
     entries.push(Entry::new(Symbol::Dotted(AXIS), "steer axis"));
-    entries.push(Entry::new(
-        Symbol::Line(style::lighten(FORK, 0.2), 3),
-        "fork offset",
-    ));
+    if sc.fork_offset_drawn() {
+        entries.push(Entry::new(Symbol::Line(FORK, 3), "fork offset"));
+    }
     if axes {
         entries.push(Entry::new(
             Symbol::Line(XY_FRAME, 2),
@@ -494,31 +509,67 @@ fn legend_entries(sc: &Scene, axes: bool) -> Vec<Entry> {
     entries
 }
 
-/// How to read the dumbbells, in the legend column `side` under the legend `entries` drawn from the
-/// pixel row `top`.
-fn draw_dumbbell_note<DB: DrawingBackend>(
+/// The lines of the note on reading the bodies (`ellipses`: the inertia ellipses) and the rims.
+fn note_lines(sc: &Scene, ellipses: bool) -> Vec<String> {
+    let mut lines: Vec<String> = if ellipses {
+        [
+            "Each body: its inertia ellipse",
+            "in the bike's plane, centred on",
+            "its centre of mass, turned with",
+            "its principal axes 1 and 2;",
+            "semi-axes √(I22/m) along 1 and",
+            "√(I11/m) along 2 (radii of",
+            "gyration), long where the body",
+            "is long.",
+        ]
+        .map(String::from)
+        .to_vec()
+    } else {
+        let mut l: Vec<String> = [
+            "Each body: its mass as six",
+            "equal disks (area ∝ mass) on",
+            "its principal axes; longer arms,",
+            "more inertia about the other",
+            "axes. The two disks on z",
+            "overlap at the centre of mass.",
+        ]
+        .map(String::from)
+        .to_vec();
+        if sc.disk_scale < 1.0 {
+            l.push(format!(
+                "Disks drawn at {}× JBike6's",
+                style::sig4((sc.disk_scale * 100.0).round() / 100.0)
+            ));
+            l.push("radius (2-inch steel).".to_string());
+        }
+        l
+    };
+    if sc.wheels.iter().any(|w| w.r > 0.0) {
+        lines.push("Rims at least 4 px deep.".to_string());
+    }
+    lines
+}
+
+/// The note on reading the bodies, in the legend column `side` under the legend `entries` drawn from
+/// the pixel row `top`.
+fn draw_note<DB: DrawingBackend>(
     frame: &Frame<'_, DB>,
     side: &DrawingArea<DB, Shift>,
     entries: &[Entry],
     top: i32,
+    sc: &Scene,
+    ellipses: bool,
 ) -> DrawResult {
     let sz = frame.sz;
     let (sx, _) = side.get_base_pixel();
     let lh = frame.legend_height(entries, 0)?;
     let note = frame.font.text(sz.legend * 0.9, NOTE);
     let mut y = top + lh + (sz.legend * 0.8) as i32;
-    for line in [
-        "Each body: its mass as six",
-        "equal disks (area ∝ mass) on",
-        "its principal axes; longer arms,",
-        "more inertia about the other",
-        "axes. The two disks on z",
-        "overlap at the centre of mass.",
-    ] {
+    for line in note_lines(sc, ellipses) {
         frame
             .root
             .draw_text(
-                line,
+                &line,
                 &note.clone().pos(Pos::new(HPos::Left, VPos::Top)),
                 (sx + 8, y),
             )

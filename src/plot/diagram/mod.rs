@@ -29,9 +29,13 @@
 //! [`diagram`] itself. The submodules: `scene` (the geometry of the bike and its bodies), `warnings`
 //! (what is implausible), `draw` (the figure, in named steps) and `shapes` (its pixel shapes).
 
+mod annotate;
 mod draw;
+mod labels;
 mod scene;
 mod shapes;
+#[cfg(test)]
+mod tests;
 mod warnings;
 
 use super::font::Font;
@@ -42,9 +46,23 @@ use scene::Scene;
 use std::f64::consts::PI;
 use std::path::{Path, PathBuf};
 
+/// How a body's mass and inertia are drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Inertia {
+    /// JBike6's dumbbell: six equal disks on the principal axes ([`dumbbell_arms`]).
+    #[default]
+    Disks,
+    /// BicycleParameters' inertia ellipse: centred on the centre of mass, turned with the in-plane
+    /// principal axes, semi-axes the radii of gyration √(I22/m) along axis 1 and √(I11/m) along axis 2
+    /// (each about the other in-plane axis: the ellipse is long where the body is long).
+    Ellipse,
+}
+
 /// Options of [`diagram`].
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct DiagramOptions {
+    /// How each body's inertia is drawn.
+    pub inertia: Inertia,
     /// Also draw the xy frame (at the rear contact) and the steer-axis frame uv (where the steer axis
     /// meets the ground), as JBike6's "show axes" setting did.
     pub axes: bool,
@@ -120,6 +138,8 @@ pub fn diagram(bike: &Bike, opts: &DiagramOptions, out: &Path) -> Result<Diagram
         font: &font,
         name: &bike.name,
         axes: opts.axes,
+        inertia: opts.inertia,
+        labels: Default::default(),
     };
     render(&fig, out, size)?;
     Ok(DiagramInfo {
@@ -128,74 +148,4 @@ pub fn diagram(bike: &Bike, opts: &DiagramOptions, out: &Path) -> Result<Diagram
         font: font.path().to_path_buf(),
         warnings: scene.warnings.clone(),
     })
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::bike::jbike6::planar_tensor;
-
-    /// The in-plane tensor `[Ixx, Iyy, Ixy]` of a dumbbell (kg m²): its six point masses about its centre.
-    fn dumbbell_tensor(m: f64, arms: [f64; 3], alpha: f64) -> ([f64; 3], f64) {
-        let (s, c) = alpha.sin_cos();
-        let [l1, l2, lz] = arms;
-        let pts = [
-            (l1 * c, l1 * s, 0.0),
-            (-l1 * c, -l1 * s, 0.0),
-            (-l2 * s, l2 * c, 0.0),
-            (l2 * s, -l2 * c, 0.0),
-            (0.0, 0.0, lz),
-            (0.0, 0.0, -lz),
-        ];
-        let mut t = [0.0; 3];
-        let mut zz = 0.0;
-        for (x, y, z) in pts {
-            let q = m / 6.0;
-            t[0] += q * (y * y + z * z);
-            t[1] += q * (x * x + z * z);
-            t[2] -= q * x * y;
-            zz += q * (x * x + y * y);
-        }
-        (t, zz)
-    }
-
-    #[test]
-    fn dumbbells_reproduce_the_inertia() {
-        // The Schwinn Crown's rider and frame, and a slender rod (Izz = I11 + I22 is the limit).
-        for (m, i11, i22, izz, alpha) in [
-            (80.0, 10.531129, 2.468871, 12.0, -0.2596),
-            (2.5, 0.058579, 0.341421, 0.4, 0.4),
-            (1.5, 0.05879, 0.000588, 0.05879, 0.332),
-            (3.0, 1.0, 0.0, 1.0, 0.0),
-        ] {
-            let arms = dumbbell_arms(m, i11, i22, izz).unwrap();
-            let (t, zz) = dumbbell_tensor(m, arms, alpha);
-            let want = planar_tensor(i11, i22, alpha);
-            for k in 0..3 {
-                assert!(
-                    (t[k] - want[k]).abs() < 1e-12,
-                    "{k}: {} vs {}",
-                    t[k],
-                    want[k]
-                );
-            }
-            assert!((zz - izz).abs() < 1e-12);
-        }
-        assert_eq!(dumbbell_arms(0.0, 1.0, 1.0, 1.0), None);
-        // Inertias that break the triangle inequality: the arm is 0, not NaN.
-        let a = dumbbell_arms(1.0, 5.0, 1.0, 1.0).unwrap();
-        assert_eq!(a[0], 0.0);
-        assert!(a.iter().all(|x| x.is_finite()));
-    }
-
-    #[test]
-    fn disks_and_rims_follow_the_seed() {
-        // 400 π R² = m/6.
-        let r = disk_radius(6.0);
-        assert!((400.0 * PI * r * r - 1.0).abs() < 1e-12);
-        // 400 π (R0² − Ri²) = m.
-        let ri = rim_inner_radius(0.35, 3.0);
-        assert!((400.0 * PI * (0.35f64.powi(2) - ri * ri) - 3.0).abs() < 1e-12);
-        assert_eq!(rim_inner_radius(0.01, 100.0), 0.0);
-    }
 }

@@ -15,6 +15,10 @@ const RACK: RGBColor = RGBColor(230, 159, 0);
 pub(super) const FORK: RGBColor = RGBColor(0, 158, 115);
 const BASKET: RGBColor = RGBColor(86, 180, 233);
 
+/// The largest disk drawn, in wheelbases: JBike6's 2-inch steel disks of an 80 kg rider (10 cm)
+/// cover the rear wheel and the steer axis, so all disks are scaled down together to this.
+const MAX_DISK: f64 = 0.045;
+
 /// How far from the rear contact, in wheelbases (or metres, for a wheelbase under 1 m), the
 /// diagram draws anything ([`Scene::bound`]).
 const REACH: f64 = 10.0;
@@ -33,8 +37,12 @@ pub(super) struct BodyShape {
     pub(super) alpha: f64,
     /// Half-lengths of the arms (m): axis 1, axis 2, z.
     pub(super) arms: [f64; 3],
-    /// Radius of each disk (m).
+    /// Radius of each disk (m), as drawn (JBike6's radius times [`Scene::disk_scale`]).
     pub(super) disk: f64,
+    /// The semi-axes of its inertia ellipse (m), along axis 1 and axis 2: the radii of gyration
+    /// √(I22/m) and √(I11/m), each about the other in-plane axis, so the ellipse is long where the
+    /// body is.
+    pub(super) gyration: [f64; 2],
     pub(super) color: RGBColor,
     /// Something about it is implausible (drawn in red).
     pub(super) odd: bool,
@@ -76,6 +84,8 @@ pub(super) struct Scene {
     /// Total centre of mass and total mass.
     pub(super) com: Option<((f64, f64), f64)>,
     pub(super) warnings: Vec<String>,
+    /// The factor (≤ 1) every disk radius is drawn at (area ∝ mass still holds between bodies).
+    pub(super) disk_scale: f64,
 }
 
 /// A body's mass and inertia as the bike gives them.
@@ -127,6 +137,7 @@ impl Scene {
                 alpha: r.alpha,
                 arms,
                 disk: disk_radius(r.m),
+                gyration: [(r.I22 / r.m).max(0.0).sqrt(), (r.I11 / r.m).max(0.0).sqrt()],
                 color,
                 odd,
             });
@@ -138,7 +149,17 @@ impl Scene {
         ];
         let com = centre_of_mass(parts.into_iter().chain(masses.iter().map(|r| (r.m, r.at))));
         warnings.extend(warnings::of_total(com, w));
+        let largest = bodies.iter().map(|b| b.disk).fold(0.0, f64::max);
+        let disk_scale = if largest > 0.0 && w.abs() > 0.0 {
+            (MAX_DISK * w.abs() / largest).min(1.0)
+        } else {
+            1.0
+        };
+        for b in &mut bodies {
+            b.disk *= disk_scale;
+        }
         let mut scene = Scene {
+            disk_scale,
             wheelbase: w,
             trail: j.trail,
             lam: j.lam(),
@@ -175,6 +196,9 @@ impl Scene {
                 clip(format!("{}'s dumbbell arm {axis}", b.name), arm);
             }
             clip(format!("{}'s disks", b.name), &mut b.disk);
+            for (k, axis) in b.gyration.iter_mut().zip(["1", "2"]) {
+                clip(format!("{}'s inertia ellipse {axis}", b.name), k);
+            }
         }
         if let Some(((x, y), _)) = &mut self.com {
             clip("the total centre of mass x".to_string(), x);
@@ -195,6 +219,29 @@ impl Scene {
         ((self.wheelbase + self.trail, 0.0), (-s, c))
     }
 
+    /// The steer axis as drawn, from the ground up to the height `top` (m): its two ends, the lower on
+    /// the ground. An axis that does not rise (a tilt of 90° or more) is drawn along its direction
+    /// from the ground point, `top` metres long, on the side above the ground.
+    pub(super) fn steer_axis_line(&self, top: f64) -> ((f64, f64), (f64, f64)) {
+        let (p0, d) = self.steer_axis();
+        let d = if d.1 < 0.0 { (-d.0, -d.1) } else { d };
+        let t = if d.1 > 1e-9 { top / d.1 } else { top };
+        (p0, (p0.0 + t * d.0, p0.1 + t * d.1))
+    }
+
+    /// The fork offset (m): the distance from the front hub to the steer axis, positive ahead of it.
+    pub(super) fn fork_offset(&self) -> f64 {
+        let (p0, d) = self.steer_axis();
+        let hub = (self.wheels[1].x, self.wheels[1].r);
+        // The normal ahead of the axis (d turned clockwise).
+        (hub.0 - p0.0) * d.1 - (hub.1 - p0.1) * d.0
+    }
+
+    /// Whether the fork offset is drawn: a front wheel with a radius and an offset not zero.
+    pub(super) fn fork_offset_drawn(&self) -> bool {
+        self.wheels[1].r > 0.0 && self.fork_offset().abs() > 1e-9
+    }
+
     /// The foot of the perpendicular from the front hub to the steer axis.
     pub(super) fn fork_foot(&self) -> (f64, f64) {
         let (p0, d) = self.steer_axis();
@@ -203,8 +250,9 @@ impl Scene {
         (p0.0 + t * d.0, p0.1 + t * d.1)
     }
 
-    /// The bounding box of everything drawn (m): (x0, x1, y0, y1).
-    pub(super) fn extent(&self) -> (f64, f64, f64, f64) {
+    /// The bounding box of everything drawn (m): (x0, x1, y0, y1), the bodies as dumbbells or, with
+    /// `ellipses`, as their inertia ellipses.
+    pub(super) fn extent(&self, ellipses: bool) -> (f64, f64, f64, f64) {
         let mut b = (0.0f64, self.wheelbase, 0.0f64, 0.0f64);
         let mut add = |x: f64, y: f64| {
             if x.is_finite() && y.is_finite() {
@@ -219,6 +267,12 @@ impl Scene {
             add(wh.x + wh.r, 2.0 * wh.r);
         }
         for body in &self.bodies {
+            if ellipses {
+                let r = body.gyration[0].max(body.gyration[1]);
+                add(body.at.0 - r, body.at.1 - r);
+                add(body.at.0 + r, body.at.1 + r);
+                continue;
+            }
             for (x, y) in body.ends().into_iter().chain([body.at]) {
                 add(x - body.disk, y - body.disk);
                 add(x + body.disk, y + body.disk);

@@ -1,21 +1,18 @@
 //! The shapes of the bike diagram, in pixels: a filled ring (a wheel's rim), a dotted line (the steer
-//! axis), a dimension line, a labelled coordinate frame, and the boxes of what is placed, for keeping
+//! axis), a dimension line, a coordinate frame's arrows, and the boxes of what is placed, for keeping
 //! labels apart.
 
-use super::super::font::Font;
-use super::super::frame::Sizes;
 use super::super::style;
 use super::super::{DrawResult, de};
 use plotters::coord::Shift;
 use plotters::prelude::*;
-use plotters::style::text_anchor::{HPos, Pos, VPos};
 use std::f64::consts::PI;
 
 /// Wheels.
 pub(super) const WHEEL: RGBColor = RGBColor(45, 45, 45);
 
 /// A text box already placed (pixels), for avoiding overlaps.
-#[derive(Clone, Copy)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub(super) struct Boxed {
     pub(super) x0: i32,
     pub(super) y0: i32,
@@ -115,28 +112,27 @@ pub(super) fn dimension<DB: DrawingBackend>(
     Ok(())
 }
 
-/// A coordinate frame: two arrows of `len` pixels from `o` along the unit vectors (y up), labelled.
+/// A coordinate frame: two arrows of `len` pixels from `o` along the unit vectors (y up); returns
+/// their tips (the names are placed with the other labels).
 pub(super) fn coordinate_frame<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
-    font: &Font,
-    sz: Sizes,
     o: (i32, i32),
     axes: [((f64, f64), &str); 2],
     len: i32,
     c: RGBColor,
-) -> DrawResult {
-    for ((ux, uy), name) in axes {
+) -> Result<[(i32, i32); 2], crate::plot::DrawError> {
+    let mut tips = [o; 2];
+    for (((ux, uy), _), out) in axes.into_iter().zip(tips.iter_mut()) {
         let tip = (
             o.0 + (ux * f64::from(len)).round() as i32,
             o.1 - (uy * f64::from(len)).round() as i32,
         );
         root.draw(&PathElement::new(vec![o, tip], style::line(c, 2)))
             .map_err(de)?;
-        // Arrow head.
+        // Arrow head: the two barbs, either side of the shaft.
         let (bx, by) = (-ux, uy);
         let (nx, ny) = (-by, bx);
         let k = 9.0;
-        // The two barbs, either side of the shaft.
         let barb = |side: f64| {
             (
                 tip.0 + (k * bx + side * 0.45 * k * nx).round() as i32,
@@ -145,24 +141,7 @@ pub(super) fn coordinate_frame<DB: DrawingBackend>(
         };
         let head = vec![tip, barb(1.0), barb(-1.0)];
         root.draw(&Polygon::new(head, c.filled())).map_err(de)?;
-        // The name past the tip, on a white box so it reads over wheels and bodies.
-        let st = font.text(sz.label, c);
-        let (tw, th) = root.estimate_text_size(name, &st).map_err(de)?;
-        let (tw, th) = (tw as i32, th as i32);
-        let at = (
-            tip.0 + (ux * 16.0).round() as i32,
-            tip.1 - (uy * 16.0).round() as i32,
-        );
-        root.draw(&Rectangle::new(
-            [
-                (at.0 - tw / 2 - 3, at.1 - th / 2 - 1),
-                (at.0 + tw / 2 + 3, at.1 + th / 2 + 1),
-            ],
-            WHITE.mix(0.85).filled(),
-        ))
-        .map_err(de)?;
-        root.draw_text(name, &st.pos(Pos::new(HPos::Center, VPos::Center)), at)
-            .map_err(de)?;
+        *out = tip;
     }
-    Ok(())
+    Ok(tips)
 }
