@@ -512,7 +512,7 @@ pub(super) fn legend_entries(sc: &Scene, axes: bool, ellipses: bool) -> Vec<Entr
 /// The lines of the note on reading the bodies (`ellipses`: the inertia ellipses) and the rims.
 fn note_lines(sc: &Scene, ellipses: bool) -> Vec<String> {
     let mut lines: Vec<String> = if ellipses {
-        [
+        let mut l: Vec<String> = [
             "Each body: its inertia ellipse",
             "in the bike's plane, centred on",
             "its centre of mass, turned with",
@@ -523,7 +523,11 @@ fn note_lines(sc: &Scene, ellipses: bool) -> Vec<String> {
             "is long.",
         ]
         .map(String::from)
-        .to_vec()
+        .to_vec();
+        if sc.bodies.iter().any(|b| b.gyration == [0.0, 0.0]) {
+            l.push("A point mass: its centre alone.".to_string());
+        }
+        l
     } else {
         let mut l: Vec<String> = [
             "Each body: its mass as six",

@@ -1,21 +1,25 @@
 //! The bike diagram of JBike6 ([`diagram`]): the bicycle drawn to scale in its plane of symmetry, with
-//! each body's mass and inertia shown as a six-disk dumbbell.
+//! each body's mass and inertia shown as a six-disk dumbbell or ([`Inertia::Ellipse`]) an inertia ellipse.
 //!
 //! What is drawn (the JBike6 thesis, "The Bike Diagram" and "More on the Bike Diagram"), in JBike6's
 //! frame (origin at the rear contact, x forward, y up; metres both ways, equal scales):
 //!
 //! - the ground (y = 0; what lies below it is shaded, so a body under the ground shows at a glance);
 //! - the wheels: the outer circle at the rim radius r, the inner one at √(r² − m/(400π)) (the rim made of
-//!   2-inch steel, density 7874 kg/m³: 400π R² kg per m² of face), a cross at the hub;
-//! - the steer axis, dotted, and the fork offset (from the front hub, perpendicular to the axis);
+//!   2-inch steel, density 7874 kg/m³: 400π R² kg per m² of face; drawn at least 4 px deep), a cross at
+//!   the hub; a wheel of radius 0 (a skate) as a dot at its contact;
+//! - the steer axis, dotted, from the ground up, and the fork offset (from the front hub,
+//!   perpendicular to the axis; drawn where it is not 0, its value on a leader line);
 //! - every body with mass at its centre of mass, as a dumbbell on its principal axes: the mass split into
 //!   six point masses m/6 at ±L1 along axis 1, ±L2 along axis 2 and ±Lz along z (out of the plane), so
 //!   that I11 = (m/3)(L2² + Lz²), I22 = (m/3)(L1² + Lz²) and Izz = (m/3)(L1² + L2²) ([`dumbbell_arms`]),
 //!   each point mass a disk of radius √((m/6)/(400π)) (five are visible: the two on z overlap at the
-//!   centre). A jbike6 bike shows its rider, frame, rack, fork and basket; a benchmark bike its bodies B
+//!   centre), all disks scaled down together so the largest is 4.5% of the wheelbase. Or, with
+//!   [`Inertia::Ellipse`], the body's inertia ellipse (see [`Inertia`]). A jbike6 bike shows its rider, frame, rack, fork and basket; a benchmark bike its bodies B
 //!   and H (from the in-plane tensors, `DESIGN.md` §2, through [`Jbike6::from_benchmark`](crate::bike::Jbike6::from_benchmark));
 //! - the total centre of mass (wheels included), the wheelbase and the trail as dimension lines below
-//!   the ground, the head angle at the top of the steer axis;
+//!   the ground (a trail too short for a line as a labelled point), the head angle beside the steer
+//!   axis; every label placed clear of the others and of the marks (`labels`);
 //! - optionally ([`DiagramOptions::axes`]) the xy frame at the rear contact and the steer-axis frame uv
 //!   where the axis meets the ground.
 //!
@@ -27,7 +31,8 @@
 //!
 //! This file owns the public items: the options, what is reported, the dumbbell and rim formulas and
 //! [`diagram`] itself. The submodules: `scene` (the geometry of the bike and its bodies), `warnings`
-//! (what is implausible), `draw` (the figure, in named steps) and `shapes` (its pixel shapes).
+//! (what is implausible), `draw` (the figure, in named steps), `annotate` (its labels), `labels`
+//! (their placement) and `shapes` (its pixel shapes).
 
 mod annotate;
 mod draw;
