@@ -3,6 +3,7 @@
 //! mark of the drawing (disks, arms, rims, hub crosses, the steer axis, arrows, dimension lines, each
 //! as small boxes along it). Where every spot touches a mark, the first that touches no label and
 //! the fewest marks is taken; the labels never overlap each other unless no candidate allows it.
+//! Where no spot is inside the area (a small picture), the best is shifted into it.
 
 use super::shapes::Boxed;
 
@@ -92,6 +93,22 @@ impl Placer {
                 best_score = sc;
             }
         }
+        if best_score.0 > 0 {
+            // No spot inside: the best one shifted into the area (where the label fits in it).
+            let b = boxed(best);
+            let shift = |lo: i32, hi: i32, a0: i32, a1: i32| {
+                if lo < a0 {
+                    a0 - lo
+                } else if hi > a1 {
+                    (a1 - hi).max(a0 - lo)
+                } else {
+                    0
+                }
+            };
+            best.0 += shift(b.x0, b.x1, self.area.x0, self.area.x1);
+            best.1 += shift(b.y0, b.y1, self.area.y0, self.area.y1);
+            best_score = score(best);
+        }
         self.placed.push(Placed {
             text: text.to_string(),
             bx: boxed(best),
@@ -125,5 +142,7 @@ mod tests {
         // Another label avoids the first one even where that means a mark.
         assert_eq!(p.place("b", &[(42, 42), (6, 6)], b), (6, 6));
         assert_eq!(p.placed[1].marks_hit, 1);
+        // With no spot inside, the label is shifted into the area.
+        assert_eq!(p.place("c", &[(95, 80)], b), (90, 80));
     }
 }

@@ -65,11 +65,12 @@ fn disks_and_rims_follow_the_seed() {
     assert_eq!(rim_inner_radius(0.01, 100.0), 0.0);
 }
 
-/// The diagram of `bike` drawn as SVG at 1200 × 800: the text, the labels as placed and the plotting
+/// The diagram of `bike` drawn as SVG at `size`: the text, the labels as placed and the plotting
 /// area; `None` without a font.
-fn drawn(
+fn drawn_at(
     bike: &Bike,
     opts: &DiagramOptions,
+    size: (u32, u32),
 ) -> Option<(String, Vec<labels::Placed>, shapes::Boxed)> {
     use super::super::Figure;
     use plotters::prelude::*;
@@ -85,7 +86,7 @@ fn drawn(
     };
     let mut svg = String::new();
     {
-        let root = super::super::text::XmlText::new(SVGBackend::with_string(&mut svg, (1200, 800)))
+        let root = super::super::text::XmlText::new(SVGBackend::with_string(&mut svg, size))
             .into_drawing_area();
         root.fill(&WHITE).unwrap();
         fig.draw(&root).unwrap();
@@ -93,6 +94,14 @@ fn drawn(
     }
     let (placed, area) = fig.labels.into_inner();
     Some((svg, placed, area.expect("the plotting area")))
+}
+
+/// [`drawn_at`] 1200 × 800.
+fn drawn(
+    bike: &Bike,
+    opts: &DiagramOptions,
+) -> Option<(String, Vec<labels::Placed>, shapes::Boxed)> {
+    drawn_at(bike, opts, (1200, 800))
 }
 
 /// Every bike of `bikes/`.
@@ -146,6 +155,37 @@ fn no_label_of_a_shipped_bike_overlaps_another_or_leaves_the_picture() {
                     }
                     assert_eq!(a.marks_hit, 0, "{what}: {:?} covers a mark", a.text);
                 }
+            }
+        }
+    }
+}
+
+#[test]
+fn at_the_smallest_size_the_labels_still_stay_apart_and_inside() {
+    for bike in shipped() {
+        let opts = DiagramOptions {
+            axes: true,
+            ..Default::default()
+        };
+        let Some((_, placed, area)) = drawn_at(&bike, &opts, (640, 420)) else {
+            return;
+        };
+        for (i, a) in placed.iter().enumerate() {
+            let b = a.bx;
+            assert!(
+                b.x0 >= area.x0 && b.x1 <= area.x1 && b.y0 >= area.y0 && b.y1 <= area.y1,
+                "{}: {:?} leaves the plotting area",
+                bike.name,
+                a.text
+            );
+            for o in &placed[i + 1..] {
+                assert!(
+                    !b.overlaps(&o.bx),
+                    "{}: {:?} and {:?}",
+                    bike.name,
+                    a.text,
+                    o.text
+                );
             }
         }
     }
