@@ -219,9 +219,6 @@ fn plot_bike_inertia_ellipse_parses_and_changes_the_picture() {
         "{stderr}"
     );
     assert!(!bad.exists());
-    if !have_font() {
-        return;
-    }
     let mut svgs = Vec::new();
     for style in [None, Some("disks"), Some("ellipse")] {
         let s = dir.path().join(format!("{style:?}.svg"));
