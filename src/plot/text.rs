@@ -129,22 +129,10 @@ impl<B: DrawingBackend> DrawingBackend for CrispText<B> {
         let sf = f.as_scaled(size);
         let (w, h) = self.inner.estimate_text_size(text, style)?;
         let (w, h) = (w as i32, h as i32);
-        let dx = match style.anchor().h_pos {
-            HPos::Left => 0,
-            HPos::Center => -w / 2,
-            HPos::Right => -w,
-        };
-        let dy = match style.anchor().v_pos {
-            VPos::Top => 0,
-            VPos::Center => -h / 2,
-            VPos::Bottom => -h,
-        };
-        // Capitals centred in the layout box (of height `h`, as plotters lays text out).
-        let cap = f
-            .outline_glyph(sf.scaled_glyph('H'))
-            .map(|o| o.px_bounds().height())
-            .unwrap_or(0.7 * sf.ascent());
-        let baseline = 0.5 * (h as f32 + cap);
+        let anchor = (style.anchor().h_pos, style.anchor().v_pos);
+        let Layout {
+            dx, dy, baseline, ..
+        } = layout(&f, size, (w, h), anchor);
         let mut pixels: Vec<(i32, i32, f32)> = Vec::new();
         let mut caret = 0.0f32;
         let mut prev = None;
@@ -255,6 +243,46 @@ impl TextBox {
     }
 }
 
+/// Where [`CrispText`] puts a text of layout box `(w, h)` (plotters' `estimate_text_size`) anchored
+/// at `anchor`: the box's offset from the anchor point, and the baseline and capital height in it.
+struct Layout {
+    dx: i32,
+    dy: i32,
+    baseline: f32,
+    cap: f32,
+}
+
+fn layout(
+    f: &ab_glyph::FontRef<'_>,
+    size: f32,
+    (w, h): (i32, i32),
+    anchor: (HPos, VPos),
+) -> Layout {
+    let sf = f.as_scaled(size);
+    let dx = match anchor.0 {
+        HPos::Left => 0,
+        HPos::Center => -w / 2,
+        HPos::Right => -w,
+    };
+    let dy = match anchor.1 {
+        VPos::Top => 0,
+        VPos::Center => -h / 2,
+        VPos::Bottom => -h,
+    };
+    // Capitals centred in the layout box (of height `h`, as plotters lays text out).
+    let cap = f
+        .outline_glyph(sf.scaled_glyph('H'))
+        .map(|o| o.px_bounds().height())
+        .unwrap_or(0.7 * sf.ascent());
+    let baseline = 0.5 * (h as f32 + cap);
+    Layout {
+        dx,
+        dy,
+        baseline,
+        cap,
+    }
+}
+
 /// The box of `text` drawn as [`CrispText`] draws it: at `pos`, `px` pixels (plotters' font size,
 /// as the SVG's `font-size` × 1.24), anchored at `anchor`, turned clockwise by `quarter_turns` × 90°
 /// about `pos`, with `font`'s metrics. Horizontally the box is the text's advance (with kerning);
@@ -268,7 +296,15 @@ pub fn text_box(
     quarter_turns: u8,
     pos: (f64, f64),
 ) -> TextBox {
-    let f = ab_glyph::FontRef::try_from_slice(font.bytes()).expect("a registered font parses");
+    let Ok(f) = ab_glyph::FontRef::try_from_slice(font.bytes()) else {
+        // Not reached: a font is only registered once it parses.
+        return TextBox {
+            x0: pos.0,
+            y0: pos.1,
+            x1: pos.0,
+            y1: pos.1,
+        };
+    };
     let sf = f.as_scaled(px as f32);
     // The layout box, as plotters measures it (`estimate_text_size`, whole pixels).
     let mut width = 0.0f32;
@@ -282,21 +318,12 @@ pub fn text_box(
         prev = Some(id);
     }
     let (w, h) = (width as i32, (px / 1.24) as i32);
-    let dx = match anchor.0 {
-        HPos::Left => 0,
-        HPos::Center => -w / 2,
-        HPos::Right => -w,
-    };
-    let dy = match anchor.1 {
-        VPos::Top => 0,
-        VPos::Center => -h / 2,
-        VPos::Bottom => -h,
-    };
-    let cap = f
-        .outline_glyph(sf.scaled_glyph('H'))
-        .map(|o| o.px_bounds().height())
-        .unwrap_or(0.7 * sf.ascent());
-    let baseline = 0.5 * (h as f32 + cap);
+    let Layout {
+        dx,
+        dy,
+        baseline,
+        cap,
+    } = layout(&f, px as f32, (w, h), anchor);
     let (x0, x1) = (f64::from(dx), f64::from(dx + w));
     let y0 = f64::from(dy) + f64::from(baseline - cap);
     let y1 = f64::from(dy) + f64::from(baseline - sf.descent());

@@ -382,16 +382,7 @@ impl LineFigure<'_> {
             .clone()
             .unwrap_or_else(|| format!("{name}: {what}"));
         let mut sub = Vec::new();
-        if !spec.at.is_empty() {
-            sub.push(format!("at {}", super::at_text(table, spec, font)));
-        }
-        if let Some((a, b)) = table.speeds {
-            sub.push(format!(
-                "speeds {} to {} m/s",
-                style::tick(a),
-                style::tick(b)
-            ));
-        }
+        super::push_at_and_speeds(&mut sub, table, spec, font);
         (title, sub.join("; "))
     }
 }

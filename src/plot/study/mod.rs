@@ -602,6 +602,17 @@ pub(super) fn titles(
         .clone()
         .unwrap_or_else(|| format!("{name}: {what}"));
     let mut sub = vec![format!("{} × {} designs", slice.xs.len(), slice.ys.len())];
+    push_at_and_speeds(&mut sub, table, spec, font);
+    (title, sub.join("; "))
+}
+
+/// The subtitle's parts every slice shares: the fixed axes (`at …`) and the speed range.
+pub(super) fn push_at_and_speeds(
+    sub: &mut Vec<String>,
+    table: &ResultTable,
+    spec: &PlotSpec,
+    font: &Font,
+) {
     if !spec.at.is_empty() {
         sub.push(format!("at {}", at_text(table, spec, font)));
     }
@@ -612,7 +623,6 @@ pub(super) fn titles(
             style::tick(b)
         ));
     }
-    (title, sub.join("; "))
 }
 
 #[cfg(test)]
