@@ -74,7 +74,7 @@ fn the_two_mass_skate_findings_of_the_readme() {
         format!("{:.2}", 100.0 * st.len() as f64 / ok_rows.len() as f64),
         "6.99"
     );
-    assert!(st.iter().all(|r| r["capsize_speed"].is_empty()));
+    assert!(rows.iter().all(|r| r["capsize_speed"].is_empty()));
     // bikes/tms.toml: weave speed 2.841 m/s; the share of stable designs weaving stably lower.
     let lower = st
         .iter()
@@ -224,7 +224,7 @@ fn the_no_trail_no_gyro_findings_of_the_readme() {
     says(&text, "1 185 designs (0.23 %) are self-stable");
     let (a, b) = range(&st, "weave_speed");
     assert_eq!(format!("{a:.2} to {b:.3}"), "3.19 to 9.995");
-    assert!(st.iter().all(|r| r["capsize_speed"].is_empty()));
+    assert!(rows.iter().all(|r| r["capsize_speed"].is_empty()));
     let (a, b) = range(&st, "lam_deg");
     assert_eq!(format!("{a:.2}° to {b:.2}°"), "-6.56° to -0.21°");
     let (a, b) = range(&st, "front_offset");
@@ -304,6 +304,9 @@ fn the_two_mass_skate_map_findings_of_the_readme() {
     // The hatched cells are excluded designs, and the legend says so.
     let svg = std::fs::read_to_string(out.join("plots/map-stable_width-xH-zH.svg")).unwrap();
     assert!(svg.contains("excluded, invalid or failed design"));
+    // No design has a capsize speed below 10 m/s: no capsize contour, none in the legend.
+    assert!(rows.iter().all(|r| r["capsize_speed"].is_empty()));
+    assert!(!svg.contains("capsize speed"));
     let text = readme();
     assert_eq!(rows.len(), 6400);
     let ok_rows: Vec<&Row> = rows.iter().filter(|r| r["status"] == "ok").collect();

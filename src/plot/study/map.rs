@@ -203,10 +203,14 @@ impl MapFigure<'_> {
                 "stable region (stable width > 0)",
             ));
         }
-        if table.column("weave_speed").is_some() {
+        // A contour's entry only where the slice has values of its column to draw it from.
+        let has = |col: &str| {
+            table.column(col).is_some() && self.nodes().any(|(i, j)| self.at(col, i, j).is_finite())
+        };
+        if has("weave_speed") {
             entries.push(Entry::new(Symbol::Line(WEAVE, 2), "weave speed (m/s)"));
         }
-        if table.column("capsize_speed").is_some() {
+        if has("capsize_speed") {
             entries.push(Entry::new(
                 Symbol::DashedLine(CAPSIZE),
                 "capsize speed (m/s)",
