@@ -360,6 +360,8 @@ fn plot_study_redraws_surfaces_and_maps_from_the_table() {
             "speed (m/s)",
             "capsize speed (solid surface)",
             "weave speed (mesh)",
+            // The colour bar of the solid's height colours.
+            "capsize speed (m/s)",
         ],
     );
     has_texts(

@@ -5,7 +5,7 @@ use super::{PlotSpec, ResultTable, Slice, Status, column_label, titles, unit_of}
 use crate::plot::font::Font;
 use crate::plot::frame::{Box3d, Chart3d, Frame, set_view};
 use crate::plot::legend::{Entry, Symbol};
-use crate::plot::style::{self, CAPSIZE, NOTE, WEAVE};
+use crate::plot::style::{self, CAPSIZE, INK, NOTE, WEAVE};
 use crate::plot::{DrawResult, Figure, de};
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -19,13 +19,11 @@ pub(super) struct SurfaceFigure<'a> {
     pub(super) font: &'a Font,
 }
 
-/// One thing to draw on the 3-D chart, sorted far to near.
+/// A cell of the solid surface, drawn far to near.
 enum Piece {
-    /// A solid cell: its corners, its colour, and which of its edges (bottom, right, top, left) lie on
-    /// a grid line drawn.
+    /// Its corners, its colour, and which of its edges (bottom, right, top, left) lie on a grid line
+    /// drawn.
     Cell([(f64, f64, f64); 4], RGBColor, [bool; 4]),
-    /// A mesh segment.
-    Edge([(f64, f64, f64); 2]),
 }
 
 impl Figure for SurfaceFigure<'_> {
@@ -46,20 +44,24 @@ impl Figure for SurfaceFigure<'_> {
             (sz.legend * 1.5).round() as i32
         };
         let band_h = legend_h + note_h + 12;
-        let area = frame.above_band(band_h);
+        let bar_w = (sz.tick * 9.5).round() as i32;
+        let (area, bar) = frame.above_band(band_h).split_horizontally(frame.w - bar_w);
         let mut chart = b.build(&area, 20)?;
-        let yaw = self.view_yaw(&mut chart, b, solid);
+        let yaw = view_yaw(&mut chart, b);
         set_view(&mut chart, yaw, 0.42, 0.78);
         let edges = b.edges(&chart);
         // No depth tick label at the corner the x and depth axes share (it would sit on an x one).
         let corner = (edges.x.2, 0.04 * (b.z.1 - b.z.0));
         frame.draw_axes_3d(&mut chart, 1, (6, 6, 6), corner)?;
         let nodes = Nodes::of(sl.xs.len(), sl.ys.len());
-        let mut pieces = self.cell_pieces(&chart, b, &nodes, solid);
+        let pieces = self.cell_pieces(&chart, b, &nodes, solid);
+        draw_cells(&mut chart, pieces)?;
+        // The mesh over the solid: it lies below it (the weave speed under the capsize speed), and
+        // hidden there it could not be read at all.
         if let Some(m) = mesh {
-            pieces.extend(self.mesh_pieces(&chart, b, &nodes, m));
+            let w = (sz.marker - 2).max(2) as u32;
+            draw_mesh(&mut chart, &self.mesh_segments(&nodes, m), w)?;
         }
-        draw_pieces(&mut chart, pieces, (sz.marker - 1).max(2) as u32)?;
         let gap = (sz.tick * 2.6).round() as i32;
         let unit = unit_of(table, solid);
         let vlabel = match (solid, mesh) {
@@ -80,6 +82,13 @@ impl Figure for SurfaceFigure<'_> {
             HPos::Right
         };
         frame.name_axes_3d_anchored(at, names.each_ref().map(String::as_str), gap, gap, depth)?;
+        let up = edges.up;
+        let rows = (
+            chart.as_coord_spec().translate(&up).1,
+            chart.as_coord_spec().translate(&(up.0, b.y.0, up.2)).1,
+        );
+        let bar_name = column_label(solid, unit, font);
+        draw_colour_bar(&frame, &bar, rows, b.y, &bar_name)?;
         frame.draw_band_legend(&entries, band_h, 4)?;
         if !notes.is_empty() {
             root.draw_text(
@@ -191,39 +200,6 @@ impl SurfaceFigure<'_> {
         notes
     }
 
-    /// The view's yaw: from the corner where the solid surface is lowest (by a plane fitted to it), so
-    /// that it rises away from the viewer and shows its upper side, not its edge or underside.
-    fn view_yaw<DB: DrawingBackend>(
-        &self,
-        chart: &mut Chart3d<'_, DB>,
-        b: Box3d,
-        solid: &str,
-    ) -> f64 {
-        let (nx, ny) = (self.slice.xs.len(), self.slice.ys.len());
-        let (xr, zr, yr) = (b.x, b.y, b.z);
-        let plane = fit_plane(nx, ny, &|i, j| self.val(solid, i, j));
-        let mut yaw = 0.62;
-        let mut best = f64::INFINITY;
-        for k in 0..4 {
-            let candidate = 0.62 + std::f64::consts::FRAC_PI_2 * f64::from(k);
-            set_view(chart, candidate, 0.42, 0.78);
-            let c = chart.as_coord_spec();
-            let front = [(0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (1.0, 1.0)]
-                .into_iter()
-                .min_by_key(|&(u, w)| {
-                    c.depth(&(xr.0 + u * (xr.1 - xr.0), zr.0, yr.0 + w * (yr.1 - yr.0)))
-                })
-                .unwrap_or((1.0, 1.0));
-            let height = plane.0 + plane.1 * front.0 + plane.2 * front.1;
-            // Strictly lower (by 2 % of the range) to leave the default view.
-            if height < best - 0.02 * (zr.1 - zr.0) {
-                best = height;
-                yaw = candidate;
-            }
-        }
-        yaw
-    }
-
     /// The cells of the solid surface, shaded, with the depth (of their centre on the floor) they are
     /// sorted by. Grids finer than [`MAX_NODES`] nodes a side are drawn on every s-th node (and the
     /// last), and the grid lines on the surface on every k-th drawn node.
@@ -233,94 +209,139 @@ impl SurfaceFigure<'_> {
         bounds: Box3d,
         nodes: &Nodes,
         solid: &str,
-    ) -> Vec<(i32, u8, Piece)> {
+    ) -> Vec<(i32, Piece)> {
         let sl = self.slice;
         let (gx, gy) = (&nodes.x, &nodes.y);
         let (mx, my, kx, ky) = (gx.len(), gy.len(), nodes.kx, nodes.ky);
         let coord = chart.as_coord_spec();
         let floor = bounds.y.0;
+        let valid = self.valid(solid);
+        let ok = |i: usize, j: usize| valid[j * sl.xs.len() + i];
         let mut pieces = Vec::new();
-        for b in 0..my - 1 {
-            for a in 0..mx - 1 {
-                let corners = [
-                    (gx[a], gy[b]),
-                    (gx[a + 1], gy[b]),
-                    (gx[a + 1], gy[b + 1]),
-                    (gx[a], gy[b + 1]),
-                ];
-                let v: Vec<f64> = corners
-                    .iter()
-                    .map(|&(i, j)| self.val(solid, i, j))
-                    .collect();
-                if !v.iter().all(|x| x.is_finite()) {
-                    continue;
-                }
-                let pts = [0, 1, 2, 3].map(|k| {
-                    let (i, j) = corners[k];
-                    (sl.xs[i], v[k], sl.ys[j])
-                });
-                let c = cell_colour(&pts, &v, bounds);
-                let cx = 0.5 * (pts[0].0 + pts[2].0);
-                let cy = 0.5 * (pts[0].2 + pts[2].2);
-                // The grid lines of the surface on this cell's edges: bottom, right, top, left.
-                let lines = [
-                    b % ky == 0,
-                    (a + 1) % kx == 0 || a + 1 == mx - 1,
-                    (b + 1) % ky == 0 || b + 1 == my - 1,
-                    a % kx == 0,
-                ];
-                pieces.push((coord.depth(&(cx, floor, cy)), 1, Piece::Cell(pts, c, lines)));
-            }
+        for (a, b) in drawn_cells(nodes, &ok) {
+            let corners = [
+                (gx[a], gy[b]),
+                (gx[a + 1], gy[b]),
+                (gx[a + 1], gy[b + 1]),
+                (gx[a], gy[b + 1]),
+            ];
+            let v = corners.map(|(i, j)| self.val(solid, i, j));
+            let pts = [0, 1, 2, 3].map(|k| {
+                let (i, j) = corners[k];
+                (sl.xs[i], v[k], sl.ys[j])
+            });
+            let c = cell_colour(&pts, &v, bounds);
+            let cx = 0.5 * (pts[0].0 + pts[2].0);
+            let cy = 0.5 * (pts[0].2 + pts[2].2);
+            // The grid lines of the surface on this cell's edges: bottom, right, top, left.
+            let lines = [
+                b % ky == 0,
+                (a + 1) % kx == 0 || a + 1 == mx - 1,
+                (b + 1) % ky == 0 || b + 1 == my - 1,
+                a % kx == 0,
+            ];
+            pieces.push((coord.depth(&(cx, floor, cy)), Piece::Cell(pts, c, lines)));
         }
         pieces
     }
 
+    /// Whether each node (i, j) of the grid, at `j * nx + i`, has a value of `col`.
+    fn valid(&self, col: &str) -> Vec<bool> {
+        let (nx, ny) = (self.slice.xs.len(), self.slice.ys.len());
+        (0..nx * ny)
+            .map(|k| self.val(col, k % nx, k / nx).is_finite())
+            .collect()
+    }
+
     /// The segments of the mesh of column `m`, on every k-th drawn node both ways (so the mesh stays a
-    /// mesh), with the depth they are sorted by.
-    fn mesh_pieces<DB: DrawingBackend>(
-        &self,
-        chart: &Chart3d<'_, DB>,
-        bounds: Box3d,
-        nodes: &Nodes,
-        m: &str,
-    ) -> Vec<(i32, u8, Piece)> {
+    /// mesh), as points of the chart.
+    fn mesh_segments(&self, nodes: &Nodes, m: &str) -> Vec<[(f64, f64, f64); 2]> {
         let sl = self.slice;
-        let (gx, gy) = (&nodes.x, &nodes.y);
-        let (mx, my, kx, ky) = (gx.len(), gy.len(), nodes.kx, nodes.ky);
-        let coord = chart.as_coord_spec();
-        let floor = bounds.y.0;
-        let mut pieces = Vec::new();
-        for b in 0..my {
-            for a in 0..mx {
-                let (i, j) = (gx[a], gy[b]);
-                let va = self.val(m, i, j);
-                for (da, db) in [(1, 0), (0, 1)] {
-                    let (a2, b2) = (a + da, b + db);
-                    if a2 >= mx || b2 >= my {
-                        continue;
-                    }
-                    // Along x on every k-th row (and the last), along y on every k-th column.
-                    let on_line = if da == 1 {
-                        b % ky == 0 || b == my - 1
-                    } else {
-                        a % kx == 0 || a == mx - 1
-                    };
-                    if !on_line {
-                        continue;
-                    }
-                    let (i2, j2) = (gx[a2], gy[b2]);
-                    let vb = self.val(m, i2, j2);
-                    if va.is_finite() && vb.is_finite() {
-                        let p = (sl.xs[i], va, sl.ys[j]);
-                        let q = (sl.xs[i2], vb, sl.ys[j2]);
-                        let mid = (0.5 * (p.0 + q.0), floor, 0.5 * (p.2 + q.2));
-                        pieces.push((coord.depth(&mid), 0, Piece::Edge([p, q])));
-                    }
+        let valid = self.valid(m);
+        let ok = |i: usize, j: usize| valid[j * sl.xs.len() + i];
+        drawn_segments(nodes, &ok)
+            .into_iter()
+            .map(|[(i, j), (i2, j2)]| {
+                [
+                    (sl.xs[i], self.val(m, i, j), sl.ys[j]),
+                    (sl.xs[i2], self.val(m, i2, j2), sl.ys[j2]),
+                ]
+            })
+            .collect()
+    }
+}
+
+/// Whether every node of the grid from (i0, j0) to (i1, j1) (inclusive) has a value.
+fn span_ok(
+    ok: &dyn Fn(usize, usize) -> bool,
+    (i0, j0): (usize, usize),
+    (i1, j1): (usize, usize),
+) -> bool {
+    (j0..=j1).all(|j| (i0..=i1).all(|i| ok(i, j)))
+}
+
+/// The cells (a, b) of the drawn nodes (from drawn node (a, b) to (a + 1, b + 1)) that are drawn: those
+/// with a value at every grid node they span, so that no cell reaches across a missing value (a
+/// stability edge) even where the grid is drawn on every s-th node.
+fn drawn_cells(nodes: &Nodes, ok: &dyn Fn(usize, usize) -> bool) -> Vec<(usize, usize)> {
+    let (gx, gy) = (&nodes.x, &nodes.y);
+    let mut cells = Vec::new();
+    for b in 0..gy.len().saturating_sub(1) {
+        for a in 0..gx.len().saturating_sub(1) {
+            if span_ok(ok, (gx[a], gy[b]), (gx[a + 1], gy[b + 1])) {
+                cells.push((a, b));
+            }
+        }
+    }
+    cells
+}
+
+/// The mesh's segments, as grid nodes: along x on every k-th drawn row (and the last), along y on
+/// every k-th drawn column (and the last), between neighbouring drawn nodes, each only where every
+/// grid node it spans has a value (never to or across a missing one).
+fn drawn_segments(nodes: &Nodes, ok: &dyn Fn(usize, usize) -> bool) -> Vec<[(usize, usize); 2]> {
+    let (gx, gy) = (&nodes.x, &nodes.y);
+    let (mx, my, kx, ky) = (gx.len(), gy.len(), nodes.kx, nodes.ky);
+    let mut segments = Vec::new();
+    for b in 0..my {
+        for a in 0..mx {
+            let p = (gx[a], gy[b]);
+            if a + 1 < mx && (b % ky == 0 || b == my - 1) {
+                let q = (gx[a + 1], gy[b]);
+                if span_ok(ok, p, q) {
+                    segments.push([p, q]);
+                }
+            }
+            if b + 1 < my && (a % kx == 0 || a == mx - 1) {
+                let q = (gx[a], gy[b + 1]);
+                if span_ok(ok, p, q) {
+                    segments.push([p, q]);
                 }
             }
         }
-        pieces
     }
+    segments
+}
+
+/// The view's yaw: from the corner of the least x and the least y, so that both axes increase away
+/// from the reader (the first of four quarter turns that puts that corner nearest).
+fn view_yaw<DB: DrawingBackend>(chart: &mut Chart3d<'_, DB>, b: Box3d) -> f64 {
+    for k in 0..4 {
+        let yaw = 0.62 + std::f64::consts::FRAC_PI_2 * f64::from(k);
+        set_view(chart, yaw, 0.42, 0.78);
+        let c = chart.as_coord_spec();
+        let front = [(0, 0), (1, 0), (0, 1), (1, 1)]
+            .into_iter()
+            .min_by_key(|&(u, w)| {
+                let x = if u == 0 { b.x.0 } else { b.x.1 };
+                let z = if w == 0 { b.z.0 } else { b.z.1 };
+                c.depth(&(x, b.y.0, z))
+            });
+        if front == Some((0, 0)) {
+            return yaw;
+        }
+    }
+    0.62
 }
 
 /// The nodes a surface is drawn on, and every how many of them a grid line runs.
@@ -376,50 +397,95 @@ fn cell_colour(pts: &[(f64, f64, f64); 4], v: &[f64], b: Box3d) -> RGBColor {
     let lambert = (up * (n.0 * light.0 + n.1 * light.1 + n.2 * light.2) / nl).clamp(0.0, 1.0);
     let mean = 0.25 * (v[0] + v[1] + v[2] + v[3]);
     let t = ((mean - zr.0) / (zr.1 - zr.0)).clamp(0.0, 1.0);
-    let base = style::darken(style::lighten(CAPSIZE, 0.5 * (1.0 - t)), 0.2 * t);
-    style::darken(base, 0.45 * (1.0 - lambert))
+    style::darken(height_colour(t), 0.45 * (1.0 - lambert))
 }
 
-/// Draws the pieces far to near (plotters' depth grows away from the viewer); in one cell, the mesh
-/// first, so the solid surface covers the mesh below it. Mesh segments are `edge_w` px wide.
-fn draw_pieces<DB: DrawingBackend>(
-    chart: &mut Chart3d<'_, DB>,
-    mut pieces: Vec<(i32, u8, Piece)>,
-    edge_w: u32,
+/// The solid's colour at height `t` (0 the box's floor, 1 its top) before shading: lighter low, darker
+/// high; the colour bar's scale.
+fn height_colour(t: f64) -> RGBColor {
+    style::darken(style::lighten(CAPSIZE, 0.5 * (1.0 - t)), 0.2 * t)
+}
+
+/// The colour bar of the solid's height colours in the column `bar`, from pixel row `rows.0` (the top
+/// of the vertical axis) to `rows.1` (its floor), the values `z` (the box's vertical range) ticked, and
+/// the name `label` reading upwards right of them.
+fn draw_colour_bar<DB: DrawingBackend>(
+    frame: &Frame<'_, DB>,
+    bar: &DrawingArea<DB, Shift>,
+    (top, bottom): (i32, i32),
+    z: (f64, f64),
+    label: &str,
 ) -> DrawResult {
-    pieces.sort_by(|a, b| b.0.cmp(&a.0).then(a.1.cmp(&b.1)));
-    for (_, _, p) in pieces {
-        match p {
-            Piece::Cell(pts, c, lines) => {
-                chart
-                    .draw_series(std::iter::once(Polygon::new(pts.to_vec(), c.filled())))
-                    .map_err(de)?;
-                // Close the hairline gaps between neighbouring cells in their own colour.
-                let mut ring = pts.to_vec();
-                ring.push(pts[0]);
-                chart
-                    .draw_series(std::iter::once(PathElement::new(ring, style::line(c, 1))))
-                    .map_err(de)?;
-                for (k, on) in lines.iter().enumerate() {
-                    if *on {
-                        chart
-                            .draw_series(std::iter::once(PathElement::new(
-                                vec![pts[k], pts[(k + 1) % 4]],
-                                style::line(style::darken(c, 0.35), 1),
-                            )))
-                            .map_err(de)?;
-                    }
-                }
-            }
-            Piece::Edge(e) => {
+    let (root, font, sz) = (frame.root, frame.font, frame.sz);
+    let (bx, _) = bar.get_base_pixel();
+    let (x0, x1) = (bx + 12, bx + 12 + (sz.tick * 1.4).round() as i32);
+    super::map::colour_strip(root, (x0, x1), (top, bottom), height_colour)?;
+    let tick_st = font
+        .text(sz.tick, INK)
+        .pos(Pos::new(HPos::Left, VPos::Center));
+    let mut widest = 0;
+    for v in crate::plot::contour::levels(z.0, z.1, 6) {
+        let y = bottom - ((v - z.0) / (z.1 - z.0) * f64::from(bottom - top)).round() as i32;
+        root.draw(&PathElement::new(
+            vec![(x1, y), (x1 + 5, y)],
+            style::line(INK, 1),
+        ))
+        .map_err(de)?;
+        let text = style::tick(v);
+        widest = widest.max(root.estimate_text_size(&text, &tick_st).map_err(de)?.0 as i32);
+        root.draw_text(&text, &tick_st, (x1 + 8, y)).map_err(de)?;
+    }
+    let name = font
+        .text(sz.desc, INK)
+        .pos(Pos::new(HPos::Center, VPos::Top))
+        .transform(FontTransform::Rotate270);
+    root.draw_text(label, &name, (x1 + 8 + widest + 12, (top + bottom) / 2))
+        .map_err(de)
+}
+
+/// Draws the cells of the solid far to near (plotters' depth grows away from the viewer).
+fn draw_cells<DB: DrawingBackend>(
+    chart: &mut Chart3d<'_, DB>,
+    mut pieces: Vec<(i32, Piece)>,
+) -> DrawResult {
+    pieces.sort_by(|a, b| b.0.cmp(&a.0));
+    for (_, Piece::Cell(pts, c, lines)) in pieces {
+        chart
+            .draw_series(std::iter::once(Polygon::new(pts.to_vec(), c.filled())))
+            .map_err(de)?;
+        // Close the hairline gaps between neighbouring cells in their own colour.
+        let mut ring = pts.to_vec();
+        ring.push(pts[0]);
+        chart
+            .draw_series(std::iter::once(PathElement::new(ring, style::line(c, 1))))
+            .map_err(de)?;
+        for (k, on) in lines.iter().enumerate() {
+            if *on {
                 chart
                     .draw_series(std::iter::once(PathElement::new(
-                        e.to_vec(),
-                        style::line(WEAVE, edge_w),
+                        vec![pts[k], pts[(k + 1) % 4]],
+                        style::line(style::darken(c, 0.35), 1),
                     )))
                     .map_err(de)?;
             }
         }
+    }
+    Ok(())
+}
+
+/// Draws the mesh's segments, `w` px wide.
+fn draw_mesh<DB: DrawingBackend>(
+    chart: &mut Chart3d<'_, DB>,
+    segments: &[[(f64, f64, f64); 2]],
+    w: u32,
+) -> DrawResult {
+    for e in segments {
+        chart
+            .draw_series(std::iter::once(PathElement::new(
+                e.to_vec(),
+                style::line(WEAVE, w),
+            )))
+            .map_err(de)?;
     }
     Ok(())
 }
@@ -440,52 +506,6 @@ fn drawn_nodes(n: usize) -> Vec<usize> {
     v
 }
 
-/// The plane a + b u + c w fitted by least squares to the finite values `z(i, j)` of an `nx` × `ny`
-/// grid, with u = i/(nx − 1) and w = j/(ny − 1); (0, 0, 0) without values.
-fn fit_plane(nx: usize, ny: usize, z: &dyn Fn(usize, usize) -> f64) -> (f64, f64, f64) {
-    // Normal equations of [1, u, w] · (a, b, c) = z.
-    let mut m = [[0.0f64; 3]; 3];
-    let mut r = [0.0f64; 3];
-    for j in 0..ny {
-        for i in 0..nx {
-            let v = z(i, j);
-            if !v.is_finite() {
-                continue;
-            }
-            let row = [
-                1.0,
-                i as f64 / (nx.max(2) - 1) as f64,
-                j as f64 / (ny.max(2) - 1) as f64,
-            ];
-            for a in 0..3 {
-                for b in 0..3 {
-                    m[a][b] += row[a] * row[b];
-                }
-                r[a] += row[a] * v;
-            }
-        }
-    }
-    let det = |m: &[[f64; 3]; 3]| {
-        m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
-            - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
-            + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])
-    };
-    let d = det(&m);
-    if d.is_nan() || d.abs() <= 1e-12 {
-        return (0.0, 0.0, 0.0);
-    }
-    // Cramer's rule.
-    let mut out = [0.0; 3];
-    for (k, o) in out.iter_mut().enumerate() {
-        let mut mk = m;
-        for a in 0..3 {
-            mk[a][k] = r[a];
-        }
-        *o = det(&mk) / d;
-    }
-    (out[0], out[1], out[2])
-}
-
 #[cfg(test)]
 mod tests {
     #[test]
@@ -496,15 +516,40 @@ mod tests {
         assert_eq!((v[0], *v.last().unwrap()), (0, 199));
     }
 
+    /// A grid drawn on every 3rd node with one missing value between two drawn nodes: no cell and
+    /// no mesh segment reaches across it, and every cell drawn has values at all its corners.
     #[test]
-    fn a_plane_is_fitted_exactly() {
-        let (a, b, c) = super::fit_plane(5, 4, &|i, j| {
-            if i == 2 && j == 1 {
-                f64::NAN
-            } else {
-                1.0 + 2.0 * i as f64 / 4.0 - 3.0 * j as f64 / 3.0
+    fn no_cell_or_segment_spans_a_missing_value() {
+        let (nx, ny) = (200, 4);
+        let nodes = super::Nodes::of(nx, ny);
+        assert_eq!(&nodes.x[..3], &[0, 3, 6]);
+        // (1, 0) and (4, 2) have no value; x in 150..200 none at all (the stability edge).
+        let ok = |i: usize, j: usize| !((i, j) == (1, 0) || (i, j) == (4, 2) || i >= 150);
+        let cells = super::drawn_cells(&nodes, &ok);
+        for &(a, b) in &cells {
+            let (i0, i1, j0, j1) = (nodes.x[a], nodes.x[a + 1], nodes.y[b], nodes.y[b + 1]);
+            for (i, j) in [(i0, j0), (i1, j0), (i1, j1), (i0, j1)] {
+                assert!(ok(i, j), "cell {a},{b} has a null corner at ({i}, {j})");
             }
-        });
-        assert!((a - 1.0).abs() < 1e-12 && (b - 2.0).abs() < 1e-12 && (c + 3.0).abs() < 1e-12);
+            assert!(
+                !(i0 <= 1 && 1 <= i1 && j0 == 0),
+                "cell {a},{b} spans (1, 0)"
+            );
+            assert!(
+                !(i0 <= 4 && 4 <= i1 && j0 <= 2 && 2 <= j1),
+                "cell {a},{b} spans (4, 2)"
+            );
+        }
+        assert!(!cells.contains(&(0, 0)) && !cells.contains(&(1, 1)) && cells.contains(&(2, 0)));
+        let segments = super::drawn_segments(&nodes, &ok);
+        for [(i, j), (i2, j2)] in &segments {
+            assert!(
+                (*i..=*i2).all(|a| (*j..=*j2).all(|b| ok(a, b))),
+                "{i},{j} to {i2},{j2}"
+            );
+        }
+        assert!(!segments.contains(&[(0, 0), (3, 0)]));
+        assert!(segments.contains(&[(6, 0), (9, 0)]));
+        assert!(segments.iter().all(|s| s[1].0 < 150));
     }
 }
