@@ -448,7 +448,7 @@ fn draw_cells<DB: DrawingBackend>(
     chart: &mut Chart3d<'_, DB>,
     mut pieces: Vec<(i32, Piece)>,
 ) -> DrawResult {
-    pieces.sort_by(|a, b| b.0.cmp(&a.0));
+    pieces.sort_by_key(|p| std::cmp::Reverse(p.0));
     for (_, Piece::Cell(pts, c, lines)) in pieces {
         chart
             .draw_series(std::iter::once(Polygon::new(pts.to_vec(), c.filled())))
