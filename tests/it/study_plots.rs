@@ -116,3 +116,88 @@ fn a_line_plot_draws_one_line_per_column_and_group_value() {
         assert!(svg.contains(want), "lacks {want:?}");
     }
 }
+
+/// The texts of an SVG file's `<text>` elements.
+fn texts_of(svg: &std::path::Path) -> Vec<String> {
+    let text = std::fs::read_to_string(svg).unwrap();
+    text.split("<text")
+        .skip(1)
+        .filter_map(|p| p.split_once('>'))
+        .map(|(_, rest)| {
+            rest.split("</text>")
+                .next()
+                .unwrap_or("")
+                .trim()
+                .to_string()
+        })
+        .collect()
+}
+
+/// The two-mass-skate map over xH and zH: zH points down, so its axis reads the height of the front
+/// frame centre, 0.02 to 0.6 m, upward (no negative tick, no "zH").
+#[test]
+fn the_two_mass_skate_map_draws_z_down_as_height() {
+    let dir = tempfile::tempdir().unwrap();
+    let study = crate::support::root().join("studies/two-mass-skate-map.toml");
+    run_study(&study, dir.path(), &["--quiet"]);
+    let texts = texts_of(&dir.path().join("plots/map-stable_width-xH-zH.svg"));
+    assert!(
+        texts
+            .iter()
+            .any(|t| t == "height of front frame centre (m)"),
+        "{texts:?}"
+    );
+    assert!(!texts.iter().any(|t| t.contains("zH")), "{texts:?}");
+    for tick in ["0.1", "0.3", "0.6"] {
+        assert!(texts.iter().any(|t| t == tick), "no tick {tick}: {texts:?}");
+    }
+    assert!(
+        !texts.iter().any(|t| t.starts_with(['-', '−'])),
+        "{texts:?}"
+    );
+}
+
+/// `at` values of a z-down parameter are given in its own sign (zH = -0.7 is 0.7 m up), and lines
+/// over it run over heights.
+#[test]
+fn at_values_of_z_down_parameters_keep_their_sign() {
+    let dir = tempfile::tempdir().unwrap();
+    let body = "[[axis]]\nparam = \"c\"\nlinspace = { from = 0.02, to = 0.1, count = 3 }\n\
+                [[axis]]\nparam = \"zH\"\nvalues = [-0.7, -0.5]\n\
+                [analysis]\nspeeds = { from = 0.0, to = 10.0 }\n[output]\nformats = [\"arrow\"]\n\
+                [[plot]]\nkind = \"line\"\nx = \"c\"\ny = [\"weave_speed\"]\nat = { zH = -0.7 }\nformats = [\"svg\"]\n\
+                [[plot]]\nkind = \"line\"\nx = \"zH\"\ny = [\"weave_speed\"]\nat = { c = 0.06 }\nformats = [\"svg\"]\n";
+    let study = benchmark_study(dir.path(), "zdown", body);
+    let out = dir.path().join("out");
+    run_study(&study, &out, &["--quiet"]);
+    let plots: Vec<_> = std::fs::read_dir(out.join("plots"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    let by_c = plots
+        .iter()
+        .find(|p| p.to_string_lossy().contains("-c-zH"))
+        .unwrap();
+    let texts = texts_of(by_c);
+    assert!(
+        texts
+            .iter()
+            .any(|t| t.contains("height of front frame centre = 0.7 m")),
+        "{texts:?}"
+    );
+    let by_zh = plots
+        .iter()
+        .find(|p| p.to_string_lossy().contains("-zH-c"))
+        .unwrap();
+    let texts = texts_of(by_zh);
+    assert!(
+        texts
+            .iter()
+            .any(|t| t == "height of front frame centre (m)"),
+        "{texts:?}"
+    );
+    assert!(
+        !texts.iter().any(|t| t.starts_with(['-', '−'])),
+        "{texts:?}"
+    );
+}

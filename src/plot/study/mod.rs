@@ -16,10 +16,11 @@
 //!
 //! - `kind = "surface"` (JBike6Batch's picture): a 3-D surface of the first `z` column over x and y,
 //!   solid, and of the second as a wireframe mesh; default `z = ["capsize_speed", "weave_speed"]`,
-//!   capsize solid and weave as mesh, as JBike6Batch drew them. Cells with a missing value (no crossing
-//!   in the speed range, an invalid or failed design) are left out. The view is from the corner where
-//!   the solid surface is lowest (by a fitted plane), so it rises away from the reader; grids finer
-//!   than 80 nodes a side are drawn on every s-th node (and the last), grid lines on about 24.
+//!   capsize solid and weave as mesh (drawn over the solid), as JBike6Batch drew them, with a colour
+//!   bar of the solid's height colours. A cell or segment that spans a node without a value (no
+//!   crossing in the speed range, an invalid or failed design) is left out. The view is from the
+//!   corner of the least x and y, so both axes increase away from the reader; grids finer than 80
+//!   nodes a side are drawn on every s-th node (and the last), grid lines on about 24.
 //! - `kind = "map"`: a heat map of `z` (one column, default `stable_width`) over x and y, the stable
 //!   region (`stable_width > 0`) outlined in black, and contour lines of the weave speed (blue, solid)
 //!   and the capsize speed (vermillion, dashed) labelled with their values (m/s).
@@ -257,11 +258,27 @@ pub fn draw(
         return Ok(Vec::new());
     }
     let font = Font::load(font)?;
+    // Errors name values in the parameters' own sign: check the specs on the table as written, then
+    // draw heights.
+    for s in specs {
+        match s.kind {
+            PlotKind::Scatter => scatter::check_columns(table, s)?,
+            PlotKind::Line => drop(series(table, s)?),
+            _ => drop(select(table, s)?),
+        }
+    }
+    let (heights, height_specs);
+    let (table, specs) = if table.columns.iter().any(|c| c.param && is_z_down(&c.name)) {
+        (heights, height_specs) = as_heights(table, specs);
+        (&heights, height_specs.as_slice())
+    } else {
+        (table, specs)
+    };
     // A scatter draws every row: it has no grid to select.
     let slices: Vec<Option<Slice>> = specs
         .iter()
         .map(|s| match s.kind {
-            PlotKind::Scatter => scatter::check_columns(table, s).map(|()| None),
+            PlotKind::Scatter => Ok(None),
             PlotKind::Line => Ok(None),
             _ => select(table, s).map(Some),
         })
@@ -507,6 +524,44 @@ fn plot_run(
     Ok(written)
 }
 
+/// The parameters whose axis points down (the benchmark's z axis, Meijaard et al. 2007: x forward, y
+/// right, z down), which the study plots draw as heights, −z. The benchmark's other lengths (`w`, `c`,
+/// `rR`, `rF`, `xB`, `xH`) and the component positions of bike files are not z coordinates.
+pub const Z_DOWN: [&str; 2] = ["zB", "zH"];
+
+/// Whether `name` is a parameter whose axis points down ([`Z_DOWN`]).
+pub fn is_z_down(name: &str) -> bool {
+    Z_DOWN.contains(&name)
+}
+
+/// The table and plots as drawn: every z-down parameter's column negated (a height, up), and the `at`
+/// values of z-down parameters negated with it, so that they still select the rows they name.
+fn as_heights(table: &ResultTable, specs: &[PlotSpec]) -> (ResultTable, Vec<PlotSpec>) {
+    let mut t = table.clone();
+    for c in t
+        .columns
+        .iter_mut()
+        .filter(|c| c.param && is_z_down(&c.name))
+    {
+        for v in &mut c.values {
+            *v = -*v;
+        }
+    }
+    let specs = specs
+        .iter()
+        .map(|s| {
+            let mut s = s.clone();
+            for (p, v) in &mut s.at {
+                if is_z_down(p) {
+                    *v = -*v;
+                }
+            }
+            s
+        })
+        .collect();
+    (t, specs)
+}
+
 /// A readable axis label for a column: a description of the parameter or result and its unit.
 pub fn column_label(name: &str, unit: &str, font: &Font) -> String {
     let pretty = pretty_name(name, font);
@@ -553,9 +608,10 @@ pub(super) fn pretty_name(name: &str, font: &Font) -> String {
         "mB" => "rear body mass mB".into(),
         "mH" => "front frame mass mH".into(),
         "xB" => "rear body centre xB".into(),
-        "zB" => "rear body centre zB".into(),
+        // z points down: these are drawn as heights (`as_heights`).
+        "zB" => "height of rear body centre".into(),
         "xH" => "front frame centre xH".into(),
-        "zH" => "front frame centre zH".into(),
+        "zH" => "height of front frame centre".into(),
         "head_angle" => "head angle".into(),
         other => match (ResultColumn::named(other), sensitivity_parts(other)) {
             (Some(c), _) => c.label.replace('λ', l),
@@ -718,6 +774,39 @@ mod tests {
         );
         let e = select(&t, &spec("a", "nope", &[])).unwrap_err().to_string();
         assert!(e.contains("no column `nope`"), "{e}");
+    }
+
+    /// zB and zH point down: drawn as heights, their columns and `at` values negated, their labels
+    /// "height of …"; other columns and `at` values are left as they are.
+    #[test]
+    fn z_down_parameters_are_drawn_as_heights() {
+        let mut t = small();
+        t.columns[0].name = "zH".into();
+        let s = spec("zH", "b", &[("zH", -0.5), ("mH", 4.0)]);
+        let (h, specs) = super::as_heights(&t, std::slice::from_ref(&s));
+        let neg: Vec<f64> = t.columns[0].values.iter().map(|v| -v).collect();
+        assert_eq!(h.columns[0].values, neg);
+        let bits = |t: &ResultTable| -> Vec<Vec<u64>> {
+            t.columns[1..]
+                .iter()
+                .map(|c| c.values.iter().map(|v| v.to_bits()).collect())
+                .collect()
+        };
+        assert_eq!(bits(&h), bits(&t));
+        assert_eq!(
+            specs[0].at,
+            vec![("zH".to_string(), 0.5), ("mH".to_string(), 4.0)]
+        );
+        let font = Font::load(None).unwrap();
+        assert_eq!(
+            super::column_label("zH", "m", &font),
+            "height of front frame centre (m)"
+        );
+        assert_eq!(
+            super::column_label("zB", "m", &font),
+            "height of rear body centre (m)"
+        );
+        assert!(super::is_z_down("zB") && !super::is_z_down("xH") && !super::is_z_down("z"));
     }
 
     #[test]
