@@ -298,24 +298,31 @@ fn drawn_cells(nodes: &Nodes, ok: &dyn Fn(usize, usize) -> bool) -> Vec<(usize, 
 
 /// The mesh's segments, as grid nodes: along x on every k-th drawn row (and the last), along y on
 /// every k-th drawn column (and the last), between neighbouring drawn nodes, each only where every
-/// grid node it spans has a value (never to or across a missing one).
+/// grid node of its whole mesh edge (between two crossing grid lines) has a value: never to or across
+/// a missing one, and no line runs on past the last crossing line into a comb of loose ends.
 fn drawn_segments(nodes: &Nodes, ok: &dyn Fn(usize, usize) -> bool) -> Vec<[(usize, usize); 2]> {
     let (gx, gy) = (&nodes.x, &nodes.y);
     let (mx, my, kx, ky) = (gx.len(), gy.len(), nodes.kx, nodes.ky);
+    // The drawn nodes between which the mesh edge through drawn node `a` (of `m`, lines every `k`)
+    // runs.
+    let edge = |a: usize, m: usize, k: usize| {
+        let lo = a / k * k;
+        (lo, (lo + k).min(m - 1))
+    };
     let mut segments = Vec::new();
     for b in 0..my {
         for a in 0..mx {
             let p = (gx[a], gy[b]);
             if a + 1 < mx && (b % ky == 0 || b == my - 1) {
-                let q = (gx[a + 1], gy[b]);
-                if span_ok(ok, p, q) {
-                    segments.push([p, q]);
+                let (lo, hi) = edge(a, mx, kx);
+                if span_ok(ok, (gx[lo], gy[b]), (gx[hi], gy[b])) {
+                    segments.push([p, (gx[a + 1], gy[b])]);
                 }
             }
             if b + 1 < my && (a % kx == 0 || a == mx - 1) {
-                let q = (gx[a], gy[b + 1]);
-                if span_ok(ok, p, q) {
-                    segments.push([p, q]);
+                let (lo, hi) = edge(b, my, ky);
+                if span_ok(ok, (gx[a], gy[lo]), (gx[a], gy[hi])) {
+                    segments.push([p, (gx[a], gy[b + 1])]);
                 }
             }
         }
@@ -549,7 +556,44 @@ mod tests {
             );
         }
         assert!(!segments.contains(&[(0, 0), (3, 0)]));
-        assert!(segments.contains(&[(6, 0), (9, 0)]));
+        // (6, 0)–(9, 0) lies on the mesh edge 0–9, which (1, 0) breaks; the next edge, 9–18, is whole.
+        assert!(!segments.contains(&[(6, 0), (9, 0)]));
+        assert!(segments.contains(&[(9, 0), (12, 0)]));
         assert!(segments.iter().all(|s| s[1].0 < 150));
+    }
+
+    /// Near a stability edge a mesh line does not run on past the last line that crosses it: every
+    /// segment lies on a mesh edge whose two crossing lines are both drawn (no comb of loose ends).
+    #[test]
+    fn mesh_lines_stop_at_the_last_crossing_line() {
+        let (nx, ny) = (60, 60);
+        let nodes = super::Nodes::of(nx, ny);
+        let (kx, ky) = (nodes.kx, nodes.ky);
+        assert!(kx > 1 && ky > 1, "{kx} {ky}");
+        // The edge: no value above a diagonal.
+        let ok = |i: usize, j: usize| i + j < 70;
+        let segments = super::drawn_segments(&nodes, &ok);
+        let pos = |g: &[usize], v: usize| g.iter().position(|&x| x == v).unwrap();
+        for [(i, j), (i2, j2)] in &segments {
+            if j == j2 {
+                // Along x: the crossing lines (every kx-th drawn column) around it have values here.
+                let a = pos(&nodes.x, *i);
+                let lo = a / kx * kx;
+                let hi = (lo + kx).min(nodes.x.len() - 1);
+                assert!(
+                    ok(nodes.x[lo], *j) && ok(nodes.x[hi], *j),
+                    "{i},{j}-{i2},{j2}"
+                );
+            } else {
+                let b = pos(&nodes.y, *j);
+                let lo = b / ky * ky;
+                let hi = (lo + ky).min(nodes.y.len() - 1);
+                assert!(
+                    ok(*i, nodes.y[lo]) && ok(*i, nodes.y[hi]),
+                    "{i},{j}-{i2},{j2}"
+                );
+            }
+        }
+        assert!(!segments.is_empty());
     }
 }
