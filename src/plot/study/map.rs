@@ -459,25 +459,44 @@ fn draw_colour_bar<DB: DrawingBackend>(
     scale: &ColourScale<'_>,
     zlabel: &str,
 ) -> DrawResult {
-    let (root, font, sz) = (frame.root, frame.font, frame.sz);
-    let (zlo, zhi) = (scale.lo, scale.hi);
-    let (bx, _) = bar.get_base_pixel();
     let (_, rows) = chart.plotting_area().get_pixel_range();
-    let (top, bottom) = (rows.start, rows.end);
-    let (x0, x1) = (bx + 12, bx + 12 + (sz.tick * 1.4).round() as i32);
-    colour_strip(root, (x0, x1), (top, bottom), |t| {
-        super::colours::colour(scale.map, t)
-    })?;
-    let tick_st = font
-        .text(sz.tick, INK)
-        .pos(Pos::new(HPos::Left, VPos::Center));
-    let mut ticks = contour::levels(zlo, zhi, 6);
+    let mut ticks = contour::levels(scale.lo, scale.hi, 6);
     if scale.is_width {
         ticks.insert(0, 0.0);
     }
+    colour_bar(
+        frame,
+        bar,
+        (rows.start, rows.end),
+        (scale.lo, scale.hi),
+        &ticks,
+        |t| super::colours::colour(scale.map, t),
+        zlabel,
+    )
+}
+
+/// A colour bar in the column `bar` from pixel row `top` (the value `hi`) to `bottom` (`lo`): the
+/// strip of `colour` (t from 0 at `lo` to 1 at `hi`), the values `ticks` marked, and `label` reading
+/// upwards right of them. Maps, scatters and surfaces draw their bars with it.
+pub(super) fn colour_bar<DB: DrawingBackend>(
+    frame: &Frame<'_, DB>,
+    bar: &DrawingArea<DB, Shift>,
+    (top, bottom): (i32, i32),
+    (lo, hi): (f64, f64),
+    ticks: &[f64],
+    colour: impl Fn(f64) -> RGBColor,
+    label: &str,
+) -> DrawResult {
+    let (root, font, sz) = (frame.root, frame.font, frame.sz);
+    let (bx, _) = bar.get_base_pixel();
+    let (x0, x1) = (bx + 12, bx + 12 + (sz.tick * 1.4).round() as i32);
+    colour_strip(root, (x0, x1), (top, bottom), colour)?;
+    let tick_st = font
+        .text(sz.tick, INK)
+        .pos(Pos::new(HPos::Left, VPos::Center));
     let mut widest = 0;
-    for v in ticks {
-        let y = bottom - ((v - zlo) / (zhi - zlo) * f64::from(bottom - top)).round() as i32;
+    for &v in ticks {
+        let y = bottom - ((v - lo) / (hi - lo) * f64::from(bottom - top)).round() as i32;
         root.draw(&PathElement::new(
             vec![(x1, y), (x1 + 5, y)],
             style::line(INK, 1),
@@ -487,16 +506,12 @@ fn draw_colour_bar<DB: DrawingBackend>(
         widest = widest.max(root.estimate_text_size(&text, &tick_st).map_err(de)?.0 as i32);
         root.draw_text(&text, &tick_st, (x1 + 8, y)).map_err(de)?;
     }
-    let bar_label = font
+    let name = font
         .text(sz.desc, INK)
         .pos(Pos::new(HPos::Center, VPos::Top))
         .transform(FontTransform::Rotate270);
-    root.draw_text(
-        zlabel,
-        &bar_label,
-        (x1 + 8 + widest + 12, (top + bottom) / 2),
-    )
-    .map_err(de)
+    root.draw_text(label, &name, (x1 + 8 + widest + 12, (top + bottom) / 2))
+        .map_err(de)
 }
 
 /// The length (px) of a polyline.

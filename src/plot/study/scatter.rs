@@ -14,11 +14,10 @@ use crate::plot::contour;
 use crate::plot::font::Font;
 use crate::plot::frame::{Chart2d, Frame, Margins, Mesh};
 use crate::plot::legend::{Entry, Symbol};
-use crate::plot::style::{self, CAPSIZE, GRID_BOLD, GRID_LIGHT, INK};
+use crate::plot::style::{self, CAPSIZE, GRID_BOLD, GRID_LIGHT};
 use crate::plot::{DrawResult, Figure, PlotError, de};
 use plotters::coord::Shift;
 use plotters::prelude::*;
-use plotters::style::text_anchor::{HPos, Pos, VPos};
 use std::collections::HashSet;
 
 /// The most points drawn: a larger table is drawn on this many evenly spaced rows.
@@ -374,33 +373,17 @@ fn draw_colour_bar<DB: DrawingBackend>(
     (lo, hi): (f64, f64),
     zlabel: &str,
 ) -> DrawResult {
-    let (root, font, sz) = (frame.root, frame.font, frame.sz);
-    let (bx, _) = bar.get_base_pixel();
     let (_, rows) = chart.plotting_area().get_pixel_range();
-    let (top, bottom) = (rows.start, rows.end);
-    let (x0, x1) = (bx + 12, bx + 12 + (sz.tick * 1.4).round() as i32);
-    super::map::colour_strip(root, (x0, x1), (top, bottom), viridis)?;
-    let tick_st = font
-        .text(sz.tick, INK)
-        .pos(Pos::new(HPos::Left, VPos::Center));
-    let mut widest = 0;
-    for v in contour::levels(lo, hi, 6) {
-        let y = bottom - ((v - lo) / (hi - lo) * f64::from(bottom - top)).round() as i32;
-        root.draw(&PathElement::new(
-            vec![(x1, y), (x1 + 5, y)],
-            style::line(INK, 1),
-        ))
-        .map_err(de)?;
-        let text = style::tick(v);
-        widest = widest.max(root.estimate_text_size(&text, &tick_st).map_err(de)?.0 as i32);
-        root.draw_text(&text, &tick_st, (x1 + 8, y)).map_err(de)?;
-    }
-    let label = font
-        .text(sz.desc, INK)
-        .pos(Pos::new(HPos::Center, VPos::Top))
-        .transform(FontTransform::Rotate270);
-    root.draw_text(zlabel, &label, (x1 + 8 + widest + 12, (top + bottom) / 2))
-        .map_err(de)
+    let ticks = contour::levels(lo, hi, 6);
+    super::map::colour_bar(
+        frame,
+        bar,
+        (rows.start, rows.end),
+        (lo, hi),
+        &ticks,
+        viridis,
+        zlabel,
+    )
 }
 
 #[cfg(test)]

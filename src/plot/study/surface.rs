@@ -5,7 +5,7 @@ use super::{PlotSpec, ResultTable, Slice, Status, column_label, titles, unit_of}
 use crate::plot::font::Font;
 use crate::plot::frame::{Box3d, Chart3d, Frame, set_view};
 use crate::plot::legend::{Entry, Symbol};
-use crate::plot::style::{self, CAPSIZE, INK, NOTE, WEAVE};
+use crate::plot::style::{self, CAPSIZE, NOTE, WEAVE};
 use crate::plot::{DrawResult, Figure, de};
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -419,35 +419,12 @@ fn height_colour(t: f64) -> RGBColor {
 fn draw_colour_bar<DB: DrawingBackend>(
     frame: &Frame<'_, DB>,
     bar: &DrawingArea<DB, Shift>,
-    (top, bottom): (i32, i32),
+    rows: (i32, i32),
     z: (f64, f64),
     label: &str,
 ) -> DrawResult {
-    let (root, font, sz) = (frame.root, frame.font, frame.sz);
-    let (bx, _) = bar.get_base_pixel();
-    let (x0, x1) = (bx + 12, bx + 12 + (sz.tick * 1.4).round() as i32);
-    super::map::colour_strip(root, (x0, x1), (top, bottom), height_colour)?;
-    let tick_st = font
-        .text(sz.tick, INK)
-        .pos(Pos::new(HPos::Left, VPos::Center));
-    let mut widest = 0;
-    for v in crate::plot::contour::levels(z.0, z.1, 6) {
-        let y = bottom - ((v - z.0) / (z.1 - z.0) * f64::from(bottom - top)).round() as i32;
-        root.draw(&PathElement::new(
-            vec![(x1, y), (x1 + 5, y)],
-            style::line(INK, 1),
-        ))
-        .map_err(de)?;
-        let text = style::tick(v);
-        widest = widest.max(root.estimate_text_size(&text, &tick_st).map_err(de)?.0 as i32);
-        root.draw_text(&text, &tick_st, (x1 + 8, y)).map_err(de)?;
-    }
-    let name = font
-        .text(sz.desc, INK)
-        .pos(Pos::new(HPos::Center, VPos::Top))
-        .transform(FontTransform::Rotate270);
-    root.draw_text(label, &name, (x1 + 8 + widest + 12, (top + bottom) / 2))
-        .map_err(de)
+    let ticks = crate::plot::contour::levels(z.0, z.1, 6);
+    super::map::colour_bar(frame, bar, rows, z, &ticks, height_colour, label)
 }
 
 /// Draws the cells of the solid far to near (plotters' depth grows away from the viewer).
