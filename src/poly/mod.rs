@@ -157,11 +157,7 @@ impl Poly {
             n - 1
         );
         let mut c = [0.0; CAPACITY];
-        for (i, &a) in self.c[..m].iter().enumerate() {
-            for (x, &b) in c[i..i + k].iter_mut().zip(&other.c[..k]) {
-                *x += a * b;
-            }
-        }
+        product_into(&mut c, &self.c, m, &other.c, k, 0);
         Poly::trimmed(c, n)
     }
 
@@ -199,14 +195,15 @@ impl Poly {
             "product of degree {} exceeds the capacity",
             len - 1
         );
-        for (i, &x) in a.c[..m].iter().enumerate() {
-            let x = factor * x;
-            for (y, &z) in self.c[i + k..i + k + n].iter_mut().zip(&b.c[..n]) {
-                *y += x * z;
-            }
+        let mut x = [0.0; CAPACITY];
+        for (x, &a) in x.iter_mut().zip(&a.c[..m]) {
+            *x = factor * a;
         }
-        let len = self.len.max(len);
-        *self = Poly::trimmed(self.c, len);
+        product_into(&mut self.c, &x, m, &b.c, n, k);
+        self.len = self.len.max(len);
+        while self.len > 0 && self.c[self.len - 1] == 0.0 {
+            self.len -= 1;
+        }
     }
 
     /// The product `k · self`.
@@ -338,6 +335,30 @@ impl IntoIterator for Roots {
     }
 }
 
+/// `c[t + k] += Σᵢ a[i] b[t − i]` over `a[..m]` and `b[..n]`, each coefficient's terms added in
+/// ascending i (as the schoolbook loop over i adds them, so the bits are the same), one coefficient
+/// at a time: the schoolbook loop re-reads each coefficient right after storing it at an offset, which
+/// stalls on store forwarding.
+#[inline]
+fn product_into(
+    c: &mut [f64; CAPACITY],
+    a: &[f64; CAPACITY],
+    m: usize,
+    b: &[f64; CAPACITY],
+    n: usize,
+    k: usize,
+) {
+    for s in 0..m + n - 1 {
+        let lo = s.saturating_sub(n - 1);
+        let hi = s.min(m - 1);
+        let mut acc = c[s + k];
+        for i in lo..=hi {
+            acc += a[i] * b[s - i];
+        }
+        c[s + k] = acc;
+    }
+}
+
 /// Refines the root of `p` in the bracket `[a, b]` (sign change, `fa = p(a)`), where `p` is monotone:
 /// Newton's method, falling back to bisection when a step leaves the bracket, until it stops moving
 /// or the bracket is a few units in the last place wide.
@@ -361,6 +382,11 @@ fn refine_bracketed_from(p: &Poly, mut a: f64, mut b: f64, fa: f64, mut x: f64, 
             b = x;
         }
         let newton = x - fx / dfx;
+        if newton == x {
+            // Newton's fixed point: the root to rounding. (x is now an end of the bracket, so the
+            // test below would bisect away from it.)
+            return x;
+        }
         let next = if dfx != 0.0 && newton > a && newton < b {
             newton
         } else {

@@ -231,22 +231,19 @@ pub(super) fn resultant_monic<R: Ring>(f: &[R], g: &[R]) -> R {
         }
         r[m] = R::default();
     }
-    // Columns: g xʲ mod f.
+    // Columns: g xʲ mod f, each from the one before in place (column j + 1 is x times column j,
+    // reduced by its top entry times f).
     let mut a = [[R::default(); 4]; 4];
-    let mut col = [R::default(); 4];
-    col[..n].copy_from_slice(&r[..n]);
-    for j in 0..n {
-        for (row, x) in a.iter_mut().zip(&col).take(n) {
-            row[j] = *x;
-        }
-        let top = col[n - 1];
-        let mut next = [R::default(); 4];
-        next[0].add_product(&top, &f[0], -1.0);
+    for (row, x) in a.iter_mut().zip(&r[..n]) {
+        row[0] = *x;
+    }
+    for j in 1..n {
+        let top = a[n - 1][j - 1];
+        a[0][j].add_product(&top, &f[0], -1.0);
         for i in 1..n {
-            next[i] = col[i - 1];
-            next[i].add_product(&top, &f[i], -1.0);
+            a[i][j] = a[i - 1][j - 1];
+            a[i][j].add_product(&top, &f[i], -1.0);
         }
-        col = next;
     }
     det(&a, n)
 }

@@ -588,6 +588,13 @@ fn polish_stationary_real(cp: &CharPoly, v0: f64) -> f64 {
         }
     }
     let Some((_, s0)) = guess else { return v0 };
+    // A stationary eigenvalue clearly below the largest real part is no minimum of it (the largest is
+    // another branch there, and f is not stationary): the candidate stays, for the bracket check,
+    // but is not worth the polish.
+    let top = e.iter().map(|z| z.re).fold(f64::NEG_INFINITY, f64::max);
+    if s0 < top - 1e-6 * (1.0 + top.abs()) {
+        return v0;
+    }
     newton2(s0, v0, |s, v| {
         let [a, da, dda] = coefficient_derivatives(cp, v);
         let b = shift(&a, s);
