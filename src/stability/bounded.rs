@@ -74,6 +74,21 @@ pub(super) fn bounded_at(e: &[C64; 4], radius: f64) -> bool {
     e.iter().all(|z| z.re <= 0.0 || z.norm() <= radius)
 }
 
+/// What the coefficients alone decide, without the roots: not bounded where a real root lies beyond
+/// `radius` (p(radius) has the sign opposite to p(+∞)), bounded where every root is in the open left
+/// half plane (Liénard–Chipart: every coefficient of one sign and a3 a2 a1 − a4 a1² − a0 a3² > 0),
+/// `None` otherwise. Between knots neither test is near its boundary.
+fn decided(a: &[f64; 5], radius: f64) -> Option<bool> {
+    let sign = if a[4] < 0.0 { -1.0 } else { 1.0 };
+    let b = a.map(|x| sign * x);
+    let at_radius = (((b[4] * radius + b[3]) * radius + b[2]) * radius + b[1]) * radius + b[0];
+    if at_radius < 0.0 {
+        return Some(false);
+    }
+    let hurwitz = b[3] * b[2] * b[1] - b[4] * b[1] * b[1] - b[0] * b[3] * b[3];
+    (b.iter().all(|&x| x > 0.0) && hurwitz > 0.0).then_some(true)
+}
+
 /// The label of a bounded-interval end from what vanishes there.
 fn kind(mask: u8) -> EndKind {
     if mask & WEAVE != 0 {
@@ -174,7 +189,9 @@ pub(super) fn for_each_bounded(
     let mut open: Option<(f64, EndKind)> = None;
     for j in 0..n - 1 {
         let mid = 0.5 * (k.v[j] + k.v[j + 1]);
-        let ok = bounded_at(&quartic_roots_unpolished(cp.coefficients(mid)), radius);
+        let a = cp.coefficients(mid);
+        let ok =
+            decided(&a, radius).unwrap_or_else(|| bounded_at(&quartic_roots_unpolished(a), radius));
         match (open, ok) {
             (None, true) => {
                 let from_kind = if j == 0 {
