@@ -229,3 +229,101 @@ pub fn bounded_intervals(cp: &CharPoly, lo: f64, hi: f64, radius: f64) -> Vec<Bo
     for_each_bounded(cp, lo, hi, radius, |i| out.push(i));
     out
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::poly::quartic_roots;
+
+    /// The coefficients (ascending) of `lead · ∏ (s − rₖ)`.
+    fn from_roots(lead: f64, r: [C64; 4]) -> [f64; 5] {
+        let mut c = [
+            C64::new(lead, 0.0),
+            C64::new(0.0, 0.0),
+            C64::new(0.0, 0.0),
+            C64::new(0.0, 0.0),
+            C64::new(0.0, 0.0),
+        ];
+        // c holds descending coefficients while multiplying.
+        for (n, z) in r.iter().enumerate() {
+            for k in (1..=n + 1).rev() {
+                c[k] -= *z * c[k - 1];
+            }
+        }
+        [c[4].re, c[3].re, c[2].re, c[1].re, c[0].re]
+    }
+
+    /// A fixed xorshift sequence, uniform in [0, 1).
+    fn unit(s: &mut u64) -> f64 {
+        *s ^= *s << 13;
+        *s ^= *s >> 7;
+        *s ^= *s << 17;
+        (*s >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    #[test]
+    fn what_the_coefficients_decide_is_what_the_roots_say() {
+        let mut s = 0x2545_f491_4f6c_dd1du64;
+        let (mut decided_true, mut decided_false) = (0, 0);
+        for case in 0..20_000 {
+            let radius = 0.5 + 8.0 * unit(&mut s);
+            let mut x = || 40.0 * unit(&mut s) - 20.0;
+            let roots = match case % 3 {
+                0 => {
+                    let (a, b, c, d) = (x(), x().abs(), x(), x().abs());
+                    [
+                        C64::new(a, b),
+                        C64::new(a, -b),
+                        C64::new(c, d),
+                        C64::new(c, -d),
+                    ]
+                }
+                1 => {
+                    let (a, b) = (x(), x().abs());
+                    [
+                        C64::new(a, b),
+                        C64::new(a, -b),
+                        C64::new(x(), 0.0),
+                        C64::new(x(), 0.0),
+                    ]
+                }
+                _ => {
+                    let r = [x(), x(), x(), x()];
+                    r.map(|r| C64::new(r, 0.0))
+                }
+            };
+            let sign = if unit(&mut s) < 0.5 { -1.0 } else { 1.0 };
+            let lead = sign * (0.01 + 100.0 * unit(&mut s));
+            let a = from_roots(lead, roots);
+            let exact = bounded_at(&roots, radius);
+            // Away from the boundaries only (a root within 1e-6 of the axis or the circle).
+            let near = roots
+                .iter()
+                .any(|z| z.re.abs() < 1e-6 || (z.re > 0.0 && (z.norm() - radius).abs() < 1e-6));
+            if near {
+                continue;
+            }
+            assert_eq!(
+                bounded_at(&quartic_roots(a), radius),
+                exact,
+                "roots {roots:?}"
+            );
+            match decided(&a, radius) {
+                Some(b) => {
+                    assert_eq!(b, exact, "roots {roots:?}, radius {radius}");
+                    if b {
+                        decided_true += 1
+                    } else {
+                        decided_false += 1
+                    }
+                }
+                None => {}
+            }
+        }
+        // Both shortcuts are taken, often.
+        assert!(
+            decided_true > 1000 && decided_false > 1000,
+            "{decided_true} {decided_false}"
+        );
+    }
+}
