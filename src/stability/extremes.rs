@@ -305,12 +305,20 @@ pub fn max_stability(cp: &CharPoly, lo: f64, hi: f64, double_roots: &[DoubleRoot
     // The unpolished largest real part and its slope at each candidate, in speed order.
     let mut rough = [(0.0, 0.0, 0.0); MAX_CANDIDATES];
     for ((r, &v), &kind) in rough.iter_mut().zip(&c.v[..c.n]).zip(&c.kind[..c.n]) {
-        *r = rough_top(cp, v);
-        if kind == ExtremeKind::DoubleRoot {
-            // The slope is infinite on the real side of a double root: its one-sided slopes are
-            // taken just beside it.
-            let d = (1e-7 * (1.0 + v.abs())).min(1e-6 * (hi - lo));
-            (r.1, r.2) = (rough_top(cp, v - d).1, rough_top(cp, v + d).2);
+        let double = double_roots.iter().find(|d| d.speed == v);
+        match (kind, double) {
+            (ExtremeKind::DoubleRoot, Some(dr)) => {
+                // The value in closed form from the polished double root (no solve); the slope is
+                // infinite on the real side of a double root, so its one-sided slopes are taken
+                // just beside it.
+                let d = (1e-7 * (1.0 + v.abs())).min(1e-6 * (hi - lo));
+                *r = (
+                    top_at_double_root(cp, v, dr.eigenvalue),
+                    rough_top(cp, v - d).1,
+                    rough_top(cp, v + d).2,
+                );
+            }
+            _ => *r = rough_top(cp, v),
         }
     }
     let mut order: [usize; MAX_CANDIDATES] = std::array::from_fn(|i| i);
