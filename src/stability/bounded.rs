@@ -308,16 +308,13 @@ mod tests {
                 exact,
                 "roots {roots:?}"
             );
-            match decided(&a, radius) {
-                Some(b) => {
-                    assert_eq!(b, exact, "roots {roots:?}, radius {radius}");
-                    if b {
-                        decided_true += 1
-                    } else {
-                        decided_false += 1
-                    }
+            if let Some(b) = decided(&a, radius) {
+                assert_eq!(b, exact, "roots {roots:?}, radius {radius}");
+                if b {
+                    decided_true += 1
+                } else {
+                    decided_false += 1
                 }
-                None => {}
             }
         }
         // Both shortcuts are taken, often.
