@@ -69,6 +69,15 @@ fn split(b: &Bern, n: usize) -> (Bern, Bern) {
     (left, right)
 }
 
+/// Whether coefficients obtained by de Casteljau's algorithm prove their interval free of roots
+/// without being computed afresh: all of one sign and none below 1e-6 of `fresh` (the size of the
+/// last fresh interval's coefficients, beside which their rounding is some 1e-15), so no rounding
+/// can have hidden a sign change.
+fn surely_rootless(b: &[f64], fresh: f64) -> bool {
+    let floor = 1e-6 * fresh;
+    (b.iter().all(|&x| x > floor) || b.iter().all(|&x| x < -floor)) && floor > 0.0
+}
+
 /// Sign changes of the Bernstein coefficients, zeros skipped.
 fn variations(b: &[f64]) -> usize {
     let mut last = 0.0f64;
@@ -196,7 +205,9 @@ impl Job<'_> {
             .unwrap_or(0.0);
         if v == 1 || b - a <= MIN_WIDTH * a.abs().max(b.abs()) || depth >= MAX_DEPTH {
             if (fa < 0.0) != (fb < 0.0) {
-                self.roots.push(refine_from(self.p, a, b, fa, self.rel));
+                let ends = (inner[0], inner[n]);
+                self.roots
+                    .push(refine_from(self.p, (a, b), ends, fa, self.rel));
             }
             return;
         }
@@ -205,21 +216,23 @@ impl Job<'_> {
         // rounding a few units of the parent's largest coefficient), computed afresh instead where
         // they have become small beside those of the last fresh interval: near a root, or after many
         // splits of a wide range over which the polynomial spans many decades.
-        let (mut left, mut right) = split(bern, n);
-        let (mut lf, mut rf) = (fresh, fresh);
-        if size(&left[..=n]) < REFRESH * fresh {
-            left = self.p.bernstein(a, m, self.ratio);
-            lf = size(&left[..=n]);
-        }
-        if size(&right[..=n]) < REFRESH * fresh {
-            right = self.p.bernstein(m, b, self.ratio);
-            rf = size(&right[..=n]);
-        }
         // Both halves take one value at the split point, the polynomial's own (Horner), as a fresh
         // half has it: a root within rounding of m then changes sign in exactly one half, whichever
         // way each half's coefficients were computed.
         let pm = self.p.eval(m);
+        let (mut left, mut right) = split(bern, n);
         (left[n], right[0]) = (pm, pm);
+        let (mut lf, mut rf) = (fresh, fresh);
+        if size(&left[..=n]) < REFRESH * fresh && !surely_rootless(&left[..=n], fresh) {
+            left = self.p.bernstein(a, m, self.ratio);
+            lf = size(&left[..=n]);
+            left[n] = pm;
+        }
+        if size(&right[..=n]) < REFRESH * fresh && !surely_rootless(&right[..=n], fresh) {
+            right = self.p.bernstein(m, b, self.ratio);
+            rf = size(&right[..=n]);
+            right[0] = pm;
+        }
         if pm == 0.0 {
             // A root exactly at the split point, which neither half counts.
             self.roots.push(m);
@@ -232,8 +245,10 @@ impl Job<'_> {
 
 /// The root in `[a, b]` (one sign change; `fa` has the sign just inside `a`), from the
 /// secant point of the end values (inside the bracket), by safeguarded Newton.
-fn refine_from(p: &Poly, a: f64, b: f64, fa: f64, rel: f64) -> f64 {
-    let (pa, pb) = (p.eval(a), p.eval(b));
+fn refine_from(p: &Poly, (a, b): (f64, f64), (pa, pb): (f64, f64), fa: f64, rel: f64) -> f64 {
+    // The end coefficients are the polynomial's values there, as Horner gives them (the Taylor
+    // shift's constant term, or the split point's value), so they need no evaluation.
+    debug_assert!(pa.to_bits() == p.eval(a).to_bits() && pb.to_bits() == p.eval(b).to_bits());
     let x0 = if pa != 0.0 && pb != 0.0 && (pa < 0.0) != (pb < 0.0) {
         let x = a - pa * (b - a) / (pb - pa);
         if x > a && x < b { x } else { 0.5 * (a + b) }
