@@ -215,7 +215,8 @@ impl Job<'_> {
         // The halves' coefficients by de Casteljau's algorithm (exact in exact arithmetic, its
         // rounding a few units of the parent's largest coefficient), computed afresh instead where
         // they have become small beside those of the last fresh interval: near a root, or after many
-        // splits of a wide range over which the polynomial spans many decades.
+        // splits of a wide range over which the polynomial spans many decades; but not a half that
+        // they already prove rootless (all of one sign, well clear of zero).
         // Both halves take one value at the split point, the polynomial's own (Horner), as a fresh
         // half has it: a root within rounding of m then changes sign in exactly one half, whichever
         // way each half's coefficients were computed.
