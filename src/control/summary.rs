@@ -104,7 +104,8 @@ mod tests {
         assert!((z - big).abs() < 1e-12 * big.abs(), "{z} {big}");
         // The torque gives φ̈ = 1 through M0⁻¹.
         let t = s.lean_acceleration_torque.unwrap();
-        let phi_dd = m.M0[1][1] * 0.0 - m.M0[0][1] * t;
+        // (M0⁻¹)₁₂ = −M0₁₂ / det M0, and the torque acts on the steer row alone.
+        let phi_dd = -m.M0[0][1] * t;
         assert!((phi_dd / m.det_m0() - 1.0).abs() < 1e-14, "{t}");
         assert!(
             t < 0.0,
