@@ -336,9 +336,9 @@ impl IntoIterator for Roots {
 }
 
 /// `c[t + k] += Σᵢ a[i] b[t − i]` over `a[..m]` and `b[..n]`, each coefficient's terms added in
-/// ascending i (as the schoolbook loop over i adds them, so the bits are the same), one coefficient
-/// at a time: the schoolbook loop re-reads each coefficient right after storing it at an offset, which
-/// stalls on store forwarding.
+/// ascending i (as the schoolbook loop over i adds them, so the bits are the same), two coefficients
+/// at a time held in registers: the schoolbook loop re-reads each coefficient right after storing it
+/// at an offset, which stalls on store forwarding, and one sum at a time waits on each addition.
 #[inline]
 fn product_into(
     c: &mut [f64; CAPACITY],
@@ -348,14 +348,36 @@ fn product_into(
     n: usize,
     k: usize,
 ) {
-    for s in 0..m + n - 1 {
-        let lo = s.saturating_sub(n - 1);
-        let hi = s.min(m - 1);
-        let mut acc = c[s + k];
-        for i in lo..=hi {
-            acc += a[i] * b[s - i];
+    // Every index is below CAPACITY: the masks only spare the bounds checks.
+    const W: usize = CAPACITY - 1;
+    let len = m + n - 1;
+    let mut s = 0;
+    // Two coefficients at a time, two independent sums: the one term only the first has before
+    // the terms both have (side by side, ascending i), the one only the second has after them.
+    while s + 1 < len {
+        let (lo0, hi0) = (s.saturating_sub(n - 1), s.min(m - 1));
+        let (lo1, hi1) = ((s + 1).saturating_sub(n - 1), (s + 1).min(m - 1));
+        let (mut x0, mut x1) = (c[(s + k) & W], c[(s + k + 1) & W]);
+        if lo0 < lo1 {
+            x0 += a[lo0 & W] * b[(s - lo0) & W];
         }
-        c[s + k] = acc;
+        for i in lo1..hi0 + 1 {
+            let (ai, j) = (a[i & W], (s - i) & W);
+            x0 += ai * b[j];
+            x1 += ai * b[(j + 1) & W];
+        }
+        if hi1 > hi0 {
+            x1 += a[hi1 & W] * b[(s + 1 - hi1) & W];
+        }
+        (c[(s + k) & W], c[(s + k + 1) & W]) = (x0, x1);
+        s += 2;
+    }
+    if s < len {
+        let mut acc = c[(s + k) & W];
+        for i in s.saturating_sub(n - 1)..s.min(m - 1) + 1 {
+            acc += a[i & W] * b[(s - i) & W];
+        }
+        c[(s + k) & W] = acc;
     }
 }
 
@@ -439,6 +461,49 @@ pub fn quadratic_roots(a: f64, b: f64, c: f64) -> (usize, [f64; 2]) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn products_have_the_bits_of_the_schoolbook_loop() {
+        // The schoolbook loop over i, then j: each coefficient's terms in ascending i.
+        fn schoolbook(c: &mut [f64; CAPACITY], a: &[f64], b: &[f64], k: usize) {
+            for (i, x) in a.iter().enumerate() {
+                for (j, y) in b.iter().enumerate() {
+                    c[i + j + k] += x * y;
+                }
+            }
+        }
+        let mut state = 0x2545_f491_4f6c_dd1du64;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            // Mixed signs and magnitudes, and exact zeros, whose signs the sums must keep.
+            let x = (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5;
+            match state % 7 {
+                0 => 0.0,
+                1 => -0.0,
+                2 => x * 1e12,
+                _ => x,
+            }
+        };
+        for _ in 0..20_000 {
+            let m = 1 + (next().to_bits() % 8) as usize;
+            let n = 1 + (next().to_bits() % 8) as usize;
+            let k = (next().to_bits() % (CAPACITY - m - n + 2) as u64) as usize;
+            let (mut a, mut b, mut c) = ([0.0; CAPACITY], [0.0; CAPACITY], [0.0; CAPACITY]);
+            a[..m].iter_mut().for_each(|x| *x = next());
+            b[..n].iter_mut().for_each(|x| *x = next());
+            c.iter_mut().for_each(|x| *x = next());
+            let mut want = c;
+            schoolbook(&mut want, &a[..m], &b[..n], k);
+            product_into(&mut c, &a, m, &b, n, k);
+            assert_eq!(
+                c.map(f64::to_bits),
+                want.map(f64::to_bits),
+                "m {m} n {n} k {k}"
+            );
+        }
+    }
 
     #[test]
     fn quadratic_without_cancellation() {
