@@ -302,21 +302,23 @@ pub fn max_stability(cp: &CharPoly, lo: f64, hi: f64, double_roots: &[DoubleRoot
             pieces.push_roots(&mut c, &poly, PAIR, |v| v);
         }
     }
-    // The unpolished largest real part and its slope at each candidate, in speed order.
+    // The unpolished largest real part and its slopes at each candidate. At a double root the value
+    // is in closed form from the polished double root (no solve); the slope is infinite on the real
+    // side of a double root, so its one-sided slopes are taken just beside it, `beside[i]` away, and
+    // only when the safety net below needs them (`None` for the other candidates).
     let mut rough = [(0.0, 0.0, 0.0); MAX_CANDIDATES];
-    for ((r, &v), &kind) in rough.iter_mut().zip(&c.v[..c.n]).zip(&c.kind[..c.n]) {
+    let mut beside = [None; MAX_CANDIDATES];
+    for (((r, b), &v), &kind) in rough
+        .iter_mut()
+        .zip(beside.iter_mut())
+        .zip(&c.v[..c.n])
+        .zip(&c.kind[..c.n])
+    {
         let double = double_roots.iter().find(|d| d.speed == v);
         match (kind, double) {
             (ExtremeKind::DoubleRoot, Some(dr)) => {
-                // The value in closed form from the polished double root (no solve); the slope is
-                // infinite on the real side of a double root, so its one-sided slopes are taken
-                // just beside it.
-                let d = (1e-7 * (1.0 + v.abs())).min(1e-6 * (hi - lo));
-                *r = (
-                    top_at_double_root(cp, v, dr.eigenvalue),
-                    rough_top(cp, v - d).1,
-                    rough_top(cp, v + d).2,
-                );
+                *b = Some((1e-7 * (1.0 + v.abs())).min(1e-6 * (hi - lo)));
+                *r = (top_at_double_root(cp, v, dr.eigenvalue), f64::NAN, f64::NAN);
             }
             _ => *r = rough_top(cp, v),
         }
@@ -329,13 +331,32 @@ pub fn max_stability(cp: &CharPoly, lo: f64, hi: f64, double_roots: &[DoubleRoot
     // is found by golden-section search in that bracket, to 1e-12 m/s.
     let mut repaired = [(0.0, 0.0); 8];
     let mut nrep = 0;
+    // Slopes within rounding of zero (at a stationary candidate) count as zero.
+    let flat = |x: f64, s: f64| s.abs() <= 1e-9 * (1.0 + x.abs());
     for w in order[..c.n].windows(2) {
         let (i, j) = (w[0], w[1]);
-        // Slopes within rounding of zero (at a stationary candidate) count as zero.
-        let flat = |r: &(f64, f64, f64), s: f64| s.abs() <= 1e-9 * (1.0 + r.0.abs());
-        let falls = rough[i].2 < 0.0 && !flat(&rough[i], rough[i].2);
-        let rises = rough[j].1 > 0.0 && !flat(&rough[j], rough[j].1);
-        if falls && rises && c.v[j] > c.v[i] && nrep < repaired.len() {
+        // A double root's slope is solved for (once) only if the other test passes.
+        let mut slope = |k: usize, right: bool| {
+            let r = &mut rough[k];
+            match (beside[k], right) {
+                (Some(d), true) if r.2.is_nan() => r.2 = rough_top(cp, c.v[k] + d).2,
+                (Some(d), false) if r.1.is_nan() => r.1 = rough_top(cp, c.v[k] - d).1,
+                _ => {}
+            }
+            (if right { r.2 } else { r.1 }, r.0)
+        };
+        // f falls just after candidate i (`true`), or rises just before candidate j (`false`).
+        let mut test = |right: bool| {
+            let (s, x) = slope(if right { i } else { j }, right);
+            if right {
+                s < 0.0 && !flat(x, s)
+            } else {
+                s > 0.0 && !flat(x, s)
+            }
+        };
+        let first = beside[i].is_none();
+        let both = test(first) && test(!first);
+        if both && c.v[j] > c.v[i] && nrep < repaired.len() {
             repaired[nrep] = golden_min(cp, c.v[i], c.v[j]);
             nrep += 1;
         }
