@@ -119,6 +119,44 @@ impl Candidates {
     }
 }
 
+/// The unpolished eigenvalues at the speeds where a polish solved and then kept its start (a
+/// candidate off the largest real part, or a Newton's method that did not converge), so that the
+/// candidate's rough value reuses them instead of solving again at the same speed.
+struct Kept {
+    v: [f64; KEPT],
+    e: [[C64; 4]; KEPT],
+    n: usize,
+}
+
+/// The most solves [`Kept`] holds (past them, candidates solve again).
+const KEPT: usize = 8;
+
+impl Kept {
+    fn new() -> Kept {
+        Kept {
+            v: [0.0; KEPT],
+            e: [[C64::new(0.0, 0.0); 4]; KEPT],
+            n: 0,
+        }
+    }
+
+    fn keep(&mut self, v: f64, e: [C64; 4]) -> f64 {
+        if self.n < KEPT {
+            (self.v[self.n], self.e[self.n]) = (v, e);
+            self.n += 1;
+        }
+        v
+    }
+
+    /// The unpolished eigenvalues at `v`: those kept there, or solved.
+    fn at(&self, cp: &CharPoly, v: f64) -> [C64; 4] {
+        match (0..self.n).find(|&i| self.v[i].to_bits() == v.to_bits()) {
+            Some(i) => self.e[i],
+            None => quartic_roots_unpolished(cp.coefficients(v)),
+        }
+    }
+}
+
 const REAL: u8 = 1;
 const PAIR: u8 = 2;
 
@@ -267,6 +305,7 @@ pub fn max_stability(cp: &CharPoly, lo: f64, hi: f64, double_roots: &[DoubleRoot
     for d in double_roots {
         c.push(d.speed, ExtremeKind::DoubleRoot);
     }
+    let mut kept = Kept::new();
     if cp.a4 > 0.0 && cp.a4.is_finite() {
         let d = Depressed::of(cp);
         // Two pairs with equal real parts: q = v q̂(u) = 0.
@@ -286,7 +325,7 @@ pub fn max_stability(cp: &CharPoly, lo: f64, hi: f64, double_roots: &[DoubleRoot
             u_range(lo, hi),
             ExtremeKind::Kink,
             |_| true,
-            |v| polish_kink(cp, v),
+            |v| polish_kink(cp, v, &mut kept),
         );
         // The structural candidates so far cut the range into pieces on each of which one branch is
         // the largest (its identity changes only at a kink or a double root); a smooth minimum of a
@@ -295,7 +334,9 @@ pub fn max_stability(cp: &CharPoly, lo: f64, hi: f64, double_roots: &[DoubleRoot
         let pieces = Pieces::of(cp, &c);
         if pieces.any(REAL) {
             let poly = d.stationary_real_poly();
-            pieces.push_roots(&mut c, &poly, REAL, |v| polish_stationary_real(cp, v));
+            pieces.push_roots(&mut c, &poly, REAL, |v| {
+                polish_stationary_real(cp, v, &mut kept)
+            });
         }
         if pieces.any(PAIR) {
             let poly = d.stationary_pair_poly();
@@ -320,7 +361,7 @@ pub fn max_stability(cp: &CharPoly, lo: f64, hi: f64, double_roots: &[DoubleRoot
                 *b = Some((1e-7 * (1.0 + v.abs())).min(1e-6 * (hi - lo)));
                 *r = (top_at_double_root(cp, v, dr.eigenvalue), f64::NAN, f64::NAN);
             }
-            _ => *r = rough_top(cp, v),
+            _ => *r = rough_top_of(cp, v, kept.at(cp, v)),
         }
     }
     let mut order: [usize; MAX_CANDIDATES] = std::array::from_fn(|i| i);
@@ -445,7 +486,11 @@ fn polish_smooth(cp: &CharPoly, mut best: Extreme, lo: f64, hi: f64) -> Extreme 
 /// d Re λ / dv = Re(−(∂p/∂v)/(∂p/∂s)): where branches tie (a kink) the left slope is the smaller of
 /// theirs and the right slope the larger.
 fn rough_top(cp: &CharPoly, v: f64) -> (f64, f64, f64) {
-    let e = quartic_roots_unpolished(cp.coefficients(v));
+    rough_top_of(cp, v, quartic_roots_unpolished(cp.coefficients(v)))
+}
+
+/// [`rough_top`] from the unpolished eigenvalues `e` at `v`.
+fn rough_top_of(cp: &CharPoly, v: f64, e: [C64; 4]) -> (f64, f64, f64) {
     let top = e.iter().map(|z| z.re).fold(f64::NEG_INFINITY, f64::max);
     let [a, da, _] = coefficient_derivatives(cp, v);
     let (mut left, mut right) = (f64::INFINITY, f64::NEG_INFINITY);
@@ -551,7 +596,7 @@ fn newton2(mut s: f64, v0: f64, eqs: impl Fn(f64, f64) -> ([f64; 2], [[f64; 2]; 
 /// A kink near `v0`: the speed where a real eigenvalue equals the real part of a pair, from
 /// p(σ, v) = 0 and G = b1 b4 − b2 b3 = 0 (b the Taylor coefficients at σ: the cubic p(s)/(s − σ)
 /// has a pair on the line Re s = σ).
-fn polish_kink(cp: &CharPoly, v0: f64) -> f64 {
+fn polish_kink(cp: &CharPoly, v0: f64, kept: &mut Kept) -> f64 {
     let e = quartic_roots_unpolished(cp.coefficients(v0));
     let mut guess: Option<(f64, f64)> = None;
     for x in e.iter().filter(|z| z.im == 0.0) {
@@ -562,8 +607,10 @@ fn polish_kink(cp: &CharPoly, v0: f64) -> f64 {
             }
         }
     }
-    let Some((_, s0)) = guess else { return v0 };
-    newton2(s0, v0, |s, v| {
+    let Some((_, s0)) = guess else {
+        return kept.keep(v0, e);
+    };
+    let v = newton2(s0, v0, |s, v| {
         let [a, da, _] = coefficient_derivatives(cp, v);
         let b = shift(&a, s);
         let c = shift(&da, s);
@@ -571,7 +618,8 @@ fn polish_kink(cp: &CharPoly, v0: f64) -> f64 {
         let gs = -2.0 * b[2] * b[4] - 3.0 * b[3] * b[3];
         let gv = c[1] * b[4] - c[2] * b[3] - b[2] * c[3];
         ([b[0], g], [[b[1], c[0]], [gs, gv]])
-    })
+    });
+    if v == v0 { kept.keep(v0, e) } else { v }
 }
 
 /// Two pairs with equal real parts near `v0`: there the cubic coefficient b1 of p(s + σ) vanishes at
@@ -604,7 +652,7 @@ fn polish_pairs_kink(cp: &CharPoly, v0: f64) -> f64 {
 }
 
 /// A stationary real eigenvalue near `v0`: p(σ, v) = ∂p/∂v(σ, v) = 0.
-fn polish_stationary_real(cp: &CharPoly, v0: f64) -> f64 {
+fn polish_stationary_real(cp: &CharPoly, v0: f64, kept: &mut Kept) -> f64 {
     let [a, da, _] = coefficient_derivatives(cp, v0);
     let e = quartic_roots_unpolished(cp.coefficients(v0));
     let mut guess: Option<(f64, f64)> = None;
@@ -616,19 +664,22 @@ fn polish_stationary_real(cp: &CharPoly, v0: f64) -> f64 {
             guess = Some((slope, x.re));
         }
     }
-    let Some((_, s0)) = guess else { return v0 };
+    let Some((_, s0)) = guess else {
+        return kept.keep(v0, e);
+    };
     // A stationary eigenvalue clearly below the largest real part is no minimum of it (the largest is
     // another branch there, and f is not stationary): the candidate stays, for the bracket check,
     // but is not worth the polish.
     let top = e.iter().map(|z| z.re).fold(f64::NEG_INFINITY, f64::max);
     if s0 < top - 1e-6 * (1.0 + top.abs()) {
-        return v0;
+        return kept.keep(v0, e);
     }
-    newton2(s0, v0, |s, v| {
+    let v = newton2(s0, v0, |s, v| {
         let [a, da, dda] = coefficient_derivatives(cp, v);
         let b = shift(&a, s);
         let c = shift(&da, s);
         let d = shift(&dda, s);
         ([b[0], c[0]], [[b[1], c[0]], [c[1], d[0]]])
-    })
+    });
+    if v == v0 { kept.keep(v0, e) } else { v }
 }
