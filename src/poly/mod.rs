@@ -64,12 +64,19 @@ impl Poly {
     /// The polynomial with coefficients `c[..len]` (and zeros beyond), trailing zeros removed,
     /// without copying.
     #[inline]
-    fn trimmed(c: [f64; CAPACITY], mut len: usize) -> Self {
+    fn trimmed(c: [f64; CAPACITY], len: usize) -> Self {
         debug_assert!(c[len..].iter().all(|&x| x == 0.0));
-        while len > 0 && c[len - 1] == 0.0 {
-            len -= 1;
+        let mut p = Poly { c, len };
+        p.trim();
+        p
+    }
+
+    /// Drops the trailing zero coefficients from the length.
+    #[inline]
+    fn trim(&mut self) {
+        while self.len > 0 && self.c[self.len - 1] == 0.0 {
+            self.len -= 1;
         }
-        Poly { c, len }
     }
 
     /// The constant polynomial `c`.
@@ -201,9 +208,7 @@ impl Poly {
         }
         product_into(&mut self.c, &x, m, &b.c, n, k);
         self.len = self.len.max(len);
-        while self.len > 0 && self.c[self.len - 1] == 0.0 {
-            self.len -= 1;
-        }
+        self.trim();
     }
 
     /// The product `k · self`.

@@ -430,12 +430,11 @@ pub fn max_stability(cp: &CharPoly, lo: f64, hi: f64, double_roots: &[DoubleRoot
         if r.0.is_nan() || r.0 > best_rough + tol {
             continue;
         }
-        let x = match c.kind[i] {
-            ExtremeKind::DoubleRoot => double_roots.iter().find(|d| d.speed == c.v[i]).map_or_else(
-                || largest_real_part(cp, c.v[i]),
-                |d| top_at_double_root(cp, d.speed, d.eigenvalue),
-            ),
-            _ => largest_real_part(cp, c.v[i]),
+        // At a double root the rough value is already the closed form from the polished root.
+        let x = if beside[i].is_some() {
+            r.0
+        } else {
+            largest_real_part(cp, c.v[i])
         };
         consider(x, c.v[i], c.kind[i]);
     }
