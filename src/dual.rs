@@ -34,7 +34,7 @@ pub trait Real:
 
 /// The compensated sum of `terms` (see [`Real::sum`]).
 #[inline(always)]
-fn compensated<const K: usize>(terms: &[f64; K]) -> f64 {
+pub(crate) fn compensated<const K: usize>(terms: &[f64; K]) -> f64 {
     let mut s = 0.0;
     let mut c = 0.0;
     for &x in terms {

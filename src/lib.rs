@@ -12,6 +12,7 @@
 #![warn(missing_docs)]
 
 pub mod analysis;
+pub mod ball;
 pub mod benchmark;
 pub mod bike;
 pub mod charpoly;
@@ -20,6 +21,7 @@ pub mod derived;
 pub mod doc;
 pub mod dual;
 pub mod eigen;
+pub mod exact;
 pub mod expr;
 pub mod grid;
 pub mod linear;
