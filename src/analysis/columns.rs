@@ -8,6 +8,7 @@
 //! adding one entry.
 
 use super::{AnalysisSpec, Summary};
+use crate::stability::Certified;
 
 /// The outcome of one design.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
@@ -189,8 +190,13 @@ macro_rules! result_columns {
         pub struct Record {
             /// The outcome.
             pub status: Status,
-            /// Why the design is invalid or failed; `None` when ok.
+            /// Why the design is invalid or failed; for an analysed design, how its verdict was
+            /// certified where the double-precision bounds did not decide it
+            /// ([`certified_reason`]); `None` otherwise.
             pub reason: Option<String>,
+            /// How an analysed design's verdicts were certified (not a column: `reason` says it,
+            /// and the manifest counts it).
+            pub certified: Certified,
             $(
                 $(#[doc = $doc])*
                 pub $field: Option<$ty>,
@@ -202,7 +208,8 @@ macro_rules! result_columns {
             pub fn from_summary(summary: &Summary) -> Record {
                 Record {
                     status: Status::Ok,
-                    reason: None,
+                    reason: certified_reason(summary.certified),
+                    certified: summary.certified,
                     $($field: { let $s = summary; $from },)*
                 }
             }
@@ -371,6 +378,22 @@ result_columns! {
     from |s| s.kick.map(|k| k.is_some_and(|k| k.decays) as u32),
     "1 where lean_halving_time is not null (the lean has halved for good within the duration), else 0";
 }
+
+/// The `reason` of an analysed design whose verdicts were not all decided by the double-precision
+/// rounding bounds (`None` for the others: their rows are as before certification).
+pub fn certified_reason(c: Certified) -> Option<String> {
+    match c {
+        Certified::Double => None,
+        Certified::Exact => Some(CERTIFIED_EXACT.to_string()),
+        Certified::Neutral => Some(CERTIFIED_NEUTRAL.to_string()),
+    }
+}
+
+/// The `reason` of an analysed design where a sign needed exact arithmetic.
+pub const CERTIFIED_EXACT: &str = "certified exactly: a sign the double-precision rounding bound left open was decided in exact arithmetic";
+
+/// The `reason` of an analysed design where a stability condition is exactly zero in the range.
+pub const CERTIFIED_NEUTRAL: &str = "neutral: a stability condition is exactly zero in the range (an eigenvalue on the imaginary axis); those speeds are not stable";
 
 impl Record {
     /// A row for a design that breaks a validity rule.

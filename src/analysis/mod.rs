@@ -11,7 +11,10 @@
 
 mod columns;
 
-pub use columns::{Presence, RESULT_COLUMNS, Record, ResultColumn, Status, ValueType};
+pub use columns::{
+    CERTIFIED_EXACT, CERTIFIED_NEUTRAL, Presence, RESULT_COLUMNS, Record, ResultColumn, Status,
+    ValueType, certified_reason,
+};
 
 use serde::Serialize;
 
@@ -20,7 +23,7 @@ use crate::control::{self, ControlSpec, ControlSummary, Kick, KickSpec};
 use crate::eigen::Mode;
 use crate::linear::Matrices;
 use crate::stability::{
-    self, BoundedInterval, CriticalSpeeds, DoubleRoot, Interval, MarginOptions, Margins,
+    self, BoundedInterval, Certified, CriticalSpeeds, DoubleRoot, Interval, MarginOptions, Margins,
     StableSummary,
 };
 
@@ -69,6 +72,8 @@ pub struct Summary {
     pub control: Option<Option<ControlSummary>>,
     /// The kick response, when asked for (`None` inside where it overflows).
     pub kick: Option<Option<Kick>>,
+    /// How the stable set (and the sign of `max_stability`) was certified.
+    pub certified: Certified,
 }
 
 impl Summary {
@@ -91,6 +96,7 @@ impl Summary {
                 spec.margin_options,
             )
         });
+        let certified = margins.map_or(st.certified, |m| m.certified.max(st.certified));
         let mut s = Summary {
             first: st.first,
             count: st.count,
@@ -101,6 +107,7 @@ impl Summary {
             double_root: None,
             control: spec.control.map(|c| control::control_summary(m, &c).ok()),
             kick: spec.simulate.map(|k| control::kick(m, &k).ok()),
+            certified,
         };
         if spec.double_roots {
             s.double_root = doubles.and_then(|d| d.first().copied());
@@ -139,15 +146,17 @@ pub struct Analysis {
     pub margins: Margins,
     /// Every bounded-growth interval in the range (the first is `margins.bounded`).
     pub bounded_intervals: Vec<BoundedInterval>,
+    /// How the stable set and the sign of `max_stability` were certified.
+    pub certified: Certified,
 }
 
 /// The full analysis of the bicycle with matrices `m` over `[lo, hi]` (m/s).
 pub fn analyze(m: &Matrices, lo: f64, hi: f64, opts: MarginOptions) -> Analysis {
     let cp = CharPoly::new(m);
-    let stable_intervals = stability::stable_intervals(&cp, lo, hi);
+    let (stable_intervals, certified) = stability::stable_set(&cp, lo, hi);
     let critical = CriticalSpeeds::of_first(stable_intervals.first());
     let doubles = stability::double_roots(&cp, lo, hi);
-    let stable = StableSummary::of(&stable_intervals, stable_intervals.len());
+    let stable = StableSummary::of(&stable_intervals, stable_intervals.len(), certified);
     let bounded_intervals = stability::bounded_intervals(&cp, lo, hi, opts.bounded_radius);
     let margins = stability::margins_with_bounded(
         &cp,
@@ -163,6 +172,7 @@ pub fn analyze(m: &Matrices, lo: f64, hi: f64, opts: MarginOptions) -> Analysis 
         double_roots: doubles.to_vec(),
         stable_intervals,
         critical,
+        certified: margins.certified.max(certified),
         margins,
         bounded_intervals,
     }

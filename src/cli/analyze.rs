@@ -11,7 +11,8 @@ use whipple::analysis::{self, Analysis};
 use whipple::bike::Bike;
 use whipple::linear::{Mat2, Matrices};
 use whipple::stability::{
-    self, BoundedInterval, CharPoly, DoubleRoot, Interval, MarginOptions, SensParam, Sensitivity,
+    self, BoundedInterval, Certified, CharPoly, DoubleRoot, Interval, MarginOptions, SensParam,
+    Sensitivity,
 };
 
 #[derive(Debug, clap::Args)]
@@ -129,6 +130,8 @@ struct Report {
     characteristic_polynomial: JsonCharPoly,
     weave_speed: Option<f64>,
     capsize_speed: Option<f64>,
+    /// `double`, `exact` or `neutral`: how the stable set was decided.
+    certified: &'static str,
     #[serde(flatten)]
     spread: Option<JsonSpread>,
     stable_intervals: Vec<Interval>,
@@ -279,6 +282,7 @@ pub fn run(args: Args) -> Result<()> {
         characteristic_polynomial: char_poly(&CharPoly::new(&m)),
         weave_speed: a.critical.weave,
         capsize_speed: a.critical.capsize,
+        certified: a.certified.as_str(),
         spread: bike
             .critical_speed_spread(args.speeds.min, args.speeds.max)
             .map(|s| JsonSpread {
@@ -441,6 +445,17 @@ fn text(r: &Report, a: &Analysis, convention: Convention) -> String {
     }
     let _ = writeln!(s, "weave speed   = {}", opt_unit(r.weave_speed, "m/s"));
     let _ = writeln!(s, "capsize speed = {}", opt_unit(r.capsize_speed, "m/s"));
+    let _ = writeln!(
+        s,
+        "certified     = {} ({})",
+        r.certified,
+        match a.certified {
+            Certified::Double => "every sign decided within its double-precision rounding bound",
+            Certified::Exact => "a sign the double-precision bound left open, decided exactly",
+            Certified::Neutral =>
+                "a stability condition is exactly zero in the range: those speeds are not stable",
+        }
+    );
     if let Some(sp) = &r.spread {
         let _ = writeln!(s);
         let _ = writeln!(

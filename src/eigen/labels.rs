@@ -610,13 +610,7 @@ mod tests {
     #[test]
     fn coinciding_pairs_cost_bounded_work() {
         let i = [[1.0, 0.0], [0.0, 1.0]];
-        let cp = CharPoly::new(&Matrices {
-            M0: i,
-            C1: i,
-            K0: i,
-            K2: i,
-            g: 9.81,
-        });
+        let cp = CharPoly::new(&Matrices::given(i, i, i, i, 9.81));
         let map = LabelMap::new(&cp, MAX_SPEED);
         for v in [0.0, 1.0, 10.0, 1e4] {
             let e = eigenvalues(&cp, v);

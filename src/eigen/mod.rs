@@ -215,13 +215,7 @@ mod labelling_tests {
     fn degenerate_matrices_label_in_bounded_time() {
         // Coinciding eigenvalues over every step: no matching is ever unambiguous.
         let z = [[0.0; 2]; 2];
-        let m = Matrices {
-            M0: [[1.0, 0.0], [0.0, 1.0]],
-            C1: z,
-            K0: z,
-            K2: z,
-            g: 9.81,
-        };
+        let m = Matrices::given([[1.0, 0.0], [0.0, 1.0]], z, z, z, 9.81);
         let speeds: Vec<f64> = (0..50).map(|i| i as f64 * 0.2).collect();
         let t = labelled_table(&m, &speeds);
         assert_eq!(t.len(), 50);

@@ -10,7 +10,8 @@ use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 
 use super::Column;
-use crate::analysis::Status;
+use crate::analysis::{Record, Status};
+use crate::stability::Certified;
 
 /// The git commit whipple was built from (`git rev-parse HEAD`, `-dirty` appended when the work tree
 /// had changes), when it was built inside a git checkout with git available (`build.rs`).
@@ -50,6 +51,14 @@ pub struct StatusCounts {
     /// Designs left unanalysed by a constraint of the study (absent when none).
     #[serde(default, skip_serializing_if = "is_zero")]
     pub excluded: u64,
+    /// Of the analysed designs, those where a sign needed exact arithmetic (the double-precision
+    /// rounding bound did not decide it; absent when none).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub certified_exact: u64,
+    /// Of the analysed designs, those with a stability condition exactly zero in the range:
+    /// neutral there, not stable (absent when none).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub neutral: u64,
 }
 
 fn is_zero(n: &u64) -> bool {
@@ -67,12 +76,24 @@ impl StatusCounts {
         }
     }
 
+    /// Count one more row: its status, and how an analysed design was certified.
+    pub fn add_record(&mut self, r: &Record) {
+        self.add(r.status, 1);
+        match r.certified {
+            Certified::Double => {}
+            Certified::Exact => self.certified_exact += 1,
+            Certified::Neutral => self.neutral += 1,
+        }
+    }
+
     /// Add the counts of `other`.
     pub fn add_all(&mut self, other: &StatusCounts) {
         self.ok += other.ok;
         self.invalid += other.invalid;
         self.failed += other.failed;
         self.excluded += other.excluded;
+        self.certified_exact += other.certified_exact;
+        self.neutral += other.neutral;
     }
 
     /// The total.
@@ -265,6 +286,10 @@ pub struct SearchSummary {
     pub starts: u64,
     /// Rows of the search table that belong to it.
     pub rows: u64,
+    /// The margin (1/s) every design it counted has: `max_stability ≤ −min_stability`, certified
+    /// (absent in manifests from before it was required).
+    #[serde(default)]
+    pub min_stability: Option<f64>,
     /// The distinct optima, best first.
     pub best: Vec<BestDesign>,
 }

@@ -427,13 +427,7 @@ fn speed_ranges_through_zero_and_other_sizes_draw() {
 #[test]
 fn a_singular_mass_matrix_is_an_error() {
     let z = [[0.0; 2]; 2];
-    let m = Matrices {
-        M0: z,
-        C1: z,
-        K0: z,
-        K2: z,
-        g: 9.81,
-    };
+    let m = Matrices::given(z, z, z, z, 9.81);
     let d = scratch("singular");
     let out = d.join("eig.png");
     let err = eig(

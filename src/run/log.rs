@@ -134,6 +134,7 @@ impl Entry {
                 invalid,
                 failed,
                 excluded,
+                ..StatusCounts::default()
             },
             eigen_rows,
             time: SessionTime::default(),
@@ -196,6 +197,8 @@ mod tests {
                 invalid: 1,
                 failed: 0,
                 excluded: 2,
+                certified_exact: 1,
+                neutral: 0,
             },
             eigen_rows: 0,
             time: SessionTime {

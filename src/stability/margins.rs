@@ -6,7 +6,7 @@ use serde::Serialize;
 
 use super::bounded::{BoundedInterval, for_each_bounded};
 use super::extremes::{ExtremeKind, max_stability};
-use super::{DoubleRoot, StableSummary};
+use super::{Certified, DoubleRoot, StableSummary};
 use crate::charpoly::CharPoly;
 
 /// Options for [`margins`].
@@ -48,6 +48,9 @@ pub struct Margins {
     pub bounded_width: f64,
     /// The number of bounded-growth intervals.
     pub bounded_count: usize,
+    /// How the sign of `max_stability` was certified (with the stable set's).
+    #[serde(skip)]
+    pub certified: Certified,
 }
 
 /// The largest real part of the eigenvalues at `v` (1/s).
@@ -127,7 +130,26 @@ fn assemble(
     double_roots: &[DoubleRoot],
     bounded: BoundedSummary,
 ) -> Margins {
-    let best = max_stability(cp, lo, hi, double_roots);
+    let mut best = max_stability(cp, lo, hi, double_roots);
+    let certified = stable.certified;
+    // The sign of max_stability is the certified stable set's: negative exactly where some speed
+    // is stable. Without a stable speed every eigenvalue set has one with Re ≥ 0, so a negative
+    // value is rounding (an eigenvalue at or within rounding of 0) and is 0 to within it.
+    if stable.count == 0 && best.value < 0.0 {
+        best.value = 0.0;
+    } else if stable.count > 0
+        && best.value >= 0.0
+        && let Some(first) = stable.first
+    {
+        // A stable interval the candidates missed (thin, within rounding of an end): the largest
+        // real part at its middle, negative there.
+        let v = 0.5 * (first.from + first.to);
+        let x = largest_real_part(cp, v);
+        if x < best.value {
+            best.value = x;
+            best.speed = v;
+        }
+    }
     Margins {
         stable_width: stable.width,
         max_stability: best.value,
@@ -137,5 +159,6 @@ fn assemble(
         bounded: bounded.first,
         bounded_width: bounded.width,
         bounded_count: bounded.count,
+        certified,
     }
 }

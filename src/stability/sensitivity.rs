@@ -217,7 +217,8 @@ fn end_rate(kind: EndKind, v: f64, lo: f64, hi: f64, c: &[Grad; 12]) -> [f64; N]
     };
     // The condition as p0 + p1 u + p2 u² (u = v²), at v ≠ 0.
     let [p0, p1, p2] = match kind {
-        EndKind::Range | EndKind::A3 => return [0.0; N],
+        // A neutral end is shared by two intervals (a cut without a sign change): its rates cancel.
+        EndKind::Range | EndKind::A3 | EndKind::Neutral => return [0.0; N],
         _ if v == 0.0 => return [0.0; N],
         EndKind::Weave => [c[9], c[10], c[11]],
         EndKind::Capsize => [c[6], c[7], c[8]],

@@ -81,13 +81,7 @@ fn designs() -> Vec<Matrices> {
     b.c = 0.02;
     b.mH = 10.0;
     let z = [[0.0; 2]; 2];
-    let degenerate = Matrices {
-        M0: [[1.0, 0.0], [0.0, 1.0]],
-        C1: z,
-        K0: z,
-        K2: z,
-        g: 9.81,
-    };
+    let degenerate = Matrices::given([[1.0, 0.0], [0.0, 1.0]], z, z, z, 9.81);
     let mut two = Benchmark::meijaard2007();
     (two.mH, two.xH, two.zH, two.lam, two.c, two.IRyy, two.IFyy) =
         (4.0, 1.02, -1.6, (-2f64).to_radians(), 0.0, 0.0, 0.0);
