@@ -453,7 +453,7 @@ impl Plan<'_> {
                 &mut rows.eigen,
                 Some(&mut rows.extra),
             );
-            out.counts.add(r.status, 1);
+            out.counts.add_record(&r);
             rows.records.push(r);
         }
         out.eigen_rows = rows.eigen.len() as u64;
@@ -550,9 +550,11 @@ pub(super) fn run_searches(
     let mut outcomes = Vec::with_capacity(study.searches.len());
     for (k, spec) in study.searches.iter().enumerate() {
         // The best analysed designs: an excluded or invalid design has derived values in the
-        // table but is never a start.
-        let starts = super::search::best_designs(&table, spec, spec.starts)?;
-        let starts: Vec<u64> = starts.into_iter().map(|(i, _)| i).collect();
+        // table but is never a start, nor is one without the margin `min_stability` (looked for
+        // among eight times as many of the best).
+        let candidates = super::search::best_designs(&table, spec, spec.starts.saturating_mul(8))?;
+        let candidates: Vec<u64> = candidates.into_iter().map(|(i, _)| i).collect();
+        let starts = super::search::feasible_starts(study, spec, &candidates, spec.starts as usize);
         outcomes.push(super::search::search(study, k, &starts));
     }
     super::search_out::write(study, &outcomes, partial)

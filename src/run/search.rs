@@ -4,9 +4,11 @@
 //! `linspace`, `logspace` or `range` grid axis is one coordinate y in [0, 1], mapped to its
 //! parameters' values linearly (`uniform`, `linspace`, `range`) or in the logarithm (`loguniform`,
 //! `logspace`), between the axis's ends; a `values` axis keeps the start design's value. A point
-//! outside the cube, an invalid or excluded design, or one whose objective has no value (no weave
-//! speed, say) costs +∞, so the best point of a simplex is always a design of the space. The
-//! starts are the `starts` best designs of the designs table (ties by index), each refined on its own
+//! outside the cube, an invalid or excluded design, one whose objective has no value (no weave
+//! speed, say), or one without the margin `min_stability` at any speed (certified: see
+//! [`stable_enough`]) costs +∞, so the best point of a simplex is always a design of the space that
+//! a person could build. The starts are the `starts` best designs of the designs table (ties by
+//! index) that have the margin, each refined on its own
 //! by argmin's Nelder–Mead (initial simplex: the start and a step of 0.05 along each coordinate,
 //! inward at an end) until the standard deviation of its simplex's values is below `tolerance` or
 //! `budget` evaluations are spent. The starts run in parallel, each sequentially: the result does not
@@ -27,7 +29,9 @@ use rayon::prelude::*;
 
 use crate::analysis::{AnalysisSpec, Record, ResultColumn, Status};
 use crate::bike::Bike;
+use crate::linear::Matrices;
 use crate::output::TableError;
+use crate::stability::{CharPoly, Decider};
 use crate::study::{Direction, Grid, SearchSpec, Study};
 
 /// The step of the initial simplex along each coordinate of the unit cube.
@@ -183,24 +187,62 @@ pub struct Outcome {
 }
 
 /// The objective of the design with the varied parameters at `values`: NaN when it is invalid,
-/// failed, excluded by a constraint, or has no value of the objective (a result column or a derived
-/// quantity).
+/// failed, excluded by a constraint, not stable enough (see [`stable_enough`]), or has no value of
+/// the objective (a result column or a derived quantity).
 pub fn objective(study: &Study, spec: &SearchSpec, values: &[f64]) -> f64 {
     let bike = design_at(study, values);
-    // The eigenvalue table is not needed.
+    // The eigenvalue table is not needed; the margins are, for `min_stability`.
     let analysis = AnalysisSpec {
         eigen_speeds: Vec::new(),
+        margins: true,
         ..study.analysis.clone()
     };
     let record: Record =
         super::design::evaluate_design(study, &analysis, &bike, values, 0, &mut Vec::new(), None);
-    if record.status != Status::Ok {
+    if record.status != Status::Ok || !stable_enough(&bike, &record, spec.min_stability) {
         return f64::NAN;
     }
     match ResultColumn::named(&spec.objective) {
         Some(c) => c.get(&record).unwrap_or(f64::NAN),
         None => crate::derived::value(&spec.objective, &bike.benchmark()).unwrap_or(f64::NAN),
     }
+}
+
+/// Whether the analysed design `bike` (its row `record`, with margins) has, at some speed, every
+/// eigenvalue's real part below −`min_stability`, certified: `max_stability ≤ −min_stability`, and
+/// the shifted Hurwitz conditions at `max_stability_speed` positive in certified arithmetic (so a
+/// design on a stability boundary, where rounding decides the sign, never counts).
+pub fn stable_enough(bike: &Bike, record: &Record, min_stability: f64) -> bool {
+    let (Some(x), Some(v)) = (record.max_stability, record.max_stability_speed) else {
+        return false;
+    };
+    // (NaN is never stable enough.)
+    if x.is_nan() || x > -min_stability {
+        return false;
+    }
+    let cp = CharPoly::new(&Matrices::from_benchmark(&bike.benchmark()));
+    Decider::new(&cp).all_below(v, -min_stability)
+}
+
+/// The `count` first of `candidates` (design indices, best first) that are stable enough for the
+/// search `spec` (their objective has a value), in order.
+pub fn feasible_starts(
+    study: &Study,
+    spec: &SearchSpec,
+    candidates: &[u64],
+    count: usize,
+) -> Vec<u64> {
+    let ok: Vec<bool> = candidates
+        .par_iter()
+        .map(|&d| !objective(study, spec, &study.values(d)).is_nan())
+        .collect();
+    candidates
+        .iter()
+        .zip(ok)
+        .filter(|(_, ok)| *ok)
+        .map(|(&d, _)| d)
+        .take(count)
+        .collect()
 }
 
 /// The base bike with the varied parameters at `values` (column order), set in the order of

@@ -228,6 +228,7 @@ fn write_best(
             objective: spec.describe(),
             starts: o.rows.iter().filter(|r| r.status == "start").count() as u64,
             rows: o.rows.len() as u64,
+            min_stability: Some(spec.min_stability),
             best: list,
         });
         offset += o.rows.len() as u64;

@@ -8,12 +8,25 @@
 //! | `method` | `"nelder-mead"` (argmin's), the only one |
 //! | `budget` | cost evaluations per start (default 1000) |
 //! | `tolerance` | stop a start when the standard deviation of its simplex's objective values is below this (default 1e-12) |
+//! | `min_stability` | 1/s: a design counts only where some speed has every eigenvalue's real part below −`min_stability`, certified (`max_stability ≤ −min_stability`; default 1e-6) |
 
 use crate::doc::{DocError, Table, closest};
 
 use super::parse::keep;
 
-const SEARCH_KEYS: [&str; 5] = ["objective", "starts", "method", "budget", "tolerance"];
+const SEARCH_KEYS: [&str; 6] = [
+    "objective",
+    "starts",
+    "method",
+    "budget",
+    "tolerance",
+    "min_stability",
+];
+
+/// The default `min_stability` (1/s): a margin far above rounding (the search's optima otherwise sit
+/// on a stability boundary, with margins of 1e-13 1/s: neutral, not a bike anyone can build) and far
+/// below any margin that matters to a rider (a time constant of 10⁶ s).
+pub const DEFAULT_MIN_STABILITY: f64 = 1e-6;
 
 /// The default number of starts.
 pub const DEFAULT_STARTS: u64 = 16;
@@ -69,6 +82,9 @@ pub struct SearchSpec {
     pub budget: u64,
     /// The standard deviation of the simplex's values below which a start stops.
     pub tolerance: f64,
+    /// The margin (1/s) every design the search counts must have: at some speed every eigenvalue's
+    /// real part is below −`min_stability`, certified.
+    pub min_stability: f64,
     /// The line of the table.
     pub line: usize,
 }
@@ -202,6 +218,20 @@ fn parse_search(t: &Table<'_, '_>, known: &[&str], errs: &mut Vec<DocError>) -> 
             }
         }),
     };
+    let min_stability = match t.get("min_stability") {
+        None => Some(DEFAULT_MIN_STABILITY),
+        Some(item) => keep(errs, item.as_f64()).and_then(|x| {
+            if x >= 0.0 && x.is_finite() {
+                Some(x)
+            } else {
+                errs.push(item.error(
+                    "must be 0 or more (1/s): the margin every design the search reports has, \
+                     max_stability <= -min_stability",
+                ));
+                None
+            }
+        }),
+    };
     let (direction, objective) = objective?;
     if errs.len() != before {
         return None;
@@ -212,6 +242,7 @@ fn parse_search(t: &Table<'_, '_>, known: &[&str], errs: &mut Vec<DocError>) -> 
         starts: starts?,
         budget: budget?,
         tolerance: tolerance?,
+        min_stability: min_stability?,
         line,
     })
 }
