@@ -26,6 +26,7 @@ mod properties;
 mod readme;
 mod sampling;
 mod scatter;
+mod schur;
 mod search;
 mod sensitivity;
 mod shards;

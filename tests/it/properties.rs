@@ -6,21 +6,20 @@
 //!
 //!     A(v) = [[0, I], [−M0⁻¹ (g K0 + v² K2), −M0⁻¹ v C1]]
 //!
-//! says, its eigenvalues computed by nalgebra's real Schur decomposition. That computation shares
-//! nothing with the engine beyond the matrices M0, C1, K0, K2 (which `tests/it/benchmark.rs` checks
-//! against the published values): no characteristic polynomial, no Routh–Hurwitz conditions, no
-//! closed-form quartic.
+//! says, its eigenvalues computed by nalgebra's real Schur decomposition ([`crate::schur`]). That
+//! computation shares nothing with the engine beyond the matrices M0, C1, K0, K2 (which
+//! `tests/it/benchmark.rs` checks against the published values): no characteristic polynomial, no
+//! Routh–Hurwitz conditions, no closed-form quartic.
 //!
-//! Only `Schur::try_new` with an iteration cap is used: the uncapped `Schur::new` (and the matrix's own
-//! `complex_eigenvalues`) iterate forever on some inputs. A design on which the capped decomposition
-//! fails is skipped (`prop_assume!`), never counted as a pass or a failure.
+//! A design on which the capped Schur decomposition fails is skipped (`prop_assume!`), never counted
+//! as a pass or a failure.
 //!
 //! The case counts keep this file near 40 s of CPU in a debug build. For a soak, raise them and run
 //! `cargo test --release --test it properties` (the Schur scan is about 100 times faster there): these
 //! properties have passed with 400 000, 30 000 and 600 000 cases.
 
+use crate::schur::schur;
 use crate::support::{num, reference};
-use nalgebra::{Matrix2, Matrix4, Schur};
 use proptest::prelude::*;
 use proptest::test_runner::TestCaseError;
 use std::f64::consts::PI;
@@ -32,48 +31,6 @@ use whipple::stability::{self, CharPoly, EndKind, Interval};
 // ---------------------------------------------------------------------------------------------------
 // The independent eigenvalue computation.
 // ---------------------------------------------------------------------------------------------------
-
-/// The state matrix A(v) of the first-order form of the equations, state order [φ, δ, φ̇, δ̇].
-fn state_matrix(m: &Matrices, v: f64) -> Option<Matrix4<f64>> {
-    let mm = Matrix2::new(m.M0[0][0], m.M0[0][1], m.M0[1][0], m.M0[1][1]);
-    let minv = mm.try_inverse()?;
-    let k = Matrix2::new(
-        m.g * m.K0[0][0] + v * v * m.K2[0][0],
-        m.g * m.K0[0][1] + v * v * m.K2[0][1],
-        m.g * m.K0[1][0] + v * v * m.K2[1][0],
-        m.g * m.K0[1][1] + v * v * m.K2[1][1],
-    );
-    let c = Matrix2::new(
-        v * m.C1[0][0],
-        v * m.C1[0][1],
-        v * m.C1[1][0],
-        v * m.C1[1][1],
-    );
-    let lower_left = -(minv * k);
-    let lower_right = -(minv * c);
-    let mut a = Matrix4::zeros();
-    a[(0, 2)] = 1.0;
-    a[(1, 3)] = 1.0;
-    for i in 0..2 {
-        for j in 0..2 {
-            a[(2 + i, j)] = lower_left[(i, j)];
-            a[(2 + i, 2 + j)] = lower_right[(i, j)];
-        }
-    }
-    Some(a)
-}
-
-/// The eigenvalues of A(v) and the max-norm of A(v), from the capped real Schur decomposition.
-fn schur(m: &Matrices, v: f64) -> Option<([C64; 4], f64)> {
-    let a = state_matrix(m, v)?;
-    let norm = a.amax();
-    let s = Schur::try_new(a, 1e-14, 10_000)?;
-    let e = s.complex_eigenvalues();
-    let out = [e[0], e[1], e[2], e[3]];
-    out.iter()
-        .all(|z| z.re.is_finite() && z.im.is_finite())
-        .then_some((out, norm))
-}
 
 /// The largest real part of the Schur eigenvalues at `v` and a noise level for it.
 ///
