@@ -788,6 +788,65 @@ fn benchmark_bike_is_unstable_at_every_negative_speed() {
     check_design(&b, -10.0, 0.0, &PINNED_AT, SCAN).unwrap();
 }
 
+/// The double roots over `[lo, hi]` by the Schur eigenvalues alone: the speeds where the number of
+/// real Schur eigenvalues (those with zero imaginary part in the real Schur form) changes on a scan of
+/// `n` speeds, each bisected on that count to adjacent doubles, with the mean of the two eigenvalues
+/// closest to each other there (a cluster's mean is well conditioned, each of its members is not).
+fn schur_double_roots(m: &Matrices, lo: f64, hi: f64, n: usize) -> Vec<(f64, f64)> {
+    let eig = |v: f64| schur(m, v).expect("Schur converges").0;
+    let count = |v: f64| eig(v).iter().filter(|z| z.im == 0.0).count();
+    let mut out = Vec::new();
+    let mut prev = (lo, count(lo));
+    for k in 1..n {
+        let v = lo + (hi - lo) * k as f64 / (n - 1) as f64;
+        let c = count(v);
+        if c != prev.1 {
+            let (mut a, mut b) = (prev.0, v);
+            loop {
+                let mid = 0.5 * (a + b);
+                if mid <= a || mid >= b {
+                    break;
+                }
+                if count(mid) == prev.1 {
+                    a = mid
+                } else {
+                    b = mid
+                }
+            }
+            let e = eig(b);
+            let mut best = (f64::INFINITY, 0.0);
+            for i in 0..4 {
+                for j in i + 1..4 {
+                    let d = (e[i] - e[j]).norm();
+                    if d < best.0 {
+                        best = (d, 0.5 * (e[i].re + e[j].re));
+                    }
+                }
+            }
+            out.push((b, best.1));
+        }
+        prev = (v, c);
+    }
+    out
+}
+
+/// The double roots over 0..10 m/s are those of [`schur_double_roots`] (on 2001 speeds), speed and
+/// eigenvalue. The pair's split grows as √|v − v₀| and Schur's rounding of it is about √(eps ‖A‖),
+/// so the count of real Schur eigenvalues is decided correctly except where |v − v₀| is of the order
+/// of eps ‖A‖ divided by the split's rate (seen: the bisection within 3e-14 m/s of the engine); a
+/// cluster's mean is good to a few eps ‖A‖ (seen: 6e-15). The tolerance is 1e-12 on both.
+#[track_caller]
+fn check_against_schur_double_roots(m: &Matrices, d: &[stability::DoubleRoot]) {
+    let want = schur_double_roots(m, 0.0, 10.0, 2001);
+    assert_eq!(d.len(), want.len(), "{d:?} vs the Schur scan's {want:?}");
+    for (r, &(speed, eigenvalue)) in d.iter().zip(&want) {
+        assert!(
+            (r.speed - speed).abs() <= 1e-12 && (r.eigenvalue - eigenvalue).abs() <= 1e-12,
+            "{r:?} vs the Schur scan's double root {eigenvalue} at {speed}"
+        );
+    }
+}
+
 /// A design found by the properties, with a double real eigenvalue near s = 0.5365 at v ≈ 6.0814 m/s.
 /// Newton polishing of the nearly real complex pair used to step across the real axis and leave two
 /// roots of negative imaginary part (no exact conjugates), and the double root was then lost.
@@ -838,10 +897,7 @@ fn nearly_real_pairs_stay_exact_conjugates_and_double_roots_are_found() {
     }
     let d = stability::double_roots(&cp, 0.0, 10.0);
     assert_eq!(d.len(), 1, "{d:?}");
-    assert!(
-        (d[0].speed - 6.0814).abs() < 1e-4 && (d[0].eigenvalue - 0.5365).abs() < 1e-4,
-        "{d:?}"
-    );
+    check_against_schur_double_roots(&m, &d);
     check_design(&b, 0.0, 10.0, &PINNED_AT, SCAN).unwrap();
 }
 
@@ -887,7 +943,7 @@ fn double_roots_ignore_sign_changes_of_discriminant_noise() {
     let cp = CharPoly::new(&m);
     let d = stability::double_roots(&cp, 0.0, 10.0);
     assert_eq!(d.len(), 1, "{d:?}");
-    assert!((d[0].speed - 3.24758).abs() < 1e-5, "{d:?}");
+    check_against_schur_double_roots(&m, &d);
     // The number of real eigenvalues is 2 all through the window around the noise.
     for k in 0..=40 {
         let v = 4.055104 + k as f64 * 5e-8;
