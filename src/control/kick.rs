@@ -462,11 +462,64 @@ mod tests {
         check(&m, &short);
     }
 
+    /// A(v) of the first-order equations, state [φ, δ, φ̇, δ̇], from M0, C1, K0, K2 alone (not by
+    /// `state_space`).
+    fn independent_a(m: &Matrices, v: f64) -> Matrix4<f64> {
+        let m0 = nalgebra::Matrix2::from_fn(|i, j| m.M0[i][j]);
+        let inv = m0.try_inverse().expect("M0 is invertible");
+        let k = nalgebra::Matrix2::from_fn(|i, j| m.g * m.K0[i][j] + v * v * m.K2[i][j]);
+        let c = nalgebra::Matrix2::from_fn(|i, j| v * m.C1[i][j]);
+        let (stiff, damp) = (-(inv * k), -(inv * c));
+        Matrix4::from_fn(|i, j| match (i, j) {
+            (0, 2) | (1, 3) => 1.0,
+            (2.., ..2) => stiff[(i - 2, j)],
+            (2.., 2..) => damp[(i - 2, j - 2)],
+            _ => 0.0,
+        })
+    }
+
+    /// The peak of |φ| on [0, T] and the halving time by a dense evaluation independent of `kick`:
+    /// φ(t) = (exp(A t) x₀)₀ by nalgebra's matrix exponential of [`independent_a`] on 4000 samples a
+    /// duration over 20 durations; the peak by golden-section search on |φ| around the largest
+    /// sample of [0, T]; the halving time by bisection, to adjacent doubles, of the last sample
+    /// interval where |φ| falls through half the peak.
+    fn dense_peak_and_halving(m: &Matrices, spec: &KickSpec) -> (f64, f64) {
+        let a = independent_a(m, spec.speed);
+        let x0 = Vector4::from(spec.initial);
+        let phi = |t: f64| ((a * t).exp() * x0)[0].abs();
+        let n = 4000;
+        let dt = spec.duration / n as f64;
+        let samples: Vec<f64> = (0..=20 * n).map(|i| phi(i as f64 * dt)).collect();
+        let top = (0..=n).fold(0, |b, i| if samples[i] > samples[b] { i } else { b });
+        let (mut lo, mut hi) = (
+            top.saturating_sub(1) as f64 * dt,
+            ((top + 1).min(n) as f64 * dt).min(spec.duration),
+        );
+        let g = (5f64.sqrt() - 1.0) / 2.0;
+        for _ in 0..200 {
+            let (x1, x2) = (hi - g * (hi - lo), lo + g * (hi - lo));
+            if phi(x1) > phi(x2) { hi = x2 } else { lo = x1 }
+        }
+        let peak = samples[top].max(phi(lo)).max(phi(hi));
+        let half = 0.5 * peak;
+        let last = samples.iter().rposition(|&x| x > half).unwrap();
+        assert!(last < 20 * n, "not halved within 20 durations");
+        let (mut lo, mut hi) = (last as f64 * dt, (last + 1) as f64 * dt);
+        loop {
+            let mid = 0.5 * (lo + hi);
+            if mid <= lo || mid >= hi {
+                break;
+            }
+            if phi(mid) > half { lo = mid } else { hi = mid }
+        }
+        (peak, 0.5 * (lo + hi))
+    }
+
     #[test]
     fn a_last_point_above_half_the_peak_on_a_sample_is_solved_on_its_own_step() {
         // Design 2118 of studies/kick-recovery.toml: the last sample above half the peak is at
         // t = 978·dt, which t/dt once rounded down into the step before (the halving time came out
-        // as the sample's time, 9.78 s, not 9.7871 s).
+        // as the sample's time, 9.78 s, about 7 ms early).
         let mut b = Benchmark::meijaard2007();
         b.c = 0.09491525423728814;
         b.lam = 10.983050847457626_f64.to_radians();
@@ -478,6 +531,13 @@ mod tests {
         };
         let k = check(&m, &spec);
         let th = k.halving_time.unwrap();
-        assert!((th - 9.7871).abs() < 1e-3, "{k:?}");
+        // The independent response: exp(A t) with ‖A‖ ≈ 20 and t ≤ 10 s is good to about
+        // eps ‖A t‖ ≈ 4e-14 relative, so the peak is to 1e-13 relative; |φ| falls through half the
+        // peak at 1.3 times itself per second, so the halving time is good to about 1e-13 s, and the
+        // peak's tolerance moves it by less than 1e-13 s: the tolerance is 1e-12 s (seen: 2e-15
+        // relative and 2e-14 s).
+        let (peak, want) = dense_peak_and_halving(&m, &spec);
+        assert!((k.peak - peak).abs() <= 1e-13 * peak, "{k:?}: peak {peak}");
+        assert!((th - want).abs() <= 1e-12, "{k:?}: halving time {want}");
     }
 }
