@@ -1,6 +1,6 @@
 //! Bike files, descriptions, the JBike6 conversion, parameters by name and validation.
 
-use crate::support::{mat, num, reference, root};
+use crate::support::{mat, num, ok, reference, root, whipple};
 use whipple::bike::jbike6::planar_tensor;
 use whipple::bike::{
     Benchmark, Bike, BikeError, Body, Description, FrontBody, FrontPosition, Jbike6, Violation,
@@ -254,17 +254,34 @@ fn schwinn_crown_conversion_reproduces_jbike6_matrices() {
     assert_eq!(file.benchmark(), b);
 }
 
+/// `bikes/schwinn-crown-benchmark.toml` (shipped: a missing file fails) and the file that
+/// `whipple convert bikes/schwinn-crown.toml --to benchmark --out FILE` writes into a scratch folder
+/// are both the exact conversion of the JBike6 description: every parameter to the bit.
 #[test]
-fn schwinn_crown_benchmark_file_if_present_is_the_exact_conversion() {
-    let path = root().join("bikes/schwinn-crown-benchmark.toml");
-    if !path.exists() {
-        return;
-    }
-    let converted = Bike::load(&path).unwrap();
-    assert_eq!(converted.format(), "benchmark");
+fn schwinn_crown_benchmark_files_are_the_exact_conversion() {
+    let dir = tempfile::tempdir().unwrap();
+    let written = dir.path().join("schwinn-crown-benchmark.toml");
+    ok(whipple()
+        .arg("convert")
+        .arg(root().join("bikes/schwinn-crown.toml"))
+        .args(["--to", "benchmark", "--out"])
+        .arg(&written)
+        .output()
+        .unwrap());
     let want = Jbike6::schwinn_crown().to_benchmark();
-    for (a, b) in converted.benchmark().to_array().iter().zip(want.to_array()) {
-        assert_eq!(a.to_bits(), b.to_bits());
+    for path in [root().join("bikes/schwinn-crown-benchmark.toml"), written] {
+        let converted = Bike::load(&path).unwrap();
+        assert_eq!(converted.format(), "benchmark", "{}", path.display());
+        let got = converted.benchmark().to_array();
+        for (i, (a, b)) in got.iter().zip(want.to_array()).enumerate() {
+            assert_eq!(
+                a.to_bits(),
+                b.to_bits(),
+                "{}: {} is {a}, the conversion gives {b}",
+                path.display(),
+                Benchmark::NAMES[i]
+            );
+        }
     }
 }
 
