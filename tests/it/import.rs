@@ -8,6 +8,7 @@ use whipple::bike::{Benchmark, Bike, BikeError, FileFormat, Jbike6, OutputFormat
 use whipple::linear::Matrices;
 use whipple::stability::{CharPoly, CriticalSpeeds, critical_speeds};
 
+use crate::schur::{max_re, schur};
 use crate::support::{num, reference, root};
 
 /// The speed range of the critical speeds in these tests (m/s), as `whipple analyze` by default.
@@ -480,6 +481,58 @@ fn sampled_sigmas(bike: &Bike, n: usize) -> (f64, f64) {
     (sd(&w), sd(&c))
 }
 
+/// The weave and capsize speeds of a design near the benchmark bicycle by the Schur eigenvalues of
+/// A(v) alone (no characteristic polynomial): bisection, to adjacent doubles, on the sign of the
+/// largest real part over 3.5..5 m/s (unstable below the weave speed, stable above) and 5.5..7 m/s
+/// (stable below the capsize speed, unstable above).
+fn schur_critical_speeds(b: &Benchmark) -> (f64, f64) {
+    let m = Matrices::from_benchmark(b);
+    let stable = |v: f64| max_re(&schur(&m, v).expect("Schur converges").0) < 0.0;
+    let cross = |lo: f64, hi: f64| {
+        let (mut a, mut b) = (lo, hi);
+        let below = stable(a);
+        assert!(below != stable(b), "no stability change in {lo}..{hi}");
+        loop {
+            let mid = 0.5 * (a + b);
+            if mid <= a || mid >= b {
+                return 0.5 * (a + b);
+            }
+            if stable(mid) == below {
+                a = mid
+            } else {
+                b = mid
+            }
+        }
+    };
+    (cross(3.5, 5.0), cross(5.5, 7.0))
+}
+
+/// ∂(weave speed)/∂p and ∂(capsize speed)/∂p of the benchmark parameter `name` by
+/// [`schur_critical_speeds`]: central differences with steps h and h/2, h = σ/5, combined by
+/// Richardson extrapolation, (4 D(h/2) − D(h)) / 3, which cancels the h² term.
+fn richardson_derivatives(b: &Benchmark, name: &str, sigma: f64) -> (f64, f64) {
+    let i = Benchmark::index_of(name).unwrap();
+    let at = |x: f64| {
+        let mut a = b.to_array();
+        a[i] = x;
+        schur_critical_speeds(&Benchmark::from_array(a))
+    };
+    let p = b.to_array()[i];
+    let central = |h: f64| {
+        let (plus, minus) = (at(p + h), at(p - h));
+        (
+            (plus.0 - minus.0) / (2.0 * h),
+            (plus.1 - minus.1) / (2.0 * h),
+        )
+    };
+    let h = sigma / 5.0;
+    let (d1, d2) = (central(h), central(h / 2.0));
+    ((4.0 * d2.0 - d1.0) / 3.0, (4.0 * d2.1 - d1.1) / 3.0)
+}
+
+/// The first-order spread describes the real one: the speeds are nearly linear in the parameters over
+/// their uncertainties, so 4000 designs sampled with independent normal parameters spread as much,
+/// within 5 % (the formula itself is checked exactly below).
 #[test]
 fn the_propagated_spread_agrees_with_sampling() {
     let bike = reparse(&uncertain_benchmark().to_bicycleparameters_string());
@@ -498,11 +551,65 @@ fn the_propagated_spread_agrees_with_sampling() {
         (cs / c1 - 1.0).abs() < 0.05,
         "capsize: first order {c1}, sampled {cs}"
     );
-    // Each term is ∂v/∂p σ: c moves the capsize speed by about 29 (m/s)/m.
-    let c_term = spread.terms.iter().find(|t| t.param == "c").unwrap();
+}
+
+/// The first-order spread, exactly: σ_v = √(Σ (∂v/∂p · σ_p)²) with σ_p from the file and each ∂v/∂p
+/// computed independently of the engine ([`richardson_derivatives`] on Schur critical speeds), term
+/// by term and in total.
+///
+/// Tolerances, in m/s of a term ∂v/∂p · σ_p: the engine's central difference has the step
+/// h = 1e-3 σ_p, so a rounding error δv of its speeds (a few ulps, up to about 2e-13 m/s) makes an
+/// error δv σ_p / (2h) = 500 δv ≤ 1e-10 m/s, and its h² error is far smaller; the reference's own
+/// error, seen as the change from steps σ_p/5 to σ_p/10, must stay below 2e-11 m/s (seen: 4e-12).
+/// So each term must agree to 1e-10 m/s (seen: 1.6e-11) and the totals, roots of sums of 7 squares,
+/// to √7 · 1e-10 ≈ 3e-10 m/s (seen: 1.6e-12 and 1.0e-11, of 0.043 and 0.089 m/s).
+#[test]
+fn the_propagated_spread_is_the_first_order_formula_with_independent_derivatives() {
+    let bike = reparse(&uncertain_benchmark().to_bicycleparameters_string());
+    let spread = bike.critical_speed_spread(RANGE.0, RANGE.1).unwrap();
+    let nominal = bike.benchmark();
+    let (vw, vc) = schur_critical_speeds(&nominal);
     assert!(
-        (c_term.d_capsize.unwrap() - 28.89).abs() < 0.05,
-        "{c_term:?}"
+        (spread.weave.unwrap() - vw).abs() < 1e-12,
+        "{spread:?} {vw}"
+    );
+    assert!(
+        (spread.capsize.unwrap() - vc).abs() < 1e-12,
+        "{spread:?} {vc}"
+    );
+    let sigmas = bike.uncertainties();
+    assert_eq!(spread.terms.len(), sigmas.len());
+    let (mut var_w, mut var_c) = (0.0, 0.0);
+    for (t, (name, sigma)) in spread.terms.iter().zip(&sigmas) {
+        assert_eq!((&t.param, t.sigma), (name, *sigma));
+        let (dw, dc) = richardson_derivatives(&nominal, name, *sigma);
+        let (dw2, dc2) = richardson_derivatives(&nominal, name, sigma / 2.0);
+        for (what, lib, want, check) in [
+            ("weave", t.d_weave.unwrap(), dw, dw2),
+            ("capsize", t.d_capsize.unwrap(), dc, dc2),
+        ] {
+            assert!(
+                (want - check).abs() * sigma <= 2e-11,
+                "{name}: the reference ∂v/∂p {want} moves to {check} with half the steps"
+            );
+            assert!(
+                (lib - want).abs() * sigma <= 1e-10,
+                "{name}: ∂({what} speed)/∂p is {lib}, the reference {want} (σ = {sigma})"
+            );
+        }
+        var_w += (dw * sigma).powi(2);
+        var_c += (dc * sigma).powi(2);
+    }
+    let (w, c) = (spread.weave_sigma.unwrap(), spread.capsize_sigma.unwrap());
+    assert!(
+        (w - var_w.sqrt()).abs() <= 3e-10,
+        "weave σ {w} vs {}",
+        var_w.sqrt()
+    );
+    assert!(
+        (c - var_c.sqrt()).abs() <= 3e-10,
+        "capsize σ {c} vs {}",
+        var_c.sqrt()
     );
 }
 
