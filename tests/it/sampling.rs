@@ -88,31 +88,76 @@ fn a_larger_sample_begins_with_the_smaller_one_for_random_and_sobol() {
     }
 }
 
+/// The Kolmogorov–Smirnov statistic of `x` against the distribution function `cdf`: the largest
+/// distance between the sample's empirical distribution function and `cdf`.
+fn ks(x: &[f64], cdf: impl Fn(f64) -> f64) -> f64 {
+    let mut u: Vec<f64> = x.iter().map(|&x| cdf(x)).collect();
+    u.sort_by(f64::total_cmp);
+    let n = u.len() as f64;
+    u.iter()
+        .enumerate()
+        .map(|(i, &u)| ((i + 1) as f64 / n - u).max(u - i as f64 / n))
+        .fold(0.0, f64::max)
+}
+
+/// Every value lies inside its bounds, the parameters of one axis share its coordinate, and each
+/// parameter follows its distribution: xH uniform on [0.6, 1.4], mH and mB loguniform on [0.5, 20]
+/// and [50, 120], by the Kolmogorov–Smirnov statistic D of each (the seeds are fixed, so each D is
+/// too). For `random` (4000 independent points) D must stay below the critical value at α = 0.01,
+/// 1.628/√n (Kolmogorov's limit distribution, accurate at this n). The other methods are far more
+/// even, and their bounds are exact: a Latin hypercube has one point in each of its n strata of a
+/// dimension, so D ≤ 1/n; n points of a Sobol sequence are popcount(n) consecutive aligned blocks of
+/// 2^m points, each with one point in every stratum of width 2^−m of a dimension (an Owen scramble
+/// keeps that), so D ≤ popcount(n)/n (6/4000).
 #[test]
 fn values_are_inside_the_bounds_and_follow_their_distribution() {
     let dir = tempfile::tempdir().unwrap();
-    let s = load(&benchmark_study(
-        dir.path(),
-        "s",
-        &sample_body("random", 4000, false),
-    ));
-    let names: Vec<&str> = s.params().map(|p| p.name.as_str()).collect();
-    assert_eq!(names, ["xH", "mH", "mB"]);
-    let (mut below_1, mut below_mid) = (0, 0);
-    for i in 0..s.designs() {
-        let v = s.values(i);
-        assert!((0.6..1.4).contains(&v[0]), "{v:?}");
-        assert!((0.5..20.0).contains(&v[1]), "{v:?}");
-        // One coordinate for the parameters of one axis: mB/50 = (mH/0.5)^(ln 2.4/ln 40).
-        let u = (v[1] / 0.5).ln() / 40f64.ln();
-        assert!((v[2] - 50.0 * 2.4f64.powf(u)).abs() < 1e-9, "{v:?}");
-        below_1 += usize::from(v[0] < 1.0);
-        // Loguniform: half the values below the geometric mean sqrt(0.5 · 20) = sqrt(10).
-        below_mid += usize::from(v[1] < 10f64.sqrt());
+    let n = 4000u64;
+    let mut failures = Vec::new();
+    for (method, bound) in [
+        ("random", 1.628 / (n as f64).sqrt()),
+        ("latin", 1.0 / n as f64),
+        ("sobol", n.count_ones() as f64 / n as f64),
+    ] {
+        let s = load(&benchmark_study(
+            dir.path(),
+            "s",
+            &sample_body(method, n, false),
+        ));
+        let names: Vec<&str> = s.params().map(|p| p.name.as_str()).collect();
+        assert_eq!(names, ["xH", "mH", "mB"]);
+        assert_eq!(s.designs(), n);
+        let mut columns = [vec![], vec![], vec![]];
+        for i in 0..n {
+            let v = s.values(i);
+            assert!((0.6..1.4).contains(&v[0]), "{method}: {v:?}");
+            assert!((0.5..20.0).contains(&v[1]), "{method}: {v:?}");
+            // One coordinate for the parameters of one axis: mB/50 = (mH/0.5)^(ln 2.4/ln 40).
+            let u = (v[1] / 0.5).ln() / 40f64.ln();
+            assert!(
+                (v[2] - 50.0 * 2.4f64.powf(u)).abs() < 1e-9,
+                "{method}: {v:?}"
+            );
+            for (c, x) in columns.iter_mut().zip(&v) {
+                c.push(*x);
+            }
+        }
+        // The distribution functions; 1e-12 allows for the rounding of the values.
+        let d = [
+            ks(&columns[0], |x| (x - 0.6) / 0.8),
+            ks(&columns[1], |x| (x / 0.5).ln() / 40f64.ln()),
+            ks(&columns[2], |x| (x / 50.0).ln() / 2.4f64.ln()),
+        ];
+        for (name, d) in names.iter().zip(d) {
+            if d >= bound + 1e-12 {
+                failures.push(format!("{method}: {name}: D = {d}, bound {bound}"));
+            }
+        }
+        // The statistic can fail: mH is not uniform in itself.
+        let wrong = ks(&columns[1], |x| (x - 0.5) / 19.5);
+        assert!(wrong > 0.3, "{method}: D = {wrong} against a uniform mH");
     }
-    // Binomial(4000, 1/2): 5 standard deviations are ±158.
-    assert!((below_1 as i64 - 2000).abs() < 158, "{below_1}");
-    assert!((below_mid as i64 - 2000).abs() < 158, "{below_mid}");
+    assert!(failures.is_empty(), "{failures:#?}");
 }
 
 #[test]
