@@ -365,8 +365,11 @@ pub(crate) fn design() -> impl Strategy<Value = (Benchmark, f64, f64)> {
     (family, ranges).prop_map(|(b, (lo, hi))| (b, lo, hi))
 }
 
-/// `max_stability` agrees with the dense evaluation to 1e-9 and the bounded-set ends with the
-/// bracketing, over random designs; every kind of candidate wins somewhere.
+/// `max_stability` agrees with the dense Schur evaluation (to 1e-10 (1 + |value|) + 64 eps ‖A‖; 3e-8
+/// next to a double root) and the bounded-set ends with the bracketing (to 1e-9 relative), over
+/// 1500 random designs (`WHIPPLE_MARGIN_CASES` for more); every kind of candidate wins somewhere.
+/// About 70 s of one core with the test profile's optimized build (the Schur decomposition at
+/// 20 001 speeds a design; the engine's own solver made it 8 s).
 #[test]
 fn exact_margins_agree_with_a_dense_evaluation() {
     let cases: u32 = std::env::var("WHIPPLE_MARGIN_CASES")
