@@ -6,21 +6,20 @@
 //!
 //!     A(v) = [[0, I], [−M0⁻¹ (g K0 + v² K2), −M0⁻¹ v C1]]
 //!
-//! says, its eigenvalues computed by nalgebra's real Schur decomposition. That computation shares
-//! nothing with the engine beyond the matrices M0, C1, K0, K2 (which `tests/it/benchmark.rs` checks
-//! against the published values): no characteristic polynomial, no Routh–Hurwitz conditions, no
-//! closed-form quartic.
+//! says, its eigenvalues computed by nalgebra's real Schur decomposition ([`crate::schur`]). That
+//! computation shares nothing with the engine beyond the matrices M0, C1, K0, K2 (which
+//! `tests/it/benchmark.rs` checks against the published values): no characteristic polynomial, no
+//! Routh–Hurwitz conditions, no closed-form quartic.
 //!
-//! Only `Schur::try_new` with an iteration cap is used: the uncapped `Schur::new` (and the matrix's own
-//! `complex_eigenvalues`) iterate forever on some inputs. A design on which the capped decomposition
-//! fails is skipped (`prop_assume!`), never counted as a pass or a failure.
+//! A design on which the capped Schur decomposition fails is skipped (`prop_assume!`), never counted
+//! as a pass or a failure.
 //!
 //! The case counts keep this file near 40 s of CPU in a debug build. For a soak, raise them and run
 //! `cargo test --release --test it properties` (the Schur scan is about 100 times faster there): these
 //! properties have passed with 400 000, 30 000 and 600 000 cases.
 
+use crate::schur::schur;
 use crate::support::{num, reference};
-use nalgebra::{Matrix2, Matrix4, Schur};
 use proptest::prelude::*;
 use proptest::test_runner::TestCaseError;
 use std::f64::consts::PI;
@@ -32,48 +31,6 @@ use whipple::stability::{self, CharPoly, EndKind, Interval};
 // ---------------------------------------------------------------------------------------------------
 // The independent eigenvalue computation.
 // ---------------------------------------------------------------------------------------------------
-
-/// The state matrix A(v) of the first-order form of the equations, state order [φ, δ, φ̇, δ̇].
-fn state_matrix(m: &Matrices, v: f64) -> Option<Matrix4<f64>> {
-    let mm = Matrix2::new(m.M0[0][0], m.M0[0][1], m.M0[1][0], m.M0[1][1]);
-    let minv = mm.try_inverse()?;
-    let k = Matrix2::new(
-        m.g * m.K0[0][0] + v * v * m.K2[0][0],
-        m.g * m.K0[0][1] + v * v * m.K2[0][1],
-        m.g * m.K0[1][0] + v * v * m.K2[1][0],
-        m.g * m.K0[1][1] + v * v * m.K2[1][1],
-    );
-    let c = Matrix2::new(
-        v * m.C1[0][0],
-        v * m.C1[0][1],
-        v * m.C1[1][0],
-        v * m.C1[1][1],
-    );
-    let lower_left = -(minv * k);
-    let lower_right = -(minv * c);
-    let mut a = Matrix4::zeros();
-    a[(0, 2)] = 1.0;
-    a[(1, 3)] = 1.0;
-    for i in 0..2 {
-        for j in 0..2 {
-            a[(2 + i, j)] = lower_left[(i, j)];
-            a[(2 + i, 2 + j)] = lower_right[(i, j)];
-        }
-    }
-    Some(a)
-}
-
-/// The eigenvalues of A(v) and the max-norm of A(v), from the capped real Schur decomposition.
-fn schur(m: &Matrices, v: f64) -> Option<([C64; 4], f64)> {
-    let a = state_matrix(m, v)?;
-    let norm = a.amax();
-    let s = Schur::try_new(a, 1e-14, 10_000)?;
-    let e = s.complex_eigenvalues();
-    let out = [e[0], e[1], e[2], e[3]];
-    out.iter()
-        .all(|z| z.re.is_finite() && z.im.is_finite())
-        .then_some((out, norm))
-}
 
 /// The largest real part of the Schur eigenvalues at `v` and a noise level for it.
 ///
@@ -831,6 +788,65 @@ fn benchmark_bike_is_unstable_at_every_negative_speed() {
     check_design(&b, -10.0, 0.0, &PINNED_AT, SCAN).unwrap();
 }
 
+/// The double roots over `[lo, hi]` by the Schur eigenvalues alone: the speeds where the number of
+/// real Schur eigenvalues (those with zero imaginary part in the real Schur form) changes on a scan of
+/// `n` speeds, each bisected on that count to adjacent doubles, with the mean of the two eigenvalues
+/// closest to each other there (a cluster's mean is well conditioned, each of its members is not).
+fn schur_double_roots(m: &Matrices, lo: f64, hi: f64, n: usize) -> Vec<(f64, f64)> {
+    let eig = |v: f64| schur(m, v).expect("Schur converges").0;
+    let count = |v: f64| eig(v).iter().filter(|z| z.im == 0.0).count();
+    let mut out = Vec::new();
+    let mut prev = (lo, count(lo));
+    for k in 1..n {
+        let v = lo + (hi - lo) * k as f64 / (n - 1) as f64;
+        let c = count(v);
+        if c != prev.1 {
+            let (mut a, mut b) = (prev.0, v);
+            loop {
+                let mid = 0.5 * (a + b);
+                if mid <= a || mid >= b {
+                    break;
+                }
+                if count(mid) == prev.1 {
+                    a = mid
+                } else {
+                    b = mid
+                }
+            }
+            let e = eig(b);
+            let mut best = (f64::INFINITY, 0.0);
+            for i in 0..4 {
+                for j in i + 1..4 {
+                    let d = (e[i] - e[j]).norm();
+                    if d < best.0 {
+                        best = (d, 0.5 * (e[i].re + e[j].re));
+                    }
+                }
+            }
+            out.push((b, best.1));
+        }
+        prev = (v, c);
+    }
+    out
+}
+
+/// The double roots over 0..10 m/s are those of [`schur_double_roots`] (on 2001 speeds), speed and
+/// eigenvalue. The pair's split grows as √|v − v₀| and Schur's rounding of it is about √(eps ‖A‖),
+/// so the count of real Schur eigenvalues is decided correctly except where |v − v₀| is of the order
+/// of eps ‖A‖ divided by the split's rate (seen: the bisection within 3e-14 m/s of the engine); a
+/// cluster's mean is good to a few eps ‖A‖ (seen: 6e-15). The tolerance is 1e-12 on both.
+#[track_caller]
+fn check_against_schur_double_roots(m: &Matrices, d: &[stability::DoubleRoot]) {
+    let want = schur_double_roots(m, 0.0, 10.0, 2001);
+    assert_eq!(d.len(), want.len(), "{d:?} vs the Schur scan's {want:?}");
+    for (r, &(speed, eigenvalue)) in d.iter().zip(&want) {
+        assert!(
+            (r.speed - speed).abs() <= 1e-12 && (r.eigenvalue - eigenvalue).abs() <= 1e-12,
+            "{r:?} vs the Schur scan's double root {eigenvalue} at {speed}"
+        );
+    }
+}
+
 /// A design found by the properties, with a double real eigenvalue near s = 0.5365 at v ≈ 6.0814 m/s.
 /// Newton polishing of the nearly real complex pair used to step across the real axis and leave two
 /// roots of negative imaginary part (no exact conjugates), and the double root was then lost.
@@ -881,10 +897,7 @@ fn nearly_real_pairs_stay_exact_conjugates_and_double_roots_are_found() {
     }
     let d = stability::double_roots(&cp, 0.0, 10.0);
     assert_eq!(d.len(), 1, "{d:?}");
-    assert!(
-        (d[0].speed - 6.0814).abs() < 1e-4 && (d[0].eigenvalue - 0.5365).abs() < 1e-4,
-        "{d:?}"
-    );
+    check_against_schur_double_roots(&m, &d);
     check_design(&b, 0.0, 10.0, &PINNED_AT, SCAN).unwrap();
 }
 
@@ -930,7 +943,7 @@ fn double_roots_ignore_sign_changes_of_discriminant_noise() {
     let cp = CharPoly::new(&m);
     let d = stability::double_roots(&cp, 0.0, 10.0);
     assert_eq!(d.len(), 1, "{d:?}");
-    assert!((d[0].speed - 3.24758).abs() < 1e-5, "{d:?}");
+    check_against_schur_double_roots(&m, &d);
     // The number of real eigenvalues is 2 all through the window around the noise.
     for k in 0..=40 {
         let v = 4.055104 + k as f64 * 5e-8;
