@@ -49,6 +49,8 @@ pub struct CharPoly {
     /// Whether a coefficient's sign needed exact arithmetic (its bound, from the matrices and from
     /// the cancelled forms, did not decide it).
     pub exact: bool,
+    /// Whether every coefficient's bound is at most [`SETTLED`] of it.
+    pub settled: bool,
 }
 
 /// The exact inputs of a [`CharPoly`]: the design its coefficients are certified for.
@@ -68,7 +70,7 @@ pub const BASE: usize = 9;
 /// Where a coefficient's bound is at most this fraction of its value, it is kept as computed;
 /// otherwise it is computed again from the cancelled forms, or exactly (`CharPoly::settle`). The
 /// coefficients are then good to at least 30 bits, so the interval ends (their roots) are too.
-const SETTLED: f64 = 1.0 / (1u64 << 30) as f64;
+pub const SETTLED: f64 = 1.0 / (1u64 << 30) as f64;
 
 #[inline(always)]
 fn det<T: Real>(m: &[[T; 2]; 2]) -> T {
@@ -259,10 +261,15 @@ impl CharPoly {
                 *hk = b;
             }
         }
+        CharPoly::from_balls(&base, &h, source, used_exact)
+    }
+
+    /// The characteristic polynomial of these coefficients and bounds.
+    pub fn from_balls(base: &[Ball; BASE], h: &[Ball; 3], source: Source, exact: bool) -> Self {
         let [a4, a3, c0, c2, d0, d2, e0, e2, e4] = base.map(|b| b.v);
         let [h0, h1, h2] = h.map(|b| b.v);
         let mut radius = [0.0; 12];
-        for (r, b) in radius.iter_mut().zip(base.iter().chain(&h)) {
+        for (r, b) in radius.iter_mut().zip(base.iter().chain(h)) {
             *r = b.r;
         }
         CharPoly {
@@ -274,8 +281,14 @@ impl CharPoly {
             delta3: [h0, h1, h2],
             radius,
             source,
-            exact: used_exact,
+            exact,
+            settled: base.iter().chain(h).all(|b| is_settled(*b)),
         }
+    }
+
+    /// Whether every ball is settled as it is: its bound at most [`SETTLED`] of its value.
+    pub fn all_settled(balls: &[Ball]) -> bool {
+        balls.iter().all(|b| is_settled(*b))
     }
 
     /// The coefficients in [`coefficients_of`] order.

@@ -4,7 +4,7 @@
 //! Meijaard, Papadopoulos, Ruina & Schwab (2007), Appendix A, eqs. (A1)–(A27).
 //! K0 is returned without g, as in the paper.
 
-use crate::ball::{Ball, Dd};
+use crate::ball::{Ball, Dd, Mag, radius};
 use crate::benchmark::Benchmark;
 pub use crate::charpoly::Mat2;
 use crate::charpoly::{BASE, CharPoly, Source, base_coefficients_of, coefficients_of, delta3_of};
@@ -37,8 +37,9 @@ struct Provenance {
     /// The benchmark parameters and g they were computed from; `None` for matrices given as they
     /// are ([`Matrices::given`]), which are then their own exact inputs.
     params: Option<[f64; Benchmark::COUNT]>,
-    /// A bound on each entry's rounding error, `[M0, C1, K0, K2]`.
-    radius: [Mat2; 4],
+    /// Each entry's size ([`Mag`]: the a-priori bound of its rounding is `ball::radius` of it),
+    /// `[M0, C1, K0, K2]`.
+    size: [Mat2; 4],
 }
 
 impl Matrices {
@@ -49,18 +50,18 @@ impl Matrices {
     #[allow(non_snake_case)]
     pub fn from_benchmark(p: &Benchmark) -> Self {
         let params = p.to_array();
-        // The same numbers as appendix_a in f64, with each entry's rounding bound.
-        let (m, g) = appendix_a(&params.map(Ball::exact));
-        let [M0, C1, K0, K2] = m.map(|x| x.map(|r| r.map(|b| b.v)));
+        let ([M0, C1, K0, K2], g) = appendix_a(&params);
+        // The sizes of the same formulas, for the a-priori bound of their rounding.
+        let (size, _) = appendix_a(&params.map(|x| Mag(x.abs())));
         Matrices {
             M0,
             C1,
             K0,
             K2,
-            g: g.v,
+            g,
             provenance: Provenance {
                 params: Some(params),
-                radius: m.map(|x| x.map(|r| r.map(|b| b.r))),
+                size: size.map(|x| x.map(|r| r.map(|m| m.0))),
             },
         }
     }
@@ -77,7 +78,7 @@ impl Matrices {
             g,
             provenance: Provenance {
                 params: None,
-                radius: [[[0.0; 2]; 2]; 4],
+                size: [[[0.0; 2]; 2]; 4],
             },
         }
     }
@@ -104,30 +105,34 @@ impl CharPoly {
     /// for the benchmark parameters they come from (or for the matrices themselves, where given).
     ///
     /// The coefficients are the matrices' determinants and mixed determinants
-    /// ([`base_coefficients_of`]), with their rounding bounds; a coefficient whose bound is not small
+    /// ([`base_coefficients_of`]), with the a-priori bounds of their rounding ([`Mag`]); a
+    /// coefficient whose bound is not small
     /// beside it (a residue of terms that cancel) is computed again by [`cancelled_coefficients`],
     /// whose structural zeros are exact, or else in exact arithmetic ([`exact_coefficients`]).
     pub fn new(m: &Matrices) -> Self {
         let Some(params) = m.provenance.params else {
             return CharPoly::from_matrices(&m.M0, &m.C1, &m.K0, &m.K2, m.g);
         };
-        let [r0, r1, r2, r3] = m.provenance.radius;
-        let balls = |x: &Mat2, r: &Mat2| -> [[Ball; 2]; 2] {
-            std::array::from_fn(|i| {
-                std::array::from_fn(|j| Ball {
-                    v: x[i][j],
-                    r: r[i][j],
-                })
-            })
-        };
-        let mb = [
-            balls(&m.M0, &r0),
-            balls(&m.C1, &r1),
-            balls(&m.K0, &r2),
-            balls(&m.K2, &r3),
-        ];
-        let base = base_coefficients_of(&mb, Ball::exact(m.g));
+        // The coefficients as the matrices give them, with the a-priori bound of their rounding
+        // from their sizes (the matrices' formulas and these, at most `ball::DEPTH` deep); where
+        // that leaves a coefficient unsettled, the running bound of the same formulas (`Ball`),
+        // tighter and dearer, before the cancelled forms and more precision.
+        let values = base_coefficients_of(&[m.M0, m.C1, m.K0, m.K2], m.g);
+        let sizes = base_coefficients_of(
+            &m.provenance.size.map(|x| x.map(|r| r.map(Mag))),
+            Mag(m.g.abs()),
+        );
+        let mut base: [Ball; BASE] = std::array::from_fn(|k| Ball {
+            v: values[k],
+            r: radius(sizes[k].0),
+        });
         let source = Source::Params(params);
+        let h = delta3_of(&base);
+        if CharPoly::all_settled(&base) && CharPoly::all_settled(&h) {
+            return CharPoly::from_balls(&base, &h, source, false);
+        }
+        let (mb, g) = appendix_a(&params.map(Ball::exact));
+        base = base_coefficients_of(&mb, g);
         CharPoly::settle(
             base,
             source,

@@ -10,15 +10,23 @@
 //! 2002, §3.3): every operation adds the propagated radii of its operands and its own rounding, at
 //! most u·|result| with u = 2⁻⁵³ (round to nearest); the compensated sums of [`Real::sum`] add
 //! u·|s| + γ²ₙ₋₁·Σ|xᵢ| (Ogita, Rump & Oishi, *Accurate sum and dot product*, SIAM J. Sci. Comput.
-//! 26, 2005, Prop. 4.5). The radius itself is computed in floating point and then enlarged by
-//! (1 + 8u) and the smallest subnormal, which covers the roundings of its own few operations, so it
-//! is an upper bound. Sine and cosine are taken as correct to 2 ulps (glibc's `sin` and `cos` are
-//! documented to 1 ulp). An exact zero (an input 0, or a product by one) keeps radius 0, so a
-//! coefficient that is structurally zero is certified zero.
+//! 26, 2005, Prop. 4.5). Sine and cosine are taken as correct to 2 ulps (glibc's `sin` and `cos` are
+//! documented to 1 ulp). The radius is computed in floating point from nonnegative terms only, so
+//! its own roundings make it smaller than the real bound by at most a factor (1 − u)ᵏ for k
+//! roundings along the way; [`Ball::sign`] enlarges it by 2⁻⁴⁰, which covers k ≤ 4000 (the
+//! engine's formulas are under 100 operations deep), and decides nothing below 2⁻¹⁰⁰⁰ in
+//! magnitude. A product or quotient below the normal range adds the smallest subnormal to its
+//! radius (its rounding is absolute there); the radius's own terms are not guarded so (a term
+//! below 2⁻¹⁰²² may lose a subnormal, far below any radius of the model's physical inputs). An
+//! exact zero (an input 0, or a product by one) keeps radius 0, so a coefficient that is
+//! structurally zero is certified zero; a product that underflows to 0 from nonzero factors is not
+//! taken for one.
 
 mod dd;
+mod mag;
 
 pub use dd::Dd;
+pub use mag::{DEPTH, Mag, radius};
 
 use std::cmp::Ordering;
 use std::ops::{Add, Div, Mul, Neg, Sub};
@@ -28,25 +36,22 @@ use crate::dual::{Real, compensated};
 /// Unit roundoff of `f64`: 2⁻⁵³.
 const U: f64 = f64::EPSILON / 2.0;
 
-/// The smallest positive subnormal: the most an underflowing product can lose.
+/// The smallest positive subnormal.
 const TINY: f64 = 5e-324;
 
-/// Enlarges a radius computed in floating point so that it bounds the real one.
-#[inline(always)]
-fn up(x: f64) -> f64 {
-    if x == 0.0 {
-        0.0
-    } else {
-        x * (1.0 + 8.0 * U) + TINY
-    }
-}
+/// The factor by which [`Ball::sign`] enlarges a radius computed in floating point (see the
+/// module comment): 1 + 2⁻⁴⁰.
+const SLACK: f64 = 1.0 + 1.0 / (1u64 << 40) as f64;
+
+/// Below this magnitude (2⁻¹⁰⁰⁰) no sign is decided by a ball.
+const SMALLEST: f64 = 9.332636185032189e-302;
 
 /// A value and a rigorous bound on its distance from the exact value (see the module comment).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Ball {
     /// The value, bit-identical to the `f64` evaluation of the same formula.
     pub v: f64,
-    /// A bound on |v − exact|; `INFINITY` where nothing is known.
+    /// A bound on |v − exact| (to within the factor [`SLACK`]); `INFINITY` where nothing is known.
     pub r: f64,
 }
 
@@ -61,9 +66,10 @@ impl Ball {
     /// exact zero (v = 0, r = 0); `None` where the ball contains zero and is not the point 0.
     #[inline]
     pub fn sign(self) -> Option<Ordering> {
-        if self.v > self.r {
+        let r = self.r * SLACK;
+        if self.v > r && self.v >= SMALLEST {
             Some(Ordering::Greater)
-        } else if -self.v > self.r {
+        } else if -self.v > r && -self.v >= SMALLEST {
             Some(Ordering::Less)
         } else if self.v == 0.0 && self.r == 0.0 {
             Some(Ordering::Equal)
@@ -88,17 +94,18 @@ impl Ball {
             self.r / self.v.abs()
         }
     }
+}
 
-    /// The product's rounding: u·|z|, and the most an underflow can lose where both factors are
-    /// nonzero and the product is below the normal range.
-    #[inline(always)]
-    fn product_rounding(x: f64, y: f64, z: f64) -> f64 {
-        if z.abs() < f64::MIN_POSITIVE && x != 0.0 && y != 0.0 {
-            U * z.abs() + TINY
-        } else {
-            U * z.abs()
-        }
-    }
+/// The rounding of a product or quotient z of nonzero x and y that fell below the normal range
+/// (0 or subnormal): at most the smallest subnormal, which u·|z| does not cover; and a product that
+/// underflowed to 0 is then not taken for an exact zero.
+#[inline(always)]
+fn underflow(z: f64, x: f64, y: f64) -> f64 {
+    // Without branches (`&`, not `&&`): a branch here costs more than the rest of the product.
+    // The bits 0 and 1 are the floats 0 and TINY.
+    f64::from_bits(u64::from(
+        (z.abs() < f64::MIN_POSITIVE) & (x != 0.0) & (y != 0.0),
+    ))
 }
 
 impl Add for Ball {
@@ -108,7 +115,7 @@ impl Add for Ball {
         let v = self.v + o.v;
         Ball {
             v,
-            r: up(self.r + o.r + U * v.abs()),
+            r: self.r + o.r + U * v.abs(),
         }
     }
 }
@@ -120,7 +127,7 @@ impl Sub for Ball {
         let v = self.v - o.v;
         Ball {
             v,
-            r: up(self.r + o.r + U * v.abs()),
+            r: self.r + o.r + U * v.abs(),
         }
     }
 }
@@ -132,10 +139,10 @@ impl Mul for Ball {
         let v = self.v * o.v;
         Ball {
             v,
-            r: up(self.v.abs() * o.r
-                + o.v.abs() * self.r
-                + self.r * o.r
-                + Ball::product_rounding(self.v, o.v, v)),
+            r: self.v.abs() * o.r
+                + (o.v.abs() + o.r) * self.r
+                + U * v.abs()
+                + underflow(v, self.v, o.v),
         }
     }
 }
@@ -147,7 +154,7 @@ impl Mul<f64> for Ball {
         let v = self.v * o;
         Ball {
             v,
-            r: up(o.abs() * self.r + Ball::product_rounding(self.v, o, v)),
+            r: o.abs() * self.r + U * v.abs() + underflow(v, self.v, o),
         }
     }
 }
@@ -160,8 +167,9 @@ impl Div for Ball {
         // |x̂/ŷ − x/y| ≤ (r_x + |x/y| r_y) / (|y| − r_y), then the quotient's own rounding.
         let room = (o.v.abs() - o.r) * (1.0 - 4.0 * U);
         let r = if room > 0.0 {
-            up((self.r + v.abs() * (1.0 + 2.0 * U) * o.r) / room
-                + Ball::product_rounding(self.v, 1.0, v))
+            (self.r + v.abs() * (1.0 + 2.0 * U) * o.r) / room
+                + U * v.abs()
+                + underflow(v, self.v, 1.0)
         } else {
             f64::INFINITY
         };
@@ -200,11 +208,11 @@ impl Real for Ball {
         (
             Ball {
                 v: s,
-                r: up(self.r + 4.0 * U * s.abs() + TINY),
+                r: self.r + 4.0 * U * s.abs() + TINY,
             },
             Ball {
                 v: c,
-                r: up(self.r + 4.0 * U * c.abs() + TINY),
+                r: self.r + 4.0 * U * c.abs() + TINY,
             },
         )
     }
@@ -213,9 +221,7 @@ impl Real for Ball {
         let v = self.v.powi(2);
         Ball {
             v,
-            r: up(2.0 * self.v.abs() * self.r
-                + self.r * self.r
-                + Ball::product_rounding(self.v, self.v, v)),
+            r: (2.0 * self.v.abs() + self.r) * self.r + U * v + underflow(v, self.v, self.v),
         }
     }
     #[inline(always)]
@@ -230,7 +236,7 @@ impl Real for Ball {
         let gamma = 1.01 * K as f64 * U;
         Ball {
             v,
-            r: up(radii + 2.0 * U * v.abs() + 2.0 * gamma * gamma * size),
+            r: radii + 2.0 * U * v.abs() + 2.0 * gamma * gamma * size,
         }
     }
     #[inline(always)]

@@ -3,14 +3,15 @@
 //! with the parameters responsible.
 
 use super::Benchmark;
-use crate::charpoly::CharPoly;
+use crate::charpoly::coefficients_of;
 use crate::linear::Matrices;
 
 /// Whether every entry of the matrices `m` and every coefficient of their characteristic polynomial
-/// is a finite number.
+/// (as `f64` computes them from the matrices) is a finite number.
 pub(crate) fn equations_finite(m: &Matrices) -> bool {
     let entries = [m.M0, m.C1, m.K0, m.K2];
-    entries.iter().flatten().flatten().all(|x| x.is_finite()) && CharPoly::new(m).is_finite()
+    entries.iter().flatten().flatten().all(|x| x.is_finite())
+        && coefficients_of(&entries, m.g).iter().all(|x| x.is_finite())
 }
 
 /// Whether det M0 of `m` is zero to rounding: its two products cancel to within a few units of

@@ -14,7 +14,7 @@ use std::cmp::Ordering;
 use serde::Serialize;
 
 use crate::ball::{Ball, Dd};
-use crate::charpoly::CharPoly;
+use crate::charpoly::{CharPoly, SETTLED};
 use crate::dual::Real;
 use crate::exact::{self, Exact, Value};
 use crate::linear::{exact_coefficients, precise_coefficients};
@@ -57,6 +57,32 @@ pub trait Decision<const N: usize> {
     /// The `N` values whose signs are wanted, from the coefficients `c` (in
     /// [`crate::charpoly::coefficients_of`] order).
     fn eval<T: Real>(&self, c: &[T; 12]) -> [T; N];
+
+    /// The signs from the `f64` coefficients alone, where a cheap bound decides them all (`cp`'s
+    /// coefficients settled: each within [`SETTLED`] of its exact value); `None` otherwise.
+    fn fast(&self, _cp: &CharPoly) -> Option<[Ordering; N]> {
+        None
+    }
+}
+
+/// The signs of values `y` with sizes `m` (the sums of their terms' magnitudes) computed in a few
+/// roundings from coefficients each within [`SETTLED`] of its exact value: |y − exact| is at most
+/// (SETTLED + γ₈)·m, so a value beyond twice that has its sign.
+#[inline]
+fn by_size<const N: usize>(y: [f64; N], m: [f64; N]) -> Option<[Ordering; N]> {
+    const BOUND: f64 = 2.0 * (SETTLED + 8.0 * f64::EPSILON);
+    let mut out = [Ordering::Equal; N];
+    for k in 0..N {
+        if !(y[k].abs() > BOUND * m[k] && y[k].abs() >= 1e-290) {
+            return None;
+        }
+        out[k] = if y[k] > 0.0 {
+            Ordering::Greater
+        } else {
+            Ordering::Less
+        };
+    }
+    Some(out)
 }
 
 /// The five Hurwitz conditions at a speed v, as the stable set tests them: a3 = A v,
@@ -65,6 +91,31 @@ pub trait Decision<const N: usize> {
 pub struct Conditions(pub f64);
 
 impl Decision<5> for Conditions {
+    #[inline]
+    fn fast(&self, cp: &CharPoly) -> Option<[Ordering; 5]> {
+        if !cp.settled {
+            return None;
+        }
+        let v = self.0;
+        let u = v * v;
+        let [_, a, c0, c2, d0, d2, e0, e2, e4, h0, h1, h2] = cp.values();
+        let y = [
+            a * v,
+            c0 + u * c2,
+            v * (d0 + u * d2),
+            e0 + u * (e2 + u * e4),
+            h0 + u * (h1 + u * h2),
+        ];
+        let m = [
+            (a * v).abs(),
+            c0.abs() + u * c2.abs(),
+            v.abs() * (d0.abs() + u * d2.abs()),
+            e0.abs() + u * (e2.abs() + u * e4.abs()),
+            h0.abs() + u * (h1.abs() + u * h2.abs()),
+        ];
+        by_size(y, m)
+    }
+
     #[inline(always)]
     fn eval<T: Real>(&self, c: &[T; 12]) -> [T; 5] {
         let v = T::cst(self.0);
@@ -170,6 +221,9 @@ impl<'a> Decider<'a> {
     /// The signs of `d`'s values: `Equal` for an exact zero; `None` only where exact arithmetic
     /// is not possible (see [`exact_coefficients`]) or the precision cap of [`Value::sign`] is hit.
     pub fn signs<const N: usize, D: Decision<N>>(&mut self, d: &D) -> [Option<Ordering>; N] {
+        if let Some(s) = d.fast(self.cp) {
+            return s.map(Some);
+        }
         let mut out = d.eval(&self.balls).map(Ball::sign);
         if out.iter().all(Option::is_some) {
             return out;
@@ -240,5 +294,52 @@ mod tests {
         assert!(d.all_below(4.723720014700227, -0.5107));
         assert!(!d.all_below(4.723720014700227, -0.5108));
         assert_eq!(d.level, Certified::Double);
+    }
+
+    /// A Hurwitz determinant that touches zero at 2 m/s without changing sign: Δ3/v² = (v² − 4)²,
+    /// the other conditions positive for v > 0. The bike is neutral at 2 m/s, so the stable set is
+    /// cut there, both ends `neutral`, and the width is unchanged.
+    #[test]
+    fn a_condition_touching_zero_cuts_the_stable_set() {
+        use crate::charpoly::Source;
+        use crate::stability::{EndKind, stable_set, stable_summary};
+        let e = Ball::exact;
+        // a4 = 1, a3 = v, a2 = 10, a1 = v, a0 = 1; Δ3 / v² = 16 − 8 u + u².
+        let base = [1.0, 1.0, 10.0, 0.0, 1.0, 0.0, 1.0, 0.0, 0.0].map(e);
+        let h = [16.0, -8.0, 1.0].map(e);
+        let z = [[0.0; 2]; 2];
+        let cp = CharPoly::from_balls(&base, &h, Source::Matrices([z; 4], 9.81), false);
+        let (intervals, certified) = stable_set(&cp, 0.0, 10.0);
+        assert_eq!(certified, Certified::Neutral);
+        assert_eq!(intervals.len(), 2, "{intervals:?}");
+        assert_eq!(
+            (intervals[0].to, intervals[0].to_kind),
+            (2.0, EndKind::Neutral)
+        );
+        assert_eq!(
+            (intervals[1].from, intervals[1].from_kind),
+            (2.0, EndKind::Neutral)
+        );
+        assert_eq!(
+            (intervals[1].to, intervals[1].to_kind),
+            (10.0, EndKind::Range)
+        );
+        let s = stable_summary(&cp, 0.0, 10.0);
+        assert_eq!(
+            (s.count, s.width, s.certified),
+            (2, 10.0, Certified::Neutral)
+        );
+        // The first interval ends neutral: no capsize speed.
+        assert_eq!(s.critical().capsize, None);
+        assert!(!cp.is_stable(2.0) && cp.is_stable(1.9) && cp.is_stable(2.1));
+        // The same with Δ3 / v² = (u − 4)² + 1e-300 (no real root): one interval, not neutral.
+        let h = [16.0 + 1e-14, -8.0, 1.0].map(e);
+        let cp = CharPoly::from_balls(&base, &h, Source::Matrices([z; 4], 9.81), false);
+        let (intervals, certified) = stable_set(&cp, 0.0, 10.0);
+        assert_eq!(
+            (intervals.len(), certified),
+            (1, Certified::Double),
+            "{intervals:?}"
+        );
     }
 }
