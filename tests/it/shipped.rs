@@ -39,6 +39,79 @@ fn auc(rows: &[&Row], k: &str) -> f64 {
     (rank_sum - pos * (pos + 1.0) / 2.0) / (pos * neg)
 }
 
+/// Every best design of every search is certified stable over its reported speeds and has the
+/// margin its search asks for: max_stability ≤ −min_stability, proved by the shifted Hurwitz
+/// conditions in certified arithmetic and checked again by the 96-digit oracle of `oracle.rs`.
+fn every_best_design_is_certified(out: &Path, m: &serde_json::Value, text: &str) {
+    use whipple::bike::Bike;
+    use whipple::linear::Matrices;
+    use whipple::stability::{self, Certified, CharPoly, Decider};
+    let mut checked = 0;
+    for search in m["searches"].as_array().unwrap() {
+        let x = search["min_stability"].as_f64().unwrap();
+        assert_eq!(x, 1e-6);
+        for best in search["best"].as_array().unwrap() {
+            let bike = Bike::load(out.join(best["file"].as_str().unwrap())).unwrap();
+            let b = bike.benchmark();
+            let mat = Matrices::from_benchmark(&b);
+            let cp = CharPoly::new(&mat);
+            let a = whipple::analysis::analyze(&mat, 0.0, 30.0, Default::default());
+            assert_eq!(a.certified, Certified::Double, "{}", bike.name);
+            // Stable from its weave speed to the end of the range, no capsize speed.
+            assert_eq!(a.stable_intervals.len(), 1, "{}", bike.name);
+            let i = a.stable_intervals[0];
+            let w = a.critical.weave.unwrap();
+            assert_eq!((i.from, i.to, a.critical.capsize), (w, 30.0, None));
+            let o = crate::oracle::model(&b.to_array());
+            for k in 1..=50 {
+                let v = w + (30.0 - w) * (k as f64 / 50.0).powi(3);
+                assert!(cp.is_stable(v), "{} at {v}", bike.name);
+                assert!(
+                    o.hurwitz_signs(v)
+                        .iter()
+                        .all(|s| *s == std::cmp::Ordering::Greater),
+                    "{} at {v}: the oracle says not stable",
+                    bike.name
+                );
+            }
+            // The margin: every eigenvalue below −min_stability at max_stability_speed.
+            let (ms, at) = (a.margins.max_stability, a.margins.max_stability_speed);
+            assert!(ms <= -x, "{}: {ms}", bike.name);
+            assert!(Decider::new(&cp).all_below(at, -x), "{}", bike.name);
+            assert!(
+                o.shifted_signs(at, -x)
+                    .iter()
+                    .all(|s| *s == std::cmp::Ordering::Greater),
+                "{}: the oracle finds an eigenvalue above −{x} at {at}",
+                bike.name
+            );
+            assert!(
+                stability::max_stability(&cp, 0.0, 30.0, &stability::double_roots(&cp, 0.0, 30.0))
+                    .value
+                    <= -x
+            );
+            checked += 1;
+        }
+    }
+    assert!(checked >= 20, "{checked}");
+    // The README's figure for the best one.
+    let best = Bike::load(out.join("best/minimize-weave_speed/1.toml")).unwrap();
+    let a = whipple::analysis::analyze(
+        &Matrices::from_benchmark(&best.benchmark()),
+        0.0,
+        30.0,
+        Default::default(),
+    );
+    says(
+        text,
+        &format!(
+            "its `max_stability` is {:.1}·10⁻⁵ 1/s",
+            a.margins.max_stability * 1e5
+        )
+        .replace('-', "−"),
+    );
+}
+
 fn readme() -> String {
     std::fs::read_to_string(root().join("README.md")).unwrap()
 }
@@ -102,9 +175,10 @@ fn the_two_mass_skate_findings_of_the_readme() {
         let row = m["searches"][k]["best"][0]["search_row"].as_u64().unwrap() as usize;
         trace[row][objective_at].to_string()
     };
-    assert_eq!(best(0), "29.71287959757195");
-    assert_eq!(best(1), "0.22756678998403498");
-    says(&text, "ends at 0.22756678998403498 m/s");
+    assert_eq!(best(0), "29.77235649227831");
+    assert_eq!(best(1), "0.2276435077216902");
+    says(&text, "ends at 0.2276435077216902 m/s");
+    says(&text, "at 29.77235649227831 m/s");
     // Where it is: xB, zB, xH, zH, mH, lam_deg.
     let v: Vec<f64> = m["searches"][1]["best"][0]["values"]
         .as_array()
@@ -113,14 +187,19 @@ fn the_two_mass_skate_findings_of_the_readme() {
         .map(|x| x.as_f64().unwrap())
         .collect();
     let place = format!(
-        "both masses near x = {:.3} m, the rear one {:.3} m up, the front one {:.3} m up and {:.2} kg, \
-         tilt −{:.2}°",
-        v[0], -v[1], -v[3], v[4], -v[5]
+        "the rear mass at x = {:.3} m and {:.3} m up, the front mass at x = {:.3} m, {:.3} m up and \
+         {:.2} kg, tilt −{:.2}°",
+        v[0], -v[1], v[2], -v[3], v[4], -v[5]
     );
-    assert_eq!(format!("{:.3}", v[2]), format!("{:.3}", v[0]));
     assert!(v[5] < 0.0);
     says(&text, &place);
-    says(&text, "at 29.71287959757195 m/s");
+    // Both searches end at the same design: a stable range to the end of the speed range is
+    // widest where it starts lowest.
+    assert_eq!(
+        m["searches"][0]["best"][0]["values"],
+        m["searches"][1]["best"][0]["values"]
+    );
+    every_best_design_is_certified(&out, &m, &text);
     // The separating quantity.
     let scores: Vec<(String, f64)> = [
         "steer_gravity_stiffness",
