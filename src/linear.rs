@@ -131,12 +131,14 @@ impl CharPoly {
         if CharPoly::all_settled(&base) && CharPoly::all_settled(&h) {
             return CharPoly::from_balls(&base, &h, source, false);
         }
-        let (mb, g) = appendix_a(&params.map(Ball::exact));
-        base = base_coefficients_of(&mb, g);
+        // The running bound: Appendix A's parts once, for the matrices' determinants and, where
+        // those leave a residue, the cancelled forms.
+        let q = parts(&params.map(Ball::exact));
+        base = base_coefficients_of(&q.matrices(), q.g);
         CharPoly::settle(
             base,
             source,
-            || Some(cancelled_coefficients(&parts(&params.map(Ball::exact)))),
+            || Some(cancelled_coefficients(&q)),
             || Some(precise_coefficients(&source)),
             || exact_coefficients(&source).ok(),
         )

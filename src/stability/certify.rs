@@ -136,6 +136,21 @@ impl Decision<5> for Conditions {
 pub struct Discriminants;
 
 impl Decision<2> for Discriminants {
+    #[inline]
+    fn fast(&self, cp: &CharPoly) -> Option<[Ordering; 2]> {
+        if !cp.settled {
+            return None;
+        }
+        let [_, _, _, _, _, _, e0, e2, e4, h0, h1, h2] = cp.values();
+        by_size(
+            [e2 * e2 - e4 * 4.0 * e0, h1 * h1 - h2 * 4.0 * h0],
+            [
+                e2 * e2 + (e4 * 4.0 * e0).abs(),
+                h1 * h1 + (h2 * 4.0 * h0).abs(),
+            ],
+        )
+    }
+
     #[inline(always)]
     fn eval<T: Real>(&self, c: &[T; 12]) -> [T; 2] {
         let [_, _, _, _, _, _, e0, e2, e4, h0, h1, h2] = *c;
