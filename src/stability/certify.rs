@@ -65,12 +65,15 @@ pub trait Decision<const N: usize> {
     }
 }
 
+/// The factor of a value's size beyond which [`by_size`] decides its sign.
+pub(super) const SIZE_BOUND: f64 = 2.0 * (SETTLED + 8.0 * f64::EPSILON);
+
 /// The signs of values `y` with sizes `m` (the sums of their terms' magnitudes) computed in a few
 /// roundings from coefficients each within [`SETTLED`] of its exact value: |y − exact| is at most
 /// (SETTLED + γ₈)·m, so a value beyond twice that has its sign.
 #[inline]
 fn by_size<const N: usize>(y: [f64; N], m: [f64; N]) -> Option<[Ordering; N]> {
-    const BOUND: f64 = 2.0 * (SETTLED + 8.0 * f64::EPSILON);
+    const BOUND: f64 = SIZE_BOUND;
     let mut out = [Ordering::Equal; N];
     for k in 0..N {
         if !(y[k].abs() > BOUND * m[k] && y[k].abs() >= 1e-290) {
@@ -205,7 +208,6 @@ impl Decision<6> for Shifted {
 /// level of what it decided.
 pub struct Decider<'a> {
     cp: &'a CharPoly,
-    balls: [Ball; 12],
     precise: Option<[Dd; 12]>,
     exact: Option<Option<[Value; 12]>>,
     /// How the decisions so far were made.
@@ -217,7 +219,6 @@ impl<'a> Decider<'a> {
     pub fn new(cp: &'a CharPoly) -> Self {
         Decider {
             cp,
-            balls: cp.balls(),
             precise: None,
             exact: None,
             level: if cp.exact {
@@ -226,6 +227,11 @@ impl<'a> Decider<'a> {
                 Certified::Double
             },
         }
+    }
+
+    /// The characteristic polynomial it decides for.
+    pub fn cp(&self) -> &'a CharPoly {
+        self.cp
     }
 
     /// Raises the level to at least `l`.
@@ -239,7 +245,7 @@ impl<'a> Decider<'a> {
         if let Some(s) = d.fast(self.cp) {
             return s.map(Some);
         }
-        let mut out = d.eval(&self.balls).map(Ball::sign);
+        let mut out = d.eval(&self.cp.balls()).map(Ball::sign);
         if out.iter().all(Option::is_some) {
             return out;
         }

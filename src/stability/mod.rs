@@ -49,6 +49,9 @@ fn failing(d: &mut Decider, v: f64) -> u8 {
         // a3, a1 and Δ3 vanish at v = 0 for every design.
         return A3 | A1 | D3;
     }
+    if let Some(f) = d.cp().failing_fast(v) {
+        return f;
+    }
     let ok = d.positive(&Conditions(v));
     let mut f = 0;
     for (bit, ok) in [A3, A2, A1, A0, D3].into_iter().zip(ok) {
@@ -57,6 +60,46 @@ fn failing(d: &mut Decider, v: f64) -> u8 {
         }
     }
     f
+}
+
+impl CharPoly {
+    /// The failing conditions at `v` as [`Conditions::fast`] decides them, as a mask, without the
+    /// arrays of the general path: the sweep's inner loop.
+    #[inline]
+    fn failing_fast(&self, v: f64) -> Option<u8> {
+        if !self.settled {
+            return None;
+        }
+        const BOUND: f64 = certify::SIZE_BOUND;
+        let u = v * v;
+        let mut f = 0;
+        let mut check = |y: f64, m: f64, bit: u8| -> bool {
+            let decided = y.abs() > BOUND * m && y.abs() >= 1e-290;
+            if decided && y < 0.0 {
+                f |= bit;
+            }
+            decided
+        };
+        let [c0, c2] = self.a2;
+        let [d0, d2] = self.a1;
+        let [e0, e2, e4] = self.a0;
+        let [h0, h1, h2] = self.delta3;
+        let a = self.a3 * v;
+        let ok = check(a, a.abs(), A3)
+            & check(c0 + u * c2, c0.abs() + u * c2.abs(), A2)
+            & check(v * (d0 + u * d2), v.abs() * (d0.abs() + u * d2.abs()), A1)
+            & check(
+                e0 + u * (e2 + u * e4),
+                e0.abs() + u * (e2.abs() + u * e4.abs()),
+                A0,
+            )
+            & check(
+                h0 + u * (h1 + u * h2),
+                h0.abs() + u * (h1.abs() + u * h2.abs()),
+                D3,
+            );
+        ok.then_some(f)
+    }
 }
 
 // Condition bits.

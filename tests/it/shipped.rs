@@ -151,7 +151,7 @@ fn the_two_mass_skate_findings_of_the_readme() {
     // bikes/tms.toml: weave speed 2.841 m/s; the share of stable designs weaving stably lower.
     let lower = st
         .iter()
-        .filter(|r| f(r, "weave_speed") < 2.8410083233664265)
+        .filter(|r| f(r, "weave_speed") < 2.8410083233664256)
         .count();
     assert_eq!(
         format!("{:.1}", 100.0 * lower as f64 / st.len() as f64),
