@@ -244,10 +244,12 @@ fn describe(study: &Study) -> String {
     for q in &study.searches {
         let _ = writeln!(
             s,
-            "  search      {} from the {} best designs, Nelder–Mead, {} evaluations each",
+            "  search      {} from the {} best designs, Nelder–Mead, {} evaluations each, \
+             counting designs with max_stability <= -{} 1/s",
             q.describe(),
             q.starts,
-            q.budget
+            q.budget,
+            full(q.min_stability)
         );
     }
     let _ = writeln!(

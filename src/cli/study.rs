@@ -238,14 +238,17 @@ fn best_designs(study: &Study, m: &whipple::output::manifest::Manifest) -> Strin
         if found.starts == 0 {
             let _ = writeln!(
                 s,
-                "search: {}: no design to start from (none is ok with a value of `{}`)",
-                found.objective, spec.objective
+                "search: {}: no design to start from (none of the best is ok with a value of `{}` \
+                 and max_stability <= -{} 1/s)",
+                found.objective,
+                spec.objective,
+                super::format::full(spec.min_stability)
             );
             continue;
         }
         let fewer = if found.starts < spec.starts {
             format!(
-                " (of the {} asked: only so many designs have a value)",
+                " (of the {} asked: only so many of the best have a value and the margin)",
                 spec.starts
             )
         } else {
