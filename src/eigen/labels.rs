@@ -576,10 +576,13 @@ mod tests {
         assert_eq!(next_knot(f64::NAN), 1.0 / (1u64 << 30) as f64);
     }
 
-    /// At thousands of m/s the closed form sees the stable capsize-castor pair of this design as two
-    /// real eigenvalues at some speeds; they keep the pair's name, never capsize and castor.
+    /// At thousands of m/s the closed form alone sees the stable capsize-castor pair of this design
+    /// as two real eigenvalues at some speeds (the solver's cluster refinement now keeps it a pair,
+    /// so the unpolished roots stand in for a solver that splits it); they keep the pair's name,
+    /// never capsize and castor.
     #[test]
     fn a_pair_the_closed_form_splits_at_high_speed_keeps_its_name() {
+        use crate::poly::{quartic_roots_unpolished, sort_roots};
         let cp = zero_trail(
             11.65718947735042,
             1.0637946183986826,
@@ -590,7 +593,9 @@ mod tests {
         let mut split = 0;
         for i in 0..=4000 {
             let v = 6000.0 + i as f64;
-            let e = eigenvalues(&cp, v);
+            assert_eq!(real_count(&eigenvalues(&cp, v)), 0, "{v} m/s");
+            let mut e = quartic_roots_unpolished(cp.coefficients(v));
+            sort_roots(&mut e);
             split += usize::from(real_count(&e) == 2);
             let modes = map.modes(&cp, v, &e);
             assert!(

@@ -1,6 +1,8 @@
 //! The roots of a real quartic in closed form (Ferrari's resolvent cubic), polished by Newton's method
-//! on the quartic itself, so simple roots are accurate to a few units in the last place; nothing
-//! iterates to convergence, so nothing can fail to converge.
+//! on the quartic itself, so simple roots are accurate to a few units in the last place; two roots
+//! that the closed form cannot tell apart (closer than a small fraction of the largest) are refined
+//! together as a quadratic factor by Bairstow's method. Every iteration has a fixed number of steps
+//! and keeps a result only where it is better, so nothing can fail to converge.
 
 use nalgebra::Complex;
 
@@ -19,6 +21,7 @@ pub fn sort_roots(r: &mut [C64; 4]) {
 pub fn quartic_roots(a: [f64; 5]) -> [C64; 4] {
     let mut roots = quartic_roots_unpolished(a);
     polish(&a, &mut roots);
+    refine_clusters(&a, &mut roots);
     roots
 }
 
@@ -174,6 +177,123 @@ fn polish(a: &[f64; 5], roots: &mut [C64; 4]) {
     }
 }
 
+/// Two roots closer than this fraction of the largest root's modulus are a cluster that the closed
+/// form may not resolve (its error there is about √eps times the polynomial's scale, not the
+/// cluster's): they are refined together as a quadratic factor.
+const CLUSTER: f64 = 1e-4;
+
+/// The most Bairstow steps spent refining one cluster's quadratic factor.
+const BAIRSTOW_STEPS: usize = 16;
+
+/// Refines each cluster of two roots (a conjugate pair, or two real roots, closer than [`CLUSTER`]
+/// times the largest modulus) as the quadratic factor s² − r s − t of the quartic, by Bairstow's
+/// method, and takes the factor's two roots where they are closer to roots of the quartic than the
+/// polished ones (by the Newton correction |p/p′|, twice as small at least).
+///
+/// Newton's method on single roots cannot do this: at a pair the closed form placed between two
+/// real roots, p′ is near zero and every step is rejected. That happens where the eigenvalues span
+/// many orders of magnitude, as a neutral capsize mode (an eigenvalue of −5e-9 1/s beside one of
+/// −2.3e-5 1/s and a castor mode of −86 1/s) does; Bairstow's iteration works on the factor's
+/// coefficients, whose Jacobian is singular only where the factor shares a root with the cofactor.
+fn refine_clusters(a: &[f64; 5], roots: &mut [C64; 4]) {
+    let big = roots.iter().map(|z| z.norm()).fold(0.0, f64::max);
+    if !big.is_finite() || big == 0.0 {
+        return;
+    }
+    for i in 0..4 {
+        for j in i + 1..4 {
+            let (x, y) = (roots[i], roots[j]);
+            let pair = x.im != 0.0 && y == x.conj();
+            let reals = x.im == 0.0 && y.im == 0.0;
+            if !(pair || reals) || (x - y).norm() > CLUSTER * big {
+                continue;
+            }
+            let before = newton_size(a, x).max(newton_size(a, y));
+            let Some((u, v)) = bairstow(a, x.re + y.re, -(x * y).re) else {
+                continue;
+            };
+            let mut z = [u, v];
+            if u.im == 0.0 {
+                for r in z.iter_mut() {
+                    polish_real(a, r);
+                }
+            }
+            let after = newton_size(a, z[0]).max(newton_size(a, z[1]));
+            if after < 0.5 * before {
+                roots[i] = z[0];
+                roots[j] = z[1];
+            }
+        }
+    }
+}
+
+/// The size of the Newton correction |p(z)/p′(z)| at `z`: about its distance to the nearest simple
+/// root (infinite where p′ = 0).
+fn newton_size(a: &[f64; 5], z: C64) -> f64 {
+    let (f, df) = eval_complex(a, z);
+    if df.norm_sqr() == 0.0 {
+        return if f.norm_sqr() == 0.0 {
+            0.0
+        } else {
+            f64::INFINITY
+        };
+    }
+    (f / df).norm()
+}
+
+/// Bairstow's iteration for a quadratic factor s² − r s − t of the quartic `a`, from (r, t); the
+/// factor's two roots (a conjugate pair with the positive imaginary part first, or two reals), or
+/// `None` where the iteration meets a singular Jacobian or leaves the finite numbers.
+fn bairstow(a: &[f64; 5], mut r: f64, mut t: f64) -> Option<(C64, C64)> {
+    for _ in 0..BAIRSTOW_STEPS {
+        // b: the quotient and remainder of a by the factor; c: of b by it again (the derivatives).
+        let mut b = [0.0; 5];
+        let mut c = [0.0; 5];
+        b[4] = a[4];
+        b[3] = a[3] + r * b[4];
+        c[4] = b[4];
+        c[3] = b[3] + r * c[4];
+        for k in (0..3).rev() {
+            b[k] = a[k] + r * b[k + 1] + t * b[k + 2];
+            c[k] = b[k] + r * c[k + 1] + t * c[k + 2];
+        }
+        // c2 dr + c3 dt = −b1, c1 dr + c2 dt = −b0.
+        let det = c[2] * c[2] - c[3] * c[1];
+        if det == 0.0 || !det.is_finite() {
+            return None;
+        }
+        let dr = (-b[1] * c[2] + b[0] * c[3]) / det;
+        let dt = (-b[0] * c[2] + b[1] * c[1]) / det;
+        r += dr;
+        t += dt;
+        if !(r.is_finite() && t.is_finite()) {
+            return None;
+        }
+        if dr.abs() <= 4.0 * f64::EPSILON * r.abs() && dt.abs() <= 4.0 * f64::EPSILON * t.abs() {
+            break;
+        }
+    }
+    // The roots of s² − r s − t.
+    let (z1, z2) = quadratic_complex(-r, -t);
+    Some(if z1.im < 0.0 { (z2, z1) } else { (z1, z2) })
+}
+
+/// Newton's method on one real root, a step kept only while it lowers the residual.
+fn polish_real(a: &[f64; 5], x: &mut C64) {
+    for _ in 0..POLISH_STEPS {
+        let (f, df) = eval_complex(a, *x);
+        if f.re == 0.0 || df.re == 0.0 {
+            break;
+        }
+        let nx = C64::new(x.re - f.re / df.re, 0.0);
+        if eval_complex(a, nx).0.re.abs() < f.re.abs() {
+            *x = nx;
+        } else {
+            break;
+        }
+    }
+}
+
 /// The quartic and its derivative at a complex point.
 fn eval_complex(a: &[f64; 5], x: C64) -> (C64, C64) {
     let mut p = C64::new(a[4], 0.0);
@@ -263,5 +383,43 @@ mod tests {
             r.iter().filter(|z| z.im > 0.0).count(),
             r.iter().filter(|z| z.im < 0.0).count()
         );
+    }
+
+    #[test]
+    fn clustered_small_roots_beside_a_large_one_are_resolved() {
+        // A neutral capsize mode: eigenvalues of −5.03e-9 and −2.34e-5 1/s beside −0.0165 and a
+        // castor mode of −85.8 1/s (a two-mass-skate design at 0.4 m/s). The closed form put a
+        // complex pair −1.17e-5 ± 6.6e-7i between the two small ones, and Newton's steps from
+        // there were all rejected. Built from the roots, so each is known to about 1e-15 relative.
+        let want = [-5.03394e-9, -2.33854e-5, -0.0165184, -85.753];
+        let mut c = [2.584e-4, 0.0, 0.0, 0.0, 0.0]; // descending
+        for (deg, r) in want.iter().enumerate() {
+            for k in (1..=deg + 1).rev() {
+                c[k] -= r * c[k - 1];
+            }
+        }
+        let a = [c[4], c[3], c[2], c[1], c[0]];
+        let mut got = quartic_roots(a);
+        sort_roots(&mut got);
+        for (g, w) in got.iter().zip(want) {
+            assert!(g.im == 0.0, "{got:?}");
+            assert!((g.re - w).abs() < 1e-9 * w.abs(), "{got:?} vs {want:?}");
+        }
+        // The same with the two small roots a close complex pair instead (−1e-5 ± 1e-7i): it stays
+        // one. (s² + 2e-5 s + 1.0001e-10)(s + 0.02)(s + 90), expanded by hand.
+        let (p1, p0) = (2e-5, 1.0001e-10);
+        let (q1, q0) = (90.02, 1.8);
+        let a = [p0 * q0, p1 * q0 + p0 * q1, q0 + p1 * q1 + p0, q1 + p1, 1.0];
+        let mut got = quartic_roots(a);
+        sort_roots(&mut got);
+        let want = [
+            C64::new(-1e-5, 1e-7),
+            C64::new(-1e-5, -1e-7),
+            C64::new(-0.02, 0.0),
+            C64::new(-90.0, 0.0),
+        ];
+        for (g, w) in got.iter().zip(want) {
+            assert!((g - w).norm() < 1e-9 * w.norm(), "{got:?} vs {want:?}");
+        }
     }
 }

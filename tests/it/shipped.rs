@@ -175,10 +175,10 @@ fn the_two_mass_skate_findings_of_the_readme() {
         let row = m["searches"][k]["best"][0]["search_row"].as_u64().unwrap() as usize;
         trace[row][objective_at].to_string()
     };
-    assert_eq!(best(0), "29.77235649227831");
-    assert_eq!(best(1), "0.2276435077216902");
-    says(&text, "ends at 0.2276435077216902 m/s");
-    says(&text, "at 29.77235649227831 m/s");
+    assert_eq!(best(0), "29.772356320779462");
+    assert_eq!(best(1), "0.22764367922053824");
+    says(&text, "ends at 0.22764367922053824 m/s");
+    says(&text, "at 29.772356320779462 m/s");
     // Where it is: xB, zB, xH, zH, mH, lam_deg.
     let v: Vec<f64> = m["searches"][1]["best"][0]["values"]
         .as_array()
