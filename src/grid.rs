@@ -11,8 +11,13 @@ pub fn linspace_at(from: f64, to: f64, i: u64, n: u64) -> f64 {
         from
     } else if i + 1 == n {
         to
-    } else {
+    } else if (to - from).is_finite() {
         from + (to - from) * i as f64 / (n - 1) as f64
+    } else {
+        // A span wider than the largest double (-1e308 to 1e308): the weighted mean, which cannot
+        // overflow between two finite ends.
+        let t = i as f64 / (n - 1) as f64;
+        from * (1.0 - t) + to * t
     }
 }
 
@@ -37,5 +42,8 @@ mod tests {
         assert_eq!(linspace(5.0, 9.0, 1), vec![5.0]);
         assert!(linspace(0.0, 1.0, 0).is_empty());
         assert_eq!(linspace_at(-10.0, 10.0, 100, 201), 0.0);
+        // A span that overflows: finite values, the middle one 0.
+        let wide = linspace(-1e308, 1e308, 5);
+        assert_eq!(wide, vec![-1e308, -5e307, 0.0, 5e307, 1e308]);
     }
 }

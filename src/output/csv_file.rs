@@ -3,6 +3,7 @@
 
 use std::fs::{File, OpenOptions};
 use std::io::{BufWriter, Seek, SeekFrom, Write};
+use std::os::unix::fs::OpenOptionsExt;
 use std::path::PathBuf;
 
 use super::TableError;
@@ -40,6 +41,7 @@ impl CsvFileWriter {
     pub fn resume(path: PathBuf, len: u64) -> Result<Self, TableError> {
         let mut f = OpenOptions::new()
             .write(true)
+            .custom_flags(libc::O_NOFOLLOW)
             .open(&path)
             .map_err(|e| TableError::io(&path, e))?;
         f.set_len(len).map_err(|e| TableError::io(&path, e))?;

@@ -114,6 +114,23 @@ pub fn part_file(table: &str, first: u64, width: usize, format: Format) -> Strin
     format!("{table}/part-{first:0width$}.{}", format.extension())
 }
 
+/// Creates (or truncates) the file at `path` for writing, failing on a symbolic link there instead of
+/// writing through it (`O_NOFOLLOW`): for the files a run writes inside a results folder that others
+/// may write to as well (a file a user names, such as `--out /dev/stdout`, is opened as named).
+///
+/// # Errors
+///
+/// The operating system's (`ELOOP` for a link).
+pub fn create_nofollow(path: &std::path::Path) -> std::io::Result<std::fs::File> {
+    use std::os::unix::fs::OpenOptionsExt;
+    std::fs::OpenOptions::new()
+        .write(true)
+        .create(true)
+        .truncate(true)
+        .custom_flags(libc::O_NOFOLLOW)
+        .open(path)
+}
+
 /// The digits of the part numbers of a study of `chunks` chunks: at least 8.
 pub fn part_width(chunks: u64) -> usize {
     chunks.saturating_sub(1).to_string().len().max(8)

@@ -214,7 +214,7 @@ fn read_manifest(results: &Path) -> Result<(Manifest, Vec<String>), ExportError>
         path: path.display().to_string(),
         why,
     };
-    let text = std::fs::read_to_string(&path).map_err(|e| bad(format!("cannot read it: {e}")))?;
+    let text = super::folder::read_plain(&path).map_err(|e| bad(format!("cannot read it: {e}")))?;
     let manifest: Manifest =
         serde_json::from_str(&text).map_err(|e| bad(format!("not a whipple manifest ({e})")))?;
     let mut notes = Vec::new();

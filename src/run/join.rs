@@ -87,7 +87,8 @@ pub(super) fn join_table(
         for (dir, files) in sources {
             let p = part(dir, files, Format::Csv).ok_or_else(|| no_part(dir, table))?;
             // The rows after the part's header, a block at a time.
-            let mut r = std::io::BufReader::new(fs::File::open(&p).map_err(|e| io_err(&p, e))?);
+            let mut r =
+                std::io::BufReader::new(super::folder::open_plain(&p).map_err(|e| io_err(&p, e))?);
             let mut head = vec![0u8; header.len()];
             if r.read_exact(&mut head).is_err() || head != header {
                 return Err(RunError::Table(TableError::damaged(

@@ -145,6 +145,10 @@ pub fn merge(out: &Path, dirs: &[PathBuf], invocation: &Invocation) -> Result<Me
         });
     }
     fs::create_dir_all(out).map_err(|e| io_err(out, e))?;
+    super::folder::check(out, false)?;
+    for d in dirs {
+        super::folder::check(d, false)?;
+    }
     let lock = File::open(out).map_err(|e| io_err(out, e))?;
     match lock.try_lock() {
         Ok(()) => {}
@@ -164,7 +168,7 @@ pub fn merge(out: &Path, dirs: &[PathBuf], invocation: &Invocation) -> Result<Me
     // Merged already (the shards inside OUT may be gone: a `files`-layout merge removes them)?
     let done = out.join("manifest.json");
     if done.exists() {
-        let text = fs::read_to_string(&done).map_err(|e| io_err(&done, e))?;
+        let text = super::folder::read_plain(&done).map_err(|e| io_err(&done, e))?;
         let m: Manifest = serde_json::from_str(&text).map_err(|_| RunError::Conflict {
             dir: out.display().to_string(),
             what: "its manifest.json is not a whipple manifest".to_string(),
@@ -275,7 +279,7 @@ pub fn merge(out: &Path, dirs: &[PathBuf], invocation: &Invocation) -> Result<Me
         .collect();
     all.par_iter().try_for_each(|&(k, t)| {
         let path = found[k].dir.join(&t.path);
-        let f = File::open(&path).map_err(|e| io_err(&path, e))?;
+        let f = super::folder::open_plain(&path).map_err(|e| io_err(&path, e))?;
         let (sha, _) = sha256_reader(f).map_err(|e| io_err(&path, e))?;
         if sha == t.sha256 {
             return Ok(());
@@ -367,10 +371,17 @@ pub fn merge(out: &Path, dirs: &[PathBuf], invocation: &Invocation) -> Result<Me
 
 /// Removes the shard manifests inside `out` among `found` and the part files they list: in the
 /// `files` layout they are in `out`'s single tables once its manifest is written.
+///
+/// Only what a shard writes is removed: a path of the form `designs/part-N.ext` or
+/// `eigenvalues/part-N.ext`, a plain file (not a link). A manifest is text anyone who can write to
+/// `shards/` can change; the other names it lists (`../x`, an absolute path, a link) are left alone.
 fn remove_merged(out: &Path, found: &[Found]) -> Result<(), RunError> {
     for f in found.iter().filter(|f| same_folder(&f.dir, out)) {
-        for t in &f.m.table_files {
-            remove_file(&out.join(&t.path))?;
+        for t in f.m.table_files.iter().filter(|t| is_part_path(&t.path)) {
+            let p = out.join(&t.path);
+            if fs::symlink_metadata(&p).is_ok_and(|m| m.file_type().is_file()) {
+                remove_file(&p)?;
+            }
         }
         remove_file(&f.path)?;
     }
@@ -378,6 +389,24 @@ fn remove_merged(out: &Path, found: &[Found]) -> Result<(), RunError> {
         let _ = fs::remove_dir(out.join(d));
     }
     Ok(())
+}
+
+/// Whether `path` is the name of a part file as a shard writes it: `designs/` or `eigenvalues/`,
+/// then `part-` and digits and a table format's extension, nothing else.
+fn is_part_path(path: &str) -> bool {
+    let Some((table, name)) = path.split_once('/') else {
+        return false;
+    };
+    let Some(rest) = name.strip_prefix("part-") else {
+        return false;
+    };
+    let Some((digits, ext)) = rest.split_once('.') else {
+        return false;
+    };
+    matches!(table, "designs" | "eigenvalues")
+        && !digits.is_empty()
+        && digits.bytes().all(|b| b.is_ascii_digit())
+        && Format::ALL.iter().any(|f| f.extension() == ext)
 }
 
 /// Whether two manifests are of the same study, bike and rider texts and version.

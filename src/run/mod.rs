@@ -45,6 +45,7 @@ mod design;
 mod estimate;
 mod execute;
 mod export;
+pub mod folder;
 mod join;
 mod log;
 mod merge;
@@ -123,10 +124,22 @@ pub enum RunError {
         /// What is there.
         what: String,
     },
+    /// Something at one of whipple's names in a results folder is not a plain file or folder.
+    #[error(
+        "{path} is {what}; whipple reads and writes only plain files and folders at its own names \
+         in a results folder and follows no link there: remove it (`--fresh` removes the link or \
+         FIFO itself, never what it points to), or choose another folder with --out"
+    )]
+    NotPlain {
+        /// The entry.
+        path: String,
+        /// What it is.
+        what: String,
+    },
     /// The results folder holds files of another study that a shard must not touch.
     #[error(
         "{dir}: {what}; choose another folder with --out (a shard's --fresh removes only that \
-         shard's own files)"
+ shard's own files)"
     )]
     Foreign {
         /// The results folder.
@@ -138,8 +151,8 @@ pub enum RunError {
     /// run could not move its best designs there, so it does not start.
     #[error(
         "{dir}: it holds a best/ folder ({files}) that is not from a completed run of this study; \
-         whipple writes a search's best designs there: move the folder away (`--fresh` removes \
-         only whipple's own, `<rank>.toml`), or choose another folder with --out"
+ whipple writes a search's best designs there: move the folder away (`--fresh` removes \
+ only whipple's own, `<rank>.toml`), or choose another folder with --out"
     )]
     StrayBest {
         /// The results folder.
@@ -150,7 +163,7 @@ pub enum RunError {
     /// Finishing a run whose every chunk is complete failed (a full disk): the chunks are kept.
     #[error(
         "finishing the run failed: {err}; every chunk is complete and kept in {partial}: run the same \
-         command again (after freeing disk space, if the disk is full) to finish without computing them again"
+ command again (after freeing disk space, if the disk is full) to finish without computing them again"
     )]
     Finishing {
         /// The `partial/` folder.
@@ -161,7 +174,7 @@ pub enum RunError {
     /// The run was asked to stop (a signal): the chunks before `chunks` are complete and kept.
     #[error(
         "stopped after {chunks} of {of} chunks ({designs} of {of_designs} designs), kept in {partial}; \
-         run the same command again to resume"
+ run the same command again to resume"
     )]
     Stopped {
         /// Complete chunks.
@@ -473,12 +486,17 @@ fn remove_best(dir: &Path) -> Result<(), RunError> {
 /// Whipple's files in a `best/` folder (at the top, in its `maximize-…`/`minimize-…` folders too),
 /// then the folder unless other files remain.
 fn remove_best_folder(folder: &Path, top: bool) -> Result<(), RunError> {
+    if fs::symlink_metadata(folder).is_ok_and(|m| !m.is_dir()) {
+        return Ok(());
+    }
     let Ok(entries) = fs::read_dir(folder) else {
         return Ok(());
     };
     for e in entries.flatten() {
         let (p, name) = (e.path(), e.file_name().to_string_lossy().into_owned());
-        if top && p.is_dir() && (name.starts_with("maximize-") || name.starts_with("minimize-")) {
+        // A link is never followed (a `maximize-…` link to another folder is not whipple's).
+        let dir = e.file_type().is_ok_and(|t| t.is_dir());
+        if top && dir && (name.starts_with("maximize-") || name.starts_with("minimize-")) {
             remove_best_folder(&p, false)?;
         } else if is_best_file(&name) {
             remove_file(&p)?;
@@ -500,7 +518,11 @@ fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), RunError> {
     let mut t = path.as_os_str().to_owned();
     t.push(".tmp");
     let t = PathBuf::from(t);
-    if let Err(e) = fs::write(&t, bytes) {
+    let written = crate::output::create_nofollow(&t).and_then(|mut f| {
+        use std::io::Write;
+        f.write_all(bytes)
+    });
+    if let Err(e) = written {
         // Do not leave part of a file on a full disk.
         let _ = fs::remove_file(&t);
         return Err(io_err(&t, e));

@@ -177,7 +177,7 @@ pub(super) fn shard_manifests(out: &Path) -> Result<Vec<(PathBuf, Manifest)>, Ru
     paths
         .into_iter()
         .map(|p| {
-            let text = fs::read_to_string(&p).map_err(|e| io_err(&p, e))?;
+            let text = super::folder::read_plain(&p).map_err(|e| io_err(&p, e))?;
             let m: Manifest = serde_json::from_str(&text).map_err(|e| RunError::Conflict {
                 dir: out.display().to_string(),
                 what: format!("{} is not a whipple shard manifest ({e})", p.display()),
@@ -185,6 +185,35 @@ pub(super) fn shard_manifests(out: &Path) -> Result<Vec<(PathBuf, Manifest)>, Ru
             Ok((p, m))
         })
         .collect()
+}
+
+/// The first shard manifest (`shards/shard-K-of-M.json`) or shard bookkeeping folder
+/// (`partial/shard-K-of-M/`) in `out` of a split into M ≠ `count` shards, as a path relative to
+/// `out`.
+fn shard_of_another_count(out: &Path, count: u64) -> Option<String> {
+    let of = |name: &str| -> Option<u64> {
+        let rest = name.strip_prefix("shard-")?;
+        let rest = rest.strip_suffix(".json").unwrap_or(rest);
+        let (k, m) = rest.split_once("-of-")?;
+        k.parse::<u64>().ok()?;
+        m.parse().ok()
+    };
+    let mut found: Vec<String> = [SHARDS, PARTIAL]
+        .iter()
+        .flat_map(|dir| {
+            fs::read_dir(out.join(dir))
+                .into_iter()
+                .flatten()
+                .flatten()
+                .map(move |e| format!("{dir}/{}", e.file_name().to_string_lossy()))
+        })
+        .filter(|p| {
+            let name = p.rsplit('/').next().unwrap_or("");
+            of(name).is_some_and(|m| m != count)
+        })
+        .collect();
+    found.sort();
+    found.into_iter().next()
 }
 
 /// Whether `m` is of the study, bike, rider and version of `state`.
@@ -213,6 +242,7 @@ pub(super) fn prepare_parts<'s>(
         Err(fs::TryLockError::WouldBlock) => return Err(RunError::Busy { dir }),
         Err(fs::TryLockError::Error(e)) => return Err(io_err(out, e)),
     }
+    super::folder::check(out, opts.fresh)?;
     let state = parts_state(study);
     let steps = Steps::new(opts.fault);
     let book = match opts.shard {
@@ -225,6 +255,17 @@ pub(super) fn prepare_parts<'s>(
         None => (0..parts).collect(),
     };
     let width = part_width(study.chunks());
+    if let Some(s) = opts.shard
+        && let Some(other) = shard_of_another_count(out, s.count)
+    {
+        return Err(RunError::Foreign {
+            dir,
+            what: format!(
+                "it holds {other}, a shard of a split into another number of shards than this                  run's {} (shard {} of {}); a rerun of one index of a Slurm array (`sbatch                  --array=3`) sees an array of one task: give the split's count with                  `--shard auto --shard-count N`, or `--shard K/N`",
+                s.count, s.index, s.count
+            ),
+        });
+    }
     if opts.fresh {
         match opts.shard {
             None => {
@@ -312,7 +353,7 @@ pub(super) fn prepare_parts<'s>(
     let mut done: Vec<PartEntry> = Vec::new();
     let mut sessions = Sessions::default();
     if state_path.exists() {
-        let text = fs::read_to_string(&state_path).map_err(|e| io_err(&state_path, e))?;
+        let text = super::folder::read_plain(&state_path).map_err(|e| io_err(&state_path, e))?;
         let old: Option<State> = serde_json::from_str(&text).ok();
         if old.as_ref() != Some(&state) {
             return Err(RunError::Conflict {
@@ -324,7 +365,7 @@ pub(super) fn prepare_parts<'s>(
                 ),
             });
         }
-        if let Ok(text) = fs::read_to_string(book.join("progress.log")) {
+        if let Ok(text) = super::folder::read_plain(&book.join("progress.log")) {
             sessions = Sessions::of_log(&text);
             for line in text.split_inclusive('\n') {
                 let Some(e) = line
@@ -425,7 +466,7 @@ fn other_states(out: &Path, book: &Path) -> Result<Vec<(PathBuf, State)>, RunErr
         if p.parent() == Some(book) || !p.exists() {
             continue;
         }
-        let text = fs::read_to_string(&p).map_err(|e| io_err(&p, e))?;
+        let text = super::folder::read_plain(&p).map_err(|e| io_err(&p, e))?;
         if let Ok(s) = serde_json::from_str::<State>(&text) {
             out.push((p, s));
         }

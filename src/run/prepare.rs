@@ -5,6 +5,7 @@ use std::fs::{self, File};
 use std::path::Path;
 use std::sync::Mutex;
 
+use super::folder::read_plain;
 use super::log::{Entry, Sessions, State};
 use super::{
     Files, Options, PARTIAL, Plan, Prepared, RunError, Steps, design_table, io_err, owned_files,
@@ -33,6 +34,7 @@ pub fn prepare<'s>(study: &'s Study, out: &Path, opts: Options) -> Result<Prepar
         Err(fs::TryLockError::WouldBlock) => return Err(RunError::Busy { dir }),
         Err(fs::TryLockError::Error(e)) => return Err(io_err(out, e)),
     }
+    super::folder::check(out, opts.fresh)?;
     let state = state_of(study);
     let steps = Steps::new(opts.fault);
     if opts.fresh {
@@ -73,7 +75,7 @@ pub fn prepare<'s>(study: &'s Study, out: &Path, opts: Options) -> Result<Prepar
     let mut entries = Vec::new();
     let mut sessions = Sessions::default();
     if state_path.exists() {
-        let text = fs::read_to_string(&state_path).map_err(|e| io_err(&state_path, e))?;
+        let text = read_plain(&state_path).map_err(|e| io_err(&state_path, e))?;
         let old: Option<State> = serde_json::from_str(&text).ok();
         if old.as_ref() != Some(&state) {
             let what = match old {
@@ -97,7 +99,7 @@ pub fn prepare<'s>(study: &'s Study, out: &Path, opts: Options) -> Result<Prepar
         }
         stray_best(out)?;
         let log = partial.join("progress.log");
-        if let Ok(text) = fs::read_to_string(&log) {
+        if let Ok(text) = read_plain(&log) {
             sessions = Sessions::of_log(&text);
             // Complete lines only, for consecutive chunks from 0.
             for line in text.split_inclusive('\n') {
@@ -236,7 +238,7 @@ pub(super) fn complete_results(out: &Path, state: &State) -> Result<Option<Manif
     if !manifest_path.exists() {
         return Ok(None);
     }
-    let text = fs::read_to_string(&manifest_path).map_err(|e| io_err(&manifest_path, e))?;
+    let text = read_plain(&manifest_path).map_err(|e| io_err(&manifest_path, e))?;
     let m: Manifest = serde_json::from_str(&text).map_err(|_| RunError::Conflict {
         dir: dir.clone(),
         what: "its manifest.json is not a whipple manifest".to_string(),
@@ -267,7 +269,7 @@ pub(super) fn complete_results(out: &Path, state: &State) -> Result<Option<Manif
 /// The manifest that a run wrote in `partial/` once its tables were finished, if it is there and each
 /// of its tables is either still in `partial/` or already moved.
 fn finished(out: &Path, partial: &Path) -> Option<Manifest> {
-    let text = fs::read_to_string(partial.join("manifest.json")).ok()?;
+    let text = read_plain(&partial.join("manifest.json")).ok()?;
     let m: Manifest = serde_json::from_str(&text).ok()?;
     m.tables
         .iter()

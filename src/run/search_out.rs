@@ -160,7 +160,7 @@ pub(super) fn write(
     write_atomic(&csv_path, &csv)?;
     let mut files = Vec::new();
     for (name, path) in [("search.arrow", &arrow_path), ("search.csv", &csv_path)] {
-        let f = fs::File::open(path).map_err(|e| io_err(path, e))?;
+        let f = super::folder::open_plain(path).map_err(|e| io_err(path, e))?;
         let (sha256, bytes) = sha256_reader(f).map_err(|e| io_err(path, e))?;
         files.push(TableFile {
             path: name.to_string(),
@@ -171,7 +171,7 @@ pub(super) fn write(
     let summaries = write_best(study, outcomes, dir)?;
     for b in summaries.iter().flat_map(|s| &s.best) {
         let path = dir.join(&b.file);
-        let f = fs::File::open(&path).map_err(|e| io_err(&path, e))?;
+        let f = super::folder::open_plain(&path).map_err(|e| io_err(&path, e))?;
         let (sha256, bytes) = sha256_reader(f).map_err(|e| io_err(&path, e))?;
         files.push(TableFile {
             path: b.file.clone(),

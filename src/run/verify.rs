@@ -27,7 +27,7 @@ pub(super) struct Running {
 impl Running {
     /// Starts on the file at `path`, hashing its first `prefix` bytes (those a resumed run keeps).
     pub(super) fn open(path: PathBuf, prefix: u64) -> Result<Self, RunError> {
-        let file = File::open(&path).map_err(|e| io_err(&path, e))?;
+        let file = super::folder::open_plain(&path).map_err(|e| io_err(&path, e))?;
         let mut r = Running {
             path,
             file,
@@ -135,6 +135,7 @@ pub struct TableCheck {
 /// a damaged one, not an error).
 pub fn verify(study: &Study, out: &Path) -> Result<Vec<TableCheck>, RunError> {
     let dir = out.display().to_string();
+    super::folder::check(out, false)?;
     let state = prepare::state_of(study);
     let Some(m) = prepare::complete_results(out, &state)? else {
         return Err(RunError::NothingToVerify {
@@ -152,8 +153,15 @@ pub fn verify(study: &Study, out: &Path) -> Result<Vec<TableCheck>, RunError> {
     m.table_files
         .par_iter()
         .map(|t| {
+            if !super::folder::inside(&t.path) {
+                return Ok(TableCheck {
+                    path: t.path.clone(),
+                    bytes: 0,
+                    damage: Some("the manifest names it outside the results folder".to_string()),
+                });
+            }
             let path = out.join(&t.path);
-            let f = match File::open(&path) {
+            let f = match super::folder::open_plain(&path) {
                 Ok(f) => f,
                 Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
                     return Ok(TableCheck {

@@ -35,13 +35,38 @@ pub enum Dist {
     },
 }
 
+/// `from + u (to − from)`; where the span overflows (−1e308 to 1e308), the weighted mean
+/// `from (1 − u) + to u`, which stays finite between finite ends.
+#[inline]
+fn uniform(from: f64, to: f64, u: f64) -> f64 {
+    let span = to - from;
+    if span.is_finite() {
+        from + u * span
+    } else {
+        from * (1.0 - u) + to * u
+    }
+}
+
+/// `from (to/from)^u`; where the ratio overflows or underflows (5e-324 to 1e308), through the
+/// logarithms: `±exp(ln|from| + u (ln|to| − ln|from|))`.
+#[inline]
+fn log_uniform(from: f64, to: f64, u: f64) -> f64 {
+    let ratio = to / from;
+    if ratio.is_finite() && ratio != 0.0 {
+        from * ratio.powf(u)
+    } else {
+        let (a, b) = (from.abs().ln(), to.abs().ln());
+        (a + u * (b - a)).exp().copysign(from)
+    }
+}
+
 impl Dist {
     /// The value of parameter `j` at the coordinate `u`.
     #[inline]
     pub fn value(&self, j: usize, u: f64) -> f64 {
         match self {
-            Dist::Uniform { from, to } => from[j] + u * (to[j] - from[j]),
-            Dist::LogUniform { from, to } => from[j] * (to[j] / from[j]).powf(u),
+            Dist::Uniform { from, to } => uniform(from[j], to[j], u),
+            Dist::LogUniform { from, to } => log_uniform(from[j], to[j], u),
         }
     }
 

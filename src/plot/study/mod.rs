@@ -374,7 +374,7 @@ pub fn plot_study_dir(results_dir: &Path, font: Option<&Path>) -> Result<Vec<Pat
 
 /// The study file a run recorded in its manifest (for messages), else its `designs.arrow`.
 fn recorded_source(results_dir: &Path) -> PathBuf {
-    std::fs::read_to_string(results_dir.join("manifest.json"))
+    crate::run::folder::read_plain(&results_dir.join("manifest.json"))
         .ok()
         .and_then(|s| serde_json::from_str::<serde_json::Value>(&s).ok())
         .and_then(|m| m.pointer("/study/path")?.as_str().map(PathBuf::from))

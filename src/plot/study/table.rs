@@ -183,6 +183,15 @@ pub(super) fn study_text_of(results_dir: &Path) -> Result<String, PlotError> {
             ),
         ));
     }
+    // A study that writes only Parquet has no designs.arrow: its text is in the manifest too.
+    if !table.exists()
+        && let Some(text) = crate::run::folder::read_plain(&results_dir.join("manifest.json"))
+            .ok()
+            .and_then(|s| serde_json::from_str::<serde_json::Value>(&s).ok())
+            .and_then(|m| m.pointer("/study/text")?.as_str().map(str::to_string))
+    {
+        return Ok(text);
+    }
     let file = std::fs::File::open(&table).map_err(|e| {
         table_error(
             &table,

@@ -1,0 +1,183 @@
+//! What a results folder may hold where whipple reads and writes: plain files and folders, never a
+//! link, a FIFO or a device. A results folder is often shared (shards of a cluster job write into
+//! one), so what is found at whipple's own names is checked before it is opened, and opened without
+//! following a link (`O_NOFOLLOW`) or waiting for a writer (`O_NONBLOCK`): a link planted at
+//! `partial/designs.csv` must not make a resumed run write into the file it points to, a FIFO at
+//! `manifest.json` must not hang a run, and `/dev/zero` linked as a table must not be hashed for
+//! ever.
+
+use std::fs::{self, File, OpenOptions};
+use std::io::{self, Read};
+use std::os::unix::fs::{FileTypeExt, OpenOptionsExt};
+use std::path::{Component, Path};
+
+use super::{PARTIAL, RunError, owned_files};
+
+/// The folders of a results folder that whipple writes into (and removes what it wrote from).
+const FOLDERS: [&str; 6] = [
+    PARTIAL,
+    super::parts::SHARDS,
+    "designs",
+    "eigenvalues",
+    super::search_out::BEST,
+    "plots",
+];
+
+/// How deep below those folders the check looks (`partial/shard-0-of-3/best/maximize-x/1.toml`).
+const DEPTH: usize = 4;
+
+/// What is at `path`, when it is not a plain file or folder: "a symbolic link (to …)", "a FIFO",
+/// "a device", "a socket". `None` for a plain file or folder, or nothing there.
+fn not_plain(path: &Path) -> Option<String> {
+    let t = fs::symlink_metadata(path).ok()?.file_type();
+    if t.is_symlink() {
+        let to = fs::read_link(path)
+            .map(|p| format!(" (to {})", p.display()))
+            .unwrap_or_default();
+        Some(format!("a symbolic link{to}"))
+    } else if t.is_fifo() {
+        Some("a FIFO".to_string())
+    } else if t.is_block_device() || t.is_char_device() {
+        Some("a device".to_string())
+    } else if t.is_socket() {
+        Some("a socket".to_string())
+    } else {
+        None
+    }
+}
+
+/// Checks what `out` holds at whipple's names: its table and manifest files, and everything under
+/// the folders it writes (`partial/`, `shards/`, `designs/`, `eigenvalues/`, `best/`, `plots/`).
+/// With `fresh`, what is not plain there is unlinked (a link itself, never what it points to: the
+/// run then writes plain files of its own); without, the run is refused before anything is read.
+///
+/// # Errors
+///
+/// [`RunError::NotPlain`] naming the first such entry; I/O errors unlinking it.
+pub(super) fn check(out: &Path, fresh: bool) -> Result<(), RunError> {
+    let mut found = Vec::new();
+    for name in owned_files() {
+        let p = out.join(&name);
+        if let Some(what) = not_plain(&p) {
+            found.push((p, what));
+        }
+    }
+    for dir in FOLDERS {
+        walk(&out.join(dir), DEPTH, &mut found);
+    }
+    if found.is_empty() {
+        return Ok(());
+    }
+    if fresh {
+        for (p, _) in &found {
+            match fs::remove_file(p) {
+                Ok(()) => {}
+                Err(e) if e.kind() == io::ErrorKind::NotFound => {}
+                Err(e) => return Err(super::io_err(p, e)),
+            }
+        }
+        return Ok(());
+    }
+    let (path, what) = found.swap_remove(0);
+    Err(RunError::NotPlain {
+        path: path.display().to_string(),
+        what,
+    })
+}
+
+/// The entries under `dir` (and `dir` itself) that are not plain, to `depth` folders down.
+fn walk(dir: &Path, depth: usize, found: &mut Vec<(std::path::PathBuf, String)>) {
+    if let Some(what) = not_plain(dir) {
+        found.push((dir.to_path_buf(), what));
+        return;
+    }
+    let Ok(entries) = fs::read_dir(dir) else {
+        return;
+    };
+    for e in entries.flatten() {
+        let p = e.path();
+        match e.file_type() {
+            Ok(t) if t.is_dir() => {
+                if depth > 0 {
+                    walk(&p, depth - 1, found);
+                }
+            }
+            Ok(t) if t.is_file() => {}
+            _ => {
+                if let Some(what) = not_plain(&p) {
+                    found.push((p, what));
+                }
+            }
+        }
+    }
+}
+
+/// Opens `path` for reading if it is a plain file: never through a link, never waiting on a FIFO.
+///
+/// # Errors
+///
+/// The operating system's error; `InvalidInput` with what it is for a FIFO, device or socket (a link
+/// fails to open, `O_NOFOLLOW`).
+pub fn open_plain(path: &Path) -> io::Result<File> {
+    let f = OpenOptions::new()
+        .read(true)
+        .custom_flags(libc::O_NOFOLLOW | libc::O_NONBLOCK)
+        .open(path)
+        .map_err(|e| {
+            if e.raw_os_error() == Some(libc::ELOOP) {
+                io::Error::new(
+                    io::ErrorKind::InvalidInput,
+                    "it is a symbolic link, which whipple does not follow in a results folder",
+                )
+            } else {
+                e
+            }
+        })?;
+    if !f.metadata()?.file_type().is_file() {
+        return Err(io::Error::new(
+            io::ErrorKind::InvalidInput,
+            "it is not a plain file (a FIFO, a device or a socket), which whipple does not read in a \
+             results folder",
+        ));
+    }
+    Ok(f)
+}
+
+/// The text of the plain file at `path` ([`open_plain`]).
+///
+/// # Errors
+///
+/// As [`open_plain`], and reading errors.
+pub fn read_plain(path: &Path) -> io::Result<String> {
+    let mut s = String::new();
+    open_plain(path)?.read_to_string(&mut s)?;
+    Ok(s)
+}
+
+/// Whether `path` (as a manifest records it) names a place inside the results folder: relative,
+/// without `..`, not empty.
+pub(super) fn inside(path: &str) -> bool {
+    let p = Path::new(path);
+    !path.is_empty() && p.components().all(|c| matches!(c, Component::Normal(_)))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::partial_files;
+    use super::*;
+
+    #[test]
+    fn inside_refuses_parents_roots_and_empty_names() {
+        assert!(inside("designs.csv"));
+        assert!(inside("designs/part-00000000.csv"));
+        for bad in ["", "../x", "/etc/passwd", "a/../../b", "./a"] {
+            assert!(!inside(bad), "{bad}");
+        }
+    }
+
+    #[test]
+    fn partial_files_are_owned_files_and_more() {
+        let o = owned_files();
+        assert!(o.iter().all(|f| partial_files().contains(f)));
+    }
+}

@@ -1,0 +1,183 @@
+//! The second hostile review (issue 26): axes whose span overflows, a Slurm array index rerun
+//! without its shard count, and a Parquet-only merge's needless warning.
+
+use std::path::{Path, PathBuf};
+
+use crate::support::{benchmark_study, csv_maps, run_study, stderr, whipple};
+
+fn scratch(test: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("whipple-hostile2-{}-{test}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn column(out: &Path, name: &str) -> Vec<f64> {
+    csv_maps(&out.join("designs.csv"))
+        .iter()
+        .map(|r| r[name].parse::<f64>().unwrap())
+        .collect()
+}
+
+#[test]
+fn axes_whose_span_overflows_give_finite_values() {
+    let dir = scratch("spans");
+    // linspace: the middle value of −1e308 … 1e308 is 0, and every value is finite.
+    let study = benchmark_study(
+        &dir,
+        "wide-grid",
+        r#"
+[[axis]]
+param = "IBxz"
+linspace = { from = -1e308, to = 1e308, count = 5 }
+
+[analysis]
+speeds = { from = 0.0, to = 10.0 }
+
+[output]
+formats = ["csv"]
+"#,
+    );
+    let out = dir.join("grid");
+    run_study(&study, &out, &[]);
+    assert_eq!(
+        column(&out, "IBxz"),
+        vec![-1e308, -5e307, 0.0, 5e307, 1e308]
+    );
+    // uniform −1e308 … 1e308 and loguniform 5e-324 … 1e308: finite, inside the ends, and the
+    // loguniform values spread over the decades (their logarithms uniform: mean near the middle).
+    let study = benchmark_study(
+        &dir,
+        "wide-sample",
+        r#"
+[sample]
+method = "sobol"
+count = 256
+
+[[axis]]
+param = "IBxz"
+uniform = { from = -1e308, to = 1e308 }
+
+[[axis]]
+param = "IHxz"
+loguniform = { from = 5e-324, to = 1e308 }
+
+[analysis]
+speeds = { from = 0.0, to = 10.0 }
+
+[output]
+formats = ["csv"]
+"#,
+    );
+    let out = dir.join("sample");
+    run_study(&study, &out, &[]);
+    let u = column(&out, "IBxz");
+    assert!(u.iter().all(|x| x.is_finite() && x.abs() <= 1e308), "{u:?}");
+    assert!(u.iter().any(|&x| x < -1e307) && u.iter().any(|&x| x > 1e307));
+    let l = column(&out, "IHxz");
+    assert!(
+        l.iter()
+            .all(|x| x.is_finite() && *x >= 5e-324 && *x <= 1e308),
+        "{l:?}"
+    );
+    let (a, b) = ((5e-324f64).ln(), (1e308f64).ln());
+    let mean = l.iter().map(|x| (x.ln() - a) / (b - a)).sum::<f64>() / l.len() as f64;
+    assert!(
+        (mean - 0.5).abs() < 0.05,
+        "mean of the unit log coordinate {mean}"
+    );
+}
+
+/// A study in parts of 2 chunks of 2 designs: 12 designs, 3 parts.
+fn parted(dir: &Path, name: &str, formats: &str) -> PathBuf {
+    benchmark_study(
+        dir,
+        name,
+        &format!(
+            r#"
+[[axis]]
+param = "c"
+linspace = {{ from = 0.0, to = 0.1, count = 12 }}
+
+[analysis]
+speeds = {{ from = 0.0, to = 10.0 }}
+
+[output]
+formats = {formats}
+part_designs = 4
+
+[run]
+chunk = 2
+"#
+        ),
+    )
+}
+
+#[test]
+fn a_shard_refuses_a_folder_of_shards_of_another_count() {
+    let dir = scratch("count");
+    let study = parted(&dir, "split", r#"["csv"]"#);
+    let out = dir.join("out");
+    for k in 0..3 {
+        run_study(&study, &out, &["--shard", &format!("{k}/3")]);
+    }
+    // `sbatch --array=3` of a 3-task array: Slurm says one task, from 3 to 3: shard 0 of 1.
+    let o = whipple()
+        .arg("run")
+        .arg(&study)
+        .arg("--out")
+        .arg(&out)
+        .args(["--shard", "auto"])
+        .env("SLURM_ARRAY_TASK_ID", "2")
+        .env("SLURM_ARRAY_TASK_COUNT", "1")
+        .env("SLURM_ARRAY_TASK_MIN", "2")
+        .env("SLURM_ARRAY_TASK_MAX", "2")
+        .output()
+        .unwrap();
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{e}");
+    assert!(
+        e.contains("shards/shard-0-of-3.json") && e.contains("--shard-count N"),
+        "{e}"
+    );
+    assert!(!out.join("shards/shard-0-of-1.json").exists());
+    // The merge of the three is unharmed.
+    let o = whipple().arg("merge").arg(&out).output().unwrap();
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    // With the count, the rerun is shard 2 of 3, finished already.
+    let again = dir.join("again");
+    for k in 0..2 {
+        run_study(&study, &again, &["--shard", &format!("{k}/3")]);
+    }
+    let o = whipple()
+        .arg("run")
+        .arg(&study)
+        .arg("--out")
+        .arg(&again)
+        .args(["--shard", "auto", "--shard-count", "3"])
+        .env("SLURM_ARRAY_TASK_ID", "2")
+        .env("SLURM_ARRAY_TASK_COUNT", "1")
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(again.join("shards/shard-2-of-3.json").exists());
+}
+
+#[test]
+fn a_parquet_only_merge_without_plots_says_nothing_of_plots() {
+    let dir = scratch("parquet-merge");
+    let study = parted(&dir, "pq", r#"["parquet"]"#);
+    let out = dir.join("out");
+    for k in 0..3 {
+        run_study(&study, &out, &["--shard", &format!("{k}/3"), "--quiet"]);
+    }
+    let o = whipple()
+        .arg("merge")
+        .arg(&out)
+        .arg("--quiet")
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert_eq!(stderr(&o), "");
+    assert!(out.join("designs.parquet").is_file());
+}
