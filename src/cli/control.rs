@@ -7,7 +7,7 @@ use anyhow::Result;
 use clap::ValueEnum;
 use serde::Serialize;
 use std::fmt::Write;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use whipple::control::{self, C64, DcGain, Input, Output, TransferFunction};
 use whipple::linear::Matrices;
 
@@ -143,7 +143,16 @@ struct Report {
     weave_phase_lag_deg: Option<f64>,
 }
 
-pub fn run(args: Args) -> Result<()> {
+pub fn run(mut args: Args) -> Result<()> {
+    // Written whole or not at all: to a temporary name beside --out, renamed once complete.
+    let out = args.out.take();
+    super::staged(out.as_deref(), |path| {
+        args.out = path.map(Path::to_path_buf);
+        run_to(args)
+    })
+}
+
+fn run_to(args: Args) -> Result<()> {
     if args.bode.is_none() && matches!(args.format, Format::Csv | Format::Arrow) {
         anyhow::bail!(
             "`--format {}` is a table format: give it with `--bode FROM:TO:COUNT` (the control view itself is text or json)",

@@ -80,7 +80,16 @@ const VECTOR_COLUMNS: [&str; 8] = [
 const TEXT_BATCH: u64 = 1024;
 const ARROW_BATCH: u64 = 2048;
 
-pub fn run(args: Args) -> Result<()> {
+pub fn run(mut args: Args) -> Result<()> {
+    // Written whole or not at all: to a temporary name beside --out, renamed once complete.
+    let out = args.out.take();
+    super::staged(out.as_deref(), |path| {
+        args.out = path.map(Path::to_path_buf);
+        run_to(args)
+    })
+}
+
+fn run_to(args: Args) -> Result<()> {
     let bike = super::load_bike(&args.bike, args.rider.as_deref())?;
     let m = Matrices::from_benchmark(&bike.benchmark());
     if args.format == Format::Arrow && args.out.is_none() {

@@ -217,11 +217,31 @@ fn write_bike(bike: &Bike, to: Target, precision: Digits, out: Option<&Path>) ->
     }
     let text = exported.text;
     match out {
-        Some(path) => {
-            std::fs::write(path, text).with_context(|| format!("writing {}", path.display()))
-        }
+        Some(path) => whipple::output::staged::write_whole(path, text.as_bytes())
+            .with_context(|| format!("writing {}", path.display())),
         None => self::out(&text),
     }
+}
+
+/// Runs `f` with the path to write the file `out` through, a temporary name beside it
+/// ([`whipple::output::staged::Staged`]), and renames it over `out` once `f` succeeds: a kill, a full
+/// disk or an error leaves the old file (or none), never part of a new one. An error's message names
+/// `out`, not the temporary name.
+pub fn staged<T>(out: Option<&Path>, f: impl FnOnce(Option<&Path>) -> Result<T>) -> Result<T> {
+    let Some(out) = out else {
+        return f(None);
+    };
+    let s = whipple::output::staged::Staged::new(out);
+    if s.is_direct() {
+        return f(Some(out));
+    }
+    let temp = s.path().display().to_string();
+    let r = f(Some(s.path())).map_err(|e| {
+        anyhow::anyhow!(format!("{e:#}").replace(&temp, &out.display().to_string()))
+    })?;
+    s.commit()
+        .with_context(|| format!("writing {}", out.display()))?;
+    Ok(r)
 }
 
 /// Writes `text` to standard output, locked, and flushes it: the one way the commands print their

@@ -443,11 +443,26 @@ fn study(args: StudyArgs) -> Result<()> {
 }
 
 /// Draws the `[[plot]]` pictures of the complete results in `out`, if its study has any.
-pub fn draw_plots_of(out: &std::path::Path, font: Option<&std::path::Path>, quiet: bool) {
+///
+/// Stopped by a signal (`stop`), it returns the message to end with (exit status 130).
+pub fn draw_plots_of(
+    out: &std::path::Path,
+    font: Option<&std::path::Path>,
+    quiet: bool,
+    stop: &dyn Fn() -> bool,
+) -> Option<String> {
     // The tables are complete and on disk, so the run has completed whatever happens to the pictures
     // (drawn from the tables, never recomputed): a picture that cannot be drawn is a warning that
     // says how to draw it later, not a failed run.
-    match whipple::plot::study::plot_study_dir(out, font) {
+    match whipple::plot::study::plot_study_dir_until(out, font, stop) {
+        Err(e @ whipple::plot::PlotError::Stopped { .. }) => {
+            return Some(format!(
+                "{}: interrupted: {e}; the tables are complete: draw the pictures with `whipple \
+                 plot study {}`",
+                out.display(),
+                out.display()
+            ));
+        }
         Ok(written) => {
             if !quiet {
                 for path in written {
@@ -461,5 +476,6 @@ pub fn draw_plots_of(out: &std::path::Path, font: Option<&std::path::Path>, quie
             out.display(),
             out.display()
         ),
-    }
+    };
+    None
 }

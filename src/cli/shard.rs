@@ -173,7 +173,18 @@ pub struct MergeArgs {
 
 /// `whipple merge`.
 pub fn merge(args: MergeArgs) -> Result<()> {
-    let merged = run::merge(&args.out, &args.dirs, &invocation())?;
+    super::study::catch_signals();
+    let stop = super::study::stop_asked;
+    let merged = match run::merge_until(&args.out, &args.dirs, &invocation(), &stop) {
+        Err(e @ run::MergeError::Stopped { .. }) => {
+            return Err(super::study::Interrupted::new(format!(
+                "{}: interrupted: {e}",
+                args.out.display()
+            ))
+            .into());
+        }
+        r => r?,
+    };
     let out = args.out.display();
     match merged {
         Merged::UpToDate(m) => {
@@ -185,8 +196,12 @@ pub fn merge(args: MergeArgs) -> Result<()> {
             }
         }
         Merged::Merged(m) => {
-            if m.layout == "files" && !m.design_columns.is_empty() {
-                super::plot::draw_plots_of(&args.out, args.font.as_deref(), args.quiet);
+            if m.layout == "files"
+                && !m.design_columns.is_empty()
+                && let Some(message) =
+                    super::plot::draw_plots_of(&args.out, args.font.as_deref(), args.quiet, &stop)
+            {
+                return Err(super::study::Interrupted::new(message).into());
             }
             if !args.quiet {
                 eprintln!(

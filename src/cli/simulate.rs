@@ -8,7 +8,7 @@ use arrow_schema::{DataType, Field, Schema, SchemaRef};
 use clap::ValueEnum;
 use std::collections::HashMap;
 use std::io::Write;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use whipple::control::simulate::{Case, Response, ResponseError, Sample, Simulation, Torque};
 use whipple::linear::Matrices;
@@ -298,7 +298,16 @@ fn values(s: &Sample, n: usize) -> [f64; 7] {
 
 const BATCH: usize = 65_536;
 
-pub fn run(args: Args) -> Result<()> {
+pub fn run(mut args: Args) -> Result<()> {
+    // Written whole or not at all: to a temporary name beside --out, renamed once complete.
+    let out = args.out.take();
+    super::staged(out.as_deref(), |path| {
+        args.out = path.map(Path::to_path_buf);
+        run_to(args)
+    })
+}
+
+fn run_to(args: Args) -> Result<()> {
     let bike = super::load_bike(&args.bike, args.rider.as_deref())?;
     let m = Matrices::from_benchmark(&bike.benchmark());
     if args.format == Format::Arrow && args.out.is_none() {

@@ -167,11 +167,10 @@ pub fn run(args: RunArgs) -> Result<()> {
         args.quiet,
         args.progress_every,
     );
-    let result =
-        pool.install(|| plan.execute_until(&|n| bar.inc(n), &|| STOP.load(Ordering::Relaxed)));
+    let result = pool.install(|| plan.execute_until(&|n| bar.inc(n), &stop_asked));
     bar.finish();
     let m = match result {
-        Err(e @ run::RunError::Stopped { .. }) => {
+        Err(e @ (run::RunError::Stopped { .. } | run::RunError::StoppedFinishing { .. })) => {
             return Err(Interrupted(format!("{}: interrupted: {e}", out.display())).into());
         }
         r => r?,
@@ -318,7 +317,12 @@ static STOP: AtomicBool = AtomicBool::new(false);
 
 /// Ctrl-C (and SIGTERM, SIGHUP) ask the run to stop after the current chunk; a second one ends it at
 /// once (the run resumes after a kill all the same).
-fn catch_signals() {
+/// Whether a signal asked the run (or merge) to stop.
+pub(super) fn stop_asked() -> bool {
+    STOP.load(Ordering::Relaxed)
+}
+
+pub(super) fn catch_signals() {
     // Without a handler (it cannot be set), a signal kills the run, which resumes as well.
     let _ = ctrlc::set_handler(|| {
         if STOP.swap(true, Ordering::Relaxed) {
@@ -339,6 +343,13 @@ impl std::fmt::Display for Interrupted {
 
 impl std::error::Error for Interrupted {}
 
+impl Interrupted {
+    /// The message to end with.
+    pub fn new(message: String) -> Self {
+        Interrupted(message)
+    }
+}
+
 /// The write step at which the tests of interruptions abort a run (`WHIPPLE_TEST_ABORT_AT_STEP`, see
 /// `run::Fault`); never set by a user.
 fn test_fault() -> Option<run::Fault> {
@@ -351,8 +362,11 @@ fn test_fault() -> Option<run::Fault> {
 
 /// Draws the study's `[[plot]]` pictures from its complete tables.
 fn draw_plots(study: &Study, out: &std::path::Path, args: &RunArgs) -> Result<()> {
-    if !study.plots.is_empty() {
-        super::plot::draw_plots_of(out, args.font.as_deref(), args.quiet);
+    if !study.plots.is_empty()
+        && let Some(message) =
+            super::plot::draw_plots_of(out, args.font.as_deref(), args.quiet, &stop_asked)
+    {
+        return Err(Interrupted(message).into());
     }
     Ok(())
 }

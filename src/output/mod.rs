@@ -22,6 +22,7 @@ mod error;
 pub mod ipc;
 pub mod manifest;
 mod parquet;
+pub mod staged;
 
 pub use csv_file::{CsvFileWriter, CsvRows, Float, for_each_ok_value as for_each_ok_csv_value};
 pub use designs::{DesignTable, ParamColumn};

@@ -65,6 +65,13 @@ use std::path::{Path, PathBuf};
 /// What can go wrong while making a picture.
 #[derive(Debug, thiserror::Error)]
 pub enum PlotError {
+    /// Stopped by a signal (`stop` of [`study::plot_study_dir_until`]) before every picture was
+    /// drawn.
+    #[error("stopped after {drawn} of the study's pictures")]
+    Stopped {
+        /// The pictures drawn before.
+        drawn: usize,
+    },
     /// The caller's font file does not exist.
     #[error(
         "font {}: no such file (--font FILE takes a TrueType font file; without --font the \
@@ -215,21 +222,26 @@ pub(crate) trait Figure {
 }
 
 /// Draws `fig` into the file `out` of `size` pixels, in the format its extension names.
+///
+/// The picture is drawn into a temporary file beside `out` and renamed over it once complete
+/// ([`crate::output::staged::Staged`]): a failure leaves the old picture, not half of a new one.
 pub(crate) fn render(fig: &impl Figure, out: &Path, size: (u32, u32)) -> Result<Format, PlotError> {
     let format = Format::from_path(out)?;
     let wrap = |reason: DrawError| PlotError::Draw {
         path: out.to_path_buf(),
         reason,
     };
+    let staged = crate::output::staged::Staged::new(out);
+    let file = staged.path();
     match format {
         Format::Png => {
-            let root = text::CrispText::new(BitMapBackend::new(out, size)).into_drawing_area();
+            let root = text::CrispText::new(BitMapBackend::new(file, size)).into_drawing_area();
             root.fill(&WHITE).map_err(de).map_err(wrap)?;
             fig.draw(&root).map_err(wrap)?;
             root.present().map_err(de).map_err(wrap)?;
         }
         Format::Svg => {
-            let root = text::XmlText::new(SVGBackend::new(out, size)).into_drawing_area();
+            let root = text::XmlText::new(SVGBackend::new(file, size)).into_drawing_area();
             root.fill(&WHITE).map_err(de).map_err(wrap)?;
             fig.draw(&root).map_err(wrap)?;
             root.present().map_err(de).map_err(wrap)?;
@@ -244,9 +256,10 @@ pub(crate) fn render(fig: &impl Figure, out: &Path, size: (u32, u32)) -> Result<
                 root.present().map_err(de).map_err(wrap)?;
             }
             let bytes = pdf::from_svg(&svg).map_err(wrap)?;
-            std::fs::write(out, bytes).map_err(de).map_err(wrap)?;
+            std::fs::write(file, bytes).map_err(de).map_err(wrap)?;
         }
     }
+    staged.commit().map_err(de).map_err(wrap)?;
     Ok(format)
 }
 

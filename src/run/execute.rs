@@ -151,6 +151,9 @@ impl Plan<'_> {
             partial: self.partial.display().to_string(),
             err: Box::new(err),
         };
+        if stop() {
+            return Err(stopped_finishing(&self.partial, "closing the tables"));
+        }
         let mut digests = self.finish(designs).map_err(unfinished)?;
         if self.files.eigen {
             digests.extend(self.finish(eigen).map_err(unfinished)?);
@@ -161,7 +164,10 @@ impl Plan<'_> {
             self.steps
                 .next("searching from the best designs")
                 .map_err(unfinished)?;
-            let (files, summaries) = self.search().map_err(unfinished)?;
+            let (files, summaries) = self.search(stop).map_err(|e| match e {
+                e @ RunError::StoppedFinishing { .. } => e,
+                e => unfinished(e),
+            })?;
             digests.extend(files);
             summaries
         };
@@ -326,8 +332,11 @@ impl Plan<'_> {
 
     /// The study's searches, from the finished designs table in `partial/` (Arrow when there is
     /// one, else CSV), written there.
-    fn search(&self) -> Result<(Vec<TableFile>, Vec<SearchSummary>), RunError> {
-        run_searches(self.study, &self.partial)
+    fn search(
+        &self,
+        stop: &(dyn Fn() -> bool + Sync),
+    ) -> Result<(Vec<TableFile>, Vec<SearchSummary>), RunError> {
+        run_searches(self.study, &self.partial, stop)
     }
 
     /// Closes a table's files (their footers), in `partial/`; their lengths and SHA-256.
@@ -540,6 +549,7 @@ pub(super) fn checked_tables(
 pub(super) fn run_searches(
     study: &crate::study::Study,
     partial: &Path,
+    stop: &(dyn Fn() -> bool + Sync),
 ) -> Result<(Vec<TableFile>, Vec<SearchSummary>), RunError> {
     let arrow = partial.join("designs.arrow");
     let table = if arrow.exists() {
@@ -555,9 +565,21 @@ pub(super) fn run_searches(
         let candidates = super::search::best_designs(&table, spec, spec.starts.saturating_mul(8))?;
         let candidates: Vec<u64> = candidates.into_iter().map(|(i, _)| i).collect();
         let starts = super::search::feasible_starts(study, spec, &candidates, spec.starts as usize);
-        outcomes.push(super::search::search(study, k, &starts));
+        let outcome = super::search::search_until(study, k, &starts, stop);
+        if stop() {
+            return Err(stopped_finishing(partial, "searching"));
+        }
+        outcomes.push(outcome);
     }
     super::search_out::write(study, &outcomes, partial)
+}
+
+/// The error of a run stopped by a signal while `phase`, after every chunk was complete.
+pub(super) fn stopped_finishing(partial: &Path, phase: &'static str) -> RunError {
+    RunError::StoppedFinishing {
+        phase,
+        partial: partial.display().to_string(),
+    }
 }
 
 /// The last steps of a run whose tables and manifest are complete in `partial/`: each table that is

@@ -96,6 +96,17 @@ pub enum MergeError {
         /// The study's error.
         why: String,
     },
+    /// Stopped by a signal before the merged results were complete.
+    #[error(
+        "stopped while {phase}; the shards are as they were and {out} holds no merged results \
+         yet: run the same `whipple merge` again"
+    )]
+    Stopped {
+        /// What the merge was doing.
+        phase: &'static str,
+        /// The results folder.
+        out: String,
+    },
     /// Reading or writing failed, or the results folder holds something in the way.
     #[error(transparent)]
     Run(#[from] RunError),
@@ -130,6 +141,21 @@ struct Found {
 /// [`MergeError`]: no shards, shards of different runs, parts missing or duplicated, a part file
 /// missing or of another length, a results folder holding other results, I/O.
 pub fn merge(out: &Path, dirs: &[PathBuf], invocation: &Invocation) -> Result<Merged, MergeError> {
+    merge_until(out, dirs, invocation, &|| false)
+}
+
+/// [`merge`], ending at the next safe point once `stop` returns true (a signal): before each
+/// table is joined, and in the searches. The shards are untouched; a rerun merges again.
+///
+/// # Errors
+///
+/// As [`merge`]; [`MergeError::Stopped`].
+pub fn merge_until(
+    out: &Path,
+    dirs: &[PathBuf],
+    invocation: &Invocation,
+    stop: &(dyn Fn() -> bool + Sync),
+) -> Result<Merged, MergeError> {
     let clock = Session::start();
     if out.exists() && !out.is_dir() {
         return Err(RunError::Conflict {
@@ -334,6 +360,13 @@ pub fn merge(out: &Path, dirs: &[PathBuf], invocation: &Invocation) -> Result<Me
         .collect();
     let designs = design_table(&study);
     let eigen = EigenTable::new(&study.text);
+    let stopped = |phase: &'static str| MergeError::Stopped {
+        phase,
+        out: out.display().to_string(),
+    };
+    if stop() {
+        return Err(stopped("joining the designs table"));
+    }
     let mut digests = join_table(
         &study,
         &partial,
@@ -343,6 +376,9 @@ pub fn merge(out: &Path, dirs: &[PathBuf], invocation: &Invocation) -> Result<Me
         &sources,
     )?;
     if !study.analysis.eigen_speeds.is_empty() {
+        if stop() {
+            return Err(stopped("joining the eigenvalue table"));
+        }
         digests.extend(join_table(
             &study,
             &partial,
@@ -353,7 +389,10 @@ pub fn merge(out: &Path, dirs: &[PathBuf], invocation: &Invocation) -> Result<Me
         )?);
     }
     if !study.searches.is_empty() {
-        let (files, summaries) = run_searches(&study, &partial)?;
+        let (files, summaries) = run_searches(&study, &partial, stop).map_err(|e| match e {
+            RunError::StoppedFinishing { .. } => stopped("searching"),
+            e => e.into(),
+        })?;
         digests.extend(files);
         m.searches = summaries;
     }

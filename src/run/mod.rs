@@ -60,7 +60,7 @@ mod verify;
 pub use design::{evaluate, evaluate_design};
 pub use estimate::{ESTIMATE_FIRST_DESIGNS, ESTIMATE_MIN_SECONDS, Estimate, estimate};
 pub use export::{DesignBike, ExportError, Which, design_bike};
-pub use merge::{MergeError, Merged, merge};
+pub use merge::{MergeError, Merged, merge, merge_until};
 pub use parts::{SHARDS, Shard, part_count};
 pub use prepare::prepare;
 pub use sizes::{check_space, expected_sizes, expected_table_sizes, free_space};
@@ -185,6 +185,18 @@ pub enum RunError {
         designs: u64,
         /// All designs.
         of_designs: u64,
+        /// The `partial/` folder.
+        partial: String,
+    },
+    /// The run was asked to stop (a signal) after every chunk was complete, while finishing: the
+    /// chunks are kept, and a rerun does only what was left (the search again, say).
+    #[error(
+        "stopped while {phase}, after every chunk was complete; the chunks are kept in {partial}: \
+         run the same command again to finish without computing them again"
+    )]
+    StoppedFinishing {
+        /// What the run was doing.
+        phase: &'static str,
         /// The `partial/` folder.
         partial: String,
     },

@@ -326,12 +326,23 @@ impl Ord for Key {
 
 /// Runs search number `k` of the study from the designs `starts` (indices, best first).
 pub fn search(study: &Study, k: usize, starts: &[u64]) -> Outcome {
+    search_until(study, k, starts, &|| false)
+}
+
+/// [`search`], each start ending after the iteration in which `stop` returns true (a signal): the
+/// outcome is then incomplete, and the caller discards it.
+pub fn search_until(
+    study: &Study,
+    k: usize,
+    starts: &[u64],
+    stop: &(dyn Fn() -> bool + Sync),
+) -> Outcome {
     let spec = &study.searches[k];
     let vars = variables(study);
     let traces: Vec<Vec<SearchRow>> = starts
         .par_iter()
         .enumerate()
-        .map(|(s, &design)| refine(study, spec, &vars, k as u32, s as u32, design))
+        .map(|(s, &design)| refine(study, spec, &vars, (k as u32, s as u32), design, stop))
         .collect();
     let rows: Vec<SearchRow> = traces.into_iter().flatten().collect();
     let optima = distinct_optima(&rows, &vars, spec.direction);
@@ -390,9 +401,9 @@ fn refine(
     study: &Study,
     spec: &SearchSpec,
     vars: &[Variable],
-    search: u32,
-    start: u32,
+    (search, start): (u32, u32),
     design: u64,
+    stop: &(dyn Fn() -> bool + Sync),
 ) -> Vec<SearchRow> {
     let base = study.values(design);
     let y0: Vec<f64> = vars.iter().map(|v| v.coordinate_of(&base)).collect();
@@ -432,7 +443,7 @@ fn refine(
         Direction::Minimize => c,
     };
     let mut best = (base, cost.cost_of(f0));
-    let (status, last) = drive(&cost, simplex, spec, |step, y, c| {
+    let (status, last) = drive(&cost, simplex, spec, stop, |step, y, c| {
         if c < best.1 {
             best = (cost.values(y), c);
             let n = cost.evaluations.get();
@@ -460,6 +471,7 @@ fn drive(
     cost: &Cost<'_>,
     simplex: Vec<Vec<f64>>,
     spec: &SearchSpec,
+    stop: &(dyn Fn() -> bool + Sync),
     mut seen: impl FnMut(u32, &[f64], f64),
 ) -> (&'static str, u32) {
     let Ok(mut solver) = NelderMead::new(simplex).with_sd_tolerance(spec.tolerance) else {
@@ -477,6 +489,9 @@ fn drive(
         }
         if cost.evaluations.get() >= spec.budget {
             return ("budget", step);
+        }
+        if stop() {
+            return ("stopped", step);
         }
         if <NelderMead<Vec<f64>, f64> as Solver<CostRef<'_, '_>, _>>::terminate(&mut solver, &state)
             .terminated()

@@ -35,6 +35,7 @@ mod search;
 mod sensitivity;
 mod shards;
 mod shipped;
+mod signals;
 mod simulate;
 mod stderr;
 mod study;

@@ -363,13 +363,27 @@ pub fn draw(
 /// `[[plot]]`, checked as [`parse_plots`] does against the table's parameters and result columns),
 /// and those of [`draw`].
 pub fn plot_study_dir(results_dir: &Path, font: Option<&Path>) -> Result<Vec<PathBuf>, PlotError> {
+    plot_study_dir_until(results_dir, font, &|| false)
+}
+
+/// [`plot_study_dir`], stopping before the next picture once `stop` returns true (a signal):
+/// [`PlotError::Stopped`]; the pictures drawn are complete (each is renamed into place whole).
+///
+/// # Errors
+///
+/// As [`plot_study_dir`]; [`PlotError::Stopped`].
+pub fn plot_study_dir_until(
+    results_dir: &Path,
+    font: Option<&Path>,
+    stop: &dyn Fn() -> bool,
+) -> Result<Vec<PathBuf>, PlotError> {
     let text = study_text_of(results_dir)?;
     let source = recorded_source(results_dir);
     let doc = Document::parse(&source, &text).map_err(PlotError::Spec)?;
     if doc.root().get("plot").is_none() {
         return Ok(Vec::new());
     }
-    plot_run(results_dir, &doc, &doc, font)
+    plot_run(results_dir, &doc, &doc, font, stop)
 }
 
 /// The study file a run recorded in its manifest (for messages), else its `designs.arrow`.
@@ -402,7 +416,7 @@ pub fn plot_study_text(
     let own_text = study_text_of(results_dir)?;
     let own_doc =
         Document::parse(recorded_source(results_dir), &own_text).map_err(PlotError::Spec)?;
-    plot_run(results_dir, &own_doc, &doc, font)
+    plot_run(results_dir, &own_doc, &doc, font, &|| false)
 }
 
 /// Draws the `[[plot]]`s of `plots` from the run in `results_dir`, whose own study text is `own`.
@@ -411,6 +425,7 @@ fn plot_run(
     own: &Document<'_>,
     plots: &Document<'_>,
     font: Option<&Path>,
+    stop: &dyn Fn() -> bool,
 ) -> Result<Vec<PathBuf>, PlotError> {
     let table_path = results_dir.join("designs.arrow");
     // The run's own study: its name, speeds and axes, checked as a study load checks them (its bike
@@ -483,6 +498,11 @@ fn plot_run(
     let out_dir = results_dir.join("plots");
     let mut written = Vec::new();
     for spec in &specs {
+        if stop() {
+            return Err(PlotError::Stopped {
+                drawn: written.len(),
+            });
+        }
         if spec.kind == PlotKind::Scatter {
             // Only the columns drawn, and the count of stable intervals for the colours.
             let mut wanted: Vec<String> = Vec::new();
