@@ -14,6 +14,7 @@ fn bytes(b: u64) -> String {
 /// designs), each table's size, the free space of the results folder's disk.
 pub fn estimates(study: &Study, out: Option<&std::path::Path>) -> Result<String> {
     let e = run::estimate(study)?;
+    let searches = run::estimate_searches(study);
     let mut s = String::new();
     let _ = writeln!(
         s,
@@ -23,6 +24,40 @@ pub fn estimates(study: &Study, out: Option<&std::path::Path>) -> Result<String>
         e.threads,
         e.designs_timed
     );
+    for (spec, se) in study.searches.iter().zip(&searches) {
+        let _ = writeln!(
+            s,
+            "  search `{} {}`: at most {} ({} evaluations of {:.2} ms: {} starts × budget {}, and \
+             the starts among the {} best), less where it converges",
+            match spec.direction {
+                whipple::study::Direction::Maximize => "maximize",
+                whipple::study::Direction::Minimize => "minimize",
+            },
+            spec.objective,
+            duration(se.wall_seconds),
+            grouped(se.evaluations),
+            se.seconds_each * 1e3,
+            spec.starts.min(study.designs()),
+            spec.budget,
+            spec.starts.saturating_mul(8).min(study.designs())
+        );
+        if se.wall_seconds > 86_400.0 {
+            let _ = writeln!(
+                s,
+                "  warning: this search can run for {} on this machine: lower its `budget` or \
+                 `starts`, or loosen its `tolerance`",
+                duration(se.wall_seconds)
+            );
+        }
+    }
+    if !searches.is_empty() {
+        let all = e.wall_seconds + searches.iter().map(|x| x.wall_seconds).sum::<f64>();
+        let _ = writeln!(
+            s,
+            "  estimated time with the searches: at most {}",
+            duration(all)
+        );
+    }
     for (file, b) in run::expected_table_sizes(study) {
         let approx = if file.ends_with(".parquet") {
             "≤"
@@ -40,6 +75,21 @@ pub fn estimates(study: &Study, out: Option<&std::path::Path>) -> Result<String>
     match run::free_space(&disk) {
         Ok(free) => {
             let _ = writeln!(s, "  free space on {}: {}", disk.display(), bytes(free));
+            // `run` refuses to start where its tables cannot fit: say so here already.
+            let total = run::expected_table_sizes(study)
+                .iter()
+                .fold(0u64, |a, (_, b)| a.saturating_add(*b));
+            if total > free {
+                let _ = writeln!(
+                    s,
+                    "  warning: the tables (about {}) do not fit the free space of {} ({}): `whipple \
+                     run` will refuse to start there; free space, choose another disk with --out, \
+                     or ask for fewer designs, speeds or formats",
+                    bytes(total),
+                    disk.display(),
+                    bytes(free)
+                );
+            }
         }
         Err(err) => {
             let _ = writeln!(s, "  free space on {}: unknown ({err})", disk.display());
@@ -59,7 +109,8 @@ fn duration(secs: f64) -> String {
         0 => "under 1 s".to_string(),
         1..60 => format!("{s} s"),
         60..3600 => format!("{} min {:02} s", s / 60, s % 60),
-        _ => format!("{} h {:02} min", s / 3600, s / 60 % 60),
+        3600..172_800 => format!("{} h {:02} min", s / 3600, s / 60 % 60),
+        _ => format!("{} days {} h", s / 86_400, s / 3600 % 24),
     }
 }
 

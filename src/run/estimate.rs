@@ -4,6 +4,11 @@
 //! and CSV text as the study's formats ask),
 //! timed; 1024 designs first, twice as many until the timing takes at least
 //! [`ESTIMATE_MIN_SECONDS`] or every design has been computed.
+//!
+//! Memory stays bounded whatever the study asks: an eigenvalue table of more than
+//! [`EIGEN_SPEEDS_TIMED`] speeds is timed at that many of its speeds (spread over them) and once
+//! without, and its cost per speed scaled to all of them (a 10⁵-speed table would otherwise hold
+//! 10⁸ rows per round); Parquet is encoded block by block and dropped, never all batches at once.
 
 use std::time::Instant;
 
@@ -12,6 +17,7 @@ use rayon::prelude::*;
 use super::{RunError, design_table, evaluate_design};
 use arrow_array::RecordBatch;
 
+use crate::analysis::AnalysisSpec;
 use crate::output::{EigenTable, Format, ParquetCompression, Rows, ipc, parquet_encoder};
 use crate::study::{Study, spread};
 
@@ -21,6 +27,8 @@ pub const ESTIMATE_FIRST_DESIGNS: u64 = 1024;
 pub const ESTIMATE_MIN_SECONDS: f64 = 0.2;
 /// Designs per block of the estimate, as a rayon task.
 const BLOCK: u64 = 256;
+/// The most eigenvalue-table speeds computed per design by the estimate (see the module).
+pub const EIGEN_SPEEDS_TIMED: usize = 64;
 
 /// What [`estimate`] measured.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -45,12 +53,35 @@ pub struct Estimate {
 /// [`RunError::Encode`] when a block's rows do not make a batch (a bug).
 pub fn estimate(study: &Study) -> Result<Estimate, RunError> {
     let total = study.designs();
+    let speeds = study.analysis.eigen_speeds.len();
+    // A long eigenvalue table: timed at a few of its speeds, and without.
+    let (timed, without) = if speeds > EIGEN_SPEEDS_TIMED {
+        let mut few = study.analysis.clone();
+        few.eigen_speeds = (0..EIGEN_SPEEDS_TIMED as u64)
+            .map(|j| {
+                study.analysis.eigen_speeds
+                    [spread(j, EIGEN_SPEEDS_TIMED as u64, speeds as u64) as usize]
+            })
+            .collect();
+        let mut none = study.analysis.clone();
+        none.eigen_speeds.clear();
+        (few, Some(none))
+    } else {
+        (study.analysis.clone(), None)
+    };
     let mut n = ESTIMATE_FIRST_DESIGNS.min(total);
     loop {
         let start = Instant::now();
-        time_designs(study, n)?;
-        let seconds = start.elapsed().as_secs_f64();
+        time_designs(study, &timed, n)?;
+        let mut seconds = start.elapsed().as_secs_f64();
         if seconds >= ESTIMATE_MIN_SECONDS || n >= total {
+            if let Some(none) = &without {
+                let start = Instant::now();
+                time_designs(study, none, n)?;
+                let base = start.elapsed().as_secs_f64();
+                let per_speed = (seconds - base).max(0.0) / EIGEN_SPEEDS_TIMED as f64;
+                seconds = base + per_speed * speeds as f64;
+            }
             let rate = n as f64 / seconds.max(1e-9);
             return Ok(Estimate {
                 designs_timed: n,
@@ -64,20 +95,19 @@ pub fn estimate(study: &Study) -> Result<Estimate, RunError> {
     }
 }
 
-/// Computes `n` designs spread over the study, with their tables' bytes, and drops them.
-fn time_designs(study: &Study, n: u64) -> Result<(), RunError> {
+/// Computes `n` designs spread over the study with `analysis`, with their tables' bytes, and drops
+/// them.
+fn time_designs(study: &Study, analysis: &AnalysisSpec, n: u64) -> Result<(), RunError> {
     let total = study.designs();
     let designs = design_table(study);
     let eigen = EigenTable::new(&study.text);
     let arrow = study.formats.contains(&Format::Arrow) || study.formats.contains(&Format::Parquet);
     let csv = study.formats.contains(&Format::Csv);
     let parquet = study.formats.contains(&Format::Parquet);
-    let with_eigen = !study.analysis.eigen_speeds.is_empty();
-    // Each block's batches (designs, eigenvalues) where Parquet is written, encoded together after.
-    type Batches = Vec<(RecordBatch, Option<RecordBatch>)>;
-    let blocks: Vec<Batches> = (0..n.div_ceil(BLOCK))
+    let with_eigen = !analysis.eigen_speeds.is_empty();
+    (0..n.div_ceil(BLOCK))
         .into_par_iter()
-        .map(|b| -> Result<Batches, RunError> {
+        .try_for_each(|b| -> Result<(), RunError> {
             let (lo, hi) = (b * BLOCK, ((b + 1) * BLOCK).min(n));
             let first = spread(lo, n, total);
             let mut rows = Rows::with_capacity(first, study.param_count(), (hi - lo) as usize);
@@ -89,7 +119,7 @@ fn time_designs(study: &Study, n: u64) -> Result<(), RunError> {
                 study.values_into(&cursor, &mut rows.values);
                 let r = evaluate_design(
                     study,
-                    &study.analysis,
+                    analysis,
                     &bike,
                     &rows.values[at..],
                     cursor.index,
@@ -99,7 +129,7 @@ fn time_designs(study: &Study, n: u64) -> Result<(), RunError> {
                 rows.records.push(r);
             }
             let bad = |err| RunError::Encode { first, err };
-            let mut kept = Vec::new();
+            let mut kept: Vec<RecordBatch> = Vec::new();
             if arrow {
                 let batch = designs.batch(&rows).map_err(bad)?;
                 std::hint::black_box(ipc::encode(&batch).map_err(bad)?);
@@ -111,7 +141,8 @@ fn time_designs(study: &Study, n: u64) -> Result<(), RunError> {
                     None
                 };
                 if parquet {
-                    kept.push((batch, eigen_batch));
+                    kept.push(batch);
+                    kept.extend(eigen_batch);
                 }
             }
             if csv {
@@ -122,23 +153,63 @@ fn time_designs(study: &Study, n: u64) -> Result<(), RunError> {
                 }
                 std::hint::black_box(text);
             }
-            Ok(kept)
+            // Parquet: this block's row groups, encoded and dropped (a run encodes a chunk's).
+            for batch in &kept {
+                let at = |err| RunError::Parquet { err };
+                let mut encoder =
+                    parquet_encoder(&batch.schema(), ParquetCompression::Snappy).map_err(at)?;
+                std::hint::black_box(encoder.encode(&[batch]).map_err(at)?);
+                std::hint::black_box(encoder.finish().map_err(at)?);
+            }
+            Ok(())
         })
-        .collect::<Result<_, _>>()?;
-    // Parquet: the row groups of all of them, the columns in parallel, as a run encodes a chunk's.
-    let batches: Batches = blocks.into_iter().flatten().collect();
-    let designs_batches: Vec<&RecordBatch> = batches.iter().map(|b| &b.0).collect();
-    let eigen_batches: Vec<&RecordBatch> = batches.iter().filter_map(|b| b.1.as_ref()).collect();
-    for group in [designs_batches, eigen_batches] {
-        if let Some(first) = group.first() {
-            let at = |err| RunError::Parquet { err };
-            let mut encoder =
-                parquet_encoder(&first.schema(), ParquetCompression::Snappy).map_err(at)?;
-            std::hint::black_box(encoder.encode(&group).map_err(at)?);
-            std::hint::black_box(encoder.finish().map_err(at)?);
-        }
-    }
-    Ok(())
+}
+
+/// What [`estimate_searches`] measured of one search.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SearchEstimate {
+    /// The most evaluations it can spend: its starts (looked for among 8× as many of the best)
+    /// and `starts × budget` (each start may pass its budget by one simplex, n + 1 points).
+    pub evaluations: u64,
+    /// One evaluation's time on this machine (seconds).
+    pub seconds_each: f64,
+    /// The most wall time it can take (seconds): the starts run in parallel, each on its own.
+    pub wall_seconds: f64,
+}
+
+/// Times an evaluation of each of the study's searches (a design with margins and the margin
+/// certificate, at up to 64 designs spread over the study) and bounds its wall time by its budget.
+/// A search may converge long before its budget; the bound is what `check` warns of.
+pub fn estimate_searches(study: &Study) -> Vec<SearchEstimate> {
+    let total = study.designs();
+    let axes = super::search::variables(study).len() as u64;
+    let threads = rayon::current_num_threads().max(1) as u64;
+    study
+        .searches
+        .iter()
+        .map(|spec| {
+            let n = 64.min(total).max(1);
+            let start = Instant::now();
+            for j in 0..n {
+                let values = study.values(spread(j, n, total));
+                std::hint::black_box(super::search::objective(study, spec, &values));
+            }
+            let each = start.elapsed().as_secs_f64() / n as f64;
+            let per_start = spec.budget.saturating_add(axes + 1);
+            // Starts are designs of the table: no more than it has.
+            let starts = spec.starts.min(total);
+            let candidates = spec.starts.saturating_mul(8).min(total);
+            let evaluations = starts.saturating_mul(per_start).saturating_add(candidates);
+            let rounds = starts.div_ceil(threads);
+            let wall =
+                each * (rounds as f64 * per_start as f64 + candidates as f64 / threads as f64);
+            SearchEstimate {
+                evaluations,
+                seconds_each: each,
+                wall_seconds: wall,
+            }
+        })
+        .collect()
 }
 
 #[cfg(test)]

@@ -58,7 +58,10 @@ mod tables;
 mod verify;
 
 pub use design::{evaluate, evaluate_design};
-pub use estimate::{ESTIMATE_FIRST_DESIGNS, ESTIMATE_MIN_SECONDS, Estimate, estimate};
+pub use estimate::{
+    ESTIMATE_FIRST_DESIGNS, ESTIMATE_MIN_SECONDS, Estimate, SearchEstimate, estimate,
+    estimate_searches,
+};
 pub use export::{DesignBike, ExportError, Which, design_bike};
 pub use merge::{MergeError, Merged, merge, merge_until};
 pub use parts::{SHARDS, Shard, part_count};

@@ -181,3 +181,99 @@ fn a_parquet_only_merge_without_plots_says_nothing_of_plots() {
     assert_eq!(stderr(&o), "");
     assert!(out.join("designs.parquet").is_file());
 }
+
+#[test]
+fn check_of_a_huge_eigenvalue_table_stays_in_bounded_memory() {
+    let dir = scratch("check-memory");
+    let study = benchmark_study(
+        &dir,
+        "huge",
+        r#"
+[[axis]]
+param = "c"
+linspace = { from = 0.0, to = 0.1, count = 1000 }
+
+[[axis]]
+param = "w"
+linspace = { from = 0.9, to = 1.2, count = 1000 }
+
+[analysis]
+speeds = { from = 0.0, to = 10.0 }
+eigenvalues = { count = 100000 }
+
+[output]
+formats = ["arrow", "csv", "parquet"]
+"#,
+    );
+    // Under 2 GB of address space (the estimate used to build 10⁸ eigenvalue rows per round).
+    let o = std::process::Command::new("sh")
+        .arg("-c")
+        .arg(format!(
+            "ulimit -v 2000000 && exec {} check {}",
+            env!("CARGO_BIN_EXE_whipple"),
+            study.display()
+        ))
+        .output()
+        .unwrap();
+    let (out, err) = (String::from_utf8_lossy(&o.stdout), stderr(&o));
+    assert_eq!(o.status.code(), Some(0), "{out}{err}");
+    assert!(out.contains("estimated time on this machine"), "{out}");
+    // 4·10¹¹ eigenvalue rows cannot fit this disk: check says so, as run would refuse.
+    assert!(
+        out.contains("do not fit the free space") && out.contains("will refuse to start"),
+        "{out}"
+    );
+}
+
+#[test]
+fn check_bounds_each_search_by_its_budget_and_warns_of_one_that_runs_for_days() {
+    let dir = scratch("check-search");
+    let study = |name: &str, count: u64, starts: u64, budget: u64| {
+        benchmark_study(
+            &dir,
+            name,
+            &format!(
+                r#"
+[[axis]]
+param = "c"
+linspace = {{ from = 0.0, to = 0.1, count = {count} }}
+
+[[axis]]
+param = "w"
+linspace = {{ from = 0.9, to = 1.2, count = 5 }}
+
+[analysis]
+speeds = {{ from = 0.0, to = 10.0 }}
+
+[[search]]
+objective = "minimize weave_speed"
+starts = {starts}
+budget = {budget}
+"#
+            ),
+        )
+    };
+    let check = |p: &Path| {
+        let o = whipple().arg("check").arg(p).output().unwrap();
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+        String::from_utf8_lossy(&o.stdout).into_owned()
+    };
+    // 4 starts × (budget 50 + 3 points of a 2-axis simplex) + the starts among 32 of the best.
+    let small = check(&study("small", 20, 4, 50));
+    assert!(
+        small.contains("search `minimize weave_speed`: at most")
+            && small.contains("(244 evaluations of")
+            && small.contains("4 starts × budget 50, and the starts among the 32 best")
+            && small.contains("estimated time with the searches: at most"),
+        "{small}"
+    );
+    assert!(!small.contains("warning"), "{small}");
+    // 10 000 starts of ten million evaluations each, and the starts among all 10 000 designs.
+    let big = check(&study("big", 2000, 10_000, 10_000_000));
+    assert!(
+        big.contains("(100 000 040 000 evaluations of")
+            && big.contains("among the 10000 best")
+            && big.contains("warning: this search can run for"),
+        "{big}"
+    );
+}
