@@ -61,6 +61,20 @@ fn header(schema: &SchemaRef) -> Result<Vec<u8>, ArrowError> {
     Ok(w.get_ref().clone())
 }
 
+/// The bytes an IPC file of `schema` takes besides its rows: the header and the footer, each with
+/// the schema (its field metadata and the study text it carries) — for the size estimates: a part
+/// of the dataset layout has these bytes too.
+pub fn file_overhead(schema: &SchemaRef) -> u64 {
+    let mut w = match FileWriter::try_new(Vec::new(), schema) {
+        Ok(w) => w,
+        Err(_) => return 0,
+    };
+    if w.finish().is_err() {
+        return 0;
+    }
+    w.get_ref().len() as u64
+}
+
 /// An Arrow IPC file being written, that can be resumed after an interruption.
 #[derive(Debug)]
 pub struct IpcFileWriter {

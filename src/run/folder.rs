@@ -85,6 +85,46 @@ pub(super) fn check(out: &Path, fresh: bool) -> Result<(), RunError> {
     })
 }
 
+/// Refuses a results folder `out` inside one of the folders another results folder's run writes
+/// (`X/partial`, `X/shards`, `X/best/…`, …, where `X` holds a manifest, a run's state or shards):
+/// `whipple run OTHER --out X/partial --fresh` would replace a live run's files.
+///
+/// # Errors
+///
+/// [`RunError::Conflict`] naming the results folder.
+pub(super) fn not_inside_another(out: &Path) -> Result<(), RunError> {
+    let Ok(abs) = std::path::absolute(out) else {
+        return Ok(());
+    };
+    let parts: Vec<Component> = abs.components().collect();
+    for k in 1..parts.len() {
+        let Component::Normal(child) = parts[k] else {
+            continue;
+        };
+        if !FOLDERS.iter().any(|f| child == std::ffi::OsStr::new(f)) {
+            continue;
+        }
+        let holder: std::path::PathBuf = parts[..k].iter().collect();
+        let results = holder.join("manifest.json").exists()
+            || holder.join(PARTIAL).join("state.json").exists()
+            || holder.join(super::parts::SHARDS).is_dir();
+        if results {
+            return Err(RunError::Conflict {
+                dir: out.display().to_string(),
+                what: format!(
+                    "it is inside the results folder {} (its {}/ folder, which whipple writes \
+                     there); a results folder inside another run's would replace that run's \
+                     files: choose a folder outside {}",
+                    holder.display(),
+                    child.to_string_lossy(),
+                    holder.display()
+                ),
+            });
+        }
+    }
+    Ok(())
+}
+
 /// The entries under `dir` (and `dir` itself) that are not plain, to `depth` folders down.
 fn walk(dir: &Path, depth: usize, found: &mut Vec<(std::path::PathBuf, String)>) {
     if let Some(what) = not_plain(dir) {

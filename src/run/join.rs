@@ -117,6 +117,9 @@ pub(super) fn join_table(
                 err,
             })
         };
+        // The run's blocks: Parquet's pages follow the batches it is given, so the rows of a part
+        // read back from Parquet (batches of a row group) are cut again where the run's blocks end.
+        let mut blocks = Reblock::new(study);
         for (dir, files) in sources {
             let batches: Box<dyn Iterator<Item = Result<arrow_array::RecordBatch, TableError>>> =
                 match part(dir, files, Format::Arrow) {
@@ -131,9 +134,15 @@ pub(super) fn join_table(
                     }
                 };
             for b in batches {
-                let groups = encoder.encode(&[&b?]).map_err(at)?;
-                w.append(groups)?;
+                for block in blocks.push(b?).map_err(|e| TableError::arrow(&path, e))? {
+                    let groups = encoder.encode(&[&block]).map_err(at)?;
+                    w.append(groups)?;
+                }
             }
+        }
+        if let Some(block) = blocks.finish().map_err(|e| TableError::arrow(&path, e))? {
+            let groups = encoder.encode(&[&block]).map_err(at)?;
+            w.append(groups)?;
         }
         w.finish(encoder)?;
         written.push(path);
@@ -148,6 +157,78 @@ pub(super) fn join_table(
             Running::open(p, 0)?.finish(name)
         })
         .collect()
+}
+
+/// Rows in design order (the first column the design index) cut into the blocks a run computes:
+/// [`super::BLOCKS_PER_CHUNK`] per chunk of the study, each the rows of its designs.
+struct Reblock {
+    chunk: u64,
+    block: u64,
+    /// The rows of the block being gathered, and its (chunk, block).
+    pending: Vec<arrow_array::RecordBatch>,
+    at: Option<(u64, u64)>,
+}
+
+impl Reblock {
+    fn new(study: &Study) -> Self {
+        let chunk = study.chunk.max(1);
+        Reblock {
+            chunk,
+            block: chunk.div_ceil(super::BLOCKS_PER_CHUNK).max(1),
+            pending: Vec::new(),
+            at: None,
+        }
+    }
+
+    /// The blocks that `batch` completes (whole, one batch each).
+    fn push(
+        &mut self,
+        batch: arrow_array::RecordBatch,
+    ) -> Result<Vec<arrow_array::RecordBatch>, arrow_schema::ArrowError> {
+        use arrow_array::Array;
+        let design = batch
+            .column(0)
+            .as_any()
+            .downcast_ref::<arrow_array::UInt64Array>()
+            .ok_or_else(|| {
+                arrow_schema::ArrowError::SchemaError("the first column is not `design`".into())
+            })?
+            .clone();
+        let (chunk, block) = (self.chunk, self.block);
+        let of = |d: u64| (d / chunk, d % chunk / block);
+        let mut done = Vec::new();
+        let mut i = 0;
+        while i < design.len() {
+            let key = of(design.value(i));
+            let mut j = i + 1;
+            while j < design.len() && of(design.value(j)) == key {
+                j += 1;
+            }
+            if self.at != Some(key) {
+                if let Some(b) = self.take()? {
+                    done.push(b);
+                }
+                self.at = Some(key);
+            }
+            self.pending.push(batch.slice(i, j - i));
+            i = j;
+        }
+        Ok(done)
+    }
+
+    fn take(&mut self) -> Result<Option<arrow_array::RecordBatch>, arrow_schema::ArrowError> {
+        let Some(first) = self.pending.first() else {
+            return Ok(None);
+        };
+        let whole = arrow_select::concat::concat_batches(&first.schema(), &self.pending)?;
+        self.pending.clear();
+        Ok(Some(whole))
+    }
+
+    /// The last block.
+    fn finish(mut self) -> Result<Option<arrow_array::RecordBatch>, arrow_schema::ArrowError> {
+        self.take()
+    }
 }
 
 fn no_part(dir: &Path, table: &str) -> RunError {

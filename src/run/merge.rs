@@ -170,6 +170,7 @@ pub fn merge_until(
             unfinished: " (it is not a folder)".to_string(),
         });
     }
+    super::folder::not_inside_another(out)?;
     fs::create_dir_all(out).map_err(|e| io_err(out, e))?;
     super::folder::check(out, false)?;
     for d in dirs {

@@ -230,6 +230,7 @@ pub(super) fn prepare_parts<'s>(
     out: &Path,
     opts: Options,
 ) -> Result<Prepared<'s>, RunError> {
+    super::folder::not_inside_another(out)?;
     fs::create_dir_all(out).map_err(|e| io_err(out, e))?;
     let dir = out.display().to_string();
     let lock = File::open(out).map_err(|e| io_err(out, e))?;

@@ -26,6 +26,7 @@ pub fn prepare<'s>(study: &'s Study, out: &Path, opts: Options) -> Result<Prepar
     if opts.shard.is_some() || study.layout == Layout::Dataset {
         return super::parts::prepare_parts(study, out, opts);
     }
+    super::folder::not_inside_another(out)?;
     fs::create_dir_all(out).map_err(|e| io_err(out, e))?;
     let dir = out.display().to_string();
     let lock = File::open(out).map_err(|e| io_err(out, e))?;

@@ -50,10 +50,28 @@ pub fn expected_table_sizes(study: &Study) -> Vec<(String, u64)> {
         true => format!("{table}/*.{}", f.extension()),
         false => format!("{table}.{}", f.extension()),
     };
+    // Each Arrow file carries its schema twice (header, footer) with the study text, a Parquet file
+    // once as Arrow IPC in base64 beside the text itself: about 7/6 of that. Once per file, and the
+    // dataset layout has a file per part.
+    let files = if dataset { super::part_count(study) } else { 1 };
+    let overhead = |schema: &arrow_schema::SchemaRef, f: Format| -> u64 {
+        let arrow = crate::output::ipc::file_overhead(schema);
+        let each = match f {
+            Format::Arrow => arrow,
+            Format::Parquet => arrow.saturating_mul(7) / 6,
+            Format::Csv => 0,
+        };
+        each.saturating_mul(files)
+    };
+    let design_schema = super::design_table(study).schema;
+    let eigen_schema = crate::output::EigenTable::new(&study.text).schema;
     let mut out = Vec::new();
     for (f, b) in expected_sizes(study) {
         if formats.contains(&f) {
-            out.push((name("designs", f), b));
+            out.push((
+                name("designs", f),
+                b.saturating_add(overhead(&design_schema, f)),
+            ));
         }
     }
     let speeds = study.analysis.eigen_speeds.len() as u64;
@@ -68,7 +86,11 @@ pub fn expected_table_sizes(study: &Study) -> Vec<(String, u64)> {
                     Format::Arrow | Format::Parquet => 43,
                     Format::Csv => digits + 3 * 19 + 8 + 1,
                 };
-                out.push((name("eigenvalues", f), rows.saturating_mul(row)));
+                out.push((
+                    name("eigenvalues", f),
+                    rows.saturating_mul(row)
+                        .saturating_add(overhead(&eigen_schema, f)),
+                ));
             }
         }
     }

@@ -277,3 +277,118 @@ budget = {budget}
         "{big}"
     );
 }
+
+#[test]
+fn the_size_estimates_count_the_study_text_each_part_file_carries() {
+    let dir = scratch("text-in-parts");
+    let description = "x".repeat(1_000_000);
+    let study = benchmark_study(
+        &dir,
+        "described",
+        &format!(
+            r#"description = "{description}"
+
+[[axis]]
+param = "c"
+linspace = {{ from = 0.0, to = 0.1, count = 40 }}
+
+[analysis]
+speeds = {{ from = 0.0, to = 10.0 }}
+
+[output]
+formats = ["arrow", "parquet"]
+layout = "dataset"
+part_designs = 10
+
+[run]
+chunk = 5
+"#
+        ),
+    );
+    let out = dir.join("out");
+    run_study(&study, &out, &["--quiet"]);
+    let held = |ext: &str| -> f64 {
+        std::fs::read_dir(out.join("designs"))
+            .unwrap()
+            .map(|e| e.unwrap())
+            .filter(|e| e.file_name().to_string_lossy().ends_with(ext))
+            .map(|e| e.metadata().unwrap().len())
+            .sum::<u64>() as f64
+    };
+    let o = whipple().arg("check").arg(&study).output().unwrap();
+    let text = String::from_utf8_lossy(&o.stdout).into_owned();
+    let estimated = |file: &str| -> f64 {
+        let line = text
+            .lines()
+            .find(|l| l.contains(&format!("estimated size of {file}:")))
+            .unwrap_or_else(|| panic!("{text}"));
+        let mb: f64 = line
+            .split_whitespace()
+            .rev()
+            .nth(1)
+            .unwrap()
+            .parse()
+            .unwrap();
+        assert!(line.ends_with(" MB"), "{line}");
+        mb * 1e6
+    };
+    // Four parts, each with the 1 MB text twice (Arrow) or about 2.3 times (Parquet).
+    for (file, ext) in [
+        ("designs/*.arrow", ".arrow"),
+        ("designs/*.parquet", ".parquet"),
+    ] {
+        let (e, h) = (estimated(file), held(ext));
+        assert!(h > 7e6, "{file}: {h} bytes");
+        assert!(
+            (e - h).abs() < 0.05 * h,
+            "{file}: estimated {e}, written {h}"
+        );
+    }
+}
+
+#[test]
+fn a_parquet_only_study_merged_from_shards_is_byte_identical_to_one_machine() {
+    let dir = scratch("parquet-bytes");
+    let study = benchmark_study(
+        &dir,
+        "pq-bytes",
+        r#"
+[sample]
+method = "sobol"
+count = 60000
+
+[[axis]]
+param = "c"
+uniform = { from = -0.05, to = 0.15 }
+
+[[axis]]
+param = "w"
+uniform = { from = 0.8, to = 1.3 }
+
+[analysis]
+speeds = { from = 0.0, to = 10.0 }
+
+[output]
+formats = ["parquet"]
+part_designs = 16384
+"#,
+    );
+    let one = dir.join("one");
+    run_study(&study, &one, &["--quiet"]);
+    let sharded = dir.join("sharded");
+    for k in 0..3 {
+        run_study(&study, &sharded, &["--shard", &format!("{k}/3"), "--quiet"]);
+    }
+    let o = whipple()
+        .arg("merge")
+        .arg(&sharded)
+        .arg("--quiet")
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(
+        crate::support::read(&one.join("designs.parquet"))
+            == crate::support::read(&sharded.join("designs.parquet")),
+        "designs.parquet differs"
+    );
+}

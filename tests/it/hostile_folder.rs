@@ -225,3 +225,37 @@ fn a_fifo_or_a_device_at_manifest_json_is_refused_without_hanging() {
     });
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
 }
+
+#[test]
+fn a_results_folder_inside_another_runs_partial_folder_is_refused() {
+    let dir = scratch("nested");
+    let out = dir.join("out");
+    interrupted(&out);
+    let before = std::fs::read(out.join("partial/state.json")).unwrap();
+    let other = benchmark_study(
+        &dir,
+        "other",
+        "[[axis]]\nparam = \"c\"\nvalues = [0.0, 0.1]\n[analysis]\nspeeds = { from = 0.0, to = 10.0 }\n",
+    );
+    for inner in ["partial", "shards"] {
+        let o = run_unchecked(&other, &out.join(inner), &["--fresh"]);
+        refused(
+            &o,
+            "is inside the results folder",
+            &format!("its {inner}/ folder"),
+        );
+    }
+    let o = whipple()
+        .arg("merge")
+        .arg(out.join("partial"))
+        .output()
+        .unwrap();
+    refused(&o, "is inside the results folder", "its partial/ folder");
+    assert_eq!(
+        std::fs::read(out.join("partial/state.json")).unwrap(),
+        before
+    );
+    // The interrupted run resumes to its own complete tables.
+    let o = run_unchecked(&grid_study(), &out, &[]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+}
