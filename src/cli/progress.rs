@@ -148,6 +148,12 @@ pub fn parse_period(text: &str) -> Result<Duration, String> {
     if secs.is_nan() || secs <= 0.0 {
         return Err(format!("`{text}`: the period must be above 0 seconds"));
     }
+    // A line takes a write and a lock: more than a hundred a second is noise, not progress.
+    if secs < 0.01 {
+        return Err(format!(
+            "`{text}`: the period must be at least 0.01 seconds (a line every 10 ms)"
+        ));
+    }
     Duration::try_from_secs_f64(secs)
         .ok()
         .filter(|d| *d <= Duration::from_secs(1_000_000_000))

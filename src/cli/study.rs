@@ -90,6 +90,13 @@ pub fn run(args: RunArgs) -> Result<()> {
         Some(n) => n as usize,
         None => super::shard::default_threads(&super::shard::env_var),
     };
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    if threads > 2 * cores && !args.quiet {
+        eprintln!(
+            "note: {threads} worker threads on {cores} cores: more threads than cores only share \
+             them (and each holds a chunk's rows); leave --threads out to use every core"
+        );
+    }
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
@@ -351,8 +358,12 @@ impl Interrupted {
 }
 
 /// The write step at which the tests of interruptions abort a run (`WHIPPLE_TEST_ABORT_AT_STEP`, see
-/// `run::Fault`); never set by a user.
+/// `run::Fault`); never set by a user, and read only by a build with debug assertions (the one
+/// `cargo test` runs): a release binary ignores it.
 fn test_fault() -> Option<run::Fault> {
+    if !cfg!(debug_assertions) {
+        return None;
+    }
     let step = std::env::var("WHIPPLE_TEST_ABORT_AT_STEP").ok()?;
     Some(run::Fault {
         step: step.parse().ok()?,

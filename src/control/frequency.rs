@@ -103,6 +103,26 @@ fn factor_arg(omega: f64, r: C64) -> f64 {
     }
 }
 
+/// The magnitude (dB) and argument of H(iω) where num(iω) or den(iω) overflows (ω of 10⁹⁷ rad/s
+/// and more): H(s) = s^(n−d) ñ(1/s)/d̃(1/s), with ñ, d̃ the reversed polynomials, whose values at
+/// 1/s are of the order of their leading coefficients.
+fn far(tf: &TransferFunction, omega: f64) -> (f64, f64) {
+    let degree = |p: &[f64]| p.iter().rposition(|&c| c != 0.0).unwrap_or(0);
+    let (n, d) = (degree(&tf.numerator), degree(&tf.denominator));
+    let t = C64::new(0.0, -1.0 / omega);
+    let rev = |p: &[f64], k: usize| {
+        p[..=k]
+            .iter()
+            .fold(C64::new(0.0, 0.0), |acc, &c| acc * t + c)
+    };
+    let hr = rev(&tf.numerator, n) / rev(&tf.denominator, d);
+    let k = n as f64 - d as f64;
+    (
+        20.0 * (k * omega.log10() + hr.norm().log10()),
+        hr.arg() + k * std::f64::consts::FRAC_PI_2,
+    )
+}
+
 fn leading(p: &[f64]) -> f64 {
     p.iter().rev().copied().find(|&c| c != 0.0).unwrap_or(0.0)
 }
@@ -122,12 +142,16 @@ pub fn frequency_response(
         .map(|&omega| {
             let s = C64::new(0.0, omega);
             let h = eval_poly(&tf.numerator, s) / eval_poly(&tf.denominator, s);
-            let direct = h.arg();
+            let (magnitude_db, direct) = if h.re.is_finite() && h.im.is_finite() && h.norm() > 0.0 {
+                (20.0 * h.norm().log10(), h.arg())
+            } else {
+                far(tf, omega)
+            };
             let smooth = factored_phase(tf, lead, s);
             let turns = ((smooth - direct) / std::f64::consts::TAU).round();
             FrequencyPoint {
                 omega,
-                magnitude_db: 20.0 * h.norm().log10(),
+                magnitude_db,
                 phase_deg: (direct + turns * std::f64::consts::TAU).to_degrees(),
             }
         })
@@ -148,6 +172,36 @@ mod tests {
     use crate::benchmark::Benchmark;
     use crate::control::{Input, Output, transfer_function};
     use crate::linear::Matrices;
+
+    #[test]
+    fn frequencies_where_the_polynomials_overflow_follow_the_asymptote() {
+        // H(iω) ~ (num leading / den leading) (iω)^(n−d): at 10⁶ rad/s the direct evaluation, at
+        // 10⁹⁷ and above (ω⁴ overflows) the reversed polynomials; the dB values lie on the line of
+        // 20 (n − d) dB per decade through the first, and the phase is the limit's.
+        let m = Matrices::from_benchmark(&Benchmark::meijaard2007());
+        let tf = transfer_function(&m, 5.0, Input::SteerTorque, Output::Lean).unwrap();
+        let degree = |p: &[f64]| p.iter().rposition(|&c| c != 0.0).unwrap() as f64;
+        let k = degree(&tf.numerator) - degree(&tf.denominator);
+        let rows = frequency_response(&tf, &[1e6, 1e97, 1e150, 1e300]).unwrap();
+        for r in &rows[1..] {
+            let line = rows[0].magnitude_db + 20.0 * k * (r.omega / 1e6).log10();
+            assert!(
+                r.magnitude_db.is_finite() && r.phase_deg.is_finite(),
+                "{r:?}"
+            );
+            assert!(
+                (r.magnitude_db - line).abs() < 1e-6 * line.abs(),
+                "{r:?} vs {line}"
+            );
+            // The phase has reached its limit (the sign of the leading coefficients' ratio, plus
+            // (n − d) 90°) to well within what it still lacks at 10⁶ rad/s.
+            assert!(
+                (r.phase_deg - rows[0].phase_deg).abs() < 0.01,
+                "{r:?} vs {:?}",
+                rows[0]
+            );
+        }
+    }
 
     #[test]
     fn log_spacing_and_bad_lists() {

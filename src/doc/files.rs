@@ -68,7 +68,11 @@ pub fn read_text(path: &Path) -> std::io::Result<String> {
 /// `\x07`, DEL `\x7f`, a C1 control `\u{85}`; with `keep_lines`, newlines and tabs stay as they are.
 /// Anything else, backslashes included, is unchanged.
 pub fn visible_controls(text: &str, keep_lines: bool) -> std::borrow::Cow<'_, str> {
-    let escaped = |c: char| c.is_control() && !(keep_lines && matches!(c, '\n' | '\t'));
+    // Controls, and the bidirectional formatting characters (U+200E/F, U+202A–202E, U+2066–2069,
+    // U+061C), which reorder what a terminal shows after them ("Trojan Source").
+    let bidi = |c: char| matches!(c, '\u{200e}' | '\u{200f}' | '\u{061c}' | '\u{202a}'..='\u{202e}' | '\u{2066}'..='\u{2069}');
+    let escaped =
+        |c: char| (c.is_control() && !(keep_lines && matches!(c, '\n' | '\t'))) || bidi(c);
     if !text.chars().any(escaped) {
         return std::borrow::Cow::Borrowed(text);
     }
@@ -98,6 +102,11 @@ mod tests {
             "a\\x0ab\\x09c\\x0d\\u{85}"
         );
         assert_eq!(visible_controls("a\nb\tc\r", true), "a\nb\tc\\x0d");
+        // Bidirectional overrides and isolates are shown too, not sent to the terminal.
+        assert_eq!(
+            visible_controls("bike\u{202e}lmth.exe\u{2066}x\u{2069}", true),
+            "bike\\u{202e}lmth.exe\\u{2066}x\\u{2069}"
+        );
         assert!(matches!(
             visible_controls("plain \\ é", false),
             std::borrow::Cow::Borrowed("plain \\ é")

@@ -131,12 +131,45 @@ pub enum FontProblem {
     /// It is not a TrueType or OpenType font.
     #[error("not a TrueType/OpenType font")]
     NotAFont,
+    /// It is larger than any font (or not a plain file: a FIFO, a device).
+    #[error(
+        "{0}: a font file is a plain file of at most {MAX_FONT_BYTES} bytes (the largest CJK fonts \
+         are about 30 MB)"
+    )]
+    TooLarge(String),
     /// It lacks characters the pictures use.
     #[error("lacks the characters {0:?}")]
     Lacks(String),
     /// plotters refuses it.
     #[error("plotters cannot use this font")]
     Refused,
+}
+
+/// The largest font file read: 64 MiB (a font of every CJK character is about 30 MB).
+pub const MAX_FONT_BYTES: u64 = 64 << 20;
+
+/// Reads the font file at `path`, refusing what is no plain file or larger than [`MAX_FONT_BYTES`]
+/// before reading it (`--font /dev/zero` or a 3 GB file would be read whole).
+fn read_font(path: &Path) -> Result<Vec<u8>, FontProblem> {
+    use std::io::Read;
+    let meta = std::fs::metadata(path).map_err(FontProblem::Unreadable)?;
+    if !meta.is_file() {
+        return Err(FontProblem::TooLarge("it is not a plain file".to_string()));
+    }
+    if meta.len() > MAX_FONT_BYTES {
+        return Err(FontProblem::TooLarge(format!(
+            "it has {} bytes",
+            meta.len()
+        )));
+    }
+    let mut bytes = Vec::new();
+    std::fs::File::open(path)
+        .and_then(|f| f.take(MAX_FONT_BYTES + 1).read_to_end(&mut bytes))
+        .map_err(FontProblem::Unreadable)?;
+    if bytes.len() as u64 > MAX_FONT_BYTES {
+        return Err(FontProblem::TooLarge("it grew while read".to_string()));
+    }
+    Ok(bytes)
 }
 
 /// Reads, checks and registers the font at `path`, or the embedded font for `None` (once per
@@ -150,7 +183,7 @@ fn register(path: Option<&Path>) -> Result<Font, FontProblem> {
     let read;
     let bytes: &[u8] = match path {
         Some(p) => {
-            read = std::fs::read(p).map_err(FontProblem::Unreadable)?;
+            read = read_font(p)?;
             &read
         }
         None => EMBEDDED_FONT,

@@ -116,6 +116,12 @@ impl Plan<'_> {
                 chunk: c,
                 ..Entry::default()
             };
+            // Removed under the run (`rm -rf` of --out): the files it writes are gone with it.
+            if !self.partial.is_dir() {
+                return Err(RunError::Vanished {
+                    partial: self.partial.display().to_string(),
+                });
+            }
             self.steps.next("writing a chunk's tables")?;
             self.write_chunk(
                 chunk,

@@ -203,6 +203,15 @@ pub enum RunError {
         /// The `partial/` folder.
         partial: String,
     },
+    /// The run's `partial/` folder was removed while the run was writing into it.
+    #[error(
+        "{partial} was removed while the run was writing into it (the results folder deleted or \
+         moved?): nothing of this run is kept; run the same command again to start over"
+    )]
+    Vanished {
+        /// The `partial/` folder.
+        partial: String,
+    },
     /// The fault injected by [`Options::fault`] (tests).
     #[error("injected fault at write step {step} ({what})")]
     Fault {

@@ -131,7 +131,7 @@ fn a_piped_stderr_gets_a_progress_line_every_period_and_then_the_summary() {
 fn the_progress_period_must_be_a_positive_number_of_seconds() {
     let dir = tempfile::tempdir().unwrap();
     let study = benchmark_study(dir.path(), "slow", SLOW);
-    for bad in ["0", "-2", "soon", "nan"] {
+    for bad in ["0", "-2", "soon", "nan", "1e-300", "0.001"] {
         let o = run_unchecked(&study, &dir.path().join("out"), &["--progress-every", bad]);
         assert_eq!(o.status.code(), Some(2), "{bad}: {}", stderr(&o));
         assert!(stderr(&o).contains("--progress-every"), "{}", stderr(&o));

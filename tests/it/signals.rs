@@ -204,3 +204,33 @@ fn a_killed_one_bike_command_leaves_the_old_output() {
     // The killed eig's temporary file is the only one left (a SIGKILL cannot be cleaned up after).
     assert!(names.len() <= 1, "{names:?}");
 }
+
+#[test]
+fn a_results_folder_removed_mid_run_stops_the_run_at_the_next_chunk() {
+    let dir = scratch("vanished");
+    let out = dir.join("out");
+    let child = whipple()
+        .arg("run")
+        .arg(root().join("tests/data/studies/resume.toml"))
+        .arg("--out")
+        .arg(&out)
+        .args(["--quiet", "--threads", "1"])
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let log = out.join("partial/progress.log");
+    let start = Instant::now();
+    while std::fs::read_to_string(&log).map_or(0, |t| t.lines().count()) < 2 {
+        assert!(start.elapsed() < Duration::from_secs(300), "run too slow");
+        std::thread::sleep(Duration::from_millis(2));
+    }
+    std::fs::remove_dir_all(&out).unwrap();
+    let done = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&done.stderr);
+    assert_eq!(done.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("was removed while the run was writing into it"),
+        "{err}"
+    );
+    assert!(!out.exists(), "nothing written again where the folder was");
+}

@@ -85,7 +85,7 @@ budget = 40
             (s(&["check", &study]), 0),
             (s(&["check", &bad]), 2),
             (
-                s(&["run", &study, "--out", &out, "--progress-every", "0.001"]),
+                s(&["run", &study, "--out", &out, "--progress-every", "0.01"]),
                 0,
             ),
             (s(&["run", &study, "--out", &out, "--verify"]), 0),
