@@ -132,6 +132,10 @@ impl Plan<'_> {
             )?;
             (entry.design_arrow, entry.design_csv) = designs.flush()?;
             (entry.eigen_arrow, entry.eigen_csv) = eigen.flush()?;
+            entry.design_arrow_sha = designs.digest_of("arrow");
+            entry.design_csv_sha = designs.digest_of("csv");
+            entry.eigen_arrow_sha = eigen.digest_of("arrow");
+            entry.eigen_csv_sha = eigen.digest_of("csv");
             entry.time = clock.time(self.sessions.count);
             self.steps.next("writing a line of partial/progress.log")?;
             log.write_all(entry.line().as_bytes())

@@ -68,8 +68,35 @@ impl Sessions {
     }
 }
 
+/// A SHA-256 digest, written as lowercase hexadecimal.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub(super) struct Sha(pub(super) [u8; 32]);
+
+impl Serialize for Sha {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(&crate::output::manifest::hex(&self.0))
+    }
+}
+
+impl<'de> Deserialize<'de> for Sha {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Sha, D::Error> {
+        let text = String::deserialize(d)?;
+        let bad = || serde::de::Error::custom("not a SHA-256 in hexadecimal");
+        if text.len() != 64 {
+            return Err(bad());
+        }
+        let mut out = [0u8; 32];
+        for (k, byte) in out.iter_mut().enumerate() {
+            *byte = u8::from_str_radix(text.get(2 * k..2 * k + 2).ok_or_else(bad)?, 16)
+                .map_err(|_| bad())?;
+        }
+        Ok(Sha(out))
+    }
+}
+
 /// One line of `partial/progress.log` in the `files` layout: a complete chunk and the file lengths
-/// after it.
+/// after it, with the SHA-256 of each resumable file's bytes up to there (so that bytes changed in
+/// `partial/` before a resume are found, not carried into the final tables).
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub(super) struct Entry {
     pub(super) chunk: u64,
@@ -87,6 +114,32 @@ pub(super) struct Entry {
     pub(super) eigen_rows: u64,
     #[serde(flatten)]
     pub(super) time: SessionTime,
+    /// The SHA-256 of the designs Arrow, designs CSV, eigenvalues Arrow, eigenvalues CSV files up to
+    /// their lengths above (absent for a file not written, and in the logs of earlier versions).
+    #[serde(
+        rename = "designs_arrow_sha256",
+        default,
+        skip_serializing_if = "Option::is_none"
+    )]
+    pub(super) design_arrow_sha: Option<Sha>,
+    #[serde(
+        rename = "designs_csv_sha256",
+        default,
+        skip_serializing_if = "Option::is_none"
+    )]
+    pub(super) design_csv_sha: Option<Sha>,
+    #[serde(
+        rename = "eigenvalues_arrow_sha256",
+        default,
+        skip_serializing_if = "Option::is_none"
+    )]
+    pub(super) eigen_arrow_sha: Option<Sha>,
+    #[serde(
+        rename = "eigenvalues_csv_sha256",
+        default,
+        skip_serializing_if = "Option::is_none"
+    )]
+    pub(super) eigen_csv_sha: Option<Sha>,
 }
 
 impl Entry {
@@ -138,6 +191,7 @@ impl Entry {
             },
             eigen_rows,
             time: SessionTime::default(),
+            ..Entry::default()
         })
     }
 }

@@ -203,6 +203,17 @@ pub enum RunError {
         /// The `partial/` folder.
         partial: String,
     },
+    /// A file of an interrupted run is not what its log records (changed in place since).
+    #[error(
+        "{path} changed since chunk {chunk} was written (its SHA-256 is not the one \
+         partial/progress.log records)"
+    )]
+    Changed {
+        /// The file.
+        path: String,
+        /// The last chunk the log records.
+        chunk: u64,
+    },
     /// The run's `partial/` folder was removed while the run was writing into it.
     #[error(
         "{partial} was removed while the run was writing into it (the results folder deleted or \

@@ -44,6 +44,15 @@ impl Sinks {
         Ok(())
     }
 
+    /// The SHA-256 so far of the file of this table with extension `ext` (after [`Sinks::flush`]:
+    /// of its bytes up to the lengths it returned).
+    pub(super) fn digest_of(&self, ext: &str) -> Option<super::log::Sha> {
+        self.digests
+            .iter()
+            .find(|(name, _)| name.ends_with(&format!(".{ext}")))
+            .map(|(_, d)| super::log::Sha(d.digest_so_far()))
+    }
+
     /// Flushes the resumable files; returns the Arrow and CSV lengths.
     pub(super) fn flush(&mut self) -> Result<(u64, u64), RunError> {
         let a = match self.arrow.as_mut() {
@@ -127,6 +136,11 @@ impl Plan<'_> {
                     format!("{table}.arrow"),
                     Running::open(apath.clone(), alen)?,
                 ));
+                let recorded = entry.and_then(|e| match eigen {
+                    true => e.eigen_arrow_sha,
+                    false => e.design_arrow_sha,
+                });
+                same_bytes(&s, "arrow", recorded, &apath, entry)?;
             }
             if f.csv {
                 let cpath = self.path(table, "csv");
@@ -135,7 +149,12 @@ impl Plan<'_> {
                     None => CsvFileWriter::create(cpath.clone(), &header)?,
                 });
                 s.digests
-                    .push((format!("{table}.csv"), Running::open(cpath, clen)?));
+                    .push((format!("{table}.csv"), Running::open(cpath.clone(), clen)?));
+                let recorded = entry.and_then(|e| match eigen {
+                    true => e.eigen_csv_sha,
+                    false => e.design_csv_sha,
+                });
+                same_bytes(&s, "csv", recorded, &cpath, entry)?;
             }
             if f.parquet {
                 let ppath = self.path(table, "parquet");
@@ -161,5 +180,23 @@ impl Plan<'_> {
         let eigen = tables.pop().unwrap_or_default();
         let designs = tables.pop().unwrap_or_default();
         Ok((designs, eigen))
+    }
+}
+
+/// [`RunError::Changed`] when the bytes of `path` that a resumed run keeps (those up to the chunk
+/// of `entry`) are not those the log recorded for it.
+fn same_bytes(
+    s: &Sinks,
+    ext: &str,
+    recorded: Option<super::log::Sha>,
+    path: &std::path::Path,
+    entry: Option<&Entry>,
+) -> Result<(), RunError> {
+    match (recorded, s.digest_of(ext), entry) {
+        (Some(want), Some(got), Some(e)) if want != got => Err(RunError::Changed {
+            path: path.display().to_string(),
+            chunk: e.chunk,
+        }),
+        _ => Ok(()),
     }
 }

@@ -69,6 +69,11 @@ impl Running {
         }
     }
 
+    /// The SHA-256 of the bytes hashed so far (the hash goes on).
+    pub(super) fn digest_so_far(&self) -> [u8; 32] {
+        self.hasher.clone().finalize().into()
+    }
+
     /// The finished file's length and SHA-256, named `name`.
     pub(super) fn finish(mut self, name: String) -> Result<TableFile, RunError> {
         self.catch_up(None)?;

@@ -259,3 +259,30 @@ fn a_results_folder_inside_another_runs_partial_folder_is_refused() {
     let o = run_unchecked(&grid_study(), &out, &[]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
 }
+
+#[test]
+fn bytes_changed_in_partial_before_a_resume_are_found_and_computed_again() {
+    let dir = scratch("tampered");
+    let whole = dir.join("whole");
+    run_study(&grid_study(), &whole, &["--quiet"]);
+    let out = dir.join("out");
+    interrupted(&out);
+    // One byte of a kept chunk, changed in place: the length is right, the bytes are not.
+    let csv = out.join("partial/designs.csv");
+    let mut bytes = std::fs::read(&csv).unwrap();
+    let at = bytes.len() - 3;
+    bytes[at] = if bytes[at] == b'7' { b'8' } else { b'7' };
+    std::fs::write(&csv, &bytes).unwrap();
+    let o = run_unchecked(&grid_study(), &out, &[]);
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(0), "{e}");
+    assert!(
+        e.contains("partial/designs.csv changed since chunk") && e.contains("from the start"),
+        "{e}"
+    );
+    for t in crate::support::TABLES {
+        assert!(read(&whole.join(t)) == read(&out.join(t)), "{t} differs");
+    }
+    let o = run_unchecked(&grid_study(), &out, &["--verify"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+}
