@@ -173,7 +173,39 @@ pub fn load_bike(path: &Path, rider: Option<&Path>) -> Result<Bike> {
             Ok(bike)
         }
         Err(violations) => {
-            let lines: Vec<String> = violations.iter().map(|v| v.to_string()).collect();
+            // A value of the rear frame B that only the rider made bad (a rider of 1e308 kg) is the
+            // rider file's, not the bike file's: the bike's own B was valid when it loaded.
+            let alone: Vec<String> = match rider {
+                Some(_) => Bike::load(path)
+                    .ok()
+                    .and_then(|b| b.validate().err())
+                    .unwrap_or_default()
+                    .into_iter()
+                    .map(|v| v.param)
+                    .collect(),
+                None => Vec::new(),
+            };
+            let of_b = |p: &str| {
+                !alone.iter().any(|a| a == p)
+                    && ["mB", "xB", "zB", "IBxx", "IBxz", "IByy", "IBzz"]
+                        .iter()
+                        .any(|b| p.split(", ").any(|q| q == *b))
+            };
+            let lines: Vec<String> = violations
+                .iter()
+                .map(|v| match (rider, bike.rider()) {
+                    (Some(r), Some(_)) if of_b(&v.param) => {
+                        let mut v = v.clone();
+                        v.location = None;
+                        format!(
+                            "{}: the rear frame B with this rider added (to {}): {v}",
+                            r.display(),
+                            path.display()
+                        )
+                    }
+                    _ => v.to_string(),
+                })
+                .collect();
             anyhow::bail!("{}", lines.join("\n"))
         }
     }

@@ -260,8 +260,12 @@ mod tests {
                 wall_seconds: 2.5,
                 cpu_seconds: 4.75,
             },
+            design_csv_sha: Some(Sha([0xab; 32])),
+            ..Entry::default()
         };
         let line = e.line();
+        assert!(line.contains(&format!("\"designs_csv_sha256\":\"{}\"", "ab".repeat(32))));
+        assert!(!line.contains("designs_arrow_sha256"), "{line}");
         assert!(line.ends_with("}\n"), "{line}");
         assert_eq!(Entry::parse(line.trim_end()), Some(e));
         let old = Entry::parse("3 100 200 0 0 5 1 0 0 2").unwrap();

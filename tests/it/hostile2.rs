@@ -392,3 +392,41 @@ part_designs = 16384
         "designs.parquet differs"
     );
 }
+
+#[test]
+fn a_rider_that_overflows_the_rear_frame_is_blamed_on_the_rider_file() {
+    let dir = scratch("rider");
+    let data = crate::support::root().join("tests/data/bicycleparameters");
+    let rider = dir.join("HugeRider.txt");
+    let text = std::fs::read_to_string(data.join("JasonBrowserBenchmark.txt")).unwrap();
+    let huge: String = text
+        .lines()
+        .map(|l| {
+            if l.starts_with("mB = ") {
+                "mB = 1e308"
+            } else {
+                l
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n");
+    std::fs::write(&rider, huge + "\n").unwrap();
+    let bike = data.join("BrowserBenchmark.txt");
+    let o = whipple()
+        .arg("analyze")
+        .arg(&bike)
+        .arg("--rider")
+        .arg(&rider)
+        .output()
+        .unwrap();
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{e}");
+    let first = e.lines().next().unwrap();
+    assert!(
+        first.starts_with(&format!(
+            "error: {}: the rear frame B with this rider",
+            rider.display()
+        )) && first.contains("must be a finite number"),
+        "{e}"
+    );
+}
