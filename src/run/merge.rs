@@ -17,6 +17,7 @@ use std::path::{Path, PathBuf};
 
 use super::execute::{Session, checked_tables, move_out, run_searches};
 use super::join::{bring, join_table, ordered};
+use super::merge_error::MergeError;
 use super::parts::{SHARDS, part_count, part_designs, same_run, shard_manifests};
 use super::{
     Invocation, PARTIAL, RunError, Steps, design_table, io_err, remove_file, write_atomic,
@@ -24,99 +25,9 @@ use super::{
 use crate::output::manifest::{
     Manifest, ShardSummary, StatusCounts, TableFile, rfc3339, sha256_reader,
 };
-use crate::output::{EigenTable, Format, Layout, TableError, part_file, part_width};
+use crate::output::{EigenTable, Format, Layout, part_file, part_width};
 use crate::study::Study;
 use rayon::prelude::*;
-
-/// Why shards cannot be merged (exit status 2).
-#[derive(Debug, thiserror::Error)]
-pub enum MergeError {
-    /// A folder holds no finished shard.
-    #[error("{dir}: no finished shard there (no shards/shard-K-of-N.json){unfinished}")]
-    NoShards {
-        /// The folder.
-        dir: String,
-        /// The unfinished shards found, as a sentence, or empty.
-        unfinished: String,
-    },
-    /// Two shard manifests of different runs.
-    #[error(
-        "{this} is a shard of another run than {first}: {what}; merge only the shards of one \
-         study file, bike file and whipple version"
-    )]
-    Mismatch {
-        /// The first manifest.
-        first: String,
-        /// The one that differs.
-        this: String,
-        /// What differs.
-        what: String,
-    },
-    /// Parts of the study are in no shard given.
-    #[error("{count} of {parts} parts are missing: {what}")]
-    Missing {
-        /// Missing parts.
-        count: u64,
-        /// All parts.
-        parts: u64,
-        /// Which, and where to look.
-        what: String,
-    },
-    /// Parts of the study are in more than one shard given.
-    #[error(
-        "{count} parts are given more than once: {what}; leave out the folder or shard manifest \
-         of the extra copy"
-    )]
-    Duplicated {
-        /// Duplicated parts.
-        count: u64,
-        /// Which, and where.
-        what: String,
-    },
-    /// A part is not what its shard's manifest records.
-    #[error(
-        "{part} is damaged ({what} that {manifest} records); nothing was written: compute that shard \
-         again (`whipple run STUDY {shard} --fresh` in its folder), then merge again"
-    )]
-    Part {
-        /// The part file.
-        part: String,
-        /// What differs.
-        what: String,
-        /// The shard manifest.
-        manifest: String,
-        /// `--shard K/N`.
-        shard: String,
-    },
-    /// The recorded study does not load.
-    #[error("{manifest}: the study it records does not load: {why}")]
-    Study {
-        /// The manifest.
-        manifest: String,
-        /// The study's error.
-        why: String,
-    },
-    /// Stopped by a signal before the merged results were complete.
-    #[error(
-        "stopped while {phase}; the shards are as they were and {out} holds no merged results \
-         yet: run the same `whipple merge` again"
-    )]
-    Stopped {
-        /// What the merge was doing.
-        phase: &'static str,
-        /// The results folder.
-        out: String,
-    },
-    /// Reading or writing failed, or the results folder holds something in the way.
-    #[error(transparent)]
-    Run(#[from] RunError),
-}
-
-impl From<TableError> for MergeError {
-    fn from(e: TableError) -> Self {
-        MergeError::Run(RunError::Table(e))
-    }
-}
 
 /// What [`merge`] did.
 #[derive(Debug)]

@@ -49,6 +49,7 @@ pub mod folder;
 mod join;
 mod log;
 mod merge;
+mod merge_error;
 mod parts;
 mod prepare;
 pub mod search;
@@ -63,7 +64,8 @@ pub use estimate::{
     estimate_searches,
 };
 pub use export::{DesignBike, ExportError, Which, design_bike};
-pub use merge::{MergeError, Merged, merge, merge_until};
+pub use merge::{Merged, merge, merge_until};
+pub use merge_error::MergeError;
 pub use parts::{SHARDS, Shard, part_count};
 pub use prepare::prepare;
 pub use sizes::{check_space, expected_sizes, expected_table_sizes, free_space};
