@@ -16,6 +16,13 @@ use super::{CAPACITY, Poly, Roots, refine_bracketed_from};
 /// of the range from an end at 0 (double roots at speeds of 1e-8 m/s on a range of 1e4 m/s).
 const MAX_DEPTH: usize = 140;
 
+/// The most splits of one isolation in all. Where rounding noise dominates the coefficients over a
+/// wide stretch (a bike with `IBxx = 1e60`: the polynomial's terms span 60 decades), every half
+/// keeps sign changes and the splits multiply, each path down to [`MIN_WIDTH`]: `whipple analyze`
+/// ran for minutes. Past this budget the intervals left are leaves, a root reported where the
+/// polynomial changes sign across one; a real design needs a few dozen splits.
+const MAX_SPLITS: usize = 1 << 16;
+
 /// Subdivision stops at this width relative to the interval's distance from 0 (the precision of its
 /// numbers, so roots near 0 are separated as finely as any): the rest is a root cluster or a
 /// double root, reported only where the polynomial changes sign across it.
@@ -163,6 +170,7 @@ impl Poly {
             ratio,
             rel,
             roots,
+            splits: 0,
         };
         let bern = self.bernstein(lo, hi, ratio);
         job.isolate(lo, hi, &bern, size(&bern[..=n]), 0);
@@ -182,6 +190,8 @@ struct Job<'a> {
     ratio: &'a [[f64; CAPACITY]; CAPACITY],
     rel: f64,
     roots: Roots,
+    /// The splits so far (at most [`MAX_SPLITS`]).
+    splits: usize,
 }
 
 impl Job<'_> {
@@ -203,7 +213,11 @@ impl Job<'_> {
             .copied()
             .find(|&x| x != 0.0)
             .unwrap_or(0.0);
-        if v == 1 || b - a <= MIN_WIDTH * a.abs().max(b.abs()) || depth >= MAX_DEPTH {
+        if v == 1
+            || b - a <= MIN_WIDTH * a.abs().max(b.abs())
+            || depth >= MAX_DEPTH
+            || self.splits >= MAX_SPLITS
+        {
             if (fa < 0.0) != (fb < 0.0) {
                 let ends = (inner[0], inner[n]);
                 self.roots
@@ -211,6 +225,7 @@ impl Job<'_> {
             }
             return;
         }
+        self.splits += 1;
         let m = 0.5 * (a + b);
         // The halves' coefficients by de Casteljau's algorithm (exact in exact arithmetic, its
         // rounding a few units of the parent's largest coefficient), computed afresh instead where

@@ -430,3 +430,44 @@ fn a_rider_that_overflows_the_rear_frame_is_blamed_on_the_rider_file() {
         "{e}"
     );
 }
+
+#[test]
+fn a_bike_whose_terms_span_sixty_decades_is_analysed_at_once() {
+    // IBxx = 1e60: rounding noise over a wide stretch kept every half of the root isolation's
+    // intervals with sign changes, and `analyze` ran for minutes (found by the structured fuzzer).
+    let dir = scratch("ibxx");
+    let text =
+        std::fs::read_to_string(crate::support::root().join("bikes/benchmark.toml")).unwrap();
+    let bike = dir.join("ibxx1e60.toml");
+    let huge: String = text
+        .lines()
+        .map(|l| {
+            if l.starts_with("IBxx = ") {
+                "IBxx = 1e60".to_string()
+            } else {
+                l.to_string()
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n");
+    std::fs::write(&bike, huge + "\n").unwrap();
+    let start = std::time::Instant::now();
+    let mut child = whipple()
+        .arg("analyze")
+        .arg(&bike)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    loop {
+        if let Some(st) = child.try_wait().unwrap() {
+            assert!(matches!(st.code(), Some(0 | 2)), "{st:?}");
+            break;
+        }
+        if start.elapsed() > std::time::Duration::from_secs(60) {
+            let _ = child.kill();
+            panic!("analyze of IBxx = 1e60 hangs");
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+}
