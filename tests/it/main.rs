@@ -14,6 +14,7 @@ mod design;
 mod finish;
 mod frequency;
 mod fuzz;
+mod fuzz_structured;
 mod gallery;
 mod hostile;
 mod hostile2;
