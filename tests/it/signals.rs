@@ -174,7 +174,8 @@ fn a_killed_one_bike_command_leaves_the_old_output() {
     child.kill().unwrap(); // SIGKILL
     child.wait().unwrap();
     assert_eq!(std::fs::read_to_string(&out).unwrap(), "the old table");
-    // convert over its own input on a failure (a folder that cannot be written) keeps the input.
+    // convert over its own input: the output is renamed over it once complete, so it is read whole
+    // first and replaced, never truncated while read.
     let pad = dir.join("pad.toml");
     std::fs::copy(&bike, &pad).unwrap();
     let o = whipple()
