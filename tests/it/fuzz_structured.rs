@@ -3,47 +3,57 @@
 //!
 //! `tests/it/fuzz.rs` mutates bytes, so most of its studies end at the parser. Here each case is a
 //! study built from a seed (the case number) out of every section and key a study can have, small
-//! enough (at most 200 designs, a few speeds, searches of a few dozen evaluations) to take about a
-//! second, and then given one or two hostile values (huge, tiny, negative, zero, non-finite or
-//! NaN-ish strings, empty arrays, wrong types, very long strings, control and bidi characters in
-//! names, descriptions and titles, an unknown key, a section twice or dropped, a raw control byte),
-//! so that most cases still run to the end. In a fresh folder each case runs `check STUDY`,
-//! `run STUDY --out out --quiet`, and where the run succeeded `run … --verify`, `design out 0`,
-//! `design out search:0` (with a search) and `plot study out` (with plots); one case in ten also
-//! runs as two shards into one folder (`--shard 0/2`, `--shard 1/2`) and `merge`s them, and the
-//! merged files must be the one-machine run's, byte for byte. Every command must exit 0 or 2 (never
-//! a panic, an abort, another status, a signal or a hang: 60 s each), a finished run must leave no
-//! temporary file, and nothing may be written in the case's folder but `out/` and `sh/`, nor
-//! beside it. A failure names the case, the command, its status and stderr, the hostile values and
-//! the whole study, and keeps the case's files in `$TMPDIR/whipple-fuzz-structured-<case>/`;
-//! `WHIPPLE_FUZZ_STUDY=<case>` runs that case alone, `WHIPPLE_FUZZ_STUDIES_FROM=<case>` starts the
-//! cases there (other seeds), and `WHIPPLE_FUZZ_KEEP=<folder>` keeps every
-//! case's study and what each command said there.
+//! enough (at most 200 designs, a few speeds, searches of a few dozen evaluations) to take well
+//! under a second, and then (three cases in four) given one or two hostile values: huge, tiny,
+//! negative, zero and non-finite numbers, NaN-ish strings, empty arrays, wrong types, very long
+//! strings, control and bidi characters in names, descriptions and titles, extreme ends of an axis
+//! that a plot draws, odd constraints, an unknown key, a section twice or dropped, a raw control
+//! byte; so that most cases still run to the end. In a fresh folder each case runs `check STUDY`,
+//! `run STUDY --out out --quiet` (with `--threads` 1, 2 or neither), and where the run succeeded
+//! `run … --verify`, `design out 0`, `design out search:0` (with a search) and `plot study out`
+//! (with plots); about one case in seven runs again (up to date, nothing changed) and again with
+//! `--fresh` (the same files), and one in ten also runs as two shards into one folder (`--shard
+//! 0/2`, `--shard 1/2`) and `merge`s them, whose files must be the one-machine run's, byte for
+//! byte. Every command must exit 0 or 2 (never a panic, an abort, another status, a signal or a
+//! hang: 60 s each), a finished run must verify, give `design 0` and leave no temporary file or
+//! `partial/`, and nothing may be written in the case's folder but `out/` and `sh/`, nor beside it,
+//! nor beside the bikes and riders it reads. A failure names the case, the command, its status and
+//! stderr, the hostile values and the whole study, and keeps the case's files in
+//! `$TMPDIR/whipple-fuzz-structured-<case>/`; `WHIPPLE_FUZZ_STUDY=<case>` runs that case alone,
+//! `WHIPPLE_FUZZ_STUDIES_FROM=<case>` starts the cases there (other seeds), and
+//! `WHIPPLE_FUZZ_KEEP=<folder>` keeps every case's study and what each command said there.
 //!
-//! What the cases reach: the top-level `name`, `description`, `bike` (the benchmark bicycle, the
-//! Schwinn Crown in JBike6's description, the two-mass-skate, or a bike file written beside the
-//! study with a hostile name or description) and `rider` (BicycleParameters' Jason, or a copy with a
-//! hostile value); `[set]`; `[[axis]]` with `param` and `params`, by `values`, `linspace`,
-//! `logspace` and `range`, and sampled by `uniform` and `loguniform`; `[sample]` `method` (random,
-//! sobol, latin), `count` and `seed`; `[constraints] where`; `[analysis]` `speeds`, `margins`,
-//! `double_roots`, `eigenvalues` (`count`, `from`, `to`), `sensitivities` (a list or "all"),
-//! `margin_scan`, `bounded_radius`, `control` (every input and output, `lean_acceleration_torque`)
-//! and `simulate` (every initial key, dashed too, and `duration`); `[output]` `formats` (arrow,
-//! csv, parquet), `derived` (a list or "all"), `layout` (files, dataset) and `part_designs`;
-//! `[run] chunk`; `[search]` and `[[search]]` with `objective` (result columns and derived
-//! quantities, every spelling of the direction), `starts`, `budget`, `method`, `tolerance` and
-//! `min_stability`; `[[plot]]` of kind surface, map, line and scatter with `x`, `y`, `z`, `at`,
-//! `group`, `levels`, `colormap`, `name`, `title` and `formats` (png, svg, pdf): 13 sections and
-//! 52 keys. At the end the test prints, per key and per kind, how many cases had it and how many of
-//! those ran, and checks that each was run at least once (from 150 cases on).
+//! What the cases reach: all 13 top-level keys, `name`, `description`, `bike` (the benchmark
+//! bicycle, the Schwinn Crown in JBike6's description, the two-mass-skate, or a bike file written
+//! beside the study with a hostile name or description), `rider` (BicycleParameters' Jason, or a
+//! copy with a hostile value) and the tables; `[set]` (benchmark and JBike6 names, dotted ones
+//! too); `[[axis]]` with `param` and `params`, by `values`, `linspace`, `logspace` and `range`
+//! (one number or one per parameter; a `to` on a step or not), and sampled by `uniform` and
+//! `loguniform`; `[sample]` `method` (random, sobol, latin), `count` and `seed`; `[constraints]
+//! where`; `[analysis]` `speeds`, `margins`, `double_roots`, `eigenvalues` (`count`, `from`, `to`),
+//! `sensitivities` (a list or "all"), `margin_scan`, `bounded_radius`, `control` (every input and
+//! output, `lean_acceleration_torque`) and `simulate` (every `initial` key, dashed too, and
+//! `duration`); `[output]` `formats` (arrow, csv, parquet), `derived` (a list or "all"), `layout`
+//! (files, dataset) and `part_designs`; `[run] chunk`; `[search]` and `[[search]]` with
+//! `objective` (result columns and derived quantities, every spelling of the direction),
+//! `starts`, `budget`, `method`, `tolerance` and `min_stability`; `[[plot]]` of kind surface, map,
+//! line and scatter with `x`, `y`, `z`, `at`, `group`, `levels`, `colormap`, `name`, `title` and
+//! `formats` (png, svg, pdf): the 43 keys of the tables besides the top-level ones, and those
+//! inside `speeds`, `eigenvalues`, `control` and `simulate`. At the end the test prints, per key
+//! and per kind, how many cases had it and how many of those ran, and checks that every one of
+//! them ran at least once ([`EVERY_FEATURE`], from 300 cases on).
 //!
 //! It also counts the cases that reached each stage and checks that each stage was reached by a
 //! minimum share of them ([`MIN_SHARES`]), so that the fuzzer cannot decay into a test of parse
-//! errors: measured at the default, about 95 % pass `check`, 70 % run, every run verifies and
-//! gives `design 0`, a quarter draw plots and 6 % merge shards.
+//! errors. At the default, 64 % of the cases pass `check` and run (each of those verifies and gives
+//! `design 0`), 23 % draw their plots, 11 % run again and with `--fresh`, and 7 % merge two shards
+//! into the one-machine run's files; over 3 000 cases the shares were the same within 3 points.
 //!
-//! `WHIPPLE_FUZZ_STUDIES` sets the number of cases: by default 300, which took 150 s (debug
-//! build, two cases at a time on this 2-core machine, while another build ran beside it).
+//! `WHIPPLE_FUZZ_STUDIES` sets the number of cases: by default 300, which took 26-28 s (35 s with
+//! the test binary's link; debug build, two cases at a time on this 2-core machine, while another
+//! build ran beside it); 3 000 took 255 s. The fuzzer found two hangs: the root isolation of
+//! `IBxx = 1e60`, `rR = 1e-13` or `rF = 1e-12` (fixed since, `MAX_SPLITS` in `src/poly/isolate.rs`)
+//! and the plots of a column that spans more than the largest double (not fixed: see [`tame`]).
 
 // `pick` returns `&T`; for `T = &str` the explicit `*` keeps its type parameter inferable where
 // the callee takes `&str` (clippy's auto-deref suggestion does not compile there).
@@ -325,27 +335,24 @@ const HOSTILE_VALUES: [&str; 20] = [
     "[\"weave_speed\", \"weave_speed\"]",
 ];
 
-/// Whether hostile numbers are kept away from the triggers of the bugs below (see [`tame`]).
+/// Whether hostile numbers are kept away from the trigger of the plots' bug (see [`tame`]); `false`
+/// shows it (`WHIPPLE_FUZZ_STUDY=22`: its `run` never ends).
 const TAME: bool = true;
 
-/// `n`, kept away from the triggers of two bugs this fuzzer found (their studies are in
-/// `/tmp/fuzz-helper/` of the session that wrote it); every other hostile number is used as is.
+/// `n`, kept away from the trigger of a bug this fuzzer found that is not fixed yet; every other
+/// hostile number is used as is.
 ///
-/// Bug 1 (`found-1.toml`, `found-2.toml`): a plotted column whose values span more than the
-/// largest double (an axis from -1e308 to 1e308; `front_offset` of `xH = ±1e308`; a map's axis
-/// from 0 to 1e308, widened by half a cell) hangs the drawing of every plot kind in plotters'
-/// `compute_f64_key_points` (its range is ±inf, or NaN): `whipple run` and `whipple plot study`
-/// never end. So a study with plots gets ±1e300 for ±1e308.
-///
-/// Bug 2 (`found-3.toml`): the benchmark bicycle with `IBxx` between about 2e59 and 1.5e60 (a
-/// valid design) hangs the double roots' root isolation (`poly::isolate`, from
-/// `stability::double_roots`) with `margins` or `double_roots`: `whipple check`, `run` and
-/// `analyze` never end. A `logspace` or `loguniform` axis samples every magnitude between its
-/// ends, so its hostile ends stay within ±1e58 (`log`).
-fn tame(n: &'static str, plots: bool, log: bool) -> &'static str {
+/// The bug (reported with `found-1.toml` and `found-2.toml`): a plotted column whose values span
+/// more than the largest double (an axis from -1e308 to 1e308; `front_offset` of
+/// `xH = [-1e308, 0.9, 1e308]`; a map's axis from 0 to 1e308, which it widens by half a cell) hangs
+/// the drawing of every plot kind in plotters' `compute_f64_key_points` (its range is ±inf, or
+/// NaN): `whipple run` and `whipple plot study` never end, and one SIGTERM waits for the next
+/// picture. So a study with plots gets ±1e300 for ±1e308. (Its other find, the root isolation that
+/// never ended for `IBxx = 1e60`, `rR = 1e-13` or `rF = 1e-12`, is fixed: `src/poly/isolate.rs`'s
+/// `MAX_SPLITS`; the log axes' hostile ends, which sample every magnitude between them, still
+/// reach it.)
+fn tame(n: &'static str, plots: bool) -> &'static str {
     match n {
-        "1e308" | "1e300" if log && TAME => "1e58",
-        "-1e308" | "-1e300" if log && TAME => "-1e58",
         "1e308" if plots && TAME => "1e300",
         "-1e308" if plots && TAME => "-1e300",
         n => n,
@@ -759,7 +766,7 @@ fn custom_bike(r: &mut Rng, plots: bool, hostile: &mut Vec<String>) -> Vec<u8> {
             let _ = writeln!(out, "description = {}", quote(&t));
         } else if Some(i) == bad_line && line.contains(" = ") && !line.starts_with("format") {
             let k = line.split(" = ").next().unwrap();
-            let n = tame(pick::<&str>(r, &HOSTILE_NUMBERS), plots, false);
+            let n = tame(pick::<&str>(r, &HOSTILE_NUMBERS), plots);
             hostile.push(format!("bike.toml {k} = {n}"));
             let _ = writeln!(out, "{k} = {n}");
         } else {
@@ -780,7 +787,7 @@ fn custom_rider(r: &mut Rng, plots: bool, hostile: &mut Vec<String>) -> Vec<u8> 
         if i == k {
             let name = line.split('=').next().unwrap().trim();
             let v = if chance(r, 0.5) {
-                tame(pick::<&str>(r, &HOSTILE_NUMBERS), plots, false).to_string()
+                tame(pick::<&str>(r, &HOSTILE_NUMBERS), plots).to_string()
             } else {
                 pick(
                     r,
@@ -1297,7 +1304,7 @@ fn generate(case: usize, seed: u64) -> Case {
                         .copied()
                         .filter(|&j| j != i && grid[j].len() * ys.len() <= 24)
                         .collect();
-                    if !groups.is_empty() && chance(r, 0.4) {
+                    if !groups.is_empty() && chance(r, 0.7) {
                         let j = groups[r.below(groups.len())];
                         drawn.push(j);
                         s.set("group", quote(pick(r, &grid[j].params).name));
@@ -1537,11 +1544,10 @@ fn hostile_round(r: &mut Rng, doc: &mut Doc, plots: bool) -> Option<String> {
             0 if !numbers.is_empty() => {
                 let (a, b) = numbers[r.below(numbers.len())];
                 let int = !old[a..b].contains(['.', 'e', 'E']);
-                let log = e.key.starts_with("log");
                 let n = if !chance(r, 0.75) {
-                    tame(pick::<&str>(r, &HOSTILE_NUMBERS), plots, log)
+                    tame(pick::<&str>(r, &HOSTILE_NUMBERS), plots)
                 } else if !int {
-                    tame(*pick(r, &HOSTILE_FLOATS), plots, log)
+                    tame(*pick(r, &HOSTILE_FLOATS), plots)
                 } else if e.key == "budget" {
                     pick(r, &HOSTILE_INTS[..8])
                 } else {
@@ -1632,7 +1638,7 @@ fn hostile_round(r: &mut Rng, doc: &mut Doc, plots: bool) -> Option<String> {
                     (true, _) => "1e308",
                     _ => *pick(r, &EXTREMES),
                 };
-                let n = tame(n, plots, e.key.starts_with("log"));
+                let n = tame(n, plots);
                 e.value = format!("{}{n}{}", &e.value[..a], &e.value[b..]);
             }
             Some(format!("axis.{} = {} (was {old})", e.key, e.value))
@@ -1976,7 +1982,14 @@ fn run_case(case: usize, work: &Path) -> Result<Report, String> {
                 verify.stderr
             ));
         }
-        reached[3] = go(&["design", "out", "0"])?.code == 0;
+        let design = go(&["design", "out", "0"])?;
+        reached[3] = design.code == 0;
+        if design.code != 0 {
+            return Err(format!(
+                "`design out 0` of a finished run failed:\n{}",
+                design.stderr
+            ));
+        }
         if c.search {
             reached[4] = go(&["design", "out", "search:0"])?.code == 0;
         }
@@ -2241,7 +2254,7 @@ fn generated_studies_exit_0_or_2_and_write_only_their_results() {
             100.0 * min
         );
     }
-    if n >= 150 {
+    if n >= 300 {
         let ran = |f: &str| features.get(f).is_some_and(|&(_, ok)| ok > 0);
         let missing: Vec<&str> = EVERY_FEATURE.iter().copied().filter(|f| !ran(f)).collect();
         assert!(
