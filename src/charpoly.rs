@@ -1,5 +1,5 @@
 //! The characteristic polynomial of the linearized bicycle as polynomials in the speed v
-//! (`DESIGN.md` §3), and its roots, the eigenvalues, at a speed.
+//! (the README's "What `whipple analyze` prints"), and its roots, the eigenvalues, at a speed.
 //!
 //! det(M0 s² + v C1 s + g K0 + v² K2) = a4 s⁴ + a3 s³ + a2 s² + a1 s + a0, with
 //! a4 = det M0, a3 = A v, a2 = c0 + c2 v², a1 = v (d0 + d2 v²), a0 = e0 + e2 v² + e4 v⁴, and the

@@ -16,7 +16,7 @@ pub enum Status {
     /// Analysed.
     #[default]
     Ok,
-    /// A validity rule is broken (`DESIGN.md` §2): not analysed; `reason` says which.
+    /// A validity rule is broken (the README's "Bike files"): not analysed; `reason` says which.
     Invalid,
     /// The analysis failed (non-finite coefficients, or an internal error): `reason` says why.
     Failed,

@@ -1,5 +1,6 @@
-//! The analysis of one design as a study asks for it (`DESIGN.md` §3), and the result columns it fills
-//! (`columns.rs`): what a row of the designs table holds, declared once.
+//! The analysis of one design as a study asks for it (the README's "What `whipple analyze`
+//! prints"), and the result columns it fills (`columns.rs`): what a row of the designs table holds,
+//! declared once.
 //!
 //! [`AnalysisSpec`] says what is computed (speed range, margins, double roots, eigenvalue speeds);
 //! [`Summary`] is what the engine found for one design; [`Record`] is its row, taken from the summary

@@ -1,8 +1,8 @@
 //! Bicycle descriptions, their files and their validation.
 //!
-//! Two descriptions (`DESIGN.md` §2): `benchmark` (the 25 parameters of Meijaard et al. 2007 plus g) and
-//! `jbike6` (JBike6's bodies, in its own frames). Every description converts to [`Benchmark`], the only
-//! form the equations use.
+//! Two descriptions (the README's "Bike files"): `benchmark` (the 25 parameters of Meijaard et al.
+//! 2007 plus g) and `jbike6` (JBike6's bodies, in its own frames). Every description converts to
+//! [`Benchmark`], the only form the equations use.
 //!
 //! - the spanned TOML layer every file error goes through is [`crate::doc`], shared with study files;
 //! - [`Bike`]: a named description, loaded from a bike file ([`Bike::load`], [`Bike::from_toml_str`]) and

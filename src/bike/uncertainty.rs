@@ -9,7 +9,8 @@
 //!
 //! [`Bike::critical_speed_spread`] propagates them to the weave and capsize speeds to first order,
 //! treating the parameters as independent: σ_v² = Σ (∂v/∂p · σ_p)², the derivatives ∂v/∂p by central
-//! differences of the exact critical speeds (the Routh–Hurwitz roots of `DESIGN.md` §3, no speed grid).
+//! differences of the exact critical speeds (the Routh–Hurwitz roots of the README's "How the
+//! speeds are found", no speed grid).
 
 use std::sync::Arc;
 

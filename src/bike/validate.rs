@@ -1,4 +1,5 @@
-//! Validity of a design (`DESIGN.md` §2, from the JBike6 thesis's "Parameter Limitations").
+//! Validity of a design (the README's "Validation", from the JBike6 thesis's "Parameter
+//! Limitations").
 //!
 //! Errors ([`Violation`]): every value finite; wheelbase ≠ 0; each wheel radius ≥ 0, and > 0 unless the
 //! wheel's spin inertia is 0; all masses ≥ 0; at least one front mass > 0; some mass above the ground;
@@ -488,8 +489,8 @@ pub fn validate_benchmark(b: &Benchmark) -> Result<Vec<Warning>, Vec<Violation>>
 }
 
 impl Benchmark {
-    /// Check the parameters against the rules of `DESIGN.md` §2 (see [`validate_benchmark`]): the
-    /// warnings when valid, every violation otherwise.
+    /// Check the parameters against the rules of the README's "Validation" (see
+    /// [`validate_benchmark`]): the warnings when valid, every violation otherwise.
     pub fn validate(&self) -> Result<Vec<Warning>, Vec<Violation>> {
         validate_benchmark(self)
     }

@@ -1,12 +1,12 @@
 //! Eigenvalues and eigenvectors at a speed, and mode labels tracked over speed.
 //!
-//! The eigenvalues are the roots of the characteristic quartic
-//! det(M0 s² + v C1 s + g K0 + v² K2) = a4 s⁴ + a3 s³ + a2 s² + a1 s + a0 (`DESIGN.md` §3), found in closed
-//! form (Ferrari's resolvent cubic) and polished by Newton's method on the quartic itself, so simple
-//! eigenvalues are accurate to a few units in the last place. No iterative eigen-solver is involved, so
-//! nothing can fail to converge. Eigenvectors are the null vectors of the 2×2 complex matrix
-//! M0 s² + v C1 s + g K0 + v² K2, in state order [φ, δ, φ̇, δ̇], scaled so the component of largest
-//! magnitude is exactly 1 (as JBike6 prints them).
+//! The eigenvalues are the roots of the characteristic quartic det(M0 s² + v C1 s + g K0 + v² K2) =
+//! a4 s⁴ + a3 s³ + a2 s² + a1 s + a0 (the README's "What `whipple analyze` prints"), found in
+//! closed form (Ferrari's resolvent cubic) and polished by Newton's method on the quartic itself,
+//! so simple eigenvalues are accurate to a few units in the last place. No iterative eigen-solver
+//! is involved, so nothing can fail to converge. Eigenvectors are the null vectors of the 2×2
+//! complex matrix M0 s² + v C1 s + g K0 + v² K2, in state order [φ, δ, φ̇, δ̇], scaled so the
+//! component of largest magnitude is exactly 1 (as JBike6 prints them).
 
 use crate::charpoly::CharPoly;
 use crate::linear::Matrices;

@@ -1,5 +1,5 @@
-//! One design: validity, then the analysis of `DESIGN.md` §3 as the study asks for it
-//! ([`Summary::of`]), as a row ([`Record::from_summary`]).
+//! One design: validity, then the analysis of the README's "What `whipple analyze` prints" as the
+//! study asks for it ([`Summary::of`]), as a row ([`Record::from_summary`]).
 //!
 //! The speeds-only path (no margins, no double roots, no eigenvalues) allocates nothing for a valid
 //! design: benchmark parameters → matrices → characteristic polynomial → closed-form stable intervals.

@@ -1,5 +1,6 @@
 //! The bounded-growth set, exactly: the speeds where every eigenvalue in the right half plane has
-//! |λ| ≤ r (the seed's rideability semicircle, r = 4 1/s by default; `DESIGN.md` §3).
+//! |λ| ≤ r (the seed's rideability semicircle, r = 4 1/s by default; the README's "What `whipple
+//! analyze` prints").
 //!
 //! The set can change only where an eigenvalue crosses the imaginary axis (a0 = 0: a real root
 //! through 0; Δ3 = 0: a pair), or crosses the circle |λ| = r in the right half plane: a real root at

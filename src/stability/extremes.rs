@@ -1,5 +1,6 @@
 //! `max_stability`, exactly: the minimum over a speed range of the largest real part of the
-//! eigenvalues, from a complete list of candidate speeds (`DESIGN.md` §3).
+//! eigenvalues, from a complete list of candidate speeds (the README's "What `whipple analyze`
+//! prints").
 //!
 //! f(v) = max Re λᵢ(v) is continuous and piecewise analytic, so its minimum over [lo, hi] is reached at
 //! a range end, or where f is not differentiable, or where it is smooth and stationary:

@@ -28,7 +28,7 @@ impl Default for MarginOptions {
     }
 }
 
-/// Stability margins over a speed range (`DESIGN.md` §3).
+/// Stability margins over a speed range (the README's "What `whipple analyze` prints").
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Margins {
     /// Total length of the stable set in the range (m/s).

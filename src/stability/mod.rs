@@ -1,6 +1,6 @@
 //! Exact stable speed intervals and the weave and capsize speeds, from the characteristic polynomial
 //! in v ([`CharPoly`]); double-root speeds ([`double_roots`]) and stability margins ([`margins`])
-//! (`DESIGN.md` §3).
+//! (the README's "What `whipple analyze` prints").
 //!
 //! det(M0 s² + v C1 s + g K0 + v² K2) = a4 s⁴ + a3 s³ + a2 s² + a1 s + a0, with
 //! a4 = det M0, a3 = A v, a2 = c0 + c2 v², a1 = v (d0 + d2 v²), a0 = e0 + e2 v² + e4 v⁴.
@@ -568,7 +568,7 @@ impl StableSummary {
     }
 }
 
-/// The weave and capsize speeds (m/s) in `[lo, hi]` (`DESIGN.md` §3).
+/// The weave and capsize speeds (m/s) in `[lo, hi]` (the README's "What `whipple analyze` prints").
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct CriticalSpeeds {
     /// Lower end of the first stable interval, where it is a weave (Δ3) end.

@@ -1,5 +1,5 @@
 //! Study files: a design space around a base bike, the analysis of each design and the outputs
-//! (`DESIGN.md` §4).
+//! (the README's "Studies").
 //!
 //! A study file is TOML. Every key (`*` marks the required ones):
 //!

@@ -16,7 +16,8 @@
 //!   each point mass a disk of radius √((m/6)/(400π)) (five are visible: the two on z overlap at the
 //!   centre), all disks scaled down together so the largest is 4.5% of the wheelbase. Or, with
 //!   [`Inertia::Ellipse`], the body's inertia ellipse (see [`Inertia`]). A jbike6 bike shows its rider, frame, rack, fork and basket; a benchmark bike its bodies B
-//!   and H (from the in-plane tensors, `DESIGN.md` §2, through [`Jbike6::from_benchmark`](crate::bike::Jbike6::from_benchmark));
+//!   and H (from the in-plane tensors, the README's "Bike files", through
+//!   [`Jbike6::from_benchmark`](crate::bike::Jbike6::from_benchmark));
 //! - the total centre of mass (wheels included), the wheelbase and the trail as dimension lines below
 //!   the ground (a trail too short for a line as a labelled point), the head angle beside the steer
 //!   axis; every label placed clear of the others and of the marks (`labels`);
