@@ -36,10 +36,11 @@ fn main() -> ExitCode {
             ExitCode::from(130)
         }
         Err(err) => {
-            // Control characters from a file (in a quoted line or name) are shown, not sent raw.
+            // The message and its causes, each once; control characters from a file (in a quoted
+            // line or name) are shown, not sent raw.
             eprintln!(
                 "error: {}",
-                whipple::doc::visible_controls(&format!("{err:#}"), true)
+                whipple::doc::visible_controls(&cli::message(&err), true)
             );
             ExitCode::from(2)
         }

@@ -10,7 +10,7 @@ use std::path::Path;
 use super::jbike6::{Body, FrontBody, FrontPosition, Jbike6, Wheel};
 use super::params::JB_SLOTS;
 use super::{Benchmark, Bike, BikeError, Description};
-use crate::doc::{DocError, Document, Location, Table, closest};
+use crate::doc::{DocError, Document, Table, closest};
 
 /// What an empty bike file should contain.
 const FORMAT_HINT: &str = "a bike file needs `format = \"benchmark\"` or `format = \"jbike6\"`";
@@ -126,7 +126,7 @@ impl Bike {
     /// Read and parse a bike file of any kind, recognised by its content (see [`Bike::parse`]).
     pub fn load(path: impl AsRef<Path>) -> Result<Bike, BikeError> {
         let path = path.as_ref();
-        let text = crate::doc::read_text(path).map_err(|e| io_error(path, &e))?;
+        let text = crate::doc::read_text(path).map_err(|e| io_error(path, "read the file", e))?;
         Bike::parse(&text, path)
     }
 
@@ -212,16 +212,14 @@ impl Bike {
     /// Write [`Bike::to_toml_string`] to a file.
     pub fn save(&self, path: impl AsRef<Path>) -> Result<(), BikeError> {
         let path = path.as_ref();
-        std::fs::write(path, self.to_toml_string()).map_err(|e| io_error(path, &e).into())
+        std::fs::write(path, self.to_toml_string())
+            .map_err(|e| io_error(path, "write the file", e).into())
     }
 }
 
 /// The error for a bike file that cannot be read or written.
-fn io_error(path: &Path, e: &std::io::Error) -> DocError {
-    DocError::Io {
-        location: Location::new(path.display().to_string(), None),
-        message: e.to_string(),
-    }
+fn io_error(path: &Path, action: &'static str, e: std::io::Error) -> DocError {
+    DocError::io(path, action, e)
 }
 
 /// The keys allowed at the top level of every bike file.

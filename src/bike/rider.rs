@@ -59,10 +59,7 @@ impl Rider {
     pub fn load(path: impl AsRef<Path>) -> Result<Rider, BikeError> {
         let path = path.as_ref();
         let text = crate::doc::read_text(path).map_err(|e| {
-            BikeError::from(crate::doc::DocError::Io {
-                location: Location::new(path.display().to_string(), None),
-                message: format!("{e} (the rider file)"),
-            })
+            BikeError::from(crate::doc::DocError::io(path, "read the rider file", e))
         })?;
         Rider::parse(&text, path)
     }

@@ -268,12 +268,17 @@ pub fn staged<T>(out: Option<&Path>, f: impl FnOnce(Option<&Path>) -> Result<T>)
         return f(Some(out));
     }
     let temp = s.path().display().to_string();
-    let r = f(Some(s.path())).map_err(|e| {
-        anyhow::anyhow!(format!("{e:#}").replace(&temp, &out.display().to_string()))
-    })?;
+    let r = f(Some(s.path()))
+        .map_err(|e| anyhow::anyhow!(message(&e).replace(&temp, &out.display().to_string())))?;
     s.commit()
         .with_context(|| format!("writing {}", out.display()))?;
     Ok(r)
+}
+
+/// An error as the one line `main` prints: its message and its causes, each once
+/// ([`whipple::doc::join_causes`]).
+pub fn message(err: &anyhow::Error) -> String {
+    whipple::doc::join_causes(err.chain().map(ToString::to_string))
 }
 
 /// Writes `text` to standard output, locked, and flushes it: the one way the commands print their

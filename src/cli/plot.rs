@@ -298,7 +298,7 @@ fn control_plot(
         .out
         .clone()
         .unwrap_or_else(|| default_out(&pick.bike, what));
-    draw(&m, &bike.name, &opts, &out).with_context(|| format!("drawing {}", out.display()))?;
+    drawing(draw(&m, &bike.name, &opts, &out), &out)?;
     super::out(&format!("{}\n", out.display()))
 }
 
@@ -332,15 +332,15 @@ fn eig(args: EigArgs, four: bool) -> Result<()> {
         .clone()
         .unwrap_or_else(|| default_out(&args.bikes[0], what));
     let refs: Vec<(&Matrices, &str)> = bikes.iter().map(|(m, n)| (m, n.as_str())).collect();
-    let info = if four {
+    let drawn = if four {
         plot::eig4(refs[0].0, refs[0].1, &speeds, &opts, &out)
     } else if refs.len() == 1 {
         plot::eig(refs[0].0, refs[0].1, &speeds, &opts, &out)
     } else {
         let names: Vec<&str> = refs.iter().map(|r| r.1).collect();
         plot::eig_overlay(&refs, &names.join(" and "), &speeds, &opts, &out)
-    }
-    .with_context(|| format!("drawing {}", out.display()))?;
+    };
+    let info = drawing(drawn, &out)?;
     if info.hidden > 0 {
         eprintln!(
             "note: {} eigenvalue values lie outside the window and are not drawn (the note under the \
@@ -394,8 +394,10 @@ fn simulate(args: SimulateArgs) -> Result<()> {
         size: args.common.size,
         font: args.common.font.clone(),
     };
-    plot::simulate(&samples, &bike.name, &sub, &opts, &out)
-        .with_context(|| format!("drawing {}", out.display()))?;
+    drawing(
+        plot::simulate(&samples, &bike.name, &sub, &opts, &out),
+        &out,
+    )?;
     super::out(&format!("{}\n", out.display()))
 }
 
@@ -415,8 +417,7 @@ fn bike(args: BikeArgs) -> Result<()> {
         .out
         .clone()
         .unwrap_or_else(|| default_out(&args.bike, "bike"));
-    let info =
-        plot::diagram(&bike, &opts, &out).with_context(|| format!("drawing {}", out.display()))?;
+    let info = drawing(plot::diagram(&bike, &opts, &out), &out)?;
     for w in &info.warnings {
         eprintln!("warning: {w}");
     }
@@ -478,4 +479,17 @@ pub fn draw_plots_of(
         ),
     };
     None
+}
+
+/// `r`, its error said as `drawing OUT: …` unless the error names `out` itself (`cannot write OUT`).
+fn drawing<T>(r: Result<T, plot::PlotError>, out: &Path) -> Result<T> {
+    r.map_err(|e| {
+        let named = e.to_string().contains(&out.display().to_string());
+        let e = anyhow::Error::new(e);
+        if named {
+            e
+        } else {
+            e.context(format!("drawing {}", out.display()))
+        }
+    })
 }

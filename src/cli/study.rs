@@ -419,13 +419,13 @@ fn quiet_panics() {
 /// itself when there is one, else the line that counts them, which is returned (`main` prints it).
 pub(super) fn last_line(e: StudyError) -> anyhow::Error {
     match e.count_line() {
-        None => anyhow::anyhow!("{e}"),
+        None => anyhow::Error::new(e),
         Some(count) => {
             // Control characters of the file (in a quoted expression) are shown, not sent raw.
             for e in e.errors() {
                 eprintln!(
                     "error: {}",
-                    whipple::doc::visible_controls(&e.to_string(), true)
+                    whipple::doc::visible_controls(&whipple::doc::error_chain(e), true)
                 );
             }
             anyhow::anyhow!(count)

@@ -16,7 +16,9 @@ use std::path::Path;
 use toml::de::{DeTable, DeValue};
 
 mod files;
+mod report;
 pub use files::{MAX_FILE_BYTES, read_text, visible_controls};
+pub use report::{IoCause, error_chain, join_causes};
 
 /// Where something is in a file: its path and, when known, its 1-based line.
 #[derive(Debug, Clone, PartialEq, Eq, Hash)]
@@ -53,12 +55,15 @@ impl fmt::Display for Location {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum DocError {
     /// The file could not be read.
-    #[error("{location}: cannot read the file: {message}")]
+    #[error("{location}: cannot {action}")]
     Io {
         /// The file.
         location: Location,
-        /// The operating system's message.
-        message: String,
+        /// What failed: `read the file`, `read the rider file`, `write the file`.
+        action: &'static str,
+        /// What the operating system said.
+        #[source]
+        source: IoCause,
     },
     /// The file holds no keys at all (empty, or only comments).
     #[error("{location}: the file is empty{hint}")]
@@ -118,6 +123,16 @@ fn suggestion_text(s: &Option<String>) -> String {
 }
 
 impl DocError {
+    /// A file at `path` that could not be read or written: the `action` that failed (`read the
+    /// file`, `read the rider file`, `write the file`) and why.
+    pub fn io(path: &std::path::Path, action: &'static str, source: std::io::Error) -> DocError {
+        DocError::Io {
+            location: Location::new(path.display().to_string(), None),
+            action,
+            source: source.into(),
+        }
+    }
+
     /// The location the error refers to.
     pub fn location(&self) -> &Location {
         match self {

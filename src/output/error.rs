@@ -1,4 +1,4 @@
-//! The error of writing or reading a table file: the path and what went wrong.
+//! The error of writing or reading a table file: the path, and what went wrong as its source.
 
 use std::path::PathBuf;
 
@@ -8,27 +8,30 @@ use arrow_schema::ArrowError;
 #[derive(Debug, thiserror::Error)]
 pub enum TableError {
     /// An I/O error.
-    #[error("{}: {err}", path.display())]
+    #[error("{}", path.display())]
     Io {
         /// The file.
         path: PathBuf,
         /// What the operating system said.
+        #[source]
         err: std::io::Error,
     },
     /// Arrow could not encode or decode a batch.
-    #[error("{}: {err}", path.display())]
+    #[error("{}", path.display())]
     Arrow {
         /// The file.
         path: PathBuf,
         /// Arrow's error.
+        #[source]
         err: ArrowError,
     },
     /// The Parquet writer failed.
-    #[error("{}: {err}", path.display())]
+    #[error("{}", path.display())]
     Parquet {
         /// The file.
         path: PathBuf,
         /// The Parquet writer's error.
+        #[source]
         err: ::parquet::errors::ParquetError,
     },
     /// The file is not what it should be (a table being resumed that does not match its schema).

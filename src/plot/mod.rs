@@ -83,11 +83,12 @@ pub enum PlotError {
         tried: Vec<PathBuf>,
     },
     /// The font file exists but cannot be used.
-    #[error("font {}: {reason}", .path.display())]
+    #[error("font {}", .path.display())]
     BadFont {
         /// The font file.
         path: PathBuf,
         /// Why it cannot be used.
+        #[source]
         reason: FontProblem,
     },
     /// The output file's extension names no supported format.
@@ -159,13 +160,23 @@ pub enum PlotError {
     /// A control picture's transfer functions or frequencies cannot be made.
     #[error(transparent)]
     Control(#[from] control::ControlPlotError),
-    /// The drawing backend failed (typically: the file cannot be written).
-    #[error("drawing {}: {reason}", .path.display())]
+    /// The drawing backend failed.
+    #[error("drawing {}", .path.display())]
     Draw {
         /// The output path.
         path: PathBuf,
         /// The backend's message.
+        #[source]
         reason: DrawError,
+    },
+    /// The picture file cannot be written (no such folder, no permission, a full disk).
+    #[error("cannot write {}", .path.display())]
+    Write {
+        /// The output path.
+        path: PathBuf,
+        /// What the operating system said.
+        #[source]
+        source: std::io::Error,
     },
 }
 
@@ -231,14 +242,35 @@ pub(crate) fn render(fig: &impl Figure, out: &Path, size: (u32, u32)) -> Result<
         path: out.to_path_buf(),
         reason,
     };
+    let write = |source: std::io::Error| PlotError::Write {
+        path: out.to_path_buf(),
+        source,
+    };
     let staged = crate::output::staged::Staged::new(out);
     let file = staged.path();
+    // The file is made first, so that a folder that does not exist or cannot be written is said as
+    // such, not as whatever the backend makes of it (the PNG encoder's `Debug` text).
+    if !staged.is_direct() {
+        std::fs::File::create(file).map_err(write)?;
+    }
     match format {
         Format::Png => {
-            let root = text::CrispText::new(BitMapBackend::new(file, size)).into_drawing_area();
-            root.fill(&WHITE).map_err(de).map_err(wrap)?;
-            fig.draw(&root).map_err(wrap)?;
-            root.present().map_err(de).map_err(wrap)?;
+            // Drawn into memory and encoded here, so that a failed write is an I/O error with its
+            // cause (plotters' own PNG writer reports it as a `Debug` value).
+            let mut pixels = vec![0u8; size.0 as usize * size.1 as usize * 3];
+            {
+                let backend = BitMapBackend::with_buffer(&mut pixels, size);
+                let root = text::CrispText::new(backend).into_drawing_area();
+                root.fill(&WHITE).map_err(de).map_err(wrap)?;
+                fig.draw(&root).map_err(wrap)?;
+                root.present().map_err(de).map_err(wrap)?;
+            }
+            let (w, h) = size;
+            let (rgb, png) = (image::ColorType::Rgb8, image::ImageFormat::Png);
+            image::save_buffer_with_format(file, &pixels, w, h, rgb, png).map_err(|e| match e {
+                image::ImageError::IoError(e) => write(e),
+                other => wrap(DrawError(other.to_string())),
+            })?;
         }
         Format::Svg => {
             let root = text::XmlText::new(SVGBackend::new(file, size)).into_drawing_area();
@@ -256,10 +288,10 @@ pub(crate) fn render(fig: &impl Figure, out: &Path, size: (u32, u32)) -> Result<
                 root.present().map_err(de).map_err(wrap)?;
             }
             let bytes = pdf::from_svg(&svg).map_err(wrap)?;
-            std::fs::write(file, bytes).map_err(de).map_err(wrap)?;
+            std::fs::write(file, bytes).map_err(write)?;
         }
     }
-    staged.commit().map_err(de).map_err(wrap)?;
+    staged.commit().map_err(write)?;
     Ok(format)
 }
 

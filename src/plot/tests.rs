@@ -412,7 +412,7 @@ fn speed_ranges_through_zero_and_other_sizes_draw() {
         eig(&m, "x", &sp, &small, &d.join("c.png")),
         Err(PlotError::Size { .. })
     ));
-    // An unwritable destination is a drawing error naming the path.
+    // An unwritable destination is a write error naming the path, its cause the operating system's.
     let err = eig(
         &m,
         "x",
@@ -421,7 +421,14 @@ fn speed_ranges_through_zero_and_other_sizes_draw() {
         &d.join("no/such/dir/e.png"),
     )
     .unwrap_err();
-    assert!(matches!(err, PlotError::Draw { .. }), "{err:?}");
+    assert!(matches!(err, PlotError::Write { .. }), "{err:?}");
+    assert_eq!(
+        crate::doc::error_chain(&err),
+        format!(
+            "cannot write {}: No such file or directory (os error 2)",
+            d.join("no/such/dir/e.png").display()
+        )
+    );
 }
 
 #[test]

@@ -15,23 +15,25 @@ pub enum StudyError {
     #[error(transparent)]
     Doc(#[from] DocError),
     /// The bike file named by the study could not be loaded.
-    #[error("{location}: bike `{bike}`: {source}")]
+    #[error("{location}: bike `{bike}`")]
     Bike {
         /// The `bike` key of the study file.
         location: Location,
         /// The bike file's path as resolved.
         bike: String,
         /// What is wrong with it.
+        #[source]
         source: Box<BikeError>,
     },
     /// The rider file named by the study could not be loaded.
-    #[error("{location}: rider `{rider}`: {source}")]
+    #[error("{location}: rider `{rider}`")]
     Rider {
         /// The `rider` key of the study file.
         location: Location,
         /// The rider file's path as resolved.
         rider: String,
         /// What is wrong with it.
+        #[source]
         source: Box<BikeError>,
     },
     /// More designs than the limit.
@@ -112,7 +114,8 @@ fn count_text(path: &str, shown: usize, total: usize) -> String {
 }
 
 fn several_text(errors: &[StudyError], path: &str, total: usize) -> String {
-    let mut lines: Vec<String> = errors.iter().map(ToString::to_string).collect();
+    // Each error with its causes: the list is one error's text, not a chain.
+    let mut lines: Vec<String> = errors.iter().map(|e| crate::doc::error_chain(e)).collect();
     lines.push(count_text(path, errors.len(), total));
     lines.join("\n")
 }

@@ -76,7 +76,7 @@ pub use search::{Direction, SearchSpec};
 
 pub use crate::analysis::AnalysisSpec;
 use crate::bike::{Bike, ParamId, Rider};
-use crate::doc::{DocError, Document, Location};
+use crate::doc::{DocError, Document};
 use crate::output::{Format, Layout};
 
 /// The default limit on the number of designs of a study (`--max-designs`).
@@ -282,10 +282,8 @@ impl Study {
     /// Every problem of the study file (see the module documentation) or of its bike file.
     pub fn load(path: impl AsRef<Path>, limits: Limits) -> Result<Study, StudyError> {
         let path = path.as_ref();
-        let text = crate::doc::read_text(path).map_err(|e| DocError::Io {
-            location: Location::new(path.display().to_string(), None),
-            message: e.to_string(),
-        })?;
+        let text =
+            crate::doc::read_text(path).map_err(|e| DocError::io(path, "read the file", e))?;
         Study::from_toml_str(&text, path, limits)
     }
 

@@ -477,8 +477,9 @@ fn bad_rider_files_are_errors_that_say_why() {
     assert_eq!(code, 2);
     assert!(
         err.starts_with(
-            "error: tests/data/bicycleparameters/NoSuchRider.txt: cannot read the file: No such file"
-        ) && err.contains("(the rider file)"),
+            "error: tests/data/bicycleparameters/NoSuchRider.txt: cannot read the rider file: No \
+             such file"
+        ),
         "{err}"
     );
     let (code, _, err) = analyze(&format!("{DIR}/FisherBenchmark.txt"));

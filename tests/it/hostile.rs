@@ -173,7 +173,7 @@ fn devices_fifos_directories_and_huge_files_are_refused() {
     for (path, why) in cases {
         let p = path.clone();
         let e = within_a_minute("Bike::load", move || {
-            Bike::load(&p).unwrap_err().to_string()
+            whipple::doc::error_chain(&Bike::load(&p).unwrap_err())
         });
         assert!(
             e.contains(&path.display().to_string()) && e.contains(why),
@@ -181,7 +181,7 @@ fn devices_fifos_directories_and_huge_files_are_refused() {
         );
         let p = path.clone();
         let e = within_a_minute("Rider::load", move || {
-            whipple::bike::Rider::load(&p).unwrap_err().to_string()
+            whipple::doc::error_chain(&whipple::bike::Rider::load(&p).unwrap_err())
         });
         assert!(e.contains(why), "{e}");
         let p = path.clone();
