@@ -1,6 +1,11 @@
-"""Interop: read the tables of `whipple run studies/smoke.toml --out DIR` with pyarrow and DuckDB.
+"""Interop: read the tables of `whipple run studies/smoke.toml --out DIR` with pyarrow and DuckDB,
+and run the README's Quickstart block on the tables of `whipple run studies/jbike6-batch.toml`.
 
-Usage: python tests/interop.py DIR
+Usage: python tests/interop.py DIR [--quickstart ROOT]
+
+With `--quickstart ROOT`, ROOT is the folder where `whipple run studies/jbike6-batch.toml` ran (it
+holds `results/jbike6-batch/`): the README's Quickstart Python block (pandas, polars, DuckDB) is run
+there as written, and what it computed is checked against the CSV table read with the csv module.
 
 Checks the Arrow schema (columns, types, units, study metadata), the row count, and values that must
 agree between the Arrow, Parquet (read by DuckDB) and CSV tables and the manifest. `.ci/run` installs
@@ -128,7 +133,59 @@ def main(out: Path) -> None:
     print(f"interop: ok ({n} designs, {eig.num_rows} eigenvalue rows; pyarrow {pa.__version__}, duckdb {duckdb.__version__})")
 
 
+def quickstart(root: Path) -> None:
+    """Runs the README's Quickstart Python block in `root` and checks its results."""
+    import contextlib
+    import io
+    import os
+
+    readme = (Path(__file__).resolve().parent.parent / "README.md").read_text()
+    section = readme[readme.index("## Quickstart") :]
+    section = section[: section.index("\n## ", 1)]
+    start = section.index("```python\n") + len("```python\n")
+    block = section[start : section.index("```", start)]
+    here = os.getcwd()
+    printed = io.StringIO()
+    scope: dict = {}
+    os.chdir(root)
+    try:
+        with contextlib.redirect_stdout(printed):
+            exec(compile(block, "README.md (Quickstart)", "exec"), scope)
+        # A DuckDB relation is lazy: read it where its relative path means what it says.
+        lowest = scope["lowest"].fetchall()
+    finally:
+        os.chdir(here)
+
+    rows = list(csv.DictReader(open(root / "results/jbike6-batch/designs.csv", newline="")))
+    stable = [r for r in rows if float(r["stable_width"] or 0) > 0]
+    assert len(scope["df"]) == len(rows) == 3045, len(scope["df"])
+    assert len(scope["stable"]) == len(stable) > 0, (len(scope["stable"]), len(stable))
+    assert f"{len(stable)} of {len(rows)} designs are self-stable" in printed.getvalue(), printed.getvalue()
+
+    # polars: the three widest stable ranges, widest first.
+    widest = sorted((r for r in rows if r["status"] == "ok"), key=lambda r: -float(r["stable_width"]))[:3]
+    got = scope["widest"].to_dicts()
+    assert [(g["wheelbase"], g["head_angle_deg"], g["trail"]) for g in got] == [
+        (float(r["wheelbase"]), float(r["head_angle_deg"]), float(r["trail"])) for r in widest
+    ], got
+
+    # DuckDB: per head angle, the stable designs and their lowest weave speed (null where none has one).
+    want = {}
+    for r in stable:
+        n, low = want.get(float(r["head_angle_deg"]), (0, None))
+        w = float(r["weave_speed"]) if r["weave_speed"] else None
+        want[float(r["head_angle_deg"])] = (n + 1, w if low is None else (low if w is None else min(low, w)))
+    got = lowest
+    assert [(a, n, w) for a, n, w in got] == [(a, n, w) for a, (n, w) in sorted(want.items())], got
+    print(f"interop: the README's Quickstart block ran ({len(stable)} of {len(rows)} designs stable)")
+
+
 if __name__ == "__main__":
-    if len(sys.argv) != 2:
+    args = sys.argv[1:]
+    if len(args) == 3 and args[1] == "--quickstart":
+        main(Path(args[0]))
+        quickstart(Path(args[2]))
+    elif len(args) == 1:
+        main(Path(args[0]))
+    else:
         sys.exit(__doc__)
-    main(Path(sys.argv[1]))

@@ -94,3 +94,171 @@ fn the_readme_column_table_matches_the_declared_columns() {
     let order: Vec<&str> = RESULT_COLUMNS.iter().map(|c| c.name).collect();
     assert_eq!(seen, order, "README column order");
 }
+
+/// A command of the README: what it runs, and for a ```text block that shows a command's output,
+/// the lines it shows.
+#[derive(Debug)]
+struct Example {
+    /// The README's line of the command (1-based), for messages.
+    line: usize,
+    /// The shell command, `whipple …`.
+    command: String,
+    /// The output lines shown under a `$ whipple …` line of a ```text block (`…` lines left out),
+    /// `None` for a command of a ```sh block.
+    shown: Option<Vec<String>>,
+}
+
+/// Every `whipple …` command of the README's ```sh blocks (continuation lines joined, comments
+/// stripped), and every ```text block that starts with `$ whipple …` (the command and the lines it
+/// shows), in the README's order.
+fn readme_examples(text: &str) -> Vec<Example> {
+    let mut out = Vec::new();
+    let mut lines = text.lines().enumerate();
+    while let Some((_, l)) = lines.next() {
+        let fence = l.trim_start();
+        let Some(info) = fence.strip_prefix("```") else {
+            continue;
+        };
+        let indent = l.len() - fence.len();
+        let mut block = Vec::new();
+        for (j, m) in lines.by_ref() {
+            if m.trim_start().starts_with("```") {
+                break;
+            }
+            block.push((j + 1, m.get(indent..).unwrap_or(m.trim_start()).to_string()));
+        }
+        match info.trim() {
+            "sh" => {
+                let mut k = 0;
+                while k < block.len() {
+                    let (line, mut command) = block[k].clone();
+                    while command.ends_with('\\') && k + 1 < block.len() {
+                        command.pop();
+                        k += 1;
+                        command.push_str(block[k].1.trim_start());
+                    }
+                    k += 1;
+                    // A comment starts at ` # ` after the command (no command here quotes one).
+                    let command = match command.find(" #") {
+                        Some(c) => command[..c].trim_end().to_string(),
+                        None => command.trim_end().to_string(),
+                    };
+                    if command.starts_with("whipple ") {
+                        out.push(Example {
+                            line,
+                            command,
+                            shown: None,
+                        });
+                    }
+                }
+            }
+            "text" => {
+                if let Some((line, first)) = block.first()
+                    && let Some(command) = first.strip_prefix("$ ")
+                    && command.starts_with("whipple ")
+                {
+                    let shown = block[1..]
+                        .iter()
+                        .map(|(_, s)| s.trim_end().to_string())
+                        .filter(|s| !matches!(s.trim(), "…" | "..." | ""))
+                        .collect();
+                    out.push(Example {
+                        line: *line,
+                        command: command.to_string(),
+                        shown: Some(shown),
+                    });
+                }
+            }
+            _ => {}
+        }
+    }
+    out
+}
+
+#[test]
+fn the_readme_finds_its_examples() {
+    let text = "intro\n```sh\nwhipple run a.toml   # comment\ncargo test\nwhipple plot x \\\n  --out y.png\n```\n\
+                ```text\n$ whipple analyze b.toml\nname = b\n…\nweave = 1\n```\n```text\nnot a command\n```\n";
+    let ex = readme_examples(text);
+    let got: Vec<(&str, Option<&Vec<String>>)> = ex
+        .iter()
+        .map(|e| (e.command.as_str(), e.shown.as_ref()))
+        .collect();
+    let shown = vec!["name = b".to_string(), "weave = 1".to_string()];
+    assert_eq!(
+        got,
+        vec![
+            ("whipple run a.toml", None),
+            ("whipple plot x --out y.png", None),
+            ("whipple analyze b.toml", Some(&shown)),
+        ]
+    );
+    assert_eq!((ex[0].line, ex[2].line), (3, 9));
+}
+
+/// Every command the README shows runs as written from the repository root and exits 0, in the
+/// README's order (a later one may read what an earlier one wrote), and where the README shows a
+/// command's output, the lines it shows are the output's, in order. The commands run in a scratch
+/// folder that holds the repository's `bikes`, `studies` and `tests` (as links), so what they write
+/// (`results/…`, pictures) goes there, not into the checkout.
+#[test]
+fn the_readme_commands_run_as_written() {
+    let text = std::fs::read_to_string(root().join("README.md")).unwrap();
+    let examples = readme_examples(&text);
+    assert!(
+        examples.len() >= 20,
+        "only {} README examples found",
+        examples.len()
+    );
+    let dir = tempfile::tempdir().unwrap();
+    for d in ["bikes", "studies", "tests"] {
+        std::os::unix::fs::symlink(root().join(d), dir.path().join(d)).unwrap();
+    }
+    std::fs::create_dir(dir.path().join("results")).unwrap();
+    std::os::unix::fs::symlink(
+        root().join("results/gallery"),
+        dir.path().join("results/gallery"),
+    )
+    .unwrap();
+    let bin = std::path::Path::new(env!("CARGO_BIN_EXE_whipple"));
+    let path = format!(
+        "{}:{}",
+        bin.parent().unwrap().display(),
+        std::env::var("PATH").unwrap_or_default()
+    );
+    let mut failed = Vec::new();
+    for e in &examples {
+        let out = std::process::Command::new("sh")
+            .arg("-c")
+            .arg(&e.command)
+            .current_dir(dir.path())
+            .env("PATH", &path)
+            .stdin(std::process::Stdio::null())
+            .output()
+            .unwrap();
+        let stdout = String::from_utf8_lossy(&out.stdout);
+        if !out.status.success() {
+            failed.push(format!(
+                "README.md:{}: `{}` exited {:?}: {}",
+                e.line,
+                e.command,
+                out.status.code(),
+                String::from_utf8_lossy(&out.stderr).trim()
+            ));
+            continue;
+        }
+        if let Some(shown) = &e.shown {
+            let mut got = stdout.lines().map(str::trim_end);
+            for s in shown {
+                if !got.any(|g| g == s) {
+                    failed.push(format!(
+                        "README.md:{}: `{}` does not print `{s}` (in this order); it prints:\n{stdout}",
+                        e.line, e.command
+                    ));
+                    break;
+                }
+            }
+        }
+    }
+    assert!(failed.is_empty(), "{}", failed.join("\n"));
+}
