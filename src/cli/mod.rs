@@ -13,10 +13,11 @@ mod format;
 mod plot;
 mod progress;
 mod shard;
+mod signals;
 mod simulate;
 mod study;
 
-pub use study::Interrupted;
+pub use signals::Interrupted;
 
 use anyhow::{Context, Result};
 use clap::{Parser, Subcommand, ValueEnum};

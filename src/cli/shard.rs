@@ -173,11 +173,11 @@ pub struct MergeArgs {
 
 /// `whipple merge`.
 pub fn merge(args: MergeArgs) -> Result<()> {
-    super::study::catch_signals();
-    let stop = super::study::stop_asked;
+    super::signals::catch_signals();
+    let stop = super::signals::stop_asked;
     let merged = match run::merge_until(&args.out, &args.dirs, &invocation(), &stop) {
         Err(e @ run::MergeError::Stopped { .. }) => {
-            return Err(super::study::Interrupted::new(format!(
+            return Err(super::signals::Interrupted::new(format!(
                 "{}: interrupted: {e}",
                 args.out.display()
             ))
@@ -201,7 +201,7 @@ pub fn merge(args: MergeArgs) -> Result<()> {
                 && let Some(message) =
                     super::plot::draw_plots_of(&args.out, args.font.as_deref(), args.quiet, &stop)
             {
-                return Err(super::study::Interrupted::new(message).into());
+                return Err(super::signals::Interrupted::new(message).into());
             }
             if !args.quiet {
                 eprintln!(

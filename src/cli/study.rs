@@ -3,6 +3,7 @@
 
 use super::format::full;
 use super::progress;
+use super::signals::{Interrupted, catch_signals, stop_asked};
 use anyhow::{Context, Result};
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -178,7 +179,7 @@ pub fn run(args: RunArgs) -> Result<()> {
     bar.finish();
     let m = match result {
         Err(e @ (run::RunError::Stopped { .. } | run::RunError::StoppedFinishing { .. })) => {
-            return Err(Interrupted(format!("{}: interrupted: {e}", out.display())).into());
+            return Err(Interrupted::new(format!("{}: interrupted: {e}", out.display())).into());
         }
         r => r?,
     };
@@ -319,44 +320,6 @@ fn verify(study: &Study, out: &std::path::Path) -> Result<()> {
     )
 }
 
-/// Set by the first SIGINT, SIGTERM or SIGHUP: the run stops once the chunk being written is safe.
-static STOP: AtomicBool = AtomicBool::new(false);
-
-/// Ctrl-C (and SIGTERM, SIGHUP) ask the run to stop after the current chunk; a second one ends it at
-/// once (the run resumes after a kill all the same).
-/// Whether a signal asked the run (or merge) to stop.
-pub(super) fn stop_asked() -> bool {
-    STOP.load(Ordering::Relaxed)
-}
-
-pub(super) fn catch_signals() {
-    // Without a handler (it cannot be set), a signal kills the run, which resumes as well.
-    let _ = ctrlc::set_handler(|| {
-        if STOP.swap(true, Ordering::Relaxed) {
-            std::process::exit(130);
-        }
-    });
-}
-
-/// A run stopped by a signal, its chunks kept: exit status 130, the message without `error:`.
-#[derive(Debug)]
-pub struct Interrupted(String);
-
-impl std::fmt::Display for Interrupted {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(&self.0)
-    }
-}
-
-impl std::error::Error for Interrupted {}
-
-impl Interrupted {
-    /// The message to end with.
-    pub fn new(message: String) -> Self {
-        Interrupted(message)
-    }
-}
-
 /// The write step at which the tests of interruptions abort a run (`WHIPPLE_TEST_ABORT_AT_STEP`, see
 /// `run::Fault`); never set by a user, and read only by a build with debug assertions (the one
 /// `cargo test` runs): a release binary ignores it.
@@ -377,7 +340,7 @@ fn draw_plots(study: &Study, out: &std::path::Path, args: &RunArgs) -> Result<()
         && let Some(message) =
             super::plot::draw_plots_of(out, args.font.as_deref(), args.quiet, &stop_asked)
     {
-        return Err(Interrupted(message).into());
+        return Err(Interrupted::new(message).into());
     }
     Ok(())
 }
