@@ -20,17 +20,17 @@ pub struct Args {
     /// The bike file (TOML, JBini .m or BicycleParameters .txt)
     bike: PathBuf,
     /// A rider file (BicycleParameters' <Rider><Bike>Benchmark.txt), added to the rear frame B
-    #[arg(long, value_name = "FILE")]
+    #[arg(short = 'r', long, value_name = "FILE")]
     rider: Option<PathBuf>,
     /// The speed range MIN:MAX (m/s) of the stable set, double roots and margins (a COUNT after them,
     /// as in `eig`, is not used)
-    #[arg(long, default_value = "0:10", value_parser = parse_range, allow_hyphen_values = true)]
+    #[arg(short = 's', long, default_value = "0:10", value_parser = parse_range, allow_hyphen_values = true)]
     speeds: SpeedRange,
     /// The sign convention of the printed matrices
     #[arg(long, value_enum, default_value_t = Convention::Benchmark)]
     convention: Convention,
     /// Output format
-    #[arg(long, value_enum, default_value_t = Format::Text)]
+    #[arg(short = 'f', long, value_enum, default_value_t = Format::Text)]
     format: Format,
     /// Also print the exact derivatives of the weave speed, the capsize speed and the stable width
     /// with respect to these benchmark parameters (a comma list such as c,lam_deg,mH; without one,

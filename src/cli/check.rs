@@ -20,7 +20,7 @@ pub struct CheckArgs {
     #[arg(long, default_value_t = DEFAULT_MAX_DESIGNS)]
     max_designs: u64,
     /// The results folder whose disk's free space is shown [default: results/<study name>]
-    #[arg(long)]
+    #[arg(short = 'o', long)]
     out: Option<PathBuf>,
 }
 

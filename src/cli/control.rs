@@ -16,10 +16,10 @@ pub struct Args {
     /// The bike file (TOML, JBini .m or BicycleParameters .txt)
     bike: PathBuf,
     /// A rider file (BicycleParameters' <Rider><Bike>Benchmark.txt), added to the rear frame B
-    #[arg(long, value_name = "FILE")]
+    #[arg(short = 'r', long, value_name = "FILE")]
     rider: Option<PathBuf>,
     /// The forward speed v (m/s)
-    #[arg(long, value_name = "V", value_parser = parse_speed, allow_hyphen_values = true)]
+    #[arg(short = 's', long, value_name = "V", value_parser = parse_speed, allow_hyphen_values = true)]
     speed: f64,
     /// The input: a torque of the state space u = [T_phi, T_delta], or the steer angle (case A: the
     /// lean equation alone, the steer angle given)
@@ -29,7 +29,7 @@ pub struct Args {
     #[arg(long, value_enum, default_value_t = OutputArg::Lean)]
     output: OutputArg,
     /// Output format (csv and arrow only with --bode; arrow needs --out)
-    #[arg(long, value_enum, default_value_t = Format::Text)]
+    #[arg(short = 'f', long, value_enum, default_value_t = Format::Text)]
     format: Format,
     /// The frequency response instead: FROM:TO:COUNT frequencies in rad/s (not Hz), log-spaced,
     /// FROM > 0; a table omega (rad/s), magnitude_db (dB), phase_deg (deg, continuous along
@@ -37,7 +37,7 @@ pub struct Args {
     #[arg(long, value_name = "FROM:TO:COUNT", value_parser = super::bode::parse_bode, allow_hyphen_values = true)]
     bode: Option<super::bode::BodeList>,
     /// With --bode: write the table to this file instead of standard output
-    #[arg(long, value_name = "FILE", requires = "bode")]
+    #[arg(short = 'o', long, value_name = "FILE", requires = "bode")]
     out: Option<PathBuf>,
 }
 

@@ -24,19 +24,19 @@ pub struct Args {
     /// The bike file (TOML, JBini .m or BicycleParameters .txt)
     bike: PathBuf,
     /// A rider file (BicycleParameters' <Rider><Bike>Benchmark.txt), added to the rear frame B
-    #[arg(long, value_name = "FILE")]
+    #[arg(short = 'r', long, value_name = "FILE")]
     rider: Option<PathBuf>,
     /// Speeds MIN:MAX:COUNT (m/s), evenly spaced, computed from their index (MIN:MAX: 11 speeds)
-    #[arg(long, default_value = "0:10:11", value_parser = parse_list, allow_hyphen_values = true)]
+    #[arg(short = 's', long, default_value = "0:10:11", value_parser = parse_list, allow_hyphen_values = true)]
     speeds: SpeedList,
     /// Output format
-    #[arg(long, value_enum, default_value_t = Format::Text)]
+    #[arg(short = 'f', long, value_enum, default_value_t = Format::Text)]
     format: Format,
     /// Also print the eigenvectors, state order [phi, delta, phidot, deltadot], largest component 1
     #[arg(long)]
     vectors: bool,
     /// Write to this file instead of standard output (required for arrow)
-    #[arg(long)]
+    #[arg(short = 'o', long)]
     out: Option<PathBuf>,
 }
 

@@ -10,6 +10,7 @@ mod design;
 mod eig;
 mod estimate;
 mod format;
+mod manual;
 mod plot;
 mod progress;
 mod shard;
@@ -20,7 +21,7 @@ mod study;
 pub use signals::Interrupted;
 
 use anyhow::{Context, Result};
-use clap::{Parser, Subcommand, ValueEnum};
+use clap::{CommandFactory, Parser, Subcommand, ValueEnum};
 use std::path::{Path, PathBuf};
 use whipple::bike::{Bike, Rider, Warning};
 
@@ -73,6 +74,11 @@ enum Command {
     /// Pictures (PNG or SVG): eigenvalue plots and the bike diagram of one bike, a study's plots
     #[command(subcommand)]
     Plot(plot::PlotCommand),
+    /// Print the shell completion script for bash, zsh, fish, elvish or powershell on standard output
+    Completions(manual::CompletionsArgs),
+    /// Print the man page (roff) of whipple, or of one command (`whipple man run`, `whipple man plot
+    /// eig`), on standard output; --dir writes every page
+    Man(manual::ManArgs),
 }
 
 /// The sign convention of printed matrices.
@@ -89,7 +95,7 @@ struct ConvertArgs {
     /// The bike file (TOML, JBini .m or BicycleParameters .txt, recognised by content)
     bike: PathBuf,
     /// A rider file (BicycleParameters' <Rider><Bike>Benchmark.txt), added to the rear frame B
-    #[arg(long, value_name = "FILE")]
+    #[arg(short = 'r', long, value_name = "FILE")]
     rider: Option<PathBuf>,
     /// The description or format to write
     #[arg(long, value_enum)]
@@ -98,7 +104,7 @@ struct ConvertArgs {
     #[arg(long, value_enum, default_value_t = Digits::Full)]
     precision: Digits,
     /// Write to this file instead of standard output
-    #[arg(long)]
+    #[arg(short = 'o', long)]
     out: Option<PathBuf>,
 }
 
@@ -135,6 +141,8 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Check(args) => check::check(args),
         Command::Merge(args) => shard::merge(args),
         Command::Plot(cmd) => plot::run(cmd),
+        Command::Completions(args) => manual::completions(Cli::command(), args),
+        Command::Man(args) => manual::man(Cli::command(), args),
     }
 }
 

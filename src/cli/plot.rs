@@ -53,7 +53,7 @@ pub struct ControlPick {
     /// The bike file (TOML, JBini .m or BicycleParameters .txt)
     bike: PathBuf,
     /// A rider file (BicycleParameters' <Rider><Bike>Benchmark.txt), added to the rear frame B
-    #[arg(long, value_name = "FILE")]
+    #[arg(short = 'r', long, value_name = "FILE")]
     rider: Option<PathBuf>,
     /// The input of the transfer function
     #[arg(long, value_enum, default_value_t = InputArg::SteerTorque)]
@@ -68,7 +68,7 @@ pub struct BodeArgs {
     #[command(flatten)]
     pick: ControlPick,
     /// A speed v (m/s), one line each; repeat the flag for several (at most 8)
-    #[arg(long, value_name = "V", required = true, value_parser = parse_speed, allow_hyphen_values = true)]
+    #[arg(short = 's', long, value_name = "V", required = true, value_parser = parse_speed, allow_hyphen_values = true)]
     speed: Vec<f64>,
     /// Frequencies FROM:TO:COUNT in rad/s (not Hz), log-spaced, FROM > 0
     #[arg(long, value_name = "FROM:TO:COUNT", default_value = "0.1:100:400", value_parser = parse_bode, allow_hyphen_values = true)]
@@ -82,7 +82,7 @@ pub struct LocusArgs {
     #[command(flatten)]
     pick: ControlPick,
     /// A speed v (m/s), one panel each; repeat the flag for several (at most 8)
-    #[arg(long, value_name = "V", required = true, value_parser = parse_speed, allow_hyphen_values = true)]
+    #[arg(short = 's', long, value_name = "V", required = true, value_parser = parse_speed, allow_hyphen_values = true)]
     speed: Vec<f64>,
     #[command(flatten)]
     common: Common,
@@ -93,7 +93,7 @@ pub struct PolesArgs {
     #[command(flatten)]
     pick: ControlPick,
     /// Speeds MIN:MAX:COUNT (m/s), evenly spaced (MIN:MAX: 201 speeds)
-    #[arg(long, default_value = "0:10:101", value_parser = parse_plot_list, allow_hyphen_values = true)]
+    #[arg(short = 's', long, default_value = "0:10:101", value_parser = parse_plot_list, allow_hyphen_values = true)]
     speeds: SpeedList,
     #[command(flatten)]
     common: Common,
@@ -103,7 +103,7 @@ pub struct PolesArgs {
 #[derive(Debug, clap::Args)]
 pub struct Common {
     /// The picture file: .png, .svg or .pdf [default: <bike file stem>-<command>.png in the current folder]
-    #[arg(long)]
+    #[arg(short = 'o', long)]
     out: Option<PathBuf>,
     /// A TrueType font file for the text [default: the embedded DejaVu Sans]
     #[arg(long)]
@@ -120,10 +120,10 @@ pub struct EigArgs {
     #[arg(required = true, num_args = 1..)]
     bikes: Vec<PathBuf>,
     /// A rider file (BicycleParameters' <Rider><Bike>Benchmark.txt), added to the rear frame B
-    #[arg(long, value_name = "FILE")]
+    #[arg(short = 'r', long, value_name = "FILE")]
     rider: Option<PathBuf>,
     /// Speeds MIN:MAX:COUNT (m/s), evenly spaced (MIN:MAX: 201 speeds)
-    #[arg(long, default_value = "0:10:201", value_parser = parse_plot_list, allow_hyphen_values = true)]
+    #[arg(short = 's', long, default_value = "0:10:201", value_parser = parse_plot_list, allow_hyphen_values = true)]
     speeds: SpeedList,
     /// eig: also draw |Im λ| of the complex pairs (rad/s), dashed (eig4 always shows Im λ)
     #[arg(long)]
@@ -149,7 +149,7 @@ pub struct BikeArgs {
     /// The bike file (TOML, JBini .m or BicycleParameters .txt)
     bike: PathBuf,
     /// A rider file (BicycleParameters' <Rider><Bike>Benchmark.txt), added to the rear frame B
-    #[arg(long, value_name = "FILE")]
+    #[arg(short = 'r', long, value_name = "FILE")]
     rider: Option<PathBuf>,
     /// Also draw the xy frame (at the rear contact) and the steer-axis frame uv
     #[arg(long)]
@@ -356,7 +356,7 @@ pub struct SimulateArgs {
     /// The bike file (TOML, JBini .m or BicycleParameters .txt)
     bike: PathBuf,
     /// A rider file (BicycleParameters' <Rider><Bike>Benchmark.txt), added to the rear frame B
-    #[arg(long, value_name = "FILE")]
+    #[arg(short = 'r', long, value_name = "FILE")]
     rider: Option<PathBuf>,
     #[command(flatten)]
     sim: super::simulate::SimArgs,

@@ -167,7 +167,7 @@ pub struct MergeArgs {
     #[arg(long)]
     font: Option<PathBuf>,
     /// No summary (errors are still printed)
-    #[arg(long)]
+    #[arg(short = 'q', long)]
     quiet: bool,
 }
 

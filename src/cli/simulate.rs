@@ -18,7 +18,7 @@ use whipple::output::ipc::IpcFileWriter;
 #[derive(Debug, Clone, clap::Args)]
 pub struct SimArgs {
     /// The forward speed v (m/s)
-    #[arg(long, value_name = "V", value_parser = parse_speed, allow_hyphen_values = true)]
+    #[arg(short = 's', long, value_name = "V", value_parser = parse_speed, allow_hyphen_values = true)]
     pub speed: f64,
     /// The initial state: KEY=VALUE pairs, comma-separated, of lean (rad), steer (rad), lean-rate
     /// (rad/s), steer-rate (rad/s); the others 0 (e.g. lean-rate=0.5)
@@ -48,15 +48,15 @@ pub struct Args {
     /// The bike file (TOML, JBini .m or BicycleParameters .txt)
     bike: PathBuf,
     /// A rider file (BicycleParameters' <Rider><Bike>Benchmark.txt), added to the rear frame B
-    #[arg(long, value_name = "FILE")]
+    #[arg(short = 'r', long, value_name = "FILE")]
     rider: Option<PathBuf>,
     #[command(flatten)]
     sim: SimArgs,
     /// Output format
-    #[arg(long, value_enum, default_value_t = Format::Csv)]
+    #[arg(short = 'f', long, value_enum, default_value_t = Format::Csv)]
     format: Format,
     /// Write to this file instead of standard output (required for arrow)
-    #[arg(long)]
+    #[arg(short = 'o', long)]
     out: Option<PathBuf>,
 }
 

@@ -16,16 +16,16 @@ pub struct RunArgs {
     /// The study file (TOML)
     study: PathBuf,
     /// The results folder [default: results/<study name>]
-    #[arg(long)]
+    #[arg(short = 'o', long)]
     out: Option<PathBuf>,
     /// Worker threads [default: SLURM_CPUS_PER_TASK when set, else all cores]
-    #[arg(long, value_parser = clap::value_parser!(u64).range(1..=4096))]
+    #[arg(short = 'j', long, value_parser = clap::value_parser!(u64).range(1..=4096))]
     threads: Option<u64>,
     /// Refuse studies with more designs than this
     #[arg(long, default_value_t = DEFAULT_MAX_DESIGNS)]
     max_designs: u64,
     /// No progress bar and no summary (errors are still printed)
-    #[arg(long)]
+    #[arg(short = 'q', long)]
     quiet: bool,
     /// When stderr is not a terminal: a progress line every this many seconds (fractions allowed)
     #[arg(long, value_name = "SECONDS", default_value = "60", allow_negative_numbers = true,
