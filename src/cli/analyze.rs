@@ -17,11 +17,15 @@ use whipple::stability::{
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// The bike file (TOML, JBini .m or BicycleParameters .txt)
+    /// The bike file (TOML, JBini .m or BicycleParameters .txt, recognised by content), or `-` for
+    /// standard input
     bike: PathBuf,
-    /// A rider file (BicycleParameters' <Rider><Bike>Benchmark.txt), added to the rear frame B
+    /// A rider file (BicycleParameters' <Rider><Bike>Benchmark.txt), added to the rear frame B (`-`:
+    /// standard input, when the bike file is not)
     #[arg(short = 'r', long, value_name = "FILE")]
     rider: Option<PathBuf>,
+    #[command(flatten)]
+    edits: super::input::Edits,
     /// The speed range MIN:MAX (m/s) of the stable set, double roots and margins (a COUNT after them,
     /// as in `eig`, is not used)
     #[arg(short = 's', long, default_value = "0:10", value_parser = parse_range, allow_hyphen_values = true)]
@@ -123,6 +127,12 @@ const SPREAD_METHOD: &str = "first-order propagation, independent parameters: si
 #[derive(Debug, Serialize)]
 struct Report {
     name: String,
+    /// The parameters `--set` changed from the bike file's values (absent without `--set`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    set: Option<std::collections::BTreeMap<String, f64>>,
+    /// The same for the text output: `c = 0.1, lam_deg = 20`.
+    #[serde(skip)]
+    changed: Option<String>,
     g: f64,
     convention: &'static str,
     speed_range: [f64; 2],
@@ -249,7 +259,7 @@ pub fn run(args: Args) -> Result<()> {
              roots and margins exactly over MIN:MAX, without a speed grid"
         );
     }
-    let bike = super::load_bike(&args.bike, args.rider.as_deref())?;
+    let bike = super::load_bike(&args.bike, args.rider.as_deref(), &args.edits)?;
     let rows = match &args.sensitivities {
         Some(list) => Some(sensitivity_rows(
             &bike,
@@ -272,6 +282,8 @@ pub fn run(args: Args) -> Result<()> {
     );
     let report = Report {
         name: bike.name.clone(),
+        set: args.edits.json(),
+        changed: args.edits.describe(),
         g: m.g,
         convention: match args.convention {
             Convention::Benchmark => "benchmark",
@@ -402,6 +414,9 @@ fn sensitivity_text(rows: &[SensRow]) -> String {
 fn text(r: &Report, a: &Analysis, convention: Convention) -> String {
     let mut s = String::new();
     let _ = writeln!(s, "name = {}", super::format::shown(&r.name));
+    if let Some(d) = &r.changed {
+        let _ = writeln!(s, "set = {d} (by --set: not the bike file's values)");
+    }
     let _ = writeln!(s, "g = {} m/s^2", full(r.g));
     let _ = writeln!(
         s,

@@ -2,7 +2,7 @@
 //! designs, sizes, the estimated time), run nothing.
 
 use super::format::full;
-use super::study::{last_line, print_notes};
+use super::study::print_notes;
 use anyhow::Result;
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -13,7 +13,8 @@ use whipple::study::{DEFAULT_MAX_DESIGNS, Limits, Study};
 
 #[derive(Debug, clap::Args)]
 pub struct CheckArgs {
-    /// The study files (TOML)
+    /// The study files (TOML); `-` for standard input (its `bike` and `rider` paths are then
+    /// relative to the current folder)
     #[arg(required = true)]
     studies: Vec<PathBuf>,
     /// Refuse studies with more designs than this
@@ -27,7 +28,7 @@ pub struct CheckArgs {
 pub fn check(args: CheckArgs) -> Result<()> {
     let mut failed = 0;
     for path in &args.studies {
-        match Study::load(
+        match super::input::study(
             path,
             Limits {
                 max_designs: args.max_designs,
@@ -39,12 +40,11 @@ pub fn check(args: CheckArgs) -> Result<()> {
                 super::out(&super::estimate::estimates(&study, args.out.as_deref())?)?;
             }
             // One study: its last line is the command's error.
-            Err(e) if args.studies.len() == 1 => return Err(last_line(e)),
+            Err(e) if args.studies.len() == 1 => return Err(e),
             Err(e) => {
-                let last = last_line(e);
                 eprintln!(
                     "error: {}",
-                    whipple::doc::visible_controls(&last.to_string(), true)
+                    whipple::doc::visible_controls(&format!("{e:#}"), true)
                 );
                 failed += 1;
             }

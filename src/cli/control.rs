@@ -13,11 +13,15 @@ use whipple::linear::Matrices;
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// The bike file (TOML, JBini .m or BicycleParameters .txt)
+    /// The bike file (TOML, JBini .m or BicycleParameters .txt, recognised by content), or `-` for
+    /// standard input
     bike: PathBuf,
-    /// A rider file (BicycleParameters' <Rider><Bike>Benchmark.txt), added to the rear frame B
+    /// A rider file (BicycleParameters' <Rider><Bike>Benchmark.txt), added to the rear frame B (`-`:
+    /// standard input, when the bike file is not)
     #[arg(short = 'r', long, value_name = "FILE")]
     rider: Option<PathBuf>,
+    #[command(flatten)]
+    edits: super::input::Edits,
     /// The forward speed v (m/s)
     #[arg(short = 's', long, value_name = "V", value_parser = parse_speed, allow_hyphen_values = true)]
     speed: f64,
@@ -122,6 +126,12 @@ enum JsonGain {
 #[allow(non_snake_case)]
 struct Report {
     name: String,
+    /// The parameters `--set` changed from the bike file's values (absent without `--set`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    set: Option<std::collections::BTreeMap<String, f64>>,
+    /// The same for the text output: `c = 0.1, lam_deg = 20`.
+    #[serde(skip)]
+    changed: Option<String>,
     speed: f64,
     input: Input,
     output: Output,
@@ -163,7 +173,7 @@ fn run_to(args: Args) -> Result<()> {
             }
         );
     }
-    let bike = super::load_bike(&args.bike, args.rider.as_deref())?;
+    let bike = super::load_bike(&args.bike, args.rider.as_deref(), &args.edits)?;
     let m = Matrices::from_benchmark(&bike.benchmark());
     let (input, output) = (args.input.input(), args.output.output());
     let tf = control::transfer_function(&m, args.speed, input, output)?;
@@ -175,13 +185,21 @@ fn run_to(args: Args) -> Result<()> {
             Format::Csv => BodeFormat::Csv,
             Format::Arrow => BodeFormat::Arrow,
         };
-        return super::bode::write(&tf, &bike.name, list, format, args.out.as_deref());
+        return super::bode::write(
+            &tf,
+            &args.edits.titled(&bike.name),
+            list,
+            format,
+            args.out.as_deref(),
+        );
     }
     let weave = control::weave(&m, args.speed);
     let case_a = input == Input::SteerAngle;
     let ss = tf.state_space.clone();
     let report = Report {
         name: bike.name.clone(),
+        set: args.edits.json(),
+        changed: args.edits.describe(),
         speed: args.speed + 0.0,
         input,
         output,
@@ -275,6 +293,9 @@ fn coefficients(c: &[f64]) -> String {
 fn text(r: &Report, tf: &TransferFunction) -> String {
     let mut s = String::new();
     let _ = writeln!(s, "name = {}", super::format::shown(&r.name));
+    if let Some(d) = &r.changed {
+        let _ = writeln!(s, "set = {d} (by --set: not the bike file's values)");
+    }
     let _ = writeln!(s, "speed = {} m/s", full(r.speed));
     let _ = writeln!(s, "input = {}", name_of_input(r.input));
     let _ = writeln!(s, "output = {}", name_of_output(r.output));

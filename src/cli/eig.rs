@@ -21,11 +21,15 @@ use whipple::output::ipc::{IpcFileWriter, PlacedRows};
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// The bike file (TOML, JBini .m or BicycleParameters .txt)
+    /// The bike file (TOML, JBini .m or BicycleParameters .txt, recognised by content), or `-` for
+    /// standard input
     bike: PathBuf,
-    /// A rider file (BicycleParameters' <Rider><Bike>Benchmark.txt), added to the rear frame B
+    /// A rider file (BicycleParameters' <Rider><Bike>Benchmark.txt), added to the rear frame B (`-`:
+    /// standard input, when the bike file is not)
     #[arg(short = 'r', long, value_name = "FILE")]
     rider: Option<PathBuf>,
+    #[command(flatten)]
+    edits: super::input::Edits,
     /// Speeds MIN:MAX:COUNT (m/s), evenly spaced, computed from their index (MIN:MAX: 11 speeds)
     #[arg(short = 's', long, default_value = "0:10:11", value_parser = parse_list, allow_hyphen_values = true)]
     speeds: SpeedList,
@@ -90,7 +94,7 @@ pub fn run(mut args: Args) -> Result<()> {
 }
 
 fn run_to(args: Args) -> Result<()> {
-    let bike = super::load_bike(&args.bike, args.rider.as_deref())?;
+    let bike = super::load_bike(&args.bike, args.rider.as_deref(), &args.edits)?;
     let m = Matrices::from_benchmark(&bike.benchmark());
     if args.format == Format::Arrow && args.out.is_none() {
         anyhow::bail!("`--format arrow` writes a binary file: give it with `--out FILE`");
@@ -110,7 +114,7 @@ fn run_to(args: Args) -> Result<()> {
     let table = Table {
         m,
         vectors: args.vectors,
-        name: bike.name.clone(),
+        name: args.edits.titled(&bike.name),
         mode_width: mode_width(&stream),
     };
     if let (Format::Arrow, Some(path)) = (args.format, &args.out) {

@@ -10,6 +10,7 @@ mod design;
 mod eig;
 mod estimate;
 mod format;
+mod input;
 mod manual;
 mod plot;
 mod progress;
@@ -22,8 +23,9 @@ pub use signals::Interrupted;
 
 use anyhow::{Context, Result};
 use clap::{CommandFactory, Parser, Subcommand, ValueEnum};
+use input::Edits;
 use std::path::{Path, PathBuf};
-use whipple::bike::{Bike, Rider, Warning};
+use whipple::bike::{Bike, Warning};
 
 /// whipple: exact self-stability of bicycles, one bike or a whole design space.
 #[derive(Debug, Parser)]
@@ -92,11 +94,15 @@ pub enum Convention {
 
 #[derive(Debug, clap::Args)]
 struct ConvertArgs {
-    /// The bike file (TOML, JBini .m or BicycleParameters .txt, recognised by content)
+    /// The bike file (TOML, JBini .m or BicycleParameters .txt, recognised by content), or `-` for
+    /// standard input
     bike: PathBuf,
-    /// A rider file (BicycleParameters' <Rider><Bike>Benchmark.txt), added to the rear frame B
+    /// A rider file (BicycleParameters' <Rider><Bike>Benchmark.txt), added to the rear frame B (`-`:
+    /// standard input, when the bike file is not)
     #[arg(short = 'r', long, value_name = "FILE")]
     rider: Option<PathBuf>,
+    #[command(flatten)]
+    edits: Edits,
     /// The description or format to write
     #[arg(long, value_enum)]
     to: Target,
@@ -164,18 +170,34 @@ pub fn print_warnings(bike: &Bike, warnings: &[Warning]) {
     }
 }
 
-/// Loads a bike file and, with `rider`, adds the rider of that file to its rear frame B.
-pub fn read_bike(path: &Path, rider: Option<&Path>) -> Result<Bike> {
-    let bike = Bike::load(path)?;
-    Ok(match rider {
-        Some(r) => bike.with_rider(&Rider::load(r)?),
-        None => bike,
-    })
+/// Loads a bike file (standard input for `-`) and, with `rider`, adds the rider of that file to its
+/// rear frame B; then sets the parameters of `edits` (`--set`).
+pub fn read_bike(path: &Path, rider: Option<&Path>, edits: &Edits) -> Result<Bike> {
+    Ok(read_parts(path, rider, edits)?.1)
 }
 
-/// Loads and validates a bike file (with its rider, if any), printing its warnings on stderr.
-pub fn load_bike(path: &Path, rider: Option<&Path>) -> Result<Bike> {
-    let bike = read_bike(path, rider)?;
+/// The bike of [`read_bike`] without its rider (`--set` applied), and with it.
+fn read_parts(path: &Path, rider: Option<&Path>, edits: &Edits) -> Result<(Bike, Bike)> {
+    if rider.is_some_and(input::is_stdin) && input::is_stdin(path) {
+        anyhow::bail!(
+            "the bike file and the rider file cannot both come from standard input (`-`): give \
+             one of them as a path"
+        );
+    }
+    let mut alone = input::bike(path)?;
+    let mut bike = match rider {
+        Some(r) => alone.with_rider(&input::rider(r)?),
+        None => alone.clone(),
+    };
+    edits.apply(&mut alone)?;
+    edits.apply(&mut bike)?;
+    Ok((alone, bike))
+}
+
+/// Loads and validates a bike file (with its rider, if any, and `--set`), printing its warnings on
+/// stderr.
+pub fn load_bike(path: &Path, rider: Option<&Path>, edits: &Edits) -> Result<Bike> {
+    let (alone, bike) = read_parts(path, rider, edits)?;
     match bike.validate() {
         Ok(warnings) => {
             print_warnings(&bike, &warnings);
@@ -185,9 +207,9 @@ pub fn load_bike(path: &Path, rider: Option<&Path>) -> Result<Bike> {
             // A value of the rear frame B that only the rider made bad (a rider of 1e308 kg) is the
             // rider file's, not the bike file's: the bike's own B was valid when it loaded.
             let alone: Vec<String> = match rider {
-                Some(_) => Bike::load(path)
-                    .ok()
-                    .and_then(|b| b.validate().err())
+                Some(_) => alone
+                    .validate()
+                    .err()
                     .unwrap_or_default()
                     .into_iter()
                     .map(|v| v.param)
@@ -200,6 +222,10 @@ pub fn load_bike(path: &Path, rider: Option<&Path>) -> Result<Bike> {
                         .iter()
                         .any(|b| p.split(", ").any(|q| q == *b))
             };
+            let shown = |p: &Path| match input::is_stdin(p) {
+                true => input::STDIN.to_string(),
+                false => p.display().to_string(),
+            };
             let lines: Vec<String> = violations
                 .iter()
                 .map(|v| match (rider, bike.rider()) {
@@ -208,10 +234,11 @@ pub fn load_bike(path: &Path, rider: Option<&Path>) -> Result<Bike> {
                         v.location = None;
                         format!(
                             "{}: the rear frame B with this rider added (to {}): {v}",
-                            r.display(),
-                            path.display()
+                            shown(r),
+                            shown(path)
                         )
                     }
+                    _ if edits.changes(&v.param) => format!("{v} (as --set made it)"),
                     _ => v.to_string(),
                 })
                 .collect();
@@ -221,7 +248,7 @@ pub fn load_bike(path: &Path, rider: Option<&Path>) -> Result<Bike> {
 }
 
 fn convert(args: ConvertArgs) -> Result<()> {
-    let bike = load_bike(&args.bike, args.rider.as_deref())?;
+    let bike = load_bike(&args.bike, args.rider.as_deref(), &args.edits)?;
     write_bike(&bike, args.to, args.precision, args.out.as_deref())
 }
 

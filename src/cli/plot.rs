@@ -14,6 +14,7 @@
 use super::bode::{BodeList, parse_bode};
 use super::control::{InputArg, OutputArg};
 use super::format::{SpeedList, parse_plot_list, parse_speed};
+use super::input::Edits;
 use anyhow::{Context, Result};
 use clap::Subcommand;
 use std::path::{Path, PathBuf};
@@ -50,11 +51,15 @@ pub enum PlotCommand {
 /// The bike and the transfer function of a control picture.
 #[derive(Debug, clap::Args)]
 pub struct ControlPick {
-    /// The bike file (TOML, JBini .m or BicycleParameters .txt)
+    /// The bike file (TOML, JBini .m or BicycleParameters .txt, recognised by content), or `-` for
+    /// standard input
     bike: PathBuf,
-    /// A rider file (BicycleParameters' <Rider><Bike>Benchmark.txt), added to the rear frame B
+    /// A rider file (BicycleParameters' <Rider><Bike>Benchmark.txt), added to the rear frame B (`-`:
+    /// standard input, when the bike file is not)
     #[arg(short = 'r', long, value_name = "FILE")]
     rider: Option<PathBuf>,
+    #[command(flatten)]
+    edits: Edits,
     /// The input of the transfer function
     #[arg(long, value_enum, default_value_t = InputArg::SteerTorque)]
     input: InputArg,
@@ -115,13 +120,16 @@ pub struct Common {
 
 #[derive(Debug, clap::Args)]
 pub struct EigArgs {
-    /// The bike file (TOML, JBini .m or BicycleParameters .txt); eig: several bikes are drawn in one
-    /// plot, one line style each
+    /// The bike file (TOML, JBini .m or BicycleParameters .txt, recognised by content), or `-` for
+    /// standard input; eig: several bikes are drawn in one plot, one line style each
     #[arg(required = true, num_args = 1..)]
     bikes: Vec<PathBuf>,
-    /// A rider file (BicycleParameters' <Rider><Bike>Benchmark.txt), added to the rear frame B
+    /// A rider file (BicycleParameters' <Rider><Bike>Benchmark.txt), added to the rear frame B (`-`:
+    /// standard input, when the bike file is not)
     #[arg(short = 'r', long, value_name = "FILE")]
     rider: Option<PathBuf>,
+    #[command(flatten)]
+    edits: Edits,
     /// Speeds MIN:MAX:COUNT (m/s), evenly spaced (MIN:MAX: 201 speeds)
     #[arg(short = 's', long, default_value = "0:10:201", value_parser = parse_plot_list, allow_hyphen_values = true)]
     speeds: SpeedList,
@@ -146,11 +154,15 @@ pub struct EigArgs {
 
 #[derive(Debug, clap::Args)]
 pub struct BikeArgs {
-    /// The bike file (TOML, JBini .m or BicycleParameters .txt)
+    /// The bike file (TOML, JBini .m or BicycleParameters .txt, recognised by content), or `-` for
+    /// standard input
     bike: PathBuf,
-    /// A rider file (BicycleParameters' <Rider><Bike>Benchmark.txt), added to the rear frame B
+    /// A rider file (BicycleParameters' <Rider><Bike>Benchmark.txt), added to the rear frame B (`-`:
+    /// standard input, when the bike file is not)
     #[arg(short = 'r', long, value_name = "FILE")]
     rider: Option<PathBuf>,
+    #[command(flatten)]
+    edits: Edits,
     /// Also draw the xy frame (at the rear contact) and the steer-axis frame uv
     #[arg(long)]
     axes: bool,
@@ -222,8 +234,11 @@ fn parse_size(s: &str) -> Result<(u32, u32), String> {
     Ok((n(w)?, n(h)?))
 }
 
-/// `<bike stem>-<what>.png` in the current folder.
+/// `<bike stem>-<what>.png` in the current folder (`stdin-<what>.png` for a bike from standard input).
 fn default_out(bike: &Path, what: &str) -> PathBuf {
+    if super::input::is_stdin(bike) {
+        return PathBuf::from(format!("stdin-{what}.png"));
+    }
     let stem = bike
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
@@ -233,8 +248,8 @@ fn default_out(bike: &Path, what: &str) -> PathBuf {
 
 /// Loads a bike file for a picture: a bike that breaks a validity rule is still drawn by `plot bike`
 /// (that is what the diagram is for), with the violations as warnings.
-fn load_for_diagram(path: &Path, rider: Option<&Path>) -> Result<Bike> {
-    let bike = super::read_bike(path, rider)?;
+fn load_for_diagram(path: &Path, rider: Option<&Path>, edits: &Edits) -> Result<Bike> {
+    let bike = super::read_bike(path, rider, edits)?;
     match bike.validate() {
         Ok(warnings) => super::print_warnings(&bike, &warnings),
         Err(violations) => {
@@ -286,7 +301,7 @@ fn control_plot(
         &Path,
     ) -> Result<plot::control::ControlInfo, plot::PlotError>,
 ) -> Result<()> {
-    let bike = super::load_bike(&pick.bike, pick.rider.as_deref())?;
+    let bike = super::load_bike(&pick.bike, pick.rider.as_deref(), &pick.edits)?;
     let m = Matrices::from_benchmark(&bike.benchmark());
     let opts = plot::control::ControlOptions {
         input: pick.input.input(),
@@ -298,7 +313,8 @@ fn control_plot(
         .out
         .clone()
         .unwrap_or_else(|| default_out(&pick.bike, what));
-    draw(&m, &bike.name, &opts, &out).with_context(|| format!("drawing {}", out.display()))?;
+    draw(&m, &pick.edits.titled(&bike.name), &opts, &out)
+        .with_context(|| format!("drawing {}", out.display()))?;
     super::out(&format!("{}\n", out.display()))
 }
 
@@ -311,9 +327,12 @@ fn eig(args: EigArgs, four: bool) -> Result<()> {
     }
     let mut bikes = Vec::with_capacity(args.bikes.len());
     for path in &args.bikes {
-        let bike = super::load_bike(path, args.rider.as_deref())
+        let bike = super::load_bike(path, args.rider.as_deref(), &args.edits)
             .with_context(|| format!("bike file {}", path.display()))?;
-        bikes.push((Matrices::from_benchmark(&bike.benchmark()), bike.name));
+        bikes.push((
+            Matrices::from_benchmark(&bike.benchmark()),
+            args.edits.titled(&bike.name),
+        ));
     }
     let speeds = SpeedRange::new(args.speeds.min, args.speeds.max, args.speeds.count)?;
     let opts = EigOptions {
@@ -353,11 +372,15 @@ fn eig(args: EigArgs, four: bool) -> Result<()> {
 
 #[derive(Debug, clap::Args)]
 pub struct SimulateArgs {
-    /// The bike file (TOML, JBini .m or BicycleParameters .txt)
+    /// The bike file (TOML, JBini .m or BicycleParameters .txt, recognised by content), or `-` for
+    /// standard input
     bike: PathBuf,
-    /// A rider file (BicycleParameters' <Rider><Bike>Benchmark.txt), added to the rear frame B
+    /// A rider file (BicycleParameters' <Rider><Bike>Benchmark.txt), added to the rear frame B (`-`:
+    /// standard input, when the bike file is not)
     #[arg(short = 'r', long, value_name = "FILE")]
     rider: Option<PathBuf>,
+    #[command(flatten)]
+    edits: Edits,
     #[command(flatten)]
     sim: super::simulate::SimArgs,
     /// Also draw the lean and steer rates (dashed)
@@ -368,7 +391,7 @@ pub struct SimulateArgs {
 }
 
 fn simulate(args: SimulateArgs) -> Result<()> {
-    let bike = super::load_bike(&args.bike, args.rider.as_deref())?;
+    let bike = super::load_bike(&args.bike, args.rider.as_deref(), &args.edits)?;
     let m = Matrices::from_benchmark(&bike.benchmark());
     let (sim, response) = args.sim.prepare(&m)?;
     let samples = response.samples()?;
@@ -394,13 +417,14 @@ fn simulate(args: SimulateArgs) -> Result<()> {
         size: args.common.size,
         font: args.common.font.clone(),
     };
-    plot::simulate(&samples, &bike.name, &sub, &opts, &out)
+    plot::simulate(&samples, &args.edits.titled(&bike.name), &sub, &opts, &out)
         .with_context(|| format!("drawing {}", out.display()))?;
     super::out(&format!("{}\n", out.display()))
 }
 
 fn bike(args: BikeArgs) -> Result<()> {
-    let bike = load_for_diagram(&args.bike, args.rider.as_deref())?;
+    let mut bike = load_for_diagram(&args.bike, args.rider.as_deref(), &args.edits)?;
+    bike.name = args.edits.titled(&bike.name);
     let opts = DiagramOptions {
         inertia: match args.inertia {
             InertiaStyle::Disks => plot::Inertia::Disks,

@@ -45,11 +45,15 @@ pub struct SimArgs {
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// The bike file (TOML, JBini .m or BicycleParameters .txt)
+    /// The bike file (TOML, JBini .m or BicycleParameters .txt, recognised by content), or `-` for
+    /// standard input
     bike: PathBuf,
-    /// A rider file (BicycleParameters' <Rider><Bike>Benchmark.txt), added to the rear frame B
+    /// A rider file (BicycleParameters' <Rider><Bike>Benchmark.txt), added to the rear frame B (`-`:
+    /// standard input, when the bike file is not)
     #[arg(short = 'r', long, value_name = "FILE")]
     rider: Option<PathBuf>,
+    #[command(flatten)]
+    edits: super::input::Edits,
     #[command(flatten)]
     sim: SimArgs,
     /// Output format
@@ -308,7 +312,7 @@ pub fn run(mut args: Args) -> Result<()> {
 }
 
 fn run_to(args: Args) -> Result<()> {
-    let bike = super::load_bike(&args.bike, args.rider.as_deref())?;
+    let bike = super::load_bike(&args.bike, args.rider.as_deref(), &args.edits)?;
     let m = Matrices::from_benchmark(&bike.benchmark());
     if args.format == Format::Arrow && args.out.is_none() {
         anyhow::bail!("`--format arrow` writes a binary file: give it with `--out FILE`");
@@ -321,7 +325,7 @@ fn run_to(args: Args) -> Result<()> {
         None => "standard output".to_string(),
     };
     if let (Format::Arrow, Some(path)) = (args.format, &args.out) {
-        let schema = schema(&cols, &bike.name, &sim);
+        let schema = schema(&cols, &args.edits.titled(&bike.name), &sim);
         let mut w = IpcFileWriter::create(path, &schema)?;
         let mut buf: Vec<Vec<f64>> = vec![Vec::with_capacity(BATCH); n];
         let flush = |buf: &mut Vec<Vec<f64>>, w: &mut IpcFileWriter| -> Result<()> {

@@ -9,11 +9,12 @@ use std::fmt::Write as _;
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
 use whipple::run::{self, Options, Prepared};
-use whipple::study::{DEFAULT_MAX_DESIGNS, Limits, Study, StudyError};
+use whipple::study::{DEFAULT_MAX_DESIGNS, Limits, Study};
 
 #[derive(Debug, clap::Args)]
 pub struct RunArgs {
-    /// The study file (TOML)
+    /// The study file (TOML), or `-` for standard input (its `bike` and `rider` paths are then
+    /// relative to the current folder; the results folder is as for a file, results/<name>)
     study: PathBuf,
     /// The results folder [default: results/<study name>]
     #[arg(short = 'o', long)]
@@ -61,13 +62,12 @@ pub struct RunArgs {
 
 pub fn run(args: RunArgs) -> Result<()> {
     catch_signals();
-    let study = Study::load(
+    let study = super::input::study(
         &args.study,
         Limits {
             max_designs: args.max_designs,
         },
-    )
-    .map_err(last_line)?;
+    )?;
     print_notes(&study);
     let shard = match &args.shard {
         Some(text) => Some(super::shard::shard(
@@ -376,24 +376,6 @@ fn quiet_panics() {
             eprintln!("(the design is a row with status `failed`; further panics are not shown)");
         }
     }));
-}
-
-/// Prints the errors of a study file, each on its own `error:` line, but the last line: the error
-/// itself when there is one, else the line that counts them, which is returned (`main` prints it).
-pub(super) fn last_line(e: StudyError) -> anyhow::Error {
-    match e.count_line() {
-        None => anyhow::anyhow!("{e}"),
-        Some(count) => {
-            // Control characters of the file (in a quoted expression) are shown, not sent raw.
-            for e in e.errors() {
-                eprintln!(
-                    "error: {}",
-                    whipple::doc::visible_controls(&e.to_string(), true)
-                );
-            }
-            anyhow::anyhow!(count)
-        }
-    }
 }
 
 /// The notes of the readers of the study's bike and rider files, on stderr.
