@@ -7,8 +7,6 @@ use anyhow::Result;
 use std::fmt::Write as _;
 use std::path::PathBuf;
 use whipple::linear::Matrices;
-use whipple::output::Format;
-use whipple::run;
 use whipple::study::{DEFAULT_MAX_DESIGNS, Limits, Study};
 
 #[derive(Debug, clap::Args)]
@@ -196,8 +194,7 @@ fn describe(study: &Study) -> String {
     )];
     if a.margins {
         what.push(format!(
-            "margins (scan {}, bounded radius {} 1/s)",
-            a.margin_options.scan,
+            "margins (exact, bounded radius {} 1/s)",
             full(a.margin_options.bounded_radius)
         ));
     }
@@ -259,23 +256,19 @@ fn describe(study: &Study) -> String {
         study.chunk
     );
     let dataset = study.layout == whipple::output::Layout::Dataset;
-    let sizes: Vec<String> = whipple::run::expected_sizes(study)
-        .into_iter()
-        .filter(|(f, _)| study.formats.contains(f))
-        .map(|(f, b)| {
-            let approx = if f == Format::Arrow { "≈ " } else { "≤ " };
-            let file = match dataset {
-                true => format!("designs/*.{}", f.extension()),
-                false => format!("designs.{}", f.extension()),
-            };
-            format!("{file} {approx}{}", bytes(b))
+    let mut tables: Vec<String> = study
+        .formats
+        .iter()
+        .map(|f| match dataset {
+            true => format!("designs/*.{}", f.extension()),
+            false => format!("designs.{}", f.extension()),
         })
         .collect();
-    let mut tables = sizes.join(", ");
     if !a.eigen_speeds.is_empty() {
-        let rows = n * 4 * a.eigen_speeds.len() as u64;
-        let _ = write!(tables, ", eigenvalues.* ({rows} rows)");
+        let rows = n.saturating_mul(4 * a.eigen_speeds.len() as u64);
+        tables.push(format!("eigenvalues.* ({rows} rows)"));
     }
+    let tables = tables.join(", ");
     let _ = writeln!(s, "  output      results/{}/: {tables}", study.name);
     if dataset {
         let _ = writeln!(
@@ -289,24 +282,5 @@ fn describe(study: &Study) -> String {
     if !study.plots.is_empty() {
         let _ = writeln!(s, "  plots       {}", study.plots.len());
     }
-    if study.formats.contains(&Format::Parquet)
-        && !study.formats.contains(&Format::Arrow)
-        && !dataset
-    {
-        let arrow = whipple::run::expected_sizes(study)
-            .into_iter()
-            .find(|(f, _)| *f == Format::Arrow)
-            .map_or(0, |(_, b)| b);
-        let _ = writeln!(
-            s,
-            "              (while it runs, partial/ also holds an Arrow copy for resuming: ≈ {})",
-            bytes(arrow)
-        );
-    }
     s
-}
-
-/// A byte count for people: kB, MB, GB, TB (powers of 1000).
-fn bytes(b: u64) -> String {
-    run::short_bytes(b)
 }

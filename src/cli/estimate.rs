@@ -58,13 +58,19 @@ pub fn estimates(study: &Study, out: Option<&std::path::Path>) -> Result<String>
             duration(all)
         );
     }
-    for (file, b) in run::expected_table_sizes(study) {
-        let approx = if file.ends_with(".parquet") {
-            "≤"
-        } else {
-            "≈"
-        };
-        let _ = writeln!(s, "  estimated size of {file}: {approx} {}", bytes(b));
+    for f in files(study, &e) {
+        let _ = writeln!(
+            s,
+            "  estimated size of {}{}: {} {}",
+            f.name,
+            if f.resuming {
+                " (in partial/ while it runs, for resuming)"
+            } else {
+                ""
+            },
+            if f.bound { "≤" } else { "≈" },
+            bytes(f.bytes)
+        );
     }
     let folder = out.map_or_else(|| PathBuf::from("results").join(&study.name), PathBuf::from);
     let disk = folder
@@ -96,6 +102,45 @@ pub fn estimates(study: &Study, out: Option<&std::path::Path>) -> Result<String>
         }
     }
     Ok(s)
+}
+
+/// One file a run writes, as `check` estimates it.
+pub struct FileEstimate {
+    /// `designs.csv`, or `designs/*.csv` for the parts of the dataset layout.
+    pub name: String,
+    /// Its expected size (all the parts together).
+    pub bytes: u64,
+    /// Whether `bytes` is an upper bound (Parquet: it depends on how well the values compress)
+    /// rather than an estimate.
+    pub bound: bool,
+    /// Whether it is the Arrow copy that partial/ holds while a run writes Parquet without Arrow.
+    pub resuming: bool,
+}
+
+/// The files of a run of `study` with their expected sizes: Arrow from its row layout, CSV from the
+/// CSV text of the designs `e` timed (as many bytes per design), Parquet bounded by Arrow.
+pub fn files(study: &Study, e: &run::Estimate) -> Vec<FileEstimate> {
+    run::expected_table_sizes(study)
+        .into_iter()
+        .map(|(name, b)| {
+            let measured = if name.ends_with(".csv") {
+                match name.starts_with("designs") {
+                    true => e.csv_designs_bytes,
+                    false => e.csv_eigen_bytes,
+                }
+            } else {
+                None
+            };
+            let resuming = name.ends_with(".arrow")
+                && !study.formats.contains(&whipple::output::Format::Arrow);
+            FileEstimate {
+                bound: name.ends_with(".parquet"),
+                bytes: measured.unwrap_or(b),
+                resuming,
+                name,
+            }
+        })
+        .collect()
 }
 
 /// Seconds for people: `12 s`, `5 min 03 s`, `2 h 03 min`.

@@ -43,6 +43,12 @@ pub struct Estimate {
     pub wall_seconds: f64,
     /// The worker threads of the pool.
     pub threads: usize,
+    /// The expected size (bytes) of the designs table's CSV file(s), where the study writes CSV:
+    /// the timed designs' CSV rows, whose text the estimate makes anyway, per design, times the
+    /// study's designs, and a header per file.
+    pub csv_designs_bytes: Option<u64>,
+    /// The same for the eigenvalue table's CSV (its rows at the timed speeds scaled to all).
+    pub csv_eigen_bytes: Option<u64>,
 }
 
 /// Times `study`'s designs on the current rayon pool (see the module): the rate, and the whole
@@ -72,7 +78,7 @@ pub fn estimate(study: &Study) -> Result<Estimate, RunError> {
     let mut n = ESTIMATE_FIRST_DESIGNS.min(total);
     loop {
         let start = Instant::now();
-        time_designs(study, &timed, n)?;
+        let csv = time_designs(study, &timed, n)?;
         let mut seconds = start.elapsed().as_secs_f64();
         if seconds >= ESTIMATE_MIN_SECONDS || n >= total {
             if let Some(none) = &without {
@@ -83,21 +89,56 @@ pub fn estimate(study: &Study) -> Result<Estimate, RunError> {
                 seconds = base + per_speed * speeds as f64;
             }
             let rate = n as f64 / seconds.max(1e-9);
+            let (csv_designs_bytes, csv_eigen_bytes) = csv_sizes(study, &timed, n, csv);
             return Ok(Estimate {
                 designs_timed: n,
                 seconds,
                 designs_per_second: rate,
                 wall_seconds: total as f64 / rate,
                 threads: rayon::current_num_threads(),
+                csv_designs_bytes,
+                csv_eigen_bytes,
             });
         }
         n = n.saturating_mul(2).min(total);
     }
 }
 
+/// The CSV files' sizes of [`Estimate`] from the `bytes` (designs, eigenvalues) of the CSV rows of
+/// `n` designs timed with `timed`.
+fn csv_sizes(
+    study: &Study,
+    timed: &AnalysisSpec,
+    n: u64,
+    bytes: (u64, u64),
+) -> (Option<u64>, Option<u64>) {
+    if !study.formats.contains(&Format::Csv) || n == 0 {
+        return (None, None);
+    }
+    let files = match study.layout {
+        crate::output::Layout::Dataset => super::part_count(study),
+        crate::output::Layout::Files => 1,
+    };
+    let scale = |b: u64, header: usize| {
+        let rows = b as f64 / n as f64 * study.designs() as f64;
+        let headers = (header as u64).saturating_mul(files);
+        (rows.round().min(u64::MAX as f64) as u64).saturating_add(headers)
+    };
+    let designs = scale(bytes.0, design_table(study).csv_header().len());
+    let speeds = study.analysis.eigen_speeds.len();
+    let eigen = (speeds > 0).then(|| {
+        let per_speed = bytes.1 as f64 / timed.eigen_speeds.len().max(1) as f64;
+        scale(
+            (per_speed * speeds as f64).round() as u64,
+            EigenTable::new(&study.text).csv_header().len(),
+        )
+    });
+    (Some(designs), eigen)
+}
+
 /// Computes `n` designs spread over the study with `analysis`, with their tables' bytes, and drops
-/// them.
-fn time_designs(study: &Study, analysis: &AnalysisSpec, n: u64) -> Result<(), RunError> {
+/// them; the bytes of their CSV rows (designs, eigenvalues), where the study writes CSV.
+fn time_designs(study: &Study, analysis: &AnalysisSpec, n: u64) -> Result<(u64, u64), RunError> {
     let total = study.designs();
     let designs = design_table(study);
     let eigen = EigenTable::new(&study.text);
@@ -107,7 +148,7 @@ fn time_designs(study: &Study, analysis: &AnalysisSpec, n: u64) -> Result<(), Ru
     let with_eigen = !analysis.eigen_speeds.is_empty();
     (0..n.div_ceil(BLOCK))
         .into_par_iter()
-        .try_for_each(|b| -> Result<(), RunError> {
+        .map(|b| -> Result<(u64, u64), RunError> {
             let (lo, hi) = (b * BLOCK, ((b + 1) * BLOCK).min(n));
             let first = spread(lo, n, total);
             let mut rows = Rows::with_capacity(first, study.param_count(), (hi - lo) as usize);
@@ -145,12 +186,15 @@ fn time_designs(study: &Study, analysis: &AnalysisSpec, n: u64) -> Result<(), Ru
                     kept.extend(eigen_batch);
                 }
             }
+            let mut csv_bytes = (0, 0);
             if csv {
                 let mut text = Vec::new();
                 designs.csv(&rows, &mut text);
+                csv_bytes.0 = text.len() as u64;
                 if with_eigen {
                     eigen.csv(&rows, &mut text);
                 }
+                csv_bytes.1 = text.len() as u64 - csv_bytes.0;
                 std::hint::black_box(text);
             }
             // Parquet: this block's row groups, encoded and dropped (a run encodes a chunk's).
@@ -161,8 +205,9 @@ fn time_designs(study: &Study, analysis: &AnalysisSpec, n: u64) -> Result<(), Ru
                 std::hint::black_box(encoder.encode(&[batch]).map_err(at)?);
                 std::hint::black_box(encoder.finish().map_err(at)?);
             }
-            Ok(())
+            Ok(csv_bytes)
         })
+        .try_reduce(|| (0, 0), |a, b| Ok((a.0 + b.0, a.1 + b.1)))
 }
 
 /// What [`estimate_searches`] measured of one search.
