@@ -3,6 +3,7 @@
 
 use super::format::full;
 use super::study::print_notes;
+use super::summary::{CheckJson, CheckedStudy, Format, study_json};
 use anyhow::Result;
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -21,11 +22,24 @@ pub struct CheckArgs {
     /// The results folder whose disk's free space is shown [default: results/<study name>]
     #[arg(short = 'o', long)]
     out: Option<PathBuf>,
+    /// What to print: text, or one JSON object (`studies`: per file its `path`, `ok` and `error`, or
+    /// its name, designs, chunks, parts, layout, `estimate` (wall_seconds, designs_per_second),
+    /// `files` (path, bytes, upper_bound), plots, free_bytes and warnings); exit status 2 where a
+    /// study has errors, as in text
+    #[arg(short = 'f', long, value_enum, default_value_t = Format::Text)]
+    format: Format,
 }
 
 pub fn check(args: CheckArgs) -> Result<()> {
     let mut failed = 0;
+    let mut json = CheckJson {
+        studies: Vec::new(),
+    };
     for path in &args.studies {
+        let shown = match super::input::is_stdin(path) {
+            true => super::input::STDIN.to_string(),
+            false => path.display().to_string(),
+        };
         match super::input::study(
             path,
             Limits {
@@ -34,11 +48,35 @@ pub fn check(args: CheckArgs) -> Result<()> {
         ) {
             Ok(study) => {
                 print_notes(&study);
-                super::out(&describe(&study))?;
-                super::out(&super::estimate::estimates(&study, args.out.as_deref())?)?;
+                if args.format == Format::Text {
+                    super::out(&describe(&study))?;
+                }
+                let e = super::estimate::estimate(&study, args.out.as_deref())?;
+                match args.format {
+                    Format::Text => super::out(&e.text(&study))?,
+                    Format::Json => json.studies.push(CheckedStudy {
+                        path: shown,
+                        ok: true,
+                        error: None,
+                        study: Some(study_json(&study, &e, args.out.as_deref())),
+                    }),
+                }
             }
             // One study: its last line is the command's error.
-            Err(e) if args.studies.len() == 1 => return Err(e),
+            Err(e) if args.studies.len() == 1 && args.format == Format::Text => return Err(e),
+            Err(e) if args.format == Format::Json => {
+                eprintln!(
+                    "error: {}",
+                    whipple::doc::visible_controls(&format!("{e:#}"), true)
+                );
+                json.studies.push(CheckedStudy {
+                    path: shown,
+                    ok: false,
+                    error: Some(format!("{e:#}")),
+                    study: None,
+                });
+                failed += 1;
+            }
             Err(e) => {
                 eprintln!(
                     "error: {}",
@@ -48,8 +86,15 @@ pub fn check(args: CheckArgs) -> Result<()> {
             }
         }
     }
+    if args.format == Format::Json {
+        super::out(&super::summary::json(&json))?;
+    }
     match failed {
         0 => Ok(()),
+        1 if args.studies.len() == 1 => Err(anyhow::anyhow!(
+            "{} has errors",
+            json.studies.first().map_or("", |s| s.path.as_str())
+        )),
         n => Err(anyhow::anyhow!(
             "{n} of {} studies have errors",
             args.studies.len()

@@ -18,6 +18,7 @@ mod shard;
 mod signals;
 mod simulate;
 mod study;
+mod summary;
 
 pub use signals::Interrupted;
 

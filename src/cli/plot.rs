@@ -474,6 +474,7 @@ pub fn draw_plots_of(
     font: Option<&std::path::Path>,
     quiet: bool,
     stop: &dyn Fn() -> bool,
+    drawn: &mut Vec<PathBuf>,
 ) -> Option<String> {
     // The tables are complete and on disk, so the run has completed whatever happens to the pictures
     // (drawn from the tables, never recomputed): a picture that cannot be drawn is a warning that
@@ -489,10 +490,11 @@ pub fn draw_plots_of(
         }
         Ok(written) => {
             if !quiet {
-                for path in written {
+                for path in &written {
                     eprintln!("wrote {}", path.display());
                 }
             }
+            drawn.extend(written);
         }
         Err(e) => eprintln!(
             "warning: {}: the tables are complete, but the study's plots were not drawn: {e}; \

@@ -198,8 +198,13 @@ pub fn merge(args: MergeArgs) -> Result<()> {
         Merged::Merged(m) => {
             if m.layout == "files"
                 && !m.design_columns.is_empty()
-                && let Some(message) =
-                    super::plot::draw_plots_of(&args.out, args.font.as_deref(), args.quiet, &stop)
+                && let Some(message) = super::plot::draw_plots_of(
+                    &args.out,
+                    args.font.as_deref(),
+                    args.quiet,
+                    &stop,
+                    &mut Vec::new(),
+                )
             {
                 return Err(super::signals::Interrupted::new(message).into());
             }

@@ -4,6 +4,7 @@
 use super::format::full;
 use super::progress;
 use super::signals::{Interrupted, catch_signals, stop_asked};
+use super::summary::{Format, json as json_text, run_json};
 use anyhow::{Context, Result};
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -58,9 +59,17 @@ pub struct RunArgs {
     /// ⌊j·D/N⌋), into results/<name>-pilot-<N> unless --out
     #[arg(long, value_name = "N", conflicts_with = "shard", value_parser = clap::value_parser!(u64).range(1..))]
     limit: Option<u64>,
+    /// What to print at the end: text (the summary on standard error), or one JSON object on
+    /// standard output: folder, outcome (computed, up_to_date, moved_into_place), kind (complete,
+    /// shard, pilot), designs, designs_computed, ok, invalid, failed, excluded, wall_seconds,
+    /// designs_per_second, threads, command_seconds, files (path, bytes), plots; the messages on
+    /// standard error stay
+    #[arg(short = 'f', long, value_enum, default_value_t = Format::Text)]
+    format: Format,
 }
 
 pub fn run(args: RunArgs) -> Result<()> {
+    let started = std::time::Instant::now();
     catch_signals();
     let study = super::input::study(
         &args.study,
@@ -103,6 +112,19 @@ pub fn run(args: RunArgs) -> Result<()> {
         .build()
         .context("starting the worker threads")?;
     results_folder(&out)?;
+    let json = args.format == Format::Json;
+    let summary =
+        |outcome, m: &whipple::output::manifest::Manifest, computed, plots: &[PathBuf]| {
+            super::out(&json_text(&run_json(
+                &out, outcome, m, computed, plots, started,
+            )))
+        };
+    if args.verify && json {
+        anyhow::bail!(
+            "--format json is for what a run computes; --verify prints one line per table (ok or \
+             damaged) and exits 2 on damage"
+        );
+    }
     if args.verify {
         return verify(&study, &out);
     }
@@ -125,7 +147,11 @@ pub fn run(args: RunArgs) -> Result<()> {
                     shard.map(|s| s.manifest_file()).unwrap_or_default()
                 );
             }
-            return Ok(());
+            return if json {
+                summary("up_to_date", &m, 0, &[])
+            } else {
+                Ok(())
+            };
         }
         Prepared::UpToDate(m) => {
             if !args.quiet {
@@ -136,7 +162,11 @@ pub fn run(args: RunArgs) -> Result<()> {
                     m.designs
                 );
             }
-            return Ok(());
+            return if json {
+                summary("up_to_date", &m, 0, &[])
+            } else {
+                Ok(())
+            };
         }
         Prepared::Completed(m) => {
             if !args.quiet {
@@ -147,7 +177,12 @@ pub fn run(args: RunArgs) -> Result<()> {
                     m.designs
                 );
             }
-            return draw_plots(&study, &out, &args);
+            let plots = draw_plots(&study, &out, &args)?;
+            return if json {
+                summary("moved_into_place", &m, 0, &plots)
+            } else {
+                Ok(())
+            };
         }
         Prepared::Ready(plan) => plan,
     };
@@ -168,6 +203,7 @@ pub fn run(args: RunArgs) -> Result<()> {
         );
     }
     plan.invoked(super::shard::invocation());
+    let computed = plan.designs_in_all() - plan.resumed_designs;
     quiet_panics();
     let bar = progress::Progress::start(
         plan.designs_in_all(),
@@ -183,9 +219,11 @@ pub fn run(args: RunArgs) -> Result<()> {
         }
         r => r?,
     };
-    if shard.is_none() && args.limit.is_none() {
-        draw_plots(&study, &out, &args)?;
-    }
+    let plots = if shard.is_none() && args.limit.is_none() {
+        draw_plots(&study, &out, &args)?
+    } else {
+        Vec::new()
+    };
     if let Some(s) = shard {
         let parts = run::part_count(&study);
         if s.count > parts {
@@ -234,6 +272,9 @@ pub fn run(args: RunArgs) -> Result<()> {
             m.threads
         );
         eprint!("{}", best_designs(&study, &m));
+    }
+    if json {
+        summary("computed", &m, computed, &plots)?;
     }
     Ok(())
 }
@@ -334,15 +375,21 @@ fn test_fault() -> Option<run::Fault> {
     })
 }
 
-/// Draws the study's `[[plot]]` pictures from its complete tables.
-fn draw_plots(study: &Study, out: &std::path::Path, args: &RunArgs) -> Result<()> {
+/// Draws the study's `[[plot]]` pictures from its complete tables; the files drawn.
+fn draw_plots(study: &Study, out: &std::path::Path, args: &RunArgs) -> Result<Vec<PathBuf>> {
+    let mut drawn = Vec::new();
     if !study.plots.is_empty()
-        && let Some(message) =
-            super::plot::draw_plots_of(out, args.font.as_deref(), args.quiet, &stop_asked)
+        && let Some(message) = super::plot::draw_plots_of(
+            out,
+            args.font.as_deref(),
+            args.quiet,
+            &stop_asked,
+            &mut drawn,
+        )
     {
         return Err(Interrupted::new(message).into());
     }
-    Ok(())
+    Ok(drawn)
 }
 
 /// Refuses a results folder `out` that is a file, or lies under one (rather than "File exists").
