@@ -57,24 +57,35 @@ fn version_text() -> &'static str {
 #[command(rename_all = "kebab-case")]
 enum Command {
     /// Matrices, stable speed intervals, weave and capsize speeds, double roots and margins of one bike
+    /// (text or JSON on standard output)
     Analyze(analyze::Args),
-    /// The eigenvalue table of one bike over a range of speeds
+    /// The eigenvalue table of one bike over a range of speeds (text, CSV, JSON, JBike6's text or
+    /// Arrow, on standard output or into --out)
     Eig(eig::Args),
     /// The control view of one bike at a speed: state space, transfer function, poles, zeros, weave
+    /// (text or JSON on standard output; --bode: a table in text, CSV, JSON or Arrow)
     Control(control::Args),
-    /// The time response of the linear model at a speed (cases A, B, C), exact, as a table
+    /// The time response of the linear model at a speed (cases A, B, C), exact, as a table (CSV, JSON
+    /// or Arrow, on standard output or into --out)
     Simulate(simulate::Args),
-    /// Write a bike file in another description or format: TOML, JBike6's JBini .m, BicycleParameters .txt
+    /// Write a bike file in another description or format: TOML, JBike6's JBini .m, BicycleParameters
+    /// .txt (on standard output or into --out)
     Convert(ConvertArgs),
-    /// Run a study: every design of its design space, in parallel, into results/<name>/ (resumable)
+    /// Run a study: every design of its design space, in parallel, into results/<name>/ (resumable):
+    /// the designs and eigenvalue tables in its formats (Arrow, CSV, Parquet), manifest.json, and its
+    /// [[plot]] pictures (PNG, SVG or PDF) in plots/
     Run(study::RunArgs),
-    /// Check study files and print their design count, axes, first and last designs and output size
+    /// Check study files and print their design count, axes, first and last designs, the estimated
+    /// time and each output file's size (text or JSON); writes nothing
     Check(check::CheckArgs),
-    /// Put the shards of a study (`whipple run --shard K/N`) together into one results folder
+    /// Put the shards of a study (`whipple run --shard K/N`) together into one results folder (its
+    /// manifest.json, the single tables of the files layout, the [[plot]] pictures)
     Merge(shard::MergeArgs),
-    /// Write one design of a finished study run as a bike file (by default in the base bike's description)
+    /// Write one design of a finished study run as a bike file (by default in the base bike's
+    /// description; on standard output or into --out)
     Design(design::Args),
-    /// Pictures (PNG or SVG): eigenvalue plots and the bike diagram of one bike, a study's plots
+    /// Pictures (PNG, SVG or PDF by the extension of --out): eigenvalue, control and time-response
+    /// plots and the bike diagram of one bike, a study's plots
     #[command(subcommand)]
     Plot(plot::PlotCommand),
     /// Print the shell completion script for bash, zsh, fish, elvish or powershell on standard output

@@ -1,4 +1,4 @@
-//! `whipple plot`: pictures as PNG or SVG files (the `--out` file's extension chooses), from the
+//! `whipple plot`: pictures as PNG, SVG or PDF files (the `--out` file's extension chooses), from the
 //! engine's results for one bike or from the results table of a finished study run.
 //!
 //! - `plot eig BIKE`: the eigenvalue plot (Re λ against speed) of JBike6;
@@ -25,26 +25,29 @@ use whipple::plot::{self, DiagramOptions, EigOptions, SpeedRange};
 #[derive(Debug, Subcommand)]
 #[command(rename_all = "kebab-case")]
 pub enum PlotCommand {
-    /// The eigenvalue plot: Re λ against speed, critical speeds marked [default out: <bike>-eig.png]
+    /// The eigenvalue plot: Re λ against speed, critical speeds marked (PNG, SVG or PDF by the extension
+    /// of --out) [default out: <bike>-eig.png]
     Eig(EigArgs),
-    /// Four eigenvalue views: v-Re, v-Im, Re-Im and the 3-D curve [default out: <bike>-eig4.png]
+    /// Four eigenvalue views: v-Re, v-Im, Re-Im and the 3-D curve (PNG, SVG or PDF by the extension of
+    /// --out) [default out: <bike>-eig4.png]
     Eig4(EigArgs),
-    /// The bike diagram: wheels, steer axis, each body's mass and inertia as a dumbbell
-    /// [default out: <bike>-bike.png]
+    /// The bike diagram: wheels, steer axis, each body's mass and inertia as a dumbbell (PNG, SVG or
+    /// PDF by the extension of --out) [default out: <bike>-bike.png]
     Bike(BikeArgs),
-    /// A time response: lean and steer against time (`whipple simulate`'s flags) [default out:
-    /// <bike>-simulate.png]
+    /// A time response: lean and steer against time (`whipple simulate`'s flags; PNG, SVG or PDF by the
+    /// extension of --out) [default out: <bike>-simulate.png]
     Simulate(SimulateArgs),
-    /// Redraw the [[plot]]s of a finished study run into DIR/plots/
+    /// Redraw the [[plot]]s of a finished study run into DIR/plots/ (PNG, SVG or PDF, as each
+    /// [[plot]]'s `formats` asks)
     Study(StudyArgs),
     /// Bode plot: magnitude (dB) and phase (deg) against frequency (rad/s, log), one line per
-    /// --speed [default out: <bike>-bode.png]
+    /// --speed (PNG, SVG or PDF by the extension of --out) [default out: <bike>-bode.png]
     Bode(BodeArgs),
-    /// Root locus of u = -k*y (the output fed back to the input), one panel per --speed
-    /// [default out: <bike>-root-locus.png]
+    /// Root locus of u = -k*y (the output fed back to the input), one panel per --speed (PNG, SVG or
+    /// PDF by the extension of --out) [default out: <bike>-root-locus.png]
     RootLocus(LocusArgs),
-    /// The eigenvalues' real parts against speed with the transfer function's poles and zeros
-    /// [default out: <bike>-poles.png]
+    /// The eigenvalues' real parts against speed with the transfer function's poles and zeros (PNG,
+    /// SVG or PDF by the extension of --out) [default out: <bike>-poles.png]
     Poles(PolesArgs),
 }
 
