@@ -7,6 +7,7 @@ mod bike;
 mod bounds;
 mod certify;
 mod cli;
+mod cli_conventions;
 mod constraints;
 mod control;
 mod derived;
