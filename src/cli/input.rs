@@ -31,8 +31,8 @@ pub fn read_stdin(what: &str) -> Result<String> {
     static TAKEN: AtomicBool = AtomicBool::new(false);
     if TAKEN.swap(true, Ordering::Relaxed) {
         bail!(
-            "{STDIN}: standard input (`-`) can be read once, and is already {what}'s source: give \
-             the other files as paths"
+            "{STDIN}: standard input (`-`) can be read only once, and {what} is the second file \
+             given as `-`: give the others as paths"
         );
     }
     let stdin = std::io::stdin();

@@ -330,8 +330,12 @@ fn eig(args: EigArgs, four: bool) -> Result<()> {
     }
     let mut bikes = Vec::with_capacity(args.bikes.len());
     for path in &args.bikes {
-        let bike = super::load_bike(path, args.rider.as_deref(), &args.edits)
-            .with_context(|| format!("bike file {}", path.display()))?;
+        // The errors of standard input name `<stdin>` already.
+        let bike = super::load_bike(path, args.rider.as_deref(), &args.edits);
+        let bike = match super::input::is_stdin(path) {
+            true => bike?,
+            false => bike.with_context(|| format!("bike file {}", path.display()))?,
+        };
         bikes.push((
             Matrices::from_benchmark(&bike.benchmark()),
             args.edits.titled(&bike.name),
