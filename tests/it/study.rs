@@ -580,8 +580,9 @@ fn check_prints_the_design_count_axes_and_first_and_last_designs() {
         "lam_deg [deg]",
         "design 0: c = 0, lam_deg = 0 (valid)",
         "design 11: c = 0.1, lam_deg = 30 (valid)",
-        "designs.arrow ≈",
-        "designs.csv ≤",
+        // One size line per file (the CSV measured on the timed designs).
+        "estimated size of designs.arrow: ≈",
+        "estimated size of designs.csv: ≈",
         "chunks      1 of 65536 designs",
     ] {
         assert!(out.contains(part), "expected {part:?} in\n{out}");
