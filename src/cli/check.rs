@@ -2,32 +2,45 @@
 //! designs, sizes, the estimated time), run nothing.
 
 use super::format::full;
-use super::study::{last_line, print_notes};
+use super::study::print_notes;
+use super::summary::{CheckJson, CheckedStudy, Format, study_json};
 use anyhow::Result;
 use std::fmt::Write as _;
 use std::path::PathBuf;
 use whipple::linear::Matrices;
-use whipple::output::Format;
-use whipple::run;
 use whipple::study::{DEFAULT_MAX_DESIGNS, Limits, Study};
 
 #[derive(Debug, clap::Args)]
 pub struct CheckArgs {
-    /// The study files (TOML)
+    /// The study files (TOML); `-` for standard input (its `bike` and `rider` paths are then
+    /// relative to the current folder)
     #[arg(required = true)]
     studies: Vec<PathBuf>,
     /// Refuse studies with more designs than this
     #[arg(long, default_value_t = DEFAULT_MAX_DESIGNS)]
     max_designs: u64,
     /// The results folder whose disk's free space is shown [default: results/<study name>]
-    #[arg(long)]
+    #[arg(short = 'o', long)]
     out: Option<PathBuf>,
+    /// What to print: text, or one JSON object (`studies`: per file its `path`, `ok` and `error`, or
+    /// its name, designs, chunks, parts, layout, `estimate` (wall_seconds, designs_per_second),
+    /// `files` (path, bytes, upper_bound), plots, free_bytes and warnings); exit status 2 where a
+    /// study has errors, as in text
+    #[arg(short = 'f', long, value_enum, default_value_t = Format::Text)]
+    format: Format,
 }
 
 pub fn check(args: CheckArgs) -> Result<()> {
     let mut failed = 0;
+    let mut json = CheckJson {
+        studies: Vec::new(),
+    };
     for path in &args.studies {
-        match Study::load(
+        let shown = match super::input::is_stdin(path) {
+            true => super::input::STDIN.to_string(),
+            false => path.display().to_string(),
+        };
+        match super::input::study(
             path,
             Limits {
                 max_designs: args.max_designs,
@@ -35,23 +48,53 @@ pub fn check(args: CheckArgs) -> Result<()> {
         ) {
             Ok(study) => {
                 print_notes(&study);
-                super::out(&describe(&study))?;
-                super::out(&super::estimate::estimates(&study, args.out.as_deref())?)?;
+                if args.format == Format::Text {
+                    super::out(&describe(&study))?;
+                }
+                let e = super::estimate::estimate(&study, args.out.as_deref())?;
+                match args.format {
+                    Format::Text => super::out(&e.text(&study))?,
+                    Format::Json => json.studies.push(CheckedStudy {
+                        path: shown,
+                        ok: true,
+                        error: None,
+                        study: Some(study_json(&study, &e, args.out.as_deref())),
+                    }),
+                }
             }
             // One study: its last line is the command's error.
-            Err(e) if args.studies.len() == 1 => return Err(last_line(e)),
-            Err(e) => {
-                let last = last_line(e);
+            Err(e) if args.studies.len() == 1 && args.format == Format::Text => return Err(e),
+            Err(e) if args.format == Format::Json => {
                 eprintln!(
                     "error: {}",
-                    whipple::doc::visible_controls(&last.to_string(), true)
+                    whipple::doc::visible_controls(&format!("{e:#}"), true)
+                );
+                json.studies.push(CheckedStudy {
+                    path: shown,
+                    ok: false,
+                    error: Some(format!("{e:#}")),
+                    study: None,
+                });
+                failed += 1;
+            }
+            Err(e) => {
+                eprintln!(
+                    "error: {}",
+                    whipple::doc::visible_controls(&format!("{e:#}"), true)
                 );
                 failed += 1;
             }
         }
     }
+    if args.format == Format::Json {
+        super::out(&super::summary::json(&json))?;
+    }
     match failed {
         0 => Ok(()),
+        1 if args.studies.len() == 1 => Err(anyhow::anyhow!(
+            "{} has errors",
+            json.studies.first().map_or("", |s| s.path.as_str())
+        )),
         n => Err(anyhow::anyhow!(
             "{n} of {} studies have errors",
             args.studies.len()
@@ -196,8 +239,7 @@ fn describe(study: &Study) -> String {
     )];
     if a.margins {
         what.push(format!(
-            "margins (scan {}, bounded radius {} 1/s)",
-            a.margin_options.scan,
+            "margins (exact, bounded radius {} 1/s)",
             full(a.margin_options.bounded_radius)
         ));
     }
@@ -259,23 +301,19 @@ fn describe(study: &Study) -> String {
         study.chunk
     );
     let dataset = study.layout == whipple::output::Layout::Dataset;
-    let sizes: Vec<String> = whipple::run::expected_sizes(study)
-        .into_iter()
-        .filter(|(f, _)| study.formats.contains(f))
-        .map(|(f, b)| {
-            let approx = if f == Format::Arrow { "≈ " } else { "≤ " };
-            let file = match dataset {
-                true => format!("designs/*.{}", f.extension()),
-                false => format!("designs.{}", f.extension()),
-            };
-            format!("{file} {approx}{}", bytes(b))
+    let mut tables: Vec<String> = study
+        .formats
+        .iter()
+        .map(|f| match dataset {
+            true => format!("designs/*.{}", f.extension()),
+            false => format!("designs.{}", f.extension()),
         })
         .collect();
-    let mut tables = sizes.join(", ");
     if !a.eigen_speeds.is_empty() {
-        let rows = n * 4 * a.eigen_speeds.len() as u64;
-        let _ = write!(tables, ", eigenvalues.* ({rows} rows)");
+        let rows = n.saturating_mul(4 * a.eigen_speeds.len() as u64);
+        tables.push(format!("eigenvalues.* ({rows} rows)"));
     }
+    let tables = tables.join(", ");
     let _ = writeln!(s, "  output      results/{}/: {tables}", study.name);
     if dataset {
         let _ = writeln!(
@@ -289,24 +327,5 @@ fn describe(study: &Study) -> String {
     if !study.plots.is_empty() {
         let _ = writeln!(s, "  plots       {}", study.plots.len());
     }
-    if study.formats.contains(&Format::Parquet)
-        && !study.formats.contains(&Format::Arrow)
-        && !dataset
-    {
-        let arrow = whipple::run::expected_sizes(study)
-            .into_iter()
-            .find(|(f, _)| *f == Format::Arrow)
-            .map_or(0, |(_, b)| b);
-        let _ = writeln!(
-            s,
-            "              (while it runs, partial/ also holds an Arrow copy for resuming: ≈ {})",
-            bytes(arrow)
-        );
-    }
     s
-}
-
-/// A byte count for people: kB, MB, GB, TB (powers of 1000).
-fn bytes(b: u64) -> String {
-    run::short_bytes(b)
 }

@@ -10,18 +10,23 @@ mod design;
 mod eig;
 mod estimate;
 mod format;
+mod input;
+mod manual;
 mod plot;
 mod progress;
 mod shard;
+mod signals;
 mod simulate;
 mod study;
+mod summary;
 
-pub use study::Interrupted;
+pub use signals::Interrupted;
 
 use anyhow::{Context, Result};
-use clap::{Parser, Subcommand, ValueEnum};
+use clap::{CommandFactory, Parser, Subcommand, ValueEnum};
+use input::Edits;
 use std::path::{Path, PathBuf};
-use whipple::bike::{Bike, Rider, Warning};
+use whipple::bike::{Bike, Warning};
 
 /// whipple: exact self-stability of bicycles, one bike or a whole design space.
 #[derive(Debug, Parser)]
@@ -52,26 +57,42 @@ fn version_text() -> &'static str {
 #[command(rename_all = "kebab-case")]
 enum Command {
     /// Matrices, stable speed intervals, weave and capsize speeds, double roots and margins of one bike
+    /// (text or JSON on standard output)
     Analyze(analyze::Args),
-    /// The eigenvalue table of one bike over a range of speeds
+    /// The eigenvalue table of one bike over a range of speeds (text, CSV, JSON, JBike6's text or
+    /// Arrow, on standard output or into --out)
     Eig(eig::Args),
     /// The control view of one bike at a speed: state space, transfer function, poles, zeros, weave
+    /// (text or JSON on standard output; --bode: a table in text, CSV, JSON or Arrow)
     Control(control::Args),
-    /// The time response of the linear model at a speed (cases A, B, C), exact, as a table
+    /// The time response of the linear model at a speed (cases A, B, C), exact, as a table (CSV, JSON
+    /// or Arrow, on standard output or into --out)
     Simulate(simulate::Args),
-    /// Write a bike file in another description or format: TOML, JBike6's JBini .m, BicycleParameters .txt
+    /// Write a bike file in another description or format: TOML, JBike6's JBini .m, BicycleParameters
+    /// .txt (on standard output or into --out)
     Convert(ConvertArgs),
-    /// Run a study: every design of its design space, in parallel, into results/<name>/ (resumable)
+    /// Run a study: every design of its design space, in parallel, into results/<name>/ (resumable):
+    /// the designs and eigenvalue tables in its formats (Arrow, CSV, Parquet), manifest.json, and its
+    /// [[plot]] pictures (PNG, SVG or PDF) in plots/
     Run(study::RunArgs),
-    /// Check study files and print their design count, axes, first and last designs and output size
+    /// Check study files and print their design count, axes, first and last designs, the estimated
+    /// time and each output file's size (text or JSON); writes nothing
     Check(check::CheckArgs),
-    /// Put the shards of a study (`whipple run --shard K/N`) together into one results folder
+    /// Put the shards of a study (`whipple run --shard K/N`) together into one results folder (its
+    /// manifest.json, the single tables of the files layout, the [[plot]] pictures)
     Merge(shard::MergeArgs),
-    /// Write one design of a finished study run as a bike file (by default in the base bike's description)
+    /// Write one design of a finished study run as a bike file (by default in the base bike's
+    /// description; on standard output or into --out)
     Design(design::Args),
-    /// Pictures (PNG or SVG): eigenvalue plots and the bike diagram of one bike, a study's plots
+    /// Pictures (PNG, SVG or PDF by the extension of --out): eigenvalue, control and time-response
+    /// plots and the bike diagram of one bike, a study's plots
     #[command(subcommand)]
     Plot(plot::PlotCommand),
+    /// Print the shell completion script for bash, zsh, fish, elvish or powershell on standard output
+    Completions(manual::CompletionsArgs),
+    /// Print the man page (roff) of whipple, or of one command (`whipple man run`, `whipple man plot
+    /// eig`), on standard output; --dir writes every page
+    Man(manual::ManArgs),
 }
 
 /// The sign convention of printed matrices.
@@ -85,11 +106,15 @@ pub enum Convention {
 
 #[derive(Debug, clap::Args)]
 struct ConvertArgs {
-    /// The bike file (TOML, JBini .m or BicycleParameters .txt, recognised by content)
+    /// The bike file (TOML, JBini .m or BicycleParameters .txt, recognised by content), or `-` for
+    /// standard input
     bike: PathBuf,
-    /// A rider file (BicycleParameters' <Rider><Bike>Benchmark.txt), added to the rear frame B
-    #[arg(long, value_name = "FILE")]
+    /// A rider file (BicycleParameters' <Rider><Bike>Benchmark.txt), added to the rear frame B (`-`:
+    /// standard input, when the bike file is not)
+    #[arg(short = 'r', long, value_name = "FILE")]
     rider: Option<PathBuf>,
+    #[command(flatten)]
+    edits: Edits,
     /// The description or format to write
     #[arg(long, value_enum)]
     to: Target,
@@ -97,7 +122,7 @@ struct ConvertArgs {
     #[arg(long, value_enum, default_value_t = Digits::Full)]
     precision: Digits,
     /// Write to this file instead of standard output
-    #[arg(long)]
+    #[arg(short = 'o', long)]
     out: Option<PathBuf>,
 }
 
@@ -134,6 +159,8 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Check(args) => check::check(args),
         Command::Merge(args) => shard::merge(args),
         Command::Plot(cmd) => plot::run(cmd),
+        Command::Completions(args) => manual::completions(Cli::command(), args),
+        Command::Man(args) => manual::man(Cli::command(), args),
     }
 }
 
@@ -155,18 +182,34 @@ pub fn print_warnings(bike: &Bike, warnings: &[Warning]) {
     }
 }
 
-/// Loads a bike file and, with `rider`, adds the rider of that file to its rear frame B.
-pub fn read_bike(path: &Path, rider: Option<&Path>) -> Result<Bike> {
-    let bike = Bike::load(path)?;
-    Ok(match rider {
-        Some(r) => bike.with_rider(&Rider::load(r)?),
-        None => bike,
-    })
+/// Loads a bike file (standard input for `-`) and, with `rider`, adds the rider of that file to its
+/// rear frame B; then sets the parameters of `edits` (`--set`).
+pub fn read_bike(path: &Path, rider: Option<&Path>, edits: &Edits) -> Result<Bike> {
+    Ok(read_parts(path, rider, edits)?.1)
 }
 
-/// Loads and validates a bike file (with its rider, if any), printing its warnings on stderr.
-pub fn load_bike(path: &Path, rider: Option<&Path>) -> Result<Bike> {
-    let bike = read_bike(path, rider)?;
+/// The bike of [`read_bike`] without its rider (`--set` applied), and with it.
+fn read_parts(path: &Path, rider: Option<&Path>, edits: &Edits) -> Result<(Bike, Bike)> {
+    if rider.is_some_and(input::is_stdin) && input::is_stdin(path) {
+        anyhow::bail!(
+            "the bike file and the rider file cannot both come from standard input (`-`): give \
+             one of them as a path"
+        );
+    }
+    let mut alone = input::bike(path)?;
+    let mut bike = match rider {
+        Some(r) => alone.with_rider(&input::rider(r)?),
+        None => alone.clone(),
+    };
+    edits.apply(&mut alone)?;
+    edits.apply(&mut bike)?;
+    Ok((alone, bike))
+}
+
+/// Loads and validates a bike file (with its rider, if any, and `--set`), printing its warnings on
+/// stderr.
+pub fn load_bike(path: &Path, rider: Option<&Path>, edits: &Edits) -> Result<Bike> {
+    let (alone, bike) = read_parts(path, rider, edits)?;
     match bike.validate() {
         Ok(warnings) => {
             print_warnings(&bike, &warnings);
@@ -176,9 +219,9 @@ pub fn load_bike(path: &Path, rider: Option<&Path>) -> Result<Bike> {
             // A value of the rear frame B that only the rider made bad (a rider of 1e308 kg) is the
             // rider file's, not the bike file's: the bike's own B was valid when it loaded.
             let alone: Vec<String> = match rider {
-                Some(_) => Bike::load(path)
-                    .ok()
-                    .and_then(|b| b.validate().err())
+                Some(_) => alone
+                    .validate()
+                    .err()
                     .unwrap_or_default()
                     .into_iter()
                     .map(|v| v.param)
@@ -191,6 +234,10 @@ pub fn load_bike(path: &Path, rider: Option<&Path>) -> Result<Bike> {
                         .iter()
                         .any(|b| p.split(", ").any(|q| q == *b))
             };
+            let shown = |p: &Path| match input::is_stdin(p) {
+                true => input::STDIN.to_string(),
+                false => p.display().to_string(),
+            };
             let lines: Vec<String> = violations
                 .iter()
                 .map(|v| match (rider, bike.rider()) {
@@ -199,10 +246,11 @@ pub fn load_bike(path: &Path, rider: Option<&Path>) -> Result<Bike> {
                         v.location = None;
                         format!(
                             "{}: the rear frame B with this rider added (to {}): {v}",
-                            r.display(),
-                            path.display()
+                            shown(r),
+                            shown(path)
                         )
                     }
+                    _ if edits.changes(&v.param) => format!("{v} (as --set made it)"),
                     _ => v.to_string(),
                 })
                 .collect();
@@ -212,7 +260,7 @@ pub fn load_bike(path: &Path, rider: Option<&Path>) -> Result<Bike> {
 }
 
 fn convert(args: ConvertArgs) -> Result<()> {
-    let bike = load_bike(&args.bike, args.rider.as_deref())?;
+    let bike = load_bike(&args.bike, args.rider.as_deref(), &args.edits)?;
     write_bike(&bike, args.to, args.precision, args.out.as_deref())
 }
 

@@ -1,4 +1,4 @@
-//! `whipple plot`: pictures as PNG or SVG files (the `--out` file's extension chooses), from the
+//! `whipple plot`: pictures as PNG, SVG or PDF files (the `--out` file's extension chooses), from the
 //! engine's results for one bike or from the results table of a finished study run.
 //!
 //! - `plot eig BIKE`: the eigenvalue plot (Re λ against speed) of JBike6;
@@ -14,6 +14,7 @@
 use super::bode::{BodeList, parse_bode};
 use super::control::{InputArg, OutputArg};
 use super::format::{SpeedList, parse_plot_list, parse_speed};
+use super::input::Edits;
 use anyhow::{Context, Result};
 use clap::Subcommand;
 use std::path::{Path, PathBuf};
@@ -24,37 +25,44 @@ use whipple::plot::{self, DiagramOptions, EigOptions, SpeedRange};
 #[derive(Debug, Subcommand)]
 #[command(rename_all = "kebab-case")]
 pub enum PlotCommand {
-    /// The eigenvalue plot: Re λ against speed, critical speeds marked [default out: <bike>-eig.png]
+    /// The eigenvalue plot: Re λ against speed, critical speeds marked (PNG, SVG or PDF by the extension
+    /// of --out) [default out: <bike>-eig.png]
     Eig(EigArgs),
-    /// Four eigenvalue views: v-Re, v-Im, Re-Im and the 3-D curve [default out: <bike>-eig4.png]
+    /// Four eigenvalue views: v-Re, v-Im, Re-Im and the 3-D curve (PNG, SVG or PDF by the extension of
+    /// --out) [default out: <bike>-eig4.png]
     Eig4(EigArgs),
-    /// The bike diagram: wheels, steer axis, each body's mass and inertia as a dumbbell
-    /// [default out: <bike>-bike.png]
+    /// The bike diagram: wheels, steer axis, each body's mass and inertia as a dumbbell (PNG, SVG or
+    /// PDF by the extension of --out) [default out: <bike>-bike.png]
     Bike(BikeArgs),
-    /// A time response: lean and steer against time (`whipple simulate`'s flags) [default out:
-    /// <bike>-simulate.png]
+    /// A time response: lean and steer against time (`whipple simulate`'s flags; PNG, SVG or PDF by the
+    /// extension of --out) [default out: <bike>-simulate.png]
     Simulate(SimulateArgs),
-    /// Redraw the [[plot]]s of a finished study run into DIR/plots/
+    /// Redraw the [[plot]]s of a finished study run into DIR/plots/ (PNG, SVG or PDF, as each
+    /// [[plot]]'s `formats` asks)
     Study(StudyArgs),
     /// Bode plot: magnitude (dB) and phase (deg) against frequency (rad/s, log), one line per
-    /// --speed [default out: <bike>-bode.png]
+    /// --speed (PNG, SVG or PDF by the extension of --out) [default out: <bike>-bode.png]
     Bode(BodeArgs),
-    /// Root locus of u = -k*y (the output fed back to the input), one panel per --speed
-    /// [default out: <bike>-root-locus.png]
+    /// Root locus of u = -k*y (the output fed back to the input), one panel per --speed (PNG, SVG or
+    /// PDF by the extension of --out) [default out: <bike>-root-locus.png]
     RootLocus(LocusArgs),
-    /// The eigenvalues' real parts against speed with the transfer function's poles and zeros
-    /// [default out: <bike>-poles.png]
+    /// The eigenvalues' real parts against speed with the transfer function's poles and zeros (PNG,
+    /// SVG or PDF by the extension of --out) [default out: <bike>-poles.png]
     Poles(PolesArgs),
 }
 
 /// The bike and the transfer function of a control picture.
 #[derive(Debug, clap::Args)]
 pub struct ControlPick {
-    /// The bike file (TOML, JBini .m or BicycleParameters .txt)
+    /// The bike file (TOML, JBini .m or BicycleParameters .txt, recognised by content), or `-` for
+    /// standard input
     bike: PathBuf,
-    /// A rider file (BicycleParameters' <Rider><Bike>Benchmark.txt), added to the rear frame B
-    #[arg(long, value_name = "FILE")]
+    /// A rider file (BicycleParameters' <Rider><Bike>Benchmark.txt), added to the rear frame B (`-`:
+    /// standard input, when the bike file is not)
+    #[arg(short = 'r', long, value_name = "FILE")]
     rider: Option<PathBuf>,
+    #[command(flatten)]
+    edits: Edits,
     /// The input of the transfer function
     #[arg(long, value_enum, default_value_t = InputArg::SteerTorque)]
     input: InputArg,
@@ -68,7 +76,7 @@ pub struct BodeArgs {
     #[command(flatten)]
     pick: ControlPick,
     /// A speed v (m/s), one line each; repeat the flag for several (at most 8)
-    #[arg(long, value_name = "V", required = true, value_parser = parse_speed, allow_hyphen_values = true)]
+    #[arg(short = 's', long, value_name = "V", required = true, value_parser = parse_speed, allow_hyphen_values = true)]
     speed: Vec<f64>,
     /// Frequencies FROM:TO:COUNT in rad/s (not Hz), log-spaced, FROM > 0
     #[arg(long, value_name = "FROM:TO:COUNT", default_value = "0.1:100:400", value_parser = parse_bode, allow_hyphen_values = true)]
@@ -82,7 +90,7 @@ pub struct LocusArgs {
     #[command(flatten)]
     pick: ControlPick,
     /// A speed v (m/s), one panel each; repeat the flag for several (at most 8)
-    #[arg(long, value_name = "V", required = true, value_parser = parse_speed, allow_hyphen_values = true)]
+    #[arg(short = 's', long, value_name = "V", required = true, value_parser = parse_speed, allow_hyphen_values = true)]
     speed: Vec<f64>,
     #[command(flatten)]
     common: Common,
@@ -93,7 +101,7 @@ pub struct PolesArgs {
     #[command(flatten)]
     pick: ControlPick,
     /// Speeds MIN:MAX:COUNT (m/s), evenly spaced (MIN:MAX: 201 speeds)
-    #[arg(long, default_value = "0:10:101", value_parser = parse_plot_list, allow_hyphen_values = true)]
+    #[arg(short = 's', long, default_value = "0:10:101", value_parser = parse_plot_list, allow_hyphen_values = true)]
     speeds: SpeedList,
     #[command(flatten)]
     common: Common,
@@ -103,7 +111,7 @@ pub struct PolesArgs {
 #[derive(Debug, clap::Args)]
 pub struct Common {
     /// The picture file: .png, .svg or .pdf [default: <bike file stem>-<command>.png in the current folder]
-    #[arg(long)]
+    #[arg(short = 'o', long)]
     out: Option<PathBuf>,
     /// A TrueType font file for the text [default: the embedded DejaVu Sans]
     #[arg(long)]
@@ -115,15 +123,18 @@ pub struct Common {
 
 #[derive(Debug, clap::Args)]
 pub struct EigArgs {
-    /// The bike file (TOML, JBini .m or BicycleParameters .txt); eig: several bikes are drawn in one
-    /// plot, one line style each
+    /// The bike file (TOML, JBini .m or BicycleParameters .txt, recognised by content), or `-` for
+    /// standard input; eig: several bikes are drawn in one plot, one line style each
     #[arg(required = true, num_args = 1..)]
     bikes: Vec<PathBuf>,
-    /// A rider file (BicycleParameters' <Rider><Bike>Benchmark.txt), added to the rear frame B
-    #[arg(long, value_name = "FILE")]
+    /// A rider file (BicycleParameters' <Rider><Bike>Benchmark.txt), added to the rear frame B (`-`:
+    /// standard input, when the bike file is not)
+    #[arg(short = 'r', long, value_name = "FILE")]
     rider: Option<PathBuf>,
+    #[command(flatten)]
+    edits: Edits,
     /// Speeds MIN:MAX:COUNT (m/s), evenly spaced (MIN:MAX: 201 speeds)
-    #[arg(long, default_value = "0:10:201", value_parser = parse_plot_list, allow_hyphen_values = true)]
+    #[arg(short = 's', long, default_value = "0:10:201", value_parser = parse_plot_list, allow_hyphen_values = true)]
     speeds: SpeedList,
     /// eig: also draw |Im λ| of the complex pairs (rad/s), dashed (eig4 always shows Im λ)
     #[arg(long)]
@@ -146,11 +157,15 @@ pub struct EigArgs {
 
 #[derive(Debug, clap::Args)]
 pub struct BikeArgs {
-    /// The bike file (TOML, JBini .m or BicycleParameters .txt)
+    /// The bike file (TOML, JBini .m or BicycleParameters .txt, recognised by content), or `-` for
+    /// standard input
     bike: PathBuf,
-    /// A rider file (BicycleParameters' <Rider><Bike>Benchmark.txt), added to the rear frame B
-    #[arg(long, value_name = "FILE")]
+    /// A rider file (BicycleParameters' <Rider><Bike>Benchmark.txt), added to the rear frame B (`-`:
+    /// standard input, when the bike file is not)
+    #[arg(short = 'r', long, value_name = "FILE")]
     rider: Option<PathBuf>,
+    #[command(flatten)]
+    edits: Edits,
     /// Also draw the xy frame (at the rear contact) and the steer-axis frame uv
     #[arg(long)]
     axes: bool,
@@ -222,8 +237,11 @@ fn parse_size(s: &str) -> Result<(u32, u32), String> {
     Ok((n(w)?, n(h)?))
 }
 
-/// `<bike stem>-<what>.png` in the current folder.
+/// `<bike stem>-<what>.png` in the current folder (`stdin-<what>.png` for a bike from standard input).
 fn default_out(bike: &Path, what: &str) -> PathBuf {
+    if super::input::is_stdin(bike) {
+        return PathBuf::from(format!("stdin-{what}.png"));
+    }
     let stem = bike
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
@@ -233,8 +251,8 @@ fn default_out(bike: &Path, what: &str) -> PathBuf {
 
 /// Loads a bike file for a picture: a bike that breaks a validity rule is still drawn by `plot bike`
 /// (that is what the diagram is for), with the violations as warnings.
-fn load_for_diagram(path: &Path, rider: Option<&Path>) -> Result<Bike> {
-    let bike = super::read_bike(path, rider)?;
+fn load_for_diagram(path: &Path, rider: Option<&Path>, edits: &Edits) -> Result<Bike> {
+    let bike = super::read_bike(path, rider, edits)?;
     match bike.validate() {
         Ok(warnings) => super::print_warnings(&bike, &warnings),
         Err(violations) => {
@@ -286,7 +304,7 @@ fn control_plot(
         &Path,
     ) -> Result<plot::control::ControlInfo, plot::PlotError>,
 ) -> Result<()> {
-    let bike = super::load_bike(&pick.bike, pick.rider.as_deref())?;
+    let bike = super::load_bike(&pick.bike, pick.rider.as_deref(), &pick.edits)?;
     let m = Matrices::from_benchmark(&bike.benchmark());
     let opts = plot::control::ControlOptions {
         input: pick.input.input(),
@@ -298,7 +316,7 @@ fn control_plot(
         .out
         .clone()
         .unwrap_or_else(|| default_out(&pick.bike, what));
-    drawing(draw(&m, &bike.name, &opts, &out), &out)?;
+    drawing(draw(&m, &pick.edits.titled(&bike.name), &opts, &out), &out)?;
     super::out(&format!("{}\n", out.display()))
 }
 
@@ -311,9 +329,16 @@ fn eig(args: EigArgs, four: bool) -> Result<()> {
     }
     let mut bikes = Vec::with_capacity(args.bikes.len());
     for path in &args.bikes {
-        let bike = super::load_bike(path, args.rider.as_deref())
-            .with_context(|| format!("bike file {}", path.display()))?;
-        bikes.push((Matrices::from_benchmark(&bike.benchmark()), bike.name));
+        // The errors of standard input name `<stdin>` already.
+        let bike = super::load_bike(path, args.rider.as_deref(), &args.edits);
+        let bike = match super::input::is_stdin(path) {
+            true => bike?,
+            false => bike.with_context(|| format!("bike file {}", path.display()))?,
+        };
+        bikes.push((
+            Matrices::from_benchmark(&bike.benchmark()),
+            args.edits.titled(&bike.name),
+        ));
     }
     let speeds = SpeedRange::new(args.speeds.min, args.speeds.max, args.speeds.count)?;
     let opts = EigOptions {
@@ -353,11 +378,15 @@ fn eig(args: EigArgs, four: bool) -> Result<()> {
 
 #[derive(Debug, clap::Args)]
 pub struct SimulateArgs {
-    /// The bike file (TOML, JBini .m or BicycleParameters .txt)
+    /// The bike file (TOML, JBini .m or BicycleParameters .txt, recognised by content), or `-` for
+    /// standard input
     bike: PathBuf,
-    /// A rider file (BicycleParameters' <Rider><Bike>Benchmark.txt), added to the rear frame B
-    #[arg(long, value_name = "FILE")]
+    /// A rider file (BicycleParameters' <Rider><Bike>Benchmark.txt), added to the rear frame B (`-`:
+    /// standard input, when the bike file is not)
+    #[arg(short = 'r', long, value_name = "FILE")]
     rider: Option<PathBuf>,
+    #[command(flatten)]
+    edits: Edits,
     #[command(flatten)]
     sim: super::simulate::SimArgs,
     /// Also draw the lean and steer rates (dashed)
@@ -368,7 +397,7 @@ pub struct SimulateArgs {
 }
 
 fn simulate(args: SimulateArgs) -> Result<()> {
-    let bike = super::load_bike(&args.bike, args.rider.as_deref())?;
+    let bike = super::load_bike(&args.bike, args.rider.as_deref(), &args.edits)?;
     let m = Matrices::from_benchmark(&bike.benchmark());
     let (sim, response) = args.sim.prepare(&m)?;
     let samples = response.samples()?;
@@ -394,15 +423,14 @@ fn simulate(args: SimulateArgs) -> Result<()> {
         size: args.common.size,
         font: args.common.font.clone(),
     };
-    drawing(
-        plot::simulate(&samples, &bike.name, &sub, &opts, &out),
-        &out,
-    )?;
+    let title = args.edits.titled(&bike.name);
+    drawing(plot::simulate(&samples, &title, &sub, &opts, &out), &out)?;
     super::out(&format!("{}\n", out.display()))
 }
 
 fn bike(args: BikeArgs) -> Result<()> {
-    let bike = load_for_diagram(&args.bike, args.rider.as_deref())?;
+    let mut bike = load_for_diagram(&args.bike, args.rider.as_deref(), &args.edits)?;
+    bike.name = args.edits.titled(&bike.name);
     let opts = DiagramOptions {
         inertia: match args.inertia {
             InertiaStyle::Disks => plot::Inertia::Disks,
@@ -451,6 +479,7 @@ pub fn draw_plots_of(
     font: Option<&std::path::Path>,
     quiet: bool,
     stop: &dyn Fn() -> bool,
+    drawn: &mut Vec<PathBuf>,
 ) -> Option<String> {
     // The tables are complete and on disk, so the run has completed whatever happens to the pictures
     // (drawn from the tables, never recomputed): a picture that cannot be drawn is a warning that
@@ -466,10 +495,11 @@ pub fn draw_plots_of(
         }
         Ok(written) => {
             if !quiet {
-                for path in written {
+                for path in &written {
                     eprintln!("wrote {}", path.display());
                 }
             }
+            drawn.extend(written);
         }
         Err(e) => eprintln!(
             "warning: {}: the tables are complete, but the study's plots were not drawn: {e}; \

@@ -167,17 +167,17 @@ pub struct MergeArgs {
     #[arg(long)]
     font: Option<PathBuf>,
     /// No summary (errors are still printed)
-    #[arg(long)]
+    #[arg(short = 'q', long)]
     quiet: bool,
 }
 
 /// `whipple merge`.
 pub fn merge(args: MergeArgs) -> Result<()> {
-    super::study::catch_signals();
-    let stop = super::study::stop_asked;
+    super::signals::catch_signals();
+    let stop = super::signals::stop_asked;
     let merged = match run::merge_until(&args.out, &args.dirs, &invocation(), &stop) {
         Err(e @ run::MergeError::Stopped { .. }) => {
-            return Err(super::study::Interrupted::new(format!(
+            return Err(super::signals::Interrupted::new(format!(
                 "{}: interrupted: {e}",
                 args.out.display()
             ))
@@ -198,10 +198,15 @@ pub fn merge(args: MergeArgs) -> Result<()> {
         Merged::Merged(m) => {
             if m.layout == "files"
                 && !m.design_columns.is_empty()
-                && let Some(message) =
-                    super::plot::draw_plots_of(&args.out, args.font.as_deref(), args.quiet, &stop)
+                && let Some(message) = super::plot::draw_plots_of(
+                    &args.out,
+                    args.font.as_deref(),
+                    args.quiet,
+                    &stop,
+                    &mut Vec::new(),
+                )
             {
-                return Err(super::study::Interrupted::new(message).into());
+                return Err(super::signals::Interrupted::new(message).into());
             }
             if !args.quiet {
                 eprintln!(

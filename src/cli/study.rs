@@ -3,28 +3,31 @@
 
 use super::format::full;
 use super::progress;
+use super::signals::{Interrupted, catch_signals, stop_asked};
+use super::summary::{Format, json as json_text, run_json};
 use anyhow::{Context, Result};
 use std::fmt::Write as _;
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
 use whipple::run::{self, Options, Prepared};
-use whipple::study::{DEFAULT_MAX_DESIGNS, Limits, Study, StudyError};
+use whipple::study::{DEFAULT_MAX_DESIGNS, Limits, Study};
 
 #[derive(Debug, clap::Args)]
 pub struct RunArgs {
-    /// The study file (TOML)
+    /// The study file (TOML), or `-` for standard input (its `bike` and `rider` paths are then
+    /// relative to the current folder; the results folder is as for a file, results/<name>)
     study: PathBuf,
     /// The results folder [default: results/<study name>]
-    #[arg(long)]
+    #[arg(short = 'o', long)]
     out: Option<PathBuf>,
     /// Worker threads [default: SLURM_CPUS_PER_TASK when set, else all cores]
-    #[arg(long, value_parser = clap::value_parser!(u64).range(1..=4096))]
+    #[arg(short = 'j', long, value_parser = clap::value_parser!(u64).range(1..=4096))]
     threads: Option<u64>,
     /// Refuse studies with more designs than this
     #[arg(long, default_value_t = DEFAULT_MAX_DESIGNS)]
     max_designs: u64,
     /// No progress bar and no summary (errors are still printed)
-    #[arg(long)]
+    #[arg(short = 'q', long)]
     quiet: bool,
     /// When stderr is not a terminal: a progress line every this many seconds (fractions allowed)
     #[arg(long, value_name = "SECONDS", default_value = "60", allow_negative_numbers = true,
@@ -56,17 +59,24 @@ pub struct RunArgs {
     /// ⌊j·D/N⌋), into results/<name>-pilot-<N> unless --out
     #[arg(long, value_name = "N", conflicts_with = "shard", value_parser = clap::value_parser!(u64).range(1..))]
     limit: Option<u64>,
+    /// What to print at the end: text (the summary on standard error), or one JSON object on
+    /// standard output: folder, outcome (computed, up_to_date, moved_into_place), kind (complete,
+    /// shard, pilot), designs, designs_computed, ok, invalid, failed, excluded, wall_seconds,
+    /// designs_per_second, threads, command_seconds, files (path, bytes), plots; the messages on
+    /// standard error stay
+    #[arg(short = 'f', long, value_enum, default_value_t = Format::Text)]
+    format: Format,
 }
 
 pub fn run(args: RunArgs) -> Result<()> {
+    let started = std::time::Instant::now();
     catch_signals();
-    let study = Study::load(
+    let study = super::input::study(
         &args.study,
         Limits {
             max_designs: args.max_designs,
         },
-    )
-    .map_err(last_line)?;
+    )?;
     print_notes(&study);
     let shard = match &args.shard {
         Some(text) => Some(super::shard::shard(
@@ -102,6 +112,19 @@ pub fn run(args: RunArgs) -> Result<()> {
         .build()
         .context("starting the worker threads")?;
     results_folder(&out)?;
+    let json = args.format == Format::Json;
+    let summary =
+        |outcome, m: &whipple::output::manifest::Manifest, computed, plots: &[PathBuf]| {
+            super::out(&json_text(&run_json(
+                &out, outcome, m, computed, plots, started,
+            )))
+        };
+    if args.verify && json {
+        anyhow::bail!(
+            "--format json is for what a run computes; --verify prints one line per table (ok or \
+             damaged) and exits 2 on damage"
+        );
+    }
     if args.verify {
         return verify(&study, &out);
     }
@@ -124,7 +147,11 @@ pub fn run(args: RunArgs) -> Result<()> {
                     shard.map(|s| s.manifest_file()).unwrap_or_default()
                 );
             }
-            return Ok(());
+            return if json {
+                summary("up_to_date", &m, 0, &[])
+            } else {
+                Ok(())
+            };
         }
         Prepared::UpToDate(m) => {
             if !args.quiet {
@@ -135,7 +162,11 @@ pub fn run(args: RunArgs) -> Result<()> {
                     m.designs
                 );
             }
-            return Ok(());
+            return if json {
+                summary("up_to_date", &m, 0, &[])
+            } else {
+                Ok(())
+            };
         }
         Prepared::Completed(m) => {
             if !args.quiet {
@@ -146,7 +177,12 @@ pub fn run(args: RunArgs) -> Result<()> {
                     m.designs
                 );
             }
-            return draw_plots(&study, &out, &args);
+            let plots = draw_plots(&study, &out, &args)?;
+            return if json {
+                summary("moved_into_place", &m, 0, &plots)
+            } else {
+                Ok(())
+            };
         }
         Prepared::Ready(plan) => plan,
     };
@@ -167,6 +203,7 @@ pub fn run(args: RunArgs) -> Result<()> {
         );
     }
     plan.invoked(super::shard::invocation());
+    let computed = plan.designs_in_all() - plan.resumed_designs;
     quiet_panics();
     let bar = progress::Progress::start(
         plan.designs_in_all(),
@@ -178,13 +215,15 @@ pub fn run(args: RunArgs) -> Result<()> {
     bar.finish();
     let m = match result {
         Err(e @ (run::RunError::Stopped { .. } | run::RunError::StoppedFinishing { .. })) => {
-            return Err(Interrupted(format!("{}: interrupted: {e}", out.display())).into());
+            return Err(Interrupted::new(format!("{}: interrupted: {e}", out.display())).into());
         }
         r => r?,
     };
-    if shard.is_none() && args.limit.is_none() {
-        draw_plots(&study, &out, &args)?;
-    }
+    let plots = if shard.is_none() && args.limit.is_none() {
+        draw_plots(&study, &out, &args)?
+    } else {
+        Vec::new()
+    };
     if let Some(s) = shard {
         let parts = run::part_count(&study);
         if s.count > parts {
@@ -233,6 +272,9 @@ pub fn run(args: RunArgs) -> Result<()> {
             m.threads
         );
         eprint!("{}", best_designs(&study, &m));
+    }
+    if json {
+        summary("computed", &m, computed, &plots)?;
     }
     Ok(())
 }
@@ -319,44 +361,6 @@ fn verify(study: &Study, out: &std::path::Path) -> Result<()> {
     )
 }
 
-/// Set by the first SIGINT, SIGTERM or SIGHUP: the run stops once the chunk being written is safe.
-static STOP: AtomicBool = AtomicBool::new(false);
-
-/// Ctrl-C (and SIGTERM, SIGHUP) ask the run to stop after the current chunk; a second one ends it at
-/// once (the run resumes after a kill all the same).
-/// Whether a signal asked the run (or merge) to stop.
-pub(super) fn stop_asked() -> bool {
-    STOP.load(Ordering::Relaxed)
-}
-
-pub(super) fn catch_signals() {
-    // Without a handler (it cannot be set), a signal kills the run, which resumes as well.
-    let _ = ctrlc::set_handler(|| {
-        if STOP.swap(true, Ordering::Relaxed) {
-            std::process::exit(130);
-        }
-    });
-}
-
-/// A run stopped by a signal, its chunks kept: exit status 130, the message without `error:`.
-#[derive(Debug)]
-pub struct Interrupted(String);
-
-impl std::fmt::Display for Interrupted {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(&self.0)
-    }
-}
-
-impl std::error::Error for Interrupted {}
-
-impl Interrupted {
-    /// The message to end with.
-    pub fn new(message: String) -> Self {
-        Interrupted(message)
-    }
-}
-
 /// The write step at which the tests of interruptions abort a run (`WHIPPLE_TEST_ABORT_AT_STEP`, see
 /// `run::Fault`); never set by a user, and read only by a build with debug assertions (the one
 /// `cargo test` runs): a release binary ignores it.
@@ -371,15 +375,21 @@ fn test_fault() -> Option<run::Fault> {
     })
 }
 
-/// Draws the study's `[[plot]]` pictures from its complete tables.
-fn draw_plots(study: &Study, out: &std::path::Path, args: &RunArgs) -> Result<()> {
+/// Draws the study's `[[plot]]` pictures from its complete tables; the files drawn.
+fn draw_plots(study: &Study, out: &std::path::Path, args: &RunArgs) -> Result<Vec<PathBuf>> {
+    let mut drawn = Vec::new();
     if !study.plots.is_empty()
-        && let Some(message) =
-            super::plot::draw_plots_of(out, args.font.as_deref(), args.quiet, &stop_asked)
+        && let Some(message) = super::plot::draw_plots_of(
+            out,
+            args.font.as_deref(),
+            args.quiet,
+            &stop_asked,
+            &mut drawn,
+        )
     {
-        return Err(Interrupted(message).into());
+        return Err(Interrupted::new(message).into());
     }
-    Ok(())
+    Ok(drawn)
 }
 
 /// Refuses a results folder `out` that is a file, or lies under one (rather than "File exists").
@@ -413,24 +423,6 @@ fn quiet_panics() {
             eprintln!("(the design is a row with status `failed`; further panics are not shown)");
         }
     }));
-}
-
-/// Prints the errors of a study file, each on its own `error:` line, but the last line: the error
-/// itself when there is one, else the line that counts them, which is returned (`main` prints it).
-pub(super) fn last_line(e: StudyError) -> anyhow::Error {
-    match e.count_line() {
-        None => anyhow::Error::new(e),
-        Some(count) => {
-            // Control characters of the file (in a quoted expression) are shown, not sent raw.
-            for e in e.errors() {
-                eprintln!(
-                    "error: {}",
-                    whipple::doc::visible_controls(&whipple::doc::error_chain(e), true)
-                );
-            }
-            anyhow::anyhow!(count)
-        }
-    }
 }
 
 /// The notes of the readers of the study's bike and rider files, on stderr.
