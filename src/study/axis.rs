@@ -5,7 +5,7 @@ use crate::bike::Bike;
 use crate::doc::{DocError, Document, Item, Table};
 
 use super::error::StudyError;
-use super::parse::{claim, keep, param_unit, resolve};
+use super::keys::{claim, keep, numbers, param_unit, resolve};
 use super::sample::{Dist, Sample, SampledAxis};
 use super::{Axis, Grid, Limits, Param, range_count};
 
@@ -354,22 +354,6 @@ fn short(x: f64) -> String {
     let plain = format!("{x}");
     let sci = format!("{x:e}");
     if sci.len() < plain.len() { sci } else { plain }
-}
-
-/// `key` of `t` as `k` numbers: one number (the same for every parameter) or an array of `k`.
-pub(super) fn numbers(t: &Table<'_, '_>, key: &str, k: usize) -> Result<Vec<f64>, DocError> {
-    let item = t.require(key)?;
-    if let toml::de::DeValue::Array(_) = item.value() {
-        let v = item.as_f64_array()?;
-        if v.len() != k {
-            return Err(item.error(format!(
-                "must have {k} numbers, one per parameter of the axis (or be one number for all)"
-            )));
-        }
-        Ok(v)
-    } else {
-        Ok(vec![item.as_f64()?; k])
-    }
 }
 
 /// The number of designs, the product of the sample's count and the axis lengths, within `limits`.

@@ -14,7 +14,7 @@ use crate::doc::{DocError, Item, Table, closest};
 use crate::expr::{CompiledConstraint, Constraint};
 use crate::stability::SensParam;
 
-use super::parse::keep;
+use super::keys::keep;
 
 /// A checked constraint.
 #[derive(Debug, Clone, PartialEq)]

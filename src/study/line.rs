@@ -16,7 +16,7 @@
 
 use crate::doc::{DocError, Table, closest};
 
-use super::plot::{PlotKind, PlotParam, PlotSpec, default_name, parse_files};
+use super::plot_spec::{PlotKind, PlotParam, PlotSpec, default_name, parse_files};
 
 /// The most `y` columns of one line plot, and the most lines (columns × group values).
 const MOST_COLUMNS: usize = 8;

@@ -2,36 +2,7 @@
 
 use crate::doc::{DocError, Table, closest};
 
-use super::plot::PlotKind;
-
-/// A map's colour scale (`colormap = "…"`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Colormap {
-    /// Pale yellow to dark green (ColorBrewer YlGn): the default of an unsigned column.
-    Green,
-    /// Viridis (perceptually uniform, dark blue to yellow).
-    Viridis,
-    /// Cividis (perceptually uniform, readable with colour-vision deficiency).
-    Cividis,
-    /// Blue–white–red, white at 0 (ColorBrewer RdBu): the default of a signed column.
-    Diverging,
-}
-
-impl Colormap {
-    /// The names of `colormap`, in order.
-    pub const NAMES: [&'static str; 4] = ["green", "viridis", "cividis", "diverging"];
-
-    /// The colour scale named `name`.
-    pub fn named(name: &str) -> Option<Colormap> {
-        Some(match name {
-            "green" => Colormap::Green,
-            "viridis" => Colormap::Viridis,
-            "cividis" => Colormap::Cividis,
-            "diverging" => Colormap::Diverging,
-            _ => return None,
-        })
-    }
-}
+use super::plot_spec::{Colormap, PlotKind};
 
 /// A map's `levels` (finite numbers, ascending, at least one) and `colormap` (one of
 /// [`Colormap::NAMES`]); either on another kind is an error.

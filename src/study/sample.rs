@@ -10,8 +10,7 @@ use crate::doc::{DocError, Table};
 use crate::sampling::{Method, Sampler};
 
 use super::Param;
-use super::axis::numbers;
-use super::parse::keep;
+use super::keys::{keep, numbers};
 
 /// The keys of `[sample]`.
 const SAMPLE_KEYS: [&str; 3] = ["method", "count", "seed"];

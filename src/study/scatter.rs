@@ -14,7 +14,7 @@
 
 use crate::doc::{DocError, Table, closest};
 
-use super::plot::{PlotKind, PlotSpec, default_name, parse_files};
+use super::plot_spec::{PlotKind, PlotSpec, default_name, parse_files};
 
 /// A short list of column names for messages: all of up to 24, else the first 20 and a count.
 fn name_list(columns: &[&str]) -> String {

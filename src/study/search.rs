@@ -12,7 +12,7 @@
 
 use crate::doc::{DocError, Table, closest};
 
-use super::parse::keep;
+use super::keys::keep;
 
 const SEARCH_KEYS: [&str; 6] = [
     "objective",
