@@ -52,6 +52,7 @@ mod error;
 mod grid;
 mod keys;
 mod line;
+mod load;
 mod map_options;
 mod parse;
 mod pilot;
@@ -61,12 +62,8 @@ mod sample;
 mod scatter;
 mod search;
 
-use axis::parse_axes;
-use error::Errors;
 pub use error::{MAX_ERRORS, StudyError};
-use keys::keep;
 pub use parse::Outline;
-use parse::{parse_analysis, parse_name, parse_output, parse_run, parse_set, resolve_layout};
 pub mod plot;
 
 use std::path::{Path, PathBuf};
@@ -78,8 +75,8 @@ pub use sample::{Dist, Sample, SampledAxis};
 pub use search::{Direction, SearchSpec};
 
 pub use crate::analysis::AnalysisSpec;
-use crate::bike::{Bike, ParamId, Rider};
-use crate::doc::{DocError, Document, Location};
+use crate::bike::{Bike, ParamId};
+use crate::doc::{DocError, Location};
 use crate::output::{Format, Layout};
 
 /// The default limit on the number of designs of a study (`--max-designs`).
@@ -316,260 +313,7 @@ impl Study {
         recorded: Recorded<'_>,
         limits: Limits,
     ) -> Result<Study, StudyError> {
-        let doc = Document::parse(path, text)?;
-        if doc.is_empty() {
-            return Err(doc
-                .empty_error("a study file needs `name`, `bike` and `[[axis]]` tables")
-                .into());
-        }
-        let root = doc.root();
-        let dir = path.parent().unwrap_or_else(|| Path::new(""));
-        // Every independent error: a section is checked unless one it needs has failed.
-        let mut errs = root.unknown_keys(&TOP_KEYS, &TOP_ALIASES);
-        let mut others = Errors::default();
-        let named = parse_name(&root, &mut errs);
-        let bike = load_bike(&doc, dir, recorded.bike, &mut errs, &mut others);
-        let rider = load_rider(&doc, dir, recorded.rider, &mut errs, &mut others);
-        let mut base = match (bike, &rider) {
-            (Some((path, text, bike)), Some(Some((_, r)))) => {
-                Some((path, text, bike.with_rider(r)))
-            }
-            (bike, _) => bike,
-        };
-        // Parameters already used, by slot: (name, where).
-        let mut used: Vec<(usize, String, String)> = Vec::new();
-        let set = match &mut base {
-            Some((_, _, bike)) => parse_set(&root, bike, &mut used, &mut errs),
-            None => None,
-        };
-        let parsed = parse_axes(&root, base.as_ref().map(|b| &b.2), &mut used, &mut errs);
-        let sample = sample::parse_sample(&root, parsed.as_ref().map(|p| &p.1[..]), &mut errs);
-        let (axes, sample) = match (parsed, sample) {
-            (Some((axes, sampled)), Some(sampler)) => (
-                Some(axes),
-                Some(sampler.map(|(sampler, line)| Sample {
-                    sampler,
-                    axes: sampled,
-                    line,
-                })),
-            ),
-            (axes, _) => (axes.map(|a| a.0), None),
-        };
-        let analysis = parse_analysis(&root, &mut errs);
-        let output = parse_output(&root, &mut errs);
-        let chunk = parse_run(&root, analysis.as_ref(), &mut errs);
-        let names: Option<Vec<&str>> = match (&base, &axes, &sample) {
-            (Some(_), Some(axes), Some(sample)) => Some(
-                sample
-                    .iter()
-                    .flat_map(|s| &s.axes)
-                    .flat_map(|a| &a.params)
-                    .chain(axes.iter().flat_map(|a| &a.params))
-                    .map(|p| p.name.as_str())
-                    .collect(),
-            ),
-            _ => None,
-        };
-        let searches = analysis.as_ref().and_then(|analysis| {
-            let known: Vec<&str> = crate::analysis::ResultColumn::of(analysis)
-                .into_iter()
-                .map(|c| c.name)
-                .chain(crate::derived::NAMES)
-                .collect();
-            search::parse_searches(&root, &known, &mut errs)
-        });
-        // A search picks its starts from the designs table: a derived objective is a column too
-        // (unless it is a varied parameter's column already: a JBike6 bike's `trail`).
-        let derived = derive::parse_derived(&root, names.as_deref(), &mut errs).map(|mut d| {
-            let varied = |n: &str| names.as_ref().is_some_and(|v| v.contains(&n));
-            for q in searches.iter().flatten() {
-                if let Some(q) = crate::derived::named(&q.objective)
-                    && !varied(q.name)
-                    && !d.iter().any(|x| x.name == q.name)
-                {
-                    d.push(q);
-                }
-            }
-            d
-        });
-        let constraints = derive::parse_constraints(&root, names.as_deref(), &mut errs);
-        let sensitivities =
-            derive::parse_sensitivities(&root, base.as_ref().map(|b| &b.2), &mut errs);
-        let plots = match (&base, &axes, &analysis) {
-            (Some(_), Some(axes), Some(analysis)) => {
-                let results: Vec<&str> = crate::analysis::ResultColumn::of(analysis)
-                    .into_iter()
-                    .map(|c| c.name)
-                    .collect();
-                // A scatter's other columns: the sampled parameters, derived and sensitivity ones.
-                let extra: Option<Vec<String>> = match (&sample, &derived, &sensitivities) {
-                    (Some(sample), Some(derived), Some(sens)) => Some(
-                        (sample.iter().flat_map(|s| &s.axes))
-                            .flat_map(|a| &a.params)
-                            .map(|p| p.name.clone())
-                            .chain(derived.iter().map(|q| q.name.to_string()))
-                            .chain(sens.iter().flat_map(|p| p.columns()))
-                            .collect(),
-                    ),
-                    _ => None,
-                };
-                let extra: Option<Vec<&str>> = extra
-                    .as_ref()
-                    .map(|e| e.iter().map(String::as_str).collect());
-                let params = plot::plot_params(axes);
-                plot::check_plots(&root, &params, &results, extra.as_deref(), &mut errs)
-            }
-            _ => None,
-        };
-        // A surface or map is a slice of the grid: the sampled parameters have no values to slice
-        // at. Said now, not after the run.
-        if let (Some(plots), Some(Some(sample))) = (&plots, &sample) {
-            let tables = root.get("plot").and_then(|p| p.as_table_array().ok());
-            let sampled: Vec<&str> = sample
-                .axes
-                .iter()
-                .flat_map(|a| &a.params)
-                .map(|p| p.name.as_str())
-                .collect();
-            for (k, spec) in plots.iter().enumerate() {
-                if spec.kind == plot::PlotKind::Scatter {
-                    continue;
-                }
-                let line = tables
-                    .as_ref()
-                    .and_then(|t| t.get(k))
-                    .and_then(|t| t.line());
-                errs.push(DocError::Invalid {
-                    location: doc.location(line),
-                    key: format!("plot[{k}].kind"),
-                    value: format!("\"{}\"", spec.kind.as_str()),
-                    rule: format!(
-                        "a {} is drawn over a grid, and this study samples {}: use \
-                         kind = \"scatter\", which draws every design",
-                        spec.kind.as_str(),
-                        sampled.join(", ")
-                    ),
-                });
-            }
-        }
-        if let (Some(searches), Some(axes), Some(sample)) = (&searches, &axes, &sample)
-            && let Some(first) = searches.first()
-            && sample.is_none()
-            && !axes
-                .iter()
-                .any(|a| a.len() > 1 && !matches!(a.grid, Grid::Values { .. }))
-        {
-            errs.push(DocError::Invalid {
-                location: doc.location(Some(first.line)),
-                key: "search".to_string(),
-                value: "(a table)".to_string(),
-                rule: "nothing to search: a search moves along sampled axes (`uniform`, \
-                       `loguniform`) and grid axes given by `linspace`, `logspace` or `range`; \
-                       this study has none"
-                    .to_string(),
-            });
-        }
-        let designs = match (&axes, &sample) {
-            (Some(axes), Some(sample)) => {
-                others.ok(axis::count_designs(&doc, axes, sample.as_ref(), limits))
-            }
-            _ => None,
-        };
-        if let (Some(d), Some(chunk), Some(_)) = (designs, chunk, &analysis)
-            && d.div_ceil(chunk) > MAX_CHUNKS
-        {
-            errs.push(DocError::Invalid {
-                location: doc.location(root.get("run").map(|i| i.line())),
-                key: "run.chunk".to_string(),
-                value: chunk.to_string(),
-                rule: format!(
-                    "{d} designs make {} chunks, more than {MAX_CHUNKS}: raise `chunk` in [run]",
-                    d.div_ceil(chunk)
-                ),
-            });
-        }
-        let layout = match (&output, designs) {
-            (Some(o), Some(d)) => Some(resolve_layout(
-                &doc,
-                o,
-                d,
-                searches.as_ref().and_then(|s| s.first().map(|s| s.line)),
-                plots.as_ref().is_some_and(|p| !p.is_empty()),
-                &mut errs,
-            )),
-            _ => None,
-        };
-        let formats = output.map(|o| o.formats);
-        others.extend(errs);
-        let parts = (
-            named,
-            base,
-            rider,
-            set,
-            axes,
-            sample,
-            analysis,
-            formats,
-            chunk,
-            plots,
-            searches,
-            derived,
-            constraints,
-            sensitivities,
-            designs,
-            layout,
-        );
-        let (
-            Some((name, description)),
-            Some((bike_path, bike_text, base)),
-            Some(rider),
-            Some(set),
-            Some(axes),
-            Some(sample),
-            Some(analysis),
-            Some(formats),
-            Some(chunk),
-            Some(plots),
-            Some(searches),
-            Some(derived),
-            Some(constraints),
-            Some(sensitivities),
-            Some(designs),
-            Some(Some((layout, part_designs))),
-        ) = parts
-        else {
-            return Err(others.into_error(doc.path()));
-        };
-        if !others.is_empty() {
-            return Err(others.into_error(doc.path()));
-        }
-        let grid_designs = axes.iter().map(Axis::len).product();
-        Ok(Study {
-            name,
-            description,
-            path: path.to_path_buf(),
-            text: text.to_string(),
-            bike_path,
-            bike_text,
-            rider: rider.map(|(file, _)| file),
-            base,
-            set,
-            axes,
-            sample,
-            analysis,
-            formats,
-            chunk,
-            plots,
-            searches,
-            derived,
-            constraints,
-            sensitivities,
-            designs,
-            grid_designs,
-            layout,
-            part_chunks: part_designs.map_or(DEFAULT_PART_CHUNKS, |n| n.div_ceil(chunk)),
-            pilot_of: None,
-        })
+        load::from_recorded(text, path, recorded, limits)
     }
 
     /// The number of designs: the product of the axis lengths (1 without axes).
@@ -703,72 +447,6 @@ impl Study {
         self.values_into(&self.cursor(index), &mut v);
         v
     }
-}
-
-/// The base bike (`bike =`): its resolved path, its text and the bike; `None` when it cannot be
-/// loaded, with the error kept.
-fn load_bike(
-    doc: &Document<'_>,
-    dir: &Path,
-    recorded: Option<(&Path, &str)>,
-    errs: &mut Vec<DocError>,
-    others: &mut Errors,
-) -> Option<(PathBuf, String, Bike)> {
-    let item = keep(errs, doc.root().require("bike"))?;
-    let named = dir.join(keep(errs, item.as_str())?);
-    let (path, text) = match recorded {
-        Some((path, text)) => (path.to_path_buf(), text.to_string()),
-        None => {
-            let text = crate::doc::read_text(&named).map_err(|e| {
-                item.error(format!(
-                    "cannot read the bike file {}: {e}",
-                    named.display()
-                ))
-            });
-            (named, keep(errs, text)?)
-        }
-    };
-    let bike = Bike::parse(&text, &path).map_err(|source| StudyError::Bike {
-        location: doc.location(Some(item.line())),
-        bike: path.display().to_string(),
-        source: Box::new(source),
-    });
-    let bike = others.ok(bike)?;
-    Some((path, text, bike))
-}
-
-/// The rider file (`rider =`): `Some(None)` without one; `None` when it cannot be loaded, with the
-/// error kept.
-fn load_rider(
-    doc: &Document<'_>,
-    dir: &Path,
-    recorded: Option<(&Path, &str)>,
-    errs: &mut Vec<DocError>,
-    others: &mut Errors,
-) -> Option<Option<(RiderFile, Rider)>> {
-    let Some(item) = doc.root().get("rider") else {
-        return Some(None);
-    };
-    let named = dir.join(keep(errs, item.as_str())?);
-    let (path, text) = match recorded {
-        Some((path, text)) => (path.to_path_buf(), text.to_string()),
-        None => {
-            let text = crate::doc::read_text(&named).map_err(|e| {
-                item.error(format!(
-                    "cannot read the rider file {}: {e}",
-                    named.display()
-                ))
-            });
-            (named, keep(errs, text)?)
-        }
-    };
-    let rider = Rider::parse(&text, &path).map_err(|source| StudyError::Rider {
-        location: doc.location(Some(item.line())),
-        rider: path.display().to_string(),
-        source: Box::new(source),
-    });
-    let rider = others.ok(rider)?;
-    Some(Some((RiderFile { path, text }, rider)))
 }
 
 #[cfg(test)]
