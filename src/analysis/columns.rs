@@ -6,6 +6,13 @@
 //! [`RESULT_COLUMNS`], from which the Arrow, CSV and Parquet schemas, the manifest's column list,
 //! the `[[plot]]` checks and the test of the README's column table all follow. Adding a column is
 //! adding one entry.
+//!
+//! Code that picks a column by name names it by its constant in [`col`], never by a string literal:
+//! the macro declares `col::weave_speed = "weave_speed"` and so on, one per column, each named as
+//! its column exactly (lower case, against the usual style of constants), so that renaming a column
+//! in the macro makes every use of the old name fail to compile instead of silently matching
+//! nothing. [`col`] also names the designs table's fixed columns (`design`, `status`, `reason`),
+//! which are not result columns.
 
 use super::{AnalysisSpec, Summary};
 use crate::stability::Certified;
@@ -143,7 +150,7 @@ impl ResultColumn {
     /// which is the `control` output's unit over its input's (`rad/(N m)`, `rad/rad`, …).
     pub fn unit_in(&self, spec: &AnalysisSpec) -> &'static str {
         match (self.name, spec.control) {
-            ("dc_gain", Some(c)) => c.dc_gain_unit(),
+            (col::dc_gain, Some(c)) => c.dc_gain_unit(),
             _ => self.unit,
         }
     }
@@ -223,10 +230,27 @@ macro_rules! result_columns {
             }
         }
 
+        /// The name of every column of the designs table that code picks by name: one constant per
+        /// result column, named as the column (see the module documentation), and the fixed
+        /// columns before and after the varied parameters.
+        #[allow(non_upper_case_globals)]
+        pub mod col {
+            /// The design index (first column).
+            pub const design: &str = "design";
+            /// The outcome (after the varied parameters): `ok`, `invalid`, `failed`, `excluded`.
+            pub const status: &str = "status";
+            /// Why a design is not `ok`, or how its verdict was certified.
+            pub const reason: &str = "reason";
+            $(
+                $(#[doc = $doc])*
+                pub const $field: &str = stringify!($field);
+            )*
+        }
+
         /// Every result column, in table order.
         pub const RESULT_COLUMNS: &[ResultColumn] = &[$(
             ResultColumn {
-                name: stringify!($field),
+                name: col::$field,
                 value_type: value_type!($ty),
                 unit: $unit,
                 presence: Presence::$presence,

@@ -14,7 +14,7 @@ mod columns;
 
 pub use columns::{
     CERTIFIED_EXACT, CERTIFIED_NEUTRAL, Presence, RESULT_COLUMNS, Record, ResultColumn, Status,
-    ValueType, certified_reason,
+    ValueType, certified_reason, col,
 };
 
 use serde::Serialize;

@@ -7,6 +7,7 @@ use std::os::unix::fs::OpenOptionsExt;
 use std::path::PathBuf;
 
 use super::TableError;
+use crate::analysis::col;
 
 /// A CSV table file being written: the header, then rows appended as bytes.
 #[derive(Debug)]
@@ -481,7 +482,7 @@ pub fn for_each_ok_value(
     let find = |n: &str| header.iter().position(|h| h == n);
     let at = find(name).ok_or_else(|| e(format!("no column `{name}`")))?;
     let status =
-        find("status").ok_or_else(|| e("no `status` column: not a designs table".into()))?;
+        find(col::status).ok_or_else(|| e("no `status` column: not a designs table".into()))?;
     let mut rec = csv::StringRecord::new();
     let mut row = 0u64;
     while r.read_record(&mut rec).map_err(|x| e(x.to_string()))? {

@@ -10,7 +10,7 @@ use arrow_schema::{ArrowError, DataType, SchemaRef};
 
 #[cfg(doc)]
 use crate::analysis::RESULT_COLUMNS;
-use crate::analysis::{AnalysisSpec, ResultColumn, ValueType};
+use crate::analysis::{AnalysisSpec, ResultColumn, ValueType, col};
 
 use super::{Column, CsvRows, Rows, csv_header, schema};
 
@@ -48,7 +48,7 @@ impl DesignTable {
         study_text: &str,
     ) -> DesignTable {
         let mut columns = vec![Column::new(
-            "design",
+            col::design,
             DataType::UInt64,
             false,
             "",
@@ -64,7 +64,7 @@ impl DesignTable {
             ));
         }
         columns.push(Column::new(
-            "status",
+            col::status,
             DataType::Utf8,
             false,
             "",
@@ -76,7 +76,7 @@ impl DesignTable {
             },
         ));
         columns.push(Column::new(
-            "reason",
+            col::reason,
             DataType::Utf8,
             true,
             "",

@@ -31,6 +31,7 @@ use arrow_ipc::writer::{
 use arrow_schema::{ArrowError, DataType, SchemaRef};
 
 use super::TableError;
+use crate::analysis::col;
 
 /// The magic at both ends of an IPC file.
 const MAGIC: &[u8; 6] = b"ARROW1";
@@ -720,7 +721,7 @@ pub fn for_each_ok_value(
     let at = r.schema().index_of(name).map_err(|_| missing("numeric"))?;
     let status_at = r
         .schema()
-        .index_of("status")
+        .index_of(col::status)
         .map_err(|_| err(path, "no `status` column: not a designs table"))?;
     let mut columns = vec![at, status_at];
     columns.sort_unstable();

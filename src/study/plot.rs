@@ -20,6 +20,7 @@
 //! the nearest ones. The default name is `surface-<x>-<y>` or `map-<z>-<x>-<y>`, followed by
 //! `-<param>-<value>` for each `at`.
 
+use crate::analysis::col;
 use crate::doc::{DocError, Table, closest};
 
 use super::error::first;
@@ -210,8 +211,8 @@ fn parse_plot(
     // z: result columns.
     let z: Vec<String> = match t.get("z") {
         None => match kind {
-            PlotKind::Surface => vec!["capsize_speed".into(), "weave_speed".into()],
-            PlotKind::Map | PlotKind::Scatter | PlotKind::Line => vec!["stable_width".into()],
+            PlotKind::Surface => vec![col::capsize_speed.into(), col::weave_speed.into()],
+            PlotKind::Map | PlotKind::Scatter | PlotKind::Line => vec![col::stable_width.into()],
         },
         Some(it) => {
             let zs: Vec<&str> = match it.value() {

@@ -2,6 +2,7 @@
 //! cividis, and a blue–white–red diverging scale whose centre (t = 0.5) is white, for signed columns
 //! (the value 0 at the centre).
 
+use crate::analysis::col;
 use crate::plot::style::ramp;
 use crate::study::plot::Colormap;
 use plotters::style::RGBColor;
@@ -73,7 +74,7 @@ pub(super) fn colour(map: Colormap, t: f64) -> RGBColor {
 /// The default scale of the column `name` whose values span `lo`..`hi`: diverging for a signed
 /// column (`max_stability`, a sensitivity `d_…`, or values of both signs), else YlGn.
 pub(super) fn default_for(name: &str, lo: f64, hi: f64) -> Colormap {
-    let signed = name == "max_stability" || name.starts_with("d_") || (lo < 0.0 && hi > 0.0);
+    let signed = name == col::max_stability || name.starts_with("d_") || (lo < 0.0 && hi > 0.0);
     if signed {
         Colormap::Diverging
     } else {

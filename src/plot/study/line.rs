@@ -3,6 +3,7 @@
 //! breaks the line, never bridged.
 
 use super::{PlotError, PlotSpec, ResultTable, Status, column_label, slice_error, unit_of};
+use crate::analysis::col;
 use crate::plot::font::Font;
 use crate::plot::frame::{Frame, Margins, Mesh};
 use crate::plot::legend::{Entry, Symbol};
@@ -148,8 +149,8 @@ fn column_colour(name: &str, k: usize) -> RGBColor {
         RGBColor(240, 228, 66),
     ];
     match name {
-        "weave_speed" => WEAVE,
-        "capsize_speed" => CAPSIZE,
+        col::weave_speed => WEAVE,
+        col::capsize_speed => CAPSIZE,
         _ => OTHERS[k % OTHERS.len()],
     }
 }
@@ -270,7 +271,7 @@ impl LineFigure<'_> {
             return None;
         }
         let find = |c: &str| self.series.iter().find(|s| s.column == c);
-        let (w, c) = (find("weave_speed")?, find("capsize_speed")?);
+        let (w, c) = (find(col::weave_speed)?, find(col::capsize_speed)?);
         let flat = |s: &Series| -> Vec<(f64, f64)> { s.pieces.iter().flatten().copied().collect() };
         let (w, c) = (flat(w), flat(c));
         let mut out: Vec<Vec<(f64, f64, f64)>> = Vec::new();

@@ -2,6 +2,7 @@
 //! contours.
 
 use super::{PlotSpec, ResultTable, Slice, Status, column_label, titles, unit_of};
+use crate::analysis::col;
 use crate::plot::DrawError;
 use crate::plot::contour;
 use crate::plot::font::Font;
@@ -142,7 +143,7 @@ impl MapFigure<'_> {
 
     /// The colour scale of `zname`: over the finite values (from 0 for the stable width).
     fn colour_scale<'z>(&self, zname: &'z str) -> ColourScale<'z> {
-        let is_width = zname == "stable_width";
+        let is_width = zname == col::stable_width;
         let vals: Vec<f64> = self
             .nodes()
             .filter(|&(i, j)| self.ok(i, j))
@@ -197,20 +198,21 @@ impl MapFigure<'_> {
     fn legend_entries(&self, scale: &ColourScale<'_>) -> Vec<Entry> {
         let table = self.table;
         let mut entries = Vec::new();
-        if table.column("stable_width").is_some() {
+        if table.column(col::stable_width).is_some() {
             entries.push(Entry::new(
                 Symbol::Line(INK, 3),
                 "stable region (stable width > 0)",
             ));
         }
         // A contour's entry only where the slice has values of its column to draw it from.
-        let has = |col: &str| {
-            table.column(col).is_some() && self.nodes().any(|(i, j)| self.at(col, i, j).is_finite())
+        let has = |name: &str| {
+            table.column(name).is_some()
+                && self.nodes().any(|(i, j)| self.at(name, i, j).is_finite())
         };
-        if has("weave_speed") {
+        if has(col::weave_speed) {
             entries.push(Entry::new(Symbol::Line(WEAVE, 2), "weave speed (m/s)"));
         }
-        if has("capsize_speed") {
+        if has(col::capsize_speed) {
             entries.push(Entry::new(
                 Symbol::DashedLine(CAPSIZE),
                 "capsize speed (m/s)",
@@ -218,9 +220,9 @@ impl MapFigure<'_> {
         }
         if scale.any_none {
             let what = match scale.zname {
-                "stable_width" => "no stable speed".to_string(),
-                "weave_speed" => "no weave speed".to_string(),
-                "capsize_speed" => "no capsize speed".to_string(),
+                col::stable_width => "no stable speed".to_string(),
+                col::weave_speed => "no weave speed".to_string(),
+                col::capsize_speed => "no capsize speed".to_string(),
                 other => format!("no {}", other.replace('_', " ")),
             };
             entries.push(Entry::new(Symbol::Swatch(NONE), what));
@@ -301,16 +303,16 @@ impl MapFigure<'_> {
     ) -> Result<Lines, DrawError> {
         let (root, sl) = (frame.root, self.slice);
         let mut lines = Lines::default();
-        for (col, color, dashed) in [
-            ("weave_speed", WEAVE, false),
-            ("capsize_speed", CAPSIZE, true),
+        for (name, color, dashed) in [
+            (col::weave_speed, WEAVE, false),
+            (col::capsize_speed, CAPSIZE, true),
         ] {
-            if self.table.column(col).is_none() {
+            if self.table.column(name).is_none() {
                 continue;
             }
             let z = |i: usize, j: usize| {
                 if self.ok(i, j) {
-                    self.at(col, i, j)
+                    self.at(name, i, j)
                 } else {
                     f64::NAN
                 }
@@ -368,14 +370,14 @@ impl MapFigure<'_> {
         chart: &Chart2d<'_, DB>,
         lines: &mut Lines,
     ) -> DrawResult {
-        if self.table.column("stable_width").is_none() {
+        if self.table.column(col::stable_width).is_none() {
             return Ok(());
         }
         // The 0-contour of the stable width, extrapolated beyond the region (not the cells' edges).
         let (nx, ny) = (self.slice.xs.len(), self.slice.ys.len());
         let w = |i: usize, j: usize| {
             self.ok(i, j).then(|| {
-                let v = self.at("stable_width", i, j);
+                let v = self.at(col::stable_width, i, j);
                 if v.is_finite() { v } else { 0.0 }
             })
         };

@@ -51,6 +51,7 @@ mod table;
 use super::font::Font;
 use super::style;
 use super::{Format, PlotError, render};
+use crate::analysis::col;
 use crate::analysis::{ResultColumn, Status};
 use crate::doc::Document;
 use crate::study::Outline;
@@ -444,7 +445,7 @@ fn plot_run(
         .map_err(|e| table_error(&table_path, e))?
         .schema();
     let status_at = schema
-        .index_of("status")
+        .index_of(col::status)
         .map_err(|_| table_error(&table_path, "no `status` column: not a designs table"))?;
     let param_names: Vec<String> = schema.fields()[1..status_at]
         .iter()
@@ -511,7 +512,7 @@ fn plot_run(
                 .into_iter()
                 .chain(&spec.z)
                 .map(String::as_str)
-                .chain(["stable_intervals"])
+                .chain([col::stable_intervals])
             {
                 if has(n) && !wanted.iter().any(|w| w == n) {
                     wanted.push(n.to_string());
@@ -526,9 +527,9 @@ fn plot_run(
         }
         let mut wanted: Vec<String> = param_names.clone();
         for n in spec.z.iter().map(String::as_str).chain([
-            "stable_width",
-            "weave_speed",
-            "capsize_speed",
+            col::stable_width,
+            col::weave_speed,
+            col::capsize_speed,
         ]) {
             let known = result_names.iter().chain(&extra_names).any(|r| r == n);
             if known && !wanted.iter().any(|w| w == n) {

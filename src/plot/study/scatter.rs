@@ -10,6 +10,7 @@
 //! top: the picture is the same), so that a dense sample makes a small SVG.
 
 use super::{PlotSpec, ResultTable, Status, column_label, pretty_name, unit_of};
+use crate::analysis::col;
 use crate::plot::contour;
 use crate::plot::font::Font;
 use crate::plot::frame::{Chart2d, Frame, Margins, Mesh};
@@ -120,10 +121,13 @@ impl ScatterFigure<'_> {
     fn points(&self) -> Points {
         let (table, spec) = (self.table, self.spec);
         let n = table.len();
-        let col = |name: &str| table.column(name).map(|c| c.values.as_slice());
-        let (xs, ys) = (col(&spec.x).unwrap_or(&[]), col(&spec.y).unwrap_or(&[]));
-        let zs = spec.z.first().and_then(|z| col(z));
-        let intervals = col("stable_intervals");
+        let column = |name: &str| table.column(name).map(|c| c.values.as_slice());
+        let (xs, ys) = (
+            column(&spec.x).unwrap_or(&[]),
+            column(&spec.y).unwrap_or(&[]),
+        );
+        let zs = spec.z.first().and_then(|z| column(z));
+        let intervals = column(col::stable_intervals);
         let get = |v: &[f64], r: usize| v.get(r).copied().unwrap_or(f64::NAN);
         let stable =
             |r: usize| table.status[r] == Status::Ok && intervals.is_some_and(|s| get(s, r) > 0.0);

@@ -2,6 +2,7 @@
 //! (JBike6Batch).
 
 use super::{PlotSpec, ResultTable, Slice, Status, column_label, titles, unit_of};
+use crate::analysis::col;
 use crate::plot::font::Font;
 use crate::plot::frame::{Box3d, Chart3d, Frame, set_view};
 use crate::plot::legend::{Entry, Symbol};
@@ -65,7 +66,7 @@ impl Figure for SurfaceFigure<'_> {
         let gap = (sz.tick * 2.6).round() as i32;
         let unit = unit_of(table, solid);
         let vlabel = match (solid, mesh) {
-            ("capsize_speed", Some("weave_speed")) => format!("speed ({unit})"),
+            (col::capsize_speed, Some(col::weave_speed)) => format!("speed ({unit})"),
             _ => column_label(solid, unit, font),
         };
         let names = [
@@ -107,7 +108,7 @@ impl Figure for SurfaceFigure<'_> {
 /// What a surface shows, for its title: "weave and capsize speeds", or the columns' names.
 fn what(solid: &str, mesh: Option<&str>, font: &Font) -> String {
     match (solid, mesh) {
-        ("capsize_speed", Some("weave_speed")) => "weave and capsize speeds".to_string(),
+        (col::capsize_speed, Some(col::weave_speed)) => "weave and capsize speeds".to_string(),
         (a, Some(b)) => format!(
             "{} and {}",
             column_label(a, "", font),

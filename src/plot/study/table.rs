@@ -1,6 +1,7 @@
 //! Reading a designs table (Arrow IPC) and the study text of a finished run.
 
 use super::{ResultTable, Status, TableColumn, distinct};
+use crate::analysis::col;
 use crate::output::META_STUDY;
 use crate::plot::PlotError;
 use arrow_array::cast::AsArray;
@@ -65,7 +66,7 @@ pub(super) fn read_table(
     let reader = arrow_ipc::reader::FileReader::try_new_buffered(file, None)
         .map_err(|e| table_error(path, e))?;
     let schema = reader.schema();
-    let status_at = schema.index_of("status").ok();
+    let status_at = schema.index_of(col::status).ok();
     let mut columns: Vec<TableColumn> = Vec::new();
     let mut index: Vec<usize> = Vec::new();
     for name in wanted {
