@@ -155,7 +155,14 @@ pub fn study_json(study: &Study, e: &Estimates, out: Option<&Path>) -> StudyJson
             .collect(),
         results_folder: folder.display().to_string(),
         free_bytes: e.free.as_ref().ok().copied(),
-        warnings: e.warnings(study),
+        // The notes of the bike and rider readers (also on standard error), then the estimates'.
+        warnings: study
+            .base
+            .file_notes()
+            .iter()
+            .map(|n| format!("{}: {n}", n.severity.word()))
+            .chain(e.warnings(study))
+            .collect(),
     }
 }
 
