@@ -1,4 +1,4 @@
-//! Pictures, as PNG or SVG files: the eigenvalue plots of JBike6, the bike diagram, and the surfaces
+//! Pictures, as PNG, SVG or PDF files: the eigenvalue plots of JBike6, the bike diagram, and the surfaces
 //! and maps of a study run.
 //!
 //! - [`eig()`]: the real parts of the eigenvalues against speed (JBike6's main eigenvalue plot), per
