@@ -164,6 +164,17 @@ pub fn combine_uncertain(
     (values, sigmas)
 }
 
+/// A rider on a bike: what [`Bike::with_rider`](super::Bike::with_rider) combined.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Mounted {
+    /// The rider's name, as in the bike's name.
+    pub name: String,
+    /// The rider's body.
+    pub rider: PlanarBody,
+    /// The bike's rear frame B before the rider was added.
+    pub frame: PlanarBody,
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -11,7 +11,7 @@ use std::path::Path;
 use std::sync::Arc;
 
 use super::bicycleparameters::{BODY_B, is_rider_symbol, name_from_path, read_entries};
-use super::inertia::{PlanarBody, combine_uncertain};
+use super::inertia::{Mounted, PlanarBody, combine_uncertain};
 use super::validate::check_body;
 use super::warning::{FileNote, Severity, num};
 use super::{Benchmark, Bike, BikeError, Description, FileFormat};
@@ -32,17 +32,6 @@ pub struct Rider {
     pub path: String,
     /// What the reader had to say: values read as 0, broken triangle inequalities.
     pub notes: Vec<FileNote>,
-}
-
-/// A rider on a bike: what [`Bike::with_rider`] combined.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Mounted {
-    /// The rider's name, as in the bike's name.
-    pub name: String,
-    /// The rider's body.
-    pub rider: PlanarBody,
-    /// The bike's rear frame B before the rider was added.
-    pub frame: PlanarBody,
 }
 
 impl Rider {

@@ -13,7 +13,7 @@
 use serde::Serialize;
 
 use super::EndKind;
-use super::extremes::u_range;
+use super::double_roots::u_range;
 use crate::charpoly::CharPoly;
 use crate::poly::{C64, Poly, quadratic_roots, quartic_roots_unpolished};
 

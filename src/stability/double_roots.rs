@@ -3,7 +3,6 @@
 
 use serde::Serialize;
 
-use super::extremes::u_range;
 use crate::charpoly::CharPoly;
 use crate::poly::{Poly, quartic_roots_unpolished};
 
@@ -149,4 +148,14 @@ fn polish_double_root(cp: &CharPoly, v0: f64) -> Option<DoubleRoot> {
             speed: v,
             eigenvalue: s,
         })
+}
+
+/// The interval of u = v² for v in [lo, hi].
+pub(super) fn u_range(lo: f64, hi: f64) -> (f64, f64) {
+    if lo <= 0.0 && hi >= 0.0 {
+        (0.0, lo.abs().max(hi.abs()).powi(2))
+    } else {
+        let (a, b) = (lo.abs(), hi.abs());
+        (a.min(b).powi(2), a.max(b).powi(2))
+    }
 }

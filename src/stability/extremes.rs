@@ -31,8 +31,9 @@
 
 use serde::Serialize;
 
+use super::DoubleRoot;
 use super::conditions::Depressed;
-use super::{DoubleRoot, largest_real_part};
+use super::double_roots::u_range;
 use crate::charpoly::CharPoly;
 use crate::poly::{C64, Poly, quartic_roots_unpolished};
 
@@ -260,16 +261,6 @@ impl Pieces {
         for &range in &merged[..nm] {
             c.push_roots_in_u(poly, range, ExtremeKind::Smooth, inside, &mut polish);
         }
-    }
-}
-
-/// The interval of u = v² for v in [lo, hi].
-pub(super) fn u_range(lo: f64, hi: f64) -> (f64, f64) {
-    if lo <= 0.0 && hi >= 0.0 {
-        (0.0, lo.abs().max(hi.abs()).powi(2))
-    } else {
-        let (a, b) = (lo.abs(), hi.abs());
-        (a.min(b).powi(2), a.max(b).powi(2))
     }
 }
 
@@ -682,4 +673,12 @@ fn polish_stationary_real(cp: &CharPoly, v0: f64, kept: &mut Kept) -> f64 {
         ([b[0], c[0]], [[b[1], c[0]], [c[1], d[0]]])
     });
     if v == v0 { kept.keep(v0, e) } else { v }
+}
+
+/// The largest real part of the eigenvalues at `v` (1/s).
+pub fn largest_real_part(cp: &CharPoly, v: f64) -> f64 {
+    cp.eigenvalues(v)
+        .iter()
+        .map(|z| z.re)
+        .fold(f64::NEG_INFINITY, f64::max)
 }

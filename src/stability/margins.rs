@@ -5,7 +5,7 @@
 use serde::Serialize;
 
 use super::bounded::{BoundedInterval, for_each_bounded};
-use super::extremes::{ExtremeKind, max_stability};
+use super::extremes::{ExtremeKind, largest_real_part, max_stability};
 use super::{Certified, DoubleRoot, StableSummary};
 use crate::charpoly::CharPoly;
 
@@ -51,14 +51,6 @@ pub struct Margins {
     /// How the sign of `max_stability` was certified (with the stable set's).
     #[serde(skip)]
     pub certified: Certified,
-}
-
-/// The largest real part of the eigenvalues at `v` (1/s).
-pub fn largest_real_part(cp: &CharPoly, v: f64) -> f64 {
-    cp.eigenvalues(v)
-        .iter()
-        .map(|z| z.re)
-        .fold(f64::NEG_INFINITY, f64::max)
 }
 
 /// The weave frequency (rad/s) at a weave speed `v`: there Δ3 = 0 and the quartic has the factor

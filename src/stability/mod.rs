@@ -22,10 +22,8 @@ pub use crate::charpoly::CharPoly;
 pub use bounded::{BoundedInterval, bounded_intervals};
 pub use certify::{Certified, Conditions, Decider, Decision, Discriminants, Shifted};
 pub use double_roots::{DoubleRoot, DoubleRoots, double_roots};
-pub use extremes::{Extreme, ExtremeKind, max_stability};
-pub use margins::{
-    MarginOptions, Margins, largest_real_part, margins, margins_with_bounded, weave_frequency,
-};
+pub use extremes::{Extreme, ExtremeKind, largest_real_part, max_stability};
+pub use margins::{MarginOptions, Margins, margins, margins_with_bounded, weave_frequency};
 pub use sensitivity::{COLUMN_PREFIXES, SensParam, Sensitivities, Sensitivity, sensitivities};
 
 use crate::poly::quadratic_roots;

@@ -8,7 +8,7 @@ use super::super::{DrawResult, de};
 use super::draw::{AXIS, Arrow, Sheet};
 use super::labels::Placer;
 use super::scene::FORK;
-use super::shapes::{Boxed, dimension};
+use super::shapes::{Boxed, deg, dimension};
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use std::f64::consts::PI;
@@ -242,10 +242,4 @@ impl<DB: DrawingBackend> Sheet<'_, '_, '_, DB> {
         }
         Ok(())
     }
-}
-
-/// An angle in degrees, two decimals at most ("72.5°").
-pub(super) fn deg(a: f64) -> String {
-    let t = format!("{:.2}", a.to_degrees());
-    format!("{}°", t.trim_end_matches('0').trim_end_matches('.'))
 }

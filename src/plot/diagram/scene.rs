@@ -2,7 +2,7 @@
 //! total centre of mass, the steer axis and fork offset, and the extent of it all ([`Scene`]).
 
 use super::super::style;
-use super::warnings;
+use super::warnings::{self, BodyMass};
 use super::{disk_radius, dumbbell_arms, rim_inner_radius};
 use crate::bike::{Benchmark, Bike, Body, Description, FrontBody, Jbike6, PlanarBody};
 use plotters::style::RGBColor;
@@ -86,18 +86,6 @@ pub(super) struct Scene {
     pub(super) warnings: Vec<String>,
     /// The factor (≤ 1) every disk radius is drawn at (area ∝ mass still holds between bodies).
     pub(super) disk_scale: f64,
-}
-
-/// A body's mass and inertia as the bike gives them.
-#[allow(non_snake_case)]
-pub(super) struct BodyMass {
-    pub(super) m: f64,
-    /// Centre of mass (m).
-    pub(super) at: (f64, f64),
-    pub(super) I11: f64,
-    pub(super) I22: f64,
-    pub(super) Izz: f64,
-    pub(super) alpha: f64,
 }
 
 impl Scene {

@@ -145,3 +145,9 @@ pub(super) fn coordinate_frame<DB: DrawingBackend>(
     }
     Ok(tips)
 }
+
+/// An angle in degrees, two decimals at most ("72.5°").
+pub(super) fn deg(a: f64) -> String {
+    let t = format!("{:.2}", a.to_degrees());
+    format!("{}°", t.trim_end_matches('0').trim_end_matches('.'))
+}

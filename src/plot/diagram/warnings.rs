@@ -3,7 +3,18 @@
 //! inequality, the total centre of mass outside the wheelbase.
 
 use super::super::style;
-use super::scene::BodyMass;
+
+/// A body's mass and inertia as the bike gives them.
+#[allow(non_snake_case)]
+pub(super) struct BodyMass {
+    pub(super) m: f64,
+    /// Centre of mass (m).
+    pub(super) at: (f64, f64),
+    pub(super) I11: f64,
+    pub(super) I22: f64,
+    pub(super) Izz: f64,
+    pub(super) alpha: f64,
+}
 
 /// What is implausible about the body `name` of mass and inertia `r`, for wheels whose outer edges are
 /// at x = `front_edge` and `rear_edge` (m); empty for a plausible body.
