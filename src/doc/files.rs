@@ -16,7 +16,6 @@ pub const MAX_FILE_BYTES: u64 = 64 * 1024 * 1024;
 /// The operating system's error, or one of kind `InvalidInput` that says what the path is (`it is
 /// a FIFO, not a regular file`) or that the file is too large. The caller adds the path.
 pub fn read_text(path: &Path) -> std::io::Result<String> {
-    use std::io::Read as _;
     let refuse = |m: String| std::io::Error::new(std::io::ErrorKind::InvalidInput, m);
     let kind = |t: std::fs::FileType| {
         #[cfg(unix)]
@@ -54,12 +53,27 @@ pub fn read_text(path: &Path) -> std::io::Result<String> {
     if meta.len() > MAX_FILE_BYTES {
         return Err(too_large());
     }
+    read_bounded(std::fs::File::open(path)?, MAX_FILE_BYTES).map_err(|e| match e.kind() {
+        std::io::ErrorKind::FileTooLarge => too_large(),
+        _ => e,
+    })
+}
+
+/// The text read from `r` (an open file), at most `limit` bytes: more is an error of kind
+/// `FileTooLarge`, not a read until memory runs out.
+///
+/// # Errors
+///
+/// The reading error, `InvalidData` for text that is not UTF-8, or `FileTooLarge`.
+pub fn read_bounded(r: impl std::io::Read, limit: u64) -> std::io::Result<String> {
+    use std::io::Read as _;
     let mut text = String::new();
-    std::fs::File::open(path)?
-        .take(MAX_FILE_BYTES + 1)
-        .read_to_string(&mut text)?;
-    if text.len() as u64 > MAX_FILE_BYTES {
-        return Err(too_large());
+    r.take(limit.saturating_add(1)).read_to_string(&mut text)?;
+    if text.len() as u64 > limit {
+        return Err(std::io::Error::new(
+            std::io::ErrorKind::FileTooLarge,
+            format!("the file is larger than {} MB", limit / (1024 * 1024)),
+        ));
     }
     Ok(text)
 }

@@ -16,7 +16,7 @@ use std::path::Path;
 use toml::de::{DeTable, DeValue};
 
 mod files;
-pub use files::{MAX_FILE_BYTES, read_text, visible_controls};
+pub use files::{MAX_FILE_BYTES, read_bounded, read_text, visible_controls};
 
 /// Where something is in a file: its path and, when known, its 1-based line.
 #[derive(Debug, Clone, PartialEq, Eq, Hash)]

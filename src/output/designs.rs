@@ -64,7 +64,7 @@ impl DesignTable {
             ));
         }
         columns.push(Column::new(
-            "status",
+            FIRST_RESULT,
             DataType::Utf8,
             false,
             "",
@@ -223,4 +223,15 @@ impl DesignTable {
 enum ResultBuilder {
     U32(UInt32Builder),
     F64(Float64Builder),
+}
+/// The first result column of a designs table: its parameters are the columns between `design`
+/// (the first) and this one, its results this one and those after it.
+pub const FIRST_RESULT: &str = "status";
+
+/// Where the parameters of a designs table with the columns `names` (in order) are: the columns
+/// between `design` and [`FIRST_RESULT`], as [`DesignTable`] writes them (the results begin at the
+/// range's end); `None` without a `status` column (not a designs table).
+pub fn param_columns<S: AsRef<str>>(names: &[S]) -> Option<std::ops::Range<usize>> {
+    let first_result = names.iter().position(|n| n.as_ref() == FIRST_RESULT)?;
+    Some(1.min(first_result)..first_result)
 }

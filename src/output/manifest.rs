@@ -386,6 +386,63 @@ fn civil_from_days(z: i64) -> (i64, u32, u32) {
     (if m <= 2 { y + 1 } else { y }, m, d)
 }
 
+/// Why a run's manifest (`manifest.json`, a shard's `shards/shard-K-of-N.json`) could not be read.
+#[derive(Debug, thiserror::Error)]
+pub enum ManifestError {
+    /// The file could not be read: missing, not a plain file ([`super::open_plain`]), too large
+    /// ([`crate::doc::MAX_FILE_BYTES`]), not UTF-8.
+    #[error("{}: cannot read it: {err}", path.display())]
+    Read {
+        /// The manifest.
+        path: std::path::PathBuf,
+        /// The error.
+        err: std::io::Error,
+    },
+    /// The file is not JSON, or not a whipple manifest.
+    #[error("{}: not a whipple manifest ({err})", path.display())]
+    Parse {
+        /// The manifest.
+        path: std::path::PathBuf,
+        /// The error.
+        err: serde_json::Error,
+    },
+}
+
+/// The JSON of the manifest at `path`, as it is (for the readers that need only a few of its keys,
+/// such as `study.text`, from a manifest of any version): read as a plain file (never through a
+/// link, never waiting on a FIFO) and at most [`crate::doc::MAX_FILE_BYTES`].
+///
+/// # Errors
+///
+/// [`ManifestError`], naming the file.
+pub fn read_json(path: &std::path::Path) -> Result<serde_json::Value, ManifestError> {
+    serde_json::from_str(&read_text(path)?).map_err(|err| ManifestError::Parse {
+        path: path.to_path_buf(),
+        err,
+    })
+}
+
+/// The manifest at `path`, read as [`read_json`] reads it.
+///
+/// # Errors
+///
+/// [`ManifestError`], naming the file.
+pub fn read(path: &std::path::Path) -> Result<Manifest, ManifestError> {
+    serde_json::from_str(&read_text(path)?).map_err(|err| ManifestError::Parse {
+        path: path.to_path_buf(),
+        err,
+    })
+}
+
+fn read_text(path: &std::path::Path) -> Result<String, ManifestError> {
+    super::open_plain(path)
+        .and_then(|f| crate::doc::read_bounded(f, crate::doc::MAX_FILE_BYTES))
+        .map_err(|err| ManifestError::Read {
+            path: path.to_path_buf(),
+            err,
+        })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -25,7 +25,7 @@ mod parquet;
 pub mod staged;
 
 pub use csv_file::{CsvFileWriter, CsvRows, Float, for_each_ok_value as for_each_ok_csv_value};
-pub use designs::{DesignTable, ParamColumn};
+pub use designs::{DesignTable, FIRST_RESULT, ParamColumn, param_columns};
 pub use eigen::EigenTable;
 pub use error::TableError;
 pub use parquet::{
@@ -130,6 +130,40 @@ pub fn create_nofollow(path: &std::path::Path) -> std::io::Result<std::fs::File>
         .truncate(true)
         .custom_flags(libc::O_NOFOLLOW)
         .open(path)
+}
+
+/// Opens `path` for reading if it is a plain file: never through a link, never waiting on a FIFO.
+///
+/// # Errors
+///
+/// The operating system's error; `InvalidInput` with what it is for a FIFO, device or socket (a link
+/// fails to open, `O_NOFOLLOW`).
+pub fn open_plain(path: &std::path::Path) -> std::io::Result<std::fs::File> {
+    use std::fs::OpenOptions;
+    use std::io;
+    use std::os::unix::fs::OpenOptionsExt;
+    let f = OpenOptions::new()
+        .read(true)
+        .custom_flags(libc::O_NOFOLLOW | libc::O_NONBLOCK)
+        .open(path)
+        .map_err(|e| {
+            if e.raw_os_error() == Some(libc::ELOOP) {
+                io::Error::new(
+                    io::ErrorKind::InvalidInput,
+                    "it is a symbolic link, which whipple does not follow in a results folder",
+                )
+            } else {
+                e
+            }
+        })?;
+    if !f.metadata()?.file_type().is_file() {
+        return Err(io::Error::new(
+            io::ErrorKind::InvalidInput,
+            "it is not a plain file (a FIFO, a device or a socket), which whipple does not read in a \
+             results folder",
+        ));
+    }
+    Ok(f)
 }
 
 /// The digits of the part numbers of a study of `chunks` chunks: at least 8.

@@ -4,43 +4,12 @@
 use std::fs::{self, OpenOptions};
 use std::io::Write;
 use std::path::{Path, PathBuf};
-use std::time::{Instant, SystemTime};
-
-/// The clock of a session (this `whipple run` process): when it started, its wall and CPU time.
-pub(super) struct Session {
-    pub(super) started: SystemTime,
-    clock: Instant,
-    cpu: f64,
-}
-
-impl Session {
-    pub(super) fn start() -> Session {
-        Session {
-            started: SystemTime::now(),
-            clock: Instant::now(),
-            cpu: cpu_seconds(),
-        }
-    }
-
-    /// Wall seconds since the start.
-    pub(super) fn wall(&self) -> f64 {
-        self.clock.elapsed().as_secs_f64()
-    }
-
-    /// This session's time so far, as session number `session` of its run.
-    pub(super) fn time(&self, session: u64) -> SessionTime {
-        SessionTime {
-            session,
-            wall_seconds: self.wall(),
-            cpu_seconds: (cpu_seconds() - self.cpu).max(0.0),
-        }
-    }
-}
+use std::time::SystemTime;
 
 use rayon::prelude::*;
 
-use super::log::{Entry, SessionTime, cpu_seconds};
-use super::tables::{BlockOut, ChunkOut, Sinks};
+use super::log::{Entry, Session};
+use super::sinks::{BlockOut, ChunkOut, Sinks};
 use super::{
     BLOCKS_PER_CHUNK, Plan, RunError, Steps, evaluate_design, io_err, remove_partial, table_files,
     write_atomic,
@@ -544,7 +513,7 @@ pub(super) fn checked_tables(
         .iter()
         .filter_map(|t| digests.iter().find(|d| &d.path == t).cloned())
         .collect();
-    let best = format!("{}/", super::search_out::BEST);
+    let best = format!("{}/", super::folder::BEST);
     checks.extend(
         digests
             .iter()
@@ -601,9 +570,9 @@ pub(super) fn move_out(
     tables: &[String],
     steps: &Steps,
 ) -> Result<(), RunError> {
-    let best = partial.join(super::search_out::BEST);
+    let best = partial.join(super::folder::BEST);
     if best.exists() {
-        let to = out.join(super::search_out::BEST);
+        let to = out.join(super::folder::BEST);
         steps.next("moving the best designs out of partial/")?;
         fs::rename(&best, &to).map_err(|e| io_err(&to, e))?;
     }

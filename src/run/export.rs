@@ -142,10 +142,7 @@ pub fn design_bike(results: &Path, which: Which) -> Result<DesignBike, ExportErr
             if !path.exists() {
                 return Err(ExportError::NoSearchTable { dir, which });
             }
-            let values = search_row(&path, &study, row).map_err(|why| ExportError::Manifest {
-                path: path.display().to_string(),
-                why,
-            })?;
+            let values = search_row(&path, &study, row)?;
             let mut bike = super::search::design_at(&study, &values);
             bike.name = format!("{} search row {row}", study.name);
             bike.about = Some(about(
@@ -214,9 +211,14 @@ fn read_manifest(results: &Path) -> Result<(Manifest, Vec<String>), ExportError>
         path: path.display().to_string(),
         why,
     };
-    let text = super::folder::read_plain(&path).map_err(|e| bad(format!("cannot read it: {e}")))?;
-    let manifest: Manifest =
-        serde_json::from_str(&text).map_err(|e| bad(format!("not a whipple manifest ({e})")))?;
+    let manifest = crate::output::manifest::read(&path).map_err(|e| match e {
+        crate::output::manifest::ManifestError::Read { err, .. } => {
+            bad(format!("cannot read it: {err}"))
+        }
+        crate::output::manifest::ManifestError::Parse { err, .. } => {
+            bad(format!("not a whipple manifest ({err})"))
+        }
+    })?;
     let mut notes = Vec::new();
     if manifest.version != env!("CARGO_PKG_VERSION") {
         notes.push(format!(
@@ -294,10 +296,14 @@ pub(super) fn about(study: &Study, what: &str, values: &[f64]) -> String {
 }
 
 /// The varied parameters' values at row `row` of a search table.
-fn search_row(path: &Path, study: &Study, row: u64) -> Result<Vec<f64>, String> {
+fn search_row(path: &Path, study: &Study, row: u64) -> Result<Vec<f64>, ExportError> {
+    let bad = |why: String| ExportError::Manifest {
+        path: path.display().to_string(),
+        why,
+    };
     use arrow_array::cast::AsArray;
     use arrow_array::types::Float64Type;
-    let batches = crate::output::ipc::read_file(path).map_err(|e| e.to_string())?;
+    let batches = crate::output::ipc::read_file(path).map_err(|e| bad(e.to_string()))?;
     let rows: u64 = batches.iter().map(|b| b.num_rows() as u64).sum();
     let mut at = row;
     let Some(batch) = batches.iter().find(|b| {
@@ -309,10 +315,10 @@ fn search_row(path: &Path, study: &Study, row: u64) -> Result<Vec<f64>, String> 
             false
         }
     }) else {
-        return Err(format!(
+        return Err(bad(format!(
             "row {row} is out of range: the search table has {rows} rows (0 to {})",
             rows.saturating_sub(1)
-        ));
+        )));
     };
     study
         .params()
@@ -320,7 +326,7 @@ fn search_row(path: &Path, study: &Study, row: u64) -> Result<Vec<f64>, String> 
             let col = batch
                 .column_by_name(&p.name)
                 .and_then(|c| c.as_primitive_opt::<Float64Type>())
-                .ok_or_else(|| format!("no column `{}` of f64", p.name))?;
+                .ok_or_else(|| bad(format!("no column `{}` of f64", p.name)))?;
             Ok(col.value(at as usize))
         })
         .collect()

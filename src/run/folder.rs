@@ -6,22 +6,23 @@
 //! `manifest.json` must not hang a run, and `/dev/zero` linked as a table must not be hashed for
 //! ever.
 
-use std::fs::{self, File, OpenOptions};
-use std::io::{self, Read};
-use std::os::unix::fs::{FileTypeExt, OpenOptionsExt};
+use std::fs::{self, File};
+use std::io;
+use std::os::unix::fs::FileTypeExt;
 use std::path::{Component, Path};
 
-use super::{PARTIAL, RunError, owned_files};
+use super::log::State;
+use super::{PARTIAL, RunError, io_err, owned_files, short};
+use crate::output::manifest::{self, Manifest, ManifestError, TableFile};
 
 /// The folders of a results folder that whipple writes into (and removes what it wrote from).
-const FOLDERS: [&str; 6] = [
-    PARTIAL,
-    super::parts::SHARDS,
-    "designs",
-    "eigenvalues",
-    super::search_out::BEST,
-    "plots",
-];
+/// The folder of finished shards' manifests, in the results folder.
+pub const SHARDS: &str = "shards";
+
+/// The folder of the best designs of a study's searches, in the results folder.
+pub const BEST: &str = "best";
+
+const FOLDERS: [&str; 6] = [PARTIAL, SHARDS, "designs", "eigenvalues", BEST, "plots"];
 
 /// How deep below those folders the check looks (`partial/shard-0-of-3/best/maximize-x/1.toml`).
 const DEPTH: usize = 4;
@@ -107,7 +108,7 @@ pub(super) fn not_inside_another(out: &Path) -> Result<(), RunError> {
         let holder: std::path::PathBuf = parts[..k].iter().collect();
         let results = holder.join("manifest.json").exists()
             || holder.join(PARTIAL).join("state.json").exists()
-            || holder.join(super::parts::SHARDS).is_dir();
+            || holder.join(SHARDS).is_dir();
         if results {
             return Err(RunError::Conflict {
                 dir: out.display().to_string(),
@@ -152,46 +153,24 @@ fn walk(dir: &Path, depth: usize, found: &mut Vec<(std::path::PathBuf, String)>)
     }
 }
 
-/// Opens `path` for reading if it is a plain file: never through a link, never waiting on a FIFO.
+/// Opens `path` for reading if it is a plain file: never through a link, never waiting on a FIFO
+/// ([`crate::output::open_plain`]).
 ///
 /// # Errors
 ///
-/// The operating system's error; `InvalidInput` with what it is for a FIFO, device or socket (a link
-/// fails to open, `O_NOFOLLOW`).
+/// As [`crate::output::open_plain`].
 pub fn open_plain(path: &Path) -> io::Result<File> {
-    let f = OpenOptions::new()
-        .read(true)
-        .custom_flags(libc::O_NOFOLLOW | libc::O_NONBLOCK)
-        .open(path)
-        .map_err(|e| {
-            if e.raw_os_error() == Some(libc::ELOOP) {
-                io::Error::new(
-                    io::ErrorKind::InvalidInput,
-                    "it is a symbolic link, which whipple does not follow in a results folder",
-                )
-            } else {
-                e
-            }
-        })?;
-    if !f.metadata()?.file_type().is_file() {
-        return Err(io::Error::new(
-            io::ErrorKind::InvalidInput,
-            "it is not a plain file (a FIFO, a device or a socket), which whipple does not read in a \
-             results folder",
-        ));
-    }
-    Ok(f)
+    crate::output::open_plain(path)
 }
 
-/// The text of the plain file at `path` ([`open_plain`]).
+/// The text of the plain file at `path` ([`open_plain`]), at most
+/// [`MAX_FILE_BYTES`](crate::doc::MAX_FILE_BYTES).
 ///
 /// # Errors
 ///
 /// As [`open_plain`], and reading errors.
 pub fn read_plain(path: &Path) -> io::Result<String> {
-    let mut s = String::new();
-    open_plain(path)?.read_to_string(&mut s)?;
-    Ok(s)
+    crate::doc::read_bounded(open_plain(path)?, crate::doc::MAX_FILE_BYTES)
 }
 
 /// Whether `path` (as a manifest records it) names a place inside the results folder: relative,
@@ -199,6 +178,78 @@ pub fn read_plain(path: &Path) -> io::Result<String> {
 pub(super) fn inside(path: &str) -> bool {
     let p = Path::new(path);
     !path.is_empty() && p.components().all(|c| matches!(c, Component::Normal(_)))
+}
+
+/// [`RunError::Damaged`] for the first table of `m` in `out` whose length is not the recorded one.
+pub(super) fn check_lengths(out: &Path, m: &Manifest) -> Result<(), RunError> {
+    for t in &m.table_files {
+        let path = out.join(&t.path);
+        let len = match fs::metadata(&path) {
+            Ok(m) => m.len(),
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+                return Err(damaged(
+                    out,
+                    t,
+                    format!("missing, not the file of {} bytes", t.bytes),
+                ));
+            }
+            Err(e) => return Err(io_err(&path, e)),
+        };
+        if len != t.bytes {
+            return Err(damaged(
+                out,
+                t,
+                format!("{len} bytes, not the {} bytes", t.bytes),
+            ));
+        }
+    }
+    Ok(())
+}
+
+fn damaged(out: &Path, t: &TableFile, what: String) -> RunError {
+    RunError::Damaged {
+        dir: out.display().to_string(),
+        table: t.path.clone(),
+        what,
+    }
+}
+
+/// The manifest of the complete results in `out`, if there is one; [`RunError::Conflict`] when they
+/// are not of the study, bike and version of `state`.
+pub(super) fn complete_results(out: &Path, state: &State) -> Result<Option<Manifest>, RunError> {
+    let dir = out.display().to_string();
+    let manifest_path = out.join("manifest.json");
+    if !manifest_path.exists() {
+        return Ok(None);
+    }
+    let m = manifest::read(&manifest_path).map_err(|e| match e {
+        ManifestError::Read { path, err } => io_err(&path, err),
+        ManifestError::Parse { .. } => RunError::Conflict {
+            dir: dir.clone(),
+            what: "its manifest.json is not a whipple manifest".to_string(),
+        },
+    })?;
+    let same = m.version == state.version
+        && m.study.sha256 == state.study_sha256
+        && m.bike.sha256 == state.bike_sha256
+        && m.rider.as_ref().map(|r| &r.sha256) == state.rider_sha256.as_ref();
+    if !same {
+        return Err(RunError::Conflict {
+            dir,
+            what: format!(
+                "it holds the complete results of study `{}` (study sha256 {}, bike sha256 {}, \
+                 whipple {}), not of this study file, bike file and version (study sha256 {}, \
+                 bike sha256 {})",
+                m.name,
+                short(&m.study.sha256),
+                short(&m.bike.sha256),
+                m.version,
+                short(&state.study_sha256),
+                short(&state.bike_sha256)
+            ),
+        });
+    }
+    Ok(Some(m))
 }
 
 #[cfg(test)]

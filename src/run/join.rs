@@ -5,7 +5,7 @@ use std::fs;
 use std::io::Read;
 use std::path::{Path, PathBuf};
 
-use super::verify::Running;
+use super::sinks::Running;
 use super::{RunError, io_err};
 use crate::output::ipc::IpcFileWriter;
 use crate::output::manifest::TableFile;

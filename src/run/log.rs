@@ -5,7 +5,12 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::output::manifest::{StatusCounts, TableFile};
+use std::time::{Instant, SystemTime};
+
+use super::Files;
+use crate::output::manifest::{StatusCounts, TableFile, sha256_hex};
+use crate::output::{Format, Layout};
+use crate::study::Study;
 
 /// What `partial/state.json` records, to refuse resuming a different study.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -232,6 +237,63 @@ pub(super) fn cpu_seconds() -> f64 {
     }
     let s = |t: libc::timeval| t.tv_sec as f64 + t.tv_usec as f64 * 1e-6;
     s(u.ru_utime) + s(u.ru_stime)
+}
+
+/// The clock of a session (this `whipple run` process): when it started, its wall and CPU time.
+pub(super) struct Session {
+    pub(super) started: SystemTime,
+    clock: Instant,
+    cpu: f64,
+}
+
+impl Session {
+    pub(super) fn start() -> Session {
+        Session {
+            started: SystemTime::now(),
+            clock: Instant::now(),
+            cpu: cpu_seconds(),
+        }
+    }
+
+    /// Wall seconds since the start.
+    pub(super) fn wall(&self) -> f64 {
+        self.clock.elapsed().as_secs_f64()
+    }
+
+    /// This session's time so far, as session number `session` of its run.
+    pub(super) fn time(&self, session: u64) -> SessionTime {
+        SessionTime {
+            session,
+            wall_seconds: self.wall(),
+            cpu_seconds: (cpu_seconds() - self.cpu).max(0.0),
+        }
+    }
+}
+
+/// The files a study writes in `layout`: in the `files` layout, an Arrow file also when only
+/// Parquet is asked (the source to rebuild it from on resume).
+pub(super) fn files_of(study: &Study, layout: Layout) -> Files {
+    let parquet = study.formats.contains(&Format::Parquet);
+    Files {
+        arrow: study.formats.contains(&Format::Arrow) || (parquet && layout == Layout::Files),
+        csv: study.formats.contains(&Format::Csv),
+        parquet,
+        eigen: !study.analysis.eigen_speeds.is_empty(),
+    }
+}
+
+/// What `partial/state.json` records of `study`.
+pub(super) fn state_of(study: &Study) -> State {
+    State {
+        part_chunks: None,
+        pilot_of: study.pilot_of(),
+        version: env!("CARGO_PKG_VERSION").to_string(),
+        study_sha256: sha256_hex(study.text.as_bytes()),
+        bike_sha256: sha256_hex(study.bike_text.as_bytes()),
+        rider_sha256: study.rider.as_ref().map(|r| sha256_hex(r.text.as_bytes())),
+        designs: study.designs(),
+        chunk: study.chunk,
+    }
 }
 
 #[cfg(test)]

@@ -15,10 +15,13 @@ use std::collections::BTreeMap;
 use std::fs::{self, File};
 use std::path::{Path, PathBuf};
 
-use super::execute::{Session, checked_tables, move_out, run_searches};
+use super::execute::{checked_tables, move_out, run_searches};
+use super::folder::SHARDS;
 use super::join::{bring, join_table, ordered};
+use super::log::Session;
 use super::merge_error::MergeError;
-use super::parts::{SHARDS, part_count, part_designs, same_run, shard_manifests};
+use super::parts::{same_run, shard_manifests};
+use super::shard::{part_count, part_designs, parts_state};
 use super::{
     Invocation, PARTIAL, RunError, Steps, design_table, io_err, remove_file, write_atomic,
 };
@@ -106,10 +109,12 @@ pub fn merge_until(
     // Merged already (the shards inside OUT may be gone: a `files`-layout merge removes them)?
     let done = out.join("manifest.json");
     if done.exists() {
-        let text = super::folder::read_plain(&done).map_err(|e| io_err(&done, e))?;
-        let m: Manifest = serde_json::from_str(&text).map_err(|_| RunError::Conflict {
-            dir: out.display().to_string(),
-            what: "its manifest.json is not a whipple manifest".to_string(),
+        let m = crate::output::manifest::read(&done).map_err(|e| match e {
+            crate::output::manifest::ManifestError::Read { path, err } => io_err(&path, err),
+            crate::output::manifest::ManifestError::Parse { .. } => RunError::Conflict {
+                dir: out.display().to_string(),
+                what: "its manifest.json is not a whipple manifest".to_string(),
+            },
         })?;
         let found = read_shards(&dirs).ok();
         if let Some(f) = found
@@ -129,7 +134,7 @@ pub fn merge_until(
             }
             .into());
         }
-        super::verify::check_lengths(out, &m)?;
+        super::folder::check_lengths(out, &m)?;
         if m.layout == Layout::Files.name() {
             remove_merged(out, found.as_deref().unwrap_or_default())?;
         }
@@ -141,7 +146,7 @@ pub fn merge_until(
         manifest: first.path.display().to_string(),
         why: e.to_string(),
     })?;
-    let state = super::parts::parts_state(&study);
+    let state = parts_state(&study);
     for f in &found {
         let mut differs = Vec::new();
         let pairs = [
@@ -453,7 +458,7 @@ fn owners(study: &Study, found: &[Found]) -> Result<Vec<usize>, MergeError> {
         }
     }
     let chunks = |p: u64| {
-        let c = super::parts::part_chunks(study, p);
+        let c = super::shard::part_chunks(study, p);
         let d = part_designs(study, p);
         format!(
             "part {p} (chunks {}..{}, designs {}..{})",

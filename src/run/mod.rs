@@ -54,6 +54,8 @@ mod parts;
 mod prepare;
 pub mod search;
 mod search_out;
+mod shard;
+mod sinks;
 mod sizes;
 mod tables;
 mod verify;
@@ -64,10 +66,11 @@ pub use estimate::{
     estimate_searches,
 };
 pub use export::{DesignBike, ExportError, Which, design_bike};
+pub use folder::SHARDS;
 pub use merge::{Merged, merge, merge_until};
 pub use merge_error::MergeError;
-pub use parts::{SHARDS, Shard, part_count};
 pub use prepare::prepare;
+pub use shard::{Shard, part_count};
 pub use sizes::{check_space, expected_sizes, expected_table_sizes, free_space};
 pub use verify::{TableCheck, verify};
 
@@ -83,7 +86,7 @@ use crate::output::manifest::Manifest;
 use crate::output::{DesignTable, EigenTable, Format, ParamColumn, TableError};
 use crate::study::Study;
 use log::Entry;
-use tables::Sinks;
+use sinks::Sinks;
 
 /// The folder of an unfinished run, inside the results folder.
 pub const PARTIAL: &str = "partial";
@@ -395,7 +398,7 @@ pub struct Plan<'s> {
     /// The command line and machine, for the manifest ([`Plan::invoked`]).
     invocation: Invocation,
     /// The dataset layout's parts (a shard's, or every part), when the run writes parts.
-    parts: Option<parts::Parts>,
+    parts: Option<shard::Parts>,
     _lock: File,
 }
 
@@ -517,7 +520,7 @@ fn remove_outputs(out: &Path) -> Result<(), RunError> {
 /// (`<rank>.toml`, in `best/` or in a folder `maximize-…` / `minimize-…` of several searches), then
 /// each folder unless it holds other files, which stay.
 fn remove_best(dir: &Path) -> Result<(), RunError> {
-    remove_best_folder(&dir.join(search_out::BEST), true)
+    remove_best_folder(&dir.join(folder::BEST), true)
 }
 
 /// Whipple's files in a `best/` folder (at the top, in its `maximize-…`/`minimize-…` folders too),

@@ -20,93 +20,24 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
-use super::execute::Session;
-use super::log::{PartEntry, Sessions, State};
-use super::prepare::{complete_results, files_of, state_of};
-use super::tables::{ChunkOut, Sinks};
-use super::verify::Running;
+use super::folder::{SHARDS, complete_results};
+use super::log::{PartEntry, Session, Sessions, State, files_of};
+use super::shard::{Parts, Shard, part_chunks, part_count, part_designs, parts_state};
+use super::sinks::{ChunkOut, Running, Sinks};
 use super::{
     Options, PARTIAL, Plan, Prepared, RunError, Steps, design_table, io_err, remove_file,
     remove_outputs, remove_partial, short, write_atomic,
 };
 use crate::output::ipc::IpcFileWriter;
-use crate::output::manifest::{Manifest, ShardInfo, StatusCounts};
+use crate::output::manifest::{self, Manifest, ManifestError, ShardInfo, StatusCounts};
 use crate::output::{
     CsvFileWriter, EigenTable, Format, Layout, ParquetCompression, parquet_file_with, part_file,
     part_width,
 };
 use crate::study::Study;
 
-/// The folder of finished shards' manifests, in the results folder.
-pub const SHARDS: &str = "shards";
-
 /// The tables of a run, as named in the results folder.
 const TABLES: [&str; 2] = ["designs", "eigenvalues"];
-
-/// One shard of a study: `--shard K/N`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct Shard {
-    /// K, from 0.
-    pub index: u64,
-    /// N ≥ 1.
-    pub count: u64,
-}
-
-impl Shard {
-    /// `shard-K-of-N`: the name of its manifest and bookkeeping folder.
-    pub fn name(self) -> String {
-        format!("shard-{}-of-{}", self.index, self.count)
-    }
-
-    /// Its parts of a study of `parts` parts, in order.
-    pub fn parts(self, parts: u64) -> impl Iterator<Item = u64> {
-        (self.index..parts).step_by(self.count.max(1) as usize)
-    }
-
-    /// Its manifest, relative to the results folder.
-    pub fn manifest_file(self) -> String {
-        format!("{SHARDS}/{}.json", self.name())
-    }
-}
-
-/// The parts of a dataset-layout run or a shard, as [`prepare_parts`] found them.
-#[derive(Debug)]
-pub(super) struct Parts {
-    pub(super) shard: Option<Shard>,
-    /// The parts left to compute, in order.
-    todo: Vec<u64>,
-    /// The parts finished by an earlier session, in order.
-    done: Vec<PartEntry>,
-    /// The tag of this run's temporary files.
-    tag: String,
-    /// The bookkeeping folder's lock (a shard's: the results folder's is shared).
-    _lock: Option<File>,
-}
-
-/// The number of parts of `study`.
-pub fn part_count(study: &Study) -> u64 {
-    study.chunks().div_ceil(study.part_chunks.max(1))
-}
-
-/// The chunks of part `p`.
-pub(super) fn part_chunks(study: &Study, p: u64) -> std::ops::Range<u64> {
-    let first = p * study.part_chunks;
-    first..(first + study.part_chunks).min(study.chunks())
-}
-
-/// The designs of part `p`.
-pub(super) fn part_designs(study: &Study, p: u64) -> std::ops::Range<u64> {
-    let c = part_chunks(study, p);
-    study.chunk_range(c.start).start..study.chunk_range(c.end - 1).end
-}
-
-/// What `state.json` records of a run of `study` in parts.
-pub(super) fn parts_state(study: &Study) -> State {
-    State {
-        part_chunks: Some(study.part_chunks),
-        ..state_of(study)
-    }
-}
 
 /// The temporary file of the part file `rel` (relative to the results folder) while `tag` writes
 /// it: `designs/.part-00000000.parquet.<tag>.tmp`.
@@ -177,10 +108,12 @@ pub(super) fn shard_manifests(out: &Path) -> Result<Vec<(PathBuf, Manifest)>, Ru
     paths
         .into_iter()
         .map(|p| {
-            let text = super::folder::read_plain(&p).map_err(|e| io_err(&p, e))?;
-            let m: Manifest = serde_json::from_str(&text).map_err(|e| RunError::Conflict {
-                dir: out.display().to_string(),
-                what: format!("{} is not a whipple shard manifest ({e})", p.display()),
+            let m = manifest::read(&p).map_err(|e| match e {
+                ManifestError::Read { path, err } => io_err(&path, err),
+                ManifestError::Parse { err, .. } => RunError::Conflict {
+                    dir: out.display().to_string(),
+                    what: format!("{} is not a whipple shard manifest ({err})", p.display()),
+                },
             })?;
             Ok((p, m))
         })
@@ -300,7 +233,7 @@ pub(super) fn prepare_parts<'s>(
 
     // Complete results of this study (a finished run, or the shards merged)?
     if let Some(m) = complete_results(out, &state)? {
-        super::verify::check_lengths(out, &m)?;
+        super::folder::check_lengths(out, &m)?;
         // A run killed after its manifest, before its bookkeeping was removed.
         remove_partial(&book)?;
         return Ok(Prepared::UpToDate(Box::new(m)));
@@ -324,7 +257,7 @@ pub(super) fn prepare_parts<'s>(
         if let (Some(s), Some(info)) = (opts.shard, &m.shard)
             && (info.index, info.count) == (s.index, s.count)
         {
-            super::verify::check_lengths(out, &m)?;
+            super::folder::check_lengths(out, &m)?;
             remove_partial(&book)?;
             return Ok(Prepared::UpToDate(Box::new(m)));
         }

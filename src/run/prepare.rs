@@ -5,14 +5,14 @@ use std::fs::{self, File};
 use std::path::Path;
 use std::sync::Mutex;
 
-use super::folder::read_plain;
-use super::log::{Entry, Sessions, State};
+use super::folder::{complete_results, read_plain};
+use super::log::{Entry, Sessions, State, files_of, state_of};
 use super::{
-    Files, Options, PARTIAL, Plan, Prepared, RunError, Steps, design_table, io_err, owned_files,
+    Options, PARTIAL, Plan, Prepared, RunError, Steps, design_table, io_err, owned_files,
     remove_outputs, remove_partial, short, write_atomic,
 };
-use crate::output::manifest::{Manifest, sha256_hex};
-use crate::output::{EigenTable, Format, Layout};
+use crate::output::manifest::Manifest;
+use crate::output::{EigenTable, Layout};
 use crate::study::Study;
 
 /// Checks the results folder `out` for `study`, takes its lock, and finds where to start.
@@ -47,7 +47,7 @@ pub fn prepare<'s>(study: &'s Study, out: &Path, opts: Options) -> Result<Prepar
     if let Some(m) = complete_results(out, &state)? {
         if m.tables.iter().all(|t| out.join(t).exists()) {
             // Every table as long as the manifest says (cheap; `--verify` reads them all).
-            super::verify::check_lengths(out, &m)?;
+            super::folder::check_lengths(out, &m)?;
             // A run killed after its manifest was moved, before `partial/` was removed.
             if partial.exists() {
                 remove_partial(&partial)?;
@@ -205,73 +205,10 @@ pub fn prepare<'s>(study: &'s Study, out: &Path, opts: Options) -> Result<Prepar
     Ok(Prepared::Ready(Box::new(plan)))
 }
 
-/// The files a study writes in `layout`: in the `files` layout, an Arrow file also when only
-/// Parquet is asked (the source to rebuild it from on resume).
-pub(super) fn files_of(study: &Study, layout: Layout) -> Files {
-    let parquet = study.formats.contains(&Format::Parquet);
-    Files {
-        arrow: study.formats.contains(&Format::Arrow) || (parquet && layout == Layout::Files),
-        csv: study.formats.contains(&Format::Csv),
-        parquet,
-        eigen: !study.analysis.eigen_speeds.is_empty(),
-    }
-}
-
-/// What `partial/state.json` records of `study`.
-pub(super) fn state_of(study: &Study) -> State {
-    State {
-        part_chunks: None,
-        pilot_of: study.pilot_of(),
-        version: env!("CARGO_PKG_VERSION").to_string(),
-        study_sha256: sha256_hex(study.text.as_bytes()),
-        bike_sha256: sha256_hex(study.bike_text.as_bytes()),
-        rider_sha256: study.rider.as_ref().map(|r| sha256_hex(r.text.as_bytes())),
-        designs: study.designs(),
-        chunk: study.chunk,
-    }
-}
-
-/// The manifest of the complete results in `out`, if there is one; [`RunError::Conflict`] when they
-/// are not of the study, bike and version of `state`.
-pub(super) fn complete_results(out: &Path, state: &State) -> Result<Option<Manifest>, RunError> {
-    let dir = out.display().to_string();
-    let manifest_path = out.join("manifest.json");
-    if !manifest_path.exists() {
-        return Ok(None);
-    }
-    let text = read_plain(&manifest_path).map_err(|e| io_err(&manifest_path, e))?;
-    let m: Manifest = serde_json::from_str(&text).map_err(|_| RunError::Conflict {
-        dir: dir.clone(),
-        what: "its manifest.json is not a whipple manifest".to_string(),
-    })?;
-    let same = m.version == state.version
-        && m.study.sha256 == state.study_sha256
-        && m.bike.sha256 == state.bike_sha256
-        && m.rider.as_ref().map(|r| &r.sha256) == state.rider_sha256.as_ref();
-    if !same {
-        return Err(RunError::Conflict {
-            dir,
-            what: format!(
-                "it holds the complete results of study `{}` (study sha256 {}, bike sha256 {}, \
-                 whipple {}), not of this study file, bike file and version (study sha256 {}, \
-                 bike sha256 {})",
-                m.name,
-                short(&m.study.sha256),
-                short(&m.bike.sha256),
-                m.version,
-                short(&state.study_sha256),
-                short(&state.bike_sha256)
-            ),
-        });
-    }
-    Ok(Some(m))
-}
-
 /// The manifest that a run wrote in `partial/` once its tables were finished, if it is there and each
 /// of its tables is either still in `partial/` or already moved.
 fn finished(out: &Path, partial: &Path) -> Option<Manifest> {
-    let text = read_plain(&partial.join("manifest.json")).ok()?;
-    let m: Manifest = serde_json::from_str(&text).ok()?;
+    let m = crate::output::manifest::read(&partial.join("manifest.json")).ok()?;
     m.tables
         .iter()
         .all(|t| partial.join(t).exists() || out.join(t).exists())
@@ -282,7 +219,7 @@ fn finished(out: &Path, partial: &Path) -> Option<Manifest> {
 /// moved there only at the end of a run): refused before anything is computed, since the run could
 /// not move its best designs there, and left as it is.
 fn stray_best(out: &Path) -> Result<(), RunError> {
-    let best = out.join(super::search_out::BEST);
+    let best = out.join(super::folder::BEST);
     let Ok(entries) = fs::read_dir(&best) else {
         return Ok(());
     };

@@ -9,15 +9,13 @@ use std::sync::Arc;
 use arrow_array::{ArrayRef, Float64Array, RecordBatch, StringArray, UInt32Array, UInt64Array};
 use arrow_schema::DataType;
 
+use super::folder::BEST;
 use super::search::Outcome;
 use super::{RunError, io_err, write_atomic};
 use crate::analysis::ResultColumn;
 use crate::output::manifest::{BestDesign, SearchSummary, TableFile, sha256_reader};
 use crate::output::{Column, Float, csv_header, schema};
 use crate::study::Study;
-
-/// The folder of the best designs of the searches.
-pub const BEST: &str = "best";
 
 /// The columns of the search table.
 pub fn columns(study: &Study) -> Vec<Column> {

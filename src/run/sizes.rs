@@ -144,7 +144,7 @@ pub fn check_space(
         let mine: u64 = s
             .parts(super::part_count(study))
             .map(|p| {
-                let d = super::parts::part_designs(study, p);
+                let d = super::shard::part_designs(study, p);
                 d.end - d.start
             })
             .sum();

@@ -1,101 +1,12 @@
 //! The files of a run's tables while it runs: each table's Arrow, CSV and Parquet writers, opened
 //! anew or cut back to the last complete chunk, and the computed chunks appended to them.
 
-use arrow_array::RecordBatch;
-use arrow_ipc::writer::EncodedData;
-
 use super::log::Entry;
-use super::verify::Running;
+use super::sinks::{Running, Sinks};
 use super::{Plan, RunError};
 use crate::output::TableError;
 use crate::output::ipc::{self, IpcFileWriter};
-use crate::output::manifest::StatusCounts;
-use crate::output::{CsvFileWriter, ParquetEncoder, ParquetFile, RowGroup, parquet_file};
-
-/// The files of one table being written.
-#[derive(Debug, Default)]
-pub(super) struct Sinks {
-    pub(super) arrow: Option<IpcFileWriter>,
-    pub(super) csv: Option<CsvFileWriter>,
-    pub(super) parquet: Option<ParquetFile>,
-    /// The encoder of the Parquet file's row groups, taken by the workers while the run goes on.
-    pub(super) encoder: Option<ParquetEncoder>,
-    /// The SHA-256 of each file (its name, `designs.arrow`, …), kept up after each chunk.
-    pub(super) digests: Vec<(String, Running)>,
-}
-
-impl Sinks {
-    /// Appends a block's Arrow batch and CSV rows.
-    pub(super) fn write(&mut self, out: &mut BlockTable) -> Result<(), RunError> {
-        if let (Some(w), Some(e)) = (self.arrow.as_mut(), out.encoded.take()) {
-            w.write_encoded(e)?;
-        }
-        if let Some(w) = self.csv.as_mut() {
-            w.write(&out.csv)?;
-        }
-        Ok(())
-    }
-
-    /// Appends the Parquet row groups a chunk completed.
-    pub(super) fn write_parquet(&mut self, groups: Vec<RowGroup>) -> Result<(), RunError> {
-        if let Some(w) = self.parquet.as_mut() {
-            w.append(groups)?;
-        }
-        Ok(())
-    }
-
-    /// The SHA-256 so far of the file of this table with extension `ext` (after [`Sinks::flush`]:
-    /// of its bytes up to the lengths it returned).
-    pub(super) fn digest_of(&self, ext: &str) -> Option<super::log::Sha> {
-        self.digests
-            .iter()
-            .find(|(name, _)| name.ends_with(&format!(".{ext}")))
-            .map(|(_, d)| super::log::Sha(d.digest_so_far()))
-    }
-
-    /// Flushes the resumable files; returns the Arrow and CSV lengths.
-    pub(super) fn flush(&mut self) -> Result<(u64, u64), RunError> {
-        let a = match self.arrow.as_mut() {
-            Some(w) => w.flush()?,
-            None => 0,
-        };
-        let c = match self.csv.as_mut() {
-            Some(w) => w.flush()?,
-            None => 0,
-        };
-        // The bytes flushed are final: every file is only appended to.
-        for (_, d) in &mut self.digests {
-            d.catch_up(None)?;
-        }
-        Ok((a, c))
-    }
-}
-
-/// One table's part of a computed block: its Arrow batch encoded, the batch itself (for Parquet),
-/// its CSV rows.
-#[derive(Default)]
-pub(super) struct BlockTable {
-    pub(super) encoded: Option<EncodedData>,
-    pub(super) batch: Option<RecordBatch>,
-    pub(super) csv: Vec<u8>,
-}
-
-/// A computed block, ready to be appended.
-#[derive(Default)]
-pub(super) struct BlockOut {
-    pub(super) designs: BlockTable,
-    pub(super) eigen: BlockTable,
-    pub(super) counts: StatusCounts,
-    pub(super) eigen_rows: u64,
-}
-
-/// A computed chunk, ready to be appended: its blocks and the Parquet row groups it completed.
-#[derive(Default)]
-pub(super) struct ChunkOut {
-    pub(super) blocks: Vec<BlockOut>,
-    pub(super) design_groups: Vec<RowGroup>,
-    pub(super) eigen_groups: Vec<RowGroup>,
-}
+use crate::output::{CsvFileWriter, parquet_file};
 
 impl Plan<'_> {
     /// Opens the table files: anew, or cut back to the last complete chunk.

@@ -388,9 +388,8 @@ pub fn plot_study_dir_until(
 
 /// The study file a run recorded in its manifest (for messages), else its `designs.arrow`.
 fn recorded_source(results_dir: &Path) -> PathBuf {
-    crate::run::folder::read_plain(&results_dir.join("manifest.json"))
+    crate::output::manifest::read_json(&results_dir.join("manifest.json"))
         .ok()
-        .and_then(|s| serde_json::from_str::<serde_json::Value>(&s).ok())
         .and_then(|m| m.pointer("/study/path")?.as_str().map(PathBuf::from))
         .unwrap_or_else(|| results_dir.join("designs.arrow"))
 }
@@ -443,21 +442,18 @@ fn plot_run(
     let schema = arrow_ipc::reader::FileReader::try_new_buffered(file, None)
         .map_err(|e| table_error(&table_path, e))?
         .schema();
-    let status_at = schema
-        .index_of("status")
-        .map_err(|_| table_error(&table_path, "no `status` column: not a designs table"))?;
-    let param_names: Vec<String> = schema.fields()[1..status_at]
+    let names: Vec<String> = schema.fields().iter().map(|f| f.name().clone()).collect();
+    let params = crate::output::param_columns(&names)
+        .ok_or_else(|| table_error(&table_path, "no `status` column: not a designs table"))?;
+    let param_names: Vec<String> = names[params.clone()].to_vec();
+    let result_names: Vec<String> = names[params.end..]
         .iter()
-        .map(|f| f.name().clone())
-        .collect();
-    let result_names: Vec<String> = schema.fields()[status_at..]
-        .iter()
-        .map(|f| f.name().clone())
         .filter(|n| ResultColumn::named(n).is_some())
+        .cloned()
         .collect();
     // A scatter draws any numeric column; the others (after the results: derived and sensitivity
     // columns) are named to it too.
-    let extra_names: Vec<String> = schema.fields()[status_at..]
+    let extra_names: Vec<String> = schema.fields()[params.end..]
         .iter()
         .filter(|f| f.data_type().is_numeric() && ResultColumn::named(f.name()).is_none())
         .map(|f| f.name().clone())

@@ -65,7 +65,8 @@ pub(super) fn read_table(
     let reader = arrow_ipc::reader::FileReader::try_new_buffered(file, None)
         .map_err(|e| table_error(path, e))?;
     let schema = reader.schema();
-    let status_at = schema.index_of("status").ok();
+    let names: Vec<&String> = schema.fields().iter().map(|f| f.name()).collect();
+    let params = crate::output::param_columns(&names);
     let mut columns: Vec<TableColumn> = Vec::new();
     let mut index: Vec<usize> = Vec::new();
     for name in wanted {
@@ -76,7 +77,7 @@ pub(super) fn read_table(
         columns.push(TableColumn {
             name: name.clone(),
             unit: f.metadata().get("unit").cloned().unwrap_or_default(),
-            param: status_at.is_some_and(|s| i > 0 && i < s),
+            param: params.as_ref().is_some_and(|p| p.contains(&i)),
             values: Vec::new(),
         });
         index.push(i);
@@ -112,7 +113,7 @@ pub(super) fn read_table(
                     .map(|(v, _)| v),
             );
         }
-        match status_at {
+        match params.as_ref().map(|p| p.end) {
             Some(s) => {
                 let col = batch.column(s);
                 let st = col
@@ -185,9 +186,8 @@ pub(super) fn study_text_of(results_dir: &Path) -> Result<String, PlotError> {
     }
     // A study that writes only Parquet has no designs.arrow: its text is in the manifest too.
     if !table.exists()
-        && let Some(text) = crate::run::folder::read_plain(&results_dir.join("manifest.json"))
+        && let Some(text) = crate::output::manifest::read_json(&results_dir.join("manifest.json"))
             .ok()
-            .and_then(|s| serde_json::from_str::<serde_json::Value>(&s).ok())
             .and_then(|m| m.pointer("/study/text")?.as_str().map(str::to_string))
     {
         return Ok(text);
@@ -207,9 +207,8 @@ pub(super) fn study_text_of(results_dir: &Path) -> Result<String, PlotError> {
         return Ok(t.clone());
     }
     let manifest = results_dir.join("manifest.json");
-    let m: serde_json::Value = std::fs::read_to_string(&manifest)
+    let m = crate::output::manifest::read_json(&manifest)
         .ok()
-        .and_then(|s| serde_json::from_str(&s).ok())
         .ok_or_else(|| {
             table_error(
                 &table,
