@@ -17,7 +17,7 @@ use toml::de::{DeTable, DeValue};
 
 mod files;
 mod report;
-pub use files::{MAX_FILE_BYTES, read_text, visible_controls};
+pub use files::{MAX_FILE_BYTES, read_bounded, read_text, visible_controls};
 pub use report::{IoCause, error_chain, join_causes};
 
 /// Where something is in a file: its path and, when known, its 1-based line.
