@@ -390,7 +390,7 @@ fn civil_from_days(z: i64) -> (i64, u32, u32) {
 #[derive(Debug, thiserror::Error)]
 pub enum ManifestError {
     /// The file could not be read: missing, not a plain file ([`super::open_plain`]), too large
-    /// ([`crate::doc::MAX_FILE_BYTES`]), not UTF-8.
+    /// ([`super::MAX_RUN_FILE_BYTES`]), not UTF-8.
     #[error("{}: cannot read it: {err}", path.display())]
     Read {
         /// The manifest.
@@ -410,7 +410,7 @@ pub enum ManifestError {
 
 /// The JSON of the manifest at `path`, as it is (for the readers that need only a few of its keys,
 /// such as `study.text`, from a manifest of any version): read as a plain file (never through a
-/// link, never waiting on a FIFO) and at most [`crate::doc::MAX_FILE_BYTES`].
+/// link, never waiting on a FIFO) and at most [`super::MAX_RUN_FILE_BYTES`].
 ///
 /// # Errors
 ///
@@ -436,7 +436,7 @@ pub fn read(path: &std::path::Path) -> Result<Manifest, ManifestError> {
 
 fn read_text(path: &std::path::Path) -> Result<String, ManifestError> {
     super::open_plain(path)
-        .and_then(|f| crate::doc::read_bounded(f, crate::doc::MAX_FILE_BYTES))
+        .and_then(|f| crate::doc::read_bounded(f, super::MAX_RUN_FILE_BYTES))
         .map_err(|err| ManifestError::Read {
             path: path.to_path_buf(),
             err,

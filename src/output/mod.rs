@@ -166,6 +166,11 @@ pub fn open_plain(path: &std::path::Path) -> std::io::Result<std::fs::File> {
     Ok(f)
 }
 
+/// The most bytes whipple reads of a file it wrote in a results folder (a manifest, `state.json`,
+/// `progress.log`): 4 GiB, far above what a run writes (a line of the progress log per chunk), so
+/// that a read is bounded without refusing any run's own files.
+pub const MAX_RUN_FILE_BYTES: u64 = 4 << 30;
+
 /// The digits of the part numbers of a study of `chunks` chunks: at least 8.
 pub fn part_width(chunks: u64) -> usize {
     chunks.saturating_sub(1).to_string().len().max(8)

@@ -164,13 +164,13 @@ pub fn open_plain(path: &Path) -> io::Result<File> {
 }
 
 /// The text of the plain file at `path` ([`open_plain`]), at most
-/// [`MAX_FILE_BYTES`](crate::doc::MAX_FILE_BYTES).
+/// [`MAX_RUN_FILE_BYTES`](crate::output::MAX_RUN_FILE_BYTES).
 ///
 /// # Errors
 ///
 /// As [`open_plain`], and reading errors.
 pub fn read_plain(path: &Path) -> io::Result<String> {
-    crate::doc::read_bounded(open_plain(path)?, crate::doc::MAX_FILE_BYTES)
+    crate::doc::read_bounded(open_plain(path)?, crate::output::MAX_RUN_FILE_BYTES)
 }
 
 /// Whether `path` (as a manifest records it) names a place inside the results folder: relative,

@@ -734,10 +734,11 @@ fn sibling_graph(folder: &[String], files: &[(Vec<String>, Vec<&str>)]) -> Sibli
             }
         }
         for w in words(&body) {
-            if w != name && (imports.contains_key(w) || items.contains_key(w)) {
-                if let Some((to, tie)) = resolve(w, None) {
-                    add(&mut g, &from, to, tie);
-                }
+            if w != name
+                && (imports.contains_key(w) || items.contains_key(w))
+                && let Some((to, tie)) = resolve(w, None)
+            {
+                add(&mut g, &from, to, tie);
             }
         }
     }
@@ -854,7 +855,10 @@ fn circles(g: &Siblings) -> Vec<Vec<(Node, Node, BTreeSet<String>)>> {
 }
 
 /// Every folder of `src/` with its files: `(folder, module path, [(module path, code)])`.
-fn folders() -> Vec<(PathBuf, Vec<String>, Vec<(Vec<String>, String)>)> {
+/// A folder of `src/`, its module path, and every file under it with its module path and text.
+type Folder = (PathBuf, Vec<String>, Vec<(Vec<String>, String)>);
+
+fn folders() -> Vec<Folder> {
     let src = root().join("src");
     let mut files = Vec::new();
     rust_files(&src, &mut files);
