@@ -2,7 +2,7 @@
 
 use std::fmt;
 
-use super::validate::Violation;
+use super::warning::num;
 use crate::doc::{DocError, Location, shown};
 
 /// An error loading a bike or addressing its parameters.
@@ -121,4 +121,34 @@ fn join_lines(v: &[Violation]) -> String {
         .map(|v| v.to_string())
         .collect::<Vec<_>>()
         .join("\n")
+}
+
+/// A broken validity rule.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Violation {
+    /// The parameter, in the description's own names (`mB`, `rider.I11`); several comma-separated names,
+    /// or a derived quantity (`det M0`), for rules on a combination.
+    pub param: String,
+    /// Its value (SI units; radians for angles).
+    pub value: f64,
+    /// The rule, e.g. `masses must be >= 0`.
+    pub rule: String,
+    /// The file and line of the parameter, for a bike loaded from a file whose value was not changed since.
+    pub location: Option<Location>,
+}
+
+impl fmt::Display for Violation {
+    /// `bikes/x.toml:7: parameter `mB` = -1: masses must be >= 0` (no location when there is none).
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if let Some(loc) = &self.location {
+            write!(f, "{loc}: ")?;
+        }
+        write!(
+            f,
+            "parameter `{}` = {}: {}",
+            self.param,
+            num(self.value),
+            self.rule
+        )
+    }
 }

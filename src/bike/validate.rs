@@ -15,8 +15,7 @@
 //! Violations name the parameter in the description's own terms (`mB`, `rider.I11`), its value and the
 //! rule, and, for a bike loaded from a file, the file and line.
 
-use std::fmt;
-
+pub use super::error::Violation;
 use super::inertia::PlanarBody;
 use super::jbike6::{Body, FrontBody, FrontPosition, Jbike6, Wheel};
 use super::params::{BASKET, FORK, FRAME, FRONT_WHEEL, RACK, REAR_WHEEL, RIDER, jb_name};
@@ -28,36 +27,6 @@ use crate::linear::Matrices;
 
 /// Relative tolerance of the inequalities between moments of inertia.
 const INERTIA_RTOL: f64 = 1e-12;
-
-/// A broken validity rule.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Violation {
-    /// The parameter, in the description's own names (`mB`, `rider.I11`); several comma-separated names,
-    /// or a derived quantity (`det M0`), for rules on a combination.
-    pub param: String,
-    /// Its value (SI units; radians for angles).
-    pub value: f64,
-    /// The rule, e.g. `masses must be >= 0`.
-    pub rule: String,
-    /// The file and line of the parameter, for a bike loaded from a file whose value was not changed since.
-    pub location: Option<Location>,
-}
-
-impl fmt::Display for Violation {
-    /// `bikes/x.toml:7: parameter `mB` = -1: masses must be >= 0` (no location when there is none).
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        if let Some(loc) = &self.location {
-            write!(f, "{loc}: ")?;
-        }
-        write!(
-            f,
-            "parameter `{}` = {}: {}",
-            self.param,
-            num(self.value),
-            self.rule
-        )
-    }
-}
 
 /// Collects violations and, when `collect` is set, warnings.
 #[derive(Default)]

@@ -7,7 +7,7 @@
 //! `sans-serif`, which is also what an SVG viewer falls back to); the embedded font is registered as
 //! `DejaVuSans, sans-serif`.
 
-use super::PlotError;
+use super::error::{FontProblem, MAX_FONT_BYTES, PlotError};
 use plotters::style::text_anchor::Pos;
 use plotters::style::{Color, FontFamily, FontStyle, IntoFont, RGBColor, TextStyle};
 use std::path::{Path, PathBuf};
@@ -121,32 +121,6 @@ impl Font {
         }
     }
 }
-
-/// Why a font file cannot be used.
-#[derive(Debug, thiserror::Error)]
-pub enum FontProblem {
-    /// The file cannot be read.
-    #[error("cannot read: {0}")]
-    Unreadable(std::io::Error),
-    /// It is not a TrueType or OpenType font.
-    #[error("not a TrueType/OpenType font")]
-    NotAFont,
-    /// It is larger than any font (or not a plain file: a FIFO, a device).
-    #[error(
-        "{0}: a font file is a plain file of at most {MAX_FONT_BYTES} bytes (the largest CJK fonts \
-         are about 30 MB)"
-    )]
-    TooLarge(String),
-    /// It lacks characters the pictures use.
-    #[error("lacks the characters {0:?}")]
-    Lacks(String),
-    /// plotters refuses it.
-    #[error("plotters cannot use this font")]
-    Refused,
-}
-
-/// The largest font file read: 64 MiB (a font of every CJK character is about 30 MB).
-pub const MAX_FONT_BYTES: u64 = 64 << 20;
 
 /// Reads the font file at `path`, refusing what is no plain file or larger than [`MAX_FONT_BYTES`]
 /// before reading it (`--font /dev/zero` or a 3 GB file would be read whole).

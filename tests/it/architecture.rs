@@ -887,34 +887,9 @@ fn folders() -> Vec<Folder> {
     out
 }
 
-/// Circles between files that are older than this check and still to be broken, each a folder of
-/// `src/` and its files in the circle: an error type of one file wraps the error of a file that
-/// returns it (`bike`: `BikeError` holds `validate`'s `Violation`, and `validate` → `params` →
-/// `BikeError`; `plot`: `PlotError` holds `control`'s and `font`'s errors, which return it). A
-/// listed circle that is gone fails the test, so that the list only shrinks.
-const OLDER_CIRCLES: &[(&str, &[&str])] = &[
-    ("bike", &["error.rs", "params.rs", "validate.rs"]),
-    (
-        "plot",
-        &[
-            "control/",
-            "font.rs",
-            "frame.rs",
-            "legend.rs",
-            "mod.rs",
-            "pdf.rs",
-            "text.rs",
-        ],
-    ),
-];
-
 #[test]
 fn no_import_circles_between_sibling_files() {
     let mut found = Vec::new();
-    let mut older: BTreeSet<(&str, Vec<&str>)> = OLDER_CIRCLES
-        .iter()
-        .map(|(d, f)| (*d, f.to_vec()))
-        .collect();
     for (dir, module, files) in folders() {
         let coded: Vec<(Vec<String>, Vec<&str>)> = files
             .iter()
@@ -922,21 +897,6 @@ fn no_import_circles_between_sibling_files() {
             .collect();
         let g = sibling_graph(&module, &coded);
         for c in circles(&g) {
-            let in_circle: BTreeSet<&str> = c
-                .iter()
-                .map(|(a, _, _)| a.split(':').next().unwrap_or(a))
-                .collect();
-            let dir_name = dir.to_string_lossy().into_owned();
-            let known = older
-                .iter()
-                .find(|(d, f)| {
-                    *d == dir_name && f.iter().copied().collect::<BTreeSet<_>>() == in_circle
-                })
-                .cloned();
-            if let Some(k) = known {
-                older.remove(&k);
-                continue;
-            }
             let mut s = format!("src/{}:", dir.display());
             for (a, b, names) in c {
                 let names: Vec<&str> = names.iter().map(String::as_str).collect();
@@ -945,10 +905,6 @@ fn no_import_circles_between_sibling_files() {
             found.push(s);
         }
     }
-    assert!(
-        older.is_empty(),
-        "circles of OLDER_CIRCLES no longer found (broken? remove them from the list): {older:?}"
-    );
     assert!(
         found.is_empty(),
         "import circles between the files of a folder (`mod.rs:Name` is an item of its mod.rs; each edge \

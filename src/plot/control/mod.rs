@@ -10,10 +10,11 @@ mod bode;
 mod locus;
 mod poles;
 
+pub use super::error::{ControlPlotError, MAX_SPEEDS};
 use super::font::Font;
 use super::style;
 use super::{Format, PlotError, check_size, render};
-use crate::control::{self, ControlError, FrequencyError, Input, Output, TransferFunction};
+use crate::control::{self, Input, Output, TransferFunction};
 use crate::linear::Matrices;
 use plotters::style::RGBColor;
 use std::path::{Path, PathBuf};
@@ -54,26 +55,6 @@ pub struct ControlInfo {
     /// The font file the text was drawn with; `None` for the embedded DejaVu Sans.
     pub font: Option<PathBuf>,
 }
-
-/// What the control pictures refuse before drawing.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum ControlPlotError {
-    /// No speed given.
-    #[error("no speed given: name at least one with --speed V")]
-    NoSpeed,
-    /// More speeds than the picture can tell apart.
-    #[error("{0} speeds: at most {MAX_SPEEDS} lines (or panels) fit one picture")]
-    TooManySpeeds(usize),
-    /// The transfer function cannot be made.
-    #[error(transparent)]
-    Control(#[from] ControlError),
-    /// The frequencies cannot be made.
-    #[error(transparent)]
-    Frequency(#[from] FrequencyError),
-}
-
-/// The most speeds of one [`bode`] or [`root_locus`] picture.
-pub const MAX_SPEEDS: usize = 8;
 
 /// The transfer functions at `speeds`, checked.
 fn transfer_functions(
