@@ -303,7 +303,8 @@ fn search_row(path: &Path, study: &Study, row: u64) -> Result<Vec<f64>, ExportEr
     };
     use arrow_array::cast::AsArray;
     use arrow_array::types::Float64Type;
-    let batches = crate::output::ipc::read_file(path).map_err(|e| bad(e.to_string()))?;
+    let batches =
+        crate::output::ipc::read_file(path).map_err(|e| bad(crate::doc::error_chain(&e)))?;
     let rows: u64 = batches.iter().map(|b| b.num_rows() as u64).sum();
     let mut at = row;
     let Some(batch) = batches.iter().find(|b| {

@@ -144,7 +144,7 @@ pub fn merge_until(
     let first = &found[0];
     let study = super::export::recorded_study(&first.m).map_err(|e| MergeError::Study {
         manifest: first.path.display().to_string(),
-        why: e.to_string(),
+        why: Box::new(e),
     })?;
     let state = parts_state(&study);
     for f in &found {

@@ -65,12 +65,13 @@ pub enum MergeError {
         shard: String,
     },
     /// The recorded study does not load.
-    #[error("{manifest}: the study it records does not load: {why}")]
+    #[error("{manifest}: the study it records does not load")]
     Study {
         /// The manifest.
         manifest: String,
         /// The study's error.
-        why: String,
+        #[source]
+        why: Box<crate::study::StudyError>,
     },
     /// Stopped by a signal before the merged results were complete.
     #[error(

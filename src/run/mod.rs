@@ -98,28 +98,31 @@ pub const BLOCKS_PER_CHUNK: u64 = 16;
 #[derive(Debug, thiserror::Error)]
 pub enum RunError {
     /// Reading or writing a file of the results folder failed.
-    #[error("{}: {err}", path.display())]
+    #[error("{}", path.display())]
     Io {
         /// The file or folder.
         path: PathBuf,
         /// What the operating system said.
+        #[source]
         err: io::Error,
     },
     /// Writing or reading back a table failed.
     #[error(transparent)]
     Table(#[from] TableError),
     /// A block of rows did not fit its schema (a bug).
-    #[error("encoding designs {first}..: {err}")]
+    #[error("encoding designs {first}..")]
     Encode {
         /// The first design of the block.
         first: u64,
         /// Arrow's error.
+        #[source]
         err: ArrowError,
     },
     /// Appending to a Parquet table failed.
-    #[error("writing Parquet: {err}")]
+    #[error("writing Parquet")]
     Parquet {
         /// The Parquet writer's error.
+        #[source]
         err: ParquetError,
     },
     /// The results folder holds results that this run must not replace.
@@ -170,13 +173,14 @@ pub enum RunError {
     },
     /// Finishing a run whose every chunk is complete failed (a full disk): the chunks are kept.
     #[error(
-        "finishing the run failed: {err}; every chunk is complete and kept in {partial}: run the same \
- command again (after freeing disk space, if the disk is full) to finish without computing them again"
+        "finishing the run failed (every chunk is complete and kept in {partial}: run the same \
+ command again, after freeing disk space if the disk is full, to finish without computing them again)"
     )]
     Finishing {
         /// The `partial/` folder.
         partial: String,
         /// What failed.
+        #[source]
         err: Box<RunError>,
     },
     /// The run was asked to stop (a signal): the chunks before `chunks` are complete and kept.

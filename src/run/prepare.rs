@@ -192,7 +192,7 @@ pub fn prepare<'s>(study: &'s Study, out: &Path, opts: Options) -> Result<Prepar
     let sinks = match plan.open(entries.last()) {
         Ok(s) => s,
         Err(e) if !entries.is_empty() => {
-            plan.restarted = Some(e.to_string());
+            plan.restarted = Some(crate::doc::error_chain(&e));
             entries.clear();
             plan.open(None)?
         }

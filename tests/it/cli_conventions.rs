@@ -434,3 +434,211 @@ fn set_is_editing_the_file() {
         &["mH", "--set"],
     );
 }
+
+/// Every error path a user meets prints one message with its causes: exit status 2, `error: …`, the
+/// file it is about, and no Rust `Debug` text (`Os { code: 2, kind: NotFound … }`, `Some(…)`).
+#[test]
+fn every_error_path_prints_a_message_without_debug_text() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let missing = d.join("no/such/folder");
+    let file = d.join("a-file");
+    std::fs::write(&file, "x").unwrap();
+    let m = |name: &str| missing.join(name).display().to_string();
+    let under_file = file.join("out").display().to_string();
+    let bike = "bikes/benchmark.toml";
+    let mut cases: Vec<(Vec<String>, String)> = Vec::new();
+    let mut case = |args: &[&str], word: &str| {
+        cases.push((
+            args.iter().map(|s| s.to_string()).collect(),
+            word.to_string(),
+        ));
+    };
+    for ext in ["png", "svg", "pdf"] {
+        let out = m(&format!("x.{ext}"));
+        for kind in ["eig", "eig4", "bike"] {
+            case(&["plot", kind, bike, "--out", &out], "cannot write");
+        }
+        case(
+            &["plot", "bode", bike, "-s", "4", "--out", &out],
+            "cannot write",
+        );
+        case(
+            &["plot", "root-locus", bike, "-s", "4", "--out", &out],
+            "cannot write",
+        );
+        case(&["plot", "poles", bike, "--out", &out], "cannot write");
+        let sim = [
+            "plot",
+            "simulate",
+            bike,
+            "-s",
+            "4.6",
+            "--initial",
+            "lean-rate=0.5",
+        ];
+        let mut sim = sim.to_vec();
+        sim.extend(["--duration", "2", "--step", "0.01", "--out", &out]);
+        case(&sim, "cannot write");
+    }
+    for f in ["text", "csv", "json", "jbike6"] {
+        case(
+            &["eig", bike, "-f", f, "--out", &m("e.txt")],
+            "no/such/folder",
+        );
+    }
+    case(
+        &["eig", bike, "-f", "arrow", "--out", &m("e.arrow")],
+        "no/such/folder",
+    );
+    case(
+        &["convert", bike, "--to", "jbini", "--out", &m("b.m")],
+        "no/such/folder",
+    );
+    let sim = ["simulate", bike, "-s", "4.6", "--initial", "lean=0.1"];
+    let mut sim = sim.to_vec();
+    sim.extend(["--duration", "1", "--step", "0.1", "--out", &under_file]);
+    case(&sim, "a-file");
+    case(
+        &["run", "studies/smoke.toml", "-q", "--out", &under_file],
+        "a-file",
+    );
+    case(&["analyze", &m("bike.toml")], "cannot read the file");
+    case(&["analyze", &d.display().to_string()], "directory");
+    case(
+        &["analyze", bike, "--rider", &m("r.txt")],
+        "cannot read the rider file",
+    );
+    case(
+        &[
+            "plot",
+            "eig",
+            bike,
+            "--font",
+            &m("f.ttf"),
+            "--out",
+            &m("x.png"),
+        ],
+        "font",
+    );
+    case(&["check", &m("s.toml")], "cannot read the file");
+    case(&["design", &m("run"), "0"], "no/such/folder");
+    case(&["plot", "study", &m("run")], "no/such/folder");
+    case(&["merge", &m("run")], "no/such/folder");
+    for (args, word) in &cases {
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let o = run(&args);
+        let err = stderr(&o);
+        let shown = format!("`whipple {}`:\n{err}", args.join(" "));
+        assert_eq!(o.status.code(), Some(2), "{shown}");
+        assert!(
+            err.starts_with("error: ") && err.contains(word.as_str()),
+            "{shown}"
+        );
+        for bad in [
+            "Os {", "kind:", "Error {", "Some(", "Err(", "panicked", "{ code",
+        ] {
+            assert!(!err.contains(bad), "`{bad}` in {shown}");
+        }
+        // Each cause once: no `a: b: b`.
+        let parts: Vec<&str> = err.trim().split(": ").collect();
+        assert!(
+            parts.windows(2).all(|w| w[0] != w[1]),
+            "a cause twice in {shown}"
+        );
+    }
+}
+
+/// A reader that stops early (`| head -c1`) ends every output format quietly with exit status 0.
+#[test]
+fn a_closed_pipe_ends_every_format_quietly() {
+    use std::io::Read as _;
+    let bike = "bikes/benchmark.toml";
+    let many = "0:10:200001";
+    let cases: Vec<Vec<&str>> = vec![
+        vec!["eig", bike, "-s", many],
+        vec!["eig", bike, "-s", many, "-f", "csv"],
+        vec!["eig", bike, "-s", many, "-f", "json"],
+        vec!["eig", bike, "-s", many, "-f", "jbike6"],
+        vec![
+            "eig",
+            bike,
+            "-s",
+            many,
+            "-f",
+            "arrow",
+            "--out",
+            "/dev/stdout",
+        ],
+        vec![
+            "eig",
+            bike,
+            "-s",
+            many,
+            "--vectors",
+            "-f",
+            "arrow",
+            "-o",
+            "/dev/stdout",
+        ],
+        vec![
+            "simulate",
+            bike,
+            "-s",
+            "4.6",
+            "--initial",
+            "lean-rate=0.5",
+            "--duration",
+            "200",
+            "--step",
+            "0.001",
+        ],
+        vec![
+            "simulate",
+            bike,
+            "-s",
+            "4.6",
+            "--initial",
+            "lean-rate=0.5",
+            "--duration",
+            "200",
+            "--step",
+            "0.001",
+            "-f",
+            "arrow",
+            "-o",
+            "/dev/stdout",
+        ],
+        vec![
+            "control",
+            bike,
+            "-s",
+            "5",
+            "--bode",
+            "0.1:100:200000",
+            "-f",
+            "csv",
+        ],
+    ];
+    for args in cases {
+        let mut child = whipple()
+            .args(&args)
+            .current_dir(root())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        let mut first = [0u8; 1];
+        child.stdout.take().unwrap().read_exact(&mut first).unwrap();
+        // The pipe's read end is closed here, with most of the output not yet written.
+        let o = child.wait_with_output().unwrap();
+        let err = stderr(&o);
+        assert_eq!(
+            o.status.code(),
+            Some(0),
+            "`whipple {}`: {err}",
+            args.join(" ")
+        );
+        assert!(err.is_empty(), "`whipple {}`: {err}", args.join(" "));
+    }
+}
