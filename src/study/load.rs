@@ -12,7 +12,7 @@ use std::path::{Path, PathBuf};
 use crate::analysis::{AnalysisSpec, ResultColumn};
 use crate::bike::{Bike, Rider};
 use crate::derived::Quantity;
-use crate::doc::{DocError, Document, Table};
+use crate::doc::{DocError, Document, Item, Table};
 use crate::output::Layout;
 use crate::stability::SensParam;
 
@@ -360,6 +360,30 @@ fn check_across(
     Across { designs, layout }
 }
 
+/// The path and text of the `what` file (`bike`, `rider`) that `item` names, relative to `dir`: the
+/// recorded one where a run recorded it, else read from disk; `None` with the error kept.
+fn recorded_or_read(
+    item: &Item<'_, '_>,
+    dir: &Path,
+    recorded: Option<(&Path, &str)>,
+    what: &str,
+    errs: &mut Vec<DocError>,
+) -> Option<(PathBuf, String)> {
+    let named = dir.join(keep(errs, item.as_str())?);
+    match recorded {
+        Some((path, text)) => Some((path.to_path_buf(), text.to_string())),
+        None => {
+            let text = crate::doc::read_text(&named).map_err(|e| {
+                item.error(format!(
+                    "cannot read the {what} file {}: {e}",
+                    named.display()
+                ))
+            });
+            Some((named, keep(errs, text)?))
+        }
+    }
+}
+
 /// The base bike (`bike =`): its resolved path, its text and the bike; `None` when it cannot be
 /// loaded, with the error kept.
 fn load_bike(
@@ -370,19 +394,7 @@ fn load_bike(
     others: &mut Errors,
 ) -> Option<(PathBuf, String, Bike)> {
     let item = keep(errs, doc.root().require("bike"))?;
-    let named = dir.join(keep(errs, item.as_str())?);
-    let (path, text) = match recorded {
-        Some((path, text)) => (path.to_path_buf(), text.to_string()),
-        None => {
-            let text = crate::doc::read_text(&named).map_err(|e| {
-                item.error(format!(
-                    "cannot read the bike file {}: {e}",
-                    named.display()
-                ))
-            });
-            (named, keep(errs, text)?)
-        }
-    };
+    let (path, text) = recorded_or_read(&item, dir, recorded, "bike", errs)?;
     let bike = Bike::parse(&text, &path).map_err(|source| StudyError::Bike {
         location: doc.location(Some(item.line())),
         bike: path.display().to_string(),
@@ -404,19 +416,7 @@ fn load_rider(
     let Some(item) = doc.root().get("rider") else {
         return Some(None);
     };
-    let named = dir.join(keep(errs, item.as_str())?);
-    let (path, text) = match recorded {
-        Some((path, text)) => (path.to_path_buf(), text.to_string()),
-        None => {
-            let text = crate::doc::read_text(&named).map_err(|e| {
-                item.error(format!(
-                    "cannot read the rider file {}: {e}",
-                    named.display()
-                ))
-            });
-            (named, keep(errs, text)?)
-        }
-    };
+    let (path, text) = recorded_or_read(&item, dir, recorded, "rider", errs)?;
     let rider = Rider::parse(&text, &path).map_err(|source| StudyError::Rider {
         location: doc.location(Some(item.line())),
         rider: path.display().to_string(),

@@ -555,60 +555,21 @@ fn a_closed_pipe_ends_every_format_quietly() {
     use std::io::Read as _;
     let bike = "bikes/benchmark.toml";
     let many = "0:10:200001";
+    let eig = |more: &[&'static str]| [&["eig", bike, "-s", many][..], more].concat();
+    let sim = ["simulate", bike, "-s", "4.6", "--initial", "lean-rate=0.5"];
+    let sim = |more: &[&'static str]| {
+        [&sim[..], &["--duration", "200", "--step", "0.001"], more].concat()
+    };
+    let arrow = ["-f", "arrow", "-o", "/dev/stdout"];
     let cases: Vec<Vec<&str>> = vec![
-        vec!["eig", bike, "-s", many],
-        vec!["eig", bike, "-s", many, "-f", "csv"],
-        vec!["eig", bike, "-s", many, "-f", "json"],
-        vec!["eig", bike, "-s", many, "-f", "jbike6"],
-        vec![
-            "eig",
-            bike,
-            "-s",
-            many,
-            "-f",
-            "arrow",
-            "--out",
-            "/dev/stdout",
-        ],
-        vec![
-            "eig",
-            bike,
-            "-s",
-            many,
-            "--vectors",
-            "-f",
-            "arrow",
-            "-o",
-            "/dev/stdout",
-        ],
-        vec![
-            "simulate",
-            bike,
-            "-s",
-            "4.6",
-            "--initial",
-            "lean-rate=0.5",
-            "--duration",
-            "200",
-            "--step",
-            "0.001",
-        ],
-        vec![
-            "simulate",
-            bike,
-            "-s",
-            "4.6",
-            "--initial",
-            "lean-rate=0.5",
-            "--duration",
-            "200",
-            "--step",
-            "0.001",
-            "-f",
-            "arrow",
-            "-o",
-            "/dev/stdout",
-        ],
+        eig(&[]),
+        eig(&["-f", "csv"]),
+        eig(&["-f", "json"]),
+        eig(&["-f", "jbike6"]),
+        eig(&arrow),
+        eig(&["--vectors", "-f", "arrow", "-o", "/dev/stdout"]),
+        sim(&[]),
+        sim(&arrow),
         vec![
             "control",
             bike,
