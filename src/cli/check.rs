@@ -58,6 +58,7 @@ pub fn check(args: CheckArgs) -> Result<()> {
                         path: shown,
                         ok: true,
                         error: None,
+                        errors: Vec::new(),
                         study: Some(study_json(&study, &e, args.out.as_deref())),
                     }),
                 }
@@ -65,14 +66,17 @@ pub fn check(args: CheckArgs) -> Result<()> {
             // One study: its last line is the command's error.
             Err(e) if args.studies.len() == 1 && args.format == Format::Text => return Err(e),
             Err(e) if args.format == Format::Json => {
-                eprintln!(
-                    "error: {}",
-                    whipple::doc::visible_controls(&format!("{e:#}"), true)
-                );
+                let message = super::message(&e);
+                eprintln!("error: {}", whipple::doc::visible_controls(&message, true));
+                let errors = match e.downcast_ref::<super::input::Counted>() {
+                    Some(c) => c.errors.clone(),
+                    None => vec![message.clone()],
+                };
                 json.studies.push(CheckedStudy {
                     path: shown,
                     ok: false,
-                    error: Some(format!("{e:#}")),
+                    error: Some(message),
+                    errors,
                     study: None,
                 });
                 failed += 1;
@@ -80,7 +84,7 @@ pub fn check(args: CheckArgs) -> Result<()> {
             Err(e) => {
                 eprintln!(
                     "error: {}",
-                    whipple::doc::visible_controls(&format!("{e:#}"), true)
+                    whipple::doc::visible_controls(&super::message(&e), true)
                 );
                 failed += 1;
             }

@@ -15,6 +15,7 @@ use std::io::Read as _;
 use std::path::Path;
 use std::sync::atomic::{AtomicBool, Ordering};
 use whipple::bike::{Bike, BikeError, Rider};
+use whipple::doc::error_chain;
 use whipple::study::{Limits, Study, StudyError};
 
 /// The name of standard input in messages and as the origin of what was read from it.
@@ -89,17 +90,33 @@ pub fn last_line(e: StudyError) -> anyhow::Error {
     match e.count_line() {
         None => anyhow::Error::new(e),
         Some(count) => {
+            let errors: Vec<String> = e.errors().iter().map(|e| error_chain(e)).collect();
             // Control characters of the file (in a quoted expression) are shown, not sent raw.
-            for e in e.errors() {
-                eprintln!(
-                    "error: {}",
-                    whipple::doc::visible_controls(&whipple::doc::error_chain(e), true)
-                );
+            for e in &errors {
+                eprintln!("error: {}", whipple::doc::visible_controls(e, true));
             }
-            anyhow::anyhow!(count)
+            anyhow::Error::new(Counted { count, errors })
         }
     }
 }
+
+/// The errors of a study file once each is printed on its own line: its text is the line that
+/// counts them; `errors` keeps them for `check --format json`.
+#[derive(Debug)]
+pub struct Counted {
+    /// `studies/x.toml: 3 errors`.
+    pub count: String,
+    /// Each error with its causes.
+    pub errors: Vec<String>,
+}
+
+impl std::fmt::Display for Counted {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.count)
+    }
+}
+
+impl std::error::Error for Counted {}
 
 /// `--set NAME=VALUE` of the commands that read one bike file.
 #[derive(Debug, Clone, Default, clap::Args)]

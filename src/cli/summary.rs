@@ -29,9 +29,12 @@ pub struct CheckedStudy {
     /// The study file as given (`<stdin>` for `-`).
     pub path: String,
     pub ok: bool,
-    /// The error (its last line; the others are on standard error), where `ok` is false.
+    /// The error (its last line: for several, the line that counts them), where `ok` is false.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub error: Option<String>,
+    /// Every error of the file, each with its causes, where `ok` is false.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub errors: Vec<String>,
     #[serde(skip_serializing_if = "Option::is_none", flatten)]
     pub study: Option<StudyJson>,
 }

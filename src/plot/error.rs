@@ -147,10 +147,13 @@ pub enum FontProblem {
     /// The file cannot be read.
     #[error("cannot read it")]
     Unreadable(#[source] std::io::Error),
+    /// It is not a plain file (a folder, a device, a FIFO).
+    #[error("it is not a plain file (--font FILE takes a TrueType or OpenType font file)")]
+    NotPlain,
     /// It is not a TrueType or OpenType font.
     #[error("not a TrueType/OpenType font")]
     NotAFont,
-    /// It is larger than any font (or not a plain file: a FIFO, a device).
+    /// It is larger than any font.
     #[error(
         "{0}: a font file is a plain file of at most {MAX_FONT_BYTES} bytes (the largest CJK fonts \
          are about 30 MB)"

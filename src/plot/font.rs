@@ -62,7 +62,9 @@ impl Font {
         let Some(path) = explicit else {
             return Ok(Font::embedded());
         };
-        if !path.is_file() {
+        // What is there but is no file (a folder, a device, a FIFO) is a bad font, said as such by
+        // `read_font`; only a path with nothing there is a missing one.
+        if !path.exists() {
             return Err(PlotError::NoFont {
                 tried: vec![path.to_path_buf()],
             });
@@ -128,7 +130,7 @@ fn read_font(path: &Path) -> Result<Vec<u8>, FontProblem> {
     use std::io::Read;
     let meta = std::fs::metadata(path).map_err(FontProblem::Unreadable)?;
     if !meta.is_file() {
-        return Err(FontProblem::TooLarge("it is not a plain file".to_string()));
+        return Err(FontProblem::NotPlain);
     }
     if meta.len() > MAX_FONT_BYTES {
         return Err(FontProblem::TooLarge(format!(

@@ -72,11 +72,10 @@ pub fn merge_until(
 ) -> Result<Merged, MergeError> {
     let clock = Session::start();
     if out.exists() && !out.is_dir() {
-        return Err(RunError::Conflict {
+        return Err(MergeError::Folder {
             dir: out.display().to_string(),
             what: "it is a file; the output of `merge` must be a folder".to_string(),
-        }
-        .into());
+        });
     }
     if let Some(d) = dirs.iter().find(|d| !d.is_dir()) {
         return Err(MergeError::NoShards {
@@ -110,8 +109,8 @@ pub fn merge_until(
     let done = out.join("manifest.json");
     if done.exists() {
         let m = crate::output::manifest::read(&done).map_err(|e| match e {
-            crate::output::manifest::ManifestError::Read { path, err } => io_err(&path, err),
-            crate::output::manifest::ManifestError::Parse { .. } => RunError::Conflict {
+            crate::output::manifest::ManifestError::Read { path, err } => io_err(&path, err).into(),
+            crate::output::manifest::ManifestError::Parse { .. } => MergeError::Folder {
                 dir: out.display().to_string(),
                 what: "its manifest.json is not a whipple manifest".to_string(),
             },
@@ -121,7 +120,7 @@ pub fn merge_until(
             .as_ref()
             .and_then(|f| f.iter().find(|f| !same_texts(&f.m, &m)))
         {
-            return Err(RunError::Conflict {
+            return Err(MergeError::Folder {
                 dir: out.display().to_string(),
                 what: format!(
                     "it holds the complete results of study `{}` (study sha256 {}), not of the \
@@ -131,8 +130,7 @@ pub fn merge_until(
                     super::short(&f.m.study.sha256),
                     f.path.display()
                 ),
-            }
-            .into());
+            });
         }
         super::folder::check_lengths(out, &m)?;
         if m.layout == Layout::Files.name() {
@@ -264,11 +262,10 @@ pub fn merge_until(
     // The `files` layout: the single tables, in `partial/`, then moved as a run's are.
     let partial = out.join(PARTIAL);
     if partial.join("state.json").exists() {
-        return Err(RunError::Conflict {
+        return Err(MergeError::Folder {
             dir: out.display().to_string(),
             what: "it holds an unfinished `whipple run` in partial/ (state.json)".to_string(),
-        }
-        .into());
+        });
     }
     fs::create_dir_all(&partial).map_err(|e| io_err(&partial, e))?;
     let sources: Vec<(PathBuf, &[TableFile])> = parts

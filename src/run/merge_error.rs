@@ -84,6 +84,17 @@ pub enum MergeError {
         /// The results folder.
         out: String,
     },
+    /// The folder to merge into holds something that a merge must not replace.
+    #[error(
+        "{dir}: {what}; merge into another folder (OUT, the first argument of `whipple merge`), or \
+         move that away"
+    )]
+    Folder {
+        /// The results folder.
+        dir: String,
+        /// What is there.
+        what: String,
+    },
     /// Reading or writing failed, or the results folder holds something in the way.
     #[error(transparent)]
     Run(#[from] RunError),

@@ -525,6 +525,8 @@ fn every_error_path_prints_a_message_without_debug_text() {
     case(&["design", &m("run"), "0"], "no/such/folder");
     case(&["plot", "study", &m("run")], "no/such/folder");
     case(&["merge", &m("run")], "no/such/folder");
+    let file_arg = file.display().to_string();
+    case(&["merge", &file_arg], "merge into another folder");
     for (args, word) in &cases {
         let args: Vec<&str> = args.iter().map(String::as_str).collect();
         let o = run(&args);
@@ -602,4 +604,51 @@ fn a_closed_pipe_ends_every_format_quietly() {
         );
         assert!(err.is_empty(), "`whipple {}`: {err}", args.join(" "));
     }
+}
+
+/// `check --format json` of a study with several errors lists each of them, with its line, beside
+/// the line that counts them; a missing file is one error with its cause once.
+#[test]
+fn check_json_lists_every_error_of_a_study() {
+    let dir = tempfile::tempdir().unwrap();
+    let bad = dir.path().join("bad.toml");
+    let bike = root().join("bikes/benchmark.toml");
+    let text = format!(
+        "nam = \"x\"\nbike = {:?}\n[[axis]]\nparam = \"c\"\nvalues = [\"a\"]\n",
+        bike.display().to_string()
+    );
+    std::fs::write(&bad, text).unwrap();
+    let missing = dir.path().join("missing.toml");
+    let o = run(&[
+        "check",
+        "-f",
+        "json",
+        bad.to_str().unwrap(),
+        missing.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    let j = json(&o);
+    let studies = j["studies"].as_array().unwrap();
+    let errors: Vec<&str> = studies[0]["errors"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|e| e.as_str().unwrap())
+        .collect();
+    assert_eq!(errors.len(), 2, "{errors:?}");
+    assert!(
+        errors[0].contains("bad.toml:1: unknown key `nam`"),
+        "{errors:?}"
+    );
+    assert!(
+        errors[1].contains("bad.toml:5: key `axis[0].values`"),
+        "{errors:?}"
+    );
+    assert!(studies[0]["error"].as_str().unwrap().ends_with("2 errors"));
+    let gone = studies[1]["error"].as_str().unwrap();
+    assert!(
+        gone.ends_with("cannot read the file: No such file or directory (os error 2)"),
+        "{gone}"
+    );
+    assert_eq!(gone.matches("No such file").count(), 1, "{gone}");
 }
