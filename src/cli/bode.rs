@@ -72,10 +72,10 @@ pub fn write(
         None => super::out(&text),
         Some(path) => {
             let mut f = std::fs::File::create(path)
-                .with_context(|| format!("creating {}", path.display()))?;
+                .with_context(|| format!("cannot write {}", path.display()))?;
             f.write_all(text.as_bytes())
                 .and_then(|()| f.flush())
-                .with_context(|| format!("writing to {}", path.display()))
+                .with_context(|| format!("cannot write {}", path.display()))
         }
     }
 }

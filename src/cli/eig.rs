@@ -120,8 +120,8 @@ fn run_to(args: Args) -> Result<()> {
     if let (Format::Arrow, Some(path)) = (args.format, &args.out) {
         // Created here first so that a file that cannot be made says so as before; the writer's own
         // errors name the file.
-        let mut file =
-            std::fs::File::create(path).with_context(|| format!("creating {}", path.display()))?;
+        let mut file = std::fs::File::create(path)
+            .with_context(|| format!("cannot write {}", path.display()))?;
         // Rows are placed in the file; a pipe (`--out /dev/stdout`) cannot be written out of order,
         // so it gets the whole table at once, as before.
         if file.stream_position().is_ok() {
@@ -132,17 +132,18 @@ fn run_to(args: Args) -> Result<()> {
     }
     let mut out: Box<dyn Write> = match &args.out {
         Some(path) => Box::new(std::io::BufWriter::new(
-            std::fs::File::create(path).with_context(|| format!("creating {}", path.display()))?,
+            std::fs::File::create(path)
+                .with_context(|| format!("cannot write {}", path.display()))?,
         )),
         None => Box::new(std::io::BufWriter::new(std::io::stdout().lock())),
     };
     let target = match &args.out {
         Some(path) => path.display().to_string(),
-        None => "standard output".to_string(),
+        None => "to standard output".to_string(),
     };
     write_text(&mut out, stream.with_block(TEXT_BATCH), &table, args.format)
         .and_then(|()| Ok(out.flush()?))
-        .with_context(|| format!("writing to {target}"))
+        .with_context(|| format!("cannot write {target}"))
 }
 
 /// The width of the text format's mode column: 8, or the longest label the speeds can take.

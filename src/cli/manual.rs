@@ -37,7 +37,8 @@ pub fn man(cmd: clap::Command, args: ManArgs) -> Result<()> {
     let mut cmd = cmd.disable_help_subcommand(true);
     cmd.build();
     if let Some(dir) = &args.dir {
-        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+        std::fs::create_dir_all(dir)
+            .with_context(|| format!("cannot make the folder {}", dir.display()))?;
         return clap_mangen::generate_to(cmd, dir)
             .with_context(|| format!("writing the man pages into {}", dir.display()));
     }

@@ -298,7 +298,7 @@ fn write_bike(bike: &Bike, to: Target, precision: Digits, out: Option<&Path>) ->
     let text = exported.text;
     match out {
         Some(path) => whipple::output::staged::write_whole(path, text.as_bytes())
-            .with_context(|| format!("writing {}", path.display())),
+            .with_context(|| format!("cannot write {}", path.display())),
         None => self::out(&text),
     }
 }
@@ -319,7 +319,7 @@ pub fn staged<T>(out: Option<&Path>, f: impl FnOnce(Option<&Path>) -> Result<T>)
     let r = f(Some(s.path()))
         .map_err(|e| anyhow::anyhow!(message(&e).replace(&temp, &out.display().to_string())))?;
     s.commit()
-        .with_context(|| format!("writing {}", out.display()))?;
+        .with_context(|| format!("cannot write {}", out.display()))?;
     Ok(r)
 }
 
@@ -331,14 +331,14 @@ pub fn message(err: &anyhow::Error) -> String {
 
 /// Writes `text` to standard output, locked, and flushes it: the one way the commands print their
 /// results. An error keeps its `std::io::Error` (`main` ends quietly on a broken pipe and reports any
-/// other, a full disk say, as `error: writing to standard output: …`).
+/// other, a full disk say, as `error: cannot write to standard output: …`).
 pub fn out(text: &str) -> Result<()> {
     use std::io::Write;
     let mut stdout = std::io::stdout().lock();
     stdout
         .write_all(text.as_bytes())
         .and_then(|()| stdout.flush())
-        .context("writing to standard output")
+        .context("cannot write to standard output")
 }
 
 /// Whether an error is a closed pipe (the reader went away: `whipple … | head -1`), which ends a

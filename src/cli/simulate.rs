@@ -322,7 +322,7 @@ fn run_to(args: Args) -> Result<()> {
     let n = cols.len();
     let target = match &args.out {
         Some(path) => path.display().to_string(),
-        None => "standard output".to_string(),
+        None => "to standard output".to_string(),
     };
     if let (Format::Arrow, Some(path)) = (args.format, &args.out) {
         let schema = schema(&cols, &args.edits.titled(&bike.name), &sim);
@@ -355,13 +355,14 @@ fn run_to(args: Args) -> Result<()> {
     }
     let mut out: Box<dyn Write> = match &args.out {
         Some(path) => Box::new(std::io::BufWriter::new(
-            std::fs::File::create(path).with_context(|| format!("creating {}", path.display()))?,
+            std::fs::File::create(path)
+                .with_context(|| format!("cannot write {}", path.display()))?,
         )),
         None => Box::new(std::io::BufWriter::new(std::io::stdout().lock())),
     };
     write_text(&mut out, &response, &cols, args.format)
         .and_then(|()| Ok(out.flush()?))
-        .with_context(|| format!("writing to {target}"))
+        .with_context(|| format!("cannot write {target}"))
 }
 
 fn sink(e: ResponseError<anyhow::Error>) -> anyhow::Error {

@@ -242,7 +242,7 @@ fn a_full_disk_on_standard_output_is_an_error_never_a_panic() {
         let err = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
         assert!(
-            err.contains("error: writing to standard output: No space left on device")
+            err.contains("error: cannot write to standard output: No space left on device")
                 && !err.contains("panicked"),
             "{args:?}: {err}"
         );
