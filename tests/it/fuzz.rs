@@ -133,43 +133,60 @@ fn mutate(rng: &mut Rng, text: &[u8]) -> Vec<u8> {
 /// stderr goes to a file beside `cwd` (a pipe would fill and block a long message).
 fn run(cwd: &Path, args: &[&str]) -> Result<Option<i32>, String> {
     let log = cwd.with_extension("stderr");
-    let err_file = std::fs::File::create(&log).map_err(|e| e.to_string())?;
+    let (status, err, _) = run_bounded(cwd, &log, args, Duration::from_secs(30))?;
+    if err.contains("panicked") {
+        let shown: String = err.chars().take(2000).collect();
+        return Err(format!("panic: {shown}"));
+    }
+    Ok(status.code())
+}
+
+/// Runs the binary with `args` in `cwd`, without the schedulers' variables, its stderr into `log`:
+/// its exit status, its stderr and how long it ran, or `Err` when it gave no answer within `limit`
+/// (it is then killed). The fuzzers' runner (`tests/it/fuzz_structured.rs` too).
+pub(crate) fn run_bounded(
+    cwd: &Path,
+    log: &Path,
+    args: &[&str],
+    limit: Duration,
+) -> Result<(std::process::ExitStatus, String, f64), String> {
+    let err_file = std::fs::File::create(log).map_err(|e| e.to_string())?;
     let mut child = Command::new(env!("CARGO_BIN_EXE_whipple"))
         .args(args)
         .current_dir(cwd)
+        .env_remove("SLURM_ARRAY_TASK_ID")
+        .env_remove("SLURM_CPUS_PER_TASK")
+        .env_remove("JOB_COMPLETION_INDEX")
         .stdin(Stdio::null())
         .stdout(Stdio::null())
         .stderr(err_file)
         .spawn()
         .map_err(|e| e.to_string())?;
     let start = Instant::now();
-    loop {
+    let status = loop {
         if let Some(status) = child.try_wait().map_err(|e| e.to_string())? {
-            let err =
-                String::from_utf8_lossy(&std::fs::read(&log).unwrap_or_default()).into_owned();
-            if err.contains("panicked") {
-                let shown: String = err.chars().take(2000).collect();
-                return Err(format!("panic: {shown}"));
-            }
-            return Ok(status.code());
+            break status;
         }
-        if start.elapsed() > Duration::from_secs(30) {
+        if start.elapsed() > limit {
             let _ = child.kill();
             let _ = child.wait();
-            return Err("no answer in 30 s".to_string());
+            return Err(format!("no answer in {} s", limit.as_secs()));
         }
         std::thread::sleep(Duration::from_millis(2));
-    }
+    };
+    let seconds = start.elapsed().as_secs_f64();
+    let err = String::from_utf8_lossy(&std::fs::read(log).unwrap_or_default()).into_owned();
+    Ok((status, err, seconds))
 }
 
-/// Every file below `dir`, relative to it.
-fn files(dir: &Path) -> Vec<PathBuf> {
+/// Every file below `dir`, relative to it (links are not followed into).
+pub(crate) fn files(dir: &Path) -> Vec<PathBuf> {
     let mut out = Vec::new();
     let mut stack = vec![dir.to_path_buf()];
     while let Some(d) = stack.pop() {
         for e in std::fs::read_dir(&d).into_iter().flatten().flatten() {
             let p = e.path();
-            if p.is_dir() {
+            if e.file_type().is_ok_and(|t| t.is_dir()) {
                 stack.push(p);
             } else {
                 out.push(p.strip_prefix(dir).unwrap().to_path_buf());

@@ -59,12 +59,11 @@
 // the callee takes `&str` (clippy's auto-deref suggestion does not compile there).
 #![allow(clippy::explicit_auto_deref)]
 
-use crate::fuzz::Rng;
+use crate::fuzz::{Rng, files as tree};
 use crate::support::root;
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Stdio};
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::{Duration, Instant};
@@ -99,6 +98,22 @@ fn unit(r: &mut Rng) -> f64 {
 
 fn chance(r: &mut Rng, p: f64) -> bool {
     unit(r) < p
+}
+
+/// The parameters of one axis from `take`: one, and a second (a grouped axis) 15 % of the time;
+/// `None` when none is left.
+fn axis_params<P>(
+    r: &mut Rng,
+    used: &mut Vec<&'static str>,
+    take: &mut impl FnMut(&mut Rng, &mut Vec<&'static str>) -> Option<P>,
+) -> Option<Vec<P>> {
+    let mut ps = vec![take(r, used)?];
+    if chance(r, 0.15)
+        && let Some(second) = take(r, used)
+    {
+        ps.push(second);
+    }
+    Some(ps)
 }
 
 fn pick<'a, T>(r: &mut Rng, xs: &'a [T]) -> &'a T {
@@ -906,15 +921,9 @@ fn generate(case: usize, seed: u64) -> Case {
             lens[i] -= 1;
         }
         for n in lens {
-            let Some(first) = take(r, &mut used) else {
+            let Some(ps) = axis_params(r, &mut used, &mut take) else {
                 break;
             };
-            let mut ps = vec![first];
-            if chance(r, 0.15)
-                && let Some(second) = take(r, &mut used)
-            {
-                ps.push(second);
-            }
             let s = doc.section("[[axis]]");
             grid.push(grid_axis(r, s, ps, n));
         }
@@ -923,15 +932,9 @@ fn generate(case: usize, seed: u64) -> Case {
     if mode >= 2 {
         let k = 1 + r.below(3);
         for _ in 0..k {
-            let Some(first) = take(r, &mut used) else {
+            let Some(ps) = axis_params(r, &mut used, &mut take) else {
                 break;
             };
-            let mut ps = vec![first];
-            if chance(r, 0.15)
-                && let Some(second) = take(r, &mut used)
-            {
-                ps.push(second);
-            }
             let s = doc.section("[[axis]]");
             sampled.push(sampled_axis(r, s, ps));
         }
@@ -1811,32 +1814,7 @@ struct Outcome {
 /// Runs the binary with `args` in `cwd` (stderr to `log`), within [`TIMEOUT`]; `Err` for a panic,
 /// a signal or a hang.
 fn exec(cwd: &Path, log: &Path, args: &[&str]) -> Result<Outcome, String> {
-    let err_file = std::fs::File::create(log).map_err(|e| e.to_string())?;
-    let mut child = Command::new(env!("CARGO_BIN_EXE_whipple"))
-        .args(args)
-        .current_dir(cwd)
-        .env_remove("SLURM_ARRAY_TASK_ID")
-        .env_remove("SLURM_CPUS_PER_TASK")
-        .env_remove("JOB_COMPLETION_INDEX")
-        .stdin(Stdio::null())
-        .stdout(Stdio::null())
-        .stderr(err_file)
-        .spawn()
-        .map_err(|e| e.to_string())?;
-    let start = Instant::now();
-    let status = loop {
-        if let Some(status) = child.try_wait().map_err(|e| e.to_string())? {
-            break status;
-        }
-        if start.elapsed() > TIMEOUT {
-            let _ = child.kill();
-            let _ = child.wait();
-            return Err(format!("no answer in {} s", TIMEOUT.as_secs()));
-        }
-        std::thread::sleep(Duration::from_millis(2));
-    };
-    let bytes = std::fs::read(log).unwrap_or_default();
-    let stderr = String::from_utf8_lossy(&bytes).into_owned();
+    let (status, stderr, seconds) = crate::fuzz::run_bounded(cwd, log, args, TIMEOUT)?;
     let shown: String = stderr.chars().take(3000).collect();
     if stderr.contains("panicked") {
         return Err(format!("panic (exit {:?}):\n{shown}", status.code()));
@@ -1845,7 +1823,7 @@ fn exec(cwd: &Path, log: &Path, args: &[&str]) -> Result<Outcome, String> {
         Some(c @ (0 | 2)) => Ok(Outcome {
             code: c,
             stderr,
-            seconds: start.elapsed().as_secs_f64(),
+            seconds,
         }),
         Some(c) => Err(format!("exit status {c}:\n{shown}")),
         None => {
@@ -1853,24 +1831,6 @@ fn exec(cwd: &Path, log: &Path, args: &[&str]) -> Result<Outcome, String> {
             Err(format!("killed by signal {:?}:\n{shown}", status.signal()))
         }
     }
-}
-
-/// Every file below `dir`, relative to it.
-fn tree(dir: &Path) -> Vec<PathBuf> {
-    let mut out = Vec::new();
-    let mut stack = vec![dir.to_path_buf()];
-    while let Some(d) = stack.pop() {
-        for e in std::fs::read_dir(&d).into_iter().flatten().flatten() {
-            let p = e.path();
-            if e.file_type().is_ok_and(|t| t.is_dir()) {
-                stack.push(p);
-            } else {
-                out.push(p.strip_prefix(dir).unwrap().to_path_buf());
-            }
-        }
-    }
-    out.sort();
-    out
 }
 
 /// The files below `dir` with their bytes, but `manifest.json` (which holds times).
