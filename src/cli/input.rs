@@ -9,9 +9,8 @@
 //! `--set NAME=VALUE` changes a parameter of the bike after its rider is added, by
 //! [`Bike::set_param`]: the names and units of a study's `[set]` table.
 
-use anyhow::{Context, Result, bail};
+use anyhow::{Result, bail};
 use std::fmt::Write as _;
-use std::io::Read as _;
 use std::path::Path;
 use std::sync::atomic::{AtomicBool, Ordering};
 use whipple::bike::{Bike, BikeError, Rider};
@@ -41,19 +40,16 @@ pub fn read_stdin(what: &str) -> Result<String> {
         eprintln!("reading {what} from standard input (`-`); end it with Ctrl-D");
     }
     let limit = whipple::doc::MAX_FILE_BYTES;
-    let mut bytes = Vec::new();
-    stdin
-        .lock()
-        .take(limit + 1)
-        .read_to_end(&mut bytes)
-        .with_context(|| format!("{STDIN}: reading {what}"))?;
-    if bytes.len() as u64 > limit {
-        bail!(
+    whipple::doc::read_bounded(stdin.lock(), limit).map_err(|e| match e.kind() {
+        std::io::ErrorKind::FileTooLarge => anyhow::anyhow!(
             "{STDIN}: {what} is larger than {} MB, the limit for bike, rider and study files",
             limit / (1024 * 1024)
-        );
-    }
-    String::from_utf8(bytes).map_err(|e| anyhow::anyhow!("{STDIN}: {what} is not UTF-8 text ({e})"))
+        ),
+        std::io::ErrorKind::InvalidData => {
+            anyhow::anyhow!("{STDIN}: {what} is not UTF-8 text ({e})")
+        }
+        _ => anyhow::Error::new(e).context(format!("{STDIN}: reading {what}")),
+    })
 }
 
 /// A bike file, or standard input for `-`.
