@@ -116,9 +116,51 @@ pub struct Common {
     /// A TrueType font file for the text [default: the embedded DejaVu Sans]
     #[arg(long)]
     font: Option<PathBuf>,
-    /// Picture size WIDTHxHEIGHT in pixels (text scales with it) [default: 1200x800; eig4 1600x1200]
-    #[arg(long, value_parser = parse_size)]
-    size: Option<(u32, u32)>,
+    /// Picture size: a width (89mm, 3.5in, 8.9cm, 252pt, 1200px; the height by the figure's aspect)
+    /// or WIDTHxHEIGHT with a unit (180x120mm; a bare 1200x800 is pixels) [default: the style's:
+    /// screen 1200x800px (eig4 1600x1200px), paper 3.5in]
+    #[arg(long, value_name = "SIZE", value_parser = parse_size)]
+    size: Option<plot::Size>,
+    /// PNG resolution in pixels per inch (also the inch of a size in px) [default: screen 96, paper 300]
+    #[arg(long, value_name = "DPI", value_parser = parse_positive)]
+    dpi: Option<f64>,
+    /// Tick-label size in pt, the same at any picture size (titles, axis names and legends in
+    /// proportion) [default: screen 12.75 (17 px), paper 8]
+    #[arg(long, value_name = "PT", value_parser = parse_positive)]
+    font_size: Option<f64>,
+    /// Width of the data curves in pt (every other line in proportion) [default: screen 1.5,
+    /// paper 0.94]
+    #[arg(long, value_name = "PT", value_parser = parse_positive)]
+    line_width: Option<f64>,
+    /// The title line, instead of the bike's name (the subtitle stays)
+    #[arg(long, value_name = "TEXT", conflicts_with = "no_title")]
+    title: Option<String>,
+    /// No title and no subtitle (warnings stay)
+    #[arg(long)]
+    no_title: bool,
+    /// Preset: screen (1200x800 px, 96 dpi, 12.75 pt text, a title) or paper (one journal column,
+    /// 3.5 in wide, 300 dpi, 8 pt text, no title) [default: paper for a --size in mm, cm, in or pt,
+    /// else screen]
+    #[arg(long, value_name = "STYLE", value_parser = ["screen", "paper"])]
+    style: Option<String>,
+}
+
+impl Common {
+    /// The page the options describe.
+    fn look(&self) -> plot::Look {
+        plot::Look {
+            style: self.style.as_deref().and_then(|s| s.parse().ok()),
+            size: self.size,
+            dpi: self.dpi,
+            font_size: self.font_size,
+            line_width: self.line_width,
+            title: match (&self.title, self.no_title) {
+                (_, true) => plot::Title::None,
+                (Some(t), false) => plot::Title::Text(t.clone()),
+                (None, false) => plot::Title::Default,
+            },
+        }
+    }
 }
 
 #[derive(Debug, clap::Args)]
@@ -223,18 +265,15 @@ fn parse_window(s: &str) -> Result<Window, String> {
     Ok(Window(Some((lo, hi))))
 }
 
-fn parse_size(s: &str) -> Result<(u32, u32), String> {
-    let (w, h) = s
-        .split_once(['x', 'X'])
-        .ok_or_else(|| format!("`{s}` is not WIDTHxHEIGHT (e.g. 1200x800)"))?;
-    let n = |t: &str| {
-        t.trim()
-            .parse::<u32>()
-            .ok()
-            .filter(|&v| (1..=20_000).contains(&v))
-            .ok_or_else(|| format!("`{t}` is not a size in pixels (1 to 20000)"))
-    };
-    Ok((n(w)?, n(h)?))
+fn parse_size(s: &str) -> Result<plot::Size, String> {
+    s.parse()
+}
+
+fn parse_positive(s: &str) -> Result<f64, String> {
+    match s.trim().parse::<f64>() {
+        Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
+        _ => Err(format!("`{s}` is not a positive number")),
+    }
 }
 
 /// `<bike stem>-<what>.png` in the current folder (`stdin-<what>.png` for a bike from standard input).
@@ -309,7 +348,7 @@ fn control_plot(
     let opts = plot::control::ControlOptions {
         input: pick.input.input(),
         output: pick.output.output(),
-        size: common.size,
+        look: common.look(),
         font: common.font.clone(),
     };
     let out = common
@@ -344,7 +383,7 @@ fn eig(args: EigArgs, four: bool) -> Result<()> {
     let opts = EigOptions {
         imag: args.imag,
         window: args.window.0,
-        size: args.common.size,
+        look: args.common.look(),
         font: args.common.font.clone(),
         markers: args.markers,
         legend: args.legend,
@@ -420,7 +459,7 @@ fn simulate(args: SimulateArgs) -> Result<()> {
     }
     let opts = plot::SimulateOptions {
         rates: args.rates,
-        size: args.common.size,
+        look: args.common.look(),
         font: args.common.font.clone(),
     };
     let title = args.edits.titled(&bike.name);
@@ -437,7 +476,7 @@ fn bike(args: BikeArgs) -> Result<()> {
             InertiaStyle::Ellipse => plot::Inertia::Ellipse,
         },
         axes: args.axes,
-        size: args.common.size,
+        look: args.common.look(),
         font: args.common.font.clone(),
     };
     let out = args

@@ -62,16 +62,32 @@ pub enum PlotError {
         hi: f64,
     },
     /// The picture is too small to hold its text.
-    #[error("picture size {width}x{height} px is too small (at least {min_width}x{min_height})")]
+    #[error(
+        "picture size {width:.1} x {height:.1} pt with {font_pt} pt text is too small for this \
+         figure: at {font_pt} pt it needs at least {min_width:.1} x {min_height:.1} pt (give a larger \
+         --size or a smaller --font-size)"
+    )]
     Size {
-        /// Requested width (px).
-        width: u32,
-        /// Requested height (px).
-        height: u32,
-        /// Smallest width accepted (px).
-        min_width: u32,
-        /// Smallest height accepted (px).
-        min_height: u32,
+        /// Requested width (pt).
+        width: f64,
+        /// Requested height (pt).
+        height: f64,
+        /// The text size (pt).
+        font_pt: f64,
+        /// Smallest width accepted at that text size (pt).
+        min_width: f64,
+        /// Smallest height accepted at that text size (pt).
+        min_height: f64,
+    },
+    /// A page option (size, dpi, font size, line width) is outside its range.
+    #[error("picture {what} {value}: must be {rule}")]
+    Page {
+        /// The option.
+        what: String,
+        /// The value given.
+        value: String,
+        /// The rule it breaks.
+        rule: String,
     },
     /// The mass matrix is singular or not finite: the equations have no eigenvalues to plot.
     #[error("the mass matrix is singular (det M0 = {det_m0}): no eigenvalues to plot")]

@@ -28,6 +28,7 @@ pub struct Font {
     path: Option<PathBuf>,
     bytes: &'static [u8],
     family: &'static str,
+    name: &'static str,
     greek: bool,
 }
 
@@ -98,9 +99,16 @@ impl Font {
         self.bytes
     }
 
-    /// The family name it is registered under with plotters (also the SVG `font-family`).
+    /// The family name it is registered under with plotters (unique to this font file; never
+    /// written into a picture).
     pub fn family(&self) -> &'static str {
         self.family
+    }
+
+    /// The family the font file gives itself (`DejaVu Sans` for the embedded font): what an SVG
+    /// names, since it is what font databases (a browser's, usvg's) know the font by.
+    pub fn family_name(&self) -> &'static str {
+        self.name
     }
 
     /// Whether the font has the Greek letters the labels use (λ); without them labels spell
@@ -146,6 +154,18 @@ fn read_font(path: &Path) -> Result<Vec<u8>, FontProblem> {
         return Err(FontProblem::TooLarge("it grew while read".to_string()));
     }
     Ok(bytes)
+}
+
+/// The family name a font file gives itself (its first, in the name table's order).
+fn own_family(bytes: &[u8]) -> Result<String, FontProblem> {
+    let mut db = usvg::fontdb::Database::new();
+    db.load_font_data(bytes.to_vec());
+    db.faces()
+        .next()
+        .and_then(|face| face.families.first())
+        .map(|(name, _)| name.clone())
+        .filter(|name| !name.trim().is_empty())
+        .ok_or(FontProblem::NotAFont)
 }
 
 /// Reads, checks and registers the font at `path`, or the embedded font for `None` (once per
@@ -205,10 +225,12 @@ fn register(path: Option<&Path>) -> Result<Font, FontProblem> {
         .lock()
         .unwrap_or_else(|e| e.into_inner())
         .push((family, parsed));
+    let name: &'static str = Box::leak(own_family(bytes)?.into_boxed_str());
     let font = Font {
         path: key,
         bytes,
         family,
+        name,
         greek,
     };
     reg.push(font.clone());

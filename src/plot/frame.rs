@@ -11,7 +11,9 @@ use super::font::Font;
 use super::legend::{self, Entry};
 use super::style::{self, GRID_BOLD, GRID_LIGHT, INK, NOTE, WARN};
 use super::{DrawResult, de};
+use crate::plot::Backend;
 use crate::plot::DrawError;
+use crate::plot::page::{Page, Title};
 use plotters::coord::Shift;
 use plotters::coord::cartesian::Cartesian3d;
 use plotters::coord::types::RangedCoordf64;
@@ -38,7 +40,8 @@ pub(crate) struct Sizes {
 }
 
 impl Sizes {
-    /// The sizes at scale `s` (1: the figure's reference size); text is never under 16 px.
+    /// The sizes at scale `s` (layout pixels per reference pixel; 1 for every figure now, since the
+    /// layout pixel follows the font size); text is never under 16 px.
     pub(crate) fn new(s: f64) -> Self {
         let px = |x: f64| (x * s).max(16.0).round();
         Sizes {
@@ -54,12 +57,12 @@ impl Sizes {
 }
 
 /// A figure's frame on the root area: its scale and text sizes, and the title lines already drawn.
-pub(crate) struct Frame<'a, DB: DrawingBackend> {
+pub(crate) struct Frame<'a, DB: Backend> {
     /// The whole picture.
     pub(crate) root: &'a DrawingArea<DB, Shift>,
     /// The font of all text.
     pub(crate) font: &'a Font,
-    /// The picture's size against the figure's reference size (the smaller ratio of the two sides).
+    /// The scale of the drawing code's sizes: 1 (a layout pixel is the font size / 17).
     pub(crate) s: f64,
     /// The text sizes at that scale.
     pub(crate) sz: Sizes,
@@ -71,28 +74,23 @@ pub(crate) struct Frame<'a, DB: DrawingBackend> {
     pub(crate) top: i32,
 }
 
-impl<'a, DB: DrawingBackend> Frame<'a, DB> {
-    /// Opens the frame of a figure whose text is sized for `reference` (width, height in px), and draws
-    /// its title lines centred at the top: `title`, the subtitle `sub`, then each of `warnings` on a
-    /// line of its own in red.
+impl<'a, DB: Backend> Frame<'a, DB> {
+    /// Opens the frame of a figure on `page` and draws its title lines centred at the top: `title`,
+    /// the subtitle `sub`, then each of `warnings` on a line of its own in red. The page's title
+    /// replaces `title`, or removes it and the subtitle (the warnings stay).
     pub(crate) fn open(
         root: &'a DrawingArea<DB, Shift>,
         font: &'a Font,
-        reference: (f64, f64),
+        page: &Page,
         title: &str,
         sub: &str,
         warnings: &[String],
     ) -> Result<Self, DrawError> {
-        let (w, h) = root.dim_in_pixel();
-        let s = (f64::from(w) / reference.0).min(f64::from(h) / reference.1);
-        let mut frame = Frame {
-            root,
-            font,
-            s,
-            sz: Sizes::new(s),
-            w: w as i32,
-            h: h as i32,
-            top: 0,
+        let mut frame = Frame::bare(root, font);
+        let (title, sub) = match &page.title {
+            Title::Default => (Some(title), Some(sub)),
+            Title::Text(t) => (Some(t.as_str()), Some(sub)),
+            Title::None => (None, None),
         };
         frame.top = frame.draw_title_lines(title, sub, warnings)?;
         Ok(frame)
@@ -102,52 +100,62 @@ impl<'a, DB: DrawingBackend> Frame<'a, DB> {
     pub(crate) fn open_lines(
         root: &'a DrawingArea<DB, Shift>,
         font: &'a Font,
-        reference: (f64, f64),
+        page: &Page,
         title: &str,
         sub: Option<&str>,
     ) -> Result<Self, DrawError> {
-        let (w, h) = root.dim_in_pixel();
-        let s = (f64::from(w) / reference.0).min(f64::from(h) / reference.1);
-        let sz = Sizes::new(s);
-        let top = Pos::new(HPos::Center, VPos::Top);
-        let cx = w as i32 / 2;
-        let mut y = (sz.title * 0.4).round() as i32;
-        root.draw_text(title, &font.text(sz.title, INK).pos(top), (cx, y))
-            .map_err(de)?;
-        y += (sz.title * 1.3).round() as i32;
-        if let Some(sub) = sub {
-            root.draw_text(sub, &font.text(sz.sub, NOTE).pos(top), (cx, y))
-                .map_err(de)?;
-            y += (sz.sub * 1.45).round() as i32;
-        }
-        Ok(Frame {
-            root,
-            font,
-            s,
-            sz,
-            w: w as i32,
-            h: h as i32,
-            top: y,
-        })
+        let mut frame = Frame::bare(root, font);
+        let (title, sub) = match &page.title {
+            Title::Default => (Some(title), sub),
+            Title::Text(t) => (Some(t.as_str()), sub),
+            Title::None => (None, None),
+        };
+        frame.top = frame.draw_title_lines(title, sub, &[])?;
+        Ok(frame)
     }
 
-    /// Draws the title, subtitle and warning lines; returns the height they take.
+    /// The frame of the whole of `root`, with no title lines yet. Text is [`Sizes::new`]`(1)`:
+    /// a layout pixel is the page's font size / 17 (`page.rs`), so the drawing code's sizes are
+    /// the same at any page size.
+    fn bare(root: &'a DrawingArea<DB, Shift>, font: &'a Font) -> Self {
+        let (w, h) = root.dim_in_pixel();
+        Frame {
+            root,
+            font,
+            s: 1.0,
+            sz: Sizes::new(1.0),
+            w: w as i32,
+            h: h as i32,
+            top: 0,
+        }
+    }
+
+    /// Draws the title, subtitle and warning lines that are there; returns the height they take
+    /// (a small margin when there is none).
     fn draw_title_lines(
         &self,
-        title: &str,
-        sub: &str,
+        title: Option<&str>,
+        sub: Option<&str>,
         warnings: &[String],
     ) -> Result<i32, DrawError> {
         let (root, font, sz) = (self.root, self.font, self.sz);
         let cx = self.w / 2;
         let top = Pos::new(HPos::Center, VPos::Top);
-        let mut y = (sz.title * 0.45).round() as i32;
-        root.draw_text(title, &font.text(sz.title, INK).pos(top), (cx, y))
-            .map_err(de)?;
-        y += (sz.title * 1.35).round() as i32;
-        root.draw_text(sub, &font.text(sz.sub, NOTE).pos(top), (cx, y))
-            .map_err(de)?;
-        y += (sz.sub * 1.45).round() as i32;
+        let mut y = if title.is_some() {
+            (sz.title * 0.45).round() as i32
+        } else {
+            (sz.sub * 0.5).round() as i32
+        };
+        if let Some(title) = title {
+            root.draw_text(title, &font.text(sz.title, INK).pos(top), (cx, y))
+                .map_err(de)?;
+            y += (sz.title * 1.35).round() as i32;
+        }
+        if let Some(sub) = sub {
+            root.draw_text(sub, &font.text(sz.sub, NOTE).pos(top), (cx, y))
+                .map_err(de)?;
+            y += (sz.sub * 1.45).round() as i32;
+        }
         for line in warnings {
             root.draw_text(line, &font.text(sz.sub, WARN).pos(top), (cx, y))
                 .map_err(de)?;
@@ -360,7 +368,7 @@ impl Margins {
     }
 
     /// Builds the chart of x range `x` and y range `y` on `area`.
-    pub(crate) fn build<'a, DB: DrawingBackend>(
+    pub(crate) fn build<'a, DB: Backend>(
         &self,
         area: &'a DrawingArea<DB, Shift>,
         x: (f64, f64),
@@ -378,20 +386,14 @@ impl Margins {
     }
 
     /// The pixel columns of the plotting area of a chart built on `area` (absolute pixels).
-    pub(crate) fn plot_columns<DB: DrawingBackend>(
-        &self,
-        area: &DrawingArea<DB, Shift>,
-    ) -> (i32, i32) {
+    pub(crate) fn plot_columns<DB: Backend>(&self, area: &DrawingArea<DB, Shift>) -> (i32, i32) {
         let (x0, _) = area.get_base_pixel();
         let (w, _) = area.dim_in_pixel();
         (x0 + self.left + self.y_labels, x0 + w as i32 - self.right)
     }
 
     /// The width and height (px) of the plotting area of a chart built on `area`.
-    pub(crate) fn plot_size<DB: DrawingBackend>(
-        &self,
-        area: &DrawingArea<DB, Shift>,
-    ) -> (i32, i32) {
+    pub(crate) fn plot_size<DB: Backend>(&self, area: &DrawingArea<DB, Shift>) -> (i32, i32) {
         let (w, h) = area.dim_in_pixel();
         (
             w as i32 - self.left - self.right - self.y_labels,
@@ -437,7 +439,7 @@ pub(crate) struct Edges3d {
 
 impl Box3d {
     /// Builds the 3-D chart of this box on `area`, `margin` px in from its edges.
-    pub(crate) fn build<'a, DB: DrawingBackend>(
+    pub(crate) fn build<'a, DB: Backend>(
         &self,
         area: &'a DrawingArea<DB, Shift>,
         margin: i32,
@@ -449,7 +451,7 @@ impl Box3d {
     }
 
     /// The edges for the axis names of `chart` (a chart of this box, its view already set).
-    pub(crate) fn edges<DB: DrawingBackend>(&self, chart: &Chart3d<'_, DB>) -> Edges3d {
+    pub(crate) fn edges<DB: Backend>(&self, chart: &Chart3d<'_, DB>) -> Edges3d {
         let (xr, yr, zr) = (self.x, self.y, self.z);
         let px = |p: (f64, f64, f64)| chart.as_coord_spec().translate(&p);
         let lower = |a: (f64, f64, f64), b: (f64, f64, f64)| if px(a).1 >= px(b).1 { a } else { b };
@@ -472,19 +474,14 @@ impl Box3d {
 
 impl Edges3d {
     /// The edges in pixels on `chart`: x, depth, vertical.
-    pub(crate) fn pixels<DB: DrawingBackend>(&self, chart: &Chart3d<'_, DB>) -> [(i32, i32); 3] {
+    pub(crate) fn pixels<DB: Backend>(&self, chart: &Chart3d<'_, DB>) -> [(i32, i32); 3] {
         let px = |p: &(f64, f64, f64)| chart.as_coord_spec().translate(p);
         [px(&self.x), px(&self.z), px(&self.up)]
     }
 }
 
 /// Sets the view of a 3-D chart: `yaw` and `pitch` (rad), `scale` of the box.
-pub(crate) fn set_view<DB: DrawingBackend>(
-    chart: &mut Chart3d<'_, DB>,
-    yaw: f64,
-    pitch: f64,
-    scale: f64,
-) {
+pub(crate) fn set_view<DB: Backend>(chart: &mut Chart3d<'_, DB>, yaw: f64, pitch: f64, scale: f64) {
     chart.with_projection(|mut pb| {
         pb.yaw = yaw;
         pb.pitch = pitch;

@@ -4,6 +4,7 @@
 use super::font::Font;
 use super::style::{self, INK};
 use super::{DrawResult, de};
+use crate::plot::Backend;
 use crate::plot::DrawError;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -73,7 +74,7 @@ fn at(x: f64, px: f64) -> i32 {
 
 /// The top-left corners of the entries laid out from (0, 0) within `max_w` pixels, and the total
 /// height, for text of `px` pixels.
-fn layout<DB: DrawingBackend>(
+fn layout<DB: Backend>(
     area: &DrawingArea<DB, Shift>,
     font: &Font,
     entries: &[Entry],
@@ -99,7 +100,7 @@ fn layout<DB: DrawingBackend>(
 }
 
 /// The height (px) the legend takes within `max_w` pixels.
-pub fn height<DB: DrawingBackend>(
+pub fn height<DB: Backend>(
     area: &DrawingArea<DB, Shift>,
     font: &Font,
     entries: &[Entry],
@@ -111,7 +112,7 @@ pub fn height<DB: DrawingBackend>(
 
 /// Draws the legend on `area` (pixel coordinates of the area) from `origin`, within `max_w` pixels
 /// (0: one entry per row).
-pub fn draw<DB: DrawingBackend>(
+pub fn draw<DB: Backend>(
     area: &DrawingArea<DB, Shift>,
     font: &Font,
     entries: &[Entry],
@@ -138,7 +139,7 @@ pub fn draw<DB: DrawingBackend>(
 }
 
 /// A diagonal cross of half-size `r` pixels centred on `c` (absolute pixels).
-pub(crate) fn cross<DB: DrawingBackend>(
+pub(crate) fn cross<DB: Backend>(
     area: &DrawingArea<DB, Shift>,
     (x, y): (i32, i32),
     r: i32,
@@ -156,7 +157,7 @@ pub(crate) fn cross<DB: DrawingBackend>(
 
 /// Draws the symbol `s` of an entry whose symbol column starts at `x`, centred on the row `cy`, for
 /// text of `px` pixels.
-fn draw_symbol<DB: DrawingBackend>(
+fn draw_symbol<DB: Backend>(
     area: &DrawingArea<DB, Shift>,
     s: Symbol,
     (x, cy): (i32, i32),
@@ -282,7 +283,7 @@ impl Slot {
     }
 
     /// Three horizontal dashes `dash` pixels long (at 17 px text).
-    fn dashes<DB: DrawingBackend>(
+    fn dashes<DB: Backend>(
         &self,
         area: &DrawingArea<DB, Shift>,
         dash: f64,
@@ -300,11 +301,7 @@ impl Slot {
     }
 
     /// A dashed vertical line with a diamond (a double root).
-    fn double_root<DB: DrawingBackend>(
-        &self,
-        area: &DrawingArea<DB, Shift>,
-        c: RGBColor,
-    ) -> DrawResult {
+    fn double_root<DB: Backend>(&self, area: &DrawingArea<DB, Shift>, c: RGBColor) -> DrawResult {
         let (mid, cy, half) = (self.mid(), self.cy, self.half());
         let mut y0 = cy - half;
         while y0 < cy + half {
@@ -320,11 +317,7 @@ impl Slot {
     }
 
     /// Two disks on an arm, and one at the middle (a body of the bike diagram).
-    fn dumbbell<DB: DrawingBackend>(
-        &self,
-        area: &DrawingArea<DB, Shift>,
-        c: RGBColor,
-    ) -> DrawResult {
+    fn dumbbell<DB: Backend>(&self, area: &DrawingArea<DB, Shift>, c: RGBColor) -> DrawResult {
         let (cy, r) = (self.cy, self.r());
         let (a, b) = (self.x + self.u(6.0), self.x + self.sw() - self.u(6.0));
         area.draw(&PathElement::new(
@@ -346,7 +339,7 @@ impl Slot {
     }
 
     /// A ring with a hub cross (a wheel).
-    fn wheel<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>, c: RGBColor) -> DrawResult {
+    fn wheel<DB: Backend>(&self, area: &DrawingArea<DB, Shift>, c: RGBColor) -> DrawResult {
         let (mid, cy) = (self.mid(), self.cy);
         let rr = self.u(9.0).max(5);
         area.draw(&Circle::new((mid, cy), rr, style::line(c, self.w1() + 1)))
@@ -366,7 +359,7 @@ impl Slot {
 }
 
 /// Diagonal hatching of the box from `(x0, y0)` to `(x1, y1)` (pixels), lines `step` pixels apart.
-pub fn hatch<DB: DrawingBackend>(
+pub fn hatch<DB: Backend>(
     area: &DrawingArea<DB, Shift>,
     (x0, y0): (i32, i32),
     (x1, y1): (i32, i32),
@@ -391,7 +384,7 @@ pub fn hatch<DB: DrawingBackend>(
 
 /// The centre-of-mass symbol: a disk of radius `r` pixels centred on `(x, y)`, in quarters alternately
 /// black and white, with a black rim.
-pub fn centre_of_mass<DB: DrawingBackend>(
+pub fn centre_of_mass<DB: Backend>(
     area: &DrawingArea<DB, Shift>,
     (x, y): (i32, i32),
     r: i32,
@@ -415,7 +408,7 @@ pub fn centre_of_mass<DB: DrawingBackend>(
 }
 
 /// A complex-pair symbol: a light line from `x.0` to `x.1` with a ring at `mid`.
-fn ring<DB: DrawingBackend>(
+fn ring<DB: Backend>(
     area: &DrawingArea<DB, Shift>,
     x: (i32, i32),
     mid: i32,
@@ -434,7 +427,7 @@ fn ring<DB: DrawingBackend>(
 }
 
 /// A filled diamond of half-diagonal `r` pixels centred on `(x, y)` (a double root).
-pub fn diamond<DB: DrawingBackend>(
+pub fn diamond<DB: Backend>(
     area: &DrawingArea<DB, Shift>,
     (x, y): (i32, i32),
     r: i32,

@@ -2,13 +2,14 @@
 //! are drawn by `eig::lines`).
 
 use super::{DrawResult, de};
+use crate::plot::Backend;
 use plotters::prelude::*;
 
 /// Draws the polyline through `pts` (absolute pixels) on `root` as dashes of `on` pixels separated by
 /// `off` pixels, measured along the line, so the pattern stays even over many short segments
 /// (plotters' dashed series restarts it on each one). Each dash is a straight stroke from its start
 /// to its end, which follows a smooth curve closely at these lengths and has no rounding kinks.
-pub fn dashed<DB: DrawingBackend>(
+pub fn dashed<DB: Backend>(
     root: &DrawingArea<DB, plotters::coord::Shift>,
     pts: &[(i32, i32)],
     on: f64,

@@ -33,6 +33,7 @@
 //! 2-D or 3-D chart); `contour` (marching squares and round levels). Each figure draws itself in named
 //! steps on its frame.
 
+mod canvas;
 mod contour;
 pub mod control;
 mod diagram;
@@ -42,6 +43,7 @@ mod font;
 mod frame;
 mod legend;
 mod marks;
+mod page;
 mod pdf;
 mod simulate;
 mod style;
@@ -57,9 +59,12 @@ pub use diagram::{
 pub use eig::{EigOptions, PlotInfo, SpeedRange, eig, eig_overlay, eig4};
 pub use error::{DrawError, FontProblem, PlotError};
 pub use font::{EMBEDDED_FONT, EMBEDDED_FONT_NAME, Font};
+pub use page::{Look, Size, Style, Title, Unit};
 pub use simulate::{SimulateOptions, simulate};
 pub use text::{TextBox, text_box};
 
+pub(crate) use canvas::Backend;
+pub(crate) use page::Page;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::Path;
@@ -93,17 +98,35 @@ pub(crate) fn de<E: std::fmt::Display>(e: E) -> DrawError {
     DrawError(e.to_string())
 }
 
-/// A picture that can be drawn on any plotters backend.
+/// A picture, drawn on the [`canvas::Canvas`] every format is made from.
 pub(crate) trait Figure {
     /// Draws the whole picture on `root` (already filled white).
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult;
+    fn draw<DB: Backend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult;
 }
 
-/// Draws `fig` into the file `out` of `size` pixels, in the format its extension names.
+/// The SVG document of `fig` drawn on `page`.
+pub(crate) fn scene(fig: &impl Figure, page: &Page) -> Result<String, DrawError> {
+    let mut body = String::new();
+    {
+        let root = canvas::Canvas::new(&mut body, page.layout, page.line_scale).into_drawing_area();
+        root.fill(&WHITE).map_err(de)?;
+        fig.draw(&root)?;
+        root.present().map_err(de)?;
+    }
+    Ok(canvas::document(
+        &body,
+        page.layout,
+        page.width_pt,
+        page.height_pt,
+    ))
+}
+
+/// Draws `fig` on `page` into the file `out`, in the format its extension names: the SVG scene
+/// as it is, converted to PDF, or rasterized to PNG at the page's dpi.
 ///
 /// The picture is drawn into a temporary file beside `out` and renamed over it once complete
 /// ([`crate::output::staged::Staged`]): a failure leaves the old picture, not half of a new one.
-pub(crate) fn render(fig: &impl Figure, out: &Path, size: (u32, u32)) -> Result<Format, PlotError> {
+pub(crate) fn render(fig: &impl Figure, out: &Path, page: &Page) -> Result<Format, PlotError> {
     let format = Format::from_path(out)?;
     let wrap = |reason: DrawError| PlotError::Draw {
         path: out.to_path_buf(),
@@ -113,63 +136,29 @@ pub(crate) fn render(fig: &impl Figure, out: &Path, size: (u32, u32)) -> Result<
         path: out.to_path_buf(),
         source,
     };
+    let svg = scene(fig, page).map_err(wrap)?;
+    let bytes = match format {
+        Format::Svg => svg.into_bytes(),
+        Format::Pdf => pdf::from_svg(&svg).map_err(wrap)?,
+        Format::Png => pdf::png(&svg, page.pixels(), page.dpi).map_err(wrap)?,
+    };
     let staged = crate::output::staged::Staged::new(out);
-    let file = staged.path();
-    // The file is made first, so that a folder that does not exist or cannot be written is said as
-    // such, not as whatever the backend makes of it (the PNG encoder's `Debug` text).
-    if !staged.is_direct() {
-        std::fs::File::create(file).map_err(write)?;
-    }
-    match format {
-        Format::Png => {
-            // Drawn into memory and encoded here, so that a failed write is an I/O error with its
-            // cause (plotters' own PNG writer reports it as a `Debug` value).
-            let mut pixels = vec![0u8; size.0 as usize * size.1 as usize * 3];
-            {
-                let backend = BitMapBackend::with_buffer(&mut pixels, size);
-                let root = text::CrispText::new(backend).into_drawing_area();
-                root.fill(&WHITE).map_err(de).map_err(wrap)?;
-                fig.draw(&root).map_err(wrap)?;
-                root.present().map_err(de).map_err(wrap)?;
-            }
-            let (w, h) = size;
-            let (rgb, png) = (image::ColorType::Rgb8, image::ImageFormat::Png);
-            image::save_buffer_with_format(file, &pixels, w, h, rgb, png).map_err(|e| match e {
-                image::ImageError::IoError(e) => write(e),
-                other => wrap(DrawError(other.to_string())),
-            })?;
-        }
-        Format::Svg => {
-            let root = text::XmlText::new(SVGBackend::new(file, size)).into_drawing_area();
-            root.fill(&WHITE).map_err(de).map_err(wrap)?;
-            fig.draw(&root).map_err(wrap)?;
-            root.present().map_err(de).map_err(wrap)?;
-        }
-        Format::Pdf => {
-            let mut svg = String::new();
-            {
-                let root =
-                    text::XmlText::new(SVGBackend::with_string(&mut svg, size)).into_drawing_area();
-                root.fill(&WHITE).map_err(de).map_err(wrap)?;
-                fig.draw(&root).map_err(wrap)?;
-                root.present().map_err(de).map_err(wrap)?;
-            }
-            let bytes = pdf::from_svg(&svg).map_err(wrap)?;
-            std::fs::write(file, bytes).map_err(write)?;
-        }
-    }
+    std::fs::write(staged.path(), bytes).map_err(write)?;
     staged.commit().map_err(write)?;
     Ok(format)
 }
 
-/// Checks a picture size against the smallest that holds the text.
-pub(crate) fn check_size(size: (u32, u32), min: (u32, u32)) -> Result<(), PlotError> {
-    if size.0 < min.0 || size.1 < min.1 {
+/// Checks a page against the smallest layout (in layout pixels) that holds the figure's text.
+pub(crate) fn check_size(page: &Page, min: (u32, u32)) -> Result<(), PlotError> {
+    let (w, h) = page.layout;
+    if w < min.0 || h < min.1 {
+        let pt = |px: u32| f64::from(px) * page.font_pt / page::BASE_PX;
         return Err(PlotError::Size {
-            width: size.0,
-            height: size.1,
-            min_width: min.0,
-            min_height: min.1,
+            width: page.width_pt,
+            height: page.height_pt,
+            font_pt: page.font_pt,
+            min_width: pt(min.0),
+            min_height: pt(min.1),
         });
     }
     Ok(())

@@ -1,54 +1,81 @@
-//! PDF pictures: the figure's SVG, converted by `usvg` and `svg2pdf` into a one-page vector PDF.
+//! PDF and PNG pictures, both made from the figure's SVG scene (`canvas.rs`): `usvg` parses it with
+//! a font database that holds the registered fonts alone (never a system font), then `svg2pdf`
+//! converts it into a one-page vector PDF (real text, the font embedded as a subset) and `resvg`
+//! rasterizes it, anti-aliased, into the PNG. The SVG names each text's font by the family the font
+//! file gives itself ([`super::Font::family_name`]), which is how the database (and a browser's) knows
+//! it; any other family falls back to the first registered font.
 //!
-//! The SVG names each text's font by the family it was registered under with plotters
-//! ([`super::Font::family`], e.g. `DejaVuSans, sans-serif`), which no font database knows. Every
-//! registered font whose family the SVG names is loaded into usvg's font database from its bytes
-//! (never a system font), and the SVG's family is replaced by the name the font file gives itself,
-//! so the PDF's text is set in the same font as the PNG's and the SVG's: real text, the font
-//! embedded as a subset. The bytes are a function of the SVG alone: svg2pdf writes no date and no
-//! random document id, only its name as the producer; it does write the entries of a resource
-//! dictionary (`/XObject << /xo4 16 0 R … >>`) in the order of a randomly seeded hash map, so
+//! The bytes are a function of the SVG alone: svg2pdf writes no date and no random document id,
+//! only its name as the producer; it does write the entries of a resource dictionary
+//! (`/XObject << /xo4 16 0 R … >>`) in the order of a randomly seeded hash map, so
 //! [`sort_resource_entries`] puts them in one order (the same lines, so no byte offset moves).
 
 use super::{DrawError, font};
 use std::sync::Arc;
 
-/// The PDF of the SVG document `svg`, whose text is set in fonts registered by [`super::Font`].
-pub(crate) fn from_svg(svg: &str) -> Result<Vec<u8>, DrawError> {
+/// The SVG document `svg` parsed with the registered fonts.
+pub(crate) fn tree(svg: &str) -> Result<usvg::Tree, DrawError> {
     let mut db = usvg::fontdb::Database::new();
-    let mut text = svg.to_string();
-    let mut fallback_name = None;
+    let mut fallback = None;
     for f in font::registered() {
-        let attr = format!("font-family=\"{}\"", f.family());
-        if !text.contains(&attr) {
-            continue;
-        }
-        let ids = db.load_font_source(usvg::fontdb::Source::Binary(Arc::new(f.bytes())));
-        let name = ids
-            .first()
-            .and_then(|id| db.face(*id))
-            .and_then(|face| face.families.first())
-            .map(|(name, _)| name.clone())
-            .ok_or_else(|| DrawError(format!("font {}: no family name", f.describe())))?;
-        text = text.replace(&attr, &format!("font-family=\"{}\"", xml_attr(&name)));
-        fallback_name.get_or_insert(name);
+        db.load_font_source(usvg::fontdb::Source::Binary(Arc::new(f.bytes())));
+        fallback.get_or_insert(f.family_name());
     }
-    // Any other family (there is none) falls back to the first font, never to a system font.
     let mut options = usvg::Options::default();
-    if let Some(name) = fallback_name {
-        db.set_sans_serif_family(name.clone());
-        options.font_family = name;
+    if let Some(name) = fallback {
+        db.set_sans_serif_family(name);
+        options.font_family = name.to_string();
     }
     options.fontdb = Arc::new(db);
-    let tree = usvg::Tree::from_str(&text, &options).map_err(|e| DrawError(e.to_string()))?;
-    let mut pdf = svg2pdf::to_pdf(
-        &tree,
-        svg2pdf::ConversionOptions::default(),
-        svg2pdf::PageOptions::default(),
-    )
-    .map_err(|e| DrawError(format!("PDF conversion: {e}")))?;
+    usvg::Tree::from_str(svg, &options).map_err(|e| DrawError(e.to_string()))
+}
+
+/// The PDF of the SVG document `svg`: a page of the size its `width` and `height` say.
+pub(crate) fn from_svg(svg: &str) -> Result<Vec<u8>, DrawError> {
+    let tree = tree(svg)?;
+    // usvg gives the size in CSS pixels (96 to the inch); the page is in points.
+    let page = svg2pdf::PageOptions { dpi: 96.0 };
+    let mut pdf = svg2pdf::to_pdf(&tree, svg2pdf::ConversionOptions::default(), page)
+        .map_err(|e| DrawError(format!("PDF conversion: {e}")))?;
     sort_resource_entries(&mut pdf);
     Ok(pdf)
+}
+
+/// The PNG of the SVG document `svg`, `pixels` wide and high, anti-aliased, on white, with its
+/// resolution `dpi` recorded (the `pHYs` chunk, in pixels per metre).
+pub(crate) fn png(svg: &str, pixels: (u32, u32), dpi: f64) -> Result<Vec<u8>, DrawError> {
+    let tree = tree(svg)?;
+    let (w, h) = pixels;
+    let mut map = resvg::tiny_skia::Pixmap::new(w, h)
+        .ok_or_else(|| DrawError(format!("a {w} x {h} pixel image")))?;
+    map.fill(resvg::tiny_skia::Color::WHITE);
+    let size = tree.size();
+    let scale =
+        resvg::tiny_skia::Transform::from_scale(w as f32 / size.width(), h as f32 / size.height());
+    resvg::render(&tree, scale, &mut map.as_mut());
+    // Opaque (on white), so the premultiplied RGBA is RGB.
+    let rgb: Vec<u8> = map
+        .data()
+        .chunks_exact(4)
+        .flat_map(|p| [p[0], p[1], p[2]])
+        .collect();
+    let mut out = Vec::new();
+    {
+        let mut enc = png::Encoder::new(&mut out, w, h);
+        enc.set_color(png::ColorType::Rgb);
+        enc.set_depth(png::BitDepth::Eight);
+        let ppm = (dpi / 0.0254).round() as u32;
+        enc.set_pixel_dims(Some(png::PixelDimensions {
+            xppu: ppm,
+            yppu: ppm,
+            unit: png::Unit::Meter,
+        }));
+        let mut writer = enc.write_header().map_err(|e| DrawError(e.to_string()))?;
+        writer
+            .write_image_data(&rgb)
+            .map_err(|e| DrawError(e.to_string()))?;
+    }
+    Ok(out)
 }
 
 /// Sorts, in place, every run of dictionary entries `/name N 0 R` (one a line, the same indent,
@@ -118,13 +145,6 @@ fn sort_runs(text: &mut [u8]) {
         text[from..to].copy_from_slice(&joined);
         k = j;
     }
-}
-
-/// `s` escaped for an XML attribute in double quotes.
-fn xml_attr(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('"', "&quot;")
-        .replace('<', "&lt;")
 }
 
 #[cfg(test)]

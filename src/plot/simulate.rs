@@ -9,6 +9,8 @@ use super::marks;
 use super::style::{self, GRID_BOLD, GRID_LIGHT, ZERO};
 use super::{DrawResult, Figure, Format, PlotError, check_size, de, render};
 use crate::control::simulate::Sample;
+use crate::plot::Backend;
+use crate::plot::{Look, Page};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::{Path, PathBuf};
@@ -21,14 +23,16 @@ pub const MAX_POINTS: usize = 20_000;
 pub struct SimulateOptions {
     /// Also draw the lean and steer rates (rad/s, dashed).
     pub rates: bool,
-    /// Picture size in pixels; `None`: 1200 × 800.
-    pub size: Option<(u32, u32)>,
+    /// The page: size, dpi, font size, line width, title (default: the screen style, 1200 × 800
+    /// px).
+    pub look: Look,
     /// The TrueType font file; `None` draws with the embedded DejaVu Sans.
     pub font: Option<PathBuf>,
 }
 
 struct SimFigure<'a> {
     font: Font,
+    page: Page,
     title: &'a str,
     sub: &'a str,
     pts: Vec<Sample>,
@@ -46,8 +50,8 @@ pub fn simulate(
     opts: &SimulateOptions,
     out: &Path,
 ) -> Result<Format, PlotError> {
-    let size = opts.size.unwrap_or((1200, 800));
-    check_size(size, (640, 420))?;
+    let page = opts.look.page((1200, 800))?;
+    check_size(&page, (480, 320))?;
     Format::from_path(out)?;
     let font = Font::load(opts.font.as_deref())?;
     let stride = samples.len().div_ceil(MAX_POINTS).max(1);
@@ -67,6 +71,7 @@ pub fn simulate(
     let t_end = pts.last().map_or(1.0, |p| p.t);
     let fig = SimFigure {
         font,
+        page: page.clone(),
         title,
         sub,
         pts,
@@ -74,12 +79,12 @@ pub fn simulate(
         xr: (0.0, if t_end > 0.0 { t_end } else { 1.0 }),
         yr: (lo - pad, hi + pad),
     };
-    render(&fig, out, size)
+    render(&fig, out, &page)
 }
 
 impl Figure for SimFigure<'_> {
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
-        let frame = Frame::open(root, &self.font, (1200.0, 800.0), self.title, self.sub, &[])?;
+    fn draw<DB: Backend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
+        let frame = Frame::open(root, &self.font, &self.page, self.title, self.sub, &[])?;
         let sz = frame.sz;
         let legend_w = (260.0 * frame.s).max(220.0).round() as i32;
         let (main, side) = frame.with_column(legend_w);

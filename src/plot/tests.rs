@@ -389,7 +389,7 @@ fn speed_ranges_through_zero_and_other_sizes_draw() {
     let opts = EigOptions {
         imag: true,
         window: None,
-        size: Some((800, 500)),
+        look: Look::pixels(800, 500),
         ..EigOptions::default()
     };
     eig(&m, "both directions", &sp, &opts, &d.join("a.png")).unwrap();
@@ -398,14 +398,14 @@ fn speed_ranges_through_zero_and_other_sizes_draw() {
         "both directions",
         &sp,
         &EigOptions {
-            size: Some((1000, 750)),
+            look: Look::pixels(1000, 750),
             ..opts.clone()
         },
         &d.join("b.png"),
     )
     .unwrap();
     let small = EigOptions {
-        size: Some((200, 100)),
+        look: Look::pixels(200, 100),
         ..EigOptions::default()
     };
     assert!(matches!(

@@ -171,7 +171,7 @@ pub(super) fn parse_line(
         &z,
         &at,
     );
-    let (name, title, formats) = parse_files(t, &kind_item, default, specs)?;
+    let (name, title, formats, look) = parse_files(t, &kind_item, default, specs)?;
     Ok(PlotSpec {
         kind: PlotKind::Line,
         x: px.name.clone(),
@@ -184,5 +184,6 @@ pub(super) fn parse_line(
         name,
         title,
         formats,
+        look,
     })
 }

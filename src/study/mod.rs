@@ -64,6 +64,7 @@ mod search;
 
 pub use error::{MAX_ERRORS, StudyError};
 pub use parse::Outline;
+pub mod look;
 pub mod plot;
 
 use std::path::{Path, PathBuf};

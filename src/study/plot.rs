@@ -32,8 +32,23 @@ pub use super::plot_spec::{
 use super::plot_spec::{default_name, parse_files};
 
 /// The keys of a `[[plot]]` table.
-const PLOT_KEYS: [&str; 11] = [
-    "kind", "x", "y", "z", "at", "name", "title", "formats", "group", "levels", "colormap",
+const PLOT_KEYS: [&str; 16] = [
+    "kind",
+    "x",
+    "y",
+    "z",
+    "at",
+    "name",
+    "title",
+    "formats",
+    "group",
+    "levels",
+    "colormap",
+    "size",
+    "dpi",
+    "font_size",
+    "line_width",
+    "style",
 ];
 
 /// The study's `[[plot]]` tables, checked: `params` are the varied parameters (with their axes and
@@ -318,7 +333,7 @@ fn parse_plot(
         ));
     }
     let default = default_name(kind, &px.name, &py.name, &z, &at);
-    let (name, title, formats) = parse_files(t, &kind_item, default, specs)?;
+    let (name, title, formats, look) = parse_files(t, &kind_item, default, specs)?;
     Ok(PlotSpec {
         kind,
         x: px.name.clone(),
@@ -331,6 +346,7 @@ fn parse_plot(
         name,
         title,
         formats,
+        look,
     })
 }
 

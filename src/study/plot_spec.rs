@@ -77,6 +77,9 @@ pub struct PlotSpec {
     pub title: Option<String>,
     /// The formats written (`png`, `svg`).
     pub formats: Vec<ImageFormat>,
+    /// The page: `size`, `dpi`, `font_size`, `line_width`, `style`, and `title` (a string, or `false`
+    /// for none).
+    pub look: super::look::Look,
 }
 
 /// A varied parameter, as [`parse_plots`](super::plot::parse_plots) needs it to check a `[[plot]]`.
@@ -333,14 +336,51 @@ fn value_list(values: &[f64]) -> String {
     }
 }
 
-/// The `name` (default `default`), `title` and `formats` of the `[[plot]]` table `t`, whose `kind`
-/// is `kind_item`; `specs` are the plots before it (two plots of one name are an error).
+/// What [`parse_files`] reads: the file name, the title, the formats and the page.
+pub(super) type Files = (String, Option<String>, Vec<ImageFormat>, super::look::Look);
+
+/// The page keys of the `[[plot]]` table `t` (`title` aside): `size` (a string, as `--size`),
+/// `dpi`, `font_size` and `line_width` (numbers, pt), `style` ("screen" or "paper"), each checked
+/// against the range the pictures accept.
+fn parse_look(t: &Table<'_, '_>) -> Result<super::look::Look, DocError> {
+    use super::look::{Look, Size, Style};
+    let mut look = Look::default();
+    if let Some(it) = t.get("size") {
+        look.size = Some(it.as_str()?.parse::<Size>().map_err(|e| it.error(e))?);
+    }
+    if let Some(it) = t.get("style") {
+        look.style = Some(it.as_str()?.parse::<Style>().map_err(|e| it.error(e))?);
+    }
+    for (key, slot) in [
+        ("dpi", &mut look.dpi),
+        ("font_size", &mut look.font_size),
+        ("line_width", &mut look.line_width),
+    ] {
+        if let Some(it) = t.get(key) {
+            *slot = Some(it.as_f64()?);
+        }
+    }
+    if let Some((what, value, rule)) = look.out_of_range() {
+        let key = match what {
+            "dpi" => "dpi",
+            "font size" => "font_size",
+            _ => "line_width",
+        };
+        let it = t.get(key).expect("the key read above");
+        return Err(it.error(format!("{what} {value}: must be {rule}")));
+    }
+    Ok(look)
+}
+
+/// The `name` (default `default`), `title`, `formats` and page ([`parse_look`]) of the `[[plot]]`
+/// table `t`, whose `kind` is `kind_item`; `specs` are the plots before it (two plots of one name
+/// are an error). `title = false` draws none; a title string is drawn in any style.
 pub(super) fn parse_files(
     t: &Table<'_, '_>,
     kind_item: &crate::doc::Item<'_, '_>,
     default: String,
     specs: &[PlotSpec],
-) -> Result<(String, Option<String>, Vec<ImageFormat>), DocError> {
+) -> Result<Files, DocError> {
     let name = match t.get("name") {
         Some(it) => {
             let n = it.as_str()?;
@@ -358,7 +398,22 @@ pub(super) fn parse_files(
         }
         None => default,
     };
-    let title = t.opt_str("title")?.map(str::to_string);
+    let mut look = parse_look(t)?;
+    let title = match t.get("title") {
+        None => None,
+        Some(it) => match it.value() {
+            toml::de::DeValue::Boolean(false) => {
+                look.title = super::look::Title::None;
+                None
+            }
+            toml::de::DeValue::String(_) => {
+                let text = it.as_str()?.to_string();
+                look.title = super::look::Title::Text(text.clone());
+                Some(text)
+            }
+            _ => return Err(it.error("a title is a string, or false for none")),
+        },
+    };
     let formats = match t.get("formats") {
         None => vec![ImageFormat::Png, ImageFormat::Svg],
         Some(it) => {
@@ -391,7 +446,7 @@ pub(super) fn parse_files(
             None => kind_item.error(rule),
         });
     }
-    Ok((name, title, formats))
+    Ok((name, title, formats, look))
 }
 
 /// `surface-<x>-<y>`, `map-<z>-<x>-<y>` or `scatter-[<z>-]<x>-<y>`, then `-<param>-<value>` for each `at`.

@@ -79,7 +79,7 @@ pub(super) fn parse_scatter(
     }
     let z: Vec<String> = names.get(2).cloned().into_iter().collect();
     let default = default_name(PlotKind::Scatter, &names[0], &names[1], &z, &[]);
-    let (name, title, formats) = parse_files(t, &kind_item, default, specs)?;
+    let (name, title, formats, look) = parse_files(t, &kind_item, default, specs)?;
     Ok(PlotSpec {
         kind: PlotKind::Scatter,
         x: names[0].clone(),
@@ -92,5 +92,6 @@ pub(super) fn parse_scatter(
         name,
         title,
         formats,
+        look,
     })
 }

@@ -8,12 +8,16 @@ use super::super::style::{self, GRID_BOLD, GRID_LIGHT, INK};
 use super::super::{DrawResult, Figure, de};
 use super::{decade_label, speed_color};
 use crate::control::FrequencyPoint;
+use crate::plot::Backend;
+use crate::plot::Page;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
 /// The figure: one table per speed.
 pub(super) struct BodeFigure<'a> {
     pub(super) font: &'a Font,
+    /// The page it is drawn on.
+    pub(super) page: &'a Page,
     pub(super) name: &'a str,
     /// "steer torque to lean angle".
     pub(super) what: String,
@@ -36,9 +40,9 @@ fn padded(values: impl Iterator<Item = f64>) -> (f64, f64) {
 }
 
 impl Figure for BodeFigure<'_> {
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
+    fn draw<DB: Backend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
         let sub = format!("Bode plot, {}: frequency ω in rad/s, log scale", self.what);
-        let frame = Frame::open(root, self.font, (1200.0, 800.0), self.name, &sub, &[])?;
+        let frame = Frame::open(root, self.font, self.page, self.name, &sub, &[])?;
         let legend_w = (220.0 * frame.s).max(200.0).round() as i32;
         let (main, side) = frame.with_column(legend_w);
         let (_, h) = main.dim_in_pixel();
@@ -79,7 +83,7 @@ impl Figure for BodeFigure<'_> {
 }
 
 impl BodeFigure<'_> {
-    fn mesh<DB: DrawingBackend>(
+    fn mesh<DB: Backend>(
         &self,
         frame: &Frame<'_, DB>,
         chart: &mut Chart2d<'_, DB>,
@@ -108,7 +112,7 @@ impl BodeFigure<'_> {
             .map_err(de)
     }
 
-    fn draw_lines<DB: DrawingBackend>(
+    fn draw_lines<DB: Backend>(
         &self,
         chart: &Chart2d<'_, DB>,
         y: fn(&FrequencyPoint) -> f64,

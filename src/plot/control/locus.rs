@@ -9,6 +9,8 @@ use super::super::style::{self, GRID_BOLD, GRID_LIGHT, INK, NOTE, ZERO};
 use super::super::{DrawResult, Figure, de};
 use super::speed_color;
 use crate::control::{Branch, C64};
+use crate::plot::Backend;
+use crate::plot::Page;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
@@ -24,6 +26,8 @@ pub(super) struct Panel {
 
 pub(super) struct LocusFigure<'a> {
     pub(super) font: &'a Font,
+    /// The page it is drawn on.
+    pub(super) page: &'a Page,
     pub(super) name: &'a str,
     pub(super) what: String,
     pub(super) panels: Vec<Panel>,
@@ -50,12 +54,12 @@ impl Panel {
 }
 
 impl Figure for LocusFigure<'_> {
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
+    fn draw<DB: Backend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
         let sub = format!(
             "root locus of u = −k·y, {}: closed-loop poles for |k| from 1e-3 to 1e5",
             self.what
         );
-        let frame = Frame::open(root, self.font, (1200.0, 800.0), self.name, &sub, &[])?;
+        let frame = Frame::open(root, self.font, self.page, self.name, &sub, &[])?;
         let legend_w = (230.0 * frame.s).max(210.0).round() as i32;
         let (main, side) = frame.with_column(legend_w);
         let areas = main.split_evenly((1, self.panels.len().max(1)));
@@ -123,7 +127,7 @@ impl Figure for LocusFigure<'_> {
     }
 }
 
-fn draw_panel<DB: DrawingBackend>(
+fn draw_panel<DB: Backend>(
     frame: &Frame<'_, DB>,
     chart: &Chart2d<'_, DB>,
     panel: &Panel,

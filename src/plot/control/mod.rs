@@ -13,7 +13,7 @@ mod poles;
 pub use super::error::{ControlPlotError, MAX_SPEEDS};
 use super::font::Font;
 use super::style;
-use super::{Format, PlotError, check_size, render};
+use super::{Format, Look, Page, PlotError, check_size, render};
 use crate::control::{self, Input, Output, TransferFunction};
 use crate::linear::Matrices;
 use plotters::style::RGBColor;
@@ -28,8 +28,9 @@ pub struct ControlOptions {
     pub input: Input,
     /// The output of the transfer function (and, for [`root_locus`], the quantity fed back).
     pub output: Output,
-    /// Picture size in pixels (width, height); `None`: 1200 × 800. Text scales with it.
-    pub size: Option<(u32, u32)>,
+    /// The page: size, dpi, font size, line width, title (default: the screen style, 1200 × 800
+    /// px).
+    pub look: Look,
     /// The TrueType font file; `None` draws with the embedded DejaVu Sans.
     pub font: Option<PathBuf>,
 }
@@ -39,7 +40,7 @@ impl Default for ControlOptions {
         ControlOptions {
             input: Input::SteerTorque,
             output: Output::Lean,
-            size: None,
+            look: Look::default(),
             font: None,
         }
     }
@@ -50,7 +51,7 @@ impl Default for ControlOptions {
 pub struct ControlInfo {
     /// The file format written.
     pub format: Format,
-    /// Picture size in pixels.
+    /// The PNG's size in pixels at the page's dpi.
     pub size: (u32, u32),
     /// The font file the text was drawn with; `None` for the embedded DejaVu Sans.
     pub font: Option<PathBuf>,
@@ -74,17 +75,18 @@ fn transfer_functions(
         .collect::<Result<_, _>>()?)
 }
 
-/// The checks every control picture makes first (size, format, font).
+/// The checks every control picture makes first (page and size, format, font); `min` is the
+/// smallest layout (px) that holds the figure's text.
 fn prepare(
     opts: &ControlOptions,
     out: &Path,
     min: (u32, u32),
-) -> Result<((u32, u32), Format, Font), PlotError> {
-    let size = opts.size.unwrap_or((1200, 800));
-    check_size(size, min)?;
+) -> Result<(Page, Format, Font), PlotError> {
+    let page = opts.look.page((1200, 800))?;
+    check_size(&page, min)?;
     let format = Format::from_path(out)?;
     let font = Font::load(opts.font.as_deref())?;
-    Ok((size, format, font))
+    Ok((page, format, font))
 }
 
 /// The colour of the `i`-th speed.
@@ -129,7 +131,7 @@ pub fn bode(
     opts: &ControlOptions,
     out: &Path,
 ) -> Result<ControlInfo, PlotError> {
-    let (size, format, font) = prepare(opts, out, (640, 520))?;
+    let (page, format, font) = prepare(opts, out, (480, 400))?;
     let tfs = transfer_functions(m, speeds, opts).map_err(PlotError::Control)?;
     let omegas =
         control::log_frequencies(from, to, count).map_err(|e| PlotError::Control(e.into()))?;
@@ -141,14 +143,15 @@ pub fn bode(
     }
     let fig = bode::BodeFigure {
         font: &font,
+        page: &page,
         name,
         what: io_words(opts.input, opts.output),
         lines,
     };
-    render(&fig, out, size)?;
+    render(&fig, out, &page)?;
     Ok(ControlInfo {
         format,
-        size,
+        size: page.pixels(),
         font: font.path().map(Path::to_path_buf),
     })
 }
@@ -163,7 +166,7 @@ pub fn root_locus(
     opts: &ControlOptions,
     out: &Path,
 ) -> Result<ControlInfo, PlotError> {
-    let (size, format, font) = prepare(opts, out, (640, 420))?;
+    let (page, format, font) = prepare(opts, out, (480, 320))?;
     let tfs = transfer_functions(m, speeds, opts).map_err(PlotError::Control)?;
     let gains = control::gains(1e-3, 1e5, 400);
     let panels = tfs
@@ -181,14 +184,15 @@ pub fn root_locus(
         .collect();
     let fig = locus::LocusFigure {
         font: &font,
+        page: &page,
         name,
         what: io_words(opts.input, opts.output),
         panels,
     };
-    render(&fig, out, size)?;
+    render(&fig, out, &page)?;
     Ok(ControlInfo {
         format,
-        size,
+        size: page.pixels(),
         font: font.path().map(Path::to_path_buf),
     })
 }
@@ -204,7 +208,7 @@ pub fn poles(
     opts: &ControlOptions,
     out: &Path,
 ) -> Result<(ControlInfo, PolesData), PlotError> {
-    let (size, format, font) = prepare(opts, out, (640, 420))?;
+    let (page, format, font) = prepare(opts, out, (480, 320))?;
     if !(lo.is_finite() && hi.is_finite() && lo < hi && count >= 2) {
         return Err(PlotError::Speeds {
             min: lo,
@@ -216,15 +220,16 @@ pub fn poles(
         .map_err(|e| PlotError::Control(e.into()))?;
     let fig = poles::PolesFigure {
         font: &font,
+        page: &page,
         name,
         what: io_words(opts.input, opts.output),
         data: &data,
     };
-    render(&fig, out, size)?;
+    render(&fig, out, &page)?;
     Ok((
         ControlInfo {
             format,
-            size,
+            size: page.pixels(),
             font: font.path().map(Path::to_path_buf),
         },
         data,

@@ -10,6 +10,8 @@ use super::super::{DrawResult, Figure, de};
 use crate::control::{self, C64, ControlError, Input, Output};
 use crate::eigen::{self, Mode};
 use crate::linear::Matrices;
+use crate::plot::Backend;
+use crate::plot::Page;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
@@ -64,13 +66,15 @@ impl PolesData {
 
 pub(super) struct PolesFigure<'a> {
     pub(super) font: &'a Font,
+    /// The page it is drawn on.
+    pub(super) page: &'a Page,
     pub(super) name: &'a str,
     pub(super) what: String,
     pub(super) data: &'a PolesData,
 }
 
 impl Figure for PolesFigure<'_> {
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
+    fn draw<DB: Backend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
         let d = self.data;
         let (lo, hi) = (d.speeds[0], d.speeds[d.speeds.len() - 1]);
         let sub = format!(
@@ -86,14 +90,7 @@ impl Figure for PolesFigure<'_> {
                 WINDOW.0, WINDOW.1
             )
         });
-        let frame = Frame::open(
-            root,
-            self.font,
-            (1200.0, 800.0),
-            self.name,
-            &sub,
-            note.as_slice(),
-        )?;
+        let frame = Frame::open(root, self.font, self.page, self.name, &sub, note.as_slice())?;
         let legend_w = (320.0 * frame.s).max(280.0).round() as i32;
         let (main, side) = frame.with_column(legend_w);
         let margins = Margins::new([8, 28, 14, 10], frame.sz, (4.6, 3.8));

@@ -9,6 +9,7 @@ use super::draw::{AXIS, Arrow, Sheet};
 use super::labels::Placer;
 use super::scene::FORK;
 use super::shapes::{Boxed, deg, dimension};
+use crate::plot::Backend;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use std::f64::consts::PI;
@@ -26,7 +27,7 @@ fn text_box((tw, th): (i32, i32)) -> impl Fn((i32, i32)) -> Boxed {
     }
 }
 
-impl<DB: DrawingBackend> Sheet<'_, '_, '_, DB> {
+impl<DB: Backend> Sheet<'_, '_, '_, DB> {
     /// The size (px) of `text` in the style `st`.
     fn size_of(
         &self,

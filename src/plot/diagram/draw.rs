@@ -9,11 +9,12 @@ use super::super::font::Font;
 use super::super::frame::{Chart2d, Frame, Margins, Mesh, Sizes};
 use super::super::legend::{self, Entry, Symbol};
 use super::super::style::{self, GRID_LIGHT, NOTE};
-use super::super::{DrawResult, Figure, de};
+use super::super::{DrawResult, Figure, Page, de};
 use super::Inertia;
 use super::labels::{Placed, Placer};
 use super::scene::{FORK, Scene};
 use super::shapes::{Boxed, WHEEL, coordinate_frame, deg, dotted, ring};
+use crate::plot::Backend;
 use crate::plot::DrawError;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -45,10 +46,12 @@ pub(super) struct DiagramFigure<'a> {
     pub(super) inertia: Inertia,
     /// The labels as placed by the last drawing, and the plotting area (pixels), for the tests.
     pub(super) labels: RefCell<(Vec<Placed>, Option<Boxed>)>,
+    /// The page it is drawn on.
+    pub(super) page: &'a Page,
 }
 
 impl Figure for DiagramFigure<'_> {
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
+    fn draw<DB: Backend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
         let sc = self.scene;
         let warnings: Vec<String> = sc
             .warnings
@@ -58,7 +61,7 @@ impl Figure for DiagramFigure<'_> {
         let frame = Frame::open(
             root,
             self.font,
-            (1200.0, 800.0),
+            self.page,
             self.name,
             &subtitle(sc),
             &warnings,
@@ -183,7 +186,7 @@ impl View {
 }
 
 /// The ground (shaded below y = 0, under the grid), the grid and axes, then the ground line.
-fn draw_ground_and_grid<DB: DrawingBackend>(
+fn draw_ground_and_grid<DB: Backend>(
     frame: &Frame<'_, DB>,
     chart: &mut Chart2d<'_, DB>,
     view: &View,
@@ -219,7 +222,7 @@ fn draw_ground_and_grid<DB: DrawingBackend>(
 }
 
 /// The scene on its chart: what the drawing steps after the grid share.
-pub(super) struct Sheet<'f, 'a, 'c, DB: DrawingBackend> {
+pub(super) struct Sheet<'f, 'a, 'c, DB: Backend> {
     pub(super) frame: &'f Frame<'a, DB>,
     pub(super) scene: &'f Scene,
     pub(super) chart: &'f Chart2d<'c, DB>,
@@ -227,7 +230,7 @@ pub(super) struct Sheet<'f, 'a, 'c, DB: DrawingBackend> {
     ellipses: bool,
 }
 
-impl<DB: DrawingBackend> Sheet<'_, '_, '_, DB> {
+impl<DB: Backend> Sheet<'_, '_, '_, DB> {
     /// A point of the scene (m) in pixels.
     pub(super) fn px(&self, p: (f64, f64)) -> (i32, i32) {
         self.chart.backend_coord(&p)
@@ -555,7 +558,7 @@ fn note_lines(sc: &Scene, ellipses: bool) -> Vec<String> {
 
 /// The note on reading the bodies, in the legend column `side` under the legend `entries` drawn from
 /// the pixel row `top`.
-fn draw_note<DB: DrawingBackend>(
+fn draw_note<DB: Backend>(
     frame: &Frame<'_, DB>,
     side: &DrawingArea<DB, Shift>,
     entries: &[Entry],

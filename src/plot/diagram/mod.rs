@@ -45,7 +45,7 @@ mod tests;
 mod warnings;
 
 use super::font::Font;
-use super::{Format, PlotError, check_size, render};
+use super::{Format, Look, PlotError, check_size, render};
 use crate::bike::Bike;
 use draw::DiagramFigure;
 use scene::Scene;
@@ -72,8 +72,9 @@ pub struct DiagramOptions {
     /// Also draw the xy frame (at the rear contact) and the steer-axis frame uv (where the steer axis
     /// meets the ground), as JBike6's "show axes" setting did.
     pub axes: bool,
-    /// Picture size in pixels (width, height); `None`: 1200 × 800. Text scales with the size.
-    pub size: Option<(u32, u32)>,
+    /// The page: size, dpi, font size, line width, title (default: the screen style, 1200 × 800
+    /// px).
+    pub look: Look,
     /// The TrueType font file; `None` draws with the embedded DejaVu Sans.
     pub font: Option<PathBuf>,
 }
@@ -83,7 +84,7 @@ pub struct DiagramOptions {
 pub struct DiagramInfo {
     /// The file format written.
     pub format: Format,
-    /// Picture size in pixels (width, height).
+    /// The PNG's size in pixels (width, height) at the page's dpi.
     pub size: (u32, u32),
     /// The font file the text was drawn with; `None` for the embedded DejaVu Sans.
     pub font: Option<PathBuf>,
@@ -127,12 +128,12 @@ pub fn rim_inner_radius(r: f64, m: f64) -> f64 {
 /// The bike diagram of `bike`, written to `out` (`.png` or `.svg`), titled with the bike's name (see the
 /// module documentation for what it shows).
 ///
-/// Errors: [`PlotError::Format`], [`PlotError::Size`] (smaller than 640 × 420), [`PlotError::NoFont`] or
+/// Errors: [`PlotError::Format`], [`PlotError::Size`] (smaller than 480 × 320 layout pixels, i.e. 28 × 19 font sizes), [`PlotError::NoFont`] or
 /// [`PlotError::BadFont`], [`PlotError::NoData`] for a bike whose wheelbase or steer-axis tilt is not
 /// finite, [`PlotError::Draw`].
 pub fn diagram(bike: &Bike, opts: &DiagramOptions, out: &Path) -> Result<DiagramInfo, PlotError> {
-    let size = opts.size.unwrap_or((1200, 800));
-    check_size(size, (640, 420))?;
+    let page = opts.look.page((1200, 800))?;
+    check_size(&page, (480, 320))?;
     let format = Format::from_path(out)?;
     let font = Font::load(opts.font.as_deref())?;
     let scene = Scene::new(bike);
@@ -146,11 +147,12 @@ pub fn diagram(bike: &Bike, opts: &DiagramOptions, out: &Path) -> Result<Diagram
         axes: opts.axes,
         inertia: opts.inertia,
         labels: Default::default(),
+        page: &page,
     };
-    render(&fig, out, size)?;
+    render(&fig, out, &page)?;
     Ok(DiagramInfo {
         format,
-        size,
+        size: page.pixels(),
         font: font.path().map(Path::to_path_buf),
         warnings: scene.warnings.clone(),
     })

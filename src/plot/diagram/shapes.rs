@@ -4,6 +4,7 @@
 
 use super::super::style;
 use super::super::{DrawResult, de};
+use crate::plot::Backend;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::f64::consts::PI;
@@ -39,7 +40,7 @@ impl Boxed {
 
 /// A filled ring (annulus) centred on `c` (pixels) between radii `ri` and `ro` (pixels), as one
 /// polygon: the outer circle, then the inner one backwards, joined by a cut of no width.
-pub(super) fn ring<DB: DrawingBackend>(
+pub(super) fn ring<DB: Backend>(
     root: &DrawingArea<DB, Shift>,
     c: (i32, i32),
     ro: f64,
@@ -64,7 +65,7 @@ pub(super) fn ring<DB: DrawingBackend>(
 }
 
 /// A dotted line from `a` to `b` (pixels), dots `gap` pixels apart.
-pub(super) fn dotted<DB: DrawingBackend>(
+pub(super) fn dotted<DB: Backend>(
     root: &DrawingArea<DB, Shift>,
     a: (i32, i32),
     b: (i32, i32),
@@ -84,7 +85,7 @@ pub(super) fn dotted<DB: DrawingBackend>(
 
 /// A horizontal dimension line at pixel row `y` between the columns `x` (either order), with arrow
 /// heads and thin extension lines up to the ground row `ground`.
-pub(super) fn dimension<DB: DrawingBackend>(
+pub(super) fn dimension<DB: Backend>(
     root: &DrawingArea<DB, Shift>,
     x: (i32, i32),
     y: i32,
@@ -114,7 +115,7 @@ pub(super) fn dimension<DB: DrawingBackend>(
 
 /// A coordinate frame: two arrows of `len` pixels from `o` along the unit vectors (y up); returns
 /// their tips (the names are placed with the other labels).
-pub(super) fn coordinate_frame<DB: DrawingBackend>(
+pub(super) fn coordinate_frame<DB: Backend>(
     root: &DrawingArea<DB, Shift>,
     o: (i32, i32),
     axes: [((f64, f64), &str); 2],

@@ -72,10 +72,9 @@ fn drawn_at(
     opts: &DiagramOptions,
     size: (u32, u32),
 ) -> Option<(String, Vec<labels::Placed>, shapes::Boxed)> {
-    use super::super::Figure;
-    use plotters::prelude::*;
     let font = Font::load(None).ok()?;
     let scene = Scene::new(bike);
+    let page = super::super::Page::screen(size);
     let fig = DiagramFigure {
         scene: &scene,
         font: &font,
@@ -83,15 +82,9 @@ fn drawn_at(
         axes: opts.axes,
         inertia: opts.inertia,
         labels: Default::default(),
+        page: &page,
     };
-    let mut svg = String::new();
-    {
-        let root = super::super::text::XmlText::new(SVGBackend::with_string(&mut svg, size))
-            .into_drawing_area();
-        root.fill(&WHITE).unwrap();
-        fig.draw(&root).unwrap();
-        root.present().unwrap();
-    }
+    let svg = super::super::scene(&fig, &page).unwrap();
     let (placed, area) = fig.labels.into_inner();
     Some((svg, placed, area.expect("the plotting area")))
 }

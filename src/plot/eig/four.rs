@@ -12,6 +12,7 @@ use super::data::{Data, Pt};
 use super::layers::{Look, draw_eigenvalues, draw_hzero, draw_speed_view, mesh};
 use super::lines::{Branch, Dash, branches, draw_branches, sparse};
 use crate::eigen::Mode;
+use crate::plot::Backend;
 use crate::plot::DrawError;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -29,9 +30,9 @@ pub(super) struct Eig4Figure<'a> {
 }
 
 impl Figure for Eig4Figure<'_> {
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
+    fn draw<DB: Backend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
         let data = &self.plot.p.data;
-        let frame = self.plot.open(root, (1600.0, 1200.0))?;
+        let frame = self.plot.open(root)?;
         let sz = frame.sz;
         let entries = data.legend(frame.font, false, true);
         let legend_w = balanced_width(&frame, &entries)?;
@@ -62,7 +63,7 @@ impl Figure for Eig4Figure<'_> {
 
 /// The narrowest width (px, at most the band's) that wraps `entries` into as few rows as the band's
 /// width does, so no row holds a lone entry the others could share.
-fn balanced_width<DB: DrawingBackend>(
+fn balanced_width<DB: Backend>(
     frame: &Frame<'_, DB>,
     entries: &[super::super::legend::Entry],
 ) -> Result<i32, DrawError> {
@@ -76,7 +77,7 @@ fn balanced_width<DB: DrawingBackend>(
 }
 
 /// What the four views share: the frame, the data, the chart margins, the axes and the marker size.
-struct Views<'f, 'a, DB: DrawingBackend> {
+struct Views<'f, 'a, DB: Backend> {
     frame: &'f Frame<'a, DB>,
     data: &'f Data,
     margins: Margins,
@@ -90,7 +91,7 @@ struct Views<'f, 'a, DB: DrawingBackend> {
     look: Look,
 }
 
-impl<DB: DrawingBackend> Views<'_, '_, DB> {
+impl<DB: Backend> Views<'_, '_, DB> {
     /// Draws a view's caption, centred in a strip at the top of its panel; returns the rest.
     fn caption(
         &self,

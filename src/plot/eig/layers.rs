@@ -10,6 +10,7 @@ use super::super::{DrawResult, de};
 use super::clip::inside;
 use super::data::{Data, Pt};
 use super::lines::{Branch, Dash, branches, draw_branches, join_double_roots};
+use crate::plot::Backend;
 use crate::plot::DrawError;
 use crate::stability::DoubleRoot;
 use plotters::coord::Shift;
@@ -27,7 +28,7 @@ pub(super) fn mesh<'t>(x_desc: &'t str, y_desc: &'t str) -> Mesh<'t> {
 
 /// The background of a chart against speed (ranges `x`, `y`): the stable speeds shaded, the grid
 /// and axes (`y_desc` on y), the zero line and the critical-speed lines.
-pub(super) fn draw_speed_view<DB: DrawingBackend>(
+pub(super) fn draw_speed_view<DB: Backend>(
     frame: &Frame<'_, DB>,
     chart: &mut Chart2d<'_, DB>,
     data: &Data,
@@ -54,7 +55,7 @@ pub(super) struct Look {
 /// `double_at(d)`, and the diamonds of the double roots, those inside the ranges `x`, `y` of the
 /// chart. Returns the branches drawn (pixels), for the curve labels.
 #[allow(clippy::too_many_arguments)]
-pub(super) fn draw_eigenvalues<'c, DB: DrawingBackend + 'c>(
+pub(super) fn draw_eigenvalues<'c, DB: Backend + 'c>(
     root: &DrawingArea<DB, Shift>,
     chart: &mut Chart2d<'c, DB>,
     data: &Data,
@@ -111,7 +112,7 @@ pub(super) fn draw_eigenvalues<'c, DB: DrawingBackend + 'c>(
 }
 
 /// Shading of the stable speeds, clipped to the chart.
-pub(super) fn draw_stable<DB: DrawingBackend>(
+pub(super) fn draw_stable<DB: Backend>(
     chart: &mut Chart2d<'_, DB>,
     data: &Data,
     x: (f64, f64),
@@ -126,7 +127,7 @@ pub(super) fn draw_stable<DB: DrawingBackend>(
 }
 
 /// Horizontal line y = 0 (when in range).
-pub(super) fn draw_hzero<DB: DrawingBackend>(
+pub(super) fn draw_hzero<DB: Backend>(
     chart: &mut Chart2d<'_, DB>,
     x: (f64, f64),
     y: (f64, f64),
@@ -144,7 +145,7 @@ pub(super) fn draw_hzero<DB: DrawingBackend>(
 
 /// The weave, capsize and double-root speeds of `data` as vertical lines over the chart's height,
 /// the weave and capsize lines in the line style `dash`.
-pub(super) fn draw_speed_lines<DB: DrawingBackend>(
+pub(super) fn draw_speed_lines<DB: Backend>(
     root: &DrawingArea<DB, Shift>,
     chart: &mut Chart2d<'_, DB>,
     data: &Data,
@@ -179,7 +180,7 @@ pub(super) fn draw_speed_lines<DB: DrawingBackend>(
 }
 
 /// Diamonds at the double roots (v, s) shown in the chart.
-fn draw_double_markers<DB: DrawingBackend>(
+fn draw_double_markers<DB: Backend>(
     root: &DrawingArea<DB, Shift>,
     chart: &Chart2d<'_, DB>,
     pts: impl Iterator<Item = (f64, f64)>,

@@ -7,6 +7,7 @@ use super::super::style;
 use super::super::{DrawResult, de};
 use super::data::Pt;
 use crate::eigen::Mode;
+use crate::plot::Backend;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
@@ -139,7 +140,7 @@ impl Dash {
     }
 
     /// Draws the polyline `pts` (absolute pixels) in this style.
-    pub(super) fn draw<DB: DrawingBackend>(
+    pub(super) fn draw<DB: Backend>(
         self,
         root: &DrawingArea<DB, Shift>,
         pts: &[(i32, i32)],
@@ -163,7 +164,7 @@ impl Dash {
 /// Draws `branches` (whose points `to_px` maps to absolute pixels) in their modes' colours, `width`
 /// px wide, in the line style `dash`; with `markers`, a dot (real) or ring (complex) of radius `r`
 /// at every point, and always at a branch of one point.
-pub(super) fn draw_branches<DB: DrawingBackend, C>(
+pub(super) fn draw_branches<DB: Backend, C>(
     root: &DrawingArea<DB, Shift>,
     branches: &[Branch<C>],
     to_px: impl Fn(&C) -> (i32, i32),

@@ -17,14 +17,15 @@ pub use data::SpeedRange;
 
 use super::font::Font;
 use super::frame::Frame;
-use super::{Format, PlotError, check_size, render};
+use super::{Format, Look, Page, PlotError, check_size, render};
 use crate::linear::Matrices;
+use crate::plot::Backend;
 use crate::plot::DrawError;
 use clip::Clip;
 use data::Data;
 use four::Eig4Figure;
 use plotters::coord::Shift;
-use plotters::prelude::{DrawingArea, DrawingBackend};
+use plotters::prelude::DrawingArea;
 use std::path::{Path, PathBuf};
 use v_re::EigFigure;
 
@@ -40,9 +41,9 @@ pub struct EigOptions {
     /// which shows the weave and capsize region of an ordinary bicycle while the castor mode, far
     /// below at higher speeds, would squash it.
     pub window: Option<(f64, f64)>,
-    /// Picture size in pixels (width, height); `None`: 1200 × 800 for [`eig`], 1600 × 1200 for
-    /// [`eig4`]. Text scales with the size.
-    pub size: Option<(u32, u32)>,
+    /// The page: size, dpi, font size, line width, title (default: the screen style, 1200 × 800
+    /// px for [`eig`], 1600 × 1200 for [`eig4`]).
+    pub look: Look,
     /// The TrueType font file; `None` draws with the embedded DejaVu Sans.
     pub font: Option<PathBuf>,
     /// A marker at every sample too (without it, only where the samples are sparse).
@@ -59,7 +60,7 @@ impl Default for EigOptions {
         EigOptions {
             imag: false,
             window: Some((-10.0, 10.0)),
-            size: None,
+            look: Look::default(),
             font: None,
             markers: false,
             legend: false,
@@ -73,7 +74,7 @@ impl Default for EigOptions {
 pub struct PlotInfo {
     /// The file format written.
     pub format: Format,
-    /// Picture size in pixels (width, height).
+    /// The PNG's size in pixels (width, height) at the page's dpi.
     pub size: (u32, u32),
     /// The font file the text was drawn with; `None` for the embedded DejaVu Sans.
     pub font: Option<PathBuf>,
@@ -117,11 +118,10 @@ pub fn eig_overlay(
     opts: &EigOptions,
     out: &Path,
 ) -> Result<PlotInfo, PlotError> {
-    let size = opts.size.unwrap_or((1200, 800));
     let Some(((m, _), rest)) = bikes.split_first() else {
         return Err(PlotError::NoData);
     };
-    let p = prepare(m, speeds, opts, out, size, (640, 420))?;
+    let p = prepare(m, speeds, opts, out, (1200, 800), (640, 420))?;
     let mut others = Vec::with_capacity(rest.len());
     for (m, _) in rest {
         others.push(Data::new(m, speeds)?);
@@ -142,8 +142,8 @@ pub fn eig_overlay(
         symbols: opts.legend,
         yr,
     };
-    render(&fig, out, size)?;
-    Ok(p.info(size, yr, clip.hidden))
+    render(&fig, out, &p.page)?;
+    Ok(p.info(yr, clip.hidden))
 }
 
 /// JBike6's four eigenvalue views in one 2 × 2 figure, written to `out` (`.png` or `.svg`), titled
@@ -163,8 +163,7 @@ pub fn eig4(
     opts: &EigOptions,
     out: &Path,
 ) -> Result<PlotInfo, PlotError> {
-    let size = opts.size.unwrap_or((1600, 1200));
-    let p = prepare(m, speeds, opts, out, size, (900, 700))?;
+    let p = prepare(m, speeds, opts, out, (1600, 1200), (900, 700))?;
     let (rer, imr, clip) = clip::eig4_axes(&p.data, p.window);
     let fig = Eig4Figure {
         plot: Plot {
@@ -177,35 +176,39 @@ pub fn eig4(
         rer,
         imr,
     };
-    render(&fig, out, size)?;
-    Ok(p.info(size, rer, clip.hidden))
+    render(&fig, out, &p.page)?;
+    Ok(p.info(rer, clip.hidden))
 }
 
 /// What both eigenvalue plots need once their inputs are checked.
 struct Prepared {
+    page: Page,
     format: Format,
     window: Option<(f64, f64)>,
     font: Font,
     data: Data,
 }
 
-/// The checks both eigenvalue plots make before drawing, in their documented order (size, format,
-/// speeds, window, font, data), so an error writes nothing.
+/// The checks both eigenvalue plots make before drawing, in their documented order (page and size,
+/// format, speeds, window, font, data), so an error writes nothing; `reference` is the figure's
+/// screen size, `min_size` the smallest layout (px) that holds its text.
 fn prepare(
     m: &Matrices,
     speeds: &SpeedRange,
     opts: &EigOptions,
     out: &Path,
-    size: (u32, u32),
+    reference: (u32, u32),
     min_size: (u32, u32),
 ) -> Result<Prepared, PlotError> {
-    check_size(size, min_size)?;
+    let page = opts.look.page(reference)?;
+    check_size(&page, min_size)?;
     let format = Format::from_path(out)?;
     speeds.check()?;
     let window = checked_window(opts.window)?;
     let font = Font::load(opts.font.as_deref())?;
     let data = Data::new(m, speeds)?;
     Ok(Prepared {
+        page,
         format,
         window,
         font,
@@ -223,12 +226,12 @@ fn checked_window(w: Option<(f64, f64)>) -> Result<Option<(f64, f64)>, PlotError
 }
 
 impl Prepared {
-    /// What was drawn, for a picture of `size` whose Re λ axis is `value_range` and which left
-    /// `hidden` values out.
-    fn info(&self, size: (u32, u32), value_range: (f64, f64), hidden: usize) -> PlotInfo {
+    /// What was drawn, for a picture whose Re λ axis is `value_range` and which left `hidden`
+    /// values out.
+    fn info(&self, value_range: (f64, f64), hidden: usize) -> PlotInfo {
         PlotInfo {
             format: self.format,
-            size,
+            size: self.page.pixels(),
             font: self.font.path().map(Path::to_path_buf),
             value_range,
             hidden,
@@ -245,14 +248,12 @@ struct Plot<'a> {
 }
 
 impl Plot<'_> {
-    /// Opens the frame of a figure whose text is sized for `reference` (px): the title line and
-    /// the subtitle, if any.
-    fn open<'r, DB: DrawingBackend>(
+    /// Opens the frame of the figure: the title line and the subtitle, if any.
+    fn open<'r, DB: Backend>(
         &'r self,
         root: &'r DrawingArea<DB, Shift>,
-        reference: (f64, f64),
     ) -> Result<Frame<'r, DB>, DrawError> {
-        Frame::open_lines(root, &self.p.font, reference, self.name, self.subtitle)
+        Frame::open_lines(root, &self.p.font, &self.p.page, self.name, self.subtitle)
     }
 
     /// The note on what the window clipped, if anything.

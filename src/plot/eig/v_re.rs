@@ -14,6 +14,7 @@ use super::layers::{Look, draw_eigenvalues, draw_hzero, draw_speed_lines, draw_s
 use super::lines::{Branch, Dash, sparse};
 use super::tags::{self, Obstacles, Wanted};
 use crate::eigen::Mode;
+use crate::plot::Backend;
 use crate::plot::DrawError;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -40,8 +41,8 @@ pub(super) struct EigFigure<'a> {
 }
 
 impl Figure for EigFigure<'_> {
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
-        let frame = self.plot.open(root, (1200.0, 800.0))?;
+    fn draw<DB: Backend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
+        let frame = self.plot.open(root)?;
         let sz = frame.sz;
         let note = self.plot.note();
         let entries = if self.legend {
@@ -118,7 +119,7 @@ impl EigFigure<'_> {
 
     /// The chart: the speed view, |Im λ| with `imag`, the eigenvalues and the double roots, of every
     /// bike; returns the branches drawn (pixels) with their bikes' indices.
-    fn draw_chart<'c, DB: DrawingBackend + 'c>(
+    fn draw_chart<'c, DB: Backend + 'c>(
         &self,
         frame: &Frame<'_, DB>,
         chart: &mut Chart2d<'c, DB>,
@@ -161,7 +162,7 @@ impl EigFigure<'_> {
     }
 
     /// The modes' names on the first bike's curves, clear of every curve and line.
-    fn draw_tags<DB: DrawingBackend>(
+    fn draw_tags<DB: Backend>(
         &self,
         frame: &Frame<'_, DB>,
         chart: &Chart2d<'_, DB>,
@@ -232,7 +233,7 @@ impl EigFigure<'_> {
 
     /// The legend below the plot: the bikes of an overlay with their line styles, and with
     /// `--legend` what the symbols mean.
-    fn legend_entries<DB: DrawingBackend>(&self, frame: &Frame<'_, DB>) -> Vec<Entry> {
+    fn legend_entries<DB: Backend>(&self, frame: &Frame<'_, DB>) -> Vec<Entry> {
         let l = frame.font.lambda();
         let mut e = Vec::new();
         if self.bikes.len() > 1 {
@@ -285,7 +286,7 @@ impl EigFigure<'_> {
 
 /// |Im λ| of each mode's complex pairs as dashed curves (in an overlay, in the bike's line style and
 /// a lighter colour), broken where the pair is real or clipped.
-fn draw_abs_im<DB: DrawingBackend>(
+fn draw_abs_im<DB: Backend>(
     root: &DrawingArea<DB, Shift>,
     chart: &Chart2d<'_, DB>,
     data: &Data,
@@ -339,7 +340,7 @@ struct LabelStrip {
 impl LabelStrip {
     /// Measures and places the labels of the critical speeds `marked` over the plot columns `cols` of a
     /// chart of speeds `xr`.
-    fn place<DB: DrawingBackend>(
+    fn place<DB: Backend>(
         frame: &Frame<'_, DB>,
         marked: &[(f64, String, Symbol)],
         (px0, px1): (i32, i32),
@@ -386,7 +387,7 @@ impl LabelStrip {
 
     /// Draws the labels and their leaders (absolute pixels on the root) down to the lines of `chart`
     /// at the value `top` (the top of the y range); the strip ends at the pixel row `strip_bottom`.
-    fn draw<DB: DrawingBackend>(
+    fn draw<DB: Backend>(
         &self,
         frame: &Frame<'_, DB>,
         chart: &Chart2d<'_, DB>,

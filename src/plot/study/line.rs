@@ -4,6 +4,8 @@
 
 use super::{PlotError, PlotSpec, ResultTable, Status, column_label, slice_error, unit_of};
 use crate::analysis::col;
+use crate::plot::Backend;
+use crate::plot::Page;
 use crate::plot::font::Font;
 use crate::plot::frame::{Frame, Margins, Mesh};
 use crate::plot::legend::{Entry, Symbol};
@@ -161,10 +163,12 @@ pub(super) struct LineFigure<'a> {
     pub(super) spec: &'a PlotSpec,
     pub(super) series: &'a [Series],
     pub(super) font: &'a Font,
+    /// The page it is drawn on.
+    pub(super) page: &'a Page,
 }
 
 impl Figure for LineFigure<'_> {
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
+    fn draw<DB: Backend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
         let (table, spec, font) = (self.table, self.spec, self.font);
         let x_desc = column_label(&spec.x, unit_of(table, &spec.x), font);
         let y_desc = self.y_label();
@@ -174,7 +178,7 @@ impl Figure for LineFigure<'_> {
             super::pretty_name(&spec.x, font)
         );
         let (title, sub) = self.titles(&what);
-        let frame = Frame::open(root, font, (1200.0, 800.0), &title, &sub, &[])?;
+        let frame = Frame::open(root, font, self.page, &title, &sub, &[])?;
         let entries = self.entries();
         let band_h = frame.band_legend_height(&entries)? + 12;
         let area = frame.above_band(band_h);
@@ -440,6 +444,7 @@ mod tests {
             at: at.iter().map(|(p, v)| (p.to_string(), *v)).collect(),
             name: "l".into(),
             title: None,
+            look: Default::default(),
             formats: vec![ImageFormat::Svg],
         }
     }

@@ -3,7 +3,9 @@
 
 use super::{PlotSpec, ResultTable, Slice, Status, column_label, titles, unit_of};
 use crate::analysis::col;
+use crate::plot::Backend;
 use crate::plot::DrawError;
+use crate::plot::Page;
 use crate::plot::contour;
 use crate::plot::font::Font;
 use crate::plot::frame::{Chart2d, Frame, Margins, Mesh};
@@ -43,15 +45,17 @@ pub(super) struct MapFigure<'a> {
     pub(super) spec: &'a PlotSpec,
     pub(super) slice: &'a Slice,
     pub(super) font: &'a Font,
+    /// The page it is drawn on.
+    pub(super) page: &'a Page,
 }
 
 impl Figure for MapFigure<'_> {
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
+    fn draw<DB: Backend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
         let (table, spec, sl, font) = (self.table, self.spec, self.slice, self.font);
         let zname = spec.z[0].as_str();
         let zlabel = column_label(zname, unit_of(table, zname), font);
         let (title, sub) = titles(table, spec, sl, font, &format!("map of {zlabel}"));
-        let frame = Frame::open(root, font, (1200.0, 800.0), &title, &sub, &[])?;
+        let frame = Frame::open(root, font, self.page, &title, &sub, &[])?;
         let sz = frame.sz;
         let scale = self.colour_scale(zname);
         let entries = self.legend_entries(&scale);
@@ -240,7 +244,7 @@ impl MapFigure<'_> {
 
     /// The cells between the edges `ex`, `ey`, a row at a time, neighbours of one colour merged into
     /// one rectangle; then the invalid and failed designs, hatched.
-    fn draw_cells<DB: DrawingBackend>(
+    fn draw_cells<DB: Backend>(
         &self,
         frame: &Frame<'_, DB>,
         chart: &mut Chart2d<'_, DB>,
@@ -296,7 +300,7 @@ impl MapFigure<'_> {
 
     /// The weave (solid) and capsize (dashed) speed contours, each over a white halo, at round
     /// levels; returns them with their values waiting to be placed.
-    fn draw_speed_contours<DB: DrawingBackend>(
+    fn draw_speed_contours<DB: Backend>(
         &self,
         frame: &Frame<'_, DB>,
         chart: &Chart2d<'_, DB>,
@@ -364,7 +368,7 @@ impl MapFigure<'_> {
 
     /// The outline of the stable region (stable width > 0), over a white halo, when the table has the
     /// stable width; it joins the lines the values avoid.
-    fn draw_stable_outline<DB: DrawingBackend>(
+    fn draw_stable_outline<DB: Backend>(
         &self,
         frame: &Frame<'_, DB>,
         chart: &Chart2d<'_, DB>,
@@ -410,7 +414,7 @@ struct Lines {
 
 /// The contour values, each on the longest piece of its contour, where it covers no other line or
 /// value, on a white box.
-fn draw_contour_values<DB: DrawingBackend>(frame: &Frame<'_, DB>, lines: &Lines) -> DrawResult {
+fn draw_contour_values<DB: Backend>(frame: &Frame<'_, DB>, lines: &Lines) -> DrawResult {
     let (root, font, sz) = (frame.root, frame.font, frame.sz);
     let mut boxes: Vec<(i32, i32, i32, i32)> = Vec::new();
     for (id, text, color, px) in lines.pending.iter().filter(|p| !p.1.is_empty()) {
@@ -454,7 +458,7 @@ fn draw_contour_values<DB: DrawingBackend>(frame: &Frame<'_, DB>, lines: &Lines)
 
 /// The colour bar in the column `bar`, as high as the chart's plot area, with its ticks and the
 /// scale's name `zlabel` reading upwards right of them.
-fn draw_colour_bar<DB: DrawingBackend>(
+fn draw_colour_bar<DB: Backend>(
     frame: &Frame<'_, DB>,
     chart: &Chart2d<'_, DB>,
     bar: &DrawingArea<DB, Shift>,
@@ -480,7 +484,7 @@ fn draw_colour_bar<DB: DrawingBackend>(
 /// A colour bar in the column `bar` from pixel row `top` (the value `hi`) to `bottom` (`lo`): the
 /// strip of `colour` (t from 0 at `lo` to 1 at `hi`), the values `ticks` marked, and `label` reading
 /// upwards right of them. Maps, scatters and surfaces draw their bars with it.
-pub(super) fn colour_bar<DB: DrawingBackend>(
+pub(super) fn colour_bar<DB: Backend>(
     frame: &Frame<'_, DB>,
     bar: &DrawingArea<DB, Shift>,
     (top, bottom): (i32, i32),
@@ -562,7 +566,7 @@ fn point_along(p: &[(i32, i32)], d: f64) -> (i32, i32) {
 
 /// A colour bar's strip from `top` (t = 1) to `bottom` (t = 0), one pixel row a colour of `colour`,
 /// outlined.
-pub(super) fn colour_strip<DB: DrawingBackend>(
+pub(super) fn colour_strip<DB: Backend>(
     root: &DrawingArea<DB, Shift>,
     (x0, x1): (i32, i32),
     (top, bottom): (i32, i32),

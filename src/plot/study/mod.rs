@@ -304,6 +304,19 @@ pub fn draw(
                 Format::Pdf => "pdf",
             };
             let path = out_dir.join(format!("{}.{ext}", spec.name));
+            let reference = match spec.kind {
+                PlotKind::Line => (1200, 800),
+                _ => (1200, 900),
+            };
+            let page = spec.look.page(reference).map_err(|e| PlotError::Slice {
+                plot: spec.name.clone(),
+                reason: e.to_string(),
+            })?;
+            super::check_size(&page, (480, 360)).map_err(|e| PlotError::Slice {
+                plot: spec.name.clone(),
+                reason: e.to_string(),
+            })?;
+            let page = &page;
             match (spec.kind, slice) {
                 (PlotKind::Line, _) => render(
                     &LineFigure {
@@ -311,18 +324,20 @@ pub fn draw(
                         spec,
                         series: lines.as_deref().unwrap_or(&[]),
                         font: &font,
+                        page,
                     },
                     &path,
-                    (1200, 800),
+                    page,
                 )?,
                 (PlotKind::Scatter, _) | (_, None) => render(
                     &ScatterFigure {
                         table,
                         spec,
                         font: &font,
+                        page,
                     },
                     &path,
-                    (1200, 900),
+                    page,
                 )?,
                 (PlotKind::Surface, Some(slice)) => render(
                     &SurfaceFigure {
@@ -330,9 +345,10 @@ pub fn draw(
                         spec,
                         slice,
                         font: &font,
+                        page,
                     },
                     &path,
-                    (1200, 900),
+                    page,
                 )?,
                 (PlotKind::Map, Some(slice)) => render(
                     &MapFigure {
@@ -340,9 +356,10 @@ pub fn draw(
                         spec,
                         slice,
                         font: &font,
+                        page,
                     },
                     &path,
-                    (1200, 900),
+                    page,
                 )?,
             };
             written.push(path);
@@ -757,6 +774,7 @@ mod tests {
             at: at.iter().map(|(p, v)| (p.to_string(), *v)).collect(),
             name: "t".into(),
             title: None,
+            look: Default::default(),
             formats: vec![Format::Svg],
         }
     }

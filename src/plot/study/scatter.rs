@@ -11,6 +11,8 @@
 
 use super::{PlotSpec, ResultTable, Status, column_label, pretty_name, unit_of};
 use crate::analysis::col;
+use crate::plot::Backend;
+use crate::plot::Page;
 use crate::plot::contour;
 use crate::plot::font::Font;
 use crate::plot::frame::{Chart2d, Frame, Margins, Mesh};
@@ -98,6 +100,8 @@ pub(super) struct ScatterFigure<'a> {
     pub(super) table: &'a ResultTable,
     pub(super) spec: &'a PlotSpec,
     pub(super) font: &'a Font,
+    /// The page it is drawn on.
+    pub(super) page: &'a Page,
 }
 
 /// What a scatter draws: the rows, their classes, the counts.
@@ -297,11 +301,11 @@ impl ScatterFigure<'_> {
 }
 
 impl Figure for ScatterFigure<'_> {
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
+    fn draw<DB: Backend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
         let (table, spec, font) = (self.table, self.spec, self.font);
         let pts = self.points();
         let (title, sub) = self.titles(&pts);
-        let frame = Frame::open(root, font, (1200.0, 800.0), &title, &sub, &[])?;
+        let frame = Frame::open(root, font, self.page, &title, &sub, &[])?;
         let sz = frame.sz;
         let entries = self.legend_entries(&pts);
         let band_h = frame.band_legend_height(&entries)? + 12;
@@ -337,7 +341,7 @@ impl Figure for ScatterFigure<'_> {
 }
 
 /// The points, their size from their number; each (pixel, colour) once, the last drawn.
-fn draw_points<DB: DrawingBackend>(
+fn draw_points<DB: Backend>(
     frame: &Frame<'_, DB>,
     chart: &Chart2d<'_, DB>,
     pts: &Points,
@@ -370,7 +374,7 @@ fn draw_points<DB: DrawingBackend>(
 
 /// The colour bar in the column `bar`, as high as the chart's plot area, its ticks, and the
 /// column's name `zlabel` reading upwards right of them.
-fn draw_colour_bar<DB: DrawingBackend>(
+fn draw_colour_bar<DB: Backend>(
     frame: &Frame<'_, DB>,
     chart: &Chart2d<'_, DB>,
     bar: &DrawingArea<DB, Shift>,

@@ -3,6 +3,8 @@
 
 use super::{PlotSpec, ResultTable, Slice, Status, column_label, titles, unit_of};
 use crate::analysis::col;
+use crate::plot::Backend;
+use crate::plot::Page;
 use crate::plot::font::Font;
 use crate::plot::frame::{Box3d, Chart3d, Frame, set_view};
 use crate::plot::legend::{Entry, Symbol};
@@ -18,6 +20,8 @@ pub(super) struct SurfaceFigure<'a> {
     pub(super) spec: &'a PlotSpec,
     pub(super) slice: &'a Slice,
     pub(super) font: &'a Font,
+    /// The page it is drawn on.
+    pub(super) page: &'a Page,
 }
 
 /// A cell of the solid surface, drawn far to near.
@@ -28,12 +32,12 @@ enum Piece {
 }
 
 impl Figure for SurfaceFigure<'_> {
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
+    fn draw<DB: Backend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
         let (table, spec, sl, font) = (self.table, self.spec, self.slice, self.font);
         let solid = spec.z[0].as_str();
         let mesh = spec.z.get(1).map(String::as_str);
         let (title, sub) = titles(table, spec, sl, font, &what(solid, mesh, font));
-        let frame = Frame::open(root, font, (1200.0, 800.0), &title, &sub, &[])?;
+        let frame = Frame::open(root, font, self.page, &title, &sub, &[])?;
         let sz = frame.sz;
         let (b, missing) = self.box_and_missing(solid);
         let entries = legend_entries(solid, mesh, font);
@@ -204,7 +208,7 @@ impl SurfaceFigure<'_> {
     /// The cells of the solid surface, shaded, with the depth (of their centre on the floor) they are
     /// sorted by. Grids finer than [`MAX_NODES`] nodes a side are drawn on every s-th node (and the
     /// last), and the grid lines on the surface on every k-th drawn node.
-    fn cell_pieces<DB: DrawingBackend>(
+    fn cell_pieces<DB: Backend>(
         &self,
         chart: &Chart3d<'_, DB>,
         bounds: Box3d,
@@ -333,7 +337,7 @@ fn drawn_segments(nodes: &Nodes, ok: &dyn Fn(usize, usize) -> bool) -> Vec<[(usi
 
 /// The view's yaw: from the corner of the least x and the least y, so that both axes increase away
 /// from the reader (the first of four quarter turns that puts that corner nearest).
-fn view_yaw<DB: DrawingBackend>(chart: &mut Chart3d<'_, DB>, b: Box3d) -> f64 {
+fn view_yaw<DB: Backend>(chart: &mut Chart3d<'_, DB>, b: Box3d) -> f64 {
     for k in 0..4 {
         let yaw = 0.62 + std::f64::consts::FRAC_PI_2 * f64::from(k);
         set_view(chart, yaw, 0.42, 0.78);
@@ -417,7 +421,7 @@ fn height_colour(t: f64) -> RGBColor {
 /// The colour bar of the solid's height colours in the column `bar`, from pixel row `rows.0` (the top
 /// of the vertical axis) to `rows.1` (its floor), the values `z` (the box's vertical range) ticked, and
 /// the name `label` reading upwards right of them.
-fn draw_colour_bar<DB: DrawingBackend>(
+fn draw_colour_bar<DB: Backend>(
     frame: &Frame<'_, DB>,
     bar: &DrawingArea<DB, Shift>,
     rows: (i32, i32),
@@ -429,7 +433,7 @@ fn draw_colour_bar<DB: DrawingBackend>(
 }
 
 /// Draws the cells of the solid far to near (plotters' depth grows away from the viewer).
-fn draw_cells<DB: DrawingBackend>(
+fn draw_cells<DB: Backend>(
     chart: &mut Chart3d<'_, DB>,
     mut pieces: Vec<(i32, Piece)>,
 ) -> DrawResult {
@@ -459,7 +463,7 @@ fn draw_cells<DB: DrawingBackend>(
 }
 
 /// Draws the mesh's segments, `w` px wide.
-fn draw_mesh<DB: DrawingBackend>(
+fn draw_mesh<DB: Backend>(
     chart: &mut Chart3d<'_, DB>,
     segments: &[[(f64, f64, f64); 2]],
     w: u32,
