@@ -125,7 +125,7 @@ pub struct Common {
     #[arg(long, value_name = "DPI", value_parser = parse_positive)]
     dpi: Option<f64>,
     /// Tick-label size in pt, the same at any picture size (titles, axis names and legends in
-    /// proportion) [default: screen 12.75 (17 px), paper 8]
+    /// proportion) [default: screen 10.95 (the 17 px labels of a 96 dpi screen), paper 8]
     #[arg(long, value_name = "PT", value_parser = parse_positive)]
     font_size: Option<f64>,
     /// Width of the data curves in pt (every other line in proportion) [default: screen 1.5,
@@ -138,7 +138,7 @@ pub struct Common {
     /// No title and no subtitle (warnings stay)
     #[arg(long)]
     no_title: bool,
-    /// Preset: screen (1200x800 px, 96 dpi, 12.75 pt text, a title) or paper (one journal column,
+    /// Preset: screen (1200x800 px, 96 dpi, 10.95 pt text, a title) or paper (one journal column,
     /// 3.5 in wide, 300 dpi, 8 pt text, no title) [default: paper for a --size in mm, cm, in or pt,
     /// else screen]
     #[arg(long, value_name = "STYLE", value_parser = ["screen", "paper"])]

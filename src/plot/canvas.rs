@@ -123,7 +123,7 @@ pub(crate) fn document(body: &str, size: (u32, u32), width_pt: f64, height_pt: f
     let (w, h) = size;
     format!(
         "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{}pt\" height=\"{}pt\" \
-         viewBox=\"0 0 {w} {h}\" preserveAspectRatio=\"none\">\n{body}</svg>\n",
+         viewBox=\"0 0 {w} {h}\">\n{body}</svg>\n",
         num(width_pt),
         num(height_pt),
     )

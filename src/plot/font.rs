@@ -111,6 +111,15 @@ impl Font {
         self.name
     }
 
+    /// The em (the font size) against the ascent-to-descent height that plotters and ab_glyph
+    /// scale text by (0.859 for DejaVu Sans).
+    pub fn em_ratio(&self) -> f64 {
+        use ab_glyph::Font as _;
+        ab_glyph::FontRef::try_from_slice(self.bytes).map_or(1.0, |f| {
+            f64::from(f.units_per_em().unwrap_or(2048.0)) / f64::from(f.height_unscaled())
+        })
+    }
+
     /// Whether the font has the Greek letters the labels use (λ); without them labels spell
     /// `lambda`.
     pub fn has_greek(&self) -> bool {

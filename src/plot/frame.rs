@@ -236,11 +236,20 @@ impl<'a, DB: Backend> Frame<'a, DB> {
     /// Draws the grid, tick labels and axis descriptions of a 2-D chart.
     pub(crate) fn draw_mesh(&self, chart: &mut Chart2d<'_, DB>, mesh: &Mesh<'_>) -> DrawResult {
         let fmt = |x: &f64| style::tick(*x);
+        // No more tick labels than fit (on a journal column's small chart): plotters takes a count
+        // as a bound and keeps round steps, so a label every 1.2 label heights up the y axis and
+        // 2.5 across x leave labels at least about twice that apart.
+        let (cols, rows) = chart.plotting_area().get_pixel_range();
+        let fit = |len: i32, per: f64| ((f64::from(len) / (self.sz.tick * per)) as usize).max(2);
+        let labels = (
+            mesh.labels.0.min(fit(cols.end - cols.start, 2.5)),
+            mesh.labels.1.min(fit(rows.end - rows.start, 1.2)),
+        );
         let mut m = chart.configure_mesh();
         m.x_desc(mesh.x_desc)
             .y_desc(mesh.y_desc)
-            .x_labels(mesh.labels.0)
-            .y_labels(mesh.labels.1)
+            .x_labels(labels.0)
+            .y_labels(labels.1)
             .x_label_formatter(&fmt)
             .y_label_formatter(&fmt)
             .label_style(self.font.text(self.sz.tick, INK))

@@ -152,7 +152,8 @@ pub(crate) fn render(fig: &impl Figure, out: &Path, page: &Page) -> Result<Forma
 pub(crate) fn check_size(page: &Page, min: (u32, u32)) -> Result<(), PlotError> {
     let (w, h) = page.layout;
     if w < min.0 || h < min.1 {
-        let pt = |px: u32| f64::from(px) * page.font_pt / page::BASE_PX;
+        let per_pt = f64::from(w) / page.width_pt;
+        let pt = |px: u32| f64::from(px) / per_pt;
         return Err(PlotError::Size {
             width: page.width_pt,
             height: page.height_pt,

@@ -2,18 +2,20 @@
 //! line width ([`Look`], as the user gives them; [`Page`], resolved for one figure).
 //!
 //! A figure is laid out in *layout pixels*, the unit its drawing code counts in: the tick labels are
-//! [`BASE_PX`] layout pixels high, so the layout's size in those pixels is the page's size in points
-//! times `BASE_PX / font_size`. The SVG maps the layout onto the page with its view box (the file's
-//! `width` and `height` are in pt); the PDF's page is the same size; the PNG is the page at `dpi`
-//! pixels per inch. The text then stays the size it says at any figure size: a 7 in figure at 8 pt
-//! has twice the room of a 3.5 in one, not twice the text.
+//! [`BASE_PX`] layout pixels from ascent to descent (an em of 14.6 for DejaVu Sans), so the
+//! layout's size in those pixels is the page's size in points times that em over the font size.
+//! The SVG maps the layout onto the page with its view box (the file's `width` and `height` are in
+//! pt); the PDF's page is the same size; the PNG is the page at `dpi` pixels per inch. The text then
+//! stays the size it says at any figure size: a 7 in figure at 8 pt has twice the room of a 3.5 in
+//! one, not twice the text.
 //!
-//! Two styles give the defaults: `screen` (1200 × 800 px at 96 dpi, 12.75 pt text, i.e. 17 px, with
-//! a title) and `paper` (a single journal column, 3.5 in wide, height by the figure's aspect, 300 dpi,
-//! 8 pt text, no title). Without `style`, a size in mm, cm, in or pt chooses `paper`, and a size in
-//! px (or none) `screen`.
+//! Two styles give the defaults: `screen` (1200 × 800 px at 96 dpi, 10.95 pt text, which is the 17
+//! px labels whipple always drew, with a title) and `paper` (a single journal column, 3.5 in wide,
+//! height by the figure's aspect, 300 dpi, 8 pt text, no title). Without `style`, a size in mm,
+//! cm, in or pt chooses `paper`, and a size in px (or none) `screen`.
 
 use super::error::PlotError;
+use super::font::Font;
 pub(crate) use crate::study::look::BASE_PX;
 use crate::study::look::{DPIS, FONT_SIZES, LINE_WIDTHS, MAX_PIXELS};
 pub use crate::study::look::{Look, Size, Style, Title, Unit};
@@ -24,8 +26,22 @@ pub(crate) const BASE_LINE_PX: f64 = 2.0;
 
 impl Look {
     /// The page of a figure whose own size is `reference` pixels at the screen style (its aspect
-    /// gives a missing height).
-    pub(crate) fn page(&self, reference: (u32, u32)) -> Result<Page, PlotError> {
+    /// gives a missing height); at the paper style one journal column wide.
+    pub(crate) fn page(&self, reference: (u32, u32), font: &Font) -> Result<Page, PlotError> {
+        self.page_in_columns(reference, 1, font)
+    }
+
+    /// [`Look::page`] of a figure that a paper sets `columns` journal columns wide (3.5 in each,
+    /// 7 in for two: the four panels of `eig4`).
+    pub(crate) fn page_in_columns(
+        &self,
+        reference: (u32, u32),
+        columns: u8,
+        font: &Font,
+    ) -> Result<Page, PlotError> {
+        // The tick labels' em (the font size) in layout pixels: [`BASE_PX`] is their ascent to
+        // descent, as plotters and ab_glyph scale text.
+        let em_px = BASE_PX * font.em_ratio();
         let style = self.effective_style();
         let bad = |what: &str, value: String, rule: String| PlotError::Page {
             what: what.to_string(),
@@ -44,7 +60,8 @@ impl Look {
             ));
         }
         let font_pt = self.font_size.unwrap_or(match style {
-            Style::Screen => BASE_PX * 72.0 / 96.0,
+            // The layout pixel is a pixel at 96 dpi: the pictures whipple always drew.
+            Style::Screen => em_px * 72.0 / 96.0,
             Style::Paper => 8.0,
         });
         if !(font_pt.is_finite() && (FONT_SIZES.0..=FONT_SIZES.1).contains(&font_pt)) {
@@ -58,7 +75,7 @@ impl Look {
         let size = self.size.unwrap_or(match style {
             Style::Screen => Size::px(reference.0, reference.1),
             Style::Paper => Size {
-                width: 3.5,
+                width: 3.5 * f64::from(columns.max(1)),
                 height: None,
                 unit: Unit::In,
             },
@@ -88,7 +105,7 @@ impl Look {
                 ),
             ));
         }
-        let scale = BASE_PX / font_pt;
+        let scale = em_px / font_pt;
         let layout = (
             (width_pt * scale).round().max(1.0) as u32,
             (height_pt * scale).round().max(1.0) as u32,
@@ -140,7 +157,8 @@ pub(crate) struct Page {
     pub(crate) dpi: f64,
     /// The tick labels' size (pt).
     pub(crate) font_pt: f64,
-    /// The figure's size in layout pixels (the page at [`BASE_PX`] / `font_pt` per pt).
+    /// The figure's size in layout pixels (the page at the tick labels' em in layout pixels /
+    /// `font_pt` per pt).
     pub(crate) layout: (u32, u32),
     /// Every stroke's width against the drawing code's (from `line_width`).
     pub(crate) line_scale: f64,
@@ -159,7 +177,7 @@ impl Page {
     #[cfg(test)]
     pub(crate) fn screen(layout: (u32, u32)) -> Page {
         Look::pixels(layout.0, layout.1)
-            .page(layout)
+            .page(layout, &Font::embedded())
             .expect("a screen page")
     }
 }
@@ -198,17 +216,21 @@ mod tests {
             size: Some("89mm".parse().unwrap()),
             ..Look::default()
         };
-        let p = look.page((1200, 800)).unwrap();
+        let p = look.page((1200, 800), &Font::embedded()).unwrap();
         assert!((p.width_pt - 252.283).abs() < 1e-3, "{}", p.width_pt);
         assert!((p.height_pt - p.width_pt * 2.0 / 3.0).abs() < 1e-9);
         assert_eq!(p.font_pt, 8.0);
         assert_eq!(p.title, Title::None);
         assert_eq!(p.pixels(), (1051, 701));
         // The screen default is the picture it always was.
-        let p = Look::default().page((1200, 800)).unwrap();
+        let p = Look::default()
+            .page((1200, 800), &Font::embedded())
+            .unwrap();
         assert_eq!((p.layout, p.pixels()), ((1200, 800), (1200, 800)));
         assert_eq!(p.title, Title::Default);
-        let p = Look::default().page((1600, 1200)).unwrap();
+        let p = Look::default()
+            .page((1600, 1200), &Font::embedded())
+            .unwrap();
         assert_eq!(p.layout, (1600, 1200));
     }
 
@@ -218,17 +240,20 @@ mod tests {
             font_size: Some(0.5),
             ..Look::default()
         };
-        let e = look.page((1200, 800)).unwrap_err().to_string();
+        let e = look
+            .page((1200, 800), &Font::embedded())
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("font size") && e.contains("0.5 pt"), "{e}");
         let look = Look {
             size: Some("2m".parse().unwrap_or(Size::px(30000, 10))),
             ..Look::default()
         };
-        assert!(look.page((1200, 800)).is_err());
+        assert!(look.page((1200, 800), &Font::embedded()).is_err());
         let look = Look {
             dpi: Some(f64::NAN),
             ..Look::default()
         };
-        assert!(look.page((1200, 800)).is_err());
+        assert!(look.page((1200, 800), &Font::embedded()).is_err());
     }
 }

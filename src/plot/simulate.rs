@@ -50,10 +50,10 @@ pub fn simulate(
     opts: &SimulateOptions,
     out: &Path,
 ) -> Result<Format, PlotError> {
-    let page = opts.look.page((1200, 800))?;
-    check_size(&page, (480, 320))?;
     Format::from_path(out)?;
     let font = Font::load(opts.font.as_deref())?;
+    let page = opts.look.page((1200, 800), &font)?;
+    check_size(&page, (420, 280))?;
     let stride = samples.len().div_ceil(MAX_POINTS).max(1);
     let mut pts: Vec<Sample> = samples.iter().step_by(stride).copied().collect();
     if let (Some(last), Some(p)) = (samples.last(), pts.last())

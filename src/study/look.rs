@@ -124,7 +124,7 @@ impl FromStr for Size {
 /// A preset of sizes, text and title.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Style {
-    /// 1200 × 800 px (the figure's own size) at 96 dpi, 12.75 pt (17 px) text, a title.
+    /// 1200 × 800 px (the figure's own size) at 96 dpi, 10.95 pt text (17 px from ascent to descent), a title.
     #[default]
     Screen,
     /// One journal column, 3.5 in wide, 300 dpi, 8 pt text, no title.
@@ -166,8 +166,8 @@ pub struct Look {
     /// PNG pixels per inch (and the inch of a size in pixels); `None`: 96 for `screen`, 300 for
     /// `paper`.
     pub dpi: Option<f64>,
-    /// The tick labels' size in pt (titles, axis names and legends in proportion); `None`: 12.75
-    /// for `screen`, 8 for `paper`.
+    /// The tick labels' size in pt, their em (titles, axis names and legends in proportion);
+    /// `None`: 10.95 for `screen`, 8 for `paper`.
     pub font_size: Option<f64>,
     /// The width of the data curves in pt (every other line in proportion); `None`: 2 layout pixels
     /// (1.5 pt at `screen`, 0.94 pt at `paper`).

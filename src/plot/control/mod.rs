@@ -75,17 +75,17 @@ fn transfer_functions(
         .collect::<Result<_, _>>()?)
 }
 
-/// The checks every control picture makes first (page and size, format, font); `min` is the
+/// The checks every control picture makes first (format, font, page and size); `min` is the
 /// smallest layout (px) that holds the figure's text.
 fn prepare(
     opts: &ControlOptions,
     out: &Path,
     min: (u32, u32),
 ) -> Result<(Page, Format, Font), PlotError> {
-    let page = opts.look.page((1200, 800))?;
-    check_size(&page, min)?;
     let format = Format::from_path(out)?;
     let font = Font::load(opts.font.as_deref())?;
+    let page = opts.look.page((1200, 800), &font)?;
+    check_size(&page, min)?;
     Ok((page, format, font))
 }
 
@@ -166,7 +166,7 @@ pub fn root_locus(
     opts: &ControlOptions,
     out: &Path,
 ) -> Result<ControlInfo, PlotError> {
-    let (page, format, font) = prepare(opts, out, (480, 320))?;
+    let (page, format, font) = prepare(opts, out, (420, 280))?;
     let tfs = transfer_functions(m, speeds, opts).map_err(PlotError::Control)?;
     let gains = control::gains(1e-3, 1e5, 400);
     let panels = tfs
@@ -208,7 +208,7 @@ pub fn poles(
     opts: &ControlOptions,
     out: &Path,
 ) -> Result<(ControlInfo, PolesData), PlotError> {
-    let (page, format, font) = prepare(opts, out, (480, 320))?;
+    let (page, format, font) = prepare(opts, out, (420, 280))?;
     if !(lo.is_finite() && hi.is_finite() && lo < hi && count >= 2) {
         return Err(PlotError::Speeds {
             min: lo,

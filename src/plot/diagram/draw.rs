@@ -16,6 +16,7 @@ use super::scene::{FORK, Scene};
 use super::shapes::{Boxed, WHEEL, coordinate_frame, deg, dotted, ring};
 use crate::plot::Backend;
 use crate::plot::DrawError;
+use crate::plot::canvas::{Fine, Map2d};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
@@ -67,10 +68,19 @@ impl Figure for DiagramFigure<'_> {
             &warnings,
         )?;
         let sz = frame.sz;
-        let legend_w = (330.0 * frame.s).max(280.0).round() as i32;
-        let (main, side) = frame.with_column(legend_w);
-        let margins = Margins::new([8, 24, 8, 8], sz, (4.0, 3.8));
         let ellipses = self.inertia == Inertia::Ellipse;
+        let entries = legend_entries(sc, self.axes, ellipses);
+        // A wide page has the legend and the note in a column beside the drawing; a narrow one (a
+        // journal column) the drawing alone, whose labels name the bodies and dimensions, as a
+        // paper's figure does (its caption says the rest).
+        let legend_w = (330.0 * frame.s).max(280.0).round() as i32;
+        let (main, side) = if frame.w < NARROW {
+            (frame.above_band(0), None)
+        } else {
+            let (main, side) = frame.with_column(legend_w);
+            (main, Some(side))
+        };
+        let margins = Margins::new([8, 24, 8, 8], sz, (4.0, 3.8));
         let view = View::fit(sc, sz, margins.plot_size(&main), ellipses);
         let mut chart = margins.build(&main, view.xr, view.yr)?;
         draw_ground_and_grid(&frame, &mut chart, &view)?;
@@ -112,11 +122,23 @@ impl Figure for DiagramFigure<'_> {
             sheet.draw_frame_names(&mut placer, &tips)?;
         }
         *self.labels.borrow_mut() = (placer.placed, Some(area));
-        let entries = legend_entries(sc, self.axes, ellipses);
-        frame.draw_column_legend(&side, &entries, rows.start)?;
-        draw_note(&frame, &side, &entries, rows.start, sc, ellipses)
+        match side {
+            Some(side) => {
+                frame.draw_column_legend(&side, &entries, rows.start)?;
+                draw_note(&frame, &side, &entries, rows.start, sc, ellipses)
+            }
+            None => Ok(()),
+        }
     }
 }
+
+/// A layout pixel rounded to the whole pixel the label placement counts in.
+fn whole(p: (f64, f64)) -> (i32, i32) {
+    (p.0.round() as i32, p.1.round() as i32)
+}
+
+/// Pages narrower than this (layout px, 53 font sizes) have no legend column.
+const NARROW: i32 = 900;
 
 /// "wheelbase 1.02 m, trail 0.08 m, head angle 72° (steer axis tilt 18°), total mass 94 kg".
 fn subtitle(sc: &Scene) -> String {
@@ -236,9 +258,14 @@ impl<DB: Backend> Sheet<'_, '_, '_, DB> {
         self.chart.backend_coord(&p)
     }
 
-    /// A length of the scene (m) in pixels.
-    pub(super) fn len_px(&self, m: f64) -> i32 {
-        (m * self.view.scale).round() as i32
+    /// A point of the scene (m) in layout pixels, unrounded.
+    pub(super) fn fpx(&self, p: (f64, f64)) -> (f64, f64) {
+        Map2d::of(self.chart.plotting_area()).at(p)
+    }
+
+    /// A length of the scene (m) in layout pixels, unrounded.
+    fn flen(&self, m: f64) -> f64 {
+        m * self.view.scale
     }
 
     /// The top of the drawn steer axis (m): the top of the view.
@@ -251,24 +278,25 @@ impl<DB: Backend> Sheet<'_, '_, '_, DB> {
         (4.0 * self.frame.s).max(3.0).round()
     }
 
-    /// The points of a body's disks (its arms' ends and its centre) in pixels, with their radius.
-    fn disks(&self, body: &super::scene::BodyShape) -> (Vec<(i32, i32)>, i32) {
+    /// The points of a body's disks (its arms' ends and its centre) in layout pixels, with their
+    /// radius.
+    fn disks(&self, body: &super::scene::BodyShape) -> (Vec<(f64, f64)>, f64) {
         let pts = body.ends().into_iter().chain([body.at]);
         (
-            pts.map(|p| self.px(p)).collect(),
-            self.len_px(body.disk).max(3),
+            pts.map(|p| self.fpx(p)).collect(),
+            self.flen(body.disk).max(3.0),
         )
     }
 
-    /// The outline of a body's inertia ellipse (pixels).
-    fn ellipse(&self, body: &super::scene::BodyShape) -> Vec<(i32, i32)> {
+    /// The outline of a body's inertia ellipse (layout pixels).
+    fn ellipse(&self, body: &super::scene::BodyShape) -> Vec<(f64, f64)> {
         let (s, c) = body.alpha.sin_cos();
         let [a, b] = body.gyration;
         (0..=96)
             .map(|k| {
                 let t = 2.0 * PI * f64::from(k) / 96.0;
                 let (u, v) = (a * t.cos(), b * t.sin());
-                self.px((body.at.0 + u * c - v * s, body.at.1 + u * s + v * c))
+                self.fpx((body.at.0 + u * c - v * s, body.at.1 + u * s + v * c))
             })
             .collect()
     }
@@ -279,18 +307,29 @@ impl<DB: Backend> Sheet<'_, '_, '_, DB> {
         for body in &self.scene.bodies {
             if self.ellipses {
                 let pts = self.ellipse(body);
-                root.draw(&Polygon::new(pts.clone(), body.color.mix(0.25).filled()))
-                    .map_err(de)?;
+                root.draw(&Fine::Polygon {
+                    pts: pts.clone(),
+                    color: body.color,
+                    alpha: 0.25,
+                })
+                .map_err(de)?;
                 for w in pts.windows(2) {
-                    placer.mark_line(w[0], w[1], 2);
+                    placer.mark_line(whole(w[0]), whole(w[1]), 2);
                 }
                 continue;
             }
             let (pts, r) = self.disks(body);
             for p in pts {
-                root.draw(&Circle::new(p, r, body.color.mix(0.4).filled()))
-                    .map_err(de)?;
-                placer.mark(Boxed::around(p, r));
+                root.draw(&Fine::Circle {
+                    c: p,
+                    r,
+                    color: body.color,
+                    alpha: 0.4,
+                    fill: true,
+                    width: 1.0,
+                })
+                .map_err(de)?;
+                placer.mark(Boxed::around(whole(p), r.round() as i32));
             }
         }
         Ok(())
@@ -302,31 +341,30 @@ impl<DB: Backend> Sheet<'_, '_, '_, DB> {
     fn draw_wheels(&self, placer: &mut Placer) -> DrawResult {
         let (root, sz) = (self.frame.root, self.frame.sz);
         for wh in &self.scene.wheels {
-            let hub = self.px((wh.x, wh.r));
+            let fhub = self.fpx((wh.x, wh.r));
+            let hub = whole(fhub);
             if wh.r <= 0.0 {
-                let c = self.px((wh.x, 0.0));
+                let c = self.fpx((wh.x, 0.0));
                 let k = (sz.marker * 2).max(5);
-                root.draw(&Circle::new(c, k, WHEEL.filled())).map_err(de)?;
-                placer.mark(Boxed::around(c, k));
+                root.draw(&Fine::circle(c, f64::from(k), WHEEL, true, 1.0))
+                    .map_err(de)?;
+                placer.mark(Boxed::around(whole(c), k));
                 continue;
             }
             let (ro, ri) = (wh.r * self.view.scale, wh.inner * self.view.scale);
             let ri = ri.min(ro - self.min_rim_px()).max(0.0);
-            ring(root, hub, ro, ri, style::lighten(WHEEL, 0.15))?;
+            ring(root, fhub, ro, ri, style::lighten(WHEEL, 0.15))?;
             placer.mark_circle(
                 hub,
                 ro - 0.5 * (ro - ri),
                 (0.5 * (ro - ri)).ceil() as i32 + 1,
             );
-            let k = self.len_px(0.04).max(5);
-            for (a, b) in [((-k, 0), (k, 0)), ((0, -k), (0, k))] {
-                root.draw(&PathElement::new(
-                    vec![(hub.0 + a.0, hub.1 + a.1), (hub.0 + b.0, hub.1 + b.1)],
-                    style::line(WHEEL, 2),
-                ))
-                .map_err(de)?;
+            let k = self.flen(0.04).max(5.0);
+            for (a, b) in [((-k, 0.0), (k, 0.0)), ((0.0, -k), (0.0, k))] {
+                let pts = vec![(fhub.0 + a.0, fhub.1 + a.1), (fhub.0 + b.0, fhub.1 + b.1)];
+                root.draw(&Fine::path(pts, WHEEL, 2.0)).map_err(de)?;
             }
-            placer.mark(Boxed::around(hub, k + 1));
+            placer.mark(Boxed::around(hub, k.round() as i32 + 1));
         }
         Ok(())
     }
@@ -334,10 +372,10 @@ impl<DB: Backend> Sheet<'_, '_, '_, DB> {
     /// The steer axis, dotted, from the ground (never below it) to the top of the picture.
     fn draw_steer_axis(&self, placer: &mut Placer) -> DrawResult {
         let (lo, hi) = self.scene.steer_axis_line(self.axis_top());
-        let (a, b) = (self.px(lo), self.px(hi));
+        let (a, b) = (self.fpx(lo), self.fpx(hi));
         let gap = (self.frame.sz.marker as f64 * 2.8).max(6.0);
         dotted(self.frame.root, a, b, gap, AXIS)?;
-        placer.mark_line(a, b, 3);
+        placer.mark_line(whole(a), whole(b), 3);
         Ok(())
     }
 
@@ -345,40 +383,36 @@ impl<DB: Backend> Sheet<'_, '_, '_, DB> {
     /// outline and principal axes), a dark dot at each centre.
     fn draw_body_lines(&self, placer: &mut Placer) -> DrawResult {
         let root = self.frame.root;
-        let arm_w = (self.frame.sz.marker - 1).max(2) as u32;
+        let arm_w = f64::from((self.frame.sz.marker - 1).max(2));
         for body in &self.scene.bodies {
             let dark = style::darken(body.color, 0.3);
-            let centre = self.px(body.at);
+            let centre = self.fpx(body.at);
             if self.ellipses {
                 let pts = self.ellipse(body);
-                root.draw(&PathElement::new(pts.clone(), style::line(dark, 2)))
-                    .map_err(de)?;
+                root.draw(&Fine::path(pts.clone(), dark, 2.0)).map_err(de)?;
                 for k in [0, 24] {
                     let (p, q) = (pts[k], pts[k + 48]);
-                    root.draw(&PathElement::new(
-                        vec![p, q],
-                        style::line(style::lighten(dark, 0.3), 1),
-                    ))
-                    .map_err(de)?;
-                    placer.mark_line(p, q, 1);
+                    let thin = Fine::path(vec![p, q], style::lighten(dark, 0.3), 1.0);
+                    root.draw(&thin).map_err(de)?;
+                    placer.mark_line(whole(p), whole(q), 1);
                 }
             } else {
                 let e = body.ends();
                 for (p, q) in [(e[0], e[1]), (e[2], e[3])] {
-                    let (p, q) = (self.px(p), self.px(q));
-                    root.draw(&PathElement::new(vec![p, q], style::line(dark, arm_w)))
+                    let (p, q) = (self.fpx(p), self.fpx(q));
+                    root.draw(&Fine::path(vec![p, q], dark, arm_w))
                         .map_err(de)?;
-                    placer.mark_line(p, q, 2);
+                    placer.mark_line(whole(p), whole(q), 2);
                 }
                 let (pts, r) = self.disks(body);
                 for p in pts {
-                    root.draw(&Circle::new(p, r, style::line(dark, 1)))
+                    root.draw(&Fine::circle(p, r, dark, false, 1.0))
                         .map_err(de)?;
                 }
             }
-            root.draw(&Circle::new(centre, 3, dark.filled()))
+            root.draw(&Fine::circle(centre, 3.0, dark, true, 1.0))
                 .map_err(de)?;
-            placer.mark(Boxed::around(centre, 4));
+            placer.mark(Boxed::around(whole(centre), 4));
         }
         Ok(())
     }
@@ -390,12 +424,15 @@ impl<DB: Backend> Sheet<'_, '_, '_, DB> {
         if !sc.fork_offset_drawn() {
             return Ok(None);
         }
-        let hub = self.px((sc.wheels[1].x, sc.wheels[1].r));
-        let foot = self.px(sc.fork_foot());
-        let w = ((4.0 * self.frame.s).round() as u32).max(3);
+        let (fhub, ffoot) = (
+            self.fpx((sc.wheels[1].x, sc.wheels[1].r)),
+            self.fpx(sc.fork_foot()),
+        );
+        let (hub, foot) = (whole(fhub), whole(ffoot));
+        let w = (4.0 * self.frame.s).round().max(3.0);
         self.frame
             .root
-            .draw(&PathElement::new(vec![hub, foot], style::line(FORK, w)))
+            .draw(&Fine::path(vec![fhub, ffoot], FORK, w))
             .map_err(de)?;
         placer.mark_line(hub, foot, 3);
         Ok(Some((hub, foot)))

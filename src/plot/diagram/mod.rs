@@ -128,14 +128,14 @@ pub fn rim_inner_radius(r: f64, m: f64) -> f64 {
 /// The bike diagram of `bike`, written to `out` (`.png` or `.svg`), titled with the bike's name (see the
 /// module documentation for what it shows).
 ///
-/// Errors: [`PlotError::Format`], [`PlotError::Size`] (smaller than 480 × 320 layout pixels, i.e. 28 × 19 font sizes), [`PlotError::NoFont`] or
+/// Errors: [`PlotError::Format`], [`PlotError::Size`] (smaller than 420 × 280 layout pixels: 29 × 19 ems of the text), [`PlotError::NoFont`] or
 /// [`PlotError::BadFont`], [`PlotError::NoData`] for a bike whose wheelbase or steer-axis tilt is not
 /// finite, [`PlotError::Draw`].
 pub fn diagram(bike: &Bike, opts: &DiagramOptions, out: &Path) -> Result<DiagramInfo, PlotError> {
-    let page = opts.look.page((1200, 800))?;
-    check_size(&page, (480, 320))?;
     let format = Format::from_path(out)?;
     let font = Font::load(opts.font.as_deref())?;
+    let page = opts.look.page((1200, 800), &font)?;
+    check_size(&page, (420, 280))?;
     let scene = Scene::new(bike);
     if !(scene.wheelbase.is_finite() && scene.lam.is_finite() && scene.trail.is_finite()) {
         return Err(PlotError::NoData);

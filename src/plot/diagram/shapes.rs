@@ -5,6 +5,7 @@
 use super::super::style;
 use super::super::{DrawResult, de};
 use crate::plot::Backend;
+use crate::plot::canvas::Fine;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::f64::consts::PI;
@@ -38,47 +39,45 @@ impl Boxed {
     }
 }
 
-/// A filled ring (annulus) centred on `c` (pixels) between radii `ri` and `ro` (pixels), as one
-/// polygon: the outer circle, then the inner one backwards, joined by a cut of no width.
+/// A filled ring (annulus) centred on `c` (layout pixels) between radii `ri` and `ro`, as one
+/// polygon in unrounded coordinates: the outer circle, then the inner one backwards, joined by a
+/// cut of no width; its outer edge outlined.
 pub(super) fn ring<DB: Backend>(
     root: &DrawingArea<DB, Shift>,
-    c: (i32, i32),
+    c: (f64, f64),
     ro: f64,
     ri: f64,
     color: RGBColor,
 ) -> DrawResult {
-    let n = ((ro * 0.8) as usize).clamp(48, 360);
+    let n = ((ro * 0.8) as usize).clamp(96, 360);
     let pt = |r: f64, k: usize| {
         let a = 2.0 * PI * k as f64 / n as f64;
-        (
-            c.0 + (r * a.cos()).round() as i32,
-            c.1 - (r * a.sin()).round() as i32,
-        )
+        (c.0 + r * a.cos(), c.1 - r * a.sin())
     };
-    let mut pts: Vec<(i32, i32)> = (0..=n).map(|k| pt(ro, k)).collect();
+    let mut pts: Vec<(f64, f64)> = (0..=n).map(|k| pt(ro, k)).collect();
     if ri > 0.5 {
         pts.extend((0..=n).rev().map(|k| pt(ri, k)));
     }
-    root.draw(&Polygon::new(pts, color.filled())).map_err(de)?;
-    root.draw(&Circle::new(c, ro.round() as i32, style::line(WHEEL, 1)))
+    root.draw(&Fine::polygon(pts, color)).map_err(de)?;
+    root.draw(&Fine::circle(c, ro, WHEEL, false, 1.0))
         .map_err(de)
 }
 
-/// A dotted line from `a` to `b` (pixels), dots `gap` pixels apart.
+/// A dotted line from `a` to `b` (layout pixels), dots `gap` apart.
 pub(super) fn dotted<DB: Backend>(
     root: &DrawingArea<DB, Shift>,
-    a: (i32, i32),
-    b: (i32, i32),
+    a: (f64, f64),
+    b: (f64, f64),
     gap: f64,
     c: RGBColor,
 ) -> DrawResult {
-    let (dx, dy) = (f64::from(b.0 - a.0), f64::from(b.1 - a.1));
+    let (dx, dy) = (b.0 - a.0, b.1 - a.1);
     let len = dx.hypot(dy);
     let n = (len / gap).floor() as i32;
     for k in 0..=n {
         let t = f64::from(k) * gap / len.max(1e-9);
-        let p = (a.0 + (t * dx).round() as i32, a.1 + (t * dy).round() as i32);
-        root.draw(&Circle::new(p, 2, c.filled())).map_err(de)?;
+        let p = (a.0 + t * dx, a.1 + t * dy);
+        root.draw(&Fine::circle(p, 2.0, c, true, 1.0)).map_err(de)?;
     }
     Ok(())
 }

@@ -121,7 +121,7 @@ pub fn eig_overlay(
     let Some(((m, _), rest)) = bikes.split_first() else {
         return Err(PlotError::NoData);
     };
-    let p = prepare(m, speeds, opts, out, (1200, 800), (640, 420))?;
+    let p = prepare(m, speeds, opts, out, (1200, 800), (420, 280))?;
     let mut others = Vec::with_capacity(rest.len());
     for (m, _) in rest {
         others.push(Data::new(m, speeds)?);
@@ -189,8 +189,8 @@ struct Prepared {
     data: Data,
 }
 
-/// The checks both eigenvalue plots make before drawing, in their documented order (page and size,
-/// format, speeds, window, font, data), so an error writes nothing; `reference` is the figure's
+/// The checks both eigenvalue plots make before drawing, in their documented order (format,
+/// speeds, window, font, page and size, data), so an error writes nothing; `reference` is the figure's
 /// screen size, `min_size` the smallest layout (px) that holds its text.
 fn prepare(
     m: &Matrices,
@@ -200,12 +200,14 @@ fn prepare(
     reference: (u32, u32),
     min_size: (u32, u32),
 ) -> Result<Prepared, PlotError> {
-    let page = opts.look.page(reference)?;
-    check_size(&page, min_size)?;
     let format = Format::from_path(out)?;
     speeds.check()?;
     let window = checked_window(opts.window)?;
     let font = Font::load(opts.font.as_deref())?;
+    // The four views of eig4 take two journal columns on paper; eig one.
+    let columns = if reference.0 > 1200 { 2 } else { 1 };
+    let page = opts.look.page_in_columns(reference, columns, &font)?;
+    check_size(&page, min_size)?;
     let data = Data::new(m, speeds)?;
     Ok(Prepared {
         page,

@@ -308,11 +308,14 @@ pub fn draw(
                 PlotKind::Line => (1200, 800),
                 _ => (1200, 900),
             };
-            let page = spec.look.page(reference).map_err(|e| PlotError::Slice {
-                plot: spec.name.clone(),
-                reason: e.to_string(),
-            })?;
-            super::check_size(&page, (480, 360)).map_err(|e| PlotError::Slice {
+            let page = spec
+                .look
+                .page(reference, &font)
+                .map_err(|e| PlotError::Slice {
+                    plot: spec.name.clone(),
+                    reason: e.to_string(),
+                })?;
+            super::check_size(&page, (420, 300)).map_err(|e| PlotError::Slice {
                 plot: spec.name.clone(),
                 reason: e.to_string(),
             })?;
