@@ -335,7 +335,7 @@ impl DrawingBackend for Canvas<'_> {
         pos: BackendCoord,
     ) -> Result<(), DrawingErrorKind<Never>> {
         let c = style.color();
-        if c.alpha == 0.0 || text.is_empty() {
+        if c.alpha == 0.0 || text.trim().is_empty() {
             return Ok(());
         }
         let family = style.family();

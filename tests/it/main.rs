@@ -12,6 +12,7 @@ mod constraints;
 mod control;
 mod derived;
 mod design;
+mod figures;
 mod finish;
 mod frequency;
 mod fuzz;

@@ -1,101 +1,114 @@
-//! The gallery's text, checked for collisions (`tests/it/gallery.rs` draws every gallery picture
-//! also as SVG: the commands of `results/gallery/README.md` with `--out x.svg`, the studies' own
-//! `[[plot]]` SVGs): each `<text>` element's box computed from the embedded font's metrics
-//! (`whipple::plot::text_box`, the box the PNG's text occupies), and a failure when two boxes
-//! overlap or a box leaves the picture.
+//! The gallery's text, checked for collisions as a renderer lays it out (`tests/it/gallery.rs` draws
+//! every gallery picture also as SVG: the commands of `results/gallery/README.md` with `--out x.svg`,
+//! the studies' own `[[plot]]` SVGs). The SVG is parsed by usvg with a font database that holds the
+//! embedded DejaVu Sans alone: each text must name a family the database knows by that name (the
+//! name a browser's font lookup resolves: a family it does not know would be drawn in some other
+//! font, not the one measured), and its box is usvg's layout box (the advances with kerning, from
+//! the font's ascent to its descent), the box resvg fills in the PNG and svg2pdf in the PDF. A
+//! failure names two boxes that overlap, or a box that leaves the picture.
 
-use plotters::style::text_anchor::{HPos, VPos};
 use std::path::Path;
-use whipple::plot::{Font, TextBox, text_box};
+use std::sync::Arc;
+use whipple::plot::EMBEDDED_FONT;
 
-/// Overlaps of at most this many square pixels are anti-aliased edges touching, not a collision.
+/// Overlaps of at most this many square units (1/96 in) are anti-aliased edges touching, not a
+/// collision.
 const TOUCH: f64 = 1.0;
 
-/// One `<text>` of an SVG.
+/// One text of an SVG: its content and its box on the page (x0, y0, x1, y1).
 #[derive(Debug)]
 struct Text {
     content: String,
-    bbox: TextBox,
+    bbox: (f64, f64, f64, f64),
 }
 
-fn attr<'a>(tag: &'a str, name: &str) -> Option<&'a str> {
-    let key = format!(" {name}=\"");
-    let start = tag.find(&key)? + key.len();
-    let end = tag[start..].find('"')? + start;
-    Some(&tag[start..end])
+fn overlap(a: (f64, f64, f64, f64), b: (f64, f64, f64, f64)) -> f64 {
+    let w = a.2.min(b.2) - a.0.max(b.0);
+    let h = a.3.min(b.3) - a.1.max(b.1);
+    if w > 0.0 && h > 0.0 { w * h } else { 0.0 }
 }
 
-fn unescape(s: &str) -> String {
-    s.replace("&lt;", "<")
-        .replace("&gt;", ">")
-        .replace("&quot;", "\"")
-        .replace("&apos;", "'")
-        .replace("&amp;", "&")
-}
-
-/// The picture's size and its texts.
-fn texts(svg: &str, font: &Font) -> ((f64, f64), Vec<Text>) {
-    let head = &svg[svg.find("<svg").expect("an <svg> element")..];
-    let head = &head[..head.find('>').unwrap()];
-    let size = (
-        attr(head, "width").unwrap().parse().unwrap(),
-        attr(head, "height").unwrap().parse().unwrap(),
-    );
-    let mut out = Vec::new();
-    let mut rest = svg;
-    while let Some(i) = rest.find("<text ") {
-        rest = &rest[i..];
-        let close = rest.find('>').unwrap();
-        let tag = &rest[..close];
-        let end = rest.find("</text>").unwrap();
-        let content = unescape(rest[close + 1..end].trim_matches('\n'));
-        rest = &rest[end..];
-        let num = |n: &str| -> f64 { attr(tag, n).unwrap().parse().unwrap() };
-        let h = match attr(tag, "text-anchor").unwrap() {
-            "start" => HPos::Left,
-            "middle" => HPos::Center,
-            "end" => HPos::Right,
-            a => panic!("text-anchor {a}"),
-        };
-        let v = match attr(tag, "dy").unwrap() {
-            "0.76em" => VPos::Top,
-            "0.5ex" => VPos::Center,
-            "-0.5ex" => VPos::Bottom,
-            d => panic!("dy {d}"),
-        };
-        let turns = match attr(tag, "transform") {
-            None => 0,
-            Some(t) if t.starts_with("rotate(90,") => 1,
-            Some(t) if t.starts_with("rotate(180,") => 2,
-            Some(t) if t.starts_with("rotate(270,") => 3,
-            Some(t) => panic!("transform {t}"),
-        };
-        // plotters writes the font size divided by 1.24 (its pixel size per em).
-        let px = (num("font-size") * 1.24 * 1e6).round() / 1e6;
-        if content.trim().is_empty() {
-            continue;
+/// The texts of `group` and its children, each family that no face of `db` has appended to
+/// `unknown`.
+fn gather(
+    group: &usvg::Group,
+    db: &usvg::fontdb::Database,
+    out: &mut Vec<Text>,
+    unknown: &mut Vec<String>,
+) {
+    for node in group.children() {
+        match node {
+            usvg::Node::Group(g) => gather(g, db, out, unknown),
+            usvg::Node::Text(t) => {
+                let content: String = t.chunks().iter().map(|c| c.text()).collect();
+                for span in t.chunks().iter().flat_map(|c| c.spans()) {
+                    let first = span.font().families().first();
+                    let known = match first {
+                        Some(usvg::FontFamily::Named(name)) => db
+                            .faces()
+                            .any(|f| f.families.iter().any(|(n, _)| n == name)),
+                        _ => false,
+                    };
+                    if !known {
+                        unknown.push(format!("{content:?} names the family {first:?}"));
+                    }
+                }
+                let b = t.abs_bounding_box();
+                let bbox = (
+                    f64::from(b.left()),
+                    f64::from(b.top()),
+                    f64::from(b.right()),
+                    f64::from(b.bottom()),
+                );
+                out.push(Text { content, bbox });
+            }
+            _ => {}
         }
-        let bbox = text_box(font, &content, px, (h, v), turns, (num("x"), num("y")));
-        out.push(Text { content, bbox });
     }
-    (size, out)
 }
 
 /// Every collision of the picture `svg`, as lines of text.
 fn collisions(svg: &str) -> Vec<String> {
-    let font = Font::load(None).unwrap();
-    let ((w, h), texts) = texts(svg, &font);
+    let mut db = usvg::fontdb::Database::new();
+    db.load_font_data(EMBEDDED_FONT.to_vec());
+    let db = Arc::new(db);
+    let options = usvg::Options {
+        // No fallback: a family the database lacks is reported, never replaced.
+        font_family: "no such family".to_string(),
+        fontdb: db.clone(),
+        ..usvg::Options::default()
+    };
+    let tree = match usvg::Tree::from_str(svg, &options) {
+        Ok(t) => t,
+        Err(e) => return vec![format!("not an SVG usvg reads: {e}")],
+    };
+    let (w, h) = (
+        f64::from(tree.size().width()),
+        f64::from(tree.size().height()),
+    );
+    let mut texts = Vec::new();
     let mut found = Vec::new();
+    gather(tree.root(), &db, &mut texts, &mut found);
+    // usvg leaves out a text whose family it cannot find at all.
+    let written = svg.matches("<text ").count();
+    let laid_out = texts.len();
+    if laid_out < written {
+        found.push(format!(
+            "{} of the {written} texts name a family the font database does not have",
+            written - laid_out
+        ));
+    }
+    texts.retain(|t| !t.content.trim().is_empty());
     for (i, a) in texts.iter().enumerate() {
         let b = a.bbox;
-        if b.x0 < -0.5 || b.y0 < -0.5 || b.x1 > w + 0.5 || b.y1 > h + 0.5 {
+        if b.0 < -0.5 || b.1 < -0.5 || b.2 > w + 0.5 || b.3 > h + 0.5 {
             found.push(format!("{:?} leaves the {w}x{h} picture: {b:?}", a.content));
         }
         for c in &texts[i + 1..] {
-            let area = a.bbox.overlap(&c.bbox);
+            let area = overlap(a.bbox, c.bbox);
             if area > TOUCH {
                 found.push(format!(
-                    "{:?} and {:?} overlap ({area:.0} px²)",
+                    "{:?} and {:?} overlap ({area:.0} square units)",
                     a.content, c.content
                 ));
             }
@@ -116,26 +129,40 @@ pub fn check_svg(name: &str, svg: &Path) {
 }
 
 #[test]
-fn the_checker_finds_a_collision_and_text_off_the_picture() {
+fn the_checker_finds_a_collision_text_off_the_picture_and_an_unknown_family() {
     // Two labels at one place collide; a label at the right edge anchored on its left leaves.
     let t = |x: u32, y: u32, s: &str| {
         format!(
-            "<text x=\"{x}\" y=\"{y}\" dy=\"0.76em\" text-anchor=\"start\" \
-             font-family=\"DejaVuSans, sans-serif\" font-size=\"16.129032258064516\">{s}\n</text>"
+            "<text x=\"{x}\" y=\"{y}\" font-family=\"DejaVu Sans\" font-size=\"14.6\">{s}</text>"
         )
     };
     let svg = |body: String| {
-        format!("<svg width=\"400\" height=\"300\" viewBox=\"0 0 400 300\">{body}</svg>")
+        format!(
+            "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"400\" height=\"300\" \
+             viewBox=\"0 0 400 300\">{body}</svg>"
+        )
     };
-    assert!(collisions(&svg(t(10, 10, "weave") + &t(40, 15, "capsize"))).len() == 1);
-    assert!(collisions(&svg(t(10, 10, "weave") + &t(10, 40, "capsize"))).is_empty());
-    let off = collisions(&svg(t(390, 10, "castor")));
+    let found = collisions(&svg(t(10, 20, "weave") + &t(40, 25, "capsize")));
+    assert!(
+        found.len() == 1 && found[0].contains("overlap"),
+        "{found:?}"
+    );
+    assert!(collisions(&svg(t(10, 20, "weave") + &t(10, 50, "capsize"))).is_empty());
+    let off = collisions(&svg(t(390, 20, "castor")));
     assert!(off.len() == 1 && off[0].contains("leaves"), "{off:?}");
     // A text turned by 90° about its anchor is tall, not wide.
     let turned = String::from(
-        "<text x=\"20\" y=\"100\" dy=\"0.5ex\" text-anchor=\"middle\" font-size=\"16.129\" \
-         transform=\"rotate(270, 20, 100)\">vertical label\n</text>",
+        "<text x=\"20\" y=\"100\" font-family=\"DejaVu Sans\" font-size=\"14.6\" \
+         transform=\"rotate(270 20 100)\">vertical label</text>",
     );
     assert!(collisions(&svg(turned.clone())).is_empty());
-    assert!(!collisions(&svg(turned + &t(15, 95, "x"))).is_empty());
+    assert!(!collisions(&svg(turned + &t(10, 95, "x"))).is_empty());
+    // The family plotters used to write, which no font database knows.
+    let old = "<text x=\"10\" y=\"20\" font-family=\"DejaVuSans, sans-serif\" \
+               font-size=\"14.6\">weave</text>";
+    let found = collisions(&svg(old.to_string()));
+    assert!(
+        found.len() == 1 && found[0].contains("a family the font database does not have"),
+        "{found:?}"
+    );
 }

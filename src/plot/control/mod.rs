@@ -131,7 +131,7 @@ pub fn bode(
     opts: &ControlOptions,
     out: &Path,
 ) -> Result<ControlInfo, PlotError> {
-    let (page, format, font) = prepare(opts, out, (480, 400))?;
+    let (page, format, font) = prepare(opts, out, (420, 280))?;
     let tfs = transfer_functions(m, speeds, opts).map_err(PlotError::Control)?;
     let omegas =
         control::log_frequencies(from, to, count).map_err(|e| PlotError::Control(e.into()))?;

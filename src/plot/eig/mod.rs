@@ -163,7 +163,7 @@ pub fn eig4(
     opts: &EigOptions,
     out: &Path,
 ) -> Result<PlotInfo, PlotError> {
-    let p = prepare(m, speeds, opts, out, (1600, 1200), (900, 700))?;
+    let p = prepare(m, speeds, opts, out, (1600, 1200), (840, 630))?;
     let (rer, imr, clip) = clip::eig4_axes(&p.data, p.window);
     let fig = Eig4Figure {
         plot: Plot {
