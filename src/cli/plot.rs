@@ -267,6 +267,7 @@ fn parse_window(s: &str) -> Result<Window, String> {
 
 fn parse_size(s: &str) -> Result<plot::Size, String> {
     s.parse()
+        .map_err(|e: whipple::study::look::LookError| e.to_string())
 }
 
 fn parse_positive(s: &str) -> Result<f64, String> {

@@ -84,23 +84,37 @@ impl fmt::Display for Size {
 pub const SIZE_RULE: &str = "a width like 89mm, 3.5in, 8.9cm, 252pt or 1200px, or WIDTHxHEIGHT \
      with a unit (180x120mm; a bare 1200x800 is in pixels)";
 
-impl FromStr for Size {
-    type Err = String;
+/// A size or style that cannot be read.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum LookError {
+    /// Not a size with a unit.
+    #[error("`{0}` is not a picture size: {SIZE_RULE}")]
+    NotASize(String),
+    /// A size of zero, a negative or an infinite one.
+    #[error("`{0}`: a size must be positive and finite")]
+    NotPositive(String),
+    /// Neither `screen` nor `paper`.
+    #[error("`{0}` is not a style: screen or paper")]
+    NotAStyle(String),
+}
 
-    fn from_str(s: &str) -> Result<Size, String> {
+impl FromStr for Size {
+    type Err = LookError;
+
+    fn from_str(s: &str) -> Result<Size, LookError> {
         let t = s.trim();
-        let bad = || format!("`{s}` is not a picture size: {SIZE_RULE}");
+        let bad = || LookError::NotASize(s.to_string());
         let lower = t.to_ascii_lowercase();
         let (body, unit) = [Unit::Px, Unit::Pt, Unit::Mm, Unit::Cm, Unit::In]
             .into_iter()
             .find_map(|u| lower.strip_suffix(u.suffix()).map(|b| (b, Some(u))))
             .unwrap_or((lower.as_str(), None));
-        let number = |x: &str| -> Result<f64, String> {
+        let number = |x: &str| -> Result<f64, LookError> {
             let v: f64 = x.trim().parse().map_err(|_| bad())?;
             if v.is_finite() && v > 0.0 {
                 Ok(v)
             } else {
-                Err(format!("`{s}`: a size must be positive"))
+                Err(LookError::NotPositive(s.to_string()))
             }
         };
         let (width, height) = match body.split_once('x') {
@@ -132,13 +146,13 @@ pub enum Style {
 }
 
 impl FromStr for Style {
-    type Err = String;
+    type Err = LookError;
 
-    fn from_str(s: &str) -> Result<Style, String> {
+    fn from_str(s: &str) -> Result<Style, LookError> {
         match s {
             "screen" => Ok(Style::Screen),
             "paper" => Ok(Style::Paper),
-            _ => Err(format!("`{s}` is not a style: screen or paper")),
+            _ => Err(LookError::NotAStyle(s.to_string())),
         }
     }
 }

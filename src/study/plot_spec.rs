@@ -346,10 +346,18 @@ fn parse_look(t: &Table<'_, '_>) -> Result<super::look::Look, DocError> {
     use super::look::{Look, Size, Style};
     let mut look = Look::default();
     if let Some(it) = t.get("size") {
-        look.size = Some(it.as_str()?.parse::<Size>().map_err(|e| it.error(e))?);
+        look.size = Some(
+            it.as_str()?
+                .parse::<Size>()
+                .map_err(|e| it.error(e.to_string()))?,
+        );
     }
     if let Some(it) = t.get("style") {
-        look.style = Some(it.as_str()?.parse::<Style>().map_err(|e| it.error(e))?);
+        look.style = Some(
+            it.as_str()?
+                .parse::<Style>()
+                .map_err(|e| it.error(e.to_string()))?,
+        );
     }
     for (key, slot) in [
         ("dpi", &mut look.dpi),

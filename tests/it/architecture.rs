@@ -1068,3 +1068,24 @@ fn only_the_bounded_reader_reads_whole_files() {
         found.join("\n")
     );
 }
+
+#[test]
+fn every_picture_is_drawn_on_the_canvas() {
+    // plotters' own backends round every vertex to a pixel and draw PNG lines without coverage:
+    // no file of the library opens one, so PNG, SVG and PDF all come from `plot::canvas`.
+    let mut files = Vec::new();
+    rust_files(&root().join("src"), &mut files);
+    let mut found = Vec::new();
+    for f in files {
+        let text = std::fs::read_to_string(&f).unwrap();
+        for (i, line) in code_lines(&text).iter().enumerate() {
+            if ["SVGBackend", "BitMapBackend"]
+                .iter()
+                .any(|b| line.contains(b))
+            {
+                found.push(format!("{}: code line {}: {line}", f.display(), i + 1));
+            }
+        }
+    }
+    assert!(found.is_empty(), "{}", found.join("\n"));
+}
