@@ -85,7 +85,7 @@ fn num(x: f64) -> String {
 }
 
 fn color(c: BackendColor) -> String {
-    format!("#{:02x}{:02x}{:02x}", c.rgb.0, c.rgb.1, c.rgb.2)
+    format!("#{:02X}{:02X}{:02X}", c.rgb.0, c.rgb.1, c.rgb.2)
 }
 
 /// ` opacity="a"` unless opaque.
