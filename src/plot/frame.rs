@@ -146,22 +146,48 @@ impl<'a, DB: Backend> Frame<'a, DB> {
         } else {
             (sz.sub * 0.5).round() as i32
         };
-        if let Some(title) = title {
-            root.draw_text(title, &font.text(sz.title, INK).pos(top), (cx, y))
-                .map_err(de)?;
-            y += (sz.title * 1.35).round() as i32;
-        }
-        if let Some(sub) = sub {
-            root.draw_text(sub, &font.text(sz.sub, NOTE).pos(top), (cx, y))
-                .map_err(de)?;
-            y += (sz.sub * 1.45).round() as i32;
-        }
-        for line in warnings {
-            root.draw_text(line, &font.text(sz.sub, WARN).pos(top), (cx, y))
-                .map_err(de)?;
-            y += (sz.sub * 1.45).round() as i32;
+        let lines = title
+            .map(|t| (t, sz.title, INK, 1.35))
+            .into_iter()
+            .chain(sub.map(|t| (t, sz.sub, NOTE, 1.45)))
+            .chain(warnings.iter().map(|t| (t.as_str(), sz.sub, WARN, 1.45)));
+        for (text, size, color, step) in lines {
+            let style = font.text(size, color).pos(top);
+            for line in self.wrap(text, size, self.w - 20)? {
+                root.draw_text(&line, &style, (cx, y)).map_err(de)?;
+                y += (size * step).round() as i32;
+            }
         }
         Ok(y)
+    }
+
+    /// `text` in `size` px broken at spaces into lines at most `width` px wide (a word wider than
+    /// that is a line of its own).
+    fn wrap(&self, text: &str, size: f64, width: i32) -> Result<Vec<String>, DrawError> {
+        let style = self.font.text(size, INK);
+        let fits = |t: &str| -> Result<bool, DrawError> {
+            let (w, _) = self.root.estimate_text_size(t, &style).map_err(de)?;
+            Ok(w as i32 <= width)
+        };
+        if fits(text)? {
+            return Ok(vec![text.to_string()]);
+        }
+        let mut lines: Vec<String> = Vec::new();
+        let mut line = String::new();
+        for word in text.split(' ') {
+            let longer = if line.is_empty() {
+                word.to_string()
+            } else {
+                format!("{line} {word}")
+            };
+            if line.is_empty() || fits(&longer)? {
+                line = longer;
+            } else {
+                lines.push(std::mem::replace(&mut line, word.to_string()));
+            }
+        }
+        lines.push(line);
+        Ok(lines)
     }
 
     /// Below the title lines: the plotting area, and the legend column `legend_w` px wide right of it.
@@ -171,6 +197,50 @@ impl<'a, DB: Backend> Frame<'a, DB> {
     ) -> (DrawingArea<DB, Shift>, DrawingArea<DB, Shift>) {
         let (_, rest) = self.root.split_vertically(self.top);
         rest.split_horizontally(self.w - legend_w)
+    }
+
+    /// Below the title lines: the plotting area and where the legend `entries` go. A page at least
+    /// [`NARROW`] px wide has them in a column `legend_w` px wide right of the plotting area; a
+    /// narrower one (a journal column) wrapped in a band across the bottom.
+    pub(crate) fn with_legend(
+        &self,
+        legend_w: i32,
+        entries: &[Entry],
+    ) -> Result<(DrawingArea<DB, Shift>, Side<DB>), DrawError> {
+        if self.w >= NARROW {
+            let (main, side) = self.with_column(legend_w);
+            return Ok((
+                main,
+                Side {
+                    area: side,
+                    band: None,
+                },
+            ));
+        }
+        let band = self.band_legend_height(entries)? + 8;
+        let (_, rest) = self.root.split_vertically(self.top);
+        let (main, side) = rest.split_vertically(self.h - self.top - band);
+        Ok((
+            main,
+            Side {
+                area: side,
+                band: Some(band),
+            },
+        ))
+    }
+
+    /// Draws `entries` where [`Frame::with_legend`] put them: one per row from the pixel row `top`
+    /// (the top of the plotting area) in a column, or wrapped in the band.
+    pub(crate) fn draw_side_legend(
+        &self,
+        side: &Side<DB>,
+        entries: &[Entry],
+        top: i32,
+    ) -> DrawResult {
+        match side.band {
+            None => self.draw_column_legend(&side.area, entries, top),
+            Some(h) => self.draw_band_legend(entries, h, 4),
+        }
     }
 
     /// Below the title lines and above a band `band_h` px high across the bottom: the plotting area.
@@ -332,6 +402,19 @@ impl<'a, DB: Backend> Frame<'a, DB> {
         )
         .map_err(de)
     }
+}
+
+/// Pages narrower than this (layout px, 53 ems of the text) have their legend below the plot, not
+/// beside it.
+pub(crate) const NARROW: i32 = 900;
+
+/// Where [`Frame::with_legend`] puts a legend: its area, and the band's height when it is a band
+/// across the bottom (`None`: a column beside the plot).
+pub(crate) struct Side<DB: Backend> {
+    /// The area.
+    pub(crate) area: DrawingArea<DB, Shift>,
+    /// The band's height (px), or `None` for a column.
+    pub(crate) band: Option<i32>,
 }
 
 /// A 2-D chart with `f64` axes.

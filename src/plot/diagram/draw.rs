@@ -74,7 +74,7 @@ impl Figure for DiagramFigure<'_> {
         // journal column) the drawing alone, whose labels name the bodies and dimensions, as a
         // paper's figure does (its caption says the rest).
         let legend_w = (330.0 * frame.s).max(280.0).round() as i32;
-        let (main, side) = if frame.w < NARROW {
+        let (main, side) = if frame.w < super::super::frame::NARROW {
             (frame.above_band(0), None)
         } else {
             let (main, side) = frame.with_column(legend_w);
@@ -136,9 +136,6 @@ impl Figure for DiagramFigure<'_> {
 fn whole(p: (f64, f64)) -> (i32, i32) {
     (p.0.round() as i32, p.1.round() as i32)
 }
-
-/// Pages narrower than this (layout px, 53 font sizes) have no legend column.
-const NARROW: i32 = 900;
 
 /// "wheelbase 1.02 m, trail 0.08 m, head angle 72° (steer axis tilt 18°), total mass 94 kg".
 fn subtitle(sc: &Scene) -> String {
