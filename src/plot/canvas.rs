@@ -343,10 +343,12 @@ impl DrawingBackend for Canvas<'_> {
             // Every font is registered by `Font`, under the family the figures name.
             return Err(DrawingErrorKind::FontError(Box::new(Never)));
         };
-        let name = font::registered()
+        let (name, face) = font::registered()
             .into_iter()
             .find(|r| r.family() == family.as_str())
-            .map_or("sans-serif", |r| r.family_name());
+            .map_or(("sans-serif", ""), |r| {
+                (r.family_name(), r.face_attributes())
+            });
         let size = style.size();
         let (w, h) = self.estimate_text_size(text, style)?;
         let anchor = (style.anchor().h_pos, style.anchor().v_pos);
@@ -371,7 +373,7 @@ impl DrawingBackend for Canvas<'_> {
         };
         let _ = writeln!(
             self.body,
-            "<text x=\"{}\" y=\"{}\" font-family=\"{}\" font-size=\"{}\" fill=\"{}\"{}{}>{}</text>",
+            "<text x=\"{}\" y=\"{}\" font-family=\"{}\"{face} font-size=\"{}\" fill=\"{}\"{}{}>{}</text>",
             num(x),
             num(y),
             xml_attr(name),

@@ -29,6 +29,7 @@ pub struct Font {
     bytes: &'static [u8],
     family: &'static str,
     name: &'static str,
+    face: &'static str,
     greek: bool,
 }
 
@@ -120,6 +121,12 @@ impl Font {
         })
     }
 
+    /// The face within its family as SVG attributes (` font-weight="700"`, ` font-style="italic"`;
+    /// empty for the regular face, as the embedded font is).
+    pub fn face_attributes(&self) -> &'static str {
+        self.face
+    }
+
     /// Whether the font has the Greek letters the labels use (λ); without them labels spell
     /// `lambda`.
     pub fn has_greek(&self) -> bool {
@@ -165,16 +172,29 @@ fn read_font(path: &Path) -> Result<Vec<u8>, FontProblem> {
     Ok(bytes)
 }
 
-/// The family name a font file gives itself (its first, in the name table's order).
-fn own_family(bytes: &[u8]) -> Result<String, FontProblem> {
+/// The family name a font file gives itself (its first, in the name table's order), and its face
+/// within the family as SVG attributes (` font-weight="700"`, ` font-style="italic"`; empty for a
+/// regular face).
+fn own_family(bytes: &[u8]) -> Result<(String, String), FontProblem> {
     let mut db = usvg::fontdb::Database::new();
     db.load_font_data(bytes.to_vec());
-    db.faces()
-        .next()
-        .and_then(|face| face.families.first())
+    let face = db.faces().next().ok_or(FontProblem::NotAFont)?;
+    let name = face
+        .families
+        .first()
         .map(|(name, _)| name.clone())
         .filter(|name| !name.trim().is_empty())
-        .ok_or(FontProblem::NotAFont)
+        .ok_or(FontProblem::NotAFont)?;
+    let mut attrs = String::new();
+    if face.weight.0 != 400 {
+        attrs.push_str(&format!(" font-weight=\"{}\"", face.weight.0));
+    }
+    match face.style {
+        usvg::fontdb::Style::Normal => {}
+        usvg::fontdb::Style::Italic => attrs.push_str(" font-style=\"italic\""),
+        usvg::fontdb::Style::Oblique => attrs.push_str(" font-style=\"oblique\""),
+    }
+    Ok((name, attrs))
 }
 
 /// Reads, checks and registers the font at `path`, or the embedded font for `None` (once per
@@ -234,12 +254,15 @@ fn register(path: Option<&Path>) -> Result<Font, FontProblem> {
         .lock()
         .unwrap_or_else(|e| e.into_inner())
         .push((family, parsed));
-    let name: &'static str = Box::leak(own_family(bytes)?.into_boxed_str());
+    let (name, face) = own_family(bytes)?;
+    let name: &'static str = Box::leak(name.into_boxed_str());
+    let face: &'static str = Box::leak(face.into_boxed_str());
     let font = Font {
         path: key,
         bytes,
         family,
         name,
+        face,
         greek,
     };
     reg.push(font.clone());
