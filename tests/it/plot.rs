@@ -576,22 +576,22 @@ fn plot_eig_overlays_bikes_and_its_new_flags_change_the_picture() {
         svg.contains("Schwinn"),
         "the second bike is not in the legend"
     );
-    // The weave colour #0072B2: a long solid polyline (bike 1) and many two-point dashes (bike 2).
-    let weave: Vec<&str> = svg
-        .lines()
-        .filter(|l| l.contains("<polyline") && l.contains("#0072B2"))
-        .collect();
+    // The weave colour #0072b2 (as the canvas writes it; any case): a long solid polyline (bike 1)
+    // and many short dashes (bike 2), each through the few samples it spans (at most 6 points).
+    let weave_line =
+        |l: &str| l.contains("<polyline") && l.to_ascii_lowercase().contains("#0072b2");
+    let weave: Vec<&str> = svg.lines().filter(|l| weave_line(l)).collect();
     let points = |l: &str| {
         l.split("points=\"")
             .nth(1)
             .map_or(0, |p| p.split(' ').count())
     };
     assert!(weave.iter().any(|l| points(l) > 50), "no solid weave line");
-    let dashes = weave.iter().filter(|l| points(l) <= 3).count();
+    let dashes = weave.iter().filter(|l| points(l) <= 6).count();
     let dashes_one = std::fs::read_to_string(&one)
         .unwrap()
         .lines()
-        .filter(|l| l.contains("<polyline") && l.contains("#0072B2") && points(l) <= 3)
+        .filter(|l| weave_line(l) && points(l) <= 6)
         .count();
     assert!(
         dashes > dashes_one + 50,

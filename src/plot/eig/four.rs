@@ -2,8 +2,10 @@
 //! complex plane (Re λ–Im λ) and the 3-D curve (v, Re λ, Im λ); the legend with the critical speeds'
 //! values in a band below.
 
+use super::super::canvas::Fine;
 use super::super::frame::{Box3d, Frame, Margins, set_view};
 use super::super::legend;
+use super::super::marks::Map3d;
 use super::super::style::{self, INK, NOTE, ZERO, ZERO_UNDER};
 use super::super::{DrawResult, Figure, de};
 use super::Plot;
@@ -46,10 +48,10 @@ impl Figure for Eig4Figure<'_> {
             rer: self.rer,
             imr: self.imr,
             look: Look {
-                width: (2.0 * frame.s).round().max(2.0) as u32,
+                width: (2.0 * frame.s).round().max(2.0),
                 dash: Dash::Solid,
                 markers: self.markers || sparse(data.speeds.count, frame.w / 3, 12.0),
-                r: (sz.marker - 1).max(2),
+                r: f64::from((sz.marker - 1).max(2)),
             },
         };
         views.draw_v_re(&panels[0])?;
@@ -177,6 +179,7 @@ impl<DB: Backend> Views<'_, '_, DB> {
         let (re_desc, im_desc) = (format!("Re {l} (1/s)"), format!("Im {l} (rad/s)"));
         frame.draw_mesh(&mut chart, &mesh(&re_desc, &im_desc))?;
         draw_hzero(&mut chart, rer, imr)?;
+        // The axes through 0 lie on the grid lines of the ticks 0, at plotters' whole pixels.
         if rer.0 < 0.0 && rer.1 > 0.0 {
             chart
                 .draw_series(std::iter::once(PathElement::new(
@@ -234,7 +237,7 @@ impl<DB: Backend> Views<'_, '_, DB> {
         } else {
             (s.max - s.min) / 5.0
         };
-        let size = f64::from(self.look.r) * 2.5 + 4.0;
+        let size = self.look.r * 2.5 + 4.0;
         for b in drawn {
             if b.pts.len() < 3 {
                 continue;
@@ -255,20 +258,11 @@ impl<DB: Backend> Views<'_, '_, DB> {
                     let base = (tip.0 - ux * size, tip.1 - uy * size);
                     let half = size * 0.45;
                     let tri = vec![
-                        (tip.0.round() as i32, tip.1.round() as i32),
-                        (
-                            (base.0 - uy * half).round() as i32,
-                            (base.1 + ux * half).round() as i32,
-                        ),
-                        (
-                            (base.0 + uy * half).round() as i32,
-                            (base.1 - ux * half).round() as i32,
-                        ),
+                        tip,
+                        (base.0 - uy * half, base.1 + ux * half),
+                        (base.0 + uy * half, base.1 - ux * half),
                     ];
-                    self.frame
-                        .root
-                        .draw(&Polygon::new(tri, c.filled()))
-                        .map_err(de)?;
+                    self.frame.root.draw(&Fine::polygon(tri, c)).map_err(de)?;
                 }
                 target += every;
             }
@@ -310,18 +304,16 @@ impl<DB: Backend> Views<'_, '_, DB> {
         }
         let at =
             |p: &Pt| (inside(p.z.re, rer) && inside(p.z.im, imr)).then_some((p.v, p.z.re, p.z.im));
-        let to_px = |c: &(f64, f64, f64)| chart.as_coord_spec().translate(c);
-        let fpx = |c: &(f64, f64, f64)| {
-            let (a, b) = to_px(c);
-            (f64::from(a), f64::from(b))
-        };
+        // The curve at plotters' projection of its unrounded points.
+        let map = Map3d::of(&chart, (xr, rer, imr));
+        let px = |c: &(f64, f64, f64)| map.at(*c);
         let (w, h) = area.dim_in_pixel();
-        let bs = branches(&data.pts, |_| true, at, fpx, 0.25 * f64::from(w.min(h)));
+        let bs = branches(&data.pts, |_| true, at, px, 0.25 * f64::from(w.min(h)));
         let look = self.look;
         draw_branches(
             frame.root,
             &bs,
-            to_px,
+            px,
             (look.width, look.dash),
             look.markers,
             look.r,

@@ -1,8 +1,9 @@
 //! The layers the eigenvalue charts share: the stable speeds shaded, the grid, the zero line, the
 //! critical-speed lines, the eigenvalue markers and the double-root diamonds.
 
+use super::super::canvas::{Fine, Map2d};
 use super::super::frame::{Chart2d, Frame, Mesh, Sizes};
-use super::super::legend;
+use super::super::marks::{self, Pen};
 use super::super::style::{
     self, CAPSIZE, DOUBLE, GRID_BOLD, GRID_LIGHT, STABLE, WEAVE, ZERO_UNDER,
 };
@@ -45,15 +46,16 @@ pub(super) fn draw_speed_view<DB: Backend>(
 /// sample, the markers' radius (px).
 #[derive(Clone, Copy)]
 pub(super) struct Look {
-    pub(super) width: u32,
+    pub(super) width: f64,
     pub(super) dash: Dash,
     pub(super) markers: bool,
-    pub(super) r: i32,
+    pub(super) r: f64,
 }
 
 /// The lines of the eigenvalues for which `keep` holds, at `at(p)`, joined to the double roots at
 /// `double_at(d)`, and the diamonds of the double roots, those inside the ranges `x`, `y` of the
-/// chart. Returns the branches drawn (pixels), for the curve labels.
+/// chart, all at their unrounded layout pixels. Returns the branches drawn (layout pixels), for the
+/// curve labels.
 #[allow(clippy::too_many_arguments)]
 pub(super) fn draw_eigenvalues<'c, DB: Backend + 'c>(
     root: &DrawingArea<DB, Shift>,
@@ -71,10 +73,8 @@ pub(super) fn draw_eigenvalues<'c, DB: Backend + 'c>(
     };
     let (_, rows) = chart.plotting_area().get_pixel_range();
     let plot_h = f64::from(rows.end - rows.start);
-    let px = |c: &(f64, f64)| {
-        let (a, b) = chart.backend_coord(c);
-        (f64::from(a), f64::from(b))
-    };
+    let map = Map2d::of(chart.plotting_area());
+    let px = |c: &(f64, f64)| map.at(*c);
     let mut bs = branches(&data.pts, keep, shown, px, 0.25 * plot_h);
     let doubles: Vec<(f64, (f64, f64))> = data
         .doubles
@@ -83,22 +83,14 @@ pub(super) fn draw_eigenvalues<'c, DB: Backend + 'c>(
         .filter(|(_, c)| inside(c.0, x) && inside(c.1, y))
         .collect();
     join_double_roots(&mut bs, &doubles, data.step(), 0.12 * plot_h, px);
-    let to_px = |c: &(f64, f64)| chart.backend_coord(c);
-    draw_branches(
-        root,
-        &bs,
-        to_px,
-        (look.width, look.dash),
-        look.markers,
-        look.r,
-    )?;
+    draw_branches(root, &bs, px, (look.width, look.dash), look.markers, look.r)?;
     draw_double_markers(
         root,
-        chart,
+        &map,
         data.doubles.iter().map(double_at),
         x,
         y,
-        look.r + 3,
+        look.r + 3.0,
     )?;
     Ok(bs
         .into_iter()
@@ -111,22 +103,28 @@ pub(super) fn draw_eigenvalues<'c, DB: Backend + 'c>(
         .collect())
 }
 
-/// Shading of the stable speeds, clipped to the chart.
+/// Shading of the stable speeds, clipped to the chart, from speed to speed unrounded.
 pub(super) fn draw_stable<DB: Backend>(
     chart: &mut Chart2d<'_, DB>,
     data: &Data,
     x: (f64, f64),
     y: (f64, f64),
 ) -> DrawResult {
-    let rects = data.stable.iter().filter_map(|i| {
+    let map = Map2d::of(chart.plotting_area());
+    for i in &data.stable {
         let (a, b) = (i.from.max(x.0), i.to.min(x.1));
-        (a < b).then(|| Rectangle::new([(a, y.0), (b, y.1)], STABLE.filled()))
-    });
-    chart.draw_series(rects).map_err(de)?;
+        if a < b {
+            let corners = [(a, y.0), (b, y.0), (b, y.1), (a, y.1)];
+            let rect = Fine::polygon(corners.iter().map(|&c| map.at(c)).collect(), STABLE);
+            chart.plotting_area().draw(&rect).map_err(de)?;
+        }
+    }
     Ok(())
 }
 
-/// Horizontal line y = 0 (when in range).
+/// Horizontal line y = 0 (when in range), on the grid line of the tick 0: at the whole pixel
+/// plotters draws the grid at (the data lie within a pixel of it), so it covers that line rather
+/// than doubling it.
 pub(super) fn draw_hzero<DB: Backend>(
     chart: &mut Chart2d<'_, DB>,
     x: (f64, f64),
@@ -143,8 +141,8 @@ pub(super) fn draw_hzero<DB: Backend>(
     Ok(())
 }
 
-/// The weave, capsize and double-root speeds of `data` as vertical lines over the chart's height,
-/// the weave and capsize lines in the line style `dash`.
+/// The weave, capsize and double-root speeds of `data` as vertical lines over the chart's height
+/// (at their unrounded layout pixels), the weave and capsize lines in the line style `dash`.
 pub(super) fn draw_speed_lines<DB: Backend>(
     root: &DrawingArea<DB, Shift>,
     chart: &mut Chart2d<'_, DB>,
@@ -153,46 +151,35 @@ pub(super) fn draw_speed_lines<DB: Backend>(
     sz: Sizes,
     dash: Dash,
 ) -> DrawResult {
-    let w = (sz.marker - 1).max(2) as u32;
+    let w = f64::from((sz.marker - 1).max(2));
+    let map = Map2d::of(chart.plotting_area());
+    let vertical = |v: f64| [map.at((v, y.0)), map.at((v, y.1))];
     for d in &data.doubles {
-        chart
-            .draw_series(DashedLineSeries::new(
-                vec![(d.speed, y.0), (d.speed, y.1)],
-                7,
-                6,
-                style::line(DOUBLE, w),
-            ))
-            .map_err(de)?;
+        marks::dashed(root, &vertical(d.speed), 7.0, 6.0, Pen::new(DOUBLE, w))?;
     }
     for (v, c) in [
         (data.critical.weave, WEAVE),
         (data.critical.capsize, CAPSIZE),
     ] {
         if let Some(v) = v {
-            let pts = [
-                chart.backend_coord(&(v, y.0)),
-                chart.backend_coord(&(v, y.1)),
-            ];
-            dash.draw(root, &pts, style::line(c, w))?;
+            dash.draw(root, &vertical(v), Pen::new(c, w))?;
         }
     }
     Ok(())
 }
 
-/// Diamonds at the double roots (v, s) shown in the chart.
+/// Diamonds at the double roots (v, s) shown in the chart whose map is `map`.
 fn draw_double_markers<DB: Backend>(
     root: &DrawingArea<DB, Shift>,
-    chart: &Chart2d<'_, DB>,
+    map: &Map2d,
     pts: impl Iterator<Item = (f64, f64)>,
     x: (f64, f64),
     y: (f64, f64),
-    r: i32,
+    r: f64,
 ) -> DrawResult {
     for (px, py) in pts {
         if inside(px, x) && inside(py, y) {
-            let (bx, by) = chart.backend_coord(&(px, py));
-            let (ox, oy) = root.get_base_pixel();
-            legend::diamond(root, (bx - ox, by - oy), r, DOUBLE)?;
+            marks::diamond(root, map.at((px, py)), r, DOUBLE)?;
         }
     }
     Ok(())

@@ -3,6 +3,8 @@
 //! the view and at a jump), their ends joined to the double roots they meet, drawn in a bike's line
 //! style ([`Dash`]), with markers at the samples where they are sparse or asked for.
 
+use super::super::canvas::Fine;
+use super::super::marks::{self, Pen};
 use super::super::style;
 use super::super::{DrawResult, de};
 use super::data::Pt;
@@ -139,51 +141,45 @@ impl Dash {
         [Dash::Solid, Dash::Dashed, Dash::Dotted][i % 3]
     }
 
-    /// Draws the polyline `pts` (absolute pixels) in this style.
+    /// Draws the polyline `pts` (layout pixels of the whole picture, unrounded) in this style.
     pub(super) fn draw<DB: Backend>(
         self,
         root: &DrawingArea<DB, Shift>,
-        pts: &[(i32, i32)],
-        style: ShapeStyle,
+        pts: &[(f64, f64)],
+        pen: Pen,
     ) -> DrawResult {
-        let w = f64::from(style.stroke_width);
+        let w = pen.width;
         match self {
-            Dash::Solid => root
-                .draw(&PathElement::new(pts.to_vec(), style))
-                .map_err(de),
-            Dash::Dashed => {
-                super::super::marks::dashed(root, pts, 4.0 * w + 4.0, 2.0 * w + 3.0, style)
-            }
-            Dash::Dotted => {
-                super::super::marks::dashed(root, pts, w.max(2.0), 1.5 * w + 3.0, style)
-            }
+            Dash::Solid => marks::line(root, pts, pen),
+            Dash::Dashed => marks::dashed(root, pts, 4.0 * w + 4.0, 2.0 * w + 3.0, pen),
+            Dash::Dotted => marks::dashed(root, pts, w.max(2.0), 1.5 * w + 3.0, pen),
         }
     }
 }
 
-/// Draws `branches` (whose points `to_px` maps to absolute pixels) in their modes' colours, `width`
-/// px wide, in the line style `dash`; with `markers`, a dot (real) or ring (complex) of radius `r`
-/// at every point, and always at a branch of one point.
+/// Draws `branches` (whose points `to_px` maps to layout pixels of the whole picture, unrounded)
+/// in their modes' colours, `width` px wide, in the line style `dash`; with `markers`, a dot (real)
+/// or ring (complex) of radius `r` at every point, and always at a branch of one point.
 pub(super) fn draw_branches<DB: Backend, C>(
     root: &DrawingArea<DB, Shift>,
     branches: &[Branch<C>],
-    to_px: impl Fn(&C) -> (i32, i32),
-    (width, dash): (u32, Dash),
+    to_px: impl Fn(&C) -> (f64, f64),
+    (width, dash): (f64, Dash),
     markers: bool,
-    r: i32,
+    r: f64,
 ) -> DrawResult {
     // Drawn castor first, weave last, so the modes of interest lie on top.
     for mode in Mode::ALL.into_iter().rev() {
         for b in branches.iter().filter(|b| b.mode == mode) {
             let c = style::mode_color(mode);
-            let px: Vec<(i32, i32)> = b.pts.iter().map(&to_px).collect();
+            let px: Vec<(f64, f64)> = b.pts.iter().map(&to_px).collect();
             if px.len() > 1 {
-                dash.draw(root, &px, style::line(c, width))?;
+                dash.draw(root, &px, Pen::new(c, width))?;
             }
             if markers || px.len() == 1 {
+                let st = style::marker(c, b.real);
                 for &p in &px {
-                    root.draw(&Circle::new(p, r, style::marker(c, b.real)))
-                        .map_err(de)?;
+                    root.draw(&Fine::styled_circle(p, r, &st)).map_err(de)?;
                 }
             }
         }

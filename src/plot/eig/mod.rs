@@ -11,6 +11,8 @@ mod four;
 mod layers;
 mod lines;
 mod tags;
+#[cfg(test)]
+mod tests;
 mod v_re;
 
 pub use data::SpeedRange;

@@ -3,8 +3,10 @@
 //! overlap, leader lines down to the lines), the modes' names on their curves, optionally |Im λ| as
 //! dashed curves, the legend (if any) and the note on what the window clipped below.
 
+use super::super::canvas::Map2d;
 use super::super::frame::{Chart2d, Frame, Margins, Sizes};
 use super::super::legend::{self, Entry, Symbol};
+use super::super::marks::{self, Pen};
 use super::super::style::{self, CAPSIZE, DOUBLE, INK, NOTE, STABLE, WEAVE};
 use super::super::{DrawResult, Figure, de};
 use super::Plot;
@@ -100,10 +102,10 @@ impl EigFigure<'_> {
     fn look(&self, sz: Sizes, s: f64, i: usize, plot_w: i32) -> Look {
         let count = self.bikes[0].0.speeds.count;
         Look {
-            width: (2.0 * s).round().max(2.0) as u32,
+            width: (2.0 * s).round().max(2.0),
             dash: Dash::nth(i),
             markers: self.markers || sparse(count, plot_w, 12.0),
-            r: (sz.marker - 1).max(2),
+            r: f64::from((sz.marker - 1).max(2)),
         }
     }
 
@@ -180,10 +182,8 @@ impl EigFigure<'_> {
         for (_, b) in drawn {
             obs.add_line(&b.pts);
         }
-        let px = |v: f64, y: f64| {
-            let (a, b) = chart.backend_coord(&(v, y));
-            (f64::from(a), f64::from(b))
-        };
+        let map = Map2d::of(chart.plotting_area());
+        let px = |v: f64, y: f64| map.at((v, y));
         for (v, _, _) in self.marked_speeds() {
             if inside(v, xr) {
                 obs.add_line(&[px(v, self.yr.0), px(v, self.yr.1)]);
@@ -294,6 +294,7 @@ fn draw_abs_im<DB: Backend>(
     look: Look,
     overlay: bool,
 ) -> DrawResult {
+    let map = Map2d::of(chart.plotting_area());
     for mode in Mode::ALL.into_iter().rev() {
         let mut runs: Vec<Vec<(f64, f64)>> = vec![Vec::new()];
         // The points come grouped by speed, ascending.
@@ -313,12 +314,12 @@ fn draw_abs_im<DB: Backend>(
         }
         let c = style::mode_color(mode);
         for r in runs.into_iter().filter(|r| r.len() > 1) {
-            let px: Vec<(i32, i32)> = r.iter().map(|p| chart.backend_coord(p)).collect();
+            let px: Vec<(f64, f64)> = r.iter().map(|&p| map.at(p)).collect();
             if overlay {
-                let st = style::line(style::lighten(c, 0.45), look.width);
-                look.dash.draw(root, &px, st)?;
+                let pen = Pen::new(style::lighten(c, 0.45), look.width);
+                look.dash.draw(root, &px, pen)?;
             } else {
-                super::super::marks::dashed(root, &px, 9.0, 6.0, style::line(c, look.width))?;
+                marks::dashed(root, &px, 9.0, 6.0, Pen::new(c, look.width))?;
             }
         }
     }
@@ -386,7 +387,8 @@ impl LabelStrip {
     }
 
     /// Draws the labels and their leaders (absolute pixels on the root) down to the lines of `chart`
-    /// at the value `top` (the top of the y range); the strip ends at the pixel row `strip_bottom`.
+    /// at the value `top` (the top of the y range), the leaders ending where the lines are,
+    /// unrounded; the strip ends at the pixel row `strip_bottom`.
     fn draw<DB: Backend>(
         &self,
         frame: &Frame<'_, DB>,
@@ -398,15 +400,16 @@ impl LabelStrip {
         let (rows, row_h, lead) = (self.rows, self.row_h, self.lead);
         let plot_top = chart.plotting_area().get_pixel_range().1.start;
         let strip_top = strip_bottom - self.height;
+        let map = Map2d::of(chart.plotting_area());
         for lab in &self.labels {
-            let (lx, _) = chart.backend_coord(&(lab.v, top));
+            let (lx, _) = map.at((lab.v, top));
             let ty = strip_top + (rows - 1 - lab.row) * row_h + 2;
-            let bottom = ty + row_h - 4;
+            let bottom = f64::from(ty + row_h - 4);
             // The leader leaves the label's lower edge at the point nearest its line.
-            let cx = lx.clamp(lab.x + 4, lab.x + lab.w - 4);
-            let pts = vec![(cx, bottom), (lx, plot_top - lead / 2), (lx, plot_top)];
-            root.draw(&PathElement::new(pts, style::line(lab.color, 1)))
-                .map_err(de)?;
+            let cx = lx.clamp(f64::from(lab.x + 4), f64::from(lab.x + lab.w - 4));
+            let bend = f64::from(plot_top - lead / 2);
+            let pts = [(cx, bottom), (lx, bend), (lx, f64::from(plot_top))];
+            marks::line(root, &pts, Pen::new(lab.color, 1.0))?;
             root.draw_text(
                 &lab.text,
                 &font
