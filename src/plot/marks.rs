@@ -1,6 +1,6 @@
 //! What the figures draw of their data, unrounded ([`Fine`] elements in layout pixels): polylines
 //! ([`line`]) and dashed polylines with an even pattern along many short segments ([`dashed`]), the
-//! double-root diamonds ([`diamond`]), and the map of a 3-D chart's data to
+//! double-root diamonds ([`diamond`]), crosses ([`cross`]), and the map of a 3-D chart's data to
 //! layout pixels ([`Map3d`], as [`crate::plot::canvas::Map2d`] is for a 2-D chart). The eigenvalue
 //! lines themselves are drawn by `eig::lines`.
 
@@ -158,6 +158,21 @@ pub(crate) fn diamond<DB: Backend>(
     let mut closed = pts;
     closed.push((x, y - r));
     root.draw(&Fine::path(closed, WHITE, 1.0)).map_err(de)
+}
+
+/// A cross (×) of half-width `r` at `(x, y)` (layout pixels of the whole picture).
+pub(crate) fn cross<DB: Backend>(
+    root: &DrawingArea<DB, plotters::coord::Shift>,
+    (x, y): (f64, f64),
+    r: f64,
+    pen: impl Into<Pen>,
+) -> DrawResult {
+    let pen = pen.into();
+    for (dx, dy) in [(r, r), (r, -r)] {
+        let stroke = pen.path(vec![(x - dx, y - dy), (x + dx, y + dy)]);
+        root.draw(&stroke).map_err(de)?;
+    }
+    Ok(())
 }
 
 /// The map of a 3-D chart's data to layout pixels: plotters' projection, applied in floating point

@@ -1,6 +1,7 @@
 //! The Bode figure of [`super::bode`]: the magnitude (dB) above the phase (deg) against log ω, one
 //! line per speed in its colour, the legend of the speeds in a column beside them.
 
+use super::super::canvas::{Fine, Map2d};
 use super::super::font::Font;
 use super::super::frame::{Chart2d, Frame, Margins};
 use super::super::legend::{Entry, Symbol};
@@ -112,21 +113,26 @@ impl BodeFigure<'_> {
             .map_err(de)
     }
 
+    /// One line per speed, at the unrounded layout pixels of (log10 ω, `y`): the frequency axis is
+    /// a linear axis of log10 ω, so [`Map2d`] maps it.
     fn draw_lines<DB: Backend>(
         &self,
         chart: &Chart2d<'_, DB>,
         y: fn(&FrequencyPoint) -> f64,
     ) -> DrawResult {
         let area = chart.plotting_area();
+        let map = Map2d::of(area);
         // The first speed last, on top.
         for (i, (_, rows)) in self.lines.iter().enumerate().rev() {
             let pts: Vec<(f64, f64)> = rows
                 .iter()
                 .filter(|r| y(r).is_finite())
-                .map(|r| (r.omega.log10(), y(r)))
+                .map(|r| map.at((r.omega.log10(), y(r))))
                 .collect();
-            area.draw(&PathElement::new(pts, style::line(speed_color(i), 2)))
-                .map_err(de)?;
+            if pts.len() > 1 {
+                area.draw(&Fine::path(pts, speed_color(i), 2.0))
+                    .map_err(de)?;
+            }
         }
         Ok(())
     }

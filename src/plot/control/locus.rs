@@ -2,9 +2,11 @@
 //! of the closed-loop poles for k > 0 (solid) and k < 0 (light), the open-loop poles as crosses and
 //! the zeros as rings, the legend in a column beside the panels.
 
+use super::super::canvas::{Fine, Map2d};
 use super::super::font::Font;
 use super::super::frame::{Chart2d, Frame, Margins, Mesh};
-use super::super::legend::{Entry, Symbol, cross};
+use super::super::legend::{Entry, Symbol};
+use super::super::marks::{self, Pen};
 use super::super::style::{self, GRID_BOLD, GRID_LIGHT, INK, NOTE, ZERO};
 use super::super::{DrawResult, Figure, de};
 use super::speed_color;
@@ -134,8 +136,11 @@ fn draw_panel<DB: Backend>(
     re: (f64, f64),
     im: (f64, f64),
 ) -> DrawResult {
+    // The data at their unrounded layout pixels.
+    let map = Map2d::of(chart.plotting_area());
+    let root = frame.root;
+    // The axes through 0, on the grid lines of the ticks 0: at plotters' whole pixels, as the grid.
     let area = chart.plotting_area();
-    // The axes through 0.
     area.draw(&PathElement::new(
         vec![(re.0, 0.0), (re.1, 0.0)],
         style::line(ZERO, 1),
@@ -148,29 +153,28 @@ fn draw_panel<DB: Backend>(
         ))
         .map_err(de)?;
     }
-    let w = (frame.sz.marker - 1).max(2) as u32;
+    let w = f64::from((frame.sz.marker - 1).max(2));
     for (light, branches) in [(true, &panel.neg), (false, &panel.pos)] {
         for (i, b) in branches.iter().enumerate() {
             let c = speed_color(i);
             let (c, width) = if light {
                 (style::lighten(c, 0.55), w)
             } else {
-                (c, w + 1)
+                (c, w + 1.0)
             };
             for run in clipped(&b.poles, re, im) {
-                area.draw(&PathElement::new(run, style::line(c, width)))
-                    .map_err(de)?;
+                let px: Vec<(f64, f64)> = run.into_iter().map(|p| map.at(p)).collect();
+                marks::line(root, &px, Pen::new(c, width))?;
             }
         }
     }
-    let r = frame.sz.marker + 3;
+    let r = f64::from(frame.sz.marker + 3);
     for p in &panel.poles {
-        let px = chart.backend_coord(&(p.re, p.im));
-        cross(frame.root, px, r, style::line(INK, 2))?;
+        marks::cross(root, map.at((p.re, p.im)), r, Pen::new(INK, 2.0))?;
     }
     for z in &panel.zeros {
-        area.draw(&Circle::new((z.re, z.im), r, style::line(INK, 2)))
-            .map_err(de)?;
+        let ring = Fine::circle(map.at((z.re, z.im)), r, INK, false, 2.0);
+        root.draw(&ring).map_err(de)?;
     }
     Ok(())
 }

@@ -2,9 +2,11 @@
 //! colours of their modes, as `plot eig` draws them), of the transfer function's poles over them
 //! (crosses: they are the eigenvalues) and of its zeros (rings), the legend in a column beside.
 
+use super::super::canvas::{Fine, Map2d};
 use super::super::font::Font;
 use super::super::frame::{Frame, Margins, Mesh};
-use super::super::legend::{Entry, Symbol, cross};
+use super::super::legend::{Entry, Symbol};
+use super::super::marks::{self, Pen};
 use super::super::style::{self, GRID_BOLD, GRID_LIGHT, INK, WARN, ZERO};
 use super::super::{DrawResult, Figure, de};
 use crate::control::{self, C64, ControlError, Input, Output};
@@ -105,36 +107,35 @@ impl Figure for PolesFigure<'_> {
                 grid: Some((GRID_LIGHT.into(), GRID_BOLD.into())),
             },
         )?;
-        let area = chart.plotting_area();
-        area.draw(&PathElement::new(
-            vec![(lo, 0.0), (hi, 0.0)],
-            style::line(ZERO, 1),
-        ))
-        .map_err(de)?;
+        // The zero line on the grid line of the tick 0 (at plotters' whole pixels, as the grid);
+        // the data at their unrounded layout pixels.
+        chart
+            .plotting_area()
+            .draw(&PathElement::new(
+                vec![(lo, 0.0), (hi, 0.0)],
+                style::line(ZERO, 1),
+            ))
+            .map_err(de)?;
+        let map = Map2d::of(chart.plotting_area());
         let inside = |x: f64| (WINDOW.0..=WINDOW.1).contains(&x);
-        let r = frame.sz.marker;
+        let r = f64::from(frame.sz.marker);
         for (k, &v) in d.speeds.iter().enumerate() {
             let (values, modes) = &d.eigenvalues[k];
             for (z, mode) in values.iter().zip(modes) {
                 if inside(z.re) {
                     let c = style::mode_color(*mode);
-                    area.draw(&Circle::new((v, z.re), r + 1, c.filled()))
-                        .map_err(de)?;
+                    let dot = Fine::circle(map.at((v, z.re)), r + 1.0, c, true, 1.0);
+                    root.draw(&dot).map_err(de)?;
                 }
             }
         }
         for (k, &v) in d.speeds.iter().enumerate() {
             for p in d.poles[k].iter().filter(|p| inside(p.re)) {
-                cross(
-                    root,
-                    chart.backend_coord(&(v, p.re)),
-                    r + 1,
-                    style::line(INK, 1),
-                )?;
+                marks::cross(root, map.at((v, p.re)), r + 1.0, Pen::new(INK, 1.0))?;
             }
             for z in d.zeros[k].iter().filter(|z| inside(z.re)) {
-                area.draw(&Circle::new((v, z.re), r + 2, style::line(WARN, 2)))
-                    .map_err(de)?;
+                let ring = Fine::circle(map.at((v, z.re)), r + 2.0, WARN, false, 2.0);
+                root.draw(&ring).map_err(de)?;
             }
         }
         let (_, rows) = chart.plotting_area().get_pixel_range();
