@@ -2,10 +2,11 @@
 //! steer angles against time (solid), optionally their rates (dashed, in the same colours), the
 //! legend in a column beside the chart.
 
+use super::canvas::Map2d;
 use super::font::Font;
 use super::frame::{Frame, Margins, Mesh};
 use super::legend::{Entry, Symbol};
-use super::marks;
+use super::marks::{self, Pen};
 use super::style::{self, GRID_BOLD, GRID_LIGHT, ZERO};
 use super::{DrawResult, Figure, Format, PlotError, check_size, de, render};
 use crate::control::simulate::Sample;
@@ -105,12 +106,15 @@ impl Figure for SimFigure<'_> {
             },
         )?;
         let width = (sz.marker - 2).max(2) as u32;
+        // The zero line on the grid line of the tick 0 (at plotters' whole pixels, as the grid);
+        // the responses at their unrounded layout pixels.
         chart
             .draw_series(LineSeries::new(
                 [(self.xr.0, 0.0), (self.xr.1, 0.0)],
                 style::line(ZERO, 1),
             ))
             .map_err(de)?;
+        let map = Map2d::of(chart.plotting_area());
         let curves = [
             (0, style::WEAVE, "lean φ (rad)", false),
             (1, style::CAPSIZE, "steer δ (rad)", false),
@@ -122,17 +126,21 @@ impl Figure for SimFigure<'_> {
             if dashed && !self.rates {
                 continue;
             }
-            let line = self.pts.iter().map(|p| (p.t, p.x[i]));
-            if dashed {
-                let px: Vec<(i32, i32)> = line.map(|p| chart.backend_coord(&p)).collect();
-                marks::dashed(root, &px, 9.0, 6.0, style::line(c, width))?;
-                entries.push(Entry::new(Symbol::Dashed(c), label));
-            } else {
-                chart
-                    .draw_series(LineSeries::new(line, style::line(c, width)))
-                    .map_err(de)?;
-                entries.push(Entry::new(Symbol::Line(c, width), label));
+            let pen = Pen::new(c, f64::from(width));
+            // Broken where a value is not finite (a response that blew up), which has no pixel.
+            for run in self.pts.split(|p| !p.x[i].is_finite()) {
+                let px: Vec<(f64, f64)> = run.iter().map(|p| map.at((p.t, p.x[i]))).collect();
+                if dashed {
+                    marks::dashed(root, &px, 9.0, 6.0, pen)?;
+                } else {
+                    marks::line(root, &px, pen)?;
+                }
             }
+            entries.push(if dashed {
+                Entry::new(Symbol::Dashed(c), label)
+            } else {
+                Entry::new(Symbol::Line(c, width), label)
+            });
         }
         let (_, rows) = chart.plotting_area().get_pixel_range();
         frame.draw_column_legend(&side, &entries, rows.start)
