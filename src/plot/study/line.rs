@@ -6,9 +6,11 @@ use super::{PlotError, PlotSpec, ResultTable, Status, column_label, slice_error,
 use crate::analysis::col;
 use crate::plot::Backend;
 use crate::plot::Page;
+use crate::plot::canvas::{Fine, Map2d};
 use crate::plot::font::Font;
 use crate::plot::frame::{Frame, Margins, Mesh};
 use crate::plot::legend::{Entry, Symbol};
+use crate::plot::marks::{self, Pen};
 use crate::plot::style::{self, CAPSIZE, GRID_BOLD, GRID_LIGHT, STABLE, WEAVE};
 use crate::plot::{DrawResult, Figure, de};
 use crate::study::plot::{distinct, snap};
@@ -216,31 +218,29 @@ impl Figure for LineFigure<'_> {
             grid: Some((style::line(GRID_LIGHT, 1), style::line(GRID_BOLD, 1))),
         };
         frame.draw_mesh(&mut chart, &mesh)?;
+        // The data at their unrounded layout pixels.
+        let map = Map2d::of(chart.plotting_area());
         if let Some(band) = self.stable_band() {
             for piece in band {
-                let mut poly: Vec<(i32, i32)> = piece
-                    .iter()
-                    .map(|p| chart.backend_coord(&(p.0, p.1)))
-                    .collect();
-                poly.extend(piece.iter().rev().map(|p| chart.backend_coord(&(p.0, p.2))));
-                root.draw(&Polygon::new(poly, STABLE.filled()))
-                    .map_err(de)?;
+                let mut poly: Vec<(f64, f64)> = piece.iter().map(|p| map.at((p.0, p.1))).collect();
+                poly.extend(piece.iter().rev().map(|p| map.at((p.0, p.2))));
+                root.draw(&Fine::polygon(poly, STABLE)).map_err(de)?;
             }
         }
-        let r = sz.marker;
+        let r = f64::from(sz.marker);
         for (k, s) in self.series.iter().enumerate() {
             let (colour, dashed) = self.style_of(s, k);
+            let pen = Pen::new(colour, 3.0);
             for piece in &s.pieces {
-                let px: Vec<(i32, i32)> = piece.iter().map(|p| chart.backend_coord(p)).collect();
+                let px: Vec<(f64, f64)> = piece.iter().map(|&p| map.at(p)).collect();
                 if px.len() == 1 {
                     // A lone value between two gaps: a dot, so it is not lost.
-                    root.draw(&Circle::new(px[0], r, colour.filled()))
+                    root.draw(&Fine::circle(px[0], r, colour, true, 1.0))
                         .map_err(de)?;
                 } else if dashed {
-                    crate::plot::marks::dashed(root, &px, 12.0, 6.0, style::line(colour, 3))?;
+                    marks::dashed(root, &px, 12.0, 6.0, pen)?;
                 } else {
-                    root.draw(&PathElement::new(px, style::line(colour, 3)))
-                        .map_err(de)?;
+                    marks::line(root, &px, pen)?;
                 }
             }
         }
