@@ -577,7 +577,7 @@ mod tests {
     #[test]
     fn numbers_keep_two_decimals() {
         assert_eq!(num(3.0), "3");
-        assert_eq!(num(3.14159), "3.14");
+        assert_eq!(num(1.23456), "1.23");
         assert_eq!(num(-0.001), "0");
         assert_eq!(num(2.5), "2.5");
     }

@@ -163,7 +163,7 @@ impl<'a, DB: Backend> Frame<'a, DB> {
 
     /// `text` in `size` px broken at spaces into lines at most `width` px wide (a word wider than
     /// that is a line of its own).
-    fn wrap(&self, text: &str, size: f64, width: i32) -> Result<Vec<String>, DrawError> {
+    pub(crate) fn wrap(&self, text: &str, size: f64, width: i32) -> Result<Vec<String>, DrawError> {
         let style = self.font.text(size, INK);
         let fits = |t: &str| -> Result<bool, DrawError> {
             let (w, _) = self.root.estimate_text_size(t, &style).map_err(de)?;
@@ -306,15 +306,7 @@ impl<'a, DB: Backend> Frame<'a, DB> {
     /// Draws the grid, tick labels and axis descriptions of a 2-D chart.
     pub(crate) fn draw_mesh(&self, chart: &mut Chart2d<'_, DB>, mesh: &Mesh<'_>) -> DrawResult {
         let fmt = |x: &f64| style::tick(*x);
-        // No more tick labels than fit (on a journal column's small chart): plotters takes a count
-        // as a bound and keeps round steps, so a label every 1.2 label heights up the y axis and
-        // 2.5 across x leave labels at least about twice that apart.
-        let (cols, rows) = chart.plotting_area().get_pixel_range();
-        let fit = |len: i32, per: f64| ((f64::from(len) / (self.sz.tick * per)) as usize).max(2);
-        let labels = (
-            mesh.labels.0.min(fit(cols.end - cols.start, 2.5)),
-            mesh.labels.1.min(fit(rows.end - rows.start, 1.2)),
-        );
+        let (labels, desc) = self.fit_mesh(chart, mesh.labels, mesh.x_desc, mesh.y_desc)?;
         let mut m = chart.configure_mesh();
         m.x_desc(mesh.x_desc)
             .y_desc(mesh.y_desc)
@@ -323,7 +315,7 @@ impl<'a, DB: Backend> Frame<'a, DB> {
             .x_label_formatter(&fmt)
             .y_label_formatter(&fmt)
             .label_style(self.font.text(self.sz.tick, INK))
-            .axis_desc_style(self.font.text(self.sz.desc, INK))
+            .axis_desc_style(self.font.text(desc, INK))
             .axis_style(style::line(INK, 1));
         match mesh.grid {
             Some((light, bold)) => m
@@ -333,6 +325,40 @@ impl<'a, DB: Backend> Frame<'a, DB> {
             None => m.disable_mesh(),
         };
         m.draw().map_err(de)
+    }
+
+    /// What fits a small chart (a journal column's): at most `labels` tick labels on x and y, fewer
+    /// where they would crowd (plotters takes a count as a bound and keeps round steps, so a label
+    /// every 1.2 label heights up the y axis and 2.5 across x leave them about twice that apart),
+    /// and the axis descriptions' size, smaller than [`Sizes::desc`] (down to 0.7 of it) where
+    /// `x_desc` is longer than the plot is wide or `y_desc` than it is high.
+    pub(crate) fn fit_mesh(
+        &self,
+        chart: &Chart2d<'_, DB>,
+        labels: (usize, usize),
+        x_desc: &str,
+        y_desc: &str,
+    ) -> Result<((usize, usize), f64), DrawError> {
+        let (cols, rows) = chart.plotting_area().get_pixel_range();
+        let (w, h) = (cols.end - cols.start, rows.end - rows.start);
+        let fit = |len: i32, per: f64| ((f64::from(len) / (self.sz.tick * per)) as usize).max(2);
+        let labels = (labels.0.min(fit(w, 2.5)), labels.1.min(fit(h, 1.0).max(4)));
+        let style = self.font.text(self.sz.desc, INK);
+        let width = |t: &str| -> Result<f64, DrawError> {
+            Ok(f64::from(
+                self.root.estimate_text_size(t, &style).map_err(de)?.0,
+            ))
+        };
+        let room = |t: &str, len: i32| -> Result<f64, DrawError> {
+            let need = width(t)?;
+            Ok(if need > 0.0 {
+                (f64::from(len) / need).min(1.0)
+            } else {
+                1.0
+            })
+        };
+        let k = room(x_desc, w)?.min(room(y_desc, h)?).max(0.7);
+        Ok((labels, (self.sz.desc * k).round()))
     }
 
     /// Draws the axes of a 3-D chart: grid lines (`light_lines` fine ones between the bold), `labels`

@@ -88,7 +88,28 @@ impl Figure for SimFigure<'_> {
         let frame = Frame::open(root, &self.font, &self.page, self.title, self.sub, &[])?;
         let sz = frame.sz;
         let legend_w = (260.0 * frame.s).max(220.0).round() as i32;
-        let (main, side) = frame.with_column(legend_w);
+        let width = (sz.marker - 2).max(2) as u32;
+        let curves = [
+            (0, style::WEAVE, "lean φ (rad)", false),
+            (1, style::CAPSIZE, "steer δ (rad)", false),
+            (2, style::WEAVE, "lean rate dφ/dt (rad/s)", true),
+            (3, style::CAPSIZE, "steer rate dδ/dt (rad/s)", true),
+        ];
+        let curves: Vec<_> = curves
+            .into_iter()
+            .filter(|&(_, _, _, dashed)| self.rates || !dashed)
+            .collect();
+        let entries: Vec<Entry> = curves
+            .iter()
+            .map(|&(_, c, label, dashed)| {
+                if dashed {
+                    Entry::new(Symbol::Dashed(c), label)
+                } else {
+                    Entry::new(Symbol::Line(c, width), label)
+                }
+            })
+            .collect();
+        let (main, side) = frame.with_legend(legend_w, &entries)?;
         let margins = Margins::new([8, 28, 14, 10], sz, (4.6, 3.8));
         let mut chart = margins.build(&main, self.xr, self.yr)?;
         let y_desc = if self.rates {
@@ -105,7 +126,6 @@ impl Figure for SimFigure<'_> {
                 grid: Some((style::line(GRID_LIGHT, 1), style::line(GRID_BOLD, 1))),
             },
         )?;
-        let width = (sz.marker - 2).max(2) as u32;
         // The zero line on the grid line of the tick 0 (at plotters' whole pixels, as the grid);
         // the responses at their unrounded layout pixels.
         chart
@@ -115,17 +135,7 @@ impl Figure for SimFigure<'_> {
             ))
             .map_err(de)?;
         let map = Map2d::of(chart.plotting_area());
-        let curves = [
-            (0, style::WEAVE, "lean φ (rad)", false),
-            (1, style::CAPSIZE, "steer δ (rad)", false),
-            (2, style::WEAVE, "lean rate dφ/dt (rad/s)", true),
-            (3, style::CAPSIZE, "steer rate dδ/dt (rad/s)", true),
-        ];
-        let mut entries = Vec::new();
-        for (i, c, label, dashed) in curves {
-            if dashed && !self.rates {
-                continue;
-            }
+        for (i, c, _, dashed) in curves {
             let pen = Pen::new(c, f64::from(width));
             // Broken where a value is not finite (a response that blew up), which has no pixel.
             for run in self.pts.split(|p| !p.x[i].is_finite()) {
@@ -136,13 +146,8 @@ impl Figure for SimFigure<'_> {
                     marks::line(root, &px, pen)?;
                 }
             }
-            entries.push(if dashed {
-                Entry::new(Symbol::Dashed(c), label)
-            } else {
-                Entry::new(Symbol::Line(c, width), label)
-            });
         }
         let (_, rows) = chart.plotting_area().get_pixel_range();
-        frame.draw_column_legend(&side, &entries, rows.start)
+        frame.draw_side_legend(&side, &entries, rows.start)
     }
 }

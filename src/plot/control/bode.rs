@@ -45,7 +45,18 @@ impl Figure for BodeFigure<'_> {
         let sub = format!("Bode plot, {}: frequency ω in rad/s, log scale", self.what);
         let frame = Frame::open(root, self.font, self.page, self.name, &sub, &[])?;
         let legend_w = (220.0 * frame.s).max(200.0).round() as i32;
-        let (main, side) = frame.with_column(legend_w);
+        let entries: Vec<Entry> = self
+            .lines
+            .iter()
+            .enumerate()
+            .map(|(i, (v, _))| {
+                Entry::new(
+                    Symbol::Line(speed_color(i), 2),
+                    format!("v = {} m/s", style::sig4(*v)),
+                )
+            })
+            .collect();
+        let (main, side) = frame.with_legend(legend_w, &entries)?;
         let (_, h) = main.dim_in_pixel();
         let (upper, lower) = main.split_vertically(h as i32 / 2);
         let rows = || self.lines.iter().flat_map(|(_, r)| r.iter());
@@ -68,18 +79,7 @@ impl Figure for BodeFigure<'_> {
         )?;
         self.draw_lines(&bottom, |r| r.phase_deg)?;
         let (_, plot_rows) = top.plotting_area().get_pixel_range();
-        let entries: Vec<Entry> = self
-            .lines
-            .iter()
-            .enumerate()
-            .map(|(i, (v, _))| {
-                Entry::new(
-                    Symbol::Line(speed_color(i), 2),
-                    format!("v = {} m/s", style::sig4(*v)),
-                )
-            })
-            .collect();
-        frame.draw_column_legend(&side, &entries, plot_rows.start)
+        frame.draw_side_legend(&side, &entries, plot_rows.start)
     }
 }
 
@@ -95,16 +95,17 @@ impl BodeFigure<'_> {
         let decades = (xr.1 - xr.0).ceil().max(1.0) as usize;
         let xfmt = |x: &f64| decade_label(*x);
         let yfmt = |y: &f64| style::tick(*y);
+        let (labels, desc) = frame.fit_mesh(chart, (2 * decades + 1, 7), x_desc, y_desc)?;
         chart
             .configure_mesh()
             .x_desc(x_desc)
             .y_desc(y_desc)
             .x_labels(2 * decades + 1)
-            .y_labels(7)
+            .y_labels(labels.1)
             .x_label_formatter(&xfmt)
             .y_label_formatter(&yfmt)
             .label_style(frame.font.text(frame.sz.tick, INK))
-            .axis_desc_style(frame.font.text(frame.sz.desc, INK))
+            .axis_desc_style(frame.font.text(desc, INK))
             .axis_style(style::line(INK, 1))
             .max_light_lines(1)
             .light_line_style(GRID_LIGHT)

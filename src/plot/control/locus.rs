@@ -63,7 +63,14 @@ impl Figure for LocusFigure<'_> {
         );
         let frame = Frame::open(root, self.font, self.page, self.name, &sub, &[])?;
         let legend_w = (230.0 * frame.s).max(210.0).round() as i32;
-        let (main, side) = frame.with_column(legend_w);
+        let light = style::lighten(INK, 0.55);
+        let entries = vec![
+            Entry::new(Symbol::Line(INK, 3), "k > 0"),
+            Entry::new(Symbol::Line(light, 2), "k < 0"),
+            Entry::new(Symbol::Cross(INK), "open-loop poles"),
+            Entry::new(Symbol::Ring(INK), "zeros"),
+        ];
+        let (main, side) = frame.with_legend(legend_w, &entries)?;
         let areas = main.split_evenly((1, self.panels.len().max(1)));
         let head = (frame.sz.sub * 1.9).round() as i32;
         let margins = Margins::new([8, 20, 8, 6], frame.sz, (4.0, 3.6));
@@ -95,18 +102,15 @@ impl Figure for LocusFigure<'_> {
             let (_, rows) = chart.plotting_area().get_pixel_range();
             top.get_or_insert(rows.start);
         }
-        let light = style::lighten(INK, 0.55);
-        let entries = vec![
-            Entry::new(Symbol::Line(INK, 3), "k > 0"),
-            Entry::new(Symbol::Line(light, 2), "k < 0"),
-            Entry::new(Symbol::Cross(INK), "open-loop poles"),
-            Entry::new(Symbol::Ring(INK), "zeros"),
-        ];
-        frame.draw_column_legend(&side, &entries, top.unwrap_or(frame.top))?;
+        frame.draw_side_legend(&side, &entries, top.unwrap_or(frame.top))?;
+        if side.band.is_some() {
+            // A caption says the rest on a narrow page.
+            return Ok(());
+        }
         let note_y = top.unwrap_or(frame.top)
             + frame.legend_height(&entries, 0)?
             + (frame.sz.legend * 1.2).round() as i32;
-        let (sx, _) = side.get_base_pixel();
+        let (sx, _) = side.area.get_base_pixel();
         for (i, line) in [
             "one colour per branch;",
             "branches that leave",

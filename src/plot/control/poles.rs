@@ -94,10 +94,27 @@ impl Figure for PolesFigure<'_> {
         });
         let frame = Frame::open(root, self.font, self.page, self.name, &sub, note.as_slice())?;
         let legend_w = (320.0 * frame.s).max(280.0).round() as i32;
-        let (main, side) = frame.with_column(legend_w);
+        let inside = |x: f64| (WINDOW.0..=WINDOW.1).contains(&x);
+        let l = frame.font.lambda();
+        let mut entries: Vec<Entry> = Mode::ALL
+            .iter()
+            .filter(|m| {
+                d.eigenvalues
+                    .iter()
+                    .any(|(z, ms)| ms.iter().zip(z).any(|(x, z)| x == *m && inside(z.re)))
+            })
+            .map(|m| {
+                Entry::new(
+                    Symbol::Dot(style::mode_color(*m)),
+                    format!("Re {l}, {}", m.as_str()),
+                )
+            })
+            .collect();
+        entries.push(Entry::new(Symbol::Cross(INK), "Re of the poles"));
+        entries.push(Entry::new(Symbol::Ring(WARN), "Re of the zeros"));
+        let (main, side) = frame.with_legend(legend_w, &entries)?;
         let margins = Margins::new([8, 28, 14, 10], frame.sz, (4.6, 3.8));
         let mut chart = margins.build(&main, (lo, hi), WINDOW)?;
-        let l = frame.font.lambda();
         frame.draw_mesh(
             &mut chart,
             &Mesh {
@@ -117,7 +134,6 @@ impl Figure for PolesFigure<'_> {
             ))
             .map_err(de)?;
         let map = Map2d::of(chart.plotting_area());
-        let inside = |x: f64| (WINDOW.0..=WINDOW.1).contains(&x);
         let r = f64::from(frame.sz.marker);
         for (k, &v) in d.speeds.iter().enumerate() {
             let (values, modes) = &d.eigenvalues[k];
@@ -139,22 +155,6 @@ impl Figure for PolesFigure<'_> {
             }
         }
         let (_, rows) = chart.plotting_area().get_pixel_range();
-        let mut entries: Vec<Entry> = Mode::ALL
-            .iter()
-            .filter(|m| {
-                d.eigenvalues
-                    .iter()
-                    .any(|(z, ms)| ms.iter().zip(z).any(|(x, z)| x == *m && inside(z.re)))
-            })
-            .map(|m| {
-                Entry::new(
-                    Symbol::Dot(style::mode_color(*m)),
-                    format!("Re {l}, {}", m.as_str()),
-                )
-            })
-            .collect();
-        entries.push(Entry::new(Symbol::Cross(INK), "Re of the poles"));
-        entries.push(Entry::new(Symbol::Ring(WARN), "Re of the zeros"));
-        frame.draw_column_legend(&side, &entries, rows.start)
+        frame.draw_side_legend(&side, &entries, rows.start)
     }
 }

@@ -52,11 +52,13 @@ impl Figure for EigFigure<'_> {
         } else {
             Vec::new()
         };
-        let note_h = if note.is_some() {
-            (sz.tick * 1.4).round() as i32
-        } else {
-            0
+        // The note wraps on a narrow page (a journal column), each line right-aligned.
+        let note_lines = match &note {
+            Some(n) => frame.wrap(n, sz.tick, frame.w - 20)?,
+            None => Vec::new(),
         };
+        let line_h = (sz.tick * 1.4).round() as i32;
+        let note_h = line_h * note_lines.len() as i32;
         let legend_h = if entries.is_empty() {
             0
         } else {
@@ -85,13 +87,14 @@ impl Figure for EigFigure<'_> {
                 frame.band_width(),
             )?;
         }
-        if let Some(n) = note {
-            let st = frame
-                .font
-                .text(sz.tick, NOTE)
-                .pos(Pos::new(HPos::Right, VPos::Bottom));
-            root.draw_text(&n, &st, (frame.w - 10, frame.h - 4))
-                .map_err(de)?;
+        let st = frame
+            .font
+            .text(sz.tick, NOTE)
+            .pos(Pos::new(HPos::Right, VPos::Bottom));
+        let last = note_lines.len() as i32 - 1;
+        for (i, line) in note_lines.iter().enumerate() {
+            let y = frame.h - 4 - line_h * (last - i as i32);
+            root.draw_text(line, &st, (frame.w - 10, y)).map_err(de)?;
         }
         Ok(())
     }
