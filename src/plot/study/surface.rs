@@ -1,18 +1,27 @@
 //! The surface: result columns over two varied parameters in 3-D, one solid, one as a mesh
 //! (JBike6Batch).
+//!
+//! The solid's cells and the mesh's segments are drawn together far to near (the painter's order,
+//! [`paint_list`]), so that whichever is in front hides the other: a mesh below the solid is hidden
+//! where the solid covers it, and shows where it rises above it. Every point is projected by the
+//! surface's own view (`view.rs`), in floating point, and drawn unrounded.
+
+mod view;
 
 use super::{PlotSpec, ResultTable, Slice, Status, column_label, titles, unit_of};
 use crate::analysis::col;
 use crate::plot::Backend;
 use crate::plot::Page;
+use crate::plot::canvas::Fine;
 use crate::plot::font::Font;
-use crate::plot::frame::{Box3d, Chart3d, Frame, set_view};
+use crate::plot::frame::{Box3d, Frame};
 use crate::plot::legend::{Entry, Symbol};
-use crate::plot::style::{self, CAPSIZE, NOTE, WEAVE};
+use crate::plot::style::{self, CAPSIZE, INK, NOTE, WEAVE};
 use crate::plot::{DrawResult, Figure, de};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
+use view::{AxisSizes, P3, View};
 
 /// The surface of one plot of a study.
 pub(super) struct SurfaceFigure<'a> {
@@ -24,13 +33,6 @@ pub(super) struct SurfaceFigure<'a> {
     pub(super) page: &'a Page,
 }
 
-/// A cell of the solid surface, drawn far to near.
-enum Piece {
-    /// Its corners, its colour, and which of its edges (bottom, right, top, left) lie on a grid line
-    /// drawn.
-    Cell([(f64, f64, f64); 4], RGBColor, [bool; 4]),
-}
-
 impl Figure for SurfaceFigure<'_> {
     fn draw<DB: Backend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
         let (table, spec, sl, font) = (self.table, self.spec, self.slice, self.font);
@@ -39,35 +41,21 @@ impl Figure for SurfaceFigure<'_> {
         let (title, sub) = titles(table, spec, sl, font, &what(solid, mesh, font));
         let frame = Frame::open(root, font, self.page, &title, &sub, &[])?;
         let sz = frame.sz;
-        let (b, missing) = self.box_and_missing(solid);
-        let entries = legend_entries(solid, mesh, font);
-        let notes = self.notes(missing);
-        let legend_h = frame.band_legend_height(&entries)?;
-        let note_h = if notes.is_empty() {
-            0
-        } else {
-            (sz.legend * 1.5).round() as i32
+        let grid = self.grid(solid, mesh);
+        let (b, missing) = self.box_and_missing(&grid, solid);
+        let measure = |text: &str, size: f64| {
+            root.estimate_text_size(text, &font.text(size, INK))
+                .map_or((0.0, 0.0), |(w, h)| (f64::from(w), f64::from(h)))
         };
+        let entries = legend_entries(solid, mesh, font);
+        let note_size = sz.legend * 0.95;
+        let notes = wrap(&self.notes(missing), f64::from(frame.w - 48), &|t: &str| {
+            measure(t, note_size).0
+        });
+        let legend_h = frame.band_legend_height(&entries)?;
+        let line_h = (sz.legend * 1.5).round() as i32;
+        let note_h = line_h * notes.len() as i32;
         let band_h = legend_h + note_h + 12;
-        let bar_w = (sz.tick * 9.5).round() as i32;
-        let (area, bar) = frame.above_band(band_h).split_horizontally(frame.w - bar_w);
-        let mut chart = b.build(&area, 20)?;
-        let yaw = view_yaw(&mut chart, b);
-        set_view(&mut chart, yaw, 0.42, 0.78);
-        let edges = b.edges(&chart);
-        // No depth tick label at the corner the x and depth axes share (it would sit on an x one).
-        let corner = (edges.x.2, 0.04 * (b.z.1 - b.z.0));
-        frame.draw_axes_3d(&mut chart, 1, (6, 6, 6), corner)?;
-        let nodes = Nodes::of(sl.xs.len(), sl.ys.len());
-        let pieces = self.cell_pieces(&chart, b, &nodes, solid);
-        draw_cells(&mut chart, pieces)?;
-        // The mesh over the solid: it lies below it (the weave speed under the capsize speed), and
-        // hidden there it could not be read at all.
-        if let Some(m) = mesh {
-            let w = (sz.marker - 2).max(2) as u32;
-            draw_mesh(&mut chart, &self.mesh_segments(&nodes, m), w)?;
-        }
-        let gap = (sz.tick * 2.6).round() as i32;
         let unit = unit_of(table, solid);
         let vlabel = match (solid, mesh) {
             (col::capsize_speed, Some(col::weave_speed)) => format!("speed ({unit})"),
@@ -75,38 +63,129 @@ impl Figure for SurfaceFigure<'_> {
         };
         let names = [
             column_label(&spec.x, unit_of(table, &spec.x), font),
-            column_label(&spec.y, unit_of(table, &spec.y), font),
             vlabel,
+            column_label(&spec.y, unit_of(table, &spec.y), font),
         ];
-        // The depth name runs outward from its edge's middle, so that it clears the depth tick
-        // labels (centred, it reached back over the tick label at the near end).
-        let at = edges.pixels(&chart);
-        let depth = if at[1].0 >= at[0].0 {
-            HPos::Left
-        } else {
-            HPos::Right
-        };
-        frame.name_axes_3d_anchored(at, names.each_ref().map(String::as_str), gap, gap, depth)?;
-        let up = edges.up;
-        let rows = (
-            chart.as_coord_spec().translate(&up).1,
-            chart.as_coord_spec().translate(&(up.0, b.y.0, up.2)).1,
-        );
         let bar_name = column_label(solid, unit, font);
-        draw_colour_bar(&frame, &bar, rows, b.y, &bar_name)?;
+        let bar_ticks = crate::plot::contour::levels(b.y.0, b.y.1, 6);
+        let widest = bar_ticks
+            .iter()
+            .map(|&t| measure(&style::tick(t), sz.tick).0)
+            .fold(0.0, f64::max);
+        let sizes = AxisSizes {
+            tick: sz.tick,
+            name: sz.desc,
+            // The strip, its tick marks and labels, and its name (as `draw_colour_bar` draws them).
+            bar_w: (sz.tick * 1.4).round() + 8.0 + widest + 12.0 + measure(&bar_name, sz.desc).1,
+            bar_gap: sz.tick,
+            bar_name: measure(&bar_name, sz.desc).0,
+        };
+        let area = frame.above_band(band_h);
+        let ((ax, ay), (aw, ah)) = (area.get_base_pixel(), area.dim_in_pixel());
+        let rect = (
+            f64::from(ax) + 12.0,
+            f64::from(ay) + 8.0,
+            f64::from(ax) + f64::from(aw) - 12.0,
+            f64::from(ay) + f64::from(ah) - 8.0,
+        );
+        let names = names.each_ref().map(String::as_str);
+        let lay = |v: &View| view::place(v, names, sizes, &measure);
+        let (v, axes) = view::fit(b, rect, &lay);
+        view::draw_walls(root, &v, &axes.ticks)?;
+        let nodes = Nodes::of(sl.xs.len(), sl.ys.len());
+        draw_shapes(root, &paint_list(&v, &grid, &nodes), MESH_WIDTH)?;
+        view::draw_axes(root, font, &v, &axes)?;
+        draw_colour_bar(&frame, axes.bar, b.y, &bar_ticks, (widest, &bar_name))?;
         frame.draw_band_legend(&entries, band_h, 4)?;
-        if !notes.is_empty() {
-            root.draw_text(
-                &notes.join("; "),
-                &font
-                    .text(sz.legend * 0.95, NOTE)
-                    .pos(Pos::new(HPos::Left, VPos::Top)),
-                (24, frame.h - note_h - 6),
-            )
-            .map_err(de)?;
+        let note_style = font
+            .text(note_size, NOTE)
+            .pos(Pos::new(HPos::Left, VPos::Top));
+        for (k, line) in notes.iter().enumerate() {
+            let y = frame.h - note_h - 6 + line_h * k as i32;
+            root.draw_text(line, &note_style, (24, y)).map_err(de)?;
         }
         Ok(())
     }
+}
+
+/// The mesh's width (layout pixels).
+const MESH_WIDTH: f64 = 2.0;
+
+/// `notes` joined by "; " into lines no wider than `max_w` by `width` (a note wider than that on a
+/// line of its own).
+fn wrap(notes: &[String], max_w: f64, width: &dyn Fn(&str) -> f64) -> Vec<String> {
+    let mut lines: Vec<String> = Vec::new();
+    for n in notes {
+        match lines.last_mut() {
+            Some(l) if width(&format!("{l}; {n}")) <= max_w => {
+                l.push_str("; ");
+                l.push_str(n);
+            }
+            _ => lines.push(n.clone()),
+        }
+    }
+    lines
+}
+
+/// Draws the colour bar of the solid's height colours in `bar` (left, top, right, bottom: the rows of
+/// the box's right vertical edge, so that each colour stands level with the heights it means there):
+/// the strip, outlined, tick marks and labels at `ticks` of the range `z`, and the name reading
+/// upwards right of the labels (the widest `widest` px).
+fn draw_colour_bar<DB: Backend>(
+    frame: &Frame<'_, DB>,
+    bar: view::Rect,
+    z: (f64, f64),
+    ticks: &[f64],
+    (widest, label): (f64, &str),
+) -> DrawResult {
+    let (root, font, sz) = (frame.root, frame.font, frame.sz);
+    let (x0, top, _, bottom) = bar;
+    let x1 = x0 + (sz.tick * 1.4).round();
+    // One band a layout pixel high, each reaching over the next (drawn after it), so that no seam
+    // shows between them once anti-aliased.
+    let n = ((bottom - top).ceil().max(1.0)) as usize;
+    let step = (bottom - top) / n as f64;
+    for k in 0..n {
+        let y0 = top + k as f64 * step;
+        let y1 = (y0 + 2.0 * step).min(bottom);
+        let t = 1.0 - (k as f64 + 0.5) / n as f64;
+        let band = vec![(x0, y0), (x1, y0), (x1, y1), (x0, y1)];
+        root.draw(&Fine::polygon(band, height_colour(t)))
+            .map_err(de)?;
+    }
+    let ring = vec![(x0, top), (x1, top), (x1, bottom), (x0, bottom), (x0, top)];
+    root.draw(&Fine::path(ring, INK, 1.0)).map_err(de)?;
+    let text =
+        |text: String, at: (f64, f64), pos: (HPos, VPos), size: f64, upward: bool| view::Text {
+            text,
+            at,
+            pos,
+            size,
+            upward,
+            wh: (0.0, 0.0),
+        };
+    for &v in ticks {
+        let y = bottom - (v - z.0) / (z.1 - z.0) * (bottom - top);
+        root.draw(&Fine::path(vec![(x1, y), (x1 + 5.0, y)], INK, 1.0))
+            .map_err(de)?;
+        let t = text(
+            style::tick(v),
+            (x1 + 8.0, y),
+            (HPos::Left, VPos::Center),
+            sz.tick,
+            false,
+        );
+        t.draw(root, font)?;
+    }
+    let mid = 0.5 * (top + bottom);
+    let name = text(
+        label.to_string(),
+        (x1 + 8.0 + widest + 12.0, mid),
+        (HPos::Center, VPos::Top),
+        sz.desc,
+        true,
+    );
+    name.draw(root, font)
 }
 
 /// What a surface shows, for its title: "weave and capsize speeds", or the columns' names.
@@ -148,25 +227,41 @@ impl SurfaceFigure<'_> {
         }
     }
 
+    /// The values drawn: of the solid's column and the mesh's, on the slice's grid.
+    fn grid(&self, solid: &str, mesh: Option<&str>) -> Grid {
+        let (nx, ny) = (self.slice.xs.len(), self.slice.ys.len());
+        let values = |col: &str| {
+            (0..nx * ny)
+                .map(|k| self.val(col, k % nx, k / nx))
+                .collect()
+        };
+        Grid {
+            xs: self.slice.xs.clone(),
+            ys: self.slice.ys.clone(),
+            solid: values(solid),
+            mesh: mesh.map(values),
+        }
+    }
+
     /// The chart's box: the parameters across and in depth, every finite value of the columns drawn
     /// up (with a 4 % margin, and no less than the speed range for speeds); and how many nodes of
     /// each column have no value.
-    fn box_and_missing(&self, solid: &str) -> (Box3d, [usize; 2]) {
-        let (sl, table) = (self.slice, self.table);
-        let (nx, ny) = (sl.xs.len(), sl.ys.len());
+    fn box_and_missing(&self, grid: &Grid, solid: &str) -> (Box3d, [usize; 2]) {
+        let table = self.table;
+        let (xs, ys) = (&grid.xs, &grid.ys);
         let mut lo = f64::INFINITY;
         let mut hi = f64::NEG_INFINITY;
         let mut missing = [0usize; 2];
-        for (k, col) in self.spec.z.iter().enumerate() {
-            for j in 0..ny {
-                for i in 0..nx {
-                    let v = self.val(col, i, j);
-                    if v.is_finite() {
-                        lo = lo.min(v);
-                        hi = hi.max(v);
-                    } else {
-                        missing[k] += 1;
-                    }
+        for (k, values) in std::iter::once(&grid.solid)
+            .chain(grid.mesh.as_ref())
+            .enumerate()
+        {
+            for &v in values {
+                if v.is_finite() {
+                    lo = lo.min(v);
+                    hi = hi.max(v);
+                } else {
+                    missing[k] += 1;
                 }
             }
         }
@@ -181,9 +276,9 @@ impl SurfaceFigure<'_> {
         }
         let pad = 0.04 * (hi - lo).max(1e-9);
         let b = Box3d {
-            x: (sl.xs[0], sl.xs[nx - 1]),
+            x: (xs[0], xs[xs.len() - 1]),
             y: (lo - pad, hi + pad),
-            z: (sl.ys[0], sl.ys[ny - 1]),
+            z: (ys[0], ys[ys.len() - 1]),
         };
         (b, missing)
     }
@@ -204,76 +299,131 @@ impl SurfaceFigure<'_> {
         }
         notes
     }
+}
 
-    /// The cells of the solid surface, shaded, with the depth (of their centre on the floor) they are
-    /// sorted by. Grids finer than [`MAX_NODES`] nodes a side are drawn on every s-th node (and the
-    /// last), and the grid lines on the surface on every k-th drawn node.
-    fn cell_pieces<DB: Backend>(
-        &self,
-        chart: &Chart3d<'_, DB>,
-        bounds: Box3d,
-        nodes: &Nodes,
-        solid: &str,
-    ) -> Vec<(i32, Piece)> {
-        let sl = self.slice;
-        let (gx, gy) = (&nodes.x, &nodes.y);
-        let (mx, my, kx, ky) = (gx.len(), gy.len(), nodes.kx, nodes.ky);
-        let coord = chart.as_coord_spec();
-        let floor = bounds.y.0;
-        let valid = self.valid(solid);
-        let ok = |i: usize, j: usize| valid[j * sl.xs.len() + i];
-        let mut pieces = Vec::new();
-        for (a, b) in drawn_cells(nodes, &ok) {
-            let corners = [
-                (gx[a], gy[b]),
-                (gx[a + 1], gy[b]),
-                (gx[a + 1], gy[b + 1]),
-                (gx[a], gy[b + 1]),
-            ];
-            let v = corners.map(|(i, j)| self.val(solid, i, j));
-            let pts = [0, 1, 2, 3].map(|k| {
-                let (i, j) = corners[k];
-                (sl.xs[i], v[k], sl.ys[j])
-            });
-            let c = cell_colour(&pts, &v, bounds);
-            let cx = 0.5 * (pts[0].0 + pts[2].0);
-            let cy = 0.5 * (pts[0].2 + pts[2].2);
-            // The grid lines of the surface on this cell's edges: bottom, right, top, left.
-            let lines = [
-                b % ky == 0,
-                (a + 1) % kx == 0 || a + 1 == mx - 1,
-                (b + 1) % ky == 0 || b + 1 == my - 1,
-                a % kx == 0,
-            ];
-            pieces.push((coord.depth(&(cx, floor, cy)), Piece::Cell(pts, c, lines)));
+/// The values a surface draws over the slice's grid, NaN where a node has none: the value of the
+/// node (i, j) at `j * xs.len() + i`.
+pub(super) struct Grid {
+    /// The x values (across), ascending.
+    pub(super) xs: Vec<f64>,
+    /// The y values (in depth), ascending.
+    pub(super) ys: Vec<f64>,
+    /// The solid's column.
+    pub(super) solid: Vec<f64>,
+    /// The mesh's column, if one is drawn.
+    pub(super) mesh: Option<Vec<f64>>,
+}
+
+/// A shape of the data: a cell of the solid or a segment of the mesh, in the picture's layout pixels.
+#[derive(Debug, Clone)]
+pub(super) enum Shape {
+    /// The solid's cell from drawn node (a, b) to (a + 1, b + 1): its corners, its colour, and which
+    /// of its edges (bottom, right, top, left) lie on a grid line drawn.
+    Cell {
+        /// Its corners.
+        corners: [(f64, f64); 4],
+        /// Its colour.
+        colour: RGBColor,
+        /// Its edges that carry a grid line.
+        lines: [bool; 4],
+    },
+    /// The mesh's segment between two neighbouring drawn nodes.
+    Segment {
+        /// Its ends.
+        ends: [(f64, f64); 2],
+    },
+}
+
+/// The solid's cells and the mesh's segments in the order they are drawn: far to near, by the
+/// [`View::floor_depth`] of a cell's centre and of a segment's middle. Every segment lies on an edge
+/// of the drawn grid, between the cell in front of it and the cell behind: whatever hides a segment
+/// (or a cell), on the line of sight from it to the reader, stands on cells nearer along the floor,
+/// so it is drawn later. A mesh below the solid is therefore hidden by the cell in front of it, and
+/// a mesh above it is drawn over the cell behind it, a segment crossing the solid at the point it
+/// crosses (where its edge and the cell's edge meet on the picture), with no splitting needed.
+/// No cell or segment spans a node without a value (see [`drawn_cells`], [`drawn_segments`]).
+pub(super) fn paint_list(view: &View, grid: &Grid, nodes: &Nodes) -> Vec<Shape> {
+    let (gx, gy) = (&nodes.x, &nodes.y);
+    let (mx, my, kx, ky) = (gx.len(), gy.len(), nodes.kx, nodes.ky);
+    let nx = grid.xs.len();
+    let at = |values: &[f64], (i, j): (usize, usize)| (grid.xs[i], values[j * nx + i], grid.ys[j]);
+    let mut keyed: Vec<(f64, Shape)> = Vec::new();
+    let ok = |i: usize, j: usize| grid.solid[j * nx + i].is_finite();
+    for (a, b) in drawn_cells(nodes, &ok) {
+        let corner = [(a, b), (a + 1, b), (a + 1, b + 1), (a, b + 1)].map(|(a, b)| (gx[a], gy[b]));
+        let pts = corner.map(|n| at(&grid.solid, n));
+        let v = pts.map(|p| p.1);
+        let c = cell_colour(&pts, &v, view.b);
+        let centre = (
+            0.25 * pts.iter().map(|p| p.0).sum::<f64>(),
+            0.0,
+            0.25 * pts.iter().map(|p| p.2).sum::<f64>(),
+        );
+        // The grid lines of the surface on this cell's edges: bottom, right, top, left.
+        let lines = [
+            b % ky == 0,
+            (a + 1) % kx == 0 || a + 1 == mx - 1,
+            (b + 1) % ky == 0 || b + 1 == my - 1,
+            a % kx == 0,
+        ];
+        let shape = Shape::Cell {
+            corners: pts.map(|p| view.at(p)),
+            colour: c,
+            lines,
+        };
+        keyed.push((view.floor_depth(centre), shape));
+    }
+    if let Some(mesh) = &grid.mesh {
+        let ok = |i: usize, j: usize| mesh[j * nx + i].is_finite();
+        for ends in drawn_segments(nodes, &ok) {
+            let (p, q) = (at(mesh, ends[0]), at(mesh, ends[1]));
+            let mid = (0.5 * (p.0 + q.0), 0.0, 0.5 * (p.2 + q.2));
+            let shape = Shape::Segment {
+                ends: [view.at(p), view.at(q)],
+            };
+            keyed.push((view.floor_depth(mid), shape));
         }
-        pieces
     }
+    // Far to near; the sort is stable, and a cell and a segment of one depth never overlap.
+    keyed.sort_by(|a, b| b.0.total_cmp(&a.0));
+    keyed.into_iter().map(|(_, s)| s).collect()
+}
 
-    /// Whether each node (i, j) of the grid, at `j * nx + i`, has a value of `col`.
-    fn valid(&self, col: &str) -> Vec<bool> {
-        let (nx, ny) = (self.slice.xs.len(), self.slice.ys.len());
-        (0..nx * ny)
-            .map(|k| self.val(col, k % nx, k / nx).is_finite())
-            .collect()
+/// Draws `shapes` in their order: a cell filled, outlined in its own colour (closing the hairline
+/// seams between neighbours) and with its grid lines; a segment `mesh_w` px wide.
+fn draw_shapes<DB: Backend>(
+    root: &DrawingArea<DB, Shift>,
+    shapes: &[Shape],
+    mesh_w: f64,
+) -> DrawResult {
+    for s in shapes {
+        match s {
+            Shape::Cell {
+                corners,
+                colour,
+                lines,
+                ..
+            } => {
+                root.draw(&Fine::polygon(corners.to_vec(), *colour))
+                    .map_err(de)?;
+                let mut ring = corners.to_vec();
+                ring.push(corners[0]);
+                root.draw(&Fine::path(ring, *colour, 0.8)).map_err(de)?;
+                let dark = style::darken(*colour, 0.35);
+                for (k, on) in lines.iter().enumerate() {
+                    if *on {
+                        let edge = vec![corners[k], corners[(k + 1) % 4]];
+                        root.draw(&Fine::path(edge, dark, 1.0)).map_err(de)?;
+                    }
+                }
+            }
+            Shape::Segment { ends } => {
+                root.draw(&Fine::path(ends.to_vec(), WEAVE, mesh_w))
+                    .map_err(de)?;
+            }
+        }
     }
-
-    /// The segments of the mesh of column `m`, on every k-th drawn node both ways (so the mesh stays a
-    /// mesh), as points of the chart.
-    fn mesh_segments(&self, nodes: &Nodes, m: &str) -> Vec<[(f64, f64, f64); 2]> {
-        let sl = self.slice;
-        let valid = self.valid(m);
-        let ok = |i: usize, j: usize| valid[j * sl.xs.len() + i];
-        drawn_segments(nodes, &ok)
-            .into_iter()
-            .map(|[(i, j), (i2, j2)]| {
-                [
-                    (sl.xs[i], self.val(m, i, j), sl.ys[j]),
-                    (sl.xs[i2], self.val(m, i2, j2), sl.ys[j2]),
-                ]
-            })
-            .collect()
-    }
+    Ok(())
 }
 
 /// Whether every node of the grid from (i0, j0) to (i1, j1) (inclusive) has a value.
@@ -335,29 +485,8 @@ fn drawn_segments(nodes: &Nodes, ok: &dyn Fn(usize, usize) -> bool) -> Vec<[(usi
     segments
 }
 
-/// The view's yaw: from the corner of the least x and the least y, so that both axes increase away
-/// from the reader (the first of four quarter turns that puts that corner nearest).
-fn view_yaw<DB: Backend>(chart: &mut Chart3d<'_, DB>, b: Box3d) -> f64 {
-    for k in 0..4 {
-        let yaw = 0.62 + std::f64::consts::FRAC_PI_2 * f64::from(k);
-        set_view(chart, yaw, 0.42, 0.78);
-        let c = chart.as_coord_spec();
-        let front = [(0, 0), (1, 0), (0, 1), (1, 1)]
-            .into_iter()
-            .min_by_key(|&(u, w)| {
-                let x = if u == 0 { b.x.0 } else { b.x.1 };
-                let z = if w == 0 { b.z.0 } else { b.z.1 };
-                c.depth(&(x, b.y.0, z))
-            });
-        if front == Some((0, 0)) {
-            return yaw;
-        }
-    }
-    0.62
-}
-
 /// The nodes a surface is drawn on, and every how many of them a grid line runs.
-struct Nodes {
+pub(super) struct Nodes {
     /// The drawn nodes along x and along y.
     x: Vec<usize>,
     y: Vec<usize>,
@@ -380,7 +509,7 @@ impl Nodes {
 /// The colour of a cell with corners `pts` and values `v` in the box `b`: lighter low, darker high,
 /// so height reads without rotating; then shaded by a light from the upper left (Lambert, in
 /// coordinates scaled to the box).
-fn cell_colour(pts: &[(f64, f64, f64); 4], v: &[f64], b: Box3d) -> RGBColor {
+fn cell_colour(pts: &[P3; 4], v: &[f64], b: Box3d) -> RGBColor {
     let (xr, zr, yr) = (b.x, b.y, b.z);
     let (sx, sy, sz3) = (xr.1 - xr.0, zr.1 - zr.0, yr.1 - yr.0);
     let light = {
@@ -418,67 +547,6 @@ fn height_colour(t: f64) -> RGBColor {
     style::darken(style::lighten(CAPSIZE, 0.5 * (1.0 - t)), 0.2 * t)
 }
 
-/// The colour bar of the solid's height colours in the column `bar`, from pixel row `rows.0` (the top
-/// of the vertical axis) to `rows.1` (its floor), the values `z` (the box's vertical range) ticked, and
-/// the name `label` reading upwards right of them.
-fn draw_colour_bar<DB: Backend>(
-    frame: &Frame<'_, DB>,
-    bar: &DrawingArea<DB, Shift>,
-    rows: (i32, i32),
-    z: (f64, f64),
-    label: &str,
-) -> DrawResult {
-    let ticks = crate::plot::contour::levels(z.0, z.1, 6);
-    super::map::colour_bar(frame, bar, rows, z, &ticks, height_colour, label)
-}
-
-/// Draws the cells of the solid far to near (plotters' depth grows away from the viewer).
-fn draw_cells<DB: Backend>(
-    chart: &mut Chart3d<'_, DB>,
-    mut pieces: Vec<(i32, Piece)>,
-) -> DrawResult {
-    pieces.sort_by_key(|p| std::cmp::Reverse(p.0));
-    for (_, Piece::Cell(pts, c, lines)) in pieces {
-        chart
-            .draw_series(std::iter::once(Polygon::new(pts.to_vec(), c.filled())))
-            .map_err(de)?;
-        // Close the hairline gaps between neighbouring cells in their own colour.
-        let mut ring = pts.to_vec();
-        ring.push(pts[0]);
-        chart
-            .draw_series(std::iter::once(PathElement::new(ring, style::line(c, 1))))
-            .map_err(de)?;
-        for (k, on) in lines.iter().enumerate() {
-            if *on {
-                chart
-                    .draw_series(std::iter::once(PathElement::new(
-                        vec![pts[k], pts[(k + 1) % 4]],
-                        style::line(style::darken(c, 0.35), 1),
-                    )))
-                    .map_err(de)?;
-            }
-        }
-    }
-    Ok(())
-}
-
-/// Draws the mesh's segments, `w` px wide.
-fn draw_mesh<DB: Backend>(
-    chart: &mut Chart3d<'_, DB>,
-    segments: &[[(f64, f64, f64); 2]],
-    w: u32,
-) -> DrawResult {
-    for e in segments {
-        chart
-            .draw_series(std::iter::once(PathElement::new(
-                e.to_vec(),
-                style::line(WEAVE, w),
-            )))
-            .map_err(de)?;
-    }
-    Ok(())
-}
-
 /// The most nodes a side a surface is drawn with (finer grids: every s-th node, and the last).
 pub(super) const MAX_NODES: usize = 80;
 
@@ -496,86 +564,4 @@ fn drawn_nodes(n: usize) -> Vec<usize> {
 }
 
 #[cfg(test)]
-mod tests {
-    #[test]
-    fn fine_grids_are_drawn_on_fewer_nodes_with_both_ends() {
-        assert_eq!(super::drawn_nodes(5), vec![0, 1, 2, 3, 4]);
-        let v = super::drawn_nodes(200);
-        assert!(v.len() <= super::MAX_NODES + 1, "{}", v.len());
-        assert_eq!((v[0], *v.last().unwrap()), (0, 199));
-    }
-
-    /// A grid drawn on every 3rd node with one missing value between two drawn nodes: no cell and
-    /// no mesh segment reaches across it, and every cell drawn has values at all its corners.
-    #[test]
-    fn no_cell_or_segment_spans_a_missing_value() {
-        let (nx, ny) = (200, 4);
-        let nodes = super::Nodes::of(nx, ny);
-        assert_eq!(&nodes.x[..3], &[0, 3, 6]);
-        // (1, 0) and (4, 2) have no value; x in 150..200 none at all (the stability edge).
-        let ok = |i: usize, j: usize| !((i, j) == (1, 0) || (i, j) == (4, 2) || i >= 150);
-        let cells = super::drawn_cells(&nodes, &ok);
-        for &(a, b) in &cells {
-            let (i0, i1, j0, j1) = (nodes.x[a], nodes.x[a + 1], nodes.y[b], nodes.y[b + 1]);
-            for (i, j) in [(i0, j0), (i1, j0), (i1, j1), (i0, j1)] {
-                assert!(ok(i, j), "cell {a},{b} has a null corner at ({i}, {j})");
-            }
-            assert!(
-                !(i0 <= 1 && 1 <= i1 && j0 == 0),
-                "cell {a},{b} spans (1, 0)"
-            );
-            assert!(
-                !(i0 <= 4 && 4 <= i1 && j0 <= 2 && 2 <= j1),
-                "cell {a},{b} spans (4, 2)"
-            );
-        }
-        assert!(!cells.contains(&(0, 0)) && !cells.contains(&(1, 1)) && cells.contains(&(2, 0)));
-        let segments = super::drawn_segments(&nodes, &ok);
-        for [(i, j), (i2, j2)] in &segments {
-            assert!(
-                (*i..=*i2).all(|a| (*j..=*j2).all(|b| ok(a, b))),
-                "{i},{j} to {i2},{j2}"
-            );
-        }
-        assert!(!segments.contains(&[(0, 0), (3, 0)]));
-        // (6, 0)–(9, 0) lies on the mesh edge 0–9, which (1, 0) breaks; the next edge, 9–18, is whole.
-        assert!(!segments.contains(&[(6, 0), (9, 0)]));
-        assert!(segments.contains(&[(9, 0), (12, 0)]));
-        assert!(segments.iter().all(|s| s[1].0 < 150));
-    }
-
-    /// Near a stability edge a mesh line does not run on past the last line that crosses it: every
-    /// segment lies on a mesh edge whose two crossing lines are both drawn (no comb of loose ends).
-    #[test]
-    fn mesh_lines_stop_at_the_last_crossing_line() {
-        let (nx, ny) = (60, 60);
-        let nodes = super::Nodes::of(nx, ny);
-        let (kx, ky) = (nodes.kx, nodes.ky);
-        assert!(kx > 1 && ky > 1, "{kx} {ky}");
-        // The edge: no value above a diagonal.
-        let ok = |i: usize, j: usize| i + j < 70;
-        let segments = super::drawn_segments(&nodes, &ok);
-        let pos = |g: &[usize], v: usize| g.iter().position(|&x| x == v).unwrap();
-        for [(i, j), (i2, j2)] in &segments {
-            if j == j2 {
-                // Along x: the crossing lines (every kx-th drawn column) around it have values here.
-                let a = pos(&nodes.x, *i);
-                let lo = a / kx * kx;
-                let hi = (lo + kx).min(nodes.x.len() - 1);
-                assert!(
-                    ok(nodes.x[lo], *j) && ok(nodes.x[hi], *j),
-                    "{i},{j}-{i2},{j2}"
-                );
-            } else {
-                let b = pos(&nodes.y, *j);
-                let lo = b / ky * ky;
-                let hi = (lo + ky).min(nodes.y.len() - 1);
-                assert!(
-                    ok(*i, nodes.y[lo]) && ok(*i, nodes.y[hi]),
-                    "{i},{j}-{i2},{j2}"
-                );
-            }
-        }
-        assert!(!segments.is_empty());
-    }
-}
+mod tests;
