@@ -67,18 +67,9 @@ impl Figure for SurfaceFigure<'_> {
             column_label(&spec.y, unit_of(table, &spec.y), font),
         ];
         let bar_name = column_label(solid, unit, font);
-        let bar_ticks = crate::plot::contour::levels(b.y.0, b.y.1, 6);
-        let widest = bar_ticks
-            .iter()
-            .map(|&t| measure(&style::tick(t), sz.tick).0)
-            .fold(0.0, f64::max);
         let sizes = AxisSizes {
             tick: sz.tick,
             name: sz.desc,
-            // The strip, its tick marks and labels, and its name (as `draw_colour_bar` draws them).
-            bar_w: (sz.tick * 1.4).round() + 8.0 + widest + 12.0 + measure(&bar_name, sz.desc).1,
-            bar_gap: sz.tick,
-            bar_name: measure(&bar_name, sz.desc).0,
         };
         let area = frame.above_band(band_h);
         let ((ax, ay), (aw, ah)) = (area.get_base_pixel(), area.dim_in_pixel());
@@ -89,13 +80,13 @@ impl Figure for SurfaceFigure<'_> {
             f64::from(ay) + f64::from(ah) - 8.0,
         );
         let names = names.each_ref().map(String::as_str);
-        let lay = |v: &View| view::place(v, names, sizes, &measure);
+        let lay = |v: &View| view::place(v, names, &bar_name, sizes, &measure);
         let (v, axes) = view::fit(b, rect, &lay);
         view::draw_walls(root, &v, &axes.ticks)?;
-        let nodes = Nodes::of(sl.xs.len(), sl.ys.len());
+        let nodes = Nodes::in_view(sl.xs.len(), sl.ys.len(), &v);
         draw_shapes(root, &paint_list(&v, &grid, &nodes), MESH_WIDTH)?;
         view::draw_axes(root, font, &v, &axes)?;
-        draw_colour_bar(&frame, axes.bar, b.y, &bar_ticks, (widest, &bar_name))?;
+        draw_colour_bar(root, font, &axes.bar)?;
         frame.draw_band_legend(&entries, band_h, 4)?;
         let note_style = font
             .text(note_size, NOTE)
@@ -111,8 +102,8 @@ impl Figure for SurfaceFigure<'_> {
 /// The mesh's width (layout pixels).
 const MESH_WIDTH: f64 = 2.0;
 
-/// `notes` joined by "; " into lines no wider than `max_w` by `width` (a note wider than that on a
-/// line of its own).
+/// `notes` joined by "; " into lines no wider than `max_w` by `width`, broken between notes where
+/// they fit, else between words (a word wider than that on a line of its own).
 fn wrap(notes: &[String], max_w: f64, width: &dyn Fn(&str) -> f64) -> Vec<String> {
     let mut lines: Vec<String> = Vec::new();
     for n in notes {
@@ -121,26 +112,35 @@ fn wrap(notes: &[String], max_w: f64, width: &dyn Fn(&str) -> f64) -> Vec<String
                 l.push_str("; ");
                 l.push_str(n);
             }
-            _ => lines.push(n.clone()),
+            _ => {
+                let mut line = String::new();
+                for word in n.split(' ') {
+                    let longer = if line.is_empty() {
+                        word.to_string()
+                    } else {
+                        format!("{line} {word}")
+                    };
+                    if line.is_empty() || width(&longer) <= max_w {
+                        line = longer;
+                    } else {
+                        lines.push(std::mem::replace(&mut line, word.to_string()));
+                    }
+                }
+                lines.push(line);
+            }
         }
     }
     lines
 }
 
-/// Draws the colour bar of the solid's height colours in `bar` (left, top, right, bottom: the rows of
-/// the box's right vertical edge, so that each colour stands level with the heights it means there):
-/// the strip, outlined, tick marks and labels at `ticks` of the range `z`, and the name reading
-/// upwards right of the labels (the widest `widest` px).
+/// Draws the colour bar of the solid's height colours `bar` (placed by `view::place`): the strip,
+/// outlined, its tick marks and labels, and its name.
 fn draw_colour_bar<DB: Backend>(
-    frame: &Frame<'_, DB>,
-    bar: view::Rect,
-    z: (f64, f64),
-    ticks: &[f64],
-    (widest, label): (f64, &str),
+    root: &DrawingArea<DB, Shift>,
+    font: &Font,
+    bar: &view::Bar,
 ) -> DrawResult {
-    let (root, font, sz) = (frame.root, frame.font, frame.sz);
-    let (x0, top, _, bottom) = bar;
-    let x1 = x0 + (sz.tick * 1.4).round();
+    let (x0, top, x1, bottom) = bar.strip;
     // One band a layout pixel high, each reaching over the next (drawn after it), so that no seam
     // shows between them once anti-aliased.
     let n = ((bottom - top).ceil().max(1.0)) as usize;
@@ -155,37 +155,16 @@ fn draw_colour_bar<DB: Backend>(
     }
     let ring = vec![(x0, top), (x1, top), (x1, bottom), (x0, bottom), (x0, top)];
     root.draw(&Fine::path(ring, INK, 1.0)).map_err(de)?;
-    let text =
-        |text: String, at: (f64, f64), pos: (HPos, VPos), size: f64, upward: bool| view::Text {
-            text,
-            at,
-            pos,
-            size,
-            upward,
-            wh: (0.0, 0.0),
-        };
-    for &v in ticks {
-        let y = bottom - (v - z.0) / (z.1 - z.0) * (bottom - top);
+    for (_, label) in &bar.labels {
+        let y = label.at.1;
         root.draw(&Fine::path(vec![(x1, y), (x1 + 5.0, y)], INK, 1.0))
             .map_err(de)?;
-        let t = text(
-            style::tick(v),
-            (x1 + 8.0, y),
-            (HPos::Left, VPos::Center),
-            sz.tick,
-            false,
-        );
-        t.draw(root, font)?;
+        label.draw(root, font)?;
     }
-    let mid = 0.5 * (top + bottom);
-    let name = text(
-        label.to_string(),
-        (x1 + 8.0 + widest + 12.0, mid),
-        (HPos::Center, VPos::Top),
-        sz.desc,
-        true,
-    );
-    name.draw(root, font)
+    for line in &bar.name {
+        line.draw(root, font)?;
+    }
+    Ok(())
 }
 
 /// What a surface shows, for its title: "weave and capsize speeds", or the columns' names.
@@ -286,18 +265,18 @@ impl SurfaceFigure<'_> {
     /// The note on what is left out: the nodes without a value, per column.
     fn notes(&self, missing: [usize; 2]) -> Vec<String> {
         let n = self.slice.xs.len() * self.slice.ys.len();
-        let mut notes = Vec::new();
-        for (k, col) in self.spec.z.iter().enumerate() {
-            if missing[k] > 0 {
-                notes.push(format!(
-                    "{}: no value at {} of {} designs (left out)",
-                    col.replace('_', " "),
-                    missing[k],
-                    n
-                ));
-            }
+        let names: Vec<String> = self.spec.z.iter().map(|c| c.replace('_', " ")).collect();
+        let note =
+            |what: &str, k: usize| format!("{what}: no value at {k} of {n} designs (left out)");
+        match (names.as_slice(), missing) {
+            ([a, b], [k, l]) if k == l && k > 0 => vec![note(&format!("{a} and {b}"), k)],
+            _ => names
+                .iter()
+                .zip(missing)
+                .filter(|&(_, k)| k > 0)
+                .map(|(c, k)| note(c, k))
+                .collect(),
         }
-        notes
     }
 }
 
@@ -496,15 +475,41 @@ pub(super) struct Nodes {
 }
 
 impl Nodes {
-    /// The nodes of an `nx` × `ny` grid.
+    /// The nodes of an `nx` × `ny` grid, grid lines on about [`GRID_LINES`] of them each way.
+    #[cfg(test)]
     fn of(nx: usize, ny: usize) -> Nodes {
+        Nodes::lined(nx, ny, (GRID_LINES, GRID_LINES))
+    }
+
+    /// The nodes of an `nx` × `ny` grid, grid lines on about `lines` of them along x and along y.
+    fn lined(nx: usize, ny: usize, lines: (usize, usize)) -> Nodes {
         let x = drawn_nodes(nx);
         let y = drawn_nodes(ny);
-        let kx = x.len().div_ceil(24).max(1);
-        let ky = y.len().div_ceil(24).max(1);
+        let kx = x.len().div_ceil(lines.0.max(1)).max(1);
+        let ky = y.len().div_ceil(lines.1.max(1)).max(1);
         Nodes { x, y, kx, ky }
     }
+
+    /// The nodes of an `nx` × `ny` grid drawn in `view`: grid lines on about [`GRID_LINES`] of them
+    /// each way, fewer on a small picture, so that they stay [`GRID_GAP`] px apart or more.
+    fn in_view(nx: usize, ny: usize, view: &View) -> Nodes {
+        let b = view.b;
+        let len = |p: P3, q: P3| {
+            let (a, c) = (view.at(p), view.at(q));
+            (c.0 - a.0).hypot(c.1 - a.1)
+        };
+        let fit = |l: f64| ((l / GRID_GAP) as usize).clamp(4, GRID_LINES);
+        let lx = len((b.x.0, b.y.0, b.z.0), (b.x.1, b.y.0, b.z.0));
+        let ly = len((b.x.1, b.y.0, b.z.0), (b.x.1, b.y.0, b.z.1));
+        Nodes::lined(nx, ny, (fit(lx), fit(ly)))
+    }
 }
+
+/// About how many grid lines a surface has each way, at most.
+const GRID_LINES: usize = 24;
+
+/// The least gap between a surface's grid lines (layout pixels) along the box's edges.
+const GRID_GAP: f64 = 12.0;
 
 /// The colour of a cell with corners `pts` and values `v` in the box `b`: lighter low, darker high,
 /// so height reads without rotating; then shaded by a light from the upper left (Lambert, in

@@ -132,15 +132,12 @@ fn measure(text: &str, size: f64) -> (f64, f64) {
 const SIZES: AxisSizes = AxisSizes {
     tick: 17.0,
     name: 20.0,
-    bar_w: 90.0,
-    bar_gap: 17.0,
-    bar_name: 180.0,
 };
 
 /// The view of `b` fitted into a 1200 × 800 picture, with its axes.
 fn fitted(b: Box3d) -> (View, view::Axes) {
     let names = ["trail (m)", "speed (m/s)", "wheelbase (m)"];
-    let lay = |v: &View| view::place(v, names, SIZES, &measure);
+    let lay = |v: &View| view::place(v, names, "capsize speed (m/s)", SIZES, &measure);
     view::fit(b, (0.0, 0.0, 1200.0, 800.0), &lay)
 }
 
@@ -332,7 +329,13 @@ fn the_axes_increase_left_to_right_and_up() {
         .iter()
         .flatten()
         .map(|(_, t)| t.rect())
-        .chain(axes.names.iter().map(view::Text::rect))
+        .chain(axes.bar.labels.iter().map(|(_, t)| t.rect()))
+        .chain(
+            axes.names
+                .iter()
+                .chain(&axes.bar.name)
+                .map(view::Text::rect),
+        )
         .collect();
     for (i, a) in rects.iter().enumerate() {
         for c in &rects[i + 1..] {
@@ -340,13 +343,29 @@ fn the_axes_increase_left_to_right_and_up() {
             assert!(apart, "{a:?} {c:?}");
         }
     }
-    // The colour bar stands beside the box: right of its right edge, within a tick label's width.
-    let e = v.extent();
+    // The colour bar stands beside the box: right of its right edge, within a tick label's width,
+    // level with its right vertical edge, its ticks at their heights there.
+    let (e, strip) = (v.extent(), axes.bar.strip);
     assert!(
-        axes.bar.0 > e.2 && axes.bar.0 < e.2 + 5.0 * SIZES.tick,
-        "{:?} {e:?}",
-        axes.bar
+        strip.0 > e.2 && strip.0 < e.2 + 5.0 * SIZES.tick,
+        "{strip:?} {e:?}"
     );
+    let (top, floor) = (v.at((b.x.1, b.y.1, b.z.1)), v.at((b.x.1, b.y.0, b.z.1)));
+    assert!((strip.1 - top.1).abs() < 1e-9 && (strip.3 - floor.1).abs() < 1e-9);
+    for (t, label) in &axes.bar.labels {
+        let at = v.at((b.x.1, *t, b.z.1));
+        assert!((label.at.1 - at.1).abs() < 1e-9, "{t}");
+    }
+    // Its name reads along it; on a short bar, on two lines, the unit on the second.
+    let names: Vec<&str> = axes.bar.name.iter().map(|t| t.text.as_str()).collect();
+    assert_eq!(names, ["capsize speed (m/s)"]);
+    let big = AxisSizes {
+        tick: 17.0,
+        name: 60.0,
+    };
+    let short = view::place(&v, ["x", "y", "z"], "capsize speed (m/s)", big, &measure);
+    let names: Vec<&str> = short.bar.name.iter().map(|t| t.text.as_str()).collect();
+    assert_eq!(names, ["capsize speed", "(m/s)"]);
 }
 
 /// A table of a surface over trail (x) and wheelbase (y), its capsize speed `s` and weave speed `m`.
@@ -439,13 +458,13 @@ fn points(line: &str) -> Vec<(f64, f64)> {
 #[test]
 fn the_svg_draws_the_solid_and_the_mesh_in_the_painters_order_unrounded() {
     let weave = format!(
-        "stroke=\"#{:02x}{:02x}{:02x}\" stroke-width=\"2\"",
+        "stroke=\"#{:02X}{:02X}{:02X}\" stroke-width=\"2\"",
         crate::plot::style::WEAVE.0,
         crate::plot::style::WEAVE.1,
         crate::plot::style::WEAVE.2
     );
     let wall = format!(
-        "fill=\"#{:02x}{:02x}{:02x}\"",
+        "fill=\"#{:02X}{:02X}{:02X}\"",
         crate::plot::style::GRID_LIGHT.0,
         crate::plot::style::GRID_LIGHT.1,
         crate::plot::style::GRID_LIGHT.2
@@ -501,4 +520,10 @@ fn notes_wrap_at_the_width() {
     assert_eq!(super::wrap(&notes, 10.0, &w), vec!["aaaa; bb", "cccccc"]);
     assert_eq!(super::wrap(&notes, 100.0, &w), vec!["aaaa; bb; cccccc"]);
     assert_eq!(super::wrap(&notes, 3.0, &w), vec!["aaaa", "bb", "cccccc"]);
+    // A note too long for a line breaks between words.
+    let long = ["capsize speed: no value at 3 of 9 designs".to_string()];
+    assert_eq!(
+        super::wrap(&long, 20.0, &w),
+        vec!["capsize speed: no", "value at 3 of 9", "designs"]
+    );
 }

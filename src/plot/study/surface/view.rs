@@ -233,23 +233,34 @@ pub(crate) struct Axes {
     pub(crate) labels: [Vec<(f64, Text)>; 3],
     /// The axes' names: across, up, in depth.
     pub(crate) names: Vec<Text>,
-    /// The colour bar's rectangle (strip and labels), beside the box at the height of its right
-    /// vertical edge.
-    pub(crate) bar: Rect,
-    /// The rectangle the colour bar's name reaches over.
-    bar_name: Rect,
+    /// The colour bar, beside the box's right vertical edge.
+    pub(crate) bar: Bar,
+}
+
+/// The colour bar, placed: its strip (each row the colour of the height it stands for, the box's
+/// floor at the bottom, its top at the top), its tick labels with their values, and its name, on
+/// one or two lines reading upwards right of the labels.
+pub(crate) struct Bar {
+    /// The strip.
+    pub(crate) strip: Rect,
+    /// The tick labels, and the values they stand at.
+    pub(crate) labels: Vec<(f64, Text)>,
+    /// The name's lines.
+    pub(crate) name: Vec<Text>,
 }
 
 impl Axes {
     /// Everything they and the box cover.
     pub(crate) fn extent(&self, view: &View) -> Rect {
-        let mut r = union(union(view.extent(), self.bar), self.bar_name);
+        let mut r = union(view.extent(), self.bar.strip);
         for t in self
             .labels
             .iter()
             .flatten()
+            .chain(&self.bar.labels)
             .map(|(_, t)| t)
             .chain(&self.names)
+            .chain(&self.bar.name)
         {
             r = union(r, t.rect());
         }
@@ -257,27 +268,24 @@ impl Axes {
     }
 }
 
-/// The sizes of what the axes draw: tick labels and names (layout pixels), and the colour bar's width
-/// (from its left edge) and gap from the box.
+/// The sizes of what the axes draw (layout pixels): tick labels and names.
 #[derive(Clone, Copy)]
 pub(crate) struct AxisSizes {
     /// Tick labels.
     pub(crate) tick: f64,
     /// Axis names.
     pub(crate) name: f64,
-    /// The colour bar's width (strip, tick labels and name).
-    pub(crate) bar_w: f64,
-    /// The gap between the box (and its labels) and the colour bar.
-    pub(crate) bar_gap: f64,
-    /// The length of the colour bar's name (reading upwards, centred on the bar).
-    pub(crate) bar_name: f64,
 }
 
-/// About `len / spacing` round values within `range` (its ends included where they are round).
+/// About `len / spacing` round values within `range` (its ends included where they are round), and
+/// two at least where the range has two.
 fn ticks_for(range: (f64, f64), len: f64, spacing: f64) -> Vec<f64> {
-    let n = (len / spacing).round().clamp(2.0, 7.0) as usize;
     let eps = 1e-9 * (range.1 - range.0).abs();
-    levels(range.0 - eps, range.1 + eps, n)
+    let n = (len / spacing).round().clamp(2.0, 7.0) as usize;
+    (n..=n + 4)
+        .map(|n| levels(range.0 - eps, range.1 + eps, n))
+        .find(|t| t.len() >= 2)
+        .unwrap_or_else(|| levels(range.0 - eps, range.1 + eps, n))
 }
 
 /// How a label beyond a tick pointing `d` (screen, y down) is anchored.
@@ -301,8 +309,15 @@ fn anchor(d: (f64, f64)) -> (HPos, VPos) {
 
 /// Places the axes of `view`: the x axis along the front edge (least depth) on the floor, the depth
 /// axis along the right front edge (greatest x) on the floor, the vertical axis on the left corner
-/// (least x, least depth); tick labels `names` (across, up, depth) measured by `measure`.
-pub(crate) fn place(view: &View, names: [&str; 3], sz: AxisSizes, measure: Measure<'_>) -> Axes {
+/// (least x, least depth), named `names` (across, up, depth); and the colour bar of the vertical
+/// range, named `bar`, right of them. Texts are measured by `measure`.
+pub(crate) fn place(
+    view: &View,
+    names: [&str; 3],
+    bar: &str,
+    sz: AxisSizes,
+    measure: Measure<'_>,
+) -> Axes {
     let b = view.b;
     let (x, v, y) = (b.x, b.y, b.z);
     let len = |p: P3, q: P3| {
@@ -312,7 +327,7 @@ pub(crate) fn place(view: &View, names: [&str; 3], sz: AxisSizes, measure: Measu
     let spacing = 4.5 * sz.tick;
     let ticks = [
         ticks_for(x, len((x.0, v.0, y.0), (x.1, v.0, y.0)), spacing),
-        ticks_for(v, len((x.0, v.0, y.0), (x.0, v.1, y.0)), 2.2 * sz.tick),
+        ticks_for(v, len((x.0, v.0, y.0), (x.0, v.1, y.0)), 1.8 * sz.tick),
         ticks_for(y, len((x.1, v.0, y.0), (x.1, v.0, y.1)), spacing),
     ];
     // Each axis: the point of a value on it, and the direction in the box its ticks point (outward).
@@ -384,7 +399,21 @@ pub(crate) fn place(view: &View, names: [&str; 3], sz: AxisSizes, measure: Measu
     };
     placed.push(name.rect());
     names_out.push(name);
-    // Depth: from below its middle tick, beyond its tick labels, pushed down until clear.
+    // The colour bar: beside the box's right vertical edge, as long (centred on it) as its name
+    // needs, on two lines (the unit on the second) when one is longer than the edge.
+    let (bt, bb) = (view.at((x.1, v.1, y.1)), view.at((x.1, v.0, y.1)));
+    let e = view.extent();
+    let lines = name_lines(bar, sz.name, bb.1 - bt.1, measure);
+    let name_len = lines
+        .iter()
+        .map(|l| measure(l, sz.name).0)
+        .fold(0.0, f64::max);
+    let reach = 0.5 * (name_len + 8.0 - (bb.1 - bt.1)).max(0.0);
+    let (top, bottom) = (bt.1 - reach, bb.1 + reach);
+    let shift = (e.1 - top).max(0.0);
+    let (top, bottom) = (top + shift, bottom + shift);
+    // Depth: from below its middle tick, beyond its tick labels, pushed down until clear (and below
+    // the colour bar, if it reaches right of the box).
     let mid = view.at(point(2, 0.5 * (y.0 + y.1)));
     let d = view.direction(point(2, y.0), outward[2]);
     let mut name = Text {
@@ -399,30 +428,104 @@ pub(crate) fn place(view: &View, names: [&str; 3], sz: AxisSizes, measure: Measu
         upward: false,
     };
     push_clear(&mut name, &placed, (0.0, 1.0));
+    if name.rect().2 > e.2 {
+        let r = name.rect();
+        name.at.1 += (bottom + 4.0 - r.1).max(0.0);
+        push_clear(&mut name, &placed, (0.0, 1.0));
+    }
     placed.push(name.rect());
     names_out.push(name);
     // The colour bar: right of the box's right vertical edge and of anything beside it.
-    let (bt, bb) = (view.at((x.1, v.1, y.1)), view.at((x.1, v.0, y.1)));
     let mut bx = bt.0;
     for r in &placed {
-        if r.1 < bb.1 && r.3 > bt.1 {
+        if r.1 < bottom && r.3 > top {
             bx = bx.max(r.2);
         }
     }
-    bx += sz.bar_gap;
-    let mid = 0.5 * (bt.1 + bb.1);
+    let strip = (
+        bx + sz.tick,
+        top,
+        bx + sz.tick + (1.4 * sz.tick).round(),
+        bottom,
+    );
+    let bar = place_bar(strip, &lines, v, sz, measure);
     Axes {
         ticks,
         marks,
         labels,
         names: names_out,
-        bar: (bx, bt.1, bx + sz.bar_w, bb.1),
-        bar_name: (
-            bx,
-            mid - 0.5 * sz.bar_name,
-            bx + sz.bar_w,
-            mid + 0.5 * sz.bar_name,
-        ),
+        bar,
+    }
+}
+
+/// The colour bar's name `name` (`size` px) as the lines it is drawn on along a strip `len` px long:
+/// one, or two where it is longer and has a unit in brackets or a space to break at.
+fn name_lines(name: &str, size: f64, len: f64, measure: Measure<'_>) -> Vec<String> {
+    if measure(name, size).0 <= len {
+        return vec![name.to_string()];
+    }
+    let at = name.rfind(" (").or_else(|| {
+        let mid = name.len() / 2;
+        name.match_indices(' ')
+            .map(|(i, _)| i)
+            .min_by_key(|&i| i.abs_diff(mid))
+    });
+    match at {
+        Some(i) => vec![name[..i].to_string(), name[i + 1..].to_string()],
+        None => vec![name.to_string()],
+    }
+}
+
+/// The colour bar of the vertical range `z` on `strip`: tick labels right of it, the name's `lines`
+/// right of them, reading upwards, centred on it.
+fn place_bar(
+    strip: Rect,
+    lines: &[String],
+    z: (f64, f64),
+    sz: AxisSizes,
+    measure: Measure<'_>,
+) -> Bar {
+    let (_, top, x1, bottom) = strip;
+    let values = ticks_for(z, bottom - top, 2.2 * sz.tick);
+    let labels: Vec<(f64, Text)> = values
+        .iter()
+        .map(|&t| {
+            let text = style::tick(t);
+            let y = bottom - (t - z.0) / (z.1 - z.0) * (bottom - top);
+            let label = Text {
+                wh: measure(&text, sz.tick),
+                text,
+                at: (x1 + 8.0, y),
+                pos: (HPos::Left, VPos::Center),
+                size: sz.tick,
+                upward: false,
+            };
+            (t, label)
+        })
+        .collect();
+    let widest = labels.iter().map(|(_, t)| t.wh.0).fold(0.0, f64::max);
+    let mid = 0.5 * (top + bottom);
+    let mut x = x1 + 8.0 + widest + 10.0;
+    let name = lines
+        .iter()
+        .map(|l| {
+            let wh = measure(l, sz.name);
+            let t = Text {
+                wh,
+                text: l.clone(),
+                at: (x, mid),
+                pos: (HPos::Center, VPos::Top),
+                size: sz.name,
+                upward: true,
+            };
+            x += 1.1 * wh.1;
+            t
+        })
+        .collect();
+    Bar {
+        strip,
+        labels,
+        name,
     }
 }
 
