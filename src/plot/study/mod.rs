@@ -25,7 +25,8 @@
 //!   greatest x and least y (turned 25° from looking straight along y, 30° above the floor): x runs
 //!   across the front and increases to the right, y runs into the depth and increases away from the
 //!   reader (its labels on the right), the value increases up; grids finer than 80 nodes a side are
-//!   drawn on every s-th node (and the last), grid lines on about 24.
+//!   drawn on every s-th node (and the last), grid lines on about 24 (fewer on a small picture, so
+//!   that they stay 12 px apart).
 //! - `kind = "map"`: a heat map of `z` (one column, default `stable_width`) over x and y, the stable
 //!   region (`stable_width > 0`) outlined in black, and contour lines of the weave speed (blue, solid)
 //!   and the capsize speed (vermillion, dashed) labelled with their values (m/s).
