@@ -6,16 +6,20 @@ use crate::analysis::col;
 use crate::plot::Backend;
 use crate::plot::DrawError;
 use crate::plot::Page;
+use crate::plot::canvas::{Fine, Map2d};
 use crate::plot::contour;
 use crate::plot::font::Font;
 use crate::plot::frame::{Chart2d, Frame, Margins, Mesh};
-use crate::plot::legend::{self, Entry, Symbol};
+use crate::plot::legend::{Entry, Symbol};
 use crate::plot::style::{self, CAPSIZE, INK, WEAVE};
 use crate::plot::{DrawResult, Figure, de};
 use crate::study::plot::Colormap;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
+
+pub(super) mod cells;
+use cells::{path_len, point_along};
 
 /// Viridis, dark blue (t = 0) to yellow (t = 1).
 pub(super) fn viridis(t: f64) -> RGBColor {
@@ -242,8 +246,8 @@ impl MapFigure<'_> {
         entries
     }
 
-    /// The cells between the edges `ex`, `ey`, a row at a time, neighbours of one colour merged into
-    /// one rectangle; then the invalid and failed designs, hatched.
+    /// The cells between the edges `ex`, `ey`, seamless (`cells.rs`): a row at a time, neighbours
+    /// of one colour merged into one polygon; the invalid and failed designs white, then hatched.
     fn draw_cells<DB: Backend>(
         &self,
         frame: &Frame<'_, DB>,
@@ -251,51 +255,39 @@ impl MapFigure<'_> {
         scale: &ColourScale<'_>,
         (ex, ey): (&[f64], &[f64]),
     ) -> DrawResult {
+        let m = Map2d::of(chart.plotting_area());
+        let colour = |i: usize, j: usize| -> Option<RGBColor> {
+            self.slice.row(i, j)?;
+            if !self.ok(i, j) {
+                return Some(WHITE);
+            }
+            let v = self.at(scale.zname, i, j);
+            Some(if scale.is_none(v) {
+                NONE
+            } else {
+                scale.color(v)
+            })
+        };
+        cells::draw_cells(frame.root, &m, (ex, ey), &colour)?;
+        // The hatching over all of them (a run of bad cells in a row a box).
         let (nx, ny) = (self.slice.xs.len(), self.slice.ys.len());
-        let mut cells = Vec::new();
-        let mut bad_cells = Vec::new();
+        let bad = |i: usize, j: usize| self.slice.row(i, j).is_some() && !self.ok(i, j);
+        let mut boxes = Vec::new();
         for j in 0..ny {
-            let mut run: Option<(usize, RGBColor)> = None;
-            for i in 0..=nx {
-                let c = if i == nx || self.slice.row(i, j).is_none() {
-                    None
-                } else if !self.ok(i, j) {
-                    bad_cells.push([(ex[i], ey[j]), (ex[i + 1], ey[j + 1])]);
-                    None
-                } else {
-                    let v = self.at(scale.zname, i, j);
-                    Some(if scale.is_none(v) {
-                        NONE
-                    } else {
-                        scale.color(v)
-                    })
-                };
-                if let Some((start, rc)) = run
-                    && c != Some(rc)
-                {
-                    cells.push(Rectangle::new(
-                        [(ex[start], ey[j]), (ex[i], ey[j + 1])],
-                        rc.filled(),
-                    ));
-                    run = None;
+            let mut i = 0;
+            while i < nx {
+                if !bad(i, j) {
+                    i += 1;
+                    continue;
                 }
-                if run.is_none() {
-                    run = c.map(|c| (i, c));
+                let start = i;
+                while i < nx && bad(i, j) {
+                    i += 1;
                 }
+                boxes.push((m.at((ex[start], ey[j])), m.at((ex[i], ey[j + 1]))));
             }
         }
-        chart.draw_series(cells).map_err(de)?;
-        for r in &bad_cells {
-            let (a, b) = (chart.backend_coord(&r[0]), chart.backend_coord(&r[1]));
-            let (x0, x1) = (a.0.min(b.0), a.0.max(b.0));
-            let (y0, y1) = (a.1.min(b.1), a.1.max(b.1));
-            frame
-                .root
-                .draw(&Rectangle::new([(x0, y0), (x1, y1)], WHITE.filled()))
-                .map_err(de)?;
-            legend::hatch(frame.root, (x0, y0), (x1, y1), 6, BAD)?;
-        }
-        Ok(())
+        cells::hatch(frame.root, &boxes, 6.0, BAD, 1.0)
     }
 
     /// The weave (solid) and capsize (dashed) speed contours, each over a white halo, at round
@@ -306,6 +298,7 @@ impl MapFigure<'_> {
         chart: &Chart2d<'_, DB>,
     ) -> Result<Lines, DrawError> {
         let (root, sl) = (frame.root, self.slice);
+        let m = Map2d::of(chart.plotting_area());
         let mut lines = Lines::default();
         for (name, color, dashed) in [
             (col::weave_speed, WEAVE, false),
@@ -334,17 +327,10 @@ impl MapFigure<'_> {
             };
             for level in levels {
                 let id = lines.pending.len();
-                let mut best: Option<(f64, Vec<(i32, i32)>)> = None;
+                let mut best: Option<(f64, Vec<(f64, f64)>)> = None;
                 for line in contour::contour(&sl.xs, &sl.ys, &z, level) {
-                    let px: Vec<(i32, i32)> = line.iter().map(|p| chart.backend_coord(p)).collect();
-                    root.draw(&PathElement::new(px.clone(), style::line(WHITE, 5)))
-                        .map_err(de)?;
-                    if dashed {
-                        crate::plot::marks::dashed(root, &px, 10.0, 6.0, style::line(color, 2))?;
-                    } else {
-                        root.draw(&PathElement::new(px.clone(), style::line(color, 2)))
-                            .map_err(de)?;
-                    }
+                    let px: Vec<(f64, f64)> = line.iter().map(|&p| m.at(p)).collect();
+                    cells::draw_line(root, &px, (color, 2.0), 5.0, dashed)?;
                     let len = path_len(&px);
                     if best.as_ref().is_none_or(|(l, _)| len > *l) {
                         best = Some((len, px.clone()));
@@ -387,16 +373,10 @@ impl MapFigure<'_> {
         };
         let field = contour::edge_field(nx, ny, &w);
         let z = |i: usize, j: usize| field[j * nx + i];
+        let m = Map2d::of(chart.plotting_area());
         for line in contour::contour(&self.slice.xs, &self.slice.ys, &z, 0.0) {
-            let px: Vec<(i32, i32)> = line.iter().map(|p| chart.backend_coord(p)).collect();
-            frame
-                .root
-                .draw(&PathElement::new(px.clone(), style::line(WHITE, 6)))
-                .map_err(de)?;
-            frame
-                .root
-                .draw(&PathElement::new(px.clone(), style::line(INK, 3)))
-                .map_err(de)?;
+            let px: Vec<(f64, f64)> = line.iter().map(|&p| m.at(p)).collect();
+            cells::draw_line(frame.root, &px, (INK, 3.0), 6.0, false)?;
             lines.drawn.push((usize::MAX, px));
         }
         Ok(())
@@ -406,8 +386,9 @@ impl MapFigure<'_> {
 /// The lines drawn on a map and the contour values waiting to be placed.
 #[derive(Default)]
 struct Lines {
-    /// Every piece drawn (pixels), with the id of its contour (`usize::MAX`: the stable outline).
-    drawn: Vec<(usize, Vec<(i32, i32)>)>,
+    /// Every piece drawn (layout pixels), with the id of its contour (`usize::MAX`: the stable
+    /// outline).
+    drawn: Vec<(usize, Vec<(f64, f64)>)>,
     /// The value of each contour, by id.
     pending: Vec<Pending>,
 }
@@ -416,13 +397,13 @@ struct Lines {
 /// value, on a white box.
 fn draw_contour_values<DB: Backend>(frame: &Frame<'_, DB>, lines: &Lines) -> DrawResult {
     let (root, font, sz) = (frame.root, frame.font, frame.sz);
-    let mut boxes: Vec<(i32, i32, i32, i32)> = Vec::new();
+    let mut boxes: Vec<Box2> = Vec::new();
     for (id, text, color, px) in lines.pending.iter().filter(|p| !p.1.is_empty()) {
         let st = font.text(sz.label * 0.9, *color);
         let (tw, th) = root.estimate_text_size(text, &st).map_err(de)?;
-        let (tw, th) = (tw as i32 + 6, th as i32 + 2);
+        let (hw, hh) = (0.5 * f64::from(tw + 6), 0.5 * f64::from(th + 2));
         let len = path_len(px);
-        let free = |b: (i32, i32, i32, i32)| {
+        let free = |b: Box2| {
             boxes
                 .iter()
                 .all(|o| b.2 < o.0 || o.2 < b.0 || b.3 < o.1 || o.3 < b.1)
@@ -436,18 +417,22 @@ fn draw_contour_values<DB: Backend>(frame: &Frame<'_, DB>, lines: &Lines) -> Dra
         let found = spots
             .iter()
             .map(|f| point_along(px, f * len))
-            .map(|(cx, cy)| (cx, cy, (cx - tw / 2, cy - th / 2, cx + tw / 2, cy + th / 2)))
+            // The text is placed on whole layout pixels: the box around where it is.
+            .map(|(cx, cy)| (cx.round(), cy.round()))
+            .map(|(cx, cy)| (cx, cy, (cx - hw, cy - hh, cx + hw, cy + hh)))
             .find(|&(_, _, b)| free(b));
         if let Some((cx, cy, b)) = found {
-            root.draw(&Rectangle::new(
-                [(b.0, b.1), (b.2, b.3)],
-                WHITE.mix(0.85).filled(),
-            ))
+            let corners = vec![(b.0, b.1), (b.2, b.1), (b.2, b.3), (b.0, b.3)];
+            root.draw(&Fine::Polygon {
+                pts: corners,
+                color: WHITE,
+                alpha: 0.85,
+            })
             .map_err(de)?;
             root.draw_text(
                 text,
                 &st.pos(Pos::new(HPos::Center, VPos::Center)),
-                (cx, cy),
+                (cx as i32, cy as i32),
             )
             .map_err(de)?;
             boxes.push(b);
@@ -455,6 +440,9 @@ fn draw_contour_values<DB: Backend>(frame: &Frame<'_, DB>, lines: &Lines) -> Dra
     }
     Ok(())
 }
+
+/// A box (x0, y0, x1, y1) in layout pixels.
+type Box2 = (f64, f64, f64, f64);
 
 /// The colour bar in the column `bar`, as high as the chart's plot area, with its ticks and the
 /// scale's name `zlabel` reading upwards right of them.
@@ -520,52 +508,26 @@ pub(super) fn colour_bar<DB: Backend>(
         .map_err(de)
 }
 
-/// The length (px) of a polyline.
-fn path_len(p: &[(i32, i32)]) -> f64 {
-    p.windows(2)
-        .map(|w| f64::from(w[1].0 - w[0].0).hypot(f64::from(w[1].1 - w[0].1)))
-        .sum()
-}
-
 /// A contour value waiting to be placed: the contour's id, the text (empty: none), its colour, the
-/// longest piece of the contour (pixels).
-type Pending = (usize, String, RGBColor, Vec<(i32, i32)>);
+/// longest piece of the contour (layout pixels).
+type Pending = (usize, String, RGBColor, Vec<(f64, f64)>);
 
-/// Whether the polyline `p` passes through the box (x0, y0, x1, y1) (pixels), sampled every 2 px.
-fn crosses(p: &[(i32, i32)], b: (i32, i32, i32, i32)) -> bool {
-    let inside = |x: f64, y: f64| {
-        x >= f64::from(b.0) && x <= f64::from(b.2) && y >= f64::from(b.1) && y <= f64::from(b.3)
-    };
+/// Whether the polyline `p` passes through the box `b`, sampled every 2 layout pixels.
+fn crosses(p: &[(f64, f64)], b: Box2) -> bool {
+    let inside = |x: f64, y: f64| x >= b.0 && x <= b.2 && y >= b.1 && y <= b.3;
     p.windows(2).any(|w| {
         let (a, c) = (w[0], w[1]);
-        let (dx, dy) = (f64::from(c.0 - a.0), f64::from(c.1 - a.1));
+        let (dx, dy) = (c.0 - a.0, c.1 - a.1);
         let n = (dx.hypot(dy) / 2.0).ceil().max(1.0) as i32;
         (0..=n).any(|k| {
             let t = f64::from(k) / f64::from(n);
-            inside(f64::from(a.0) + t * dx, f64::from(a.1) + t * dy)
+            inside(a.0 + t * dx, a.1 + t * dy)
         })
     })
 }
 
-/// The point at arc length `d` (px) along a polyline.
-fn point_along(p: &[(i32, i32)], d: f64) -> (i32, i32) {
-    let mut left = d;
-    for w in p.windows(2) {
-        let l = f64::from(w[1].0 - w[0].0).hypot(f64::from(w[1].1 - w[0].1));
-        if l >= left && l > 0.0 {
-            let t = left / l;
-            return (
-                w[0].0 + (t * f64::from(w[1].0 - w[0].0)).round() as i32,
-                w[0].1 + (t * f64::from(w[1].1 - w[0].1)).round() as i32,
-            );
-        }
-        left -= l;
-    }
-    p.last().copied().unwrap_or((0, 0))
-}
-
-/// A colour bar's strip from `top` (t = 1) to `bottom` (t = 0), one pixel row a colour of `colour`,
-/// outlined.
+/// A colour bar's strip from `top` (t = 1) to `bottom` (t = 0), one layout pixel row a colour of
+/// `colour`, each row reaching under the next (seamless, as the map's cells), outlined.
 pub(super) fn colour_strip<DB: Backend>(
     root: &DrawingArea<DB, Shift>,
     (x0, x1): (i32, i32),
@@ -573,13 +535,18 @@ pub(super) fn colour_strip<DB: Backend>(
     colour: impl Fn(f64) -> RGBColor,
 ) -> DrawResult {
     let n = (bottom - top).max(1);
+    let (l, r) = (f64::from(x0), f64::from(x1));
     for k in 0..n {
         let t = 1.0 - f64::from(k) / f64::from(n - 1).max(1.0);
-        root.draw(&Rectangle::new(
-            [(x0, top + k), (x1, top + k + 1)],
-            colour(t).filled(),
-        ))
-        .map_err(de)?;
+        let y0 = f64::from(top + k);
+        let y1 = y0
+            + if k + 1 < n {
+                1.0 + cells::overlap(1.0)
+            } else {
+                1.0
+            };
+        let pts = vec![(l, y0), (r, y0), (r, y1), (l, y1)];
+        root.draw(&Fine::polygon(pts, colour(t))).map_err(de)?;
     }
     root.draw(&Rectangle::new(
         [(x0, top), (x1, bottom)],
@@ -587,4 +554,278 @@ pub(super) fn colour_strip<DB: Backend>(
     ))
     .map_err(de)?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::cells::read_back::{first_run, raster, rgb};
+    use super::*;
+    use crate::plot::study::{PlotKind, TableColumn, select};
+    use crate::study::look::Look;
+    use crate::study::plot::ImageFormat;
+
+    /// A 7 × 5 grid over `a` and `b`, `r` distinct at every node; the designs `bad` invalid.
+    fn table(bad: &[(usize, usize)]) -> ResultTable {
+        let r = |i: usize, j: usize| Some((i + 7 * j) as f64);
+        grid_table((7, 5), &|i, j| {
+            if bad.contains(&(i, j)) {
+                Some(f64::NAN)
+            } else {
+                r(i, j)
+            }
+        })
+    }
+
+    /// An `nx` × `ny` grid over `a` and `b`: `r(i, j)` is `None` for no design, NaN for an invalid
+    /// one, else the value of `r`.
+    fn grid_table(
+        (nx, ny): (usize, usize),
+        r: &dyn Fn(usize, usize) -> Option<f64>,
+    ) -> ResultTable {
+        let (mut a, mut b, mut rs, mut status) = (vec![], vec![], vec![], vec![]);
+        for j in 0..ny {
+            for i in 0..nx {
+                let Some(v) = r(i, j) else { continue };
+                a.push(0.1 * i as f64);
+                b.push(2.0 + 0.5 * j as f64);
+                rs.push(v);
+                status.push(if v.is_nan() {
+                    Status::Invalid
+                } else {
+                    Status::Ok
+                });
+            }
+        }
+        let col = |name: &str, param: bool, values: Vec<f64>| TableColumn {
+            name: name.into(),
+            unit: "m".into(),
+            param,
+            values,
+        };
+        ResultTable {
+            name: "grid".into(),
+            columns: vec![col("a", true, a), col("b", true, b), col("r", false, rs)],
+            status,
+            ..ResultTable::default()
+        }
+    }
+
+    fn spec() -> PlotSpec {
+        PlotSpec {
+            kind: PlotKind::Map,
+            x: "a".into(),
+            y: "b".into(),
+            z: vec!["r".into()],
+            group: None,
+            levels: None,
+            colormap: Some(Colormap::Viridis),
+            at: Vec::new(),
+            name: "m".into(),
+            title: None,
+            formats: vec![ImageFormat::Svg],
+            look: Look::default(),
+        }
+    }
+
+    fn svg_of(table: &ResultTable, page: &Page) -> String {
+        let spec = spec();
+        let slice = select(table, &spec).unwrap();
+        let font = Font::embedded();
+        let fig = MapFigure {
+            table,
+            spec: &spec,
+            slice: &slice,
+            font: &font,
+            page,
+        };
+        crate::plot::scene(&fig, page).unwrap()
+    }
+
+    /// A paper column: 89 mm at 8 pt, 300 dpi; about 1.96 PNG pixels to the layout pixel.
+    fn paper() -> Page {
+        let look = Look {
+            size: Some("89mm".parse().unwrap()),
+            ..Look::default()
+        };
+        look.page((1200, 900)).unwrap()
+    }
+
+    #[test]
+    fn neighbouring_cells_overlap_with_no_gap_in_unrounded_coordinates() {
+        for page in [Page::screen((1200, 900)), paper()] {
+            let svg = svg_of(&table(&[]), &page);
+            let cells = first_run(&svg);
+            assert_eq!(cells.len(), 35, "one polygon a cell (every colour differs)");
+            assert!(
+                cells
+                    .iter()
+                    .flat_map(|c| c.pts.iter())
+                    .any(|&(x, y)| x.fract() != 0.0 || y.fract() != 0.0),
+                "every cell coordinate is whole"
+            );
+            let boxes: Vec<(usize, (f64, f64, f64, f64))> = cells
+                .iter()
+                .enumerate()
+                .map(|(k, c)| (k, c.bbox()))
+                .collect();
+            // The true edges: every cell's left and top (a cell reaches only right and down).
+            let key = |v: f64| (v * 100.0).round() as i64;
+            let mut lefts: Vec<i64> = boxes.iter().map(|b| key(b.1.0)).collect();
+            let mut tops: Vec<i64> = boxes.iter().map(|b| key(b.1.1)).collect();
+            lefts.sort_unstable();
+            lefts.dedup();
+            tops.sort_unstable();
+            tops.dedup();
+            assert_eq!((lefts.len(), tops.len()), (7, 5));
+            let width = f64::from((lefts[1] - lefts[0]) as i32) / 100.0;
+            let height = f64::from((tops[1] - tops[0]) as i32) / 100.0;
+            let at = |x: i64, y: i64| {
+                boxes
+                    .iter()
+                    .find(|b| key(b.1.0) == x && key(b.1.1) == y)
+                    .copied()
+                    .unwrap_or_else(|| panic!("no cell at {x}, {y}"))
+            };
+            for (ti, &y) in tops.iter().enumerate() {
+                for (li, &x) in lefts.iter().enumerate() {
+                    let (k, b) = at(x, y);
+                    // Under the right neighbour, drawn later, by some of it but not all of it.
+                    if let Some(&nx) = lefts.get(li + 1) {
+                        let (kn, n) = at(nx, y);
+                        assert!(kn > k, "the right neighbour is drawn later");
+                        assert!(b.2 >= n.0 + 0.25 && b.2 < n.2, "{b:?} and {n:?}: a gap");
+                    } else {
+                        assert!(
+                            (b.2 - b.0 - width).abs() < 0.02,
+                            "the last column reaches out"
+                        );
+                    }
+                    if let Some(&ny) = tops.get(ti + 1) {
+                        let (kn, n) = at(x, ny);
+                        assert!(kn > k, "the row below is drawn later");
+                        assert!(b.3 >= n.1 + 0.25 && b.3 < n.3, "{b:?} over {n:?}: a gap");
+                    } else {
+                        assert!(
+                            (b.3 - b.1 - height).abs() < 0.02,
+                            "the last row reaches out"
+                        );
+                    }
+                }
+            }
+        }
+    }
+
+    /// Whether `p` is inside the polygon `poly` (even-odd rule).
+    fn inside(poly: &[(f64, f64)], p: (f64, f64)) -> bool {
+        let mut c = false;
+        for k in 0..poly.len() {
+            let (a, b) = (poly[k], poly[(k + 1) % poly.len()]);
+            if (a.1 > p.1) != (b.1 > p.1) && p.0 < a.0 + (p.1 - a.1) / (b.1 - a.1) * (b.0 - a.0) {
+                c = !c;
+            }
+        }
+        c
+    }
+
+    #[test]
+    fn no_background_shows_between_cells_in_the_png() {
+        // A column at 300 dpi (about 1.96 PNG pixels to the layout pixel), and 2.7 in at 8.5 pt and
+        // 250 dpi (about 1.36).
+        let other = Look {
+            size: Some("2.7in".parse().unwrap()),
+            font_size: Some(8.5),
+            dpi: Some(250.0),
+            ..Look::default()
+        };
+        for (seed, page) in [
+            (2011, paper()),
+            (7, paper()),
+            (42, other.page((1200, 900)).unwrap()),
+        ] {
+            no_background_between_cells(seed, &page);
+        }
+    }
+
+    /// Missing and invalid designs (white, hatched) among runs of one colour and single cells, at
+    /// random from `seed`; the first column and row are there, so the grid is whole.
+    fn no_background_between_cells(mut seed: u64, page: &Page) {
+        let (nx, ny) = (13, 9);
+        let mut kinds = Vec::new();
+        for _ in 0..nx * ny {
+            seed = seed
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            kinds.push(seed >> 33);
+        }
+        let r = |i: usize, j: usize| {
+            let k = kinds[j * nx + i];
+            match k % 10 {
+                _ if i == 0 || j == 0 || (i, j) == (nx - 1, ny - 1) => Some((k % 5) as f64),
+                0 | 1 => None,
+                2 | 3 => Some(f64::NAN),
+                _ => Some((k % 5) as f64),
+            }
+        };
+        let svg = svg_of(&grid_table((nx, ny), &r), page);
+        let cells = first_run(&svg);
+        let img = raster(&svg, page);
+        let s = f64::from(page.pixels().0) / f64::from(page.layout.0);
+        // The grid: the cells' bounds (the last column and row reach nowhere), in equal steps.
+        let (x0, y0, x1, y1) = cells.iter().map(|c| c.bbox()).fold(
+            (f64::MAX, f64::MAX, f64::MIN, f64::MIN),
+            |(a, b, c, d), (e, f, g, h)| (a.min(e), b.min(f), c.max(g), d.max(h)),
+        );
+        let (w, h) = ((x1 - x0) / nx as f64, (y1 - y0) / ny as f64);
+        // What shows in each cell: the last polygon over its centre (none: the background).
+        let shown: Vec<Option<[u8; 3]>> = (0..nx * ny)
+            .map(|k| {
+                let centre = (
+                    x0 + (k % nx) as f64 * w + 0.5 * w,
+                    y0 + (k / nx) as f64 * h + 0.5 * h,
+                );
+                cells
+                    .iter()
+                    .rev()
+                    .find(|c| inside(&c.pts, centre))
+                    .map(|c| rgb(&c.fill))
+            })
+            .collect();
+        assert!(
+            shown.iter().filter(|c| c.is_none()).count() > 5,
+            "some cells are empty"
+        );
+        assert!(shown.contains(&Some([255, 255, 255])), "some are hatched");
+        // Every PNG pixel among cells that are all coloured: within the range of their colours, each
+        // channel (a seam would bring in the white background), the cells within a layout pixel
+        // of it counted.
+        let mut checked = 0;
+        for py in ((y0 * s).ceil() as u32 + 1)..((y1 * s).floor() as u32 - 1) {
+            for px in ((x0 * s).ceil() as u32 + 1)..((x1 * s).floor() as u32 - 1) {
+                // The pixel, a layout pixel wider each way (a cell's corner may show the colour
+                // above it that far).
+                let (lx, ly) = (f64::from(px) / s - x0 - 1.0, f64::from(py) / s - y0 - 1.0);
+                let (lx, ly) = (lx.max(0.0), ly.max(0.0));
+                let (lx1, ly1) = (lx + 2.0 + 1.0 / s, ly + 2.0 + 1.0 / s);
+                let cols =
+                    ((lx / w).floor() as usize)..=(((lx1 / w).ceil() as usize) - 1).min(nx - 1);
+                let rows =
+                    ((ly / h).floor() as usize)..=(((ly1 / h).ceil() as usize) - 1).min(ny - 1);
+                let touching: Option<Vec<[u8; 3]>> = rows
+                    .flat_map(|b| cols.clone().map(move |a| (a, b)))
+                    .map(|(a, b)| shown[b * nx + a].filter(|c| *c != [255, 255, 255]))
+                    .collect();
+                let Some(touching) = touching else { continue };
+                let p = img.get_pixel(px, py).0;
+                for ch in 0..3 {
+                    let hi = touching.iter().map(|c| c[ch]).max().unwrap();
+                    assert!(
+                        p[ch] <= hi.saturating_add(2),
+                        "pixel ({px}, {py}) is {p:?}, lighter than the cells {touching:?}"
+                    );
+                }
+                checked += 1;
+            }
+        }
+        assert!(checked > 20_000, "{checked} pixels checked");
+    }
 }
