@@ -178,7 +178,9 @@ pub(crate) struct Text {
 }
 
 impl Text {
-    /// The rectangle it covers.
+    /// The rectangle it covers as drawn: its layout box's width, and the font's ascent to descent
+    /// (its size, a little more) about the layout box's middle, where the canvas centres the
+    /// capitals (the layout box of "70" is the digits' height, the text drawn is taller).
     pub(crate) fn rect(&self) -> Rect {
         let (w, h) = self.wh;
         let (ax, ay) = self.at;
@@ -192,13 +194,14 @@ impl Text {
             VPos::Center => -0.5 * h,
             VPos::Bottom => -h,
         };
+        // The drawn text's top and bottom from the anchor, unturned.
+        let half = 0.55 * self.size;
+        let (t, b) = (dy + 0.5 * h - half, dy + 0.5 * h + half);
         if self.upward {
             // Turned a quarter left about the anchor: (dx, dy) → (dy, −dx).
-            let (x0, x1) = (ax + dy, ax + dy + h);
-            let (y0, y1) = (ay - dx - w, ay - dx);
-            (x0, y0, x1, y1)
+            (ax + t, ay - dx - w, ax + b, ay - dx)
         } else {
-            (ax + dx, ay + dy, ax + dx + w, ay + dy + h)
+            (ax + dx, ay + t, ax + dx + w, ay + b)
         }
     }
 
@@ -412,6 +415,8 @@ pub(crate) fn place(
     let (top, bottom) = (bt.1 - reach, bb.1 + reach);
     let shift = (e.1 - top).max(0.0);
     let (top, bottom) = (top + shift, bottom + shift);
+    // The rows the bar's labels reach.
+    let (above, below) = (top - sz.tick, bottom + sz.tick);
     // Depth: from below its middle tick, beyond its tick labels, pushed down until clear (and below
     // the colour bar, if it reaches right of the box).
     let mid = view.at(point(2, 0.5 * (y.0 + y.1)));
@@ -430,7 +435,7 @@ pub(crate) fn place(
     push_clear(&mut name, &placed, (0.0, 1.0));
     if name.rect().2 > e.2 {
         let r = name.rect();
-        name.at.1 += (bottom + 4.0 - r.1).max(0.0);
+        name.at.1 += (below + 2.0 - r.1).max(0.0);
         push_clear(&mut name, &placed, (0.0, 1.0));
     }
     placed.push(name.rect());
@@ -438,7 +443,7 @@ pub(crate) fn place(
     // The colour bar: right of the box's right vertical edge and of anything beside it.
     let mut bx = bt.0;
     for r in &placed {
-        if r.1 < bottom && r.3 > top {
+        if r.1 < below && r.3 > above {
             bx = bx.max(r.2);
         }
     }
@@ -518,7 +523,7 @@ fn place_bar(
                 size: sz.name,
                 upward: true,
             };
-            x += 1.1 * wh.1;
+            x += 1.15 * sz.name;
             t
         })
         .collect();
