@@ -53,8 +53,12 @@ impl Figure for SurfaceFigure<'_> {
             measure(t, note_size).0
         });
         let legend_h = frame.band_legend_height(&entries)?;
-        let line_h = (sz.legend * 1.5).round() as i32;
-        let note_h = line_h * notes.len() as i32;
+        // The first line 1.5 lines below the legend, the next 1.2 apart.
+        let line_h = (sz.legend * 1.2).round() as i32;
+        let note_h = match notes.len() {
+            0 => 0,
+            n => (sz.legend * 1.5).round() as i32 + line_h * (n as i32 - 1),
+        };
         let band_h = legend_h + note_h + 12;
         let unit = unit_of(table, solid);
         let vlabel = match (solid, mesh) {
