@@ -21,12 +21,12 @@
 //!   to near, so that the nearer hides the other: the mesh is hidden wherever the solid stands in
 //!   front of it (most of a mesh below the solid) and shows wherever it lies above the solid or
 //!   nothing of the solid is in front of it. A cell or segment that spans a node without a value (no
-//!   crossing in the speed range, an invalid or failed design) is left out. The view is orthographic, from above the front corner of the
-//!   greatest x and least y (turned 25° from looking straight along y, 30° above the floor): x runs
-//!   across the front and increases to the right, y runs into the depth and increases away from the
-//!   reader (its labels on the right), the value increases up; grids finer than 80 nodes a side are
-//!   drawn on every s-th node (and the last), grid lines on about 24 (fewer on a small picture, so
-//!   that they stay 12 px apart).
+//!   crossing in the speed range, an invalid or failed design) is left out. The view is
+//!   orthographic, from above the front corner of the greatest x and least y (turned 25° from
+//!   looking straight along y, 30° above the floor): x runs across the front and increases to the
+//!   right, y runs into the depth and increases away from the reader (its labels on the right), the
+//!   value increases up; grids finer than 80 nodes a side are drawn on every s-th node (and the
+//!   last), grid lines on about 24 (fewer on a small picture, so that they stay 12 px apart).
 //! - `kind = "map"`: a heat map of `z` (one column, default `stable_width`) over x and y, the stable
 //!   region (`stable_width > 0`) outlined in black, and contour lines of the weave speed (blue, solid)
 //!   and the capsize speed (vermillion, dashed) labelled with their values (m/s).
