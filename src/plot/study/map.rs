@@ -647,7 +647,8 @@ mod tests {
             size: Some("89mm".parse().unwrap()),
             ..Look::default()
         };
-        look.page((1200, 900)).unwrap()
+        look.page((1200, 900), &crate::plot::Font::embedded())
+            .unwrap()
     }
 
     #[test]
@@ -740,7 +741,12 @@ mod tests {
         for (seed, page) in [
             (2011, paper()),
             (7, paper()),
-            (42, other.page((1200, 900)).unwrap()),
+            (
+                42,
+                other
+                    .page((1200, 900), &crate::plot::Font::embedded())
+                    .unwrap(),
+            ),
         ] {
             no_background_between_cells(seed, &page);
         }

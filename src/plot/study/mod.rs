@@ -314,9 +314,11 @@ pub fn draw(
                 PlotKind::Line => (1200, 800),
                 _ => (1200, 900),
             };
+            // A surface's 3-D box takes two journal columns on paper; the others one.
+            let columns = if spec.kind == PlotKind::Surface { 2 } else { 1 };
             let page = spec
                 .look
-                .page(reference, &font)
+                .page_in_columns(reference, columns, &font)
                 .map_err(|e| PlotError::Slice {
                     plot: spec.name.clone(),
                     reason: e.to_string(),
