@@ -656,6 +656,7 @@ mod tests {
             let svg = svg_of(&table(&[]), &page);
             let cells = first_run(&svg);
             assert_eq!(cells.len(), 35, "one polygon a cell (every colour differs)");
+            assert!(cells.iter().all(|c| c.opacity == 1.0), "opaque cells");
             assert!(
                 cells
                     .iter()

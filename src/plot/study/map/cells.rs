@@ -155,13 +155,16 @@ pub(crate) fn cell_polygons(
     out
 }
 
+/// Two opposite corners of a box (layout pixels).
+pub(crate) type Corners = ((f64, f64), (f64, f64));
+
 /// Diagonal hatching of the union of `boxes` (corners (x0, y0), (x1, y1), layout pixels): lines
 /// x + y = k·`step`, `width` wide, each drawn once along every stretch where it crosses the boxes
 /// (so the lines run on over boxes that meet), its ends drawn back so that their round caps end on
 /// the region's edge instead of reaching half the width over it.
 pub(crate) fn hatch<DB: Backend>(
     root: &DrawingArea<DB, Shift>,
-    boxes: &[((f64, f64), (f64, f64))],
+    boxes: &[Corners],
     step: f64,
     c: RGBColor,
     width: f64,
