@@ -11,6 +11,11 @@
 //! z = "stable_width"            # optional: colour by this column (default: by stability)
 //! name = "scatter-lam-offset"   # default: scatter-<x>-<y>, or scatter-<z>-<x>-<y> with z
 //! ```
+//!
+//! Up to 20 000 designs with values of x and y are drawn as translucent points in one shuffled
+//! order, whatever their class; above that the scatter is binned: each cell of the plot coloured
+//! by the stable fraction of its analysed designs (with `z`: by their mean of z). The keys are the
+//! same for both views (`crate::plot::study`'s `scatter.rs` says how each is drawn).
 
 use crate::doc::{DocError, Table, closest};
 

@@ -1,8 +1,9 @@
 //! `[[plot]] kind = "scatter"`: every design of a sampled study as a point over any two numeric
 //! columns (a parameter, a result, a derived or a sensitivity column), coloured by stability or by a
-//! third column. Written by `whipple run`, drawn again byte for byte by `whipple plot study`; a name
-//! that is no column of the designs table is an error with the file, line and the closest name, at
-//! load time and when `plot study --study` reads the columns from a run's table.
+//! third column (one point each, binned above 20 000 designs). Written by `whipple run`, drawn again
+//! byte for byte by `whipple plot study`; a name that is no column of the designs table is an error
+//! with the file, line and the closest name, at load time and when `plot study --study` reads the
+//! columns from a run's table.
 
 use std::path::{Path, PathBuf};
 
@@ -226,9 +227,9 @@ fn plot_study_checks_a_scatter_against_the_columns_of_the_table() {
 }
 
 #[test]
-fn a_sample_over_the_point_cap_draws_every_stable_design() {
-    // 210 000 designs, more than the 200 000 points drawn: evenly spaced rows alone would leave
-    // out some stable designs.
+fn a_large_sample_is_binned_and_counts_every_stable_design() {
+    // 210 000 designs, more than the 20 000 drawn as points: each cell coloured by the stable
+    // fraction of its designs, every design counted.
     let dir = tempfile::tempdir().unwrap();
     let s = crate::support::benchmark_study(
         dir.path(),
@@ -242,6 +243,7 @@ fn a_sample_over_the_point_cap_draws_every_stable_design() {
     let out = dir.path().join("out");
     crate::support::run_study(&s, &out, &["--quiet"]);
     let rows = crate::support::csv_maps(&out.join("designs.csv"));
+    let ok = rows.iter().filter(|r| r["status"] == "ok").count();
     let stable = rows
         .iter()
         .filter(|r| r["status"] == "ok" && r["stable_intervals"] != "0")
@@ -251,9 +253,18 @@ fn a_sample_over_the_point_cap_draws_every_stable_design() {
         "{stable} stable designs"
     );
     let svg = String::from_utf8(read(&out.join("plots/scatter-c-lam_deg.svg"))).unwrap();
-    let legend = format!("a stable speed interval ({})", thousands(stable));
+    let legend = format!(
+        "{} of {} analysed designs stable",
+        thousands(stable),
+        thousands(ok)
+    );
     assert!(svg.contains(&legend), "no {legend:?} in the SVG");
-    assert!(svg.contains("designs drawn (evenly spaced rows, and every stable design)"));
+    assert!(svg.contains("210 000 designs, binned in cells of"));
+    assert!(svg.contains("stable fraction of a cell"));
+    // A polygon a cell, not a circle a design.
+    assert!(!svg.contains("<circle"));
+    let elements = svg.lines().filter(|l| l.starts_with('<')).count();
+    assert!(elements < 25_000, "{elements} elements");
 }
 
 /// `1 185`, `12 034`: digits in groups of three, as the legends write counts.
