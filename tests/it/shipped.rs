@@ -129,11 +129,129 @@ fn range(rows: &[&Row], k: &str) -> (f64, f64) {
         })
 }
 
+/// The viridis stops of the binned scatter's colour scale (`src/plot/study/scatter.rs`).
+const VIRIDIS: [[f64; 3]; 8] = [
+    [68.0, 1.0, 84.0],
+    [70.0, 50.0, 126.0],
+    [54.0, 92.0, 141.0],
+    [39.0, 127.0, 142.0],
+    [31.0, 161.0, 135.0],
+    [74.0, 193.0, 109.0],
+    [160.0, 218.0, 57.0],
+    [253.0, 231.0, 37.0],
+];
+
+/// The stable fraction a pixel of a binned scatter shows: the value of the viridis colour nearest
+/// it, if one is near (not the grey, white, grid or text).
+fn fraction_shown(p: [u8; 3]) -> Option<f64> {
+    let at = |t: f64| {
+        let x = t * 7.0;
+        let k = (x.floor() as usize).min(6);
+        let f = x - k as f64;
+        [0, 1, 2].map(|c| VIRIDIS[k][c] + (VIRIDIS[k + 1][c] - VIRIDIS[k][c]) * f)
+    };
+    (0..=128)
+        .map(|k| {
+            let t = f64::from(k) / 128.0;
+            let c = at(t);
+            let d: f64 = (0..3).map(|i| (f64::from(p[i]) - c[i]).powi(2)).sum();
+            (d, t)
+        })
+        .min_by(|a, b| a.0.total_cmp(&b.0))
+        .filter(|(d, _)| *d <= 300.0)
+        .map(|(_, t)| t)
+}
+
+/// The boxes (x0, y0, x1, y1) and fills of the SVG's polygons, less those of the colour bar's strip
+/// (the rows that share one x range).
+fn cell_boxes(svg: &str) -> Vec<((f64, f64, f64, f64), String)> {
+    let attr = |l: &str, k: &str| -> String {
+        let key = format!(" {k}=\"");
+        let at = l.find(&key).unwrap() + key.len();
+        l[at..at + l[at..].find('"').unwrap()].to_string()
+    };
+    let all: Vec<((f64, f64, f64, f64), String)> = svg
+        .lines()
+        .filter(|l| l.starts_with("<polygon "))
+        .map(|l| {
+            let b = attr(l, "points").split(' ').fold(
+                (f64::MAX, f64::MAX, f64::MIN, f64::MIN),
+                |b, p| {
+                    let (x, y) = p.split_once(',').unwrap();
+                    let (x, y): (f64, f64) = (x.parse().unwrap(), y.parse().unwrap());
+                    (b.0.min(x), b.1.min(y), b.2.max(x), b.3.max(y))
+                },
+            );
+            (b, attr(l, "fill"))
+        })
+        .collect();
+    let shared =
+        |b: &(f64, f64, f64, f64)| all.iter().filter(|(o, _)| o.0 == b.0 && o.2 == b.2).count();
+    all.iter()
+        .filter(|(b, _)| shared(b) < 100)
+        .cloned()
+        .collect()
+}
+
+/// The scatter of steer-axis tilt against front offset (`png`, and its `svg` for where the cells
+/// are) shows in each quadrant the stable share of its analysed designs (within a factor of 1.5;
+/// under 1 % where there is none): the referee's complaint was a quadrant where 8.6 % of the
+/// designs are stable and 42 % of the coloured pixels were green. Binned, a pixel shows its cell's
+/// stable fraction; the quadrants are split at the middle of the excluded strip around zero offset
+/// (light grey cells) and of the tilts (±20°).
+fn the_scatter_shows_the_stable_share(rows: &[Row], png: &Path) {
+    let quadrant = |fo: f64, lam: f64| usize::from(fo > 0.0) + 2 * usize::from(lam > 0.0);
+    let (mut stables, mut ok) = ([0usize; 4], [0usize; 4]);
+    for r in rows.iter().filter(|r| r["status"] == "ok") {
+        let q = quadrant(f(r, "front_offset"), f(r, "lam_deg"));
+        ok[q] += 1;
+        stables[q] += usize::from(stable(r));
+    }
+    let cells = cell_boxes(&std::fs::read_to_string(png.with_extension("svg")).unwrap());
+    let union = |pick: &dyn Fn(&str) -> bool| {
+        cells
+            .iter()
+            .filter(|(_, f)| pick(f))
+            .fold((f64::MAX, f64::MAX, f64::MIN, f64::MIN), |u, (b, _)| {
+                (u.0.min(b.0), u.1.min(b.1), u.2.max(b.2), u.3.max(b.3))
+            })
+    };
+    let all = union(&|_| true);
+    let grey = union(&|f| f == "#d4d4d4");
+    let (x0, y0) = (0.5 * (grey.0 + grey.2), 0.5 * (all.1 + all.3));
+    let img = image::open(png).unwrap().to_rgb8();
+    // The PNG is the layout at 1:1 (the screen style).
+    assert_eq!(img.width(), 1200);
+    let (mut sum, mut n) = ([0.0; 4], [0usize; 4]);
+    for y in (all.1.ceil() as u32)..(all.3.floor() as u32) {
+        for x in (all.0.ceil() as u32)..(all.2.floor() as u32) {
+            if let Some(t) = fraction_shown(img.get_pixel(x, y).0) {
+                let q = quadrant(f64::from(x) + 0.5 - x0, y0 - f64::from(y) - 0.5);
+                sum[q] += t;
+                n[q] += 1;
+            }
+        }
+    }
+    for q in 0..4 {
+        let want = stables[q] as f64 / ok[q] as f64;
+        let got = sum[q] / n[q] as f64;
+        if want == 0.0 {
+            assert!(got < 0.01, "quadrant {q}: {got} shown, no stable design");
+        } else {
+            assert!(
+                got > want / 1.5 && got < want * 1.5,
+                "quadrant {q}: a stable share of {want} shown as {got}"
+            );
+        }
+    }
+}
+
 #[test]
 fn the_two_mass_skate_findings_of_the_readme() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("tms");
     let rows = run("two-mass-skate.toml", &out);
+    the_scatter_shows_the_stable_share(&rows, &out.join("plots/scatter-front_offset-lam_deg.png"));
     crate::gallery::check_study_pictures("two-mass-skate", &out);
     let text = readme();
     assert_eq!(rows.len(), 131_072);
