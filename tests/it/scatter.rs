@@ -279,3 +279,95 @@ fn thousands(n: usize) -> String {
     }
     out
 }
+
+/// The value of attribute `name` of the SVG element `line`.
+fn attr<'a>(line: &'a str, name: &str) -> Option<&'a str> {
+    let key = format!(" {name}=\"");
+    let at = line.find(&key)? + key.len();
+    Some(&line[at..at + line[at..].find('"')?])
+}
+
+#[test]
+fn the_point_view_of_a_two_mass_skate_sample_shows_each_quadrants_stable_share() {
+    // The shipped study at 2^14 designs (drawn as points), its first scatter alone.
+    let shipped = std::fs::read_to_string(root().join("studies/two-mass-skate.toml")).unwrap();
+    let head = &shipped[..shipped.find("[[search]]").unwrap()];
+    let bike = root().join("bikes/tms.toml");
+    let text = head
+        .replace("count = 131_072", "count = 16_384")
+        .replace("\"../bikes/tms.toml\"", &format!("\"{}\"", bike.display()))
+        + "[[plot]]\nkind = \"scatter\"\nx = \"front_offset\"\ny = \"lam_deg\"\n";
+    assert!(text.contains("count = 16_384"));
+    let dir = tempfile::tempdir().unwrap();
+    let study = dir.path().join("tms.toml");
+    std::fs::write(&study, text).unwrap();
+    let out = dir.path().join("out");
+    crate::support::run_study(&study, &out, &["--quiet"]);
+    let rows = crate::support::csv_maps(&out.join("designs.csv"));
+    let f = |r: &std::collections::HashMap<String, String>, k: &str| -> f64 {
+        r[k].parse().unwrap_or(f64::NAN)
+    };
+    let quadrant = |fo: f64, lam: f64| usize::from(fo > 0.0) + 2 * usize::from(lam > 0.0);
+    let (mut stable, mut ok) = ([0usize; 4], [0usize; 4]);
+    for r in rows.iter().filter(|r| r["status"] == "ok") {
+        let q = quadrant(f(r, "front_offset"), f(r, "lam_deg"));
+        ok[q] += 1;
+        stable[q] += usize::from(r["stable_intervals"] != "0");
+    }
+    // Where the points are (the translucent circles; the legend's are opaque), and the middles of
+    // the excluded strip (light grey) and of the tilts (±20°).
+    let svg = String::from_utf8(read(&out.join("plots/scatter-front_offset-lam_deg.svg"))).unwrap();
+    let points: Vec<(f64, f64, &str)> = svg
+        .lines()
+        .filter(|l| l.starts_with("<circle") && attr(l, "opacity").is_some())
+        .map(|l| {
+            let v = |k: &str| attr(l, k).unwrap().parse::<f64>().unwrap();
+            (v("cx"), v("cy"), attr(l, "fill").unwrap())
+        })
+        .collect();
+    assert_eq!(points.len(), rows.len());
+    let grey: Vec<f64> = points
+        .iter()
+        .filter(|p| p.2 == "#d4d4d4")
+        .map(|p| p.0)
+        .collect();
+    let x0 = grey.iter().sum::<f64>() / grey.len() as f64;
+    let (top, bottom) = points
+        .iter()
+        .fold((f64::MAX, f64::MIN), |(a, b), p| (a.min(p.1), b.max(p.1)));
+    let (left, right) = points
+        .iter()
+        .fold((f64::MAX, f64::MIN), |(a, b), p| (a.min(p.0), b.max(p.0)));
+    let y0 = 0.5 * (top + bottom);
+    // The referee's measure: of the coloured pixels (channels more than 60 apart), the share nearer
+    // the stable colour than the unstable one.
+    let img = image::open(out.join("plots/scatter-front_offset-lam_deg.png"))
+        .unwrap()
+        .to_rgb8();
+    let d =
+        |p: [u8; 3], c: [f64; 3]| -> f64 { (0..3).map(|i| (f64::from(p[i]) - c[i]).powi(2)).sum() };
+    let (mut green, mut coloured) = ([0usize; 4], [0usize; 4]);
+    for y in (top - 5.0) as u32..(bottom + 5.0) as u32 {
+        for x in (left - 5.0) as u32..(right + 5.0) as u32 {
+            let p = img.get_pixel(x, y).0;
+            if p.iter().max().unwrap() - p.iter().min().unwrap() <= 60 {
+                continue;
+            }
+            let q = quadrant(f64::from(x) + 0.5 - x0, y0 - f64::from(y) - 0.5);
+            coloured[q] += 1;
+            green[q] += usize::from(d(p, [0.0, 158.0, 115.0]) < d(p, [213.0, 94.0, 0.0]));
+        }
+    }
+    for q in 0..4 {
+        let want = stable[q] as f64 / ok[q] as f64;
+        let got = green[q] as f64 / coloured[q] as f64;
+        if want == 0.0 {
+            assert!(got < 0.005, "quadrant {q}: {got} green, no stable design");
+        } else {
+            assert!(
+                got > want / 1.5 && got < want * 1.5,
+                "quadrant {q}: a stable share of {want} drawn as {got} of the coloured pixels"
+            );
+        }
+    }
+}

@@ -39,8 +39,11 @@ use plotters::prelude::*;
 pub(super) const BINNED_ABOVE: usize = 20_000;
 
 /// The opacity of a point coloured by stability: where points pile up their colours mix, and the
-/// pile shows darker.
-pub(super) const POINT_ALPHA: f64 = 0.6;
+/// pile shows darker. Not much less: the colour of a pixel under several points is mostly the last
+/// ones', and the fainter each is, the more the colour of the many hides the few (at 0.6 a class of
+/// 8.6 % of the designs of the two-mass-skate sample showed on 5.6 % of the coloured pixels, at 0.8
+/// on 7.2 %, opaque on 7.7 %).
+pub(super) const POINT_ALPHA: f64 = 0.8;
 
 /// The sizes tried for the binned view's cells (layout pixels), smallest first.
 pub(super) const CELL_SIZES: [f64; 8] = [8.0, 10.0, 12.0, 16.0, 20.0, 24.0, 32.0, 40.0];
