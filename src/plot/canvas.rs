@@ -62,6 +62,7 @@ impl Backend for Canvas<'_> {
                 width,
             } => self.polyline(pts, col(color, *alpha), *width),
             Fine::Polygon { pts, color, alpha } => self.polygon(pts, col(color, *alpha)),
+            Fine::Patch { pts, color } => self.patch(pts, col(color, 1.0)),
             Fine::Circle {
                 c,
                 r,
@@ -168,6 +169,19 @@ impl<'a> Canvas<'a> {
             "<polygon fill=\"{}\"{} points=\"{}\"/>",
             color(c),
             opacity(c),
+            points(pts.iter().copied())
+        );
+    }
+
+    fn patch(&mut self, pts: &[(f64, f64)], c: BackendColor) {
+        if pts.len() < 3 {
+            return;
+        }
+        let _ = writeln!(
+            self.body,
+            "<polygon fill=\"{0}\" stroke=\"{0}\" stroke-width=\"0.33\" \
+             stroke-linejoin=\"round\" points=\"{1}\"/>",
+            color(c),
             points(pts.iter().copied())
         );
     }
@@ -431,6 +445,16 @@ pub(crate) enum Fine {
         alpha: f64,
         /// Its width (layout pixels).
         width: f64,
+    },
+    /// A cell of a heat map or a binned scatter: a filled polygon edged in its own colour, a
+    /// third of a layout pixel wide, so that where two cells meet, or four at a corner, no
+    /// anti-aliased renderer lets the background through (the overlaps alone leave a corner open
+    /// at some scales).
+    Patch {
+        /// The vertices.
+        pts: Vec<(f64, f64)>,
+        /// Its colour.
+        color: RGBColor,
     },
     /// A filled polygon.
     Polygon {

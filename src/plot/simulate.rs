@@ -151,3 +151,72 @@ impl Figure for SimFigure<'_> {
         frame.draw_side_legend(&side, &entries, rows.start)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The SVG of `samples` drawn with the rates.
+    fn svg_of(samples: &[Sample]) -> String {
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("sim.svg");
+        let opts = SimulateOptions {
+            rates: true,
+            ..SimulateOptions::default()
+        };
+        simulate(samples, "t", "s", &opts, &out).unwrap();
+        std::fs::read_to_string(&out).unwrap()
+    }
+
+    fn sample(t: f64, x: [f64; 4]) -> Sample {
+        Sample {
+            t,
+            x,
+            lean_torque: 0.0,
+            steer_torque: 0.0,
+        }
+    }
+
+    /// The `points` of the polylines stroked in `c`.
+    fn lines(svg: &str, c: &str) -> Vec<Vec<f64>> {
+        svg.lines()
+            .filter(|l| l.starts_with("<polyline") && l.contains(&format!("stroke=\"{c}\"")))
+            .filter_map(|l| l.split("points=\"").nth(1)?.split('"').next())
+            .map(|p| p.split([' ', ',']).filter_map(|v| v.parse().ok()).collect())
+            .collect()
+    }
+
+    #[test]
+    fn the_responses_are_unrounded_and_broken_where_a_value_is_not_finite() {
+        let samples: Vec<Sample> = (0..200)
+            .map(|k| {
+                let t = f64::from(k) * 0.05;
+                let lean = if k == 100 {
+                    f64::NAN
+                } else {
+                    (t * 3.0).sin() * (-t / 4.0).exp()
+                };
+                sample(t, [lean, 0.3 * (t * 2.0).cos(), 0.1 * t, f64::INFINITY])
+            })
+            .collect();
+        let svg = svg_of(&samples);
+        assert!(
+            !svg.contains("NaN") && !svg.contains("inf"),
+            "a coordinate is not a number"
+        );
+        // The lean (weave blue): two curves, either side of the missing value, at unrounded pixels.
+        let lean: Vec<Vec<f64>> = lines(&svg, "#0072B2")
+            .into_iter()
+            .filter(|l| l.len() > 100)
+            .collect();
+        assert_eq!(lean.len(), 2, "the lean is not broken at its NaN");
+        for l in &lean {
+            let whole = l.iter().filter(|v| v.fract() == 0.0).count();
+            assert!(
+                whole * 10 < l.len(),
+                "{whole} of {} coordinates whole",
+                l.len()
+            );
+        }
+    }
+}

@@ -228,8 +228,9 @@ impl<DB: Backend> Sheet<'_, '_, '_, DB> {
             let st = font.text(sz.label, c);
             let (tw, th) = self.size_of(name, &st)?;
             let mut spots = Vec::new();
-            let beside = [0.0, 16.0, -16.0, 26.0, -26.0];
-            let offsets = [14.0, 0.0, -14.0, -28.0]
+            // Nearest the tip first; farther spots for a crowded small picture.
+            let beside = [0.0, 16.0, -16.0, 26.0, -26.0, 40.0, -40.0];
+            let offsets = [14.0, 0.0, -14.0, -28.0, 28.0, -42.0, 42.0]
                 .into_iter()
                 .flat_map(|along| beside.map(|across| (along, across)))
                 .filter(|&(along, across): &(f64, f64)| along > 0.0 || across != 0.0);

@@ -117,10 +117,12 @@ impl Figure for DiagramFigure<'_> {
             sheet.draw_fork_label(&mut placer, seg)?;
         }
         sheet.draw_body_names(&mut placer)?;
-        sheet.draw_head_angle(&mut placer)?;
+        // The frame names, one letter at an arrow's tip, before the long head-angle label, which
+        // has more room to move.
         if let Some(tips) = frames {
             sheet.draw_frame_names(&mut placer, &tips)?;
         }
+        sheet.draw_head_angle(&mut placer)?;
         *self.labels.borrow_mut() = (placer.placed, Some(area));
         match side {
             Some(side) => {

@@ -13,7 +13,7 @@ fn benchmark() -> Matrices {
 
 /// `c` as the SVG writes it.
 fn hex(c: RGBColor) -> String {
-    format!("#{:02x}{:02x}{:02x}", c.0, c.1, c.2)
+    format!("#{:02X}{:02X}{:02X}", c.0, c.1, c.2)
 }
 
 /// The value of the attribute `name` in the element `el`.

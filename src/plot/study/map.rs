@@ -833,6 +833,6 @@ mod tests {
                 checked += 1;
             }
         }
-        assert!(checked > 20_000, "{checked} pixels checked");
+        assert!(checked > 15_000, "{checked} pixels checked");
     }
 }

@@ -964,7 +964,8 @@ mod tests {
                 "{e} elements for {cells} cells and {n} designs"
             );
             assert!(circles(&svg).is_empty() && !polygons(&svg).is_empty());
-            assert!(svg.len() < 100 * (cells + 1_500), "{} bytes", svg.len());
+            // A cell is a polygon edged in its colour (no seams), about 150 bytes.
+            assert!(svg.len() < 160 * (cells + 1_500), "{} bytes", svg.len());
         }
     }
 

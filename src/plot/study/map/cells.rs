@@ -149,7 +149,7 @@ pub(crate) fn cell_polygons(
                 pts.push((r, y));
                 pts.push((l, y));
             }
-            out.push(Fine::polygon(pts, c));
+            out.push(Fine::Patch { pts, color: c });
         }
     }
     out
@@ -361,7 +361,7 @@ mod tests {
         let pts: Vec<&Vec<(f64, f64)>> = polys
             .iter()
             .map(|p| match p {
-                Fine::Polygon { pts, .. } => pts,
+                Fine::Polygon { pts, .. } | Fine::Patch { pts, .. } => pts,
                 _ => panic!("a polygon"),
             })
             .collect();
