@@ -424,7 +424,7 @@ impl<'a, DB: Backend> Frame<'a, DB> {
         root.draw_text(
             up,
             &ax.pos(Pos::new(HPos::Center, VPos::Bottom)),
-            (rx, ry - gap / 3),
+            (rx, ry - 2 * gap / 3),
         )
         .map_err(de)
     }

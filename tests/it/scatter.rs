@@ -328,7 +328,7 @@ fn the_point_view_of_a_two_mass_skate_sample_shows_each_quadrants_stable_share()
     assert_eq!(points.len(), rows.len());
     let grey: Vec<f64> = points
         .iter()
-        .filter(|p| p.2 == "#d4d4d4")
+        .filter(|p| p.2 == "#D4D4D4")
         .map(|p| p.0)
         .collect();
     let x0 = grey.iter().sum::<f64>() / grey.len() as f64;

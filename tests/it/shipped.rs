@@ -217,7 +217,7 @@ fn the_scatter_shows_the_stable_share(rows: &[Row], png: &Path) {
             })
     };
     let all = union(&|_| true);
-    let grey = union(&|f| f == "#d4d4d4");
+    let grey = union(&|f| f == "#D4D4D4");
     let (x0, y0) = (0.5 * (grey.0 + grey.2), 0.5 * (all.1 + all.3));
     let img = image::open(png).unwrap().to_rgb8();
     // The PNG is the layout at 1:1 (the screen style).

@@ -135,7 +135,9 @@ impl<DB: Backend> Sheet<'_, '_, '_, DB> {
         ];
         let (w0, th) = self.size_of(&lines[0], &st)?;
         let (w1, _) = self.size_of(&lines[1], &st)?;
-        let (tw, lh) = (w0.max(w1), th + 2);
+        // Lines a font size apart at least (the ascent to the descent), so their boxes do not meet.
+        let lh = (th + 2).max((self.frame.sz.label * 1.05).ceil() as i32);
+        let tw = w0.max(w1);
         let m = ((hub.0 + foot.0) / 2, (hub.1 + foot.1) / 2);
         let mut spots = Vec::new();
         for k in [2.5, 4.0, 5.5, 7.5, 10.0, 13.0] {

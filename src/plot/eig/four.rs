@@ -38,7 +38,7 @@ impl Figure for Eig4Figure<'_> {
         let sz = frame.sz;
         let entries = data.legend(frame.font, false, true);
         let legend_w = balanced_width(&frame, &entries)?;
-        let band_h = frame.legend_height(&entries, legend_w)? + 16;
+        let band_h = frame.legend_height(&entries, legend_w)? + 28;
         let panels = frame.above_band(band_h).split_evenly((2, 2));
         let views = Views {
             frame: &frame,
