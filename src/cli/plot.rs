@@ -129,7 +129,7 @@ pub struct Common {
     #[arg(long, value_name = "PT", value_parser = parse_positive)]
     font_size: Option<f64>,
     /// Width of the data curves in pt (every other line in proportion) [default: screen 1.5,
-    /// paper 0.94]
+    /// paper 1.1]
     #[arg(long, value_name = "PT", value_parser = parse_positive)]
     line_width: Option<f64>,
     /// The title line, instead of the bike's name (the subtitle stays)

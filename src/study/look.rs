@@ -184,7 +184,7 @@ pub struct Look {
     /// `None`: 10.95 for `screen`, 8 for `paper`.
     pub font_size: Option<f64>,
     /// The width of the data curves in pt (every other line in proportion); `None`: 2 layout pixels
-    /// (1.5 pt at `screen`, 0.94 pt at `paper`).
+    /// (1.5 pt at `screen`, 1.1 pt at `paper`).
     pub line_width: Option<f64>,
     /// The title.
     pub title: Title,
