@@ -104,9 +104,13 @@ pub fn dashed<DB: Backend, P: LayoutPoint>(
     Ok(())
 }
 
-/// The dashes of [`dashed`]: each its start, the vertices of `pts` it passes, its end.
-fn dashes<P: LayoutPoint>(pts: &[P], on: f64, off: f64) -> Vec<Vec<(f64, f64)>> {
+/// The dashes of [`dashed`] (and of a map's contours): each its start, the vertices of `pts` it
+/// passes, its end; none for fewer than two points, a dash of no length or a negative gap.
+pub(crate) fn dashes<P: LayoutPoint>(pts: &[P], on: f64, off: f64) -> Vec<Vec<(f64, f64)>> {
     let mut out = Vec::new();
+    if pts.len() < 2 || on <= 0.0 || off < 0.0 {
+        return out;
+    }
     // The dash being drawn (None: in a gap), and the length left of the dash or gap.
     let mut dash: Option<Vec<(f64, f64)>> = pts.first().map(|&q| vec![q.xy()]);
     let mut left = on;
@@ -139,6 +143,7 @@ fn dashes<P: LayoutPoint>(pts: &[P], on: f64, off: f64) -> Vec<Vec<(f64, f64)>> 
     }
     if let Some(d) = dash
         && d.len() > 1
+        && d.windows(2).any(|w| w[0] != w[1])
     {
         out.push(d);
     }

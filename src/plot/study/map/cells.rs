@@ -18,6 +18,7 @@
 
 use crate::plot::Backend;
 use crate::plot::canvas::{Fine, Map2d};
+use crate::plot::marks::dashes;
 use crate::plot::{DrawResult, de};
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -242,50 +243,6 @@ pub(crate) fn point_along(p: &[(f64, f64)], d: f64) -> (f64, f64) {
         left -= l;
     }
     p.last().copied().unwrap_or((0.0, 0.0))
-}
-
-/// The dashes of the polyline `pts`: `on` layout pixels drawn, `off` left out, measured along the
-/// line (the pattern runs on over the vertices), each dash following the line through its vertices.
-pub(crate) fn dashes(pts: &[(f64, f64)], on: f64, off: f64) -> Vec<Vec<(f64, f64)>> {
-    let mut out = Vec::new();
-    if pts.len() < 2 || on <= 0.0 || off < 0.0 {
-        return out;
-    }
-    let mut current: Option<Vec<(f64, f64)>> = Some(vec![pts[0]]);
-    // What is left of the present dash (drawing) or gap.
-    let mut left = on;
-    for seg in pts.windows(2) {
-        let (a, b) = (seg[0], seg[1]);
-        let len = (b.0 - a.0).hypot(b.1 - a.1);
-        let mut t0 = 0.0;
-        while len > 0.0 && (1.0 - t0) * len >= left {
-            let t1 = t0 + left / len;
-            let q = (a.0 + (b.0 - a.0) * t1, a.1 + (b.1 - a.1) * t1);
-            match current.take() {
-                Some(mut dash) => {
-                    dash.push(q);
-                    out.push(dash);
-                    left = off;
-                }
-                None => {
-                    current = Some(vec![q]);
-                    left = on;
-                }
-            }
-            t0 = t1;
-        }
-        left -= (1.0 - t0) * len;
-        if let Some(dash) = current.as_mut() {
-            dash.push(b);
-        }
-    }
-    if let Some(dash) = current
-        && dash.len() > 1
-        && path_len(&dash) > 0.0
-    {
-        out.push(dash);
-    }
-    out
 }
 
 /// Draws the polyline `pts` `width` layout pixels wide in `color`, solid or dashed (10 on, 6 off),
