@@ -25,6 +25,7 @@ pub mod exact;
 pub mod expr;
 pub mod grid;
 pub mod linear;
+pub mod nonlinear;
 pub mod output;
 pub mod plot;
 pub mod poly;

@@ -26,6 +26,7 @@ mod import;
 mod integrity;
 mod labels;
 mod margins;
+mod nonlinear;
 mod observe;
 mod oracle;
 mod plot;

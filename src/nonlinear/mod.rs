@@ -1,0 +1,275 @@
+//! The nonlinear Whipple bicycle: the four rigid bodies of the benchmark (rear wheel R, rear frame
+//! B with the rider, front frame H, front wheel F), two knife-edge wheels rolling without slip on
+//! flat ground, no friction, derived here from the benchmark parameters by Kane's method.
+//!
+//! Coordinates as in Moore (2012) and Basu-Mandal, Chatterjee & Papadopoulos (2007): the rear
+//! contact point (x, y), yaw ψ, roll φ, the rear frame's pitch θ, the rear wheel's angle, steer δ,
+//! the front wheel's angle, with the benchmark's axes and signs (x forward, y right, z down; φ
+//! positive leaning right, δ positive steering right). The holonomic constraint (the front wheel
+//! touches the ground) is solved for the pitch by Newton's method; the nonholonomic ones (no slip
+//! at either contact) give the yaw and pitch rates and the wheels' spins from the independent speeds
+//! u = (φ̇, δ̇, v), v the speed of the rear contact point along its line (`kinematics.rs`). So the
+//! state holds only independent quantities and nothing drifts off the constraints.
+//!
+//! Kane's equations for u: with the mass centres' partial velocities V_ik and the angular ones W_ik,
+//! Σ_i V_ik·(m_i g − m_i a_i) − W_ik·(I_i α_i + ω_i × I_i ω_i) + Q_k = 0, where the accelerations
+//! are those of u̇ (Σ V u̇) plus those of the configuration moving at fixed u, which a [`Tangent`]
+//! evaluation of the same velocities gives exactly. Everything is written once over
+//! [`Smooth`], so [`Dual`] gives the exact Jacobian of the right-hand side (`linearize.rs`).
+
+mod kinematics;
+pub mod linearize;
+pub mod vec3;
+
+pub use kinematics::{FRONT_FRAME, FRONT_WHEEL, Geometry, Pose, REAR_FRAME, REAR_WHEEL};
+
+use crate::benchmark::Benchmark;
+use crate::dual::{Dual, Real, Smooth, Tangent};
+pub use kinematics::{Partials, combine, dot3};
+use vec3::{V3, solve3};
+
+/// Where the nonlinear bicycle has no motion: the run ends there (a fall).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+pub enum Lost {
+    /// No pitch puts the front wheel on the ground (Newton's method did not converge).
+    #[error("no pitch of the rear frame puts the front wheel on the ground")]
+    NoPitch,
+    /// The front wheel's contact constraints do not fix the yaw and pitch rates (the front wheel
+    /// lies flat, or the steer axis is vertical over the contact).
+    #[error("the front wheel's contact constraints are singular")]
+    Singular,
+}
+
+/// The torques applied (N m): a lean torque on the rear frame about the roll axis (from the
+/// ground) and a steer torque between the frames (positive turning H to the right).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Torques<T> {
+    /// T_φ (N m).
+    pub lean: T,
+    /// T_δ (N m).
+    pub steer: T,
+}
+
+/// The motion at one state: the rates of every coordinate and the independent accelerations.
+#[derive(Debug, Clone, Copy)]
+pub struct Motion<T> {
+    /// The rear frame's pitch θ (rad), from the holonomic constraint.
+    pub pitch: T,
+    /// (ψ̇, θ̇, φ̇, δ̇, v): yaw, pitch, roll, steer rates (rad/s) and the rear contact's speed (m/s).
+    pub rates: [T; 5],
+    /// The rear and front wheels' spins relative to their frames (rad/s).
+    pub spin: [T; 2],
+    /// u̇ = (φ̈, δ̈, v̇) (rad/s², m/s²).
+    pub accel: [T; 3],
+}
+
+/// The nonlinear Whipple bicycle of one design.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Whipple {
+    /// Its constants.
+    pub geometry: Geometry,
+}
+
+/// Newton's iterations on the pitch at most.
+const NEWTON_STEPS: usize = 40;
+
+impl Whipple {
+    /// The model of the bike with benchmark parameters `p` (valid by the bike's rules: a wheel of
+    /// radius zero has no spin inertia).
+    pub fn new(p: &Benchmark) -> Self {
+        let (sl, cl) = p.lam.sin_cos();
+        Whipple {
+            geometry: Geometry {
+                g: p.g,
+                r_r: p.rR,
+                r_f: p.rF,
+                mass: [p.mR, p.mB, p.mH, p.mF],
+                rear_wheel: [p.IRxx, p.IRyy],
+                front_wheel: [p.IFxx, p.IFyy],
+                rear_body: [
+                    [p.IBxx, 0.0, p.IBxz],
+                    [0.0, p.IByy, 0.0],
+                    [p.IBxz, 0.0, p.IBzz],
+                ],
+                front_body: [
+                    [p.IHxx, 0.0, p.IHxz],
+                    [0.0, p.IHyy, 0.0],
+                    [p.IHxz, 0.0, p.IHzz],
+                ],
+                b_offset: [p.xB, 0.0, p.zB + p.rR],
+                joint_offset: [p.w + p.c, 0.0, p.rR],
+                h_offset: [p.xH - p.w - p.c, 0.0, p.zH],
+                f_offset: [-p.c, 0.0, -p.rF],
+                axis: [sl, 0.0, cl],
+            },
+        }
+    }
+
+    /// The rear frame's pitch θ (rad) that puts the front wheel on the ground at roll φ and steer
+    /// δ: Newton's method in `f64` from θ = 0, then one Newton step in `T`, which carries the exact
+    /// derivatives (the implicit function theorem) to any [`Dual`] inputs.
+    pub fn pitch<T: Smooth>(&self, phi: T, delta: T) -> Result<T, Lost> {
+        let g = &self.geometry;
+        let height = |theta: f64| {
+            let p = g.pose(
+                Tangent::new(phi.re(), 0.0),
+                Tangent::new(theta, 1.0),
+                Tangent::new(delta.re(), 0.0),
+            );
+            let z = p.front_contact.0[2];
+            (z.v, z.d)
+        };
+        let mut theta = 0.0f64;
+        let mut done = false;
+        for _ in 0..NEWTON_STEPS {
+            let (z, dz) = height(theta);
+            let step = z / dz;
+            if !step.is_finite() {
+                return Err(Lost::NoPitch);
+            }
+            theta -= step;
+            if step.abs() <= 1e-15 * (1.0 + theta.abs()) {
+                done = true;
+                break;
+            }
+        }
+        if !done || theta.abs() > std::f64::consts::FRAC_PI_2 {
+            return Err(Lost::NoPitch);
+        }
+        let p = g.pose(
+            Tangent::new(phi, T::cst(0.0)),
+            Tangent::new(T::cst(theta), T::cst(1.0)),
+            Tangent::new(delta, T::cst(0.0)),
+        );
+        let z = p.front_contact.0[2];
+        Ok(T::cst(theta) - z.v / z.d)
+    }
+
+    /// The inertia tensor of `body` at `pose` applied to `x` (about its mass centre, Y's axes).
+    fn inertia<T: Smooth>(&self, pose: &Pose<T>, body: usize, x: V3<T>) -> V3<T> {
+        let g = &self.geometry;
+        let wheel = |[diametral, polar]: [f64; 2], axle: V3<T>| {
+            x * diametral + axle.scale(axle.dot(x) * (polar - diametral))
+        };
+        match body {
+            REAR_WHEEL => wheel(g.rear_wheel, pose.rear_axle),
+            FRONT_WHEEL => wheel(g.front_wheel, pose.front_axle),
+            REAR_FRAME => body_tensor(&pose.rear_axes, &g.rear_body, x),
+            _ => body_tensor(&pose.front_axes, &g.front_body, x),
+        }
+    }
+
+    /// The motion at roll φ, steer δ, independent speeds u = (φ̇, δ̇, v) under `torques`.
+    pub fn motion<T: Smooth>(
+        &self,
+        phi: T,
+        delta: T,
+        u: [T; 3],
+        torques: Torques<T>,
+    ) -> Result<Motion<T>, Lost> {
+        let g = &self.geometry;
+        let theta = self.pitch(phi, delta)?;
+        let pose = g.pose(phi, theta, delta);
+        let part = g.partials(&pose).ok_or(Lost::Singular)?;
+        let rates: [T; 5] = part.rates.map(|row| dot3(&row, &u));
+        // The same velocities with the configuration moving at (φ̇, θ̇, δ̇) and u held: their
+        // derivatives are the accelerations at u̇ = 0 (relative to Y, which turns at ψ̇).
+        let tangent = |x: T, rate: T| Tangent::new(x, rate);
+        let tpose = g.pose(
+            tangent(phi, u[0]),
+            tangent(theta, rates[1]),
+            tangent(delta, u[1]),
+        );
+        let tpart: Partials<Tangent<T>> = g.partials(&tpose).ok_or(Lost::Singular)?;
+        let ut = u.map(|x| Tangent::new(x, T::cst(0.0)));
+        let yaw = V3::new(T::cst(0.0), T::cst(0.0), rates[0]);
+        let mut mass = [[T::cst(0.0); 3]; 3];
+        let mut force = [T::cst(0.0); 3];
+        for body in 0..4 {
+            let m = g.mass[body];
+            let v = combine(&tpart.linear[body], &ut);
+            let w = combine(&tpart.angular[body], &ut);
+            let (vv, wv) = (split(v).0, split(w).0);
+            let a0 = split(v).1 + yaw.cross(vv);
+            let alpha0 = split(w).1 + yaw.cross(wv);
+            let iw = self.inertia(&pose, body, wv);
+            let torque = self.inertia(&pose, body, alpha0) + wv.cross(iw);
+            let gravity_less_a0 = (V3::cst([0.0, 0.0, g.g]) - a0) * m;
+            let iws = part.angular[body].map(|wk| self.inertia(&pose, body, wk));
+            for k in 0..3 {
+                let (vk, wk) = (part.linear[body][k], part.angular[body][k]);
+                force[k] = force[k] + vk.dot(gravity_less_a0) - wk.dot(torque);
+                for l in 0..3 {
+                    mass[k][l] = mass[k][l] + vk.dot(part.linear[body][l]) * m + wk.dot(iws[l]);
+                }
+            }
+        }
+        let ex = V3::cst([1.0, 0.0, 0.0]);
+        for (k, f) in force.iter_mut().enumerate() {
+            let relative = part.angular[FRONT_FRAME][k] - part.angular[REAR_FRAME][k];
+            *f = *f
+                + torques.lean * part.angular[REAR_FRAME][k].dot(ex)
+                + torques.steer * relative.dot(pose.axis);
+        }
+        let (accel, _) = solve3(&mass, force);
+        Ok(Motion {
+            pitch: theta,
+            rates,
+            spin: [dot3(&part.rear_spin, &u), dot3(&part.front_spin, &u)],
+            accel,
+        })
+    }
+
+    /// The total energy (J): kinetic plus gravitational, zero height at the ground.
+    pub fn energy(&self, phi: f64, delta: f64, u: [f64; 3]) -> Result<f64, Lost> {
+        let g = &self.geometry;
+        let theta = self.pitch(phi, delta)?;
+        let pose = g.pose(phi, theta, delta);
+        let part = g.partials(&pose).ok_or(Lost::Singular)?;
+        let mut terms = [0.0; 12];
+        for body in 0..4 {
+            let v = combine(&part.linear[body], &u);
+            let w = combine(&part.angular[body], &u);
+            terms[3 * body] = 0.5 * g.mass[body] * v.dot(v);
+            terms[3 * body + 1] = 0.5 * w.dot(self.inertia(&pose, body, w));
+            terms[3 * body + 2] = -g.mass[body] * g.g * pose.centre[body].0[2];
+        }
+        Ok(crate::dual::compensated(&terms))
+    }
+
+    /// The pitch, pose and partial velocities at roll φ and steer δ, for the checks, the
+    /// residuals and the pictures.
+    pub fn partials<T: Smooth>(&self, phi: T, delta: T) -> Result<(T, Pose<T>, Partials<T>), Lost> {
+        let theta = self.pitch(phi, delta)?;
+        let pose = self.geometry.pose(phi, theta, delta);
+        let part = self.geometry.partials(&pose).ok_or(Lost::Singular)?;
+        Ok((theta, pose, part))
+    }
+
+    /// The exact Jacobian of (φ̈, δ̈) with respect to (φ, δ, φ̇, δ̇) at upright, straight-ahead
+    /// motion at speed `v`, under no torque, by [`Dual`] numbers.
+    pub fn upright_jacobian(&self, v: f64) -> Result<[[f64; 4]; 2], Lost> {
+        let x = |k| Dual::<4>::input(0.0, k);
+        let none = Torques {
+            lean: Dual::cst(0.0),
+            steer: Dual::cst(0.0),
+        };
+        let m = self.motion(x(0), x(1), [x(2), x(3), <Dual<4> as Real>::cst(v)], none)?;
+        Ok([m.accel[0].d, m.accel[1].d])
+    }
+}
+
+/// A tangent vector's values and derivatives.
+#[inline(always)]
+fn split<T: Smooth>(v: V3<Tangent<T>>) -> (V3<T>, V3<T>) {
+    (V3(v.0.map(|x| x.v)), V3(v.0.map(|x| x.d)))
+}
+
+/// `R a Rᵀ x` for body axes `R` and a constant tensor `a` in them.
+#[inline(always)]
+fn body_tensor<T: Smooth>(r: &vec3::M3<T>, a: &[[f64; 3]; 3], x: V3<T>) -> V3<T> {
+    // Rᵀ x: the body components; a times them; R back.
+    let b = [r.col(0).dot(x), r.col(1).dot(x), r.col(2).dot(x)];
+    let ab: [T; 3] = std::array::from_fn(|i| b[0] * a[i][0] + b[1] * a[i][1] + b[2] * a[i][2]);
+    r.col(0).scale(ab[0]) + r.col(1).scale(ab[1]) + r.col(2).scale(ab[2])
+}
