@@ -19,6 +19,7 @@
 
 mod kinematics;
 pub mod linearize;
+pub mod simulate;
 pub mod vec3;
 
 pub use kinematics::{FRONT_FRAME, FRONT_WHEEL, Geometry, Pose, REAR_FRAME, REAR_WHEEL};
@@ -167,6 +168,17 @@ impl Whipple {
         u: [T; 3],
         torques: Torques<T>,
     ) -> Result<Motion<T>, Lost> {
+        Ok(self.dynamics(phi, delta, u, torques)?.motion)
+    }
+
+    /// Kane's equations at one state, solved, with what the contact forces need.
+    fn dynamics<T: Smooth>(
+        &self,
+        phi: T,
+        delta: T,
+        u: [T; 3],
+        torques: Torques<T>,
+    ) -> Result<Dynamics<T>, Lost> {
         let g = &self.geometry;
         let theta = self.pitch(phi, delta)?;
         let pose = g.pose(phi, theta, delta);
@@ -185,15 +197,19 @@ impl Whipple {
         let yaw = V3::new(T::cst(0.0), T::cst(0.0), rates[0]);
         let mut mass = [[T::cst(0.0); 3]; 3];
         let mut force = [T::cst(0.0); 3];
-        for body in 0..4 {
+        let mut bodies = [Body {
+            a0: V3::zero(),
+            alpha0: V3::zero(),
+            omega: V3::zero(),
+        }; 4];
+        for (body, out) in bodies.iter_mut().enumerate() {
             let m = g.mass[body];
-            let v = combine(&tpart.linear[body], &ut);
-            let w = combine(&tpart.angular[body], &ut);
-            let (vv, wv) = (split(v).0, split(w).0);
-            let a0 = split(v).1 + yaw.cross(vv);
-            let alpha0 = split(w).1 + yaw.cross(wv);
-            let iw = self.inertia(&pose, body, wv);
-            let torque = self.inertia(&pose, body, alpha0) + wv.cross(iw);
+            let (v, dv) = split(combine(&tpart.linear[body], &ut));
+            let (w, dw) = split(combine(&tpart.angular[body], &ut));
+            let a0 = dv + yaw.cross(v);
+            let alpha0 = dw + yaw.cross(w);
+            let iw = self.inertia(&pose, body, w);
+            let torque = self.inertia(&pose, body, alpha0) + w.cross(iw);
             let gravity_less_a0 = (V3::cst([0.0, 0.0, g.g]) - a0) * m;
             let iws = part.angular[body].map(|wk| self.inertia(&pose, body, wk));
             for k in 0..3 {
@@ -203,21 +219,95 @@ impl Whipple {
                     mass[k][l] = mass[k][l] + vk.dot(part.linear[body][l]) * m + wk.dot(iws[l]);
                 }
             }
+            *out = Body {
+                a0,
+                alpha0,
+                omega: w,
+            };
         }
-        let ex = V3::cst([1.0, 0.0, 0.0]);
-        for (k, f) in force.iter_mut().enumerate() {
-            let relative = part.angular[FRONT_FRAME][k] - part.angular[REAR_FRAME][k];
-            *f = *f
-                + torques.lean * part.angular[REAR_FRAME][k].dot(ex)
-                + torques.steer * relative.dot(pose.axis);
+        let generalized = self.generalized_torques(&pose, &part);
+        for k in 0..3 {
+            force[k] =
+                force[k] + torques.lean * generalized[0][k] + torques.steer * generalized[1][k];
         }
         let (accel, _) = solve3(&mass, force);
-        Ok(Motion {
-            pitch: theta,
-            rates,
-            spin: [dot3(&part.rear_spin, &u), dot3(&part.front_spin, &u)],
-            accel,
+        Ok(Dynamics {
+            motion: Motion {
+                pitch: theta,
+                rates,
+                spin: [dot3(&part.rear_spin, &u), dot3(&part.front_spin, &u)],
+                accel,
+            },
+            pose,
+            part,
+            bodies,
+            mass,
+            generalized,
         })
+    }
+
+    /// The generalized forces of a unit lean torque (on B about the roll axis, from the ground)
+    /// and a unit steer torque (on H about the steer axis, its reaction on B).
+    fn generalized_torques<T: Smooth>(&self, pose: &Pose<T>, part: &Partials<T>) -> [[T; 3]; 2] {
+        let ex = V3::cst([1.0, 0.0, 0.0]);
+        let lean = part.angular[REAR_FRAME].map(|w| w.dot(ex));
+        let steer: [T; 3] = std::array::from_fn(|k| {
+            (part.angular[FRONT_FRAME][k] - part.angular[REAR_FRAME][k]).dot(pose.axis)
+        });
+        [lean, steer]
+    }
+
+    /// The jump of the independent speeds u = (φ̇, δ̇, v) that impulses of a lean and a steer
+    /// torque (N m s) cause at roll φ and steer δ: M⁻¹ Q J, M the generalized mass.
+    pub fn impulse(&self, phi: f64, delta: f64, lean: f64, steer: f64) -> Result<[f64; 3], Lost> {
+        let d = self.dynamics(
+            phi,
+            delta,
+            [0.0; 3],
+            Torques {
+                lean: 0.0,
+                steer: 0.0,
+            },
+        )?;
+        let q: [f64; 3] =
+            std::array::from_fn(|k| lean * d.generalized[0][k] + steer * d.generalized[1][k]);
+        Ok(solve3(&d.mass, q).0)
+    }
+
+    /// The normal forces of the ground on the rear and the front wheel (N, positive pushing up),
+    /// from the moments about the rear contact point (the front's) and the vertical forces (the
+    /// rear's) of the whole bicycle's motion.
+    pub fn normal_forces(
+        &self,
+        phi: f64,
+        delta: f64,
+        u: [f64; 3],
+        torques: Torques<f64>,
+    ) -> Result<(Motion<f64>, [f64; 2]), Lost> {
+        let d = self.dynamics(phi, delta, u, torques)?;
+        Ok((d.motion, self.contact_forces(&d, torques)))
+    }
+
+    fn contact_forces(&self, d: &Dynamics<f64>, torques: Torques<f64>) -> [f64; 2] {
+        let g = &self.geometry;
+        let ez = V3::cst([0.0, 0.0, 1.0]);
+        let mut moment = V3::cst([-torques.lean, 0.0, 0.0]);
+        let mut weight_less_ma = 0.0;
+        for body in 0..4 {
+            let b = &d.bodies[body];
+            let a = b.a0 + combine(&d.part.linear[body], &d.motion.accel);
+            let alpha = b.alpha0 + combine(&d.part.angular[body], &d.motion.accel);
+            let m = g.mass[body];
+            let iw = self.inertia(&d.pose, body, b.omega);
+            moment = moment
+                + d.pose.centre[body].cross((a - ez * g.g) * m)
+                + self.inertia(&d.pose, body, alpha)
+                + b.omega.cross(iw);
+            weight_less_ma += m * (g.g - a.0[2]);
+        }
+        let [x, y, _] = d.pose.front_contact.0;
+        let front = (x * moment.0[1] - y * moment.0[0]) / (x * x + y * y);
+        [weight_less_ma - front, front]
     }
 
     /// The total energy (J): kinetic plus gravitational, zero height at the ground.
@@ -257,6 +347,25 @@ impl Whipple {
         let m = self.motion(x(0), x(1), [x(2), x(3), <Dual<4> as Real>::cst(v)], none)?;
         Ok([m.accel[0].d, m.accel[1].d])
     }
+}
+
+/// One body's accelerations at u̇ = 0 and its angular velocity (Y's axes).
+#[derive(Debug, Clone, Copy)]
+struct Body<T> {
+    a0: V3<T>,
+    alpha0: V3<T>,
+    omega: V3<T>,
+}
+
+/// Kane's equations at one state and their solution.
+#[derive(Debug, Clone, Copy)]
+struct Dynamics<T> {
+    motion: Motion<T>,
+    pose: Pose<T>,
+    part: Partials<T>,
+    bodies: [Body<T>; 4],
+    mass: [[T; 3]; 3],
+    generalized: [[T; 3]; 2],
 }
 
 /// A tangent vector's values and derivatives.

@@ -142,3 +142,38 @@ fn upright_eigenvalues_equal_the_linear_engines() {
         worst.1
     );
 }
+
+/// The seed's case (4.6 m/s, lean rate 0.5 rad/s, no torque, 10 s): energy conserved to 1e-9
+/// relative, the constraints' residuals below 1e-12.
+#[test]
+fn energy_is_conserved_and_the_constraints_hold() {
+    use whipple::control::simulate::Simulation;
+    use whipple::nonlinear::simulate::{End, Tolerances, derived, simulate};
+    let (model, _) = model("benchmark.toml");
+    let sim = Simulation {
+        speed: 4.6,
+        initial: [0.0, 0.0, 0.5, 0.0],
+        duration: 10.0,
+        step: 0.01,
+        ..Default::default()
+    };
+    let run = simulate(&model, &sim, Tolerances::FINE).unwrap();
+    assert_eq!(run.end, End::Completed);
+    assert_eq!(run.t.len(), 1001);
+    let e0 = derived(&model, &run.states[0], &run.inputs).unwrap().energy;
+    let mut worst = [0.0f64; 3];
+    for y in &run.states {
+        let d = derived(&model, y, &run.inputs).unwrap();
+        worst[0] = worst[0].max(((d.energy - e0) / e0).abs());
+        worst[1] = worst[1].max(d.holonomic);
+        worst[2] = worst[2].max(d.nonholonomic);
+    }
+    eprintln!(
+        "energy {:e}, holonomic {:e}, nonholonomic {:e}, {} evaluations, {} steps",
+        worst[0], worst[1], worst[2], run.evaluations, run.steps
+    );
+    assert!(
+        worst[0] < 1e-9 && worst[1] < 1e-12 && worst[2] < 1e-12,
+        "{worst:?}"
+    );
+}
