@@ -51,6 +51,8 @@ fn engine(c: &mut Criterion) {
         margin_options: MarginOptions::default(),
         control: None,
         simulate: None,
+        nonlinear: None,
+        basin: None,
     };
     c.bench_function(
         "margins and double roots for one design (study path)",

@@ -91,6 +91,10 @@ pub enum Presence {
     ControlTorque,
     /// With `simulate = { … }`.
     Simulate,
+    /// With `nonlinear = { … }`.
+    Nonlinear,
+    /// With `basin = { … }`.
+    Basin,
 }
 
 /// A result column of the designs table (after `design`, the parameters, `status` and `reason`).
@@ -143,14 +147,17 @@ impl ResultColumn {
             Presence::Control => spec.control.is_some(),
             Presence::ControlTorque => spec.control.is_some_and(|c| c.lean_acceleration_torque),
             Presence::Simulate => spec.simulate.is_some(),
+            Presence::Nonlinear => spec.nonlinear.is_some(),
+            Presence::Basin => spec.basin.is_some(),
         }
     }
 
     /// The column's unit in a study with this analysis: [`ResultColumn::unit`], except `dc_gain`'s,
     /// which is the `control` output's unit over its input's (`rad/(N m)`, `rad/rad`, …).
     pub fn unit_in(&self, spec: &AnalysisSpec) -> &'static str {
-        match (self.name, spec.control) {
-            (col::dc_gain, Some(c)) => c.dc_gain_unit(),
+        match (self.name, spec.control, spec.basin) {
+            (col::dc_gain, Some(c), _) => c.dc_gain_unit(),
+            (col::basin_kick, _, Some(b)) => b.direction.unit(),
             _ => self.unit,
         }
     }
@@ -401,6 +408,48 @@ result_columns! {
     label "lean decays",
     from |s| s.kick.map(|k| k.is_some_and(|k| k.decays) as u32),
     "1 where lean_halving_time is not null (the lean has halved for good within the duration), else 0";
+
+    /// 1 where the nonlinear bicycle recovers from the `nonlinear` kick, else 0.
+    nonlinear_recovers: u32, unit "", Nonlinear,
+    label "recovers (nonlinear)",
+    from |s| s.recovery.flatten().map(|r| r.recovers as u32),
+    "1 where the nonlinear bicycle kicked as `nonlinear` says does not fall within the duration and its |lean| is within `band` (default 0.1) times its largest |lean| at every sample of the last tenth of it, else 0; null where the run could not be made";
+
+    /// When the nonlinear bicycle fell (s).
+    nonlinear_fall_time: f64, unit "s", Nonlinear,
+    label "fall time (nonlinear)",
+    from |s| s.recovery.flatten().and_then(|r| r.fall_time),
+    "time at which the nonlinear run fell (|lean| reached pi/2, a wheel left the ground, or no contact); null where it did not fall";
+
+    /// The largest |lean| of the nonlinear run (rad).
+    nonlinear_max_lean: f64, unit "rad", Nonlinear,
+    label "largest lean (nonlinear)",
+    from |s| s.recovery.flatten().map(|r| r.max_lean),
+    "largest |lean angle| of the nonlinear run (up to its fall)";
+
+    /// The nonlinear run's heading change (rad).
+    nonlinear_heading_change: f64, unit "rad", Nonlinear,
+    label "heading change (nonlinear)",
+    from |s| s.recovery.flatten().map(|r| r.heading_change),
+    "yaw angle at the end of the nonlinear run (or at its fall), from straight ahead at the start, positive turning right";
+
+    /// The nonlinear run's final lean (rad).
+    nonlinear_final_lean: f64, unit "rad", Nonlinear,
+    label "final lean (nonlinear)",
+    from |s| s.recovery.flatten().map(|r| r.final_lean),
+    "lean angle at the end of the nonlinear run (or at its fall)";
+
+    /// The largest kick the nonlinear bicycle recovers from (rad/s or rad).
+    basin_kick: f64, unit "rad/s", Basin,
+    label "largest recovered kick",
+    from |s| s.basin.flatten().map(|b| b.kick),
+    "largest kick along `direction` (rad/s for a rate, rad for an angle) from which the nonlinear bicycle recovers (as nonlinear_recovers), by bisection to `tolerance`: a size that was simulated and recovered, one within tolerance above it that did not (or `max` itself); 0 where even `tolerance` does not recover; null where a run could not be made";
+
+    /// 1 where the basin's kick is `max` itself.
+    basin_at_max: u32, unit "", Basin,
+    label "basin reaches max",
+    from |s| s.basin.flatten().map(|b| b.at_max as u32),
+    "1 where the kick `max` itself recovers (the basin may reach further), else 0";
 }
 
 /// The `reason` of an analysed design whose verdicts were not all decided by the double-precision

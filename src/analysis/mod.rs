@@ -19,10 +19,13 @@ pub use columns::{
 
 use serde::Serialize;
 
+use crate::benchmark::Benchmark;
 use crate::charpoly::CharPoly;
 use crate::control::{self, ControlSpec, ControlSummary, Kick, KickSpec};
 use crate::eigen::Mode;
 use crate::linear::Matrices;
+use crate::nonlinear::Whipple;
+use crate::nonlinear::recovery::{self, Basin, BasinSpec, Recovery, RecoverySpec};
 use crate::stability::{
     self, BoundedInterval, Certified, CriticalSpeeds, DoubleRoot, Interval, MarginOptions, Margins,
     StableSummary,
@@ -49,6 +52,10 @@ pub struct AnalysisSpec {
     pub control: Option<ControlSpec>,
     /// `[analysis] simulate`: the kick-response columns.
     pub simulate: Option<KickSpec>,
+    /// `[analysis] nonlinear`: the nonlinear recovery columns.
+    pub nonlinear: Option<RecoverySpec>,
+    /// `[analysis] basin`: the largest kick the nonlinear bicycle recovers from.
+    pub basin: Option<BasinSpec>,
 }
 
 /// What the engine found for one design over the speed range of an [`AnalysisSpec`]: the source of
@@ -73,6 +80,11 @@ pub struct Summary {
     pub control: Option<Option<ControlSummary>>,
     /// The kick response, when asked for (`None` inside where it overflows).
     pub kick: Option<Option<Kick>>,
+    /// The nonlinear recovery, when asked for and computed by [`Summary::nonlinear`] (`None`
+    /// inside where the run could not be made).
+    pub recovery: Option<Option<Recovery>>,
+    /// The nonlinear basin, likewise.
+    pub basin: Option<Option<Basin>>,
     /// How the stable set (and the sign of `max_stability`) was certified.
     pub certified: Certified,
 }
@@ -108,12 +120,27 @@ impl Summary {
             double_root: None,
             control: spec.control.map(|c| control::control_summary(m, &c).ok()),
             kick: spec.simulate.map(|k| control::kick(m, &k).ok()),
+            recovery: None,
+            basin: None,
             certified,
         };
         if spec.double_roots {
             s.double_root = doubles.and_then(|d| d.first().copied());
         }
         s
+    }
+}
+
+impl Summary {
+    /// Adds the nonlinear columns `spec` asks for (the nonlinear bicycle of benchmark parameters
+    /// `b`): a recovery from a kick, a basin.
+    pub fn nonlinear(&mut self, b: &Benchmark, spec: &AnalysisSpec) {
+        if spec.nonlinear.is_none() && spec.basin.is_none() {
+            return;
+        }
+        let model = Whipple::new(b);
+        self.recovery = spec.nonlinear.map(|r| recovery::recovery(&model, &r));
+        self.basin = spec.basin.map(|r| recovery::basin(&model, &r));
     }
 }
 

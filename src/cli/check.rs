@@ -271,6 +271,24 @@ fn describe(study: &Study) -> String {
             full(k.duration)
         ));
     }
+    if let Some(k) = &a.nonlinear {
+        what.push(format!(
+            "nonlinear recovery at {} m/s over {} s (back within {} of its largest lean)",
+            full(k.speed),
+            full(k.duration),
+            full(k.band)
+        ));
+    }
+    if let Some(b) = &a.basin {
+        what.push(format!(
+            "nonlinear basin along {} at {} m/s up to {} {} (tolerance {})",
+            b.direction.name(),
+            full(b.speed),
+            full(b.max),
+            b.direction.unit(),
+            full(b.tolerance)
+        ));
+    }
     if !study.sensitivities.is_empty() {
         let names: Vec<String> = study.sensitivities.iter().map(|p| p.name()).collect();
         what.push(format!("sensitivities to {}", names.join(", ")));

@@ -19,6 +19,7 @@
 
 mod kinematics;
 pub mod linearize;
+pub mod recovery;
 pub mod simulate;
 pub mod vec3;
 

@@ -155,7 +155,9 @@ fn evaluate_inner(
         // The equations overflow: a validity rule, which names the parameters responsible.
         return Record::invalid(invalid_reason(bike));
     }
-    let r = Record::from_summary(&Summary::of(&m, &cp, spec));
+    let mut summary = Summary::of(&m, &cp, spec);
+    summary.nonlinear(&b, spec);
+    let r = Record::from_summary(&summary);
     if !spec.eigen_speeds.is_empty() {
         for t in eigen::labelled_table(&m, &spec.eigen_speeds) {
             for k in 0..4 {

@@ -54,6 +54,7 @@ mod keys;
 mod line;
 mod load;
 mod map_options;
+mod nonlinear;
 mod parse;
 mod pilot;
 mod plot_spec;

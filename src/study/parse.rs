@@ -79,10 +79,12 @@ pub(super) fn parse_set(
     (errs.len() == before).then_some(out)
 }
 
-const ANALYSIS_KEYS: [&str; 9] = [
+const ANALYSIS_KEYS: [&str; 11] = [
     "sensitivities",
     "control",
     "simulate",
+    "nonlinear",
+    "basin",
     "speeds",
     "margins",
     "double_roots",
@@ -117,6 +119,8 @@ pub(super) fn parse_analysis(
         margin_options: MarginOptions::default(),
         control: None,
         simulate: None,
+        nonlinear: None,
+        basin: None,
     };
     let before = errs.len();
     let Some(t) = section(root, "analysis", &ANALYSIS_KEYS, errs)? else {
@@ -171,6 +175,12 @@ pub(super) fn parse_analysis(
     }
     if let Some(item) = t.get("simulate") {
         spec.simulate = keep(errs, super::response::parse_simulate(&item));
+    }
+    if let Some(item) = t.get("nonlinear") {
+        spec.nonlinear = keep(errs, super::nonlinear::parse_nonlinear(&item));
+    }
+    if let Some(item) = t.get("basin") {
+        spec.basin = keep(errs, super::nonlinear::parse_basin(&item));
     }
     if let Some(item) = t.get("eigenvalues") {
         let speeds = eigen_speeds(&item, &spec);

@@ -7,7 +7,7 @@ use crate::control::{ControlSpec, Input, KickSpec, Output};
 use crate::doc::{DocError, Item, Table};
 
 /// A speed within ±[`MAX_SPEED`].
-fn speed(t: &Table<'_, '_>) -> Result<f64, DocError> {
+pub(super) fn speed(t: &Table<'_, '_>) -> Result<f64, DocError> {
     let v = t.f64("speed")?;
     if v.abs() > MAX_SPEED {
         return Err(t.require("speed")?.error(format!(
@@ -69,6 +69,24 @@ pub(super) fn parse_simulate(item: &Item<'_, '_>) -> Result<KickSpec, DocError> 
     t.check_keys(&["speed", "initial", "duration"])?;
     let v = speed(&t)?;
     let init_item = t.require("initial")?;
+    let initial = initial(&init_item)?;
+    let d_item = t.require("duration")?;
+    let duration = d_item.as_f64()?;
+    if !(duration > 0.0 && duration <= MAX_DURATION) {
+        return Err(d_item.error(format!(
+            "must be greater than 0 and at most {MAX_DURATION} (s)"
+        )));
+    }
+    Ok(KickSpec {
+        speed: v,
+        initial,
+        duration,
+    })
+}
+
+/// `initial = { lean, steer, lean_rate, steer_rate }` ([φ, δ, φ̇, δ̇], rad and rad/s; the others 0),
+/// not all zero.
+pub(super) fn initial(init_item: &Item<'_, '_>) -> Result<[f64; 4], DocError> {
     let init = init_item.as_table()?;
     let dashed = ["lean", "steer", "lean-rate", "steer-rate"];
     let mut allowed: Vec<&str> = INITIAL_KEYS.to_vec();
@@ -91,16 +109,5 @@ pub(super) fn parse_simulate(item: &Item<'_, '_>) -> Result<KickSpec, DocError> 
             "the initial state must not be all zero (give a kick, e.g. `initial = { lean_rate = 0.5 }` in rad/s)",
         ));
     }
-    let d_item = t.require("duration")?;
-    let duration = d_item.as_f64()?;
-    if !(duration > 0.0 && duration <= MAX_DURATION) {
-        return Err(d_item.error(format!(
-            "must be greater than 0 and at most {MAX_DURATION} (s)"
-        )));
-    }
-    Ok(KickSpec {
-        speed: v,
-        initial,
-        duration,
-    })
+    Ok(initial)
 }

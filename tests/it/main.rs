@@ -27,6 +27,7 @@ mod integrity;
 mod labels;
 mod margins;
 mod nonlinear;
+mod nonlinear_study;
 mod observe;
 mod oracle;
 mod plot;

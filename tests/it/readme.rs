@@ -63,6 +63,8 @@ fn the_readme_column_table_matches_the_declared_columns() {
                 Presence::Control => Some("with `control`"),
                 Presence::ControlTorque => Some("with `control.lean_acceleration_torque = true`"),
                 Presence::Simulate => Some("with `simulate`"),
+                Presence::Nonlinear => Some("with `nonlinear`"),
+                Presence::Basin => Some("with `basin`"),
             };
             for other in [
                 "with `margins = true`",
@@ -70,6 +72,8 @@ fn the_readme_column_table_matches_the_declared_columns() {
                 "with `control`",
                 "with `control.lean_acceleration_torque = true`",
                 "with `simulate`",
+                "with `nonlinear`",
+                "with `basin`",
             ] {
                 assert_eq!(
                     meaning.contains(other),
