@@ -16,7 +16,7 @@
 //! inertia is zero by the bike's validity rules).
 
 use super::vec3::{M3, V3};
-use crate::dual::Smooth;
+use crate::dual::{Smooth, Tangent};
 
 /// The bicycle's constants for the nonlinear model, from the benchmark parameters.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -123,6 +123,24 @@ impl Geometry {
             joint,
             front_contact,
         }
+    }
+}
+
+impl Geometry {
+    /// The height of the front contact point above the ground, negative up (m): `pose`'s
+    /// `front_contact.z` from the bottom rows of the frames' axes alone, for the pitch's Newton
+    /// iterations.
+    pub fn front_height<T: Smooth>(&self, phi: T, theta: T, delta: T) -> T {
+        let (sp, cp) = phi.sin_cos();
+        let (st, ct) = theta.sin_cos();
+        // The bottom row of Rx(φ) Ry(θ), then of that times the steer rotation.
+        let b = V3::new(-(cp * st), sp, cp * ct);
+        let r = M3::rotation(self.axis, delta.sin_cos());
+        let h = V3([r.col(0).dot(b), r.col(1).dot(b), r.col(2).dot(b)]);
+        let dot = |row: V3<T>, a: [f64; 3]| row.0[0] * a[0] + row.0[1] * a[1] + row.0[2] * a[2];
+        let centre = -(cp * self.r_r) + dot(b, self.joint_offset) + dot(h, self.f_offset);
+        let s = h.0[1];
+        centre + (T::cst(1.0) - s.sq()).sqrt() * self.r_f
     }
 }
 
@@ -246,4 +264,44 @@ pub fn combine<T: Smooth>(columns: &[V3<T>; 3], u: &[T; 3]) -> V3<T> {
 #[inline(always)]
 pub fn dot3<T: Smooth>(row: &[T; 3], u: &[T; 3]) -> T {
     row[0] * u[0] + row[1] * u[1] + row[2] * u[2]
+}
+
+/// The values of a vector of tangents.
+#[inline(always)]
+fn v3<T: Smooth>(x: V3<Tangent<T>>) -> V3<T> {
+    V3(x.0.map(|c| c.v))
+}
+
+impl<T: Smooth> Pose<Tangent<T>> {
+    /// The pose itself, less the motion.
+    pub fn value(&self) -> Pose<T> {
+        let m = |a: &M3<Tangent<T>>| M3(a.0.map(|r| r.map(|c| c.v)));
+        Pose {
+            rear_axle: v3(self.rear_axle),
+            rear_down: v3(self.rear_down),
+            rear_axes: m(&self.rear_axes),
+            front_axes: m(&self.front_axes),
+            axis: v3(self.axis),
+            front_axle: v3(self.front_axle),
+            front_down: v3(self.front_down),
+            front_cos_lean: self.front_cos_lean.v,
+            centre: self.centre.map(v3),
+            joint: v3(self.joint),
+            front_contact: v3(self.front_contact),
+        }
+    }
+}
+
+impl<T: Smooth> Partials<Tangent<T>> {
+    /// The partial velocities themselves, less their rates.
+    pub fn value(&self) -> Partials<T> {
+        Partials {
+            linear: self.linear.map(|b| b.map(v3)),
+            angular: self.angular.map(|b| b.map(v3)),
+            rates: self.rates.map(|r| r.map(|c| c.v)),
+            front_spin: self.front_spin.map(|c| c.v),
+            rear_spin: self.rear_spin.map(|c| c.v),
+            contact: self.contact.map(v3),
+        }
+    }
 }

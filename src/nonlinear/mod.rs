@@ -108,43 +108,63 @@ impl Whipple {
     }
 
     /// The rear frame's pitch θ (rad) that puts the front wheel on the ground at roll φ and steer
-    /// δ: Newton's method in `f64` from θ = 0, then one Newton step in `T`, which carries the exact
-    /// derivatives (the implicit function theorem) to any [`Dual`] inputs.
+    /// δ: Newton's method in `f64` from θ = 0 until its step is below 1e-8, then one Newton step
+    /// in `T` (quadratic convergence takes it to rounding), which carries the exact derivatives
+    /// (the implicit function theorem) to any [`Dual`] inputs.
     pub fn pitch<T: Smooth>(&self, phi: T, delta: T) -> Result<T, Lost> {
+        Ok(self.pitch_and_rate(phi, delta, None)?.0)
+    }
+
+    /// [`Whipple::pitch`], and its rate θ̇ = −(∂h/∂φ φ̇ + ∂h/∂δ δ̇)/(∂h/∂θ) where the rates
+    /// `(φ̇, δ̇)` are given (h the front contact's height).
+    fn pitch_and_rate<T: Smooth>(
+        &self,
+        phi: T,
+        delta: T,
+        rates: Option<(T, T)>,
+    ) -> Result<(T, T), Lost> {
         let g = &self.geometry;
-        let height = |theta: f64| {
-            let p = g.pose(
-                Tangent::new(phi.re(), 0.0),
-                Tangent::new(theta, 1.0),
-                Tangent::new(delta.re(), 0.0),
-            );
-            let z = p.front_contact.0[2];
-            (z.v, z.d)
-        };
+        let (p, d) = (phi.re(), delta.re());
         let mut theta = 0.0f64;
-        let mut done = false;
+        let mut close = false;
         for _ in 0..NEWTON_STEPS {
-            let (z, dz) = height(theta);
-            let step = z / dz;
+            let z = g.front_height(
+                Tangent::new(p, 0.0),
+                Tangent::new(theta, 1.0),
+                Tangent::new(d, 0.0),
+            );
+            let step = z.v / z.d;
             if !step.is_finite() {
                 return Err(Lost::NoPitch);
             }
             theta -= step;
-            if step.abs() <= 1e-15 * (1.0 + theta.abs()) {
-                done = true;
+            if step.abs() < 1e-8 {
+                close = true;
                 break;
             }
         }
-        if !done || theta.abs() > std::f64::consts::FRAC_PI_2 {
+        if !close || theta.abs() > std::f64::consts::FRAC_PI_2 {
             return Err(Lost::NoPitch);
         }
-        let p = g.pose(
-            Tangent::new(phi, T::cst(0.0)),
+        let zero = T::cst(0.0);
+        let z = g.front_height(
+            Tangent::new(phi, zero),
             Tangent::new(T::cst(theta), T::cst(1.0)),
-            Tangent::new(delta, T::cst(0.0)),
+            Tangent::new(delta, zero),
         );
-        let z = p.front_contact.0[2];
-        Ok(T::cst(theta) - z.v / z.d)
+        let theta = T::cst(theta) - z.v / z.d;
+        let rate = match rates {
+            None => zero,
+            Some((phid, deltad)) => {
+                let h = g.front_height(
+                    Tangent::new(phi, phid),
+                    Tangent::new(theta, zero),
+                    Tangent::new(delta, deltad),
+                );
+                -(h.d / z.d)
+            }
+        };
+        Ok((theta, rate))
     }
 
     /// The inertia tensor of `body` at `pose` applied to `x` (about its mass centre, Y's axes).
@@ -181,19 +201,20 @@ impl Whipple {
         torques: Torques<T>,
     ) -> Result<Dynamics<T>, Lost> {
         let g = &self.geometry;
-        let theta = self.pitch(phi, delta)?;
-        let pose = g.pose(phi, theta, delta);
-        let part = g.partials(&pose).ok_or(Lost::Singular)?;
-        let rates: [T; 5] = part.rates.map(|row| dot3(&row, &u));
-        // The same velocities with the configuration moving at (φ̇, θ̇, δ̇) and u held: their
-        // derivatives are the accelerations at u̇ = 0 (relative to Y, which turns at ψ̇).
+        let (theta, theta_rate) = self.pitch_and_rate(phi, delta, Some((u[0], u[1])))?;
+        // The velocities with the configuration moving at (φ̇, θ̇, δ̇) and u held: their values are
+        // the partial velocities, their derivatives the accelerations at u̇ = 0 (relative to Y,
+        // which turns at ψ̇).
         let tangent = |x: T, rate: T| Tangent::new(x, rate);
         let tpose = g.pose(
             tangent(phi, u[0]),
-            tangent(theta, rates[1]),
+            tangent(theta, theta_rate),
             tangent(delta, u[1]),
         );
         let tpart: Partials<Tangent<T>> = g.partials(&tpose).ok_or(Lost::Singular)?;
+        let pose = tpose.value();
+        let part = tpart.value();
+        let rates: [T; 5] = part.rates.map(|row| dot3(&row, &u));
         let ut = u.map(|x| Tangent::new(x, T::cst(0.0)));
         let yaw = V3::new(T::cst(0.0), T::cst(0.0), rates[0]);
         let mut mass = [[T::cst(0.0); 3]; 3];
