@@ -195,7 +195,9 @@ impl Geometry {
             .iter()
             .chain(&ver)
             .fold(0.0f64, |m, x| m.max(x.re().abs()));
-        if !(det.re().abs() > SINGULAR * size * size) {
+        // Not above the bound, or NaN: singular.
+        let regular = det.re().abs() > SINGULAR * size * size;
+        if !regular {
             return None;
         }
         let mut rates = [[T::cst(0.0); 3]; 5];
