@@ -35,8 +35,13 @@ pub fn eigenvalues(model: &Whipple, v: f64) -> Result<[C64; 4], Lost> {
 }
 
 /// The largest distance between two sets of four eigenvalues, paired so that it is least (over
-/// the 24 pairings), each distance divided by `scale(the linear eigenvalue)`.
+/// the 24 pairings), each distance divided by `scale(the linear eigenvalue)`; NaN where an
+/// eigenvalue of either set is NaN (which no pairing brings close, and which `f64::max` would
+/// otherwise drop, calling the sets equal).
 pub fn distance(a: &[C64; 4], b: &[C64; 4], scale: impl Fn(C64) -> f64) -> f64 {
+    if a.iter().chain(b).any(|z| z.re.is_nan() || z.im.is_nan()) {
+        return f64::NAN;
+    }
     let mut best = f64::INFINITY;
     let mut perm = [0usize, 1, 2, 3];
     permutations(&mut perm, 0, &mut |p| {
@@ -73,12 +78,26 @@ pub struct Compared {
     pub difference: f64,
 }
 
+/// Where [`compare`] stopped: the speed at which the nonlinear model has no motion, and why.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+#[error("the nonlinear model at {speed} m/s")]
+pub struct LostAt {
+    /// The speed (m/s).
+    pub speed: f64,
+    /// Why.
+    #[source]
+    pub reason: Lost,
+}
+
 /// The check at each of `speeds`: both methods' eigenvalues and their difference.
-pub fn compare(model: &Whipple, cp: &CharPoly, speeds: &[f64]) -> Result<Vec<Compared>, Lost> {
+///
+/// # Errors
+/// [`LostAt`] at the first speed where the nonlinear model has no motion.
+pub fn compare(model: &Whipple, cp: &CharPoly, speeds: &[f64]) -> Result<Vec<Compared>, LostAt> {
     speeds
         .iter()
         .map(|&v| {
-            let nonlinear = eigenvalues(model, v)?;
+            let nonlinear = eigenvalues(model, v).map_err(|reason| LostAt { speed: v, reason })?;
             let linear = cp.eigenvalues(v);
             Ok(Compared {
                 speed: v,
@@ -88,4 +107,22 @@ pub fn compare(model: &Whipple, cp: &CharPoly, speeds: &[f64]) -> Result<Vec<Com
             })
         })
         .collect()
+}
+
+/// The speed of `rows` with the largest difference, a NaN difference counting as the largest (the
+/// first such); `None` for no rows.
+pub fn largest(rows: &[Compared]) -> Option<&Compared> {
+    let mut worst: Option<&Compared> = None;
+    for r in rows {
+        let larger = match worst {
+            None => true,
+            Some(w) => {
+                !w.difference.is_nan() && (r.difference.is_nan() || r.difference > w.difference)
+            }
+        };
+        if larger {
+            worst = Some(r);
+        }
+    }
+    worst
 }
