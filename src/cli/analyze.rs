@@ -2,7 +2,7 @@
 
 use super::Convention;
 use super::format::{SpeedRange, full, matrix, opt, opt_unit, parse_range};
-use anyhow::Result;
+use anyhow::{Context, Result};
 use clap::ValueEnum;
 use serde::Serialize;
 use std::fmt::Write;
@@ -27,7 +27,7 @@ pub struct Args {
     #[command(flatten)]
     edits: super::input::Edits,
     /// The speed range MIN:MAX (m/s) of the stable set, double roots and margins (a COUNT after them,
-    /// as in `eig`, is not used)
+    /// as in `eig`, is used only by --nonlinear-check)
     #[arg(short = 's', long, default_value = "0:10", value_parser = parse_range, allow_hyphen_values = true)]
     speeds: SpeedRange,
     /// The sign convention of the printed matrices
@@ -45,6 +45,60 @@ pub struct Args {
     /// the lean) at this speed (m/s), as `whipple control` does
     #[arg(long, value_name = "V", value_parser = super::format::parse_speed, allow_hyphen_values = true)]
     weave_at: Option<f64>,
+    /// Also check the nonlinear model against the linear equations: its eigenvalues at upright,
+    /// straight-ahead motion (the model linearized by automatic differentiation) against the linear
+    /// engine's, at 1001 evenly spaced speeds over the range (the COUNT of --speeds MIN:MAX:COUNT
+    /// instead, if given), and print the largest difference (1/s) and its speed
+    #[arg(long)]
+    nonlinear_check: bool,
+}
+
+/// The speeds of `--nonlinear-check` without a COUNT in `--speeds`.
+const NONLINEAR_SPEEDS: usize = 1001;
+
+/// How `--nonlinear-check` compares, for the output.
+const NONLINEAR_METHOD: &str = "the nonlinear model linearized at upright, straight-ahead motion by \
+     automatic differentiation (dual numbers), its eigenvalues against the linear equations'; the \
+     largest |difference| over the speeds, the four paired to make it least";
+
+/// The result of `--nonlinear-check`.
+#[derive(Debug, Serialize)]
+struct JsonNonlinearCheck {
+    /// The largest difference (1/s).
+    max_difference: f64,
+    /// Where (m/s).
+    speed: f64,
+    /// How many speeds were compared.
+    speeds: usize,
+    method: &'static str,
+}
+
+/// `--nonlinear-check` of `bike` (read from `path`) over `range`.
+fn nonlinear_check(
+    bike: &Bike,
+    path: &std::path::Path,
+    range: &SpeedRange,
+) -> Result<JsonNonlinearCheck> {
+    use whipple::nonlinear::{Whipple, linearize};
+    let n = range.count.unwrap_or(NONLINEAR_SPEEDS);
+    let speeds: Vec<f64> = (0..n as u64)
+        .map(|i| whipple::grid::linspace_at(range.min, range.max, i, n as u64))
+        .collect();
+    let b = bike.benchmark();
+    let cp = CharPoly::new(&Matrices::from_benchmark(&b));
+    let rows = linearize::compare(&Whipple::new(&b), &cp, &speeds).with_context(|| {
+        format!(
+            "--nonlinear-check of bike file {}",
+            super::input::named(path)
+        )
+    })?;
+    let worst = linearize::largest(&rows).context("--nonlinear-check: no speed to compare")?;
+    Ok(JsonNonlinearCheck {
+        max_difference: worst.difference,
+        speed: worst.speed + 0.0,
+        speeds: n,
+        method: NONLINEAR_METHOD,
+    })
 }
 
 /// The weave at the speed of `--weave-at`: null period and lag where the weave is not a complex pair.
@@ -154,6 +208,8 @@ struct Report {
     sensitivity_units: Option<serde_json::Map<String, serde_json::Value>>,
     #[serde(skip_serializing_if = "Option::is_none")]
     weave_at: Option<JsonWeaveAt>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    nonlinear_check: Option<JsonNonlinearCheck>,
 }
 
 /// One parameter's row of the sensitivity table.
@@ -253,7 +309,7 @@ fn char_poly(cp: &CharPoly) -> JsonCharPoly {
 }
 
 pub fn run(args: Args) -> Result<()> {
-    if let Some(count) = args.speeds.count {
+    if let Some(count) = args.speeds.count.filter(|_| !args.nonlinear_check) {
         eprintln!(
             "note: `--speeds` COUNT = {count} is not used: analyze finds the stable speeds, double \
              roots and margins exactly over MIN:MAX, without a speed grid"
@@ -272,6 +328,10 @@ pub fn run(args: Args) -> Result<()> {
     let (sensitivities, sensitivity_units) = match rows.as_deref().map(sensitivity_json) {
         Some((d, u)) => (Some(d), Some(u)),
         None => (None, None),
+    };
+    let nonlinear = match args.nonlinear_check {
+        true => Some(nonlinear_check(&bike, &args.bike, &args.speeds)?),
+        false => None,
     };
     let m = Matrices::from_benchmark(&bike.benchmark());
     let a = analysis::analyze(
@@ -339,6 +399,7 @@ pub fn run(args: Args) -> Result<()> {
                 weave_phase_lag_deg: w.map(|w| w.phase_lag.to_degrees() + 0.0),
             }
         }),
+        nonlinear_check: nonlinear,
     };
     match args.format {
         Format::Json => super::out(&format!(
@@ -353,9 +414,24 @@ pub fn run(args: Args) -> Result<()> {
             if let Some(rows) = &rows {
                 t += &sensitivity_text(rows);
             }
+            if let Some(c) = &report.nonlinear_check {
+                t += &nonlinear_text(c);
+            }
             super::out(&t)
         }
     }
+}
+
+/// The `--nonlinear-check` line.
+fn nonlinear_text(c: &JsonNonlinearCheck) -> String {
+    format!(
+        "\nnonlinear check: largest eigenvalue difference {} 1/s at {} m/s over {} speeds (the \
+         nonlinear model linearized by automatic differentiation against the linear equations; the \
+         seed's finite differences gave up to 1.5e-5 1/s on the Schwinn Crown)\n",
+        full(c.max_difference),
+        full(c.speed),
+        c.speeds
+    )
 }
 
 /// The `--weave-at` lines.

@@ -25,6 +25,14 @@ pub fn is_stdin(path: &Path) -> bool {
     path.as_os_str() == "-"
 }
 
+/// A path of the command line as messages name it: `<stdin>` for `-`.
+pub fn named(path: &Path) -> String {
+    match is_stdin(path) {
+        true => STDIN.to_string(),
+        false => path.display().to_string(),
+    }
+}
+
 /// The text of standard input, for `what` (`the bike file`): read once per command, as much as a
 /// bike, rider or study file may hold.
 pub fn read_stdin(what: &str) -> Result<String> {
