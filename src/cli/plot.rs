@@ -4,6 +4,7 @@
 //! - `plot eig BIKE`: the eigenvalue plot (Re λ against speed) of JBike6;
 //! - `plot eig4 BIKE`: the four eigenvalue views in one figure;
 //! - `plot bike BIKE`: the bike diagram;
+//! - `plot nonlinear-check BIKE`: the nonlinear model's eigenvalues against the linear equations';
 //! - `plot bode BIKE`, `plot root-locus BIKE`, `plot poles BIKE`: the control pictures (frequency
 //!   response, root locus of u = −k·y, the poles and zeros over speed);
 //! - `plot study DIR`: the `[[plot]]`s of a finished run, redrawn into `DIR/plots/`.
@@ -49,6 +50,30 @@ pub enum PlotCommand {
     /// The eigenvalues' real parts against speed with the transfer function's poles and zeros (PNG,
     /// SVG or PDF by the extension of --out) [default out: <bike>-poles.png]
     Poles(PolesArgs),
+    /// The nonlinear model against the linear equations: both methods' Re λ and Im λ against speed
+    /// (the nonlinear model linearized by automatic differentiation, as rings over the linear
+    /// lines) and log10 of their largest difference (PNG, SVG or PDF by the extension of --out)
+    /// [default out: <bike>-nonlinear-check.png]
+    NonlinearCheck(NonlinearArgs),
+}
+
+#[derive(Debug, clap::Args)]
+pub struct NonlinearArgs {
+    /// The bike file (TOML, JBini .m or BicycleParameters .txt, recognised by content), or `-` for
+    /// standard input
+    bike: PathBuf,
+    /// A rider file (BicycleParameters' <Rider><Bike>Benchmark.txt), added to the rear frame B (`-`:
+    /// standard input, when the bike file is not)
+    #[arg(short = 'r', long, value_name = "FILE")]
+    rider: Option<PathBuf>,
+    #[command(flatten)]
+    edits: Edits,
+    /// Speeds MIN:MAX:COUNT (m/s), evenly spaced (MIN:MAX: 201 speeds); every eigenvalue is shown
+    /// (no window)
+    #[arg(short = 's', long, default_value = "0:10:201", value_parser = parse_plot_list, allow_hyphen_values = true)]
+    speeds: SpeedList,
+    #[command(flatten)]
+    common: Common,
 }
 
 /// The bike and the transfer function of a control picture.
@@ -118,7 +143,8 @@ pub struct Common {
     font: Option<PathBuf>,
     /// Picture size: a width (89mm, 3.5in, 8.9cm, 252pt, 1200px; the height by the figure's aspect)
     /// or WIDTHxHEIGHT with a unit (180x120mm; a bare 1200x800 is pixels) [default: the style's:
-    /// screen 1200x800px (eig4 1600x1200px), paper 3.5in]
+    /// screen 1200x800px (eig4 1600x1200px, nonlinear-check 1200x900px), paper 3.5in (eig4 and
+    /// nonlinear-check 7in)]
     #[arg(long, value_name = "SIZE", value_parser = parse_size)]
     size: Option<plot::Size>,
     /// PNG resolution in pixels per inch (also the inch of a size in px) [default: screen 96, paper 300]
@@ -323,6 +349,7 @@ pub fn run(cmd: PlotCommand) -> Result<()> {
                 plot::control::root_locus(m, name, &args.speed, o, out)
             })
         }
+        PlotCommand::NonlinearCheck(args) => nonlinear_check(args),
         PlotCommand::Poles(args) => {
             control_plot(&args.pick, &args.common, "poles", |m, name, o, out| {
                 let s = args.speeds;
@@ -413,6 +440,30 @@ fn eig(args: EigArgs, four: bool) -> Result<()> {
             info.hidden
         );
     }
+    super::out(&format!("{}\n", out.display()))
+}
+
+fn nonlinear_check(args: NonlinearArgs) -> Result<()> {
+    let bike = super::load_bike(&args.bike, args.rider.as_deref(), &args.edits)?;
+    let speeds = SpeedRange::new(args.speeds.min, args.speeds.max, args.speeds.count)?;
+    let opts = plot::NonlinearOptions {
+        look: args.common.look(),
+        font: args.common.font.clone(),
+    };
+    let out = args
+        .common
+        .out
+        .clone()
+        .unwrap_or_else(|| default_out(&args.bike, "nonlinear-check"));
+    let title = args.edits.titled(&bike.name);
+    let drawn = plot::nonlinear_check(&bike.benchmark(), &title, &speeds, &opts, &out);
+    let drawn =
+        match drawn {
+            Err(e @ plot::PlotError::Nonlinear(_)) => Err(anyhow::Error::new(e)
+                .context(format!("bike file {}", super::input::named(&args.bike)))),
+            r => drawing(r, &out),
+        };
+    drawn?;
     super::out(&format!("{}\n", out.display()))
 }
 

@@ -120,6 +120,9 @@ pub enum PlotError {
     /// A control picture's transfer functions or frequencies cannot be made.
     #[error(transparent)]
     Control(#[from] ControlPlotError),
+    /// The nonlinear model has no motion at a speed of `plot nonlinear-check`.
+    #[error(transparent)]
+    Nonlinear(#[from] crate::nonlinear::linearize::LostAt),
     /// The drawing backend failed.
     #[error("drawing {}", .path.display())]
     Draw {

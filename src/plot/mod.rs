@@ -14,6 +14,8 @@
 //!   the weave and capsize speeds over two parameters (JBike6Batch) and maps of the stable speed width
 //!   with the stable region outlined and weave and capsize contours; scatters of any two columns of
 //!   the results table (a sampled study's picture).
+//! - [`nonlinear_check`]: the seed's check of the nonlinear equations, their eigenvalues at upright
+//!   straight-ahead motion against the linear equations' over speed, and the difference.
 //!
 //! The format follows the output file's extension (`.png`, `.svg` or `.pdf`, see [`Format`]). Text is
 //! drawn with a TrueType font ([`Font`]): the caller's file if given, else DejaVu Sans, embedded in
@@ -43,6 +45,7 @@ mod font;
 mod frame;
 mod legend;
 mod marks;
+mod nonlinear;
 mod page;
 mod pdf;
 mod simulate;
@@ -59,6 +62,7 @@ pub use diagram::{
 pub use eig::{EigOptions, PlotInfo, SpeedRange, eig, eig_overlay, eig4};
 pub use error::{DrawError, FontProblem, PlotError};
 pub use font::{EMBEDDED_FONT, EMBEDDED_FONT_NAME, Font};
+pub use nonlinear::{FLOOR, NonlinearInfo, NonlinearOptions, nonlinear_check};
 pub use page::{Look, Size, Style, Title, Unit};
 pub use simulate::{SimulateOptions, simulate};
 pub use text::{TextBox, text_box};

@@ -7,13 +7,17 @@ use super::data::Data;
 use crate::eigen::Mode;
 
 /// Whether `x` lies in the closed range.
-pub(super) fn inside(x: f64, (lo, hi): (f64, f64)) -> bool {
+pub(in crate::plot) fn inside(x: f64, (lo, hi): (f64, f64)) -> bool {
     x >= lo && x <= hi
 }
 
 /// A value axis for `vals`: their range (and 0), with a 6 % margin, but no wider than `window`;
 /// `symmetric` makes it symmetric about 0.
-pub(super) fn value_axis(vals: &[f64], window: Option<(f64, f64)>, symmetric: bool) -> (f64, f64) {
+pub(in crate::plot) fn value_axis(
+    vals: &[f64],
+    window: Option<(f64, f64)>,
+    symmetric: bool,
+) -> (f64, f64) {
     let (mut lo, mut hi) = vals
         .iter()
         .fold((0.0f64, 0.0f64), |(a, b), &x| (a.min(x), b.max(x)));

@@ -41,7 +41,7 @@ impl SpeedRange {
         Ok(r)
     }
 
-    pub(super) fn check(&self) -> Result<(), PlotError> {
+    pub(in crate::plot) fn check(&self) -> Result<(), PlotError> {
         if !(self.min.is_finite() && self.max.is_finite() && self.min < self.max && self.count >= 2)
         {
             return Err(PlotError::Speeds {
@@ -61,31 +61,31 @@ impl SpeedRange {
 
 /// One eigenvalue at one speed.
 #[derive(Debug, Clone, Copy)]
-pub(super) struct Pt {
+pub(in crate::plot) struct Pt {
     /// Index of the speed in the speed list (one more from v = 0 on, when the range has negative
     /// speeds too: curves are broken there).
-    pub(super) k: usize,
-    pub(super) v: f64,
-    pub(super) z: C64,
-    pub(super) mode: Mode,
+    pub(in crate::plot) k: usize,
+    pub(in crate::plot) v: f64,
+    pub(in crate::plot) z: C64,
+    pub(in crate::plot) mode: Mode,
     /// Im λ is exactly zero.
-    pub(super) real: bool,
+    pub(in crate::plot) real: bool,
     /// Stands for its conjugate pair in the Re λ and |Im λ| views: real, or the member with positive
     /// imaginary part of a pair within one mode (a pair split between two modes keeps both).
-    pub(super) rep: bool,
+    pub(in crate::plot) rep: bool,
 }
 
 /// Everything the eigenvalue pictures show, computed from the matrices.
-pub(super) struct Data {
-    pub(super) speeds: SpeedRange,
-    pub(super) pts: Vec<Pt>,
-    pub(super) stable: Vec<Interval>,
-    pub(super) critical: CriticalSpeeds,
-    pub(super) doubles: Vec<DoubleRoot>,
+pub(in crate::plot) struct Data {
+    pub(in crate::plot) speeds: SpeedRange,
+    pub(in crate::plot) pts: Vec<Pt>,
+    pub(in crate::plot) stable: Vec<Interval>,
+    pub(in crate::plot) critical: CriticalSpeeds,
+    pub(in crate::plot) doubles: Vec<DoubleRoot>,
 }
 
 impl Data {
-    pub(super) fn new(m: &Matrices, speeds: &SpeedRange) -> Result<Data, PlotError> {
+    pub(in crate::plot) fn new(m: &Matrices, speeds: &SpeedRange) -> Result<Data, PlotError> {
         speeds.check()?;
         let det = m.det_m0();
         if !(det.is_finite() && det > 0.0) {
@@ -134,18 +134,18 @@ impl Data {
     }
 
     /// The step between consecutive speeds (m/s).
-    pub(super) fn step(&self) -> f64 {
+    pub(in crate::plot) fn step(&self) -> f64 {
         (self.speeds.max - self.speeds.min) / (self.speeds.count.max(2) - 1) as f64
     }
 
     /// The speed axis: the range with a 1 % margin so edge markers are not cut.
-    pub(super) fn speed_axis(&self) -> (f64, f64) {
+    pub(in crate::plot) fn speed_axis(&self) -> (f64, f64) {
         let pad = 0.01 * (self.speeds.max - self.speeds.min);
         (self.speeds.min - pad, self.speeds.max + pad)
     }
 
     /// The critical speeds with their labels and line colours, ascending.
-    pub(super) fn marked_speeds(&self) -> Vec<(f64, String, Symbol)> {
+    pub(in crate::plot) fn marked_speeds(&self) -> Vec<(f64, String, Symbol)> {
         let mut out = Vec::new();
         if let Some(v) = self.critical.weave {
             out.push((
@@ -173,7 +173,7 @@ impl Data {
     }
 
     /// The legend entries shared by both figures.
-    pub(super) fn legend(&self, font: &Font, imag: bool, with_values: bool) -> Vec<Entry> {
+    pub(in crate::plot) fn legend(&self, font: &Font, imag: bool, with_values: bool) -> Vec<Entry> {
         let l = font.lambda();
         let mut e = vec![
             Entry::new(Symbol::Line(WEAVE, 2), "weave"),

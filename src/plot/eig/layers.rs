@@ -18,7 +18,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 /// The grid and labels of an eigenvalue chart.
-pub(super) fn mesh<'t>(x_desc: &'t str, y_desc: &'t str) -> Mesh<'t> {
+pub(in crate::plot) fn mesh<'t>(x_desc: &'t str, y_desc: &'t str) -> Mesh<'t> {
     Mesh {
         x_desc,
         y_desc,
@@ -29,7 +29,7 @@ pub(super) fn mesh<'t>(x_desc: &'t str, y_desc: &'t str) -> Mesh<'t> {
 
 /// The background of a chart against speed (ranges `x`, `y`): the stable speeds shaded, the grid
 /// and axes (`y_desc` on y), the zero line and the critical-speed lines.
-pub(super) fn draw_speed_view<DB: Backend>(
+pub(in crate::plot) fn draw_speed_view<DB: Backend>(
     frame: &Frame<'_, DB>,
     chart: &mut Chart2d<'_, DB>,
     data: &Data,
@@ -45,11 +45,11 @@ pub(super) fn draw_speed_view<DB: Backend>(
 /// How the eigenvalue lines of a chart look: their width (px), a bike's line style, markers at every
 /// sample, the markers' radius (px).
 #[derive(Clone, Copy)]
-pub(super) struct Look {
-    pub(super) width: f64,
-    pub(super) dash: Dash,
-    pub(super) markers: bool,
-    pub(super) r: f64,
+pub(in crate::plot) struct Look {
+    pub(in crate::plot) width: f64,
+    pub(in crate::plot) dash: Dash,
+    pub(in crate::plot) markers: bool,
+    pub(in crate::plot) r: f64,
 }
 
 /// The lines of the eigenvalues for which `keep` holds, at `at(p)`, joined to the double roots at
@@ -57,7 +57,7 @@ pub(super) struct Look {
 /// chart, all at their unrounded layout pixels. Returns the branches drawn (layout pixels), for the
 /// curve labels.
 #[allow(clippy::too_many_arguments)]
-pub(super) fn draw_eigenvalues<'c, DB: Backend + 'c>(
+pub(in crate::plot) fn draw_eigenvalues<'c, DB: Backend + 'c>(
     root: &DrawingArea<DB, Shift>,
     chart: &mut Chart2d<'c, DB>,
     data: &Data,
@@ -104,7 +104,7 @@ pub(super) fn draw_eigenvalues<'c, DB: Backend + 'c>(
 }
 
 /// Shading of the stable speeds, clipped to the chart, from speed to speed unrounded.
-pub(super) fn draw_stable<DB: Backend>(
+pub(in crate::plot) fn draw_stable<DB: Backend>(
     chart: &mut Chart2d<'_, DB>,
     data: &Data,
     x: (f64, f64),
@@ -125,7 +125,7 @@ pub(super) fn draw_stable<DB: Backend>(
 /// Horizontal line y = 0 (when in range), on the grid line of the tick 0: at the whole pixel
 /// plotters draws the grid at (the data lie within a pixel of it), so it covers that line rather
 /// than doubling it.
-pub(super) fn draw_hzero<DB: Backend>(
+pub(in crate::plot) fn draw_hzero<DB: Backend>(
     chart: &mut Chart2d<'_, DB>,
     x: (f64, f64),
     y: (f64, f64),
@@ -143,7 +143,7 @@ pub(super) fn draw_hzero<DB: Backend>(
 
 /// The weave, capsize and double-root speeds of `data` as vertical lines over the chart's height
 /// (at their unrounded layout pixels), the weave and capsize lines in the line style `dash`.
-pub(super) fn draw_speed_lines<DB: Backend>(
+pub(in crate::plot) fn draw_speed_lines<DB: Backend>(
     root: &DrawingArea<DB, Shift>,
     chart: &mut Chart2d<'_, DB>,
     data: &Data,

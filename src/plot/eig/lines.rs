@@ -15,14 +15,14 @@ use plotters::prelude::*;
 
 /// One branch of a view: consecutive speeds of one mode, one sign of Im λ, one member.
 #[derive(Debug, Clone)]
-pub(super) struct Branch<C> {
-    pub(super) mode: Mode,
+pub(in crate::plot) struct Branch<C> {
+    pub(in crate::plot) mode: Mode,
     /// Real eigenvalues (Im λ = 0) or members of a complex pair.
-    pub(super) real: bool,
+    pub(in crate::plot) real: bool,
     /// The points in chart coordinates, by speed.
-    pub(super) pts: Vec<C>,
+    pub(in crate::plot) pts: Vec<C>,
     /// The speeds of the first and the last point (m/s).
-    pub(super) ends: (f64, f64),
+    pub(in crate::plot) ends: (f64, f64),
 }
 
 /// Which branch a point belongs to at its speed: its mode, the sign of Im λ, and its rank by Re λ
@@ -37,7 +37,7 @@ type Open<C> = (Key, usize, (f64, f64), Branch<C>);
 /// A branch goes on from one speed to the next (index `k` one more) while the point of the same key
 /// is in the view and its pixel (`px`) lies within `max_jump` px of the last one; anything else
 /// ends it. Branches of a single point are kept (drawn as a marker).
-pub(super) fn branches<C: Clone>(
+pub(in crate::plot) fn branches<C: Clone>(
     pts: &[Pt],
     keep: impl Fn(&Pt) -> bool,
     at: impl Fn(&Pt) -> Option<C>,
@@ -103,7 +103,7 @@ fn sign_of(p: &Pt) -> i8 {
 
 /// Joins the ends of `branches` to the double roots `doubles` (speed, chart point) they meet: an end
 /// within one speed `step` of a double root's speed, towards it, and within `reach` px of it.
-pub(super) fn join_double_roots<C: Clone>(
+pub(in crate::plot) fn join_double_roots<C: Clone>(
     branches: &mut [Branch<C>],
     doubles: &[(f64, C)],
     step: f64,
@@ -129,7 +129,7 @@ pub(super) fn join_double_roots<C: Clone>(
 
 /// A bike's line style in an overlay: solid, dashed, dotted, in turn.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(super) enum Dash {
+pub(in crate::plot) enum Dash {
     Solid,
     Dashed,
     Dotted,
@@ -137,12 +137,12 @@ pub(super) enum Dash {
 
 impl Dash {
     /// The style of the `i`-th bike.
-    pub(super) fn nth(i: usize) -> Dash {
+    pub(in crate::plot) fn nth(i: usize) -> Dash {
         [Dash::Solid, Dash::Dashed, Dash::Dotted][i % 3]
     }
 
     /// Draws the polyline `pts` (layout pixels of the whole picture, unrounded) in this style.
-    pub(super) fn draw<DB: Backend>(
+    pub(in crate::plot) fn draw<DB: Backend>(
         self,
         root: &DrawingArea<DB, Shift>,
         pts: &[(f64, f64)],
@@ -160,7 +160,7 @@ impl Dash {
 /// Draws `branches` (whose points `to_px` maps to layout pixels of the whole picture, unrounded)
 /// in their modes' colours, `width` px wide, in the line style `dash`; with `markers`, a dot (real)
 /// or ring (complex) of radius `r` at every point, and always at a branch of one point.
-pub(super) fn draw_branches<DB: Backend, C>(
+pub(in crate::plot) fn draw_branches<DB: Backend, C>(
     root: &DrawingArea<DB, Shift>,
     branches: &[Branch<C>],
     to_px: impl Fn(&C) -> (f64, f64),
@@ -189,7 +189,7 @@ pub(super) fn draw_branches<DB: Backend, C>(
 
 /// Whether the samples are sparse: consecutive speeds more than `min_px` px apart along the speed
 /// axis of `plot_w` px.
-pub(super) fn sparse(count: usize, plot_w: i32, min_px: f64) -> bool {
+pub(in crate::plot) fn sparse(count: usize, plot_w: i32, min_px: f64) -> bool {
     count < 2 || f64::from(plot_w) / (count - 1) as f64 > min_px
 }
 

@@ -24,8 +24,14 @@ use crate::linear::Matrices;
 use crate::plot::Backend;
 use crate::plot::DrawError;
 use clip::Clip;
-use data::Data;
+// What `plot nonlinear-check` draws the linear equations' eigenvalues with.
+pub(super) use clip::value_axis;
+pub(super) use data::Data;
 use four::Eig4Figure;
+pub(super) use layers::{
+    Look as LineLook, draw_eigenvalues, draw_speed_lines, draw_speed_view, mesh,
+};
+pub(super) use lines::Dash;
 use plotters::coord::Shift;
 use plotters::prelude::DrawingArea;
 use std::path::{Path, PathBuf};
