@@ -456,7 +456,7 @@ fn every_error_path_prints_a_message_without_debug_text() {
     };
     for ext in ["png", "svg", "pdf"] {
         let out = m(&format!("x.{ext}"));
-        for kind in ["eig", "eig4", "bike"] {
+        for kind in ["eig", "eig4", "bike", "nonlinear-check"] {
             case(&["plot", kind, bike, "--out", &out], "cannot write");
         }
         case(

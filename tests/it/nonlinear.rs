@@ -1,16 +1,21 @@
 //! The nonlinear Whipple bicycle against published numbers and the linear engine.
 
-use crate::support::{list, reference, root};
+use crate::support::{list, ok, reference, root, whipple};
+use proptest::strategy::{Strategy, ValueTree};
+use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
 use std::f64::consts::PI;
-use whipple::bike::Bike;
+use whipple::benchmark::Benchmark;
+use whipple::bike::{Bike, Rider, validate_benchmark};
 use whipple::charpoly::CharPoly;
 use whipple::dual::Tangent;
+use whipple::grid;
 use whipple::linear::Matrices;
 use whipple::nonlinear::linearize::{self, distance};
 use whipple::nonlinear::vec3::V3;
 use whipple::nonlinear::{REAR_WHEEL, Torques, Whipple, combine};
+use whipple::stability::{self, EndKind};
 
-fn model(name: &str) -> (Whipple, whipple::benchmark::Benchmark) {
+fn model(name: &str) -> (Whipple, Benchmark) {
     let b = Bike::load(root().join("bikes").join(name))
         .unwrap()
         .benchmark();
@@ -141,4 +146,369 @@ fn upright_eigenvalues_equal_the_linear_engines() {
         worst.0,
         worst.1
     );
+}
+
+// ---------------------------------------------------------------------------------------------------
+// The AD linearization against the linear engine, bike by bike, speed by speed.
+// ---------------------------------------------------------------------------------------------------
+
+/// The tolerance: relative to the eigenvalue, absolute below |λ| = 1 1/s.
+const TOL: f64 = 1e-10;
+
+/// The worst relative distance (as [`TOL`] measures it) between the nonlinear model's linearized
+/// eigenvalues and the linear engine's over `speeds`, and its speed; a NaN distance (an eigenvalue
+/// that is not a number) is the worst of all.
+fn worst(b: &Benchmark, speeds: &[f64]) -> (f64, f64) {
+    let model = Whipple::new(b);
+    let cp = CharPoly::new(&Matrices::from_benchmark(b));
+    let mut worst = (0.0f64, f64::NAN);
+    for &v in speeds {
+        let nl = linearize::eigenvalues(&model, v)
+            .unwrap_or_else(|e| panic!("the nonlinear model at {v} m/s: {e}"));
+        let d = distance(&nl, &cp.eigenvalues(v), |s| s.norm().max(1.0));
+        if d.is_nan() || d > worst.0 {
+            worst = (d, v);
+            if d.is_nan() {
+                break;
+            }
+        }
+    }
+    worst
+}
+
+/// 1001 speeds from 0 to 10 m/s.
+fn speeds() -> Vec<f64> {
+    grid::linspace(0.0, 10.0, 1001)
+}
+
+#[track_caller]
+fn check_bike(label: &str, b: &Benchmark) -> (f64, f64) {
+    let (d, v) = worst(b, &speeds());
+    eprintln!("{label}: worst {d:e} at {v} m/s");
+    assert!(d <= TOL, "{label}: difference {d:e} at {v} m/s");
+    (d, v)
+}
+
+/// The shipped bikes, the two-mass-skate among them (wheels of radius zero).
+///
+/// Measured (relative, absolute below 1 1/s, over the 1001 speeds): benchmark 9.7e-15 at 4.7 m/s,
+/// Schwinn Crown 6.5e-15 at 6.7 m/s, two-mass-skate 3.8e-14 at 9.93 m/s. The Schwinn Crown's
+/// absolute difference (1/s, as the seed measured it; `whipple analyze bikes/schwinn-crown.toml
+/// --nonlinear-check`): at most 4.3e-14 at these speeds (at 9.79 m/s, where the castor eigenvalue is
+/// −30 1/s), at most 3.6e-14 at 2001 speeds from 7.9 to 8.1 m/s and 1.4e-14 at the capsize speed
+/// 7.9807 m/s itself, where the seed's finite differences (ε = 1e-11) gave just under 1.5e-5.
+#[test]
+fn ad_eigenvalues_equal_the_linear_engines_on_the_shipped_bikes() {
+    for name in ["benchmark.toml", "schwinn-crown.toml", "tms.toml"] {
+        let (_, b) = model(name);
+        check_bike(name, &b);
+    }
+}
+
+/// BicycleParameters' measured bicycles (`tests/data/bicycleparameters/<Name>Benchmark.txt`; the
+/// `Jason<Bike>` files are the rider alone, which is added to its bicycle as a second case).
+#[test]
+fn ad_eigenvalues_equal_the_linear_engines_on_bicycleparameters_bikes() {
+    let dir = root().join("tests/data/bicycleparameters");
+    let mut names: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.ends_with("Benchmark.txt"))
+        .collect();
+    names.sort();
+    let mut checked = 0;
+    for name in &names {
+        if let Some(bicycle) = name.strip_prefix("Jason") {
+            let rider = Rider::load(dir.join(name)).unwrap();
+            let bike = Bike::load(dir.join(bicycle)).unwrap().with_rider(&rider);
+            check_bike(name, &bike.benchmark());
+        } else {
+            check_bike(name, &Bike::load(dir.join(name)).unwrap().benchmark());
+        }
+        checked += 1;
+    }
+    assert_eq!(checked, 15, "{names:?}");
+}
+
+/// 200 random valid designs, drawn as `tests/it/properties.rs` draws them (a fixed seed), each at
+/// the 1001 speeds.
+///
+/// Measured: the worst is 3.5e-12 at 4.94 m/s, 1.2e-5 m/s from a double root of that design
+/// (4.940012 m/s), where two eigenvalues are within 0.005 1/s of each other and rounding moves
+/// them by about ε/0.005; of the designs whose worst exceeds 1e-13, all but one are within 0.01
+/// m/s of a double root (the other: 5.7e-13 at 5.05 m/s).
+#[test]
+fn ad_eigenvalues_equal_the_linear_engines_on_random_designs() {
+    let mut runner = TestRunner::new_with_rng(
+        Config::default(),
+        TestRng::deterministic_rng(RngAlgorithm::ChaCha),
+    );
+    let strategy = crate::properties::bike();
+    let mut checked = 0;
+    let mut drawn = 0;
+    let mut all = (0.0f64, 0.0);
+    while checked < 200 {
+        drawn += 1;
+        assert!(
+            drawn < 1000,
+            "only {checked} valid designs in {drawn} draws"
+        );
+        let b = strategy.new_tree(&mut runner).unwrap().current();
+        if validate_benchmark(&b).is_err() {
+            continue;
+        }
+        let (d, v) = worst(&b, &speeds());
+        assert!(d <= TOL, "design {b:?}: difference {d:e} at {v} m/s");
+        if d > all.0 {
+            all = (d, v);
+        }
+        checked += 1;
+    }
+    eprintln!(
+        "{checked} of {drawn} designs valid; worst {:e} at {} m/s",
+        all.0, all.1
+    );
+}
+
+/// The monic characteristic polynomial det(s I − A) of the nonlinear model's state matrix at `v`
+/// (ascending powers of s), from A's blocks as `linearize::eigenvalues` forms it.
+fn nonlinear_coefficients(model: &Whipple, v: f64) -> [f64; 5] {
+    let a = linearize::state_matrix(model, v).unwrap();
+    let (k, c) = (
+        [[a[2][0], a[2][1]], [a[3][0], a[3][1]]],
+        [[a[2][2], a[2][3]], [a[3][2], a[3][3]]],
+    );
+    [
+        k[0][0] * k[1][1] - k[0][1] * k[1][0],
+        k[0][0] * c[1][1] + k[1][1] * c[0][0] - c[0][1] * k[1][0] - k[0][1] * c[1][0],
+        c[0][0] * c[1][1] - k[0][0] - k[1][1] - c[0][1] * c[1][0],
+        -(c[0][0] + c[1][1]),
+        1.0,
+    ]
+}
+
+/// At and beside the speeds where the eigenvalues change character, which the engine gives exactly:
+/// every end of a stable interval (weave, capsize and the other Hurwitz ends) and every double root,
+/// each at the speed itself and ±1e-6 and ±1e-3 m/s, the eigenvalues to [`TOL`].
+///
+/// Except exactly at a double root, where the eigenvalues are ill-conditioned: a perturbation of
+/// relative size ε of the quartic's coefficients moves a double root by about √ε of its size, so two
+/// computations that agree to rounding (ε ≈ 1e-16) may differ there by 1e-8, and do: measured 6.4e-9
+/// (benchmark, 0.684 m/s) and 1.0e-8 (two-mass-skate, 0.0095 m/s) relative, while the Schwinn
+/// Crown's happened to agree to 2.5e-16. So at the double root the test compares what is
+/// well-conditioned there, the characteristic polynomials' coefficients (monic; each term a_k s^k
+/// against the largest at the eigenvalues' scale: measured at most 6.7e-16, asserted to 1e-14), and
+/// holds the eigenvalues to 4√ε (6e-8) only. At ±1e-6 m/s, where the pair has split by about 1e-3,
+/// they agree to 3e-13 (measured), within [`TOL`].
+#[test]
+fn ad_eigenvalues_agree_at_the_critical_speeds_and_double_roots() {
+    let names = ["benchmark.toml", "schwinn-crown.toml", "tms.toml"];
+    let offsets = [0.0, 1e-6, -1e-6, 1e-3, -1e-3];
+    let mut doubles_seen = 0;
+    for name in names {
+        let (model, b) = model(name);
+        let cp = CharPoly::new(&Matrices::from_benchmark(&b));
+        let mut ends: Vec<(f64, &str)> = Vec::new();
+        for i in stability::stable_intervals(&cp, 0.0, 10.0) {
+            for (v, kind) in [(i.from, i.from_kind), (i.to, i.to_kind)] {
+                if kind != EndKind::Range {
+                    ends.push((v, kind.as_str()));
+                }
+            }
+        }
+        assert!(!ends.is_empty(), "{name}: no critical speed");
+        for &(v0, kind) in &ends {
+            for dv in offsets {
+                let (d, _) = worst(&b, &[v0 + dv]);
+                assert!(
+                    d <= TOL,
+                    "{name}: {kind} speed {v0} {dv:+e}: difference {d:e}"
+                );
+            }
+        }
+        for double in stability::double_roots(&cp, 0.0, 10.0).iter() {
+            doubles_seen += 1;
+            let v0 = double.speed;
+            for dv in offsets {
+                let (d, _) = worst(&b, &[v0 + dv]);
+                if dv != 0.0 {
+                    assert!(
+                        d <= TOL,
+                        "{name}: double root {v0} {dv:+e}: difference {d:e}"
+                    );
+                    continue;
+                }
+                let sqrt_eps = f64::EPSILON.sqrt();
+                assert!(
+                    d <= 4.0 * sqrt_eps,
+                    "{name}: double root {v0}: difference {d:e}"
+                );
+                let lin = cp.coefficients(v0);
+                let lin = lin.map(|x| x / lin[4]);
+                let nl = nonlinear_coefficients(&model, v0);
+                // The terms a_k s^k at the eigenvalues' scale r, which rounding is relative to.
+                let r = cp
+                    .eigenvalues(v0)
+                    .iter()
+                    .map(|z| z.norm())
+                    .fold(1.0, f64::max);
+                let term = |k: usize, a: f64| a.abs() * r.powi(k as i32);
+                let scale = (0..5).map(|k| term(k, lin[k])).fold(0.0, f64::max);
+                for k in 0..4 {
+                    let e = term(k, nl[k] - lin[k]) / scale;
+                    assert!(
+                        e <= 1e-14,
+                        "{name}: double root {v0}: a{k} = {} against {} ({e:e})",
+                        nl[k],
+                        lin[k]
+                    );
+                }
+            }
+        }
+    }
+    assert!(doubles_seen >= 3, "only {doubles_seen} double roots");
+}
+
+/// A model with no motion: with no wheelbase the front contact's height does not change with the
+/// pitch, so no pitch is found; `compare` names the speed.
+#[test]
+fn the_check_names_the_speed_where_the_model_has_no_motion() {
+    let (_, mut b) = model("benchmark.toml");
+    b.w = 0.0;
+    b.c = 0.0;
+    b.rF = b.rR;
+    let cp = CharPoly::new(&Matrices::from_benchmark(&b));
+    let e = linearize::compare(&Whipple::new(&b), &cp, &[2.5, 3.0]).unwrap_err();
+    assert_eq!(e.speed, 2.5);
+    assert_eq!(e.to_string(), "the nonlinear model at 2.5 m/s");
+}
+
+// ---------------------------------------------------------------------------------------------------
+// Through the binary: `analyze --nonlinear-check` and `plot nonlinear-check`.
+// ---------------------------------------------------------------------------------------------------
+
+/// `analyze --nonlinear-check`: the JSON key beside the others, and the text line.
+#[test]
+fn analyze_prints_the_nonlinear_check() {
+    let bike = root().join("bikes/schwinn-crown.toml");
+    let o = ok(whipple()
+        .arg("analyze")
+        .arg(&bike)
+        .args(["--nonlinear-check", "--format", "json"])
+        .output()
+        .unwrap());
+    let json: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let c = &json["nonlinear_check"];
+    let d = c["max_difference"].as_f64().unwrap();
+    let v = c["speed"].as_f64().unwrap();
+    assert!(d > 0.0 && d < 1e-12, "{c}");
+    assert!((0.0..=10.0).contains(&v), "{c}");
+    assert_eq!(c["speeds"], 1001);
+    assert!(json["weave_speed"].is_f64(), "the other keys stay");
+    // Without the flag, no key.
+    let o = ok(whipple()
+        .arg("analyze")
+        .arg(&bike)
+        .args(["--format", "json"])
+        .output()
+        .unwrap());
+    let json: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!(json.get("nonlinear_check").is_none());
+    // Text, with a COUNT: used, and no note that it is not.
+    let o = ok(whipple()
+        .arg("analyze")
+        .arg(&bike)
+        .args(["--nonlinear-check", "--speeds", "7:9:11"])
+        .output()
+        .unwrap());
+    let text = String::from_utf8_lossy(&o.stdout);
+    let line = text
+        .lines()
+        .find(|l| l.starts_with("nonlinear check: largest eigenvalue difference "))
+        .unwrap_or_else(|| panic!("{text}"));
+    assert!(
+        line.contains(" 1/s at ") && line.contains(" m/s over 11 speeds"),
+        "{line}"
+    );
+    assert!(
+        o.stderr.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+}
+
+/// `plot nonlinear-check` writes an SVG whose texts do not collide, a PNG of the paper style's size,
+/// and refuses bad input with exit status 2, a message that says what is wrong, and no file.
+#[test]
+fn plot_nonlinear_check_draws_and_refuses_bad_input() {
+    let dir = tempfile::tempdir().unwrap();
+    let crown = root().join("bikes/schwinn-crown.toml");
+    let svg = dir.path().join("crown.svg");
+    let o = ok(whipple()
+        .args(["plot", "nonlinear-check"])
+        .arg(&crown)
+        .arg("--out")
+        .arg(&svg)
+        .output()
+        .unwrap());
+    assert_eq!(
+        String::from_utf8_lossy(&o.stdout).trim(),
+        svg.display().to_string()
+    );
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(
+        text.starts_with("<svg") || text.starts_with("<?xml"),
+        "not an SVG"
+    );
+    for want in [
+        "Re λ against speed",
+        "log10 |Δλ| (1/s)",
+        "linear: weave",
+        "capsize 7.9807 m/s",
+    ] {
+        assert!(text.contains(want), "the SVG lacks `{want}`");
+    }
+    crate::textboxes::check_svg("plot nonlinear-check", &svg);
+    let png = dir.path().join("bench.png");
+    ok(whipple()
+        .args(["plot", "nonlinear-check"])
+        .arg(root().join("bikes/benchmark.toml"))
+        .args(["--style", "paper", "--speeds", "0:10:101", "--out"])
+        .arg(&png)
+        .output()
+        .unwrap());
+    let img = image::open(&png).unwrap();
+    assert_eq!((img.width(), img.height()), (2100, 1575), "7 in at 300 dpi");
+    let bad: [(&[&str], &str); 4] = [
+        (&["--out", "x.bmp"], "unsupported picture format"),
+        (&["--speeds", "5:1:10", "--out", "x.png"], "need MIN < MAX"),
+        (
+            &["--size", "50x40mm", "--out", "x.png"],
+            "too small for this figure",
+        ),
+        (
+            &["--set", "nosuch=1", "--out", "x.png"],
+            "unknown parameter",
+        ),
+    ];
+    for (args, want) in bad {
+        let o = whipple()
+            .args(["plot", "nonlinear-check"])
+            .arg(&crown)
+            .args(args)
+            .current_dir(dir.path())
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(want), "{args:?}: {err}");
+        assert!(!dir.path().join("x.png").exists() && !dir.path().join("x.bmp").exists());
+    }
+    let o = whipple()
+        .args(["plot", "nonlinear-check", "no-such-bike.toml"])
+        .current_dir(dir.path())
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("no-such-bike.toml"));
 }

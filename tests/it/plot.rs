@@ -646,6 +646,7 @@ fn every_picture_command() -> Vec<(&'static str, Vec<&'static str>)> {
         ("bode", vec!["--speed", "5", "--frequencies", "0.1:100:20"]),
         ("root-locus", vec!["--speed", "5"]),
         ("poles", vec!["--speeds", "0:10:11"]),
+        ("nonlinear-check", vec!["--speeds", "0:10:21"]),
         (
             "simulate",
             vec![

@@ -119,7 +119,7 @@ fn wheel() -> impl Strategy<Value = (f64, f64, f64, f64)> {
 /// between 10 and 70 % of the wheelbase and 0.4–1.3 m up, a front frame of 0.5–8 kg near the front axle,
 /// and g within 0.03 m/s² of 9.81. Inertias as [`planar_inertia`].
 #[allow(non_snake_case)]
-fn bike() -> impl Strategy<Value = Benchmark> {
+pub(crate) fn bike() -> impl Strategy<Value = Benchmark> {
     let frame = (0.5..1.6f64, -0.1..0.2f64, -0.2..0.8f64, 9.78..9.84f64);
     let rear = (
         wheel(),
