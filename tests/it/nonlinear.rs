@@ -547,3 +547,56 @@ fn energy_is_conserved_and_the_constraints_hold() {
         "{worst:?}"
     );
 }
+
+/// The seed's case (4.6 m/s, lean rate 0.5 rad/s, 10 s) against an independent integration of an
+/// independent derivation: sympy's `KanesMethod` in Moore's (2012) coordinates, lambdified with
+/// NumPy, integrated by SciPy's DOP853 at rtol = atol = 1e-12 (`benches/python/whipple_sympy.py`,
+/// whose derivation reproduces Basu-Mandal's Table 1 to 1.1e-12). Its state at t = 10 s, to the
+/// digits it printed.
+#[test]
+fn the_seed_case_ends_where_an_independent_sympy_model_does() {
+    use whipple::control::simulate::Simulation;
+    use whipple::nonlinear::simulate::{Tolerances, index, simulate};
+    let (model, b) = model("benchmark.toml");
+    let sim = Simulation {
+        speed: 4.6,
+        initial: [0.0, 0.0, 0.5, 0.0],
+        duration: 10.0,
+        step: 0.01,
+        ..Default::default()
+    };
+    let run = simulate(&model, &sim, Tolerances::FINE).unwrap();
+    let (t, y) = run.last;
+    assert_eq!(t, 10.0);
+    // Moore's q4 (roll), q7 (steer), q3 (yaw), q1, q2 (rear contact), u4 (roll rate), u7 (steer
+    // rate) are ours; his u6 (rear wheel rate) is −(v/rR + θ̇).
+    let sympy = [
+        (index::ROLL, 1.964643255245e-3, "roll"),
+        (index::STEER, 2.208916927710e-3, "steer"),
+        (index::YAW, 0.2368300432424, "yaw"),
+        (index::X, 45.04940452604, "x"),
+        (index::Y, 10.26032017326, "y"),
+        (index::ROLL_RATE, 7.324866275662e-4, "roll rate"),
+        (index::STEER_RATE, 3.295530777415e-3, "steer rate"),
+    ];
+    for (i, value, name) in sympy {
+        assert!(
+            (y[i] - value).abs() < 1e-9,
+            "{name}: {} against sympy's {value}",
+            y[i]
+        );
+    }
+    let m = model
+        .motion(
+            y[index::ROLL],
+            y[index::STEER],
+            [y[index::ROLL_RATE], y[index::STEER_RATE], y[index::SPEED]],
+            Torques {
+                lean: 0.0,
+                steer: 0.0,
+            },
+        )
+        .unwrap();
+    let u6 = -(y[index::SPEED] / b.rR + m.rates[1]);
+    assert!((u6 - -15.40819585662).abs() < 1e-8, "rear wheel rate {u6}");
+}
