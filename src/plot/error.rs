@@ -41,6 +41,31 @@ pub enum PlotError {
         /// The output path.
         path: PathBuf,
     },
+    /// The output path of an animation names no supported form.
+    #[error(
+        "{}: unsupported animation file; the name must end in .gif (an animated GIF), .svg or \
+         .png (numbered frames beside it: NAME-0001.svg, …), or in / (a folder of \
+         frame-0001.svg, …)",
+        .path.display()
+    )]
+    AnimationFormat {
+        /// The output path.
+        path: PathBuf,
+    },
+    /// The playback speed is not a positive number.
+    #[error("playback speed {0}: must be a finite number greater than 0 (1 is real time)")]
+    Playback(f64),
+    /// An animation of too many frames.
+    #[error("an animation of {count} frames: at most {max}")]
+    Frames {
+        /// The frames it would have.
+        count: usize,
+        /// The most allowed.
+        max: usize,
+    },
+    /// The bicycle cannot be placed upright (no pitch puts its front wheel on the ground).
+    #[error("the upright bicycle has no configuration with both wheels on the ground")]
+    Unplaceable,
     /// The speed range is empty, reversed or not finite, or has fewer than two speeds.
     #[error(
         "invalid speed range {min} to {max} m/s with {count} speeds (need min < max, both finite, count >= 2)"

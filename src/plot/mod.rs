@@ -14,6 +14,8 @@
 //!   the weave and capsize speeds over two parameters (JBike6Batch) and maps of the stable speed width
 //!   with the stable region outlined and weave and capsize contours; scatters of any two columns of
 //!   the results table (a sampled study's picture).
+//! - [`animate`]: a run of the nonlinear bicycle as an animated GIF or numbered SVG or PNG frames, a
+//!   3-D view of the four bodies with the contact points' tracks (JBike6's animated simulations).
 //!
 //! The format follows the output file's extension (`.png`, `.svg` or `.pdf`, see [`Format`]). Text is
 //! drawn with a TrueType font ([`Font`]): the caller's file if given, else DejaVu Sans, embedded in
@@ -33,6 +35,7 @@
 //! 2-D or 3-D chart); `contour` (marching squares and round levels). Each figure draws itself in named
 //! steps on its frame.
 
+pub mod animate;
 mod canvas;
 mod contour;
 pub mod control;

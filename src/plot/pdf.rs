@@ -44,18 +44,9 @@ pub(crate) fn from_svg(svg: &str) -> Result<Vec<u8>, DrawError> {
 /// The PNG of the SVG document `svg`, `pixels` wide and high, anti-aliased, on white, with its
 /// resolution `dpi` recorded (the `pHYs` chunk, in pixels per metre).
 pub(crate) fn png(svg: &str, pixels: (u32, u32), dpi: f64) -> Result<Vec<u8>, DrawError> {
-    let tree = tree(svg)?;
     let (w, h) = pixels;
-    let mut map = resvg::tiny_skia::Pixmap::new(w, h)
-        .ok_or_else(|| DrawError(format!("a {w} x {h} pixel image")))?;
-    map.fill(resvg::tiny_skia::Color::WHITE);
-    let size = tree.size();
-    let scale =
-        resvg::tiny_skia::Transform::from_scale(w as f32 / size.width(), h as f32 / size.height());
-    resvg::render(&tree, scale, &mut map.as_mut());
     // Opaque (on white), so the premultiplied RGBA is RGB.
-    let rgb: Vec<u8> = map
-        .data()
+    let rgb: Vec<u8> = rgba(svg, pixels)?
         .chunks_exact(4)
         .flat_map(|p| [p[0], p[1], p[2]])
         .collect();
@@ -76,6 +67,21 @@ pub(crate) fn png(svg: &str, pixels: (u32, u32), dpi: f64) -> Result<Vec<u8>, Dr
             .map_err(|e| DrawError(e.to_string()))?;
     }
     Ok(out)
+}
+
+/// The SVG document `svg` rasterized, anti-aliased, on white: `pixels` wide and high, RGBA (opaque,
+/// so premultiplied or not alike).
+pub(crate) fn rgba(svg: &str, pixels: (u32, u32)) -> Result<Vec<u8>, DrawError> {
+    let tree = tree(svg)?;
+    let (w, h) = pixels;
+    let mut map = resvg::tiny_skia::Pixmap::new(w, h)
+        .ok_or_else(|| DrawError(format!("a {w} x {h} pixel image")))?;
+    map.fill(resvg::tiny_skia::Color::WHITE);
+    let size = tree.size();
+    let scale =
+        resvg::tiny_skia::Transform::from_scale(w as f32 / size.width(), h as f32 / size.height());
+    resvg::render(&tree, scale, &mut map.as_mut());
+    Ok(map.take())
 }
 
 /// Sorts, in place, every run of dictionary entries `/name N 0 R` (one a line, the same indent,
