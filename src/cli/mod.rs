@@ -3,6 +3,7 @@
 //! Only this module (compiled into the binary, never the library) prints or reads the terminal.
 
 mod analyze;
+mod animate;
 mod bode;
 mod check;
 mod control;
@@ -68,6 +69,9 @@ enum Command {
     /// The time response of the linear model at a speed (cases A, B, C), exact, as a table (CSV, JSON
     /// or Arrow, on standard output or into --out)
     Simulate(simulate::Args),
+    /// A run of the nonlinear bicycle (the flags of `simulate`) as an animation: a 3-D view of the
+    /// four bodies with the contacts' tracks, as an animated GIF or numbered SVG or PNG frames
+    Animate(animate::Args),
     /// Write a bike file in another description or format: TOML, JBike6's JBini .m, BicycleParameters
     /// .txt (on standard output or into --out)
     Convert(ConvertArgs),
@@ -153,6 +157,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Eig(args) => eig::run(args),
         Command::Control(args) => control::run(args),
         Command::Simulate(args) => simulate::run(args),
+        Command::Animate(args) => animate::run(args),
         Command::Convert(args) => convert(args),
         Command::Design(args) => design::run(args),
         Command::Run(args) => study::run(args),

@@ -1,5 +1,6 @@
 //! The integration tests: one binary (matklad), one module per subject.
 
+mod animate;
 mod architecture;
 mod benchmark;
 mod bicycleparameters;
