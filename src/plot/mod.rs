@@ -16,6 +16,8 @@
 //!   the results table (a sampled study's picture).
 //! - [`nonlinear_check`]: the seed's check of the nonlinear equations, their eigenvalues at upright
 //!   straight-ahead motion against the linear equations' over speed, and the difference.
+//! - [`animate`]: a run of the nonlinear bicycle as an animated GIF or numbered SVG or PNG frames, a
+//!   3-D view of the four bodies with the contact points' tracks (JBike6's animated simulations).
 //!
 //! The format follows the output file's extension (`.png`, `.svg` or `.pdf`, see [`Format`]). Text is
 //! drawn with a TrueType font ([`Font`]): the caller's file if given, else DejaVu Sans, embedded in
@@ -35,6 +37,7 @@
 //! 2-D or 3-D chart); `contour` (marching squares and round levels). Each figure draws itself in named
 //! steps on its frame.
 
+pub mod animate;
 mod canvas;
 mod contour;
 pub mod control;
