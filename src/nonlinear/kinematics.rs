@@ -131,12 +131,21 @@ impl Geometry {
     /// `front_contact.z` from the bottom rows of the frames' axes alone, for the pitch's Newton
     /// iterations.
     pub fn front_height<T: Smooth>(&self, phi: T, theta: T, delta: T) -> T {
-        let (sp, cp) = phi.sin_cos();
+        let steer = M3::rotation(self.axis, delta.sin_cos());
+        self.front_height_at(phi.sin_cos(), &steer, theta)
+    }
+
+    /// [`Geometry::front_height`] from the roll's sine and cosine and the steer's rotation, which
+    /// the pitch's Newton iterations do not change.
+    pub fn front_height_at<T: Smooth>(&self, (sp, cp): (T, T), steer: &M3<T>, theta: T) -> T {
         let (st, ct) = theta.sin_cos();
         // The bottom row of Rx(φ) Ry(θ), then of that times the steer rotation.
         let b = V3::new(-(cp * st), sp, cp * ct);
-        let r = M3::rotation(self.axis, delta.sin_cos());
-        let h = V3([r.col(0).dot(b), r.col(1).dot(b), r.col(2).dot(b)]);
+        let h = V3([
+            steer.col(0).dot(b),
+            steer.col(1).dot(b),
+            steer.col(2).dot(b),
+        ]);
         let dot = |row: V3<T>, a: [f64; 3]| row.0[0] * a[0] + row.0[1] * a[1] + row.0[2] * a[2];
         let centre = -(cp * self.r_r) + dot(b, self.joint_offset) + dot(h, self.f_offset);
         let s = h.0[1];
@@ -195,7 +204,11 @@ impl Geometry {
             ex,
         ];
         let on = |base: &Columns<T>, w: &Columns<T>, arm: V3<T>| -> Columns<T> {
-            std::array::from_fn(|j| base[j] + w[j].cross(arm))
+            let mut c = *base;
+            for j in 0..5 {
+                c[j] = base[j] + w[j].cross(arm);
+            }
+            c
         };
         let v_b = on(&v_rc, &w_b, p.centre[1] - rc);
         let v_s = on(&v_rc, &w_b, p.joint - rc);
@@ -205,9 +218,13 @@ impl Geometry {
         // No lateral slip (along the axle's horizontal part) and no vertical motion at the front
         // contact: two equations for ψ̇ and θ̇.
         let ya = p.front_axle.0;
-        let lat: [T; 5] =
-            std::array::from_fn(|j| ya[0] * w_contact[j].0[0] + ya[1] * w_contact[j].0[1]);
-        let ver: [T; 5] = std::array::from_fn(|j| w_contact[j].0[2]);
+        let mut lat = [T::cst(0.0); 5];
+        let mut ver = lat;
+        for j in 0..5 {
+            let [x, y, z] = w_contact[j].0;
+            lat[j] = ya[0] * x + ya[1] * y;
+            ver[j] = z;
+        }
         let det = lat[0] * ver[1] - lat[1] * ver[0];
         let size = lat
             .iter()
@@ -226,7 +243,12 @@ impl Geometry {
             rates[2 + k][k] = T::cst(1.0);
         }
         let reduce = |c: &Columns<T>| -> [V3<T>; 3] {
-            std::array::from_fn(|k| (0..5).fold(V3::zero(), |s, j| s + c[j].scale(rates[j][k])))
+            let mut out = [V3::zero(); 3];
+            for (k, o) in out.iter_mut().enumerate() {
+                // ψ̇ and θ̇ by their coefficients; the independent speeds' own column has 1.
+                *o = c[0].scale(rates[0][k]) + c[1].scale(rates[1][k]) + c[2 + k];
+            }
+            out
         };
         let contact = reduce(&w_contact);
         // The front wheel spins so that its material contact point is at rest along its line.

@@ -127,12 +127,12 @@ impl Whipple {
         let (p, d) = (phi.re(), delta.re());
         let mut theta = 0.0f64;
         let mut close = false;
+        let fixed = |x: f64| Tangent::new(x, 0.0);
+        let (sp, cp) = p.sin_cos();
+        let steer = vec3::M3::rotation(g.axis, d.sin_cos());
+        let steer = vec3::M3(steer.0.map(|r| r.map(fixed)));
         for _ in 0..NEWTON_STEPS {
-            let z = g.front_height(
-                Tangent::new(p, 0.0),
-                Tangent::new(theta, 1.0),
-                Tangent::new(d, 0.0),
-            );
+            let z = g.front_height_at((fixed(sp), fixed(cp)), &steer, Tangent::new(theta, 1.0));
             let step = z.v / z.d;
             if !step.is_finite() {
                 return Err(Lost::NoPitch);
@@ -181,6 +181,25 @@ impl Whipple {
         }
     }
 
+    /// The inertia tensors of the bodies about their mass centres at `pose`, in Y's axes.
+    fn tensors<T: Smooth>(&self, pose: &Pose<T>) -> [vec3::M3<T>; 4] {
+        let g = &self.geometry;
+        let wheel = |[diametral, polar]: [f64; 2], a: V3<T>| {
+            let k = polar - diametral;
+            let entry = |i: usize, j: usize| {
+                let e = a.0[i] * a.0[j] * k;
+                if i == j { e + T::cst(diametral) } else { e }
+            };
+            vec3::M3([0, 1, 2].map(|i| [entry(i, 0), entry(i, 1), entry(i, 2)]))
+        };
+        [
+            wheel(g.rear_wheel, pose.rear_axle),
+            pose.rear_axes.congruence(&g.rear_body),
+            pose.front_axes.congruence(&g.front_body),
+            wheel(g.front_wheel, pose.front_axle),
+        ]
+    }
+
     /// The motion at roll φ, steer δ, independent speeds u = (φ̇, δ̇, v) under `torques`.
     pub fn motion<T: Smooth>(
         &self,
@@ -214,6 +233,7 @@ impl Whipple {
         let tpart: Partials<Tangent<T>> = g.partials(&tpose).ok_or(Lost::Singular)?;
         let pose = tpose.value();
         let part = tpart.value();
+        let tensors = self.tensors(&pose);
         let rates: [T; 5] = part.rates.map(|row| dot3(&row, &u));
         let ut = u.map(|x| Tangent::new(x, T::cst(0.0)));
         let yaw = V3::new(T::cst(0.0), T::cst(0.0), rates[0]);
@@ -230,10 +250,11 @@ impl Whipple {
             let (w, dw) = split(combine(&tpart.angular[body], &ut));
             let a0 = dv + yaw.cross(v);
             let alpha0 = dw + yaw.cross(w);
-            let iw = self.inertia(&pose, body, w);
-            let torque = self.inertia(&pose, body, alpha0) + w.cross(iw);
+            let tensor = &tensors[body];
+            let iw = tensor.apply(w);
+            let torque = tensor.apply(alpha0) + w.cross(iw);
             let gravity_less_a0 = (V3::cst([0.0, 0.0, g.g]) - a0) * m;
-            let iws = part.angular[body].map(|wk| self.inertia(&pose, body, wk));
+            let iws = part.angular[body].map(|wk| tensor.apply(wk));
             for k in 0..3 {
                 let (vk, wk) = (part.linear[body][k], part.angular[body][k]);
                 force[k] = force[k] + vk.dot(gravity_less_a0) - wk.dot(torque);
@@ -265,6 +286,7 @@ impl Whipple {
             bodies,
             mass,
             generalized,
+            tensors,
         })
     }
 
@@ -320,10 +342,10 @@ impl Whipple {
             let a = b.a0 + combine(&d.part.linear[body], &d.motion.accel);
             let alpha = b.alpha0 + combine(&d.part.angular[body], &d.motion.accel);
             let m = g.mass[body];
-            let iw = self.inertia(&d.pose, body, b.omega);
+            let iw = d.tensors[body].apply(b.omega);
             moment = moment
                 + d.pose.centre[body].cross((a - ez * g.g) * m)
-                + self.inertia(&d.pose, body, alpha)
+                + d.tensors[body].apply(alpha)
                 + b.omega.cross(iw);
             weight_less_ma += m * (g.g - a.0[2]);
         }
@@ -388,6 +410,7 @@ struct Dynamics<T> {
     bodies: [Body<T>; 4],
     mass: [[T; 3]; 3],
     generalized: [[T; 3]; 2],
+    tensors: [vec3::M3<T>; 4],
 }
 
 /// A tangent vector's values and derivatives.

@@ -19,7 +19,7 @@ impl<T: Smooth> V3<T> {
     /// A constant vector.
     #[inline(always)]
     pub fn cst(a: [f64; 3]) -> Self {
-        V3(a.map(T::cst))
+        V3([T::cst(a[0]), T::cst(a[1]), T::cst(a[2])])
     }
 
     /// The zero vector.
@@ -47,7 +47,8 @@ impl<T: Smooth> V3<T> {
     /// The product with a number.
     #[inline(always)]
     pub fn scale(self, k: T) -> Self {
-        V3(self.0.map(|x| x * k))
+        let [a, b, c] = self.0;
+        V3([a * k, b * k, c * k])
     }
 
     /// The components' values.
@@ -80,7 +81,8 @@ impl<T: Smooth> Neg for V3<T> {
     type Output = Self;
     #[inline(always)]
     fn neg(self) -> Self {
-        V3(self.0.map(|x| -x))
+        let [a, b, c] = self.0;
+        V3([-a, -b, -c])
     }
 }
 
@@ -88,7 +90,8 @@ impl<T: Smooth> Mul<f64> for V3<T> {
     type Output = Self;
     #[inline(always)]
     fn mul(self, k: f64) -> Self {
-        V3(self.0.map(|x| x * k))
+        let [a, b, c] = self.0;
+        V3([a * k, b * k, c * k])
     }
 }
 
@@ -111,19 +114,24 @@ impl<T: Smooth> M3<T> {
     /// The matrix times a vector.
     #[inline(always)]
     pub fn apply(&self, v: V3<T>) -> V3<T> {
-        V3(self.0.map(|r| V3(r).dot(v)))
+        let [r0, r1, r2] = self.0;
+        V3([V3(r0).dot(v), V3(r1).dot(v), V3(r2).dot(v)])
     }
 
     /// The matrix times a constant vector.
     #[inline(always)]
     pub fn apply_cst(&self, v: [f64; 3]) -> V3<T> {
-        V3(self.0.map(|[a, b, c]| a * v[0] + b * v[1] + c * v[2]))
+        let row = |[a, b, c]: [T; 3]| a * v[0] + b * v[1] + c * v[2];
+        let [r0, r1, r2] = self.0;
+        V3([row(r0), row(r1), row(r2)])
     }
 
     /// The product `self · o`.
     pub fn mul(&self, o: &Self) -> Self {
-        let cols = [o.col(0), o.col(1), o.col(2)];
-        M3(self.0.map(|r| cols.map(|c| V3(r).dot(c))))
+        let (c0, c1, c2) = (o.col(0), o.col(1), o.col(2));
+        let row = |r: [T; 3]| [V3(r).dot(c0), V3(r).dot(c1), V3(r).dot(c2)];
+        let [r0, r1, r2] = self.0;
+        M3([row(r0), row(r1), row(r2)])
     }
 
     /// `self · a · selfᵀ` for a constant symmetric `a`: an inertia tensor of body axes `self`
