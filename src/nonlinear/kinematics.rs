@@ -195,7 +195,8 @@ impl Geometry {
             .iter()
             .chain(&ver)
             .fold(0.0f64, |m, x| m.max(x.re().abs()));
-        if !(det.re().abs() > SINGULAR * size * size) {
+        let d = det.re().abs();
+        if d.is_nan() || d <= SINGULAR * size * size {
             return None;
         }
         let mut rates = [[T::cst(0.0); 3]; 5];

@@ -120,6 +120,13 @@ impl Whipple {
             let z = p.front_contact.0[2];
             (z.v, z.d)
         };
+        // The height's rounding level: a few ulps of the lengths it adds up. Where the height
+        // changes slowly with the pitch (a bike leaning 1.45 rad has dz/dθ ≈ 0.14 m), that noise
+        // makes the steps bounce at 1.4e-15 rad for ever, above any tolerance on the step: the
+        // pitch is then as good as f64 makes it.
+        let norm = |v: [f64; 3]| v.iter().map(|x| x * x).sum::<f64>().sqrt();
+        let scale = g.r_r + g.r_f + norm(g.joint_offset) + norm(g.f_offset);
+        let floor = 8.0 * f64::EPSILON * scale;
         let mut theta = 0.0f64;
         let mut done = false;
         for _ in 0..NEWTON_STEPS {
@@ -129,7 +136,7 @@ impl Whipple {
                 return Err(Lost::NoPitch);
             }
             theta -= step;
-            if step.abs() <= 1e-15 * (1.0 + theta.abs()) {
+            if step.abs() <= 1e-15 * (1.0 + theta.abs()) || z.abs() <= floor {
                 done = true;
                 break;
             }
