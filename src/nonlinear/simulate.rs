@@ -9,13 +9,19 @@
 //! step that reaches past it and shrinks its step onto the boundary until the step underflows,
 //! which gives the time of the fall to a few units in the last place. No sample past it is kept, so
 //! no sample is NaN.
+//!
+//! The samples are at t_k = k·DT, as the linear responses' are: ode_solvers' dense output adds DT
+//! up (k rounding errors by the k-th sample) and gives the sample at T from whichever step took the
+//! one before it (an extrapolation where that step ends before T), so the sample at T is the
+//! accepted state there and every other is moved onto k·DT by its rate ([`MAX_STEP`] says why the
+//! steps are bounded).
 
 use super::{Lost, Torques, Whipple, combine};
-use crate::control::simulate::{Simulation, Torque};
+use crate::control::simulate::{Sample, Simulation, Torque};
 use crate::nonlinear::{FRONT_WHEEL, REAR_WHEEL};
-use ode_solvers::dop_shared::IntegrationError;
+use ode_solvers::dop_shared::{IntegrationError, OutputType};
 use ode_solvers::{Dop853, SVector, System};
-use std::cell::Cell;
+use std::cell::{Cell, RefCell};
 use std::f64::consts::FRAC_PI_2;
 
 /// The integrated state: x, y (m, the rear contact point), yaw, roll, steer, the rear and the
@@ -156,7 +162,7 @@ impl Inputs {
 pub fn derivative(model: &Whipple, y: &State, inputs: &Inputs) -> Result<State, Fall> {
     use index::*;
     let (phi, delta) = (y[ROLL], y[STEER]);
-    if !(phi.abs() < FRAC_PI_2) {
+    if phi.is_nan() || phi.abs() >= FRAC_PI_2 {
         return Err(Fall::Roll);
     }
     let u = [y[ROLL_RATE], y[STEER_RATE], y[SPEED]];
@@ -186,18 +192,75 @@ pub fn derivative(model: &Whipple, y: &State, inputs: &Inputs) -> Result<State, 
 struct Rhs<'a> {
     model: &'a Whipple,
     inputs: Inputs,
-    fall: &'a Cell<Option<Fall>>,
+    track: &'a Track,
+}
+
+/// One evaluation of the right-hand side: its time and state, whether it had a motion, and the
+/// fall where a finite state had none.
+#[derive(Clone, Copy)]
+struct Eval {
+    t: f64,
+    y: State,
+    ok: bool,
+    fall: Option<Fall>,
+}
+
+/// What the right-hand side saw: its evaluations since the last accepted step, the last accepted
+/// state, the fall an accepted step reached past, the counts.
+struct Track {
+    log: RefCell<Vec<Eval>>,
+    accepted: Cell<(f64, State)>,
+    past: Cell<Option<Fall>>,
+    evaluations: Cell<u32>,
+    steps: Cell<u32>,
+}
+
+impl Track {
+    /// The fall of the evaluations since the last accepted step: the last of a finite state (a
+    /// stage after a NaN one is NaN itself, and a roll of NaN is no fall to the roll).
+    fn fall(&self) -> Option<Fall> {
+        self.log.borrow().iter().rev().find_map(|e| e.fall)
+    }
 }
 
 impl System<f64, State> for Rhs<'_> {
-    fn system(&self, _t: f64, y: &State, dy: &mut State) {
-        match derivative(self.model, y, &self.inputs) {
-            Ok(d) => *dy = d,
+    fn system(&self, t: f64, y: &State, dy: &mut State) {
+        let tr = self.track;
+        tr.evaluations.set(tr.evaluations.get().saturating_add(1));
+        let (ok, fall) = match derivative(self.model, y, &self.inputs) {
+            Ok(d) => {
+                *dy = d;
+                (true, None)
+            }
             Err(f) => {
-                self.fall.set(Some(f));
                 dy.fill(f64::NAN);
+                (false, y.iter().all(|x| x.is_finite()).then_some(f))
+            }
+        };
+        tr.log.borrow_mut().push(Eval { t, y: *y, ok, fall });
+    }
+
+    /// Called after each accepted step ending at `x`. The integrator has evaluated its end there
+    /// (the FSAL stage: the accepted state) and then three stages inside it for the dense output.
+    /// A NaN of a rejected step is no fall; one at the accepted state or at those stages is (the
+    /// step reached past a boundary, and its samples would be NaN): the run stops, its last state
+    /// the previous step's.
+    fn solout(&mut self, x: f64, _y: &State, _dy: &State) -> bool {
+        let tr = self.track;
+        tr.steps.set(tr.steps.get().saturating_add(1));
+        let mut log = tr.log.borrow_mut();
+        let end = log.iter().rposition(|e| e.t == x);
+        if let Some(i) = end {
+            if log[i..].iter().all(|e| e.ok) {
+                tr.accepted.set((x, log[i].y));
+            } else {
+                let fall = log[i..].iter().find_map(|e| e.fall).unwrap_or(Fall::Roll);
+                tr.past.set(Some(fall));
+                return true;
             }
         }
+        log.clear();
+        false
     }
 }
 
@@ -225,7 +288,8 @@ pub struct Run {
     pub states: Vec<State>,
     /// How it ended.
     pub end: End,
-    /// The state at the fall (or at the end).
+    /// The last accepted state of the integrator and its time: at the fall (the last instant
+    /// with a motion, to a few units in the last place), or at the duration itself.
     pub last: (f64, State),
     /// Right-hand sides evaluated.
     pub evaluations: u32,
@@ -233,6 +297,26 @@ pub struct Run {
     pub steps: u32,
     /// The inputs that acted.
     pub inputs: Inputs,
+}
+
+impl Run {
+    /// The samples as the linear responses give them: t, [φ, δ, φ̇, δ̇] and the torques acting.
+    pub fn samples(&self) -> Vec<Sample> {
+        use index::*;
+        self.t
+            .iter()
+            .zip(&self.states)
+            .map(|(&t, y)| {
+                let torques = self.inputs.at(y);
+                Sample {
+                    t,
+                    x: [y[ROLL], y[STEER], y[ROLL_RATE], y[STEER_RATE]],
+                    lean_torque: torques.lean,
+                    steer_torque: torques.steer,
+                }
+            })
+            .collect()
+    }
 }
 
 /// The initial state and the inputs of `sim` (the speed, the initial [φ, δ, φ̇, δ̇], torques and
@@ -281,7 +365,7 @@ pub fn start(model: &Whipple, sim: &Simulation) -> Result<(State, Inputs), Nonli
     y[index::ROLL_RATE] = phid;
     y[index::STEER_RATE] = deltad;
     y[index::SPEED] = sim.speed;
-    if !(phi.abs() < FRAC_PI_2) {
+    if phi.is_nan() || phi.abs() >= FRAC_PI_2 {
         return Err(NonlinearRunError::Start(Fall::Roll));
     }
     if lean_j != 0.0 || steer_j != 0.0 {
@@ -310,62 +394,135 @@ pub fn integrate(
     step: f64,
     tol: Tolerances,
 ) -> Result<Run, NonlinearRunError> {
-    let fall = Cell::new(None);
+    let track = Track {
+        log: RefCell::new(Vec::new()),
+        accepted: Cell::new((0.0, y0)),
+        past: Cell::new(None),
+        evaluations: Cell::new(0),
+        steps: Cell::new(0),
+    };
     let rhs = Rhs {
         model,
         inputs,
-        fall: &fall,
+        track: &track,
     };
-    let mut solver = Dop853::new(rhs, 0.0, duration, step, y0, tol.rtol, tol.atol);
+    // ode_solvers' defaults (Hairer's: safety 0.9, no PI term, step factors 1/0.333 to 6, 10^5
+    // steps, a stiffness test every 1000), and steps of at most MAX_STEP.
+    let mut solver = Dop853::from_param(
+        rhs,
+        0.0,
+        duration,
+        step,
+        y0,
+        tol.rtol,
+        tol.atol,
+        0.9,
+        0.0,
+        0.333,
+        6.0,
+        MAX_STEP.min(duration),
+        0.0,
+        100_000,
+        1000,
+        OutputType::Dense,
+    );
     let result = solver.integrate();
     let (t, states) = solver.results().get();
     let (mut t, mut states) = (t.clone(), states.clone());
-    let (end, last, stats) = match result {
-        Ok(stats) => {
-            // The dense output holds T itself where DT divides it; the end state is the last.
-            let last = (duration, *states.last().unwrap_or(&y0));
-            (End::Completed, last, Work::from(stats))
-        }
-        Err(IntegrationError::StepSizeUnderflow { x }) => {
-            let reason = fall.get().unwrap_or(Fall::Roll);
-            // Keep the samples up to the fall; the last accepted state is the fall's.
-            let keep = t.iter().take_while(|&&ti| ti <= x).count();
-            t.truncate(keep);
-            states.truncate(keep);
-            let last = (x, *states.last().unwrap_or(&y0));
-            (End::Fell { time: x, reason }, last, Work::default())
-        }
+    let last = track.accepted.get();
+    let end = match result {
+        // An accepted step that reached past a fall: the fall is within it, after the last
+        // accepted state (found only to within that step; the stages' NaNs make this rare).
+        Ok(_) => match track.past.get() {
+            Some(reason) => End::Fell {
+                time: last.0,
+                reason,
+            },
+            None => End::Completed,
+        },
+        // The step shrank onto a boundary where the right-hand side stops: a fall. Without a NaN
+        // since the last accepted step it is the integrator's own limit (a tolerance too fine for
+        // f64), not a fall.
+        Err(IntegrationError::StepSizeUnderflow { x }) => match track.fall() {
+            Some(reason) => End::Fell { time: x, reason },
+            None => {
+                return Err(NonlinearRunError::Integrator {
+                    time: x,
+                    reason:
+                        "the step size underflowed without a fall (are the tolerances too fine \
+                             for f64?)"
+                            .to_string(),
+                });
+            }
+        },
         Err(e) => {
             return Err(NonlinearRunError::Integrator {
-                time: t.last().copied().unwrap_or(0.0),
+                time: last.0,
                 reason: e.to_string(),
             });
         }
     };
+    match end {
+        End::Fell { time, .. } => {
+            // Keep the samples up to the last accepted state, the fall's.
+            let keep = t.iter().take_while(|&&ti| ti <= time).count();
+            t.truncate(keep);
+            states.truncate(keep);
+        }
+        End::Completed => {
+            // ode_solvers pushes the sample at T by its dense output of the step where the one
+            // before T was taken, which may end before T (an extrapolation; a whole run's, for
+            // DT = T): the sample at T is the accepted state there.
+            if let (Some(tl), Some(yl)) = (t.last_mut(), states.last_mut())
+                && (*tl - duration).abs() <= ENDPOINT
+            {
+                *tl = last.0;
+                *yl = last.1;
+            }
+        }
+    }
+    on_grid(&mut t, &mut states, step);
     Ok(Run {
         t,
         states,
         end,
         last,
-        evaluations: stats.evaluations,
-        steps: stats.steps,
+        evaluations: track.evaluations.get(),
+        steps: track.steps.get(),
         inputs,
     })
 }
 
-/// The integrator's counts.
-#[derive(Debug, Clone, Copy, Default)]
-struct Work {
-    evaluations: u32,
-    steps: u32,
-}
+/// The longest step (s). The dense output between a step's ends is not error-controlled: in a
+/// quiescent motion (a steady turn) DOP853 takes steps of 0.5 s whose ends are right to 1e-14
+/// while its samples inside are off by 4e-8 rad; with steps of at most 0.1 s they are right to
+/// 1e-15, at about twice the evaluations of the seed's weave.
+pub const MAX_STEP: f64 = 0.1;
 
-impl From<ode_solvers::dop_shared::Stats> for Work {
-    fn from(s: ode_solvers::dop_shared::Stats) -> Self {
-        Work {
-            evaluations: s.num_eval,
-            steps: s.accepted_steps,
-        }
+/// How near T ode_solvers takes a dense-output time for T itself (s).
+const ENDPOINT: f64 = 1e-9;
+
+/// Moves the samples from the times of ode_solvers' dense output, DT added up (k DT off by up to
+/// k rounding errors), onto t_k = k DT, the linear responses' times: each state moved by the
+/// difference times its rate from its neighbours (an error of the difference squared).
+fn on_grid(t: &mut [f64], states: &mut [State], step: f64) {
+    let n = t.len();
+    if n < 2 {
+        return;
+    }
+    let rate = |k: usize| {
+        let (a, b) = (k.saturating_sub(1), (k + 1).min(n - 1));
+        (states[b] - states[a]) / (t[b] - t[a])
+    };
+    let moved: Vec<(f64, State)> = (0..n)
+        .map(|k| {
+            let tk = k as f64 * step;
+            (tk, states[k] + rate(k) * (tk - t[k]))
+        })
+        .collect();
+    for (k, (tk, y)) in moved.into_iter().enumerate() {
+        t[k] = tk;
+        states[k] = y;
     }
 }
 
