@@ -65,8 +65,9 @@ enum Command {
     /// The control view of one bike at a speed: state space, transfer function, poles, zeros, weave
     /// (text or JSON on standard output; --bode: a table in text, CSV, JSON or Arrow)
     Control(control::Args),
-    /// The time response of the linear model at a speed (cases A, B, C), exact, as a table (CSV, JSON
-    /// or Arrow, on standard output or into --out)
+    /// The time response at a speed of the linear model (cases A, B, C), exact, or with --model
+    /// nonlinear of the nonlinear one (cases B, C) up to any fall, as a table (CSV, JSON or Arrow, on
+    /// standard output or into --out)
     Simulate(simulate::Args),
     /// Write a bike file in another description or format: TOML, JBike6's JBini .m, BicycleParameters
     /// .txt (on standard output or into --out)

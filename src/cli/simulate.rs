@@ -1,5 +1,8 @@
-//! `whipple simulate`: the time response of the linear model of one bike at one speed (the seed's
-//! integration cases A, B, C), exact from the matrix exponential, as a table (CSV, JSON, Arrow).
+//! `whipple simulate`: the time response of one bike at one speed as a table (CSV, JSON, Arrow):
+//! of the linear model (the seed's integration cases A, B, C), exact from the matrix exponential,
+//! or with `--model nonlinear` of the nonlinear Whipple bicycle (cases B and C, integrated by
+//! DOP853), whose table has the linear one's columns first and the rest of its state, energy,
+//! constraint residuals and normal forces after them, and ends at a fall.
 
 use super::format::parse_speed;
 use anyhow::{Context, Result, anyhow};
@@ -10,8 +13,13 @@ use std::collections::HashMap;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
+use whipple::benchmark::Benchmark;
 use whipple::control::simulate::{Case, Response, ResponseError, Sample, Simulation, Torque};
 use whipple::linear::Matrices;
+use whipple::nonlinear::Whipple;
+use whipple::nonlinear::simulate::{
+    End, Fall, NonlinearRunError, Run, State, Tolerances, derived, index, simulate,
+};
 use whipple::output::ipc::IpcFileWriter;
 
 /// The simulation flags, shared with `plot simulate`.
@@ -41,6 +49,24 @@ pub struct SimArgs {
     /// The sample step DT (s): samples at 0, DT, 2 DT, … up to T (at most 10^7 samples)
     #[arg(long, value_name = "DT", value_parser = parse_positive)]
     pub step: f64,
+    /// The nonlinear model's integrator (DOP853): its relative tolerance, on every component of the
+    /// state (--model nonlinear only) [default: 1e-12]
+    #[arg(long, value_name = "RTOL", value_parser = parse_tolerance)]
+    pub rtol: Option<f64>,
+    /// The nonlinear model's integrator (DOP853): its absolute tolerance, in the state's units (rad,
+    /// rad/s, m, m/s) (--model nonlinear only) [default: 1e-12]
+    #[arg(long, value_name = "ATOL", value_parser = parse_tolerance)]
+    pub atol: Option<f64>,
+}
+
+/// The model a response is of.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Model {
+    /// The linear model (Meijaard et al. 2007), exact from the matrix exponential
+    Linear,
+    /// The nonlinear Whipple bicycle (Kane's method), integrated by DOP853 to --rtol and --atol;
+    /// a fall (|lean| reaching π/2, a wheel leaving the ground) ends the table
+    Nonlinear,
 }
 
 #[derive(Debug, clap::Args)]
@@ -56,6 +82,9 @@ pub struct Args {
     edits: super::input::Edits,
     #[command(flatten)]
     sim: SimArgs,
+    /// The model simulated
+    #[arg(long, value_enum, default_value_t = Model::Linear)]
+    model: Model,
     /// Output format
     #[arg(short = 'f', long, value_enum, default_value_t = Format::Csv)]
     format: Format,
@@ -81,6 +110,19 @@ fn parse_f64(s: &str, what: &str) -> Result<f64, String> {
         .map_err(|_| format!("{what} `{s}` is not a number"))?;
     if !x.is_finite() {
         return Err(format!("{what} `{s}` must be a finite number"));
+    }
+    Ok(x)
+}
+
+/// The largest tolerance taken: a relative error of 1 is no error control.
+const MAX_TOLERANCE: f64 = 0.1;
+
+fn parse_tolerance(s: &str) -> Result<f64, String> {
+    let x = parse_f64(s, "the tolerance")?;
+    if !(x > 0.0 && x <= MAX_TOLERANCE) {
+        return Err(format!(
+            "the tolerance `{s}` must be greater than 0 and at most {MAX_TOLERANCE}"
+        ));
     }
     Ok(x)
 }
@@ -211,6 +253,111 @@ impl SimArgs {
         })?;
         Ok((sim, response))
     }
+
+    /// The integrator's tolerances: `--rtol` and `--atol` for the nonlinear model, refused for the
+    /// linear one (exact, nothing to tolerate).
+    pub fn tolerances(&self, nonlinear: bool) -> Result<Tolerances> {
+        if !nonlinear {
+            for (flag, x) in [("--rtol", self.rtol), ("--atol", self.atol)] {
+                if let Some(x) = x {
+                    anyhow::bail!(
+                        "{flag} {x:e}: the tolerances are the nonlinear integrator's; the linear model \
+                         is exact (the matrix exponential) and takes none: give --model nonlinear, or \
+                         leave out {flag}"
+                    );
+                }
+            }
+        }
+        Ok(Tolerances {
+            rtol: self.rtol.unwrap_or(Tolerances::FINE.rtol),
+            atol: self.atol.unwrap_or(Tolerances::FINE.atol),
+        })
+    }
+
+    /// Refuses case A for the nonlinear model, before the linear checks (which would take it).
+    pub fn check_nonlinear(&self) -> Result<()> {
+        if let Some(d) = self.steer_angle {
+            anyhow::bail!(
+                "--steer-angle step:{d} with --model nonlinear: {}",
+                NonlinearRunError::CaseA
+            );
+        }
+        Ok(())
+    }
+
+    /// The nonlinear run of `sim` (checked by [`SimArgs::prepare`]) on the bike `b`.
+    pub fn nonlinear(&self, b: &Benchmark, sim: &Simulation) -> Result<(Whipple, Run)> {
+        let model = Whipple::new(b);
+        let tol = self.tolerances(true)?;
+        let initial = || {
+            let shown: Vec<String> = INITIAL_KEYS
+                .iter()
+                .zip(self.initial)
+                .filter(|(_, x)| *x != 0.0)
+                .map(|(k, x)| format!("{k}={x}"))
+                .collect();
+            if shown.is_empty() {
+                "lean=0".to_string()
+            } else {
+                shown.join(",")
+            }
+        };
+        let run = simulate(&model, sim, tol).map_err(|e| match e {
+            NonlinearRunError::Start(Fall::Roll) => anyhow!(
+                "--initial lean={} with --model nonlinear: the lean must be within ±π/2 \
+                 (|lean| < {} rad); at ±π/2 the bike lies on the ground",
+                self.initial[0],
+                std::f64::consts::FRAC_PI_2
+            ),
+            NonlinearRunError::Start(f) => anyhow!(
+                "--initial {} --speed {} with --model nonlinear: the initial state (after any \
+                 impulse) must have a motion with both wheels on the ground; here {f}",
+                initial(),
+                self.speed
+            ),
+            NonlinearRunError::Integrator { .. } => {
+                anyhow!(
+                    "--rtol {:e} --atol {:e}: {e} (where the bike is about to fall with its wheels \
+                     nearly flat, its speeds grow without bound and rounding may keep the \
+                     integrator from these tolerances: a larger --rtol and --atol, e.g. 1e-9, \
+                     reach the fall)",
+                    tol.rtol,
+                    tol.atol
+                )
+            }
+            e => anyhow!("{e}"),
+        })?;
+        Ok((model, run))
+    }
+}
+
+/// What a run's end says: `None` where it completed, else the note of its fall (`what`: the
+/// table, the response drawn).
+pub fn fall_note(run: &Run, what: &str) -> Option<String> {
+    let End::Fell { time, reason } = run.end else {
+        return None;
+    };
+    let last = match run.t.last() {
+        // As the table has it, less the rounding of k·DT (41 × 0.005 = 0.20500000000000002).
+        Some(t) => format!(
+            "its last sample before it, t = {} s",
+            (t * 1e12).round() / 1e12
+        ),
+        None => "no sample".to_string(),
+    };
+    Some(format!(
+        "the bike fell at t = {time:.4} s: {reason}; {what} ends at {last}"
+    ))
+}
+
+/// The fall's reason in a few words, for a figure's label.
+pub fn fall_short(reason: Fall) -> &'static str {
+    match reason {
+        Fall::Roll => "the roll reached ±π/2",
+        Fall::RearLifts => "the rear wheel lifted",
+        Fall::FrontLifts => "the front wheel lifted",
+        Fall::Lost(_) => "no ground contact",
+    }
 }
 
 /// The subtitle of `plot simulate`: the speed, the case and its input, the initial state.
@@ -286,6 +433,152 @@ pub fn columns(sim: &Simulation) -> Vec<(&'static str, &'static str, &'static st
     c
 }
 
+/// The nonlinear table's columns after the linear ones: name, unit, description.
+const NONLINEAR_COLUMNS: [(&str, &str, &str); 12] = [
+    (
+        "x",
+        "m",
+        "the rear contact point along the ground's x axis (forward at t = 0)",
+    ),
+    (
+        "y",
+        "m",
+        "the rear contact point along the ground's y axis (right at t = 0)",
+    ),
+    (
+        "yaw",
+        "rad",
+        "yaw: the heading of the rear wheel's line on the ground from x, positive to the right",
+    ),
+    (
+        "pitch",
+        "rad",
+        "the rear frame's pitch, positive nose up (0 upright and straight ahead), from the front wheel on the ground",
+    ),
+    (
+        "rear_wheel",
+        "rad",
+        "the rear wheel's angle relative to the rear frame",
+    ),
+    (
+        "front_wheel",
+        "rad",
+        "the front wheel's angle relative to the front frame",
+    ),
+    (
+        "speed",
+        "m/s",
+        "the rear contact point's speed along its line",
+    ),
+    (
+        "energy",
+        "J",
+        "total energy: kinetic plus gravitational, zero height at the ground",
+    ),
+    (
+        "holonomic_residual",
+        "m",
+        "the front contact point's distance from the ground (0 but for rounding)",
+    ),
+    (
+        "nonholonomic_residual",
+        "m/s",
+        "the largest velocity component of a wheel's contact point that rolling without slip makes 0",
+    ),
+    (
+        "normal_rear",
+        "N",
+        "the ground's normal force on the rear wheel, positive pushing up",
+    ),
+    (
+        "normal_front",
+        "N",
+        "the ground's normal force on the front wheel, positive pushing up",
+    ),
+];
+
+/// The nonlinear table's columns: the linear table's (cases B, C), then the rest of the state and
+/// what a sample reports beyond it.
+pub fn nonlinear_columns(sim: &Simulation) -> Vec<(&'static str, &'static str, &'static str)> {
+    let mut c = columns(sim);
+    c.extend(NONLINEAR_COLUMNS);
+    c
+}
+
+/// The nonlinear row of state `y` at `t` into `row` (the columns of [`nonlinear_columns`]; `lean`
+/// whether the table has `T_phi`).
+fn nonlinear_row(
+    model: &Whipple,
+    run: &Run,
+    t: f64,
+    y: &State,
+    lean: bool,
+    row: &mut Vec<f64>,
+) -> Result<()> {
+    use index::*;
+    let d = derived(model, y, &run.inputs)
+        .map_err(|e| anyhow!("the nonlinear state at t = {t} s has no motion: {e}"))?;
+    row.clear();
+    row.extend([
+        t,
+        y[ROLL],
+        y[STEER],
+        y[ROLL_RATE],
+        y[STEER_RATE],
+        d.torques.steer,
+    ]);
+    if lean {
+        row.push(d.torques.lean);
+    }
+    row.extend([
+        y[X],
+        y[Y],
+        y[YAW],
+        d.pitch,
+        y[REAR_WHEEL],
+        y[FRONT_WHEEL],
+        y[SPEED],
+        d.energy,
+        d.holonomic,
+        d.nonholonomic,
+        d.normal[0],
+        d.normal[1],
+    ]);
+    for x in row.iter_mut() {
+        *x += 0.0;
+    }
+    Ok(())
+}
+
+/// The rows of a table, in order.
+enum Rows<'a> {
+    /// The linear response.
+    Linear(&'a Response),
+    /// A nonlinear run (T_phi a column where `lean`).
+    Nonlinear {
+        model: &'a Whipple,
+        run: &'a Run,
+        lean: bool,
+    },
+}
+
+impl Rows<'_> {
+    /// Calls `f` with each row's first `n` values, in order, stopping at its first error.
+    fn for_each(&self, n: usize, mut f: impl FnMut(&[f64]) -> Result<()>) -> Result<()> {
+        match self {
+            Rows::Linear(r) => r.for_each(|s| f(&values(s, n)[..n])).map_err(sink),
+            Rows::Nonlinear { model, run, lean } => {
+                let mut row = Vec::with_capacity(n);
+                for (t, y) in run.t.iter().zip(&run.states) {
+                    nonlinear_row(model, run, *t, y, *lean, &mut row)?;
+                    f(&row)?;
+                }
+                Ok(())
+            }
+        }
+    }
+}
+
 fn values(s: &Sample, n: usize) -> [f64; 7] {
     let v = [
         s.t,
@@ -305,27 +598,72 @@ const BATCH: usize = 65_536;
 pub fn run(mut args: Args) -> Result<()> {
     // Written whole or not at all: to a temporary name beside --out, renamed once complete.
     let out = args.out.take();
-    super::staged(out.as_deref(), |path| {
+    let fell = super::staged(out.as_deref(), |path| {
         args.out = path.map(Path::to_path_buf);
         run_to(args)
-    })
+    })?;
+    // A fall is a result, not an error: the table up to it is written, and this says so.
+    if let Some(note) = fell {
+        eprintln!("note: {note}");
+    }
+    Ok(())
 }
 
-fn run_to(args: Args) -> Result<()> {
+/// Writes the table; returns the note of a fall, if the nonlinear bike fell.
+fn run_to(args: Args) -> Result<Option<String>> {
     let bike = super::load_bike(&args.bike, args.rider.as_deref(), &args.edits)?;
-    let m = Matrices::from_benchmark(&bike.benchmark());
+    let b = bike.benchmark();
+    let m = Matrices::from_benchmark(&b);
     if args.format == Format::Arrow && args.out.is_none() {
         anyhow::bail!("`--format arrow` writes a binary file: give it with `--out FILE`");
     }
+    let nonlinear = args.model == Model::Nonlinear;
+    args.sim.tolerances(nonlinear)?;
+    if nonlinear {
+        args.sim.check_nonlinear()?;
+    }
     let (sim, response) = args.sim.prepare(&m)?;
-    let cols = columns(&sim);
+    let name = args.edits.titled(&bike.name);
+    let mut fell = None;
+    let owned;
+    let (rows, cols, schema) = if nonlinear {
+        owned = args.sim.nonlinear(&b, &sim)?;
+        let (model, run) = (&owned.0, &owned.1);
+        fell = fall_note(run, "the table");
+        let cols = nonlinear_columns(&sim);
+        let mut schema = metadata(&name, &sim);
+        schema.extend(nonlinear_metadata(run, args.sim.tolerances(true)?));
+        let rows = Rows::Nonlinear {
+            model,
+            run,
+            lean: sim.lean_torque.is_some(),
+        };
+        (rows, cols, schema)
+    } else {
+        (
+            Rows::Linear(&response),
+            columns(&sim),
+            metadata(&name, &sim),
+        )
+    };
+    write(&args, &rows, &cols, schema)?;
+    Ok(fell)
+}
+
+/// Writes the table of `rows` in the format and to the place `args` ask.
+fn write(
+    args: &Args,
+    rows: &Rows,
+    cols: &[(&str, &str, &str)],
+    meta: HashMap<String, String>,
+) -> Result<()> {
     let n = cols.len();
     let target = match &args.out {
         Some(path) => path.display().to_string(),
         None => "to standard output".to_string(),
     };
     if let (Format::Arrow, Some(path)) = (args.format, &args.out) {
-        let schema = schema(&cols, &args.edits.titled(&bike.name), &sim);
+        let schema = schema(cols, meta);
         let mut w = IpcFileWriter::create(path, &schema)?;
         let mut buf: Vec<Vec<f64>> = vec![Vec::with_capacity(BATCH); n];
         let flush = |buf: &mut Vec<Vec<f64>>, w: &mut IpcFileWriter| -> Result<()> {
@@ -336,17 +674,15 @@ fn run_to(args: Args) -> Result<()> {
             w.write(&RecordBatch::try_new(schema.clone(), arrays)?)?;
             Ok(())
         };
-        response
-            .for_each(|s| -> Result<()> {
-                for (c, x) in buf.iter_mut().zip(values(s, n)) {
-                    c.push(x);
-                }
-                if buf[0].len() == BATCH {
-                    flush(&mut buf, &mut w)?;
-                }
-                Ok(())
-            })
-            .map_err(sink)?;
+        rows.for_each(n, |row| -> Result<()> {
+            for (c, x) in buf.iter_mut().zip(row) {
+                c.push(*x);
+            }
+            if buf[0].len() == BATCH {
+                flush(&mut buf, &mut w)?;
+            }
+            Ok(())
+        })?;
         if !buf[0].is_empty() {
             flush(&mut buf, &mut w)?;
         }
@@ -360,7 +696,7 @@ fn run_to(args: Args) -> Result<()> {
         )),
         None => Box::new(std::io::BufWriter::new(std::io::stdout().lock())),
     };
-    write_text(&mut out, &response, &cols, args.format)
+    write_text(&mut out, rows, cols, args.format)
         .and_then(|()| Ok(out.flush()?))
         .with_context(|| format!("cannot write {target}"))
 }
@@ -374,7 +710,7 @@ fn sink(e: ResponseError<anyhow::Error>) -> anyhow::Error {
 
 fn write_text(
     out: &mut dyn Write,
-    response: &Response,
+    rows: &Rows,
     cols: &[(&str, &str, &str)],
     format: Format,
 ) -> Result<()> {
@@ -388,40 +724,74 @@ fn write_text(
         _ => out.write_all(b"[")?,
     }
     let mut first = true;
-    response
-        .for_each(|s| -> Result<()> {
-            line.clear();
-            let v = values(s, n);
-            if format == Format::Csv {
-                for (i, x) in v[..n].iter().enumerate() {
-                    if i > 0 {
-                        line.push(',');
-                    }
-                    line.push_str(&x.to_string());
+    rows.for_each(n, |v| -> Result<()> {
+        line.clear();
+        if format == Format::Csv {
+            for (i, x) in v.iter().enumerate() {
+                if i > 0 {
+                    line.push(',');
                 }
-                line.push('\n');
-            } else {
-                line.push_str(if first { "\n  {" } else { ",\n  {" });
-                for (i, (c, x)) in cols.iter().zip(v).enumerate() {
-                    if i > 0 {
-                        line.push_str(", ");
-                    }
-                    line.push_str(&format!("\"{}\": {}", c.0, serde_json::to_string(&x)?));
-                }
-                line.push('}');
+                line.push_str(&x.to_string());
             }
-            first = false;
-            out.write_all(line.as_bytes())?;
-            Ok(())
-        })
-        .map_err(sink)?;
+            line.push('\n');
+        } else {
+            line.push_str(if first { "\n  {" } else { ",\n  {" });
+            for (i, (c, x)) in cols.iter().zip(v).enumerate() {
+                if i > 0 {
+                    line.push_str(", ");
+                }
+                line.push_str(&format!("\"{}\": {}", c.0, serde_json::to_string(x)?));
+            }
+            line.push('}');
+        }
+        first = false;
+        out.write_all(line.as_bytes())?;
+        Ok(())
+    })?;
     if format == Format::Json {
         out.write_all(b"\n]\n")?;
     }
     Ok(())
 }
 
-fn schema(cols: &[(&str, &str, &str)], name: &str, sim: &Simulation) -> SchemaRef {
+/// The schema metadata of every table: the bike, the speed, the case, whipple's version.
+fn metadata(name: &str, sim: &Simulation) -> HashMap<String, String> {
+    let case = match sim.case() {
+        Case::A => "A",
+        Case::B => "B",
+        Case::C => "C",
+    };
+    HashMap::from([
+        ("bike".to_string(), name.to_string()),
+        ("speed".to_string(), sim.speed.to_string()),
+        ("case".to_string(), case.to_string()),
+        ("whipple".to_string(), env!("CARGO_PKG_VERSION").to_string()),
+    ])
+}
+
+/// The nonlinear table's metadata beyond [`metadata`]: the model, the tolerances, how the run
+/// ended (`completed`, or `fell` with `fall_time` in s and `fall_reason`).
+fn nonlinear_metadata(run: &Run, tol: Tolerances) -> HashMap<String, String> {
+    let mut m = HashMap::from([
+        ("model".to_string(), "nonlinear".to_string()),
+        ("integrator".to_string(), "DOP853 (ode_solvers)".to_string()),
+        ("rtol".to_string(), format!("{:e}", tol.rtol)),
+        ("atol".to_string(), format!("{:e}", tol.atol)),
+    ]);
+    match run.end {
+        End::Completed => {
+            m.insert("end".to_string(), "completed".to_string());
+        }
+        End::Fell { time, reason } => {
+            m.insert("end".to_string(), "fell".to_string());
+            m.insert("fall_time".to_string(), time.to_string());
+            m.insert("fall_reason".to_string(), reason.to_string());
+        }
+    }
+    m
+}
+
+fn schema(cols: &[(&str, &str, &str)], meta: HashMap<String, String>) -> SchemaRef {
     let fields: Vec<Field> = cols
         .iter()
         .map(|(c, unit, desc)| {
@@ -431,18 +801,5 @@ fn schema(cols: &[(&str, &str, &str)], name: &str, sim: &Simulation) -> SchemaRe
             ]))
         })
         .collect();
-    let case = match sim.case() {
-        Case::A => "A",
-        Case::B => "B",
-        Case::C => "C",
-    };
-    Arc::new(Schema::new_with_metadata(
-        fields,
-        HashMap::from([
-            ("bike".to_string(), name.to_string()),
-            ("speed".to_string(), sim.speed.to_string()),
-            ("case".to_string(), case.to_string()),
-            ("whipple".to_string(), env!("CARGO_PKG_VERSION").to_string()),
-        ]),
-    ))
+    Arc::new(Schema::new_with_metadata(fields, meta))
 }
