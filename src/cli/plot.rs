@@ -20,6 +20,7 @@ use clap::Subcommand;
 use std::path::{Path, PathBuf};
 use whipple::bike::Bike;
 use whipple::linear::Matrices;
+use whipple::nonlinear::simulate::End;
 use whipple::plot::{self, DiagramOptions, EigOptions, SpeedRange};
 
 #[derive(Debug, Subcommand)]
@@ -429,24 +430,63 @@ pub struct SimulateArgs {
     edits: Edits,
     #[command(flatten)]
     sim: super::simulate::SimArgs,
-    /// Also draw the lean and steer rates (dashed)
+    /// The model drawn: linear, nonlinear, or both overlaid (linear solid, nonlinear dashed)
+    #[arg(long, value_enum, default_value_t = PlotModel::Linear)]
+    model: PlotModel,
+    /// Also draw the lean and steer rates (dashed; in their own colours with --model both)
     #[arg(long)]
     rates: bool,
     #[command(flatten)]
     common: Common,
 }
 
+/// The models `plot simulate` draws.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum PlotModel {
+    /// The linear model, exact from the matrix exponential
+    Linear,
+    /// The nonlinear Whipple bicycle, integrated (a fall is marked)
+    Nonlinear,
+    /// Both, overlaid: the linear response solid, the nonlinear one dashed
+    Both,
+}
+
 fn simulate(args: SimulateArgs) -> Result<()> {
     let bike = super::load_bike(&args.bike, args.rider.as_deref(), &args.edits)?;
-    let m = Matrices::from_benchmark(&bike.benchmark());
+    let b = bike.benchmark();
+    let m = Matrices::from_benchmark(&b);
+    let (linear, nonlinear) = match args.model {
+        PlotModel::Linear => (true, false),
+        PlotModel::Nonlinear => (false, true),
+        PlotModel::Both => (true, true),
+    };
+    args.sim.tolerances(nonlinear)?;
+    if nonlinear {
+        args.sim.check_nonlinear()?;
+    }
     let (sim, response) = args.sim.prepare(&m)?;
-    let samples = response.samples()?;
+    let lin = if linear {
+        response.samples()?
+    } else {
+        Vec::new()
+    };
+    let run = if nonlinear {
+        Some(args.sim.nonlinear(&b, &sim)?.1)
+    } else {
+        None
+    };
+    let nl = run.as_ref().map(|r| r.samples()).unwrap_or_default();
     let out = args
         .common
         .out
         .clone()
         .unwrap_or_else(|| default_out(&args.bike, "simulate"));
     let mut sub = super::simulate::describe(&sim);
+    match args.model {
+        PlotModel::Linear => {}
+        PlotModel::Nonlinear => sub.insert_str(0, "nonlinear model,  "),
+        PlotModel::Both => sub.insert_str(0, "linear (solid) and nonlinear (dashed) models,  "),
+    }
     // The weave of the open loop at this speed, to read the picture against.
     if sim.case() != whipple::control::simulate::Case::A
         && sim.gain.is_none()
@@ -463,8 +503,37 @@ fn simulate(args: SimulateArgs) -> Result<()> {
         look: args.common.look(),
         font: args.common.font.clone(),
     };
+    let mut traces = Vec::new();
+    if linear {
+        traces.push(plot::Trace {
+            samples: &lin,
+            nonlinear: false,
+        });
+    }
+    if nonlinear {
+        traces.push(plot::Trace {
+            samples: &nl,
+            nonlinear: true,
+        });
+    }
+    let fall = run.as_ref().and_then(|r| match r.end {
+        End::Fell { time, reason } => Some(plot::FallMark {
+            time,
+            reason: super::simulate::fall_short(reason).to_string(),
+        }),
+        End::Completed => None,
+    });
     let title = args.edits.titled(&bike.name);
-    drawing(plot::simulate(&samples, &title, &sub, &opts, &out), &out)?;
+    drawing(
+        plot::simulate(&traces, fall.as_ref(), &title, &sub, &opts, &out),
+        &out,
+    )?;
+    if let Some(note) = run
+        .as_ref()
+        .and_then(|r| super::simulate::fall_note(r, "the nonlinear response drawn"))
+    {
+        eprintln!("note: {note}");
+    }
     super::out(&format!("{}\n", out.display()))
 }
 

@@ -60,7 +60,7 @@ pub use eig::{EigOptions, PlotInfo, SpeedRange, eig, eig_overlay, eig4};
 pub use error::{DrawError, FontProblem, PlotError};
 pub use font::{EMBEDDED_FONT, EMBEDDED_FONT_NAME, Font};
 pub use page::{Look, Size, Style, Title, Unit};
-pub use simulate::{SimulateOptions, simulate};
+pub use simulate::{FallMark, SimulateOptions, Trace, simulate};
 pub use text::{TextBox, text_box};
 
 pub(crate) use canvas::Backend;
