@@ -12,6 +12,7 @@ mod estimate;
 mod format;
 mod input;
 mod manual;
+mod nonlinear;
 mod plot;
 mod progress;
 mod shard;

@@ -519,7 +519,7 @@ fn simulate(args: SimulateArgs) -> Result<()> {
     let fall = run.as_ref().and_then(|r| match r.end {
         End::Fell { time, reason } => Some(plot::FallMark {
             time,
-            reason: super::simulate::fall_short(reason).to_string(),
+            reason: super::nonlinear::fall_short(reason).to_string(),
         }),
         End::Completed => None,
     });
@@ -530,7 +530,7 @@ fn simulate(args: SimulateArgs) -> Result<()> {
     )?;
     if let Some(note) = run
         .as_ref()
-        .and_then(|r| super::simulate::fall_note(r, "the nonlinear response drawn"))
+        .and_then(|r| super::nonlinear::fall_note(r, "the nonlinear response drawn"))
     {
         eprintln!("note: {note}");
     }
