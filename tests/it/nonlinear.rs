@@ -177,3 +177,280 @@ fn energy_is_conserved_and_the_constraints_hold() {
         "{worst:?}"
     );
 }
+
+// Time responses against the linear engine, a fall, a steady turn.
+
+use whipple::control::simulate::{Sample, Simulation, Torque};
+use whipple::nonlinear::simulate::{End, Fall, Tolerances, derivative, derived, index, simulate};
+
+/// The seed's kind of case: a lean rate `kick` (rad/s) at speed `v`, no input.
+fn kicked(v: f64, kick: f64, duration: f64, step: f64) -> Simulation {
+    Simulation {
+        speed: v,
+        initial: [0.0, 0.0, kick, 0.0],
+        duration,
+        step,
+        ..Default::default()
+    }
+}
+
+/// A small lean-rate kick at 4.6 m/s: the nonlinear lean is the linear one to third order in the
+/// kick, not second: the bicycle is symmetric (φ, δ → −φ, −δ), so φ is odd in the kick; the
+/// speed, even, changes at second order and acts back on φ at third. Measured over 10 s (tolerances
+/// 1e-14 and 1e-16, so that the integrator's error is far below the difference at 1e-4):
+/// max |φ_nl − φ_lin| = C₃ kick³ with C₃ = 0.16134 (for kicks 1e-2, 1e-3, 1e-4, within 0.02 %),
+/// so the ratio from 1e-3 to 1e-4 is 1000, not 100; the bound C kick² holds with C = 2e-4 for
+/// kicks up to 1e-3. The speed's change is 0.35174 kick² (m/s).
+#[test]
+fn a_small_kick_gives_the_linear_response_to_third_order() {
+    let (model, b) = model("benchmark.toml");
+    let m = Matrices::from_benchmark(&b);
+    let tol = Tolerances {
+        rtol: 1e-14,
+        atol: 1e-16,
+    };
+    let kicks = [1e-2, 1e-3, 1e-4];
+    let mut lean = Vec::new();
+    let mut speed = Vec::new();
+    for kick in kicks {
+        let sim = kicked(4.6, kick, 10.0, 0.01);
+        let lin = sim.prepare(&m).unwrap().samples().unwrap();
+        let run = simulate(&model, &sim, tol).unwrap();
+        assert_eq!(run.end, End::Completed);
+        let nl = run.samples();
+        assert_eq!(nl.len(), lin.len());
+        let mut worst = 0.0f64;
+        for (a, b) in lin.iter().zip(&nl) {
+            assert_eq!(a.t, b.t, "the samples' times are the linear ones");
+            worst = worst.max((a.x[0] - b.x[0]).abs());
+        }
+        lean.push(worst);
+        let dv = run
+            .states
+            .iter()
+            .map(|y| (y[index::SPEED] - 4.6).abs())
+            .fold(0.0, f64::max);
+        speed.push(dv);
+    }
+    eprintln!("max |dphi| {lean:?}, max |dv| {speed:?}");
+    for (k, (d, dv)) in kicks.iter().zip(lean.iter().zip(&speed)) {
+        let c3 = d / k.powi(3);
+        assert!((c3 - 0.16134).abs() < 1e-4, "kick {k}: C3 = {c3}");
+        let c2 = dv / k.powi(2);
+        assert!((c2 - 0.35174).abs() < 1e-4, "kick {k}: speed C2 = {c2}");
+    }
+    let ratio = lean[1] / lean[2];
+    assert!((ratio / 1000.0 - 1.0).abs() < 0.01, "ratio {ratio}");
+    for (k, d) in kicks.iter().zip(&lean).skip(1) {
+        assert!(*d <= 2e-4 * k * k, "kick {k}: {d} > 2e-4 kick²");
+    }
+    assert!((speed[1] / speed[2] / 100.0 - 1.0).abs() < 0.01);
+}
+
+/// The times where column `i` crosses 0 upwards, linearly interpolated, after `from`.
+fn up_crossings(s: &[Sample], i: usize, from: f64) -> Vec<f64> {
+    s.windows(2)
+        .filter(|w| w[0].t >= from && w[0].x[i] < 0.0 && w[1].x[i] >= 0.0)
+        .map(|w| w[0].t + (w[1].t - w[0].t) * (-w[0].x[i]) / (w[1].x[i] - w[0].x[i]))
+        .collect()
+}
+
+/// The weave's period (s) and the steer's lag behind the lean (degrees), measured from the zero
+/// crossings after `from` (as `tests/it/simulate.rs` measures the linear one).
+fn weave_of(s: &[Sample], from: f64) -> (f64, f64) {
+    let phi = up_crossings(s, 0, from);
+    let delta = up_crossings(s, 1, from);
+    let period = (phi[phi.len() - 1] - phi[0]) / (phi.len() - 1) as f64;
+    let lags: Vec<f64> = phi
+        .iter()
+        .filter_map(|&tp| {
+            delta
+                .iter()
+                .find(|&&td| td > tp)
+                .map(|td| (td - tp) / period * 360.0)
+        })
+        .filter(|l| *l < 180.0)
+        .collect();
+    (period, lags.iter().sum::<f64>() / lags.len() as f64)
+}
+
+/// The seed's 4.6 m/s example: the linear weave's period 1.6224 s and lag 14.90°, and the nonlinear
+/// response to a small kick (1e-3 rad/s, 40 s at DT = 1 ms, crossings after 15 s) has them: its
+/// measured period 1.6223876 s is the linear response's measured one less 5.5e-8 s (and the
+/// eigenvalue's 1.6223707 s to 2e-5 s, the measurement's own bias), its lag the linear one's to
+/// 2e-6°. The period falls as the kick squared, 0.055 s per (rad/s)²: by 5.5e-6 s at 1e-2,
+/// 5.5e-4 s at 0.1, and at the seed's own kick, 0.5 rad/s, the nonlinear weave is 1.6088 s and
+/// its lag 14.64°.
+#[test]
+fn the_weave_of_a_small_kick_at_4_6_m_s_is_the_linear_ones() {
+    let (model, b) = model("benchmark.toml");
+    let m = Matrices::from_benchmark(&b);
+    let w = whipple::control::weave(&m, 4.6).unwrap();
+    assert!((w.period - 1.6224).abs() < 5e-5, "{}", w.period);
+    assert!((w.phase_lag.to_degrees() - 14.897).abs() < 1e-3);
+    let sim = kicked(4.6, 1e-3, 40.0, 1e-3);
+    let lin = sim.prepare(&m).unwrap().samples().unwrap();
+    let nl = simulate(&model, &sim, Tolerances::FINE).unwrap().samples();
+    let (p_lin, lag_lin) = weave_of(&lin, 15.0);
+    let (p_nl, lag_nl) = weave_of(&nl, 15.0);
+    eprintln!("linear {p_lin} s {lag_lin}°, nonlinear {p_nl} s {lag_nl}°, eigen {w:?}");
+    assert!((p_nl - 1.6224).abs() < 1e-4, "period {p_nl}");
+    assert!((p_nl - w.period).abs() < 1e-4);
+    assert!(
+        (p_nl - p_lin + 5.5e-8).abs() < 5e-9,
+        "{p_nl} vs {p_lin}: {:e}",
+        p_nl - p_lin
+    );
+    assert!((lag_nl - w.phase_lag.to_degrees()).abs() < 0.05);
+    assert!((lag_nl - lag_lin).abs() < 1e-4, "{lag_nl} vs {lag_lin}");
+    let seed = simulate(&model, &kicked(4.6, 0.5, 40.0, 1e-3), Tolerances::FINE).unwrap();
+    let (p, lag) = weave_of(&seed.samples(), 15.0);
+    eprintln!("at the seed's kick: {p} s, {lag}°");
+    assert!((p - 1.6088).abs() < 1e-3 && (lag - 14.64).abs() < 0.05);
+}
+
+/// A lean-rate kick of 1 rad/s at 2 m/s (below the weave speed) makes the benchmark bicycle fall:
+/// the steer whips to 0.5 rad at 1.4 rad/s and the rear wheel's normal force reaches 0 at
+/// t = 0.51417 s, the roll only 0.518 rad (not π/2). The run ends there: the samples stop at the
+/// last one before, none NaN, and the rear normal force is 0 at the fall's state (to 1e-9 N) and
+/// reaches 0 there by the samples' extrapolation.
+#[test]
+fn a_kick_at_2_m_s_lifts_the_rear_wheel() {
+    let (model, _) = model("benchmark.toml");
+    let sim = kicked(2.0, 1.0, 10.0, 0.01);
+    let run = simulate(&model, &sim, Tolerances::FINE).unwrap();
+    let End::Fell { time, reason } = run.end else {
+        panic!("{:?}", run.end)
+    };
+    assert_eq!(reason, Fall::RearLifts);
+    assert!((time - 0.51417).abs() < 1e-5, "fell at {time}");
+    assert_eq!(run.last.0, time);
+    let t_last = *run.t.last().unwrap();
+    assert!(t_last < time && time - t_last < sim.step, "{t_last} {time}");
+    assert_eq!(run.t.len(), 52);
+    let mut normal = Vec::new();
+    for y in &run.states {
+        assert!(y.iter().all(|x| x.is_finite()));
+        let d = derived(&model, y, &run.inputs).unwrap();
+        assert!(d.energy.is_finite() && d.normal.iter().all(|n| *n > 0.0));
+        normal.push(d.normal[0]);
+    }
+    let at_fall = derived(&model, &run.last.1, &run.inputs).unwrap();
+    assert!(at_fall.normal[0].abs() < 1e-9 && at_fall.normal[1] > 0.0);
+    assert!(run.last.1[index::ROLL].abs() < 0.52);
+    // The last two samples' rear normal force, extrapolated, reaches 0 within 2 ms of the fall.
+    let (n1, n2) = (normal[normal.len() - 2], normal[normal.len() - 1]);
+    let zero = t_last + n2 / (n1 - n2) * sim.step;
+    assert!(
+        (zero - time).abs() < 2e-3,
+        "extrapolated {zero}, fell {time}"
+    );
+    // The integrator's step shrank onto the boundary: a step further has no motion.
+    let rate = derivative(&model, &run.last.1, &run.inputs).unwrap();
+    let past = run.last.1 + rate * 1e-9;
+    assert_eq!(
+        derivative(&model, &past, &run.inputs).unwrap_err(),
+        Fall::RearLifts
+    );
+}
+
+/// The roll φ held, at speed v: the steer δ and steer torque T_δ of a steady turn, by Newton's
+/// method on (φ̈, δ̈) = 0 at u = (0, 0, v), the Jacobian by dual numbers.
+fn steady_turn(model: &Whipple, phi: f64, v: f64) -> (f64, f64) {
+    use whipple::dual::{Dual, Real};
+    let c = <Dual<2> as Real>::cst;
+    let mut x = [0.0f64, 0.0];
+    for _ in 0..20 {
+        let m = model
+            .motion(
+                c(phi),
+                Dual::input(x[0], 0),
+                [c(0.0), c(0.0), c(v)],
+                Torques {
+                    lean: c(0.0),
+                    steer: Dual::input(x[1], 1),
+                },
+            )
+            .unwrap();
+        let (f, j) = ([m.accel[0].v, m.accel[1].v], [m.accel[0].d, m.accel[1].d]);
+        let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
+        let dx = [
+            (j[1][1] * f[0] - j[0][1] * f[1]) / det,
+            (j[0][0] * f[1] - j[1][0] * f[0]) / det,
+        ];
+        x = [x[0] - dx[0], x[1] - dx[1]];
+        if dx.iter().all(|d| d.abs() < 1e-15) {
+            break;
+        }
+    }
+    (x[0], x[1])
+}
+
+/// A steady turn of the benchmark bicycle at 5 m/s, rolled 0.1 rad to the right: Newton's method
+/// gives the steer 0.04209208911 rad and the steer torque −0.08701790851 N m that hold it (the
+/// speed's acceleration is then 0 by itself: the energy is constant when the configuration is and
+/// no torque does work), a yaw rate of 0.19733526850 rad/s, a radius of 25.3376 m. Simulated for
+/// 10 s with that constant torque, roll, steer and speed stay within 1e-12 of it (measured 7e-16,
+/// 6e-16, 0), the yaw rate is constant to 1e-12 and the rear contact stays on its circle to 1e-9 m.
+/// Basu-Mandal et al. (2007) publish no digits of their circular motions beyond Table 1 (their
+/// tabulated state is not steady), so this checks the model against itself.
+#[test]
+fn a_steady_turn_found_by_newton_stays_steady() {
+    let (model, b) = model("benchmark.toml");
+    let (phi, v) = (0.1, 5.0);
+    let (delta, torque) = steady_turn(&model, phi, v);
+    eprintln!("steady turn: delta {delta}, T_delta {torque}");
+    let held = Torques {
+        lean: 0.0,
+        steer: torque,
+    };
+    let (m, normal) = model
+        .normal_forces(phi, delta, [0.0, 0.0, v], held)
+        .unwrap();
+    for a in m.accel {
+        assert!(a.abs() < 1e-14, "{:?}", m.accel);
+    }
+    assert!((delta - 0.04209208911).abs() < 1e-10);
+    assert!((torque - -0.08701790851).abs() < 1e-10);
+    let yaw_rate = m.rates[0];
+    assert!((yaw_rate - 0.19733526850).abs() < 1e-10, "{yaw_rate}");
+    assert!((v / yaw_rate - 25.3376).abs() < 1e-4);
+    // Nothing accelerates vertically: the normal forces carry the weight.
+    let weight = (b.mR + b.mB + b.mH + b.mF) * b.g;
+    assert!((normal[0] + normal[1] - weight).abs() < 1e-12 * weight);
+    let sim = Simulation {
+        speed: v,
+        initial: [phi, delta, 0.0, 0.0],
+        steer_torque: Some(Torque::Step(torque)),
+        duration: 10.0,
+        step: 0.01,
+        ..Default::default()
+    };
+    let run = simulate(&model, &sim, Tolerances::FINE).unwrap();
+    assert_eq!(run.end, End::Completed);
+    assert_eq!(run.t.len(), 1001);
+    let radius = v / yaw_rate;
+    let mut drift = [0.0f64; 5];
+    for (t, y) in run.t.iter().zip(&run.states) {
+        use index::*;
+        let rate = derivative(&model, y, &run.inputs).unwrap();
+        let (s, c) = y[YAW].sin_cos();
+        // The circle's centre, right of the rear contact's heading.
+        let centre = [y[X] - radius * s, y[Y] + radius * c];
+        let worst = [
+            (y[ROLL] - phi).abs(),
+            (y[STEER] - delta).abs(),
+            (y[SPEED] - v).abs(),
+            (rate[YAW] - yaw_rate)
+                .abs()
+                .max((y[YAW] - yaw_rate * t).abs()),
+            centre[0].abs().max((centre[1] - radius).abs()),
+        ];
+        for (d, w) in drift.iter_mut().zip(worst) {
+            *d = d.max(w);
+        }
+    }
+    eprintln!("drift: roll, steer, speed, yaw rate, centre {drift:?}");
+    assert!(drift[..4].iter().all(|d| *d < 1e-12), "{drift:?}");
+    assert!(drift[4] < 1e-9, "{drift:?}");
+}
