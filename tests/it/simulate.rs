@@ -374,3 +374,329 @@ fn plot_simulate_draws_the_response() {
     assert_eq!(o.status.code(), Some(2));
     assert!(!bad.exists());
 }
+
+/// `whipple simulate ARGS` on the benchmark bike: (status, stdout, stderr).
+fn simulate_cli(args: &[&str]) -> (Option<i32>, String, String) {
+    let o = whipple()
+        .arg("simulate")
+        .arg(root().join("bikes/benchmark.toml"))
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        o.status.code(),
+        String::from_utf8(o.stdout).unwrap(),
+        String::from_utf8(o.stderr).unwrap(),
+    )
+}
+
+/// The linear model's table is what it was before `--model` (SHA-256 of the CSV and JSON of the
+/// seed's case over 2 s, written by the commit before it), and `--model linear` is the default.
+#[test]
+fn the_linear_table_is_unchanged() {
+    use sha2::{Digest, Sha256};
+    let base = [
+        "--speed",
+        "4.6",
+        "--initial",
+        "lean-rate=0.5",
+        "--duration",
+        "2",
+        "--step",
+        "0.01",
+    ];
+    for (extra, want) in [
+        (
+            &[][..],
+            "5da2b4f7390fb22f93b0a1783184bf743fcda85c3faccf56cfafed105b63aaa3",
+        ),
+        (
+            &["--model", "linear"][..],
+            "5da2b4f7390fb22f93b0a1783184bf743fcda85c3faccf56cfafed105b63aaa3",
+        ),
+        (
+            &["--format", "json"][..],
+            "14f2fb46adfc1e6efaa387e80aede6a51659c79c365edf388291679946b6cc79",
+        ),
+    ] {
+        let args: Vec<&str> = base.iter().chain(extra).copied().collect();
+        let (code, out, err) = simulate_cli(&args);
+        assert_eq!(code, Some(0), "{err}");
+        let hash: String = Sha256::digest(out.as_bytes())
+            .iter()
+            .map(|b| format!("{b:02x}"))
+            .collect();
+        assert_eq!(hash, want, "{extra:?}");
+    }
+}
+
+const NONLINEAR_HEADER: &str = "t,phi,delta,phidot,deltadot,T_delta,x,y,yaw,pitch,rear_wheel,\
+front_wheel,speed,energy,holonomic_residual,nonholonomic_residual,normal_rear,normal_front";
+
+/// `--model nonlinear`: the linear table's columns first, then the rest of the state and what a
+/// sample reports beyond it, with units in the Arrow fields, the samples at the linear ones' times.
+#[test]
+fn the_nonlinear_table_has_the_linear_columns_first() {
+    let args = [
+        "--speed",
+        "4.6",
+        "--initial",
+        "lean-rate=1e-3",
+        "--duration",
+        "2",
+        "--step",
+        "0.01",
+    ];
+    let (_, lin, _) = simulate_cli(&args);
+    let nl_args: Vec<&str> = args
+        .iter()
+        .chain(&["--model", "nonlinear"])
+        .copied()
+        .collect();
+    let (code, nl, err) = simulate_cli(&nl_args);
+    assert_eq!(code, Some(0), "{err}");
+    assert!(err.is_empty(), "{err}");
+    let nl_lines: Vec<&str> = nl.lines().collect();
+    assert_eq!(nl_lines[0], NONLINEAR_HEADER);
+    assert_eq!(nl_lines.len(), 202);
+    // Each row: the same time as the linear row, φ within 1e-9 (O(kick³)), the speed 4.6 to 1e-6.
+    for (l, n) in lin.lines().zip(&nl_lines).skip(1) {
+        let l: Vec<f64> = l.split(',').map(|x| x.parse().unwrap()).collect();
+        let n: Vec<f64> = n.split(',').map(|x| x.parse().unwrap()).collect();
+        assert_eq!(n.len(), 18);
+        assert!(n.iter().all(|x| x.is_finite()));
+        assert_eq!(l[0], n[0]);
+        assert!((l[1] - n[1]).abs() < 1e-9, "{l:?} {n:?}");
+        assert!((n[12] - 4.6).abs() < 1e-6 && n[14] < 1e-12 && n[15] < 1e-12);
+    }
+    // With a lean torque, T_phi follows T_delta as in the linear table.
+    let (_, t, _) = simulate_cli(&[
+        "--speed",
+        "5",
+        "--torque",
+        "lean=step:0.1",
+        "--duration",
+        "0.1",
+        "--step",
+        "0.1",
+        "--model",
+        "nonlinear",
+    ]);
+    assert!(t.starts_with("t,phi,delta,phidot,deltadot,T_delta,T_phi,x,y,"));
+    // Arrow: the units, and the model, the tolerances and the end in the schema.
+    let dir = tempfile::tempdir().unwrap();
+    let arrow = dir.path().join("nl.arrow");
+    let path = arrow.to_str().unwrap();
+    let a: Vec<&str> = nl_args
+        .iter()
+        .chain(&["--format", "arrow", "--out", path, "--rtol", "1e-10"])
+        .copied()
+        .collect();
+    let (code, _, err) = simulate_cli(&a);
+    assert_eq!(code, Some(0), "{err}");
+    let batches = whipple::output::ipc::read_file(&arrow).unwrap();
+    let schema = batches[0].schema();
+    let units: Vec<&str> = schema
+        .fields()
+        .iter()
+        .map(|f| f.metadata()["unit"].as_str())
+        .collect();
+    assert_eq!(
+        units,
+        [
+            "s", "rad", "rad", "rad/s", "rad/s", "N m", "m", "m", "rad", "rad", "rad", "rad",
+            "m/s", "J", "m", "m/s", "N", "N"
+        ]
+    );
+    let meta = schema.metadata();
+    assert_eq!(meta["model"], "nonlinear");
+    assert_eq!(meta["end"], "completed");
+    assert_eq!(meta["rtol"], "1e-10");
+    assert_eq!(meta["atol"], "1e-12");
+    assert_eq!(batches[0].num_rows(), 201);
+}
+
+/// A fall is a result: at 2 m/s a lean-rate kick of 1 rad/s lifts the rear wheel at t = 0.51417 s;
+/// the table stops at its last sample before (t = 0.51), nothing in it NaN, status 0, and stderr
+/// and the Arrow schema say where and why.
+#[test]
+fn a_fall_ends_the_nonlinear_table() {
+    let args = [
+        "--speed",
+        "2",
+        "--initial",
+        "lean-rate=1",
+        "--duration",
+        "10",
+        "--step",
+        "0.01",
+        "--model",
+        "nonlinear",
+    ];
+    let (code, out, err) = simulate_cli(&args);
+    assert_eq!(code, Some(0), "{err}");
+    assert!(
+        err.contains("note: the bike fell at t = 0.5142 s: the rear wheel left the ground")
+            && err.contains("the table ends at its last sample before it, t = 0.51 s"),
+        "{err}"
+    );
+    let rows: Vec<Vec<f64>> = out
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len(), 52);
+    assert_eq!(rows.last().unwrap()[0], 0.51);
+    assert!(rows.iter().flatten().all(|x| x.is_finite()));
+    // The rear normal force falls to 0 over the last samples.
+    let n = rows.last().unwrap()[16];
+    assert!(n > 0.0 && n < 0.15 * rows[0][16], "{n}");
+    // JSON: the same rows, an array.
+    let json: Vec<&str> = args.iter().chain(&["--format", "json"]).copied().collect();
+    let (code, out, err) = simulate_cli(&json);
+    assert_eq!(code, Some(0));
+    assert!(err.contains("fell at t = 0.5142 s"));
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v.as_array().unwrap().len(), 52);
+    assert_eq!(v[51]["t"], 0.51);
+    let dir = tempfile::tempdir().unwrap();
+    let arrow = dir.path().join("fall.arrow");
+    let path = arrow.to_str().unwrap();
+    let a: Vec<&str> = args
+        .iter()
+        .chain(&["--format", "arrow", "--out", path])
+        .copied()
+        .collect();
+    assert_eq!(simulate_cli(&a).0, Some(0));
+    let batches = whipple::output::ipc::read_file(&arrow).unwrap();
+    let meta = batches[0].schema().metadata().clone();
+    assert_eq!(meta["end"], "fell");
+    let time: f64 = meta["fall_time"].parse().unwrap();
+    assert!((time - 0.51417).abs() < 1e-5, "{time}");
+    assert!(meta["fall_reason"].contains("rear wheel"));
+    assert_eq!(batches.iter().map(|b| b.num_rows()).sum::<usize>(), 52);
+}
+
+/// What the nonlinear model cannot take, and the tolerances with the linear one: status 2, the
+/// flag, its value and the rule named, nothing written.
+#[test]
+fn the_nonlinear_model_refuses_bad_input() {
+    let base = ["--speed", "4.6", "--duration", "1", "--step", "0.1"];
+    for (args, words) in [
+        (
+            &["--model", "nonlinear", "--steer-angle", "step:0.1"][..],
+            &["--steer-angle step:0.1", "case A", "steer torque"][..],
+        ),
+        (
+            &["--rtol", "1e-9"][..],
+            &["--rtol 1e-9", "linear model is exact", "--model nonlinear"][..],
+        ),
+        (
+            &["--model", "linear", "--atol", "1e-9"][..],
+            &["--atol 1e-9", "--model nonlinear"][..],
+        ),
+        (
+            &["--model", "nonlinear", "--initial", "lean=1.6"][..],
+            &["--initial lean=1.6", "±π/2"][..],
+        ),
+        (
+            &["--model", "nonlinear", "--initial", "lean-rate=20"][..],
+            &["--initial lean-rate=20", "rear wheel left the ground"][..],
+        ),
+        (
+            &["--model", "nonlinear", "--rtol", "0"][..],
+            &["--rtol", "greater than 0"][..],
+        ),
+        (
+            &["--model", "nonlinear", "--atol", "nan"][..],
+            &["--atol"][..],
+        ),
+        (&["--model", "quadratic"][..], &["--model"][..]),
+    ] {
+        let all: Vec<&str> = base.iter().chain(args).copied().collect();
+        let (code, out, err) = simulate_cli(&all);
+        assert_eq!(code, Some(2), "{args:?}: {err}");
+        assert!(out.is_empty(), "{args:?}");
+        for w in words {
+            assert!(err.contains(w), "{args:?}: `{w}` not in {err}");
+        }
+    }
+}
+
+#[test]
+fn plot_simulate_overlays_the_models_and_marks_a_fall() {
+    let bike = root().join("bikes/benchmark.toml");
+    let dir = tempfile::tempdir().unwrap();
+    let plot = |args: &[&str], name: &str| {
+        let p = dir.path().join(name);
+        let o = whipple()
+            .args(["plot", "simulate"])
+            .arg(&bike)
+            .args(args)
+            .arg("--out")
+            .arg(&p)
+            .output()
+            .unwrap();
+        (o, p)
+    };
+    let small = [
+        "--speed",
+        "4.6",
+        "--initial",
+        "lean-rate=0.5",
+        "--duration",
+        "10",
+        "--step",
+        "0.01",
+    ];
+    for model in ["nonlinear", "both"] {
+        let args: Vec<&str> = small.iter().chain(&["--model", model]).copied().collect();
+        let (o, p) = plot(&args, &format!("{model}.svg"));
+        let o = ok(o);
+        assert!(o.stderr.is_empty());
+        let svg = std::fs::read_to_string(&p).unwrap();
+        assert!(svg.contains("weave: period 1.6224 s"));
+        assert!(!svg.contains("fell at"));
+        if model == "both" {
+            assert!(svg.contains("linear model") && svg.contains("nonlinear model"));
+            assert!(svg.contains("linear (solid) and nonlinear (dashed) models"));
+        } else {
+            assert!(svg.contains("nonlinear model,"));
+        }
+    }
+    let fall = [
+        "--speed",
+        "2",
+        "--initial",
+        "lean-rate=1",
+        "--duration",
+        "2",
+        "--step",
+        "0.01",
+        "--model",
+        "both",
+        "--rates",
+    ];
+    let (o, p) = plot(&fall, "fall.svg");
+    let o = ok(o);
+    assert!(String::from_utf8_lossy(&o.stderr).contains("the bike fell at t = 0.5142 s"));
+    let svg = std::fs::read_to_string(&p).unwrap();
+    assert!(
+        svg.contains("fell at t = 0.514 s"),
+        "the fall's legend entry"
+    );
+    assert!(
+        svg.contains("fall: the rear wheel lifted"),
+        "the fall's label"
+    );
+    assert!(!svg.contains("NaN"));
+    let (o, p) = plot(&fall, "fall.png");
+    ok(o);
+    assert!(std::fs::metadata(&p).unwrap().len() > 1000);
+    // The tolerances are the nonlinear model's.
+    let lin: Vec<&str> = small.iter().chain(&["--rtol", "1e-9"]).copied().collect();
+    let (o, p) = plot(&lin, "lin.png");
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--rtol 1e-9"));
+    assert!(!p.exists());
+}
