@@ -13,6 +13,7 @@ mod estimate;
 mod format;
 mod input;
 mod manual;
+mod nonlinear;
 mod plot;
 mod progress;
 mod shard;
