@@ -63,7 +63,7 @@ pub(super) fn parse_nonlinear(item: &Item<'_, '_>) -> Result<RecoverySpec, DocEr
     let v = speed(&t)?;
     let init_item = t.require("initial")?;
     let init = initial(&init_item)?;
-    if !(init[0].abs() < FRAC_PI_2) {
+    if init[0].is_nan() || init[0].abs() >= FRAC_PI_2 {
         return Err(init_item
             .error("the initial lean must be within ±pi/2 (rad): the bicycle has fallen there"));
     }
