@@ -517,16 +517,9 @@ fn plot_nonlinear_check_draws_and_refuses_bad_input() {
 /// relative, the constraints' residuals below 1e-12.
 #[test]
 fn energy_is_conserved_and_the_constraints_hold() {
-    use whipple::control::simulate::Simulation;
     use whipple::nonlinear::simulate::{End, Tolerances, derived, simulate};
     let (model, _) = model("benchmark.toml");
-    let sim = Simulation {
-        speed: 4.6,
-        initial: [0.0, 0.0, 0.5, 0.0],
-        duration: 10.0,
-        step: 0.01,
-        ..Default::default()
-    };
+    let sim = kicked(4.6, 0.5, 10.0, 0.01);
     let run = simulate(&model, &sim, Tolerances::FINE).unwrap();
     assert_eq!(run.end, End::Completed);
     assert_eq!(run.t.len(), 1001);
@@ -555,16 +548,9 @@ fn energy_is_conserved_and_the_constraints_hold() {
 /// digits it printed.
 #[test]
 fn the_seed_case_ends_where_an_independent_sympy_model_does() {
-    use whipple::control::simulate::Simulation;
     use whipple::nonlinear::simulate::{Tolerances, index, simulate};
     let (model, b) = model("benchmark.toml");
-    let sim = Simulation {
-        speed: 4.6,
-        initial: [0.0, 0.0, 0.5, 0.0],
-        duration: 10.0,
-        step: 0.01,
-        ..Default::default()
-    };
+    let sim = kicked(4.6, 0.5, 10.0, 0.01);
     let run = simulate(&model, &sim, Tolerances::FINE).unwrap();
     let (t, y) = run.last;
     assert_eq!(t, 10.0);
