@@ -167,20 +167,6 @@ impl Whipple {
         Ok((theta, rate))
     }
 
-    /// The inertia tensor of `body` at `pose` applied to `x` (about its mass centre, Y's axes).
-    fn inertia<T: Smooth>(&self, pose: &Pose<T>, body: usize, x: V3<T>) -> V3<T> {
-        let g = &self.geometry;
-        let wheel = |[diametral, polar]: [f64; 2], axle: V3<T>| {
-            x * diametral + axle.scale(axle.dot(x) * (polar - diametral))
-        };
-        match body {
-            REAR_WHEEL => wheel(g.rear_wheel, pose.rear_axle),
-            FRONT_WHEEL => wheel(g.front_wheel, pose.front_axle),
-            REAR_FRAME => body_tensor(&pose.rear_axes, &g.rear_body, x),
-            _ => body_tensor(&pose.front_axes, &g.front_body, x),
-        }
-    }
-
     /// The inertia tensors of the bodies about their mass centres at `pose`, in Y's axes.
     fn tensors<T: Smooth>(&self, pose: &Pose<T>) -> [vec3::M3<T>; 4] {
         let g = &self.geometry;
@@ -360,12 +346,13 @@ impl Whipple {
         let theta = self.pitch(phi, delta)?;
         let pose = g.pose(phi, theta, delta);
         let part = g.partials(&pose).ok_or(Lost::Singular)?;
+        let tensors = self.tensors(&pose);
         let mut terms = [0.0; 12];
         for body in 0..4 {
             let v = combine(&part.linear[body], &u);
             let w = combine(&part.angular[body], &u);
             terms[3 * body] = 0.5 * g.mass[body] * v.dot(v);
-            terms[3 * body + 1] = 0.5 * w.dot(self.inertia(&pose, body, w));
+            terms[3 * body + 1] = 0.5 * w.dot(tensors[body].apply(w));
             terms[3 * body + 2] = -g.mass[body] * g.g * pose.centre[body].0[2];
         }
         Ok(crate::dual::compensated(&terms))
@@ -417,13 +404,4 @@ struct Dynamics<T> {
 #[inline(always)]
 fn split<T: Smooth>(v: V3<Tangent<T>>) -> (V3<T>, V3<T>) {
     (V3(v.0.map(|x| x.v)), V3(v.0.map(|x| x.d)))
-}
-
-/// `R a Rᵀ x` for body axes `R` and a constant tensor `a` in them.
-#[inline(always)]
-fn body_tensor<T: Smooth>(r: &vec3::M3<T>, a: &[[f64; 3]; 3], x: V3<T>) -> V3<T> {
-    // Rᵀ x: the body components; a times them; R back.
-    let b = [r.col(0).dot(x), r.col(1).dot(x), r.col(2).dot(x)];
-    let ab: [T; 3] = std::array::from_fn(|i| b[0] * a[i][0] + b[1] * a[i][1] + b[2] * a[i][2]);
-    r.col(0).scale(ab[0]) + r.col(1).scale(ab[1]) + r.col(2).scale(ab[2])
 }
